@@ -1,0 +1,27 @@
+#pragma once
+
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace apfplan::cli {
+
+/// One subcommand of apfplan: its name, a one-line summary for `apfplan --help`, the full
+/// text of `apfplan NAME --help`, and the function that runs it (returns the exit code).
+struct Command {
+  std::string_view name;
+  std::string_view summary;
+  std::string_view help;
+  int (*run)(const std::vector<std::string>& args);
+};
+
+/// Every command, in the order `apfplan --help` lists them (commands.cc).
+const std::vector<Command>& commands();
+
+int run_validate(const std::vector<std::string>& args);
+int run_params(const std::vector<std::string>& args);
+
+extern const char* const kValidateHelp;
+extern const char* const kParamsHelp;
+
+}  // namespace apfplan::cli

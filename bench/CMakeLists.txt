@@ -1,0 +1,7 @@
+find_package(benchmark REQUIRED)
+file(GLOB _bench_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc)
+if(_bench_sources)
+  add_executable(apfplan_bench ${_bench_sources})
+  target_link_libraries(apfplan_bench PRIVATE apfplan_core benchmark::benchmark apfplan_warnings)
+  target_compile_definitions(apfplan_bench PRIVATE APFPLAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+endif()

@@ -1,0 +1,17 @@
+#pragma once
+
+#include <string>
+
+namespace apfplan {
+
+/// What this binary is: filled in at build time from CMake and git (cmake/build_info.cmake).
+struct BuildInfo {
+  std::string version;       ///< project version, e.g. "0.1.0"
+  std::string git_revision;  ///< short hash, "-dirty" when built from a modified tree
+  std::string build_type;    ///< Release, Debug, ...
+  std::string compiler;      ///< e.g. "GNU 12.2.0"
+};
+
+const BuildInfo& build_info();
+
+}  // namespace apfplan

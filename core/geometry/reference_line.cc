@@ -1,0 +1,200 @@
+#include "core/geometry/reference_line.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+#include <string>
+
+namespace apfplan {
+
+namespace {
+
+// 8-point Gauss-Legendre on [-1, 1]: exact for polynomials of degree 15, and the clothoid
+// integrands cos/sin of a quadratic phase over at most 1 m are far smoother than needed.
+constexpr std::array<double, 4> kGlNode = {0.1834346424956498, 0.5255324099163290,
+                                           0.7966664774136267, 0.9602898564975363};
+constexpr std::array<double, 4> kGlWeight = {0.3626837833783620, 0.3137066458778873,
+                                             0.2223810344533745, 0.1012285362903763};
+
+// sin(x)/x, accurate near 0.
+double sinc(double x) {
+  if (std::abs(x) < 1e-4) return 1.0 - x * x / 6.0;
+  return std::sin(x) / x;
+}
+
+}  // namespace
+
+Result<ReferenceLine> ReferenceLine::build(const Pose2& origin,
+                                           const std::vector<RoadSegmentSpec>& segments) {
+  if (segments.empty()) return Error{"the reference line needs at least one segment"};
+  ReferenceLine line;
+  double s = 0.0, x = origin.x, y = origin.y, heading = origin.heading;
+  for (std::size_t i = 0; i < segments.size(); ++i) {
+    const RoadSegmentSpec& spec = segments[i];
+    if (!(spec.length > 0.0) || !std::isfinite(spec.length)) {
+      return Error{"segment " + std::to_string(i) + ": length must be > 0 m"};
+    }
+    Segment seg;
+    seg.s0 = s;
+    seg.length = spec.length;
+    seg.x0 = x;
+    seg.y0 = y;
+    seg.heading0 = heading;
+    seg.kappa0 = spec.curvature;
+    seg.dkappa = (spec.curvature_end - spec.curvature) / spec.length;
+    if (seg.dkappa != 0.0) {
+      // Knot positions by chained quadrature, each step at most kKnotSpacing long.
+      const auto knots = static_cast<std::size_t>(std::ceil(spec.length / kKnotSpacing)) + 1;
+      seg.knot_x.resize(knots);
+      seg.knot_y.resize(knots);
+      seg.knot_x[0] = x;
+      seg.knot_y[0] = y;
+      for (std::size_t k = 1; k < knots; ++k) {
+        const double a = static_cast<double>(k - 1) * kKnotSpacing;
+        const double b = std::min(static_cast<double>(k) * kKnotSpacing, spec.length);
+        const double mid = 0.5 * (a + b), half = 0.5 * (b - a);
+        double dx = 0.0, dy = 0.0;
+        for (std::size_t q = 0; q < kGlNode.size(); ++q) {
+          for (const double sign : {-1.0, 1.0}) {
+            const double u = mid + sign * half * kGlNode[q];
+            const double th = heading + seg.kappa0 * u + 0.5 * seg.dkappa * u * u;
+            dx += kGlWeight[q] * std::cos(th);
+            dy += kGlWeight[q] * std::sin(th);
+          }
+        }
+        seg.knot_x[k] = seg.knot_x[k - 1] + half * dx;
+        seg.knot_y[k] = seg.knot_y[k - 1] + half * dy;
+      }
+    }
+    position_on(seg, spec.length, x, y);
+    heading += seg.kappa0 * spec.length + 0.5 * seg.dkappa * spec.length * spec.length;
+    s += spec.length;
+    line.max_abs_kappa_ =
+        std::max({line.max_abs_kappa_, std::abs(spec.curvature), std::abs(spec.curvature_end)});
+    line.segments_.push_back(std::move(seg));
+  }
+  line.length_ = s;
+  const auto samples = static_cast<std::size_t>(std::ceil(s / kCoarseSpacing)) + 1;
+  line.coarse_x_.resize(samples);
+  line.coarse_y_.resize(samples);
+  for (std::size_t k = 0; k < samples; ++k) {
+    const RefPoint p = line.at(std::min(static_cast<double>(k) * kCoarseSpacing, s));
+    line.coarse_x_[k] = p.x;
+    line.coarse_y_[k] = p.y;
+  }
+  return line;
+}
+
+void ReferenceLine::position_on(const Segment& seg, double u, double& x, double& y) {
+  if (seg.dkappa == 0.0) {
+    // Arc: chord of length u sinc(k u / 2) at the mid heading; exact and free of cancellation.
+    const double half_turn = 0.5 * seg.kappa0 * u;
+    const double chord = u * sinc(half_turn);
+    x = seg.x0 + chord * std::cos(seg.heading0 + half_turn);
+    y = seg.y0 + chord * std::sin(seg.heading0 + half_turn);
+    return;
+  }
+  const auto k = std::min(static_cast<std::size_t>(std::max(u, 0.0) / kKnotSpacing),
+                          seg.knot_x.size() - 1);
+  const double a = static_cast<double>(k) * kKnotSpacing;
+  const double mid = 0.5 * (a + u), half = 0.5 * (u - a);
+  double dx = 0.0, dy = 0.0;
+  for (std::size_t q = 0; q < kGlNode.size(); ++q) {
+    for (const double sign : {-1.0, 1.0}) {
+      const double v = mid + sign * half * kGlNode[q];
+      const double th = seg.heading0 + seg.kappa0 * v + 0.5 * seg.dkappa * v * v;
+      dx += kGlWeight[q] * std::cos(th);
+      dy += kGlWeight[q] * std::sin(th);
+    }
+  }
+  x = seg.knot_x[k] + half * dx;
+  y = seg.knot_y[k] + half * dy;
+}
+
+const ReferenceLine::Segment& ReferenceLine::segment_at(double s) const {
+  // Last segment whose start is <= s.
+  auto it = std::upper_bound(segments_.begin(), segments_.end(), s,
+                             [](double value, const Segment& seg) { return value < seg.s0; });
+  return it == segments_.begin() ? segments_.front() : *std::prev(it);
+}
+
+RefPoint ReferenceLine::at(double s) const {
+  RefPoint p;
+  p.s = s;
+  if (s < 0.0 || s > length_) {
+    // Straight extension along the end tangent.
+    const bool before = s < 0.0;
+    const RefPoint end = at(before ? 0.0 : length_);
+    const double ds = before ? s : s - length_;
+    p.x = end.x + ds * std::cos(end.heading);
+    p.y = end.y + ds * std::sin(end.heading);
+    p.heading = end.heading;
+    return p;
+  }
+  const Segment& seg = segment_at(s);
+  const double u = std::clamp(s - seg.s0, 0.0, seg.length);
+  position_on(seg, u, p.x, p.y);
+  p.heading = seg.heading0 + seg.kappa0 * u + 0.5 * seg.dkappa * u * u;
+  p.kappa = seg.kappa0 + seg.dkappa * u;
+  p.dkappa = seg.dkappa;
+  return p;
+}
+
+double ReferenceLine::foot_residual(double s, double x, double y) const {
+  const RefPoint r = at(s);
+  return (x - r.x) * std::cos(r.heading) + (y - r.y) * std::sin(r.heading);
+}
+
+double ReferenceLine::project(double x, double y) const {
+  // First guess: the nearest coarse sample.
+  std::size_t best = 0;
+  double best_d2 = std::numeric_limits<double>::infinity();
+  for (std::size_t k = 0; k < coarse_x_.size(); ++k) {
+    const double dx = x - coarse_x_[k], dy = y - coarse_y_[k];
+    const double d2 = dx * dx + dy * dy;
+    if (d2 < best_d2) {
+      best_d2 = d2;
+      best = k;
+    }
+  }
+  const double s_guess = std::min(static_cast<double>(best) * kCoarseSpacing, length_);
+  // The residual f(s) = (p - r(s)) . t(s) is decreasing through the foot (f' = -(1 - kappa l)).
+  // Bracket it, growing the bracket when the guess is off (and onto the straight extensions).
+  double lo = s_guess - kCoarseSpacing, hi = s_guess + kCoarseSpacing;
+  double f_lo = foot_residual(lo, x, y), f_hi = foot_residual(hi, x, y);
+  for (int grow = 0; grow < 60 && f_lo < 0.0; ++grow) {
+    hi = lo;
+    f_hi = f_lo;
+    lo -= kCoarseSpacing * (1 << std::min(grow, 10));
+    f_lo = foot_residual(lo, x, y);
+  }
+  for (int grow = 0; grow < 60 && f_hi > 0.0; ++grow) {
+    lo = hi;
+    f_lo = f_hi;
+    hi += kCoarseSpacing * (1 << std::min(grow, 10));
+    f_hi = foot_residual(hi, x, y);
+  }
+  // Safeguarded Newton: a Newton step where it stays inside the bracket, else bisection.
+  double s = std::clamp(s_guess, lo, hi);
+  for (int iter = 0; iter < 100; ++iter) {
+    const RefPoint r = at(s);
+    const double c = std::cos(r.heading), sn = std::sin(r.heading);
+    const double dx = x - r.x, dy = y - r.y;
+    const double f = dx * c + dy * sn;
+    const double l = -dx * sn + dy * c;
+    if (f > 0.0) {
+      lo = s;
+    } else {
+      hi = s;
+    }
+    const double slope = -(1.0 - r.kappa * l);
+    double next = slope < 0.0 ? s - f / slope : 0.5 * (lo + hi);
+    if (!(next > lo && next < hi)) next = 0.5 * (lo + hi);
+    if (std::abs(next - s) < 1e-13 || hi - lo < 1e-13) return next;
+    s = next;
+  }
+  return s;
+}
+
+}  // namespace apfplan

@@ -1,0 +1,74 @@
+#pragma once
+
+#include <vector>
+
+#include "core/common/result.h"
+
+namespace apfplan {
+
+struct Pose2 {
+  double x = 0.0;
+  double y = 0.0;
+  double heading = 0.0;  ///< [rad]
+};
+
+/// One piece of the reference line: an arc (curvature_end == curvature, 0 for a straight) or
+/// a clothoid whose curvature changes linearly from `curvature` to `curvature_end`.
+struct RoadSegmentSpec {
+  double length = 0.0;         ///< [m]
+  double curvature = 0.0;      ///< at the start [1/m], positive turns left
+  double curvature_end = 0.0;  ///< at the end [1/m]
+};
+
+/// The reference line at arc length s.
+struct RefPoint {
+  double s = 0.0;
+  double x = 0.0;
+  double y = 0.0;
+  double heading = 0.0;  ///< tangent direction [rad]
+  double kappa = 0.0;    ///< curvature [1/m]
+  double dkappa = 0.0;   ///< d kappa / ds [1/m^2]
+};
+
+/// The ego-lane centre line laid from an origin as a chain of arc and clothoid segments,
+/// evaluated exactly (closed form for arcs, Gauss-Legendre quadrature over at most 1 m for
+/// clothoids), so that Frenet round trips hold to 1e-9. Beyond its ends the line continues as
+/// straight lines along the end tangents, so that points slightly outside still project.
+class ReferenceLine {
+ public:
+  /// Fails when there is no segment or a length is not positive and finite.
+  static Result<ReferenceLine> build(const Pose2& origin,
+                                     const std::vector<RoadSegmentSpec>& segments);
+
+  double length() const { return length_; }
+  RefPoint at(double s) const;
+
+  /// Arc length of the foot of the perpendicular from (x, y): the nearest such foot. The
+  /// result may lie outside [0, length()] on the straight extensions.
+  double project(double x, double y) const;
+
+  /// Largest |curvature| over the line [1/m].
+  double max_abs_curvature() const { return max_abs_kappa_; }
+
+ private:
+  struct Segment {
+    double s0 = 0.0, length = 0.0;
+    double x0 = 0.0, y0 = 0.0, heading0 = 0.0;
+    double kappa0 = 0.0, dkappa = 0.0;
+    // Clothoids only: positions at knots every kKnotSpacing from the segment start.
+    std::vector<double> knot_x, knot_y;
+  };
+  static constexpr double kKnotSpacing = 1.0;     // [m]
+  static constexpr double kCoarseSpacing = 0.25;  // [m] for the projection's first guess
+
+  static void position_on(const Segment& seg, double u, double& x, double& y);
+  const Segment& segment_at(double s) const;
+  double foot_residual(double s, double x, double y) const;
+
+  std::vector<Segment> segments_;
+  std::vector<double> coarse_x_, coarse_y_;  // samples every kCoarseSpacing over [0, length]
+  double length_ = 0.0;
+  double max_abs_kappa_ = 0.0;
+};
+
+}  // namespace apfplan

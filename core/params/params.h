@@ -1,0 +1,151 @@
+#pragma once
+
+// Every tunable number of apfplan, grouped by stage. The defaults, units, ranges and doc lines
+// live in one place, the registry (registry.cc); a Params is only ever made by
+// default_params() and changed through set_param(), so a value outside its range cannot exist.
+// Equation numbers refer to ../shared/PAPER.md.
+
+namespace apfplan {
+
+enum class Tracking : int { kIdeal = 0, kKinematicBicycle = 1 };
+enum class QpBackend : int { kIpm = 0, kIpopt = 1 };
+
+struct ApfParams {           // the improved artificial potential field, Eqs. 5-13
+  double k_rep{};            // repulsive gain k_rep (Eqs. 7, 10)
+  double d0{};               // influence distance d0 [m]
+  double m_d{};              // distance-adjustment constant m_d in k_d(alpha)
+  double m_ref{};            // equivalent mass of the reference car M_ref [kg] (k_Mi = M_i/M_ref k_d)
+  double eta{};              // road-boundary gain eta (Eq. 9)
+  double k_v{};              // relative-velocity gain k_v (Eq. 10)
+  double k_a{};              // relative-acceleration gain k_a (Eq. 10)
+  double k_att{};            // attraction to the lane centre for the APF guide line
+  double moving_speed{};     // obstacles faster than this get U_dyn instead of U_rep [m/s]
+};
+
+struct SamplingParams {      // SL sampling grid (uniform | adaptive)
+  double horizon{};          // path planning horizon ahead of the start station [m]
+  double ds{};               // station spacing [m]
+  double dl{};               // lateral spacing [m]
+  double u_max{};            // adaptive mode drops points with U_APF above this
+};
+
+struct DpPathParams {        // DP path cost, Eqs. 14-17
+  double w1{}, w2{}, w3{};   // smoothness weights on l', l'', l'''
+  double w4{};               // safety weight (g = w4 / d_sl)
+  double w5{};               // reference (lane centre) weight on l^2
+  double d_safe{};           // safety cost acts below this obstacle distance [m]
+  double eval_ds{};          // spacing of the cost points along each quintic edge [m]
+};
+
+struct CorridorParams {
+  double buffer{};           // extra lateral clearance beyond half the ego width [m]
+};
+
+struct PathQpParams {        // piecewise-jerk path QP, Eqs. 18-21
+  double ds{};               // station spacing [m]
+  double w6{}, w7{}, w8{};   // weights on l', l'', l'''
+  double w9{};               // traditional guide line (corridor midline) weight
+  double w_dp{};             // DP guide line weight
+  double w_rrt{};            // RRT guide line weight
+  double w10_base{};         // APF guide line base weight
+  double w10_gain{};         // c in w10 = w10_base (1 + c U_rep / U_ref)
+  double w10_max{};          // clip of w10
+  double u_ref{};            // U_ref in the adaptive weight
+  double dl_max{};           // |l'| bound
+  double kappa_max{};        // vehicle curvature limit [1/m]
+  double dddl_max{};         // |l'''| bound [1/m^2]
+};
+
+struct RrtParams {           // RRT guide line in the SL free space
+  int max_iterations{};      // RRT iterations per cycle (count based, so it is deterministic)
+  double range{};            // max extension length in the scaled SL space [m]
+  double goal_bias{};        // probability of sampling the goal region
+  double l_scale{};          // lateral axis scale of the SL metric
+};
+
+struct StParams {            // ST graph
+  double horizon{};          // speed planning horizon [s]
+  double dt{};               // time step of the ST graph and of the speed QP [s]
+  double buffer{};           // extra clearance around obstacle footprints [m]
+};
+
+struct StSamplingParams {    // ST sampling grid (uniform | adaptive), paper Fig. 5 e/f
+  double dt{};               // column spacing of the DP speed grid [s]
+  double ds{};               // row spacing of the DP speed grid [m]
+  double u_max{};            // adaptive mode drops points with U_dyn above this
+};
+
+struct DpSpeedParams {       // DP speed cost, Eqs. 22-25
+  double w11{};              // speed towards V_ref
+  double w12{};              // acceleration
+  double w13{};              // jerk
+  double w14{};              // obstacle cost
+};
+
+struct SpeedQpParams {       // speed QP, Eqs. 26-27
+  double w15{};              // distance to the DP profile
+  double w16{};              // acceleration
+  double w17{};              // jerk
+  double v_max{};            // road speed limit [m/s]
+  double a_max{};            // acceleration limit [m/s^2]
+  double a_min{};            // deceleration limit (negative) [m/s^2]
+  double jerk_max{};         // |jerk| limit [m/s^3]
+  double lat_acc_max{};      // lateral acceleration limit for the curvature speed limit [m/s^2]
+};
+
+struct SolverParams {
+  QpBackend backend{};       // ipm (fast, default) | ipopt (reference)
+  int max_iterations{};      // iteration cap per QP solve
+  double tolerance{};        // optimality tolerance
+};
+
+struct PlannerParams {
+  double stitch_lateral{};       // replan from the measured state beyond this lateral error [m]
+  double stitch_longitudinal{};  // ... or beyond this longitudinal error [m]
+};
+
+struct TrackingParams {      // kinematic bicycle ego and its controllers
+  double wheelbase{};        // [m]
+  double max_steer{};        // [rad]
+  double max_steer_rate{};   // [rad/s]
+  double lookahead_base{};   // pure-pursuit lookahead at standstill [m]
+  double lookahead_gain{};   // pure-pursuit lookahead per speed [s]
+  double speed_kp{};         // speed controller gain [1/s]
+};
+
+struct SafetyParams {        // the safe lateral gap band, Eq. 4 and Section 2.2
+  double gap_min{};          // [m]
+  double gap_max{};          // [m]
+};
+
+struct SimulationParams {
+  double duration{};         // [s]
+  double dt{};               // planning and simulation step [s]
+  int seed{};                // seeds the RRT guide line (per cycle) and random perturbations
+  Tracking tracking{};       // ideal | kinematic_bicycle
+};
+
+struct EvalParams {
+  double yaw_rate_deadband{};  // yaw-rate sign changes count only beyond this [rad/s]
+};
+
+struct Params {
+  ApfParams apf;
+  SamplingParams sampling;
+  DpPathParams dp_path;
+  CorridorParams corridor;
+  PathQpParams path_qp;
+  RrtParams rrt;
+  StParams st;
+  StSamplingParams st_sampling;
+  DpSpeedParams dp_speed;
+  SpeedQpParams speed_qp;
+  SolverParams solver;
+  PlannerParams planner;
+  TrackingParams tracking;
+  SafetyParams safety;
+  SimulationParams simulation;
+  EvalParams eval;
+};
+
+}  // namespace apfplan

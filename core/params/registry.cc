@@ -1,0 +1,262 @@
+#include "core/params/registry.h"
+
+#include <charconv>
+#include <cmath>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+namespace apfplan {
+
+namespace {
+
+#define APFPLAN_REAL(path, unit, def, lo, hi, doc)                                  \
+  ParamSpec {                                                                       \
+    #path, unit, ParamType::kReal, def, lo, hi, doc, {},                            \
+        [](const Params& p) { return static_cast<double>(p.path); },               \
+        [](Params& p, double v) { p.path = v; }                                     \
+  }
+#define APFPLAN_INT(path, unit, def, lo, hi, doc)                                   \
+  ParamSpec {                                                                       \
+    #path, unit, ParamType::kInteger, def, lo, hi, doc, {},                         \
+        [](const Params& p) { return static_cast<double>(p.path); },               \
+        [](Params& p, double v) { p.path = static_cast<int>(v); }                   \
+  }
+#define APFPLAN_CHOICE(path, def, doc, ...)                                         \
+  ParamSpec {                                                                       \
+    #path, "", ParamType::kChoice, def, 0, std::size({__VA_ARGS__}) - 1.0, doc,     \
+        {__VA_ARGS__},                                                              \
+        [](const Params& p) { return static_cast<double>(static_cast<int>(p.path)); }, \
+        [](Params& p, double v) { p.path = static_cast<decltype(p.path)>(static_cast<int>(v)); } \
+  }
+
+std::vector<ParamSpec> make_registry() {
+  // clang-format off
+  return {
+    // ---- improved APF, Eqs. 5-13
+    APFPLAN_REAL(apf.k_rep, "1", 2.0, 0.0, 1e6, "repulsive gain k_rep of U_rep and U_dyn (Eqs. 7, 10)"),
+    APFPLAN_REAL(apf.d0, "m", 40.0, 30.0, 60.0, "influence distance d0 of the repulsive fields (paper: 30-60 m)"),
+    APFPLAN_REAL(apf.m_d, "1", 0.6, 0.0, 10.0, "constant m_d of the distance factor k_d(alpha) (paper: 0.6)"),
+    APFPLAN_REAL(apf.m_ref, "kg", 501.75, 1.0, 1e6, "reference equivalent mass M_ref in k_Mi = k_d M_i / M_ref (reading; default: a 1500 kg car at rest, Eq. 6)"),
+    APFPLAN_REAL(apf.eta, "1", 5.0, 0.0, 1e6, "road-boundary gain eta of U_b (Eq. 9; paper: 5)"),
+    APFPLAN_REAL(apf.k_v, "s^2/m^2", 0.01, 0.0, 1e6, "relative-velocity gain k_v of U_dyn (Eq. 10)"),
+    APFPLAN_REAL(apf.k_a, "s^4/m^2", 0.01, 0.0, 1e6, "relative-acceleration gain k_a of U_dyn (Eq. 10)"),
+    APFPLAN_REAL(apf.k_att, "1/m^2", 1.0, 0.0, 1e6, "attraction to the lane centre, U_att = k_att l^2 / 2, of the APF guide line (reading)"),
+    APFPLAN_REAL(apf.moving_speed, "m/s", 0.1, 0.0, 10.0, "obstacles faster than this are dynamic (U_dyn), the others static (U_rep)"),
+    // ---- SL sampling
+    APFPLAN_REAL(sampling.horizon, "m", 80.0, 10.0, 300.0, "path planning horizon ahead of the start station"),
+    APFPLAN_REAL(sampling.ds, "m", 8.0, 1.0, 50.0, "SL grid station spacing"),
+    APFPLAN_REAL(sampling.dl, "m", 0.25, 0.05, 2.0, "SL grid lateral spacing"),
+    APFPLAN_REAL(sampling.u_max, "1", 4.0, 0.0, 1e9, "adaptive sampling drops SL points with U_APF above this"),
+    // ---- DP path, Eqs. 14-17
+    APFPLAN_REAL(dp_path.w1, "1", 10.0, 0.0, 1e9, "DP path weight w1 on l'^2"),
+    APFPLAN_REAL(dp_path.w2, "m^2", 100.0, 0.0, 1e9, "DP path weight w2 on l''^2"),
+    APFPLAN_REAL(dp_path.w3, "m^4", 1000.0, 0.0, 1e9, "DP path weight w3 on l'''^2"),
+    APFPLAN_REAL(dp_path.w4, "m", 1.0, 0.0, 1e9, "DP path safety weight w4 in g = w4 / d_sl (reading)"),
+    APFPLAN_REAL(dp_path.w5, "1/m^2", 0.05, 0.0, 1e9, "DP path weight w5 on l^2 (lane centre)"),
+    APFPLAN_REAL(dp_path.d_safe, "m", 2.0, 0.0, 50.0, "DP path safety cost acts below this distance to an obstacle"),
+    APFPLAN_REAL(dp_path.eval_ds, "m", 1.0, 0.1, 10.0, "spacing of the cost points along each quintic DP edge"),
+    // ---- corridor
+    APFPLAN_REAL(corridor.buffer, "m", 0.2, 0.0, 5.0, "extra lateral clearance of the corridor beyond the ego footprint"),
+    // ---- path QP, Eqs. 18-21
+    APFPLAN_REAL(path_qp.ds, "m", 0.4, 0.05, 5.0, "path QP station spacing"),
+    APFPLAN_REAL(path_qp.w6, "1", 1.0, 0.0, 1e9, "path QP weight w6 on l'^2"),
+    APFPLAN_REAL(path_qp.w7, "m^2", 50.0, 0.0, 1e9, "path QP weight w7 on l''^2"),
+    APFPLAN_REAL(path_qp.w8, "m^4", 1000.0, 0.0, 1e9, "path QP weight w8 on l'''^2"),
+    APFPLAN_REAL(path_qp.w9, "1/m^2", 10.0, 0.0, 1e9, "traditional guide line (corridor midline) weight w9, constant (Eq. 18)"),
+    APFPLAN_REAL(path_qp.w_dp, "1/m^2", 1.0, 0.0, 1e9, "DP guide line weight"),
+    APFPLAN_REAL(path_qp.w_rrt, "1/m^2", 1.0, 0.0, 1e9, "RRT guide line weight"),
+    APFPLAN_REAL(path_qp.w10_base, "1/m^2", 0.5, 0.0, 1e9, "APF guide line base weight w10 (Eq. 19)"),
+    APFPLAN_REAL(path_qp.w10_gain, "1", 4.0, 0.0, 1e9, "c in w10 = w10_base (1 + c U_rep / U_ref) (reading)"),
+    APFPLAN_REAL(path_qp.w10_max, "1/m^2", 10.0, 0.0, 1e9, "upper clip of the adaptive weight w10"),
+    APFPLAN_REAL(path_qp.u_ref, "1", 1.0, 1e-9, 1e9, "U_ref in the adaptive weight w10"),
+    APFPLAN_REAL(path_qp.dl_max, "1", 0.5, 0.01, 2.0, "bound on |l'| (heading relative to the road)"),
+    APFPLAN_REAL(path_qp.kappa_max, "1/m", 0.2, 0.001, 1.0, "vehicle curvature limit; bounds l'' with the reference curvature"),
+    APFPLAN_REAL(path_qp.dddl_max, "1/m^2", 0.1, 1e-4, 100.0, "bound on |l'''|"),
+    // ---- RRT guide line
+    APFPLAN_INT(rrt.max_iterations, "1", 3000, 10, 1000000, "RRT iterations per cycle (count based: deterministic)"),
+    APFPLAN_REAL(rrt.range, "m", 6.0, 0.1, 100.0, "RRT extension length in the scaled SL space"),
+    APFPLAN_REAL(rrt.goal_bias, "1", 0.1, 0.0, 1.0, "RRT probability of sampling the goal region"),
+    APFPLAN_REAL(rrt.l_scale, "1", 4.0, 0.1, 100.0, "lateral scale of the SL metric RRT plans in"),
+    // ---- ST graph
+    APFPLAN_REAL(st.horizon, "s", 8.0, 1.0, 30.0, "speed planning horizon"),
+    APFPLAN_REAL(st.dt, "s", 0.1, 0.01, 1.0, "ST graph and speed QP time step"),
+    APFPLAN_REAL(st.buffer, "m", 0.3, 0.0, 10.0, "extra clearance of ST regions beyond half the ego width"),
+    // ---- ST sampling
+    APFPLAN_REAL(st_sampling.dt, "s", 0.5, 0.05, 4.0, "DP speed grid column spacing"),
+    APFPLAN_REAL(st_sampling.ds, "m", 1.0, 0.05, 10.0, "DP speed grid row spacing"),
+    APFPLAN_REAL(st_sampling.u_max, "1", 4.0, 0.0, 1e9, "adaptive ST sampling drops points with U_dyn above this"),
+    // ---- DP speed, Eqs. 22-25
+    APFPLAN_REAL(dp_speed.w11, "s^2/m^2", 1.0, 0.0, 1e9, "DP speed weight w11 on (v - V_ref)^2"),
+    APFPLAN_REAL(dp_speed.w12, "s^4/m^2", 1.0, 0.0, 1e9, "DP speed weight w12 on a^2"),
+    APFPLAN_REAL(dp_speed.w13, "s^6/m^2", 0.1, 0.0, 1e9, "DP speed weight w13 on jerk^2"),
+    APFPLAN_REAL(dp_speed.w14, "1", 100.0, 0.0, 1e9, "DP speed weight w14 on the obstacle cost (Eq. 25)"),
+    // ---- speed QP, Eqs. 26-27
+    APFPLAN_REAL(speed_qp.w15, "1/m^2", 1.0, 0.0, 1e9, "speed QP weight w15 on (s - s_dp)^2"),
+    APFPLAN_REAL(speed_qp.w16, "s^4/m^2", 1.0, 0.0, 1e9, "speed QP weight w16 on a^2"),
+    APFPLAN_REAL(speed_qp.w17, "s^6/m^2", 1.0, 0.0, 1e9, "speed QP weight w17 on jerk^2"),
+    APFPLAN_REAL(speed_qp.v_max, "m/s", 16.7, 0.1, 70.0, "road speed limit"),
+    APFPLAN_REAL(speed_qp.a_max, "m/s^2", 2.0, 0.1, 10.0, "acceleration limit"),
+    APFPLAN_REAL(speed_qp.a_min, "m/s^2", -4.0, -10.0, -0.1, "deceleration limit (negative)"),
+    APFPLAN_REAL(speed_qp.jerk_max, "m/s^3", 4.0, 0.1, 100.0, "|jerk| limit"),
+    APFPLAN_REAL(speed_qp.lat_acc_max, "m/s^2", 2.5, 0.1, 20.0, "lateral acceleration limit, v <= sqrt(a_lat / |kappa|)"),
+    // ---- QP back end
+    APFPLAN_CHOICE(solver.backend, 0, "QP back end: ipm (banded interior point, default) or ipopt (reference)", "ipm", "ipopt"),
+    APFPLAN_INT(solver.max_iterations, "1", 100, 1, 10000, "iteration cap per QP solve"),
+    APFPLAN_REAL(solver.tolerance, "1", 1e-8, 1e-14, 1e-2, "QP optimality tolerance"),
+    // ---- planning cycle
+    APFPLAN_REAL(planner.stitch_lateral, "m", 0.5, 0.0, 10.0, "replan from the measured state beyond this lateral error to the last trajectory"),
+    APFPLAN_REAL(planner.stitch_longitudinal, "m", 2.5, 0.0, 50.0, "replan from the measured state beyond this longitudinal error"),
+    // ---- ego tracking (kinematic_bicycle)
+    APFPLAN_REAL(tracking.wheelbase, "m", 2.8, 0.5, 10.0, "ego wheelbase of the kinematic bicycle"),
+    APFPLAN_REAL(tracking.max_steer, "rad", 0.6, 0.01, 1.5, "steering angle limit"),
+    APFPLAN_REAL(tracking.max_steer_rate, "rad/s", 0.8, 0.01, 20.0, "steering rate limit"),
+    APFPLAN_REAL(tracking.lookahead_base, "m", 4.0, 0.1, 50.0, "pure-pursuit lookahead at standstill"),
+    APFPLAN_REAL(tracking.lookahead_gain, "s", 0.5, 0.0, 10.0, "pure-pursuit lookahead growth with speed"),
+    APFPLAN_REAL(tracking.speed_kp, "1/s", 1.5, 0.0, 100.0, "speed controller gain"),
+    // ---- safety band, Eq. 4
+    APFPLAN_REAL(safety.gap_min, "m", 0.87, 0.0, 10.0, "lower end of the safe lateral gap band (paper: 0.87 m)"),
+    APFPLAN_REAL(safety.gap_max, "m", 1.25, 0.0, 10.0, "upper end of the safe lateral gap band (paper: 1.25 m)"),
+    // ---- closed-loop simulation
+    APFPLAN_REAL(simulation.duration, "s", 20.0, 0.1, 3600.0, "simulated time"),
+    APFPLAN_REAL(simulation.dt, "s", 0.1, 0.001, 1.0, "planning and simulation step (10 Hz)"),
+    APFPLAN_INT(simulation.seed, "1", 1, 0, 2147483647, "seed of the RRT guide line and of random perturbations"),
+    APFPLAN_CHOICE(simulation.tracking, 0, "ego tracking: ideal (trajectory at t + dt) or kinematic_bicycle", "ideal", "kinematic_bicycle"),
+    // ---- evaluation
+    APFPLAN_REAL(eval.yaw_rate_deadband, "rad/s", 0.02, 0.0, 10.0, "yaw-rate sign changes count only beyond this dead band"),
+  };
+  // clang-format on
+}
+
+std::string format_number(double v) {
+  std::ostringstream os;
+  os.precision(12);
+  os << v;
+  return os.str();
+}
+
+std::string range_text(const ParamSpec& spec) {
+  std::string unit = spec.unit == "1" || spec.unit.empty() ? "" : " " + std::string(spec.unit);
+  return "[" + format_number(spec.min_value) + ", " + format_number(spec.max_value) + "]" + unit;
+}
+
+}  // namespace
+
+const std::vector<ParamSpec>& param_registry() {
+  static const std::vector<ParamSpec> registry = make_registry();
+  return registry;
+}
+
+const ParamSpec* find_param(std::string_view name) {
+  for (const auto& spec : param_registry()) {
+    if (spec.name == name) return &spec;
+  }
+  return nullptr;
+}
+
+Params default_params() {
+  Params params;
+  for (const auto& spec : param_registry()) spec.set(params, spec.default_value);
+  return params;
+}
+
+Status set_param(Params& params, std::string_view name, double value) {
+  const ParamSpec* spec = find_param(name);
+  if (spec == nullptr) {
+    return Error{std::string(name) + ": unknown parameter (apfplan params lists them)"};
+  }
+  if (!std::isfinite(value)) {
+    return Error{std::string(name) + ": must be a finite number (got " + format_number(value) + ")"};
+  }
+  if (spec->type != ParamType::kReal && std::floor(value) != value) {
+    return Error{std::string(name) + ": must be an integer (got " + format_number(value) + ")"};
+  }
+  if (value < spec->min_value || value > spec->max_value) {
+    if (spec->type == ParamType::kChoice) {
+      return Error{std::string(name) + ": unknown choice index " + format_number(value)};
+    }
+    return Error{std::string(name) + ": must be in " + range_text(*spec) + " (got " +
+                 format_number(value) + ")"};
+  }
+  spec->set(params, value);
+  return Status::Ok();
+}
+
+Status set_param_text(Params& params, std::string_view name, std::string_view text) {
+  const ParamSpec* spec = find_param(name);
+  if (spec == nullptr) {
+    return Error{std::string(name) + ": unknown parameter (apfplan params lists them)"};
+  }
+  if (spec->type == ParamType::kChoice) {
+    for (std::size_t i = 0; i < spec->choices.size(); ++i) {
+      if (spec->choices[i] == text) return set_param(params, name, static_cast<double>(i));
+    }
+    std::string expected;
+    for (const auto& c : spec->choices) expected += (expected.empty() ? "" : " | ") + std::string(c);
+    return Error{std::string(name) + ": must be one of " + expected + " (got '" + std::string(text) +
+                 "')"};
+  }
+  double value = 0.0;
+  const char* first = text.data();
+  const char* last = text.data() + text.size();
+  const auto [ptr, ec] = std::from_chars(first, last, value);
+  if (ec != std::errc() || ptr != last || text.empty()) {
+    return Error{std::string(name) + ": expected a number, got '" + std::string(text) + "'"};
+  }
+  return set_param(params, name, value);
+}
+
+Status apply_override(Params& params, std::string_view assignment) {
+  const auto eq = assignment.find('=');
+  if (eq == std::string_view::npos || eq == 0) {
+    return Error{"--set " + std::string(assignment) + ": expected KEY=VALUE, e.g. apf.d0=45"};
+  }
+  return set_param_text(params, assignment.substr(0, eq), assignment.substr(eq + 1));
+}
+
+std::string format_param(const ParamSpec& spec, const Params& params) {
+  const double v = spec.get(params);
+  if (spec.type == ParamType::kChoice) return std::string(spec.choices.at(static_cast<std::size_t>(v)));
+  return format_number(v);
+}
+
+namespace {
+nlohmann::json value_json(const ParamSpec& spec, const Params& params) {
+  const double v = spec.get(params);
+  switch (spec.type) {
+    case ParamType::kChoice:
+      return std::string(spec.choices.at(static_cast<std::size_t>(v)));
+    case ParamType::kInteger:
+      return static_cast<long long>(v);
+    case ParamType::kReal:
+      break;
+  }
+  return v;
+}
+}  // namespace
+
+nlohmann::json params_to_json(const Params& params) {
+  nlohmann::json out = nlohmann::json::object();
+  for (const auto& spec : param_registry()) {
+    out[std::string(spec.group())][std::string(spec.field())] = value_json(spec, params);
+  }
+  return out;
+}
+
+nlohmann::json params_diff_json(const Params& params, const Params& base) {
+  nlohmann::json out = nlohmann::json::object();
+  for (const auto& spec : param_registry()) {
+    if (spec.get(params) != spec.get(base)) {
+      out[std::string(spec.group())][std::string(spec.field())] = value_json(spec, params);
+    }
+  }
+  return out;
+}
+
+bool params_equal(const Params& a, const Params& b) {
+  for (const auto& spec : param_registry()) {
+    if (spec.get(a) != spec.get(b)) return false;
+  }
+  return true;
+}
+
+}  // namespace apfplan

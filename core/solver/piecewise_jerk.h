@@ -1,0 +1,51 @@
+#pragma once
+
+#include <array>
+#include <vector>
+
+#include "core/solver/qp_solver.h"
+
+namespace apfplan {
+
+/// The piecewise-jerk problem shared by the path QP (x = l, x' = l', x'' = l'' over stations
+/// spaced `delta` metres, Eq. 21) and the speed QP (x = s, x' = v, x'' = a over steps of
+/// `delta` seconds, Eq. 26), after Apollo's piecewise_jerk_problem: the third derivative is
+/// constant between consecutive points. It knows nothing of obstacles; the caller turns the
+/// world into bounds and weights.
+///
+/// Cost:  sum_i w_x_ref[i] (x_i - x_ref[i])^2 + w_dx x'_i^2 + w_ddx x''_i^2
+///      + sum_{i<n-1} w_dddx ((x''_{i+1} - x''_i) / delta)^2
+///      + w_dx_ref sum_i (x'_i - dx_ref)^2
+/// Constraints: the start state (x_0, x'_0, x''_0) = init exactly; continuity
+///   x'_{i+1} = x'_i + delta (x''_i + x''_{i+1}) / 2
+///   x_{i+1}  = x_i + delta x'_i + delta^2 x''_i / 3 + delta^2 x''_{i+1} / 6;
+/// per-point bounds on x, x', x''; |x''_{i+1} - x''_i| <= dddx_max delta.
+struct PiecewiseJerkSpec {
+  int n = 0;             ///< number of points, >= 2
+  double delta = 0.0;    ///< spacing, > 0
+  std::array<double, 3> init{};  ///< x_0, x'_0, x''_0
+  std::vector<double> x_lower, x_upper;      ///< size n
+  std::vector<double> dx_lower, dx_upper;    ///< size n
+  std::vector<double> ddx_lower, ddx_upper;  ///< size n
+  double dddx_max = 0.0;
+  std::vector<double> x_ref, w_x_ref;        ///< size n (weights >= 0)
+  double w_dx = 0.0, w_ddx = 0.0, w_dddx = 0.0;
+  double dx_ref = 0.0, w_dx_ref = 0.0;
+};
+
+/// Variables are interleaved per point, [x_0, x'_0, x''_0, x_1, ...], so that P and the
+/// constraint matrices are banded (the fast back end relies on it). The start state enters as
+/// three rows of A_eq; the bounds of point 0 are dropped (the start state fixes it).
+QpProblem build_piecewise_jerk_qp(const PiecewiseJerkSpec& spec);
+
+struct PiecewiseJerkSolution {
+  std::vector<double> x, dx, ddx;
+};
+
+PiecewiseJerkSolution unpack_piecewise_jerk(const PiecewiseJerkSpec& spec,
+                                            const Eigen::VectorXd& solution);
+
+/// Largest violation of any constraint of the spec by the solution (0 when feasible), for tests.
+double piecewise_jerk_violation(const PiecewiseJerkSpec& spec, const PiecewiseJerkSolution& sol);
+
+}  // namespace apfplan

@@ -1,0 +1,33 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# tests/<module>/*_test.cc becomes apfplan_<module>_tests, linked against apfplan_<module>
+# only (so that one stage's tests build while another stage is being worked on); the tests
+# under tests/integration/ link the whole library and drive the apfplan binary.
+file(GLOB _test_dirs LIST_DIRECTORIES true CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*)
+foreach(_dir ${_test_dirs})
+  if(NOT IS_DIRECTORY ${_dir})
+    continue()
+  endif()
+  get_filename_component(_module ${_dir} NAME)
+  file(GLOB _sources CONFIGURE_DEPENDS ${_dir}/*_test.cc)
+  if(NOT _sources)
+    continue()
+  endif()
+  set(_target apfplan_${_module}_tests)
+  add_executable(${_target} ${_sources})
+  if(TARGET apfplan_${_module})
+    target_link_libraries(${_target} PRIVATE apfplan_${_module})
+  else()
+    target_link_libraries(${_target} PRIVATE apfplan_core)
+  endif()
+  target_link_libraries(${_target} PRIVATE GTest::gtest_main GTest::gmock apfplan_warnings)
+  target_compile_definitions(${_target} PRIVATE
+    APFPLAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    APFPLAN_BINARY="$<TARGET_FILE:apfplan>")
+  if(_module STREQUAL "integration" OR _module STREQUAL "cli")
+    add_dependencies(${_target} apfplan)  # these drive the binary
+  endif()
+  gtest_discover_tests(${_target} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
+                       DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
+endforeach()
