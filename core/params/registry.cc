@@ -135,8 +135,17 @@ std::string format_number(double v) {
 }
 
 std::string range_text(const ParamSpec& spec) {
-  std::string unit = spec.unit == "1" || spec.unit.empty() ? "" : " " + std::string(spec.unit);
-  return "[" + format_number(spec.min_value) + ", " + format_number(spec.max_value) + "]" + unit;
+  // Appended piecewise: g++ 12 gives a false -Wrestrict on "[" + std::string&& (GCC PR 105651).
+  std::string out = "[";
+  out += format_number(spec.min_value);
+  out += ", ";
+  out += format_number(spec.max_value);
+  out += "]";
+  if (spec.unit != "1" && !spec.unit.empty()) {
+    out += " ";
+    out += spec.unit;
+  }
+  return out;
 }
 
 }  // namespace
@@ -203,6 +212,28 @@ Status set_param_text(Params& params, std::string_view name, std::string_view te
     return Error{std::string(name) + ": expected a number, got '" + std::string(text) + "'"};
   }
   return set_param(params, name, value);
+}
+
+Status check_params(const Params& params) {
+  if (!(params.safety.gap_min < params.safety.gap_max)) {
+    return Error{"safety.gap_min: must be < safety.gap_max = " +
+                 format_number(params.safety.gap_max) + " m (got " +
+                 format_number(params.safety.gap_min) + ")"};
+  }
+  if (!(params.speed_qp.a_min < 0.0)) {
+    return Error{"speed_qp.a_min: must be < 0 m/s^2 (got " + format_number(params.speed_qp.a_min) +
+                 ")"};
+  }
+  if (!(params.speed_qp.a_max > 0.0)) {
+    return Error{"speed_qp.a_max: must be > 0 m/s^2 (got " + format_number(params.speed_qp.a_max) +
+                 ")"};
+  }
+  if (!(params.simulation.dt <= params.simulation.duration)) {
+    return Error{"simulation.duration: must be >= simulation.dt = " +
+                 format_number(params.simulation.dt) + " s (got " +
+                 format_number(params.simulation.duration) + ")"};
+  }
+  return Status::Ok();
 }
 
 Status apply_override(Params& params, std::string_view assignment) {

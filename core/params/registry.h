@@ -46,6 +46,11 @@ Status set_param(Params& params, std::string_view name, double value);
 /// As set_param, from text: a number, or for a choice one of its names.
 Status set_param_text(Params& params, std::string_view name, std::string_view text);
 
+/// Checks that involve more than one parameter, after all overrides: safety.gap_min <
+/// safety.gap_max, speed_qp.a_min < 0 < speed_qp.a_max, simulation.dt <= simulation.duration.
+/// The message starts with the name of the first parameter involved, like set_param's.
+Status check_params(const Params& params);
+
 /// "KEY=VALUE" as given to --set.
 Status apply_override(Params& params, std::string_view assignment);
 
