@@ -1,0 +1,188 @@
+#include "core/field/potential_field.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numbers>
+
+namespace apfplan {
+
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+// Distance from (s, l) to the box and its gradient (unit vector away from the box); d = 0
+// inside, with a zero gradient.
+double box_distance_gradient(const OrientedBox& box, double s, double l, double& gs, double& gl) {
+  const double c = std::cos(box.heading), sn = std::sin(box.heading);
+  const double ds = s - box.cx, dl = l - box.cy;
+  const double along = ds * c + dl * sn, across = -ds * sn + dl * c;
+  const double eu = std::max(std::abs(along) - 0.5 * box.length, 0.0);
+  const double ev = std::max(std::abs(across) - 0.5 * box.width, 0.0);
+  const double d = std::sqrt(eu * eu + ev * ev);
+  if (d <= 0.0) {
+    gs = gl = 0.0;
+    return 0.0;
+  }
+  const double gu = std::copysign(eu, along) / d, gv = std::copysign(ev, across) / d;
+  gs = gu * c - gv * sn;
+  gl = gu * sn + gv * c;
+  return d;
+}
+
+}  // namespace
+
+PotentialField::PotentialField(const ApfParams& params, double l_lb, double l_ub,
+                               const FieldEgo& ego, std::vector<PredictedObstacle> obstacles)
+    : params_(params),
+      l_lb_(l_lb),
+      l_ub_(l_ub),
+      half_width_(0.5 * ego.width),
+      ego_(ego),
+      obstacles_(std::move(obstacles)) {
+  sources_.reserve(obstacles_.size());
+  for (const auto& ob : obstacles_) {
+    Source src{};
+    src.rel_vs = ego.speed - ob.s_dot;
+    src.rel_vl = -ob.l_dot;
+    src.rel_speed = std::hypot(src.rel_vs, src.rel_vl);
+    src.rel_as = ego.accel - ob.s_ddot;
+    src.rel_al = -ob.l_ddot;
+    src.rel_accel = std::hypot(src.rel_as, src.rel_al);
+    // For a static obstacle the relative speed is the ego's (PAPER.md Eq. 6).
+    src.mass_ratio = equivalent_mass(ob.mass, ob.dynamic ? src.rel_speed : ego.speed) / params.m_ref;
+    src.reach_s = params.d0 + 0.5 * std::hypot(ob.length, ob.width) + half_width_;
+    sources_.push_back(src);
+  }
+}
+
+double PotentialField::equivalent_mass(double mass_kg, double relative_speed_mps) {
+  const double v_kmh = 3.6 * relative_speed_mps;
+  return mass_kg * (1.566e-14 * std::pow(v_kmh, 6.687) + 0.3345);
+}
+
+double PotentialField::distance_factor(double alpha) const {
+  if (alpha > 0.0 && alpha < 0.5 * std::numbers::pi) return std::sin(alpha) + params_.m_d;
+  return 1.0 + params_.m_d;
+}
+
+double PotentialField::distance_term(double k, double d) const {
+  if (d <= 0.0) return kInf;
+  if (d > params_.d0) return 0.0;
+  const double e = std::max(k / d - 1.0 / params_.d0, 0.0);
+  return 0.5 * params_.k_rep * e * e;
+}
+
+double PotentialField::distance_term_slope(double k, double d) const {
+  // dU/dd = -k_rep k (k/d - 1/d0) / d^2: Eq. 8's magnitude.
+  if (d <= 0.0 || d > params_.d0) return 0.0;
+  const double e = std::max(k / d - 1.0 / params_.d0, 0.0);
+  return -params_.k_rep * k * e / (d * d);
+}
+
+double PotentialField::k_mi(const Source& src, double so, double lo, double s, double l) const {
+  // alpha between the direction of travel (+s) and the line from the point to the centroid.
+  const double alpha = std::atan2(std::abs(lo - l), so - s);
+  return src.mass_ratio * distance_factor(alpha);
+}
+
+double PotentialField::u_rep(double s, double l) const {
+  double u = 0.0;
+  for (std::size_t i = 0; i < obstacles_.size(); ++i) {
+    const auto& ob = obstacles_[i];
+    if (ob.dynamic || std::abs(s - ob.s) > sources_[i].reach_s) continue;
+    const double d = point_box_distance(ob.sl_box(0.0, half_width_), s, l);
+    u += distance_term(k_mi(sources_[i], ob.s, ob.l, s, l), d);
+  }
+  return u;
+}
+
+double PotentialField::u_b(double l) const {
+  if (!in_band(l)) return kInf;
+  const double du = l - l_ub_, dl = l - l_lb_;
+  return 0.5 * (params_.eta / (du * du) + params_.eta / (dl * dl));
+}
+
+double PotentialField::risk_terms(const Source& src, double so, double lo, double s,
+                                  double l) const {
+  const double rs = so - s, rl = lo - l, r = std::hypot(rs, rl);
+  if (r <= 0.0) return 0.0;
+  double u = 0.0;
+  if (src.rel_speed > 0.0) {
+    const double cos_beta = (src.rel_vs * rs + src.rel_vl * rl) / (src.rel_speed * r);
+    if (cos_beta > 0.0) u += params_.k_v * src.rel_speed * src.rel_speed * cos_beta;
+  }
+  if (src.rel_accel > 0.0) {
+    const double cos_gamma = (src.rel_as * rs + src.rel_al * rl) / (src.rel_accel * r);
+    if (cos_gamma > 0.0) u += params_.k_a * src.rel_accel * src.rel_accel * cos_gamma;
+  }
+  return u;
+}
+
+double PotentialField::u_dyn(double s, double l, double t) const {
+  double u = 0.0;
+  for (std::size_t i = 0; i < obstacles_.size(); ++i) {
+    const auto& ob = obstacles_[i];
+    if (!ob.dynamic) continue;
+    const auto& src = sources_[i];
+    const double so = ob.s_at(t), lo = ob.l_at(t);
+    if (std::abs(s - so) > src.reach_s) continue;
+    const double d = point_box_distance(ob.sl_box(t, half_width_), s, l);
+    if (d > params_.d0) continue;
+    u += distance_term(k_mi(src, so, lo, s, l), d);
+    if (d > 0.0) u += risk_terms(src, so, lo, s, l);
+  }
+  return u;
+}
+
+double PotentialField::u_obstacles(double s, double l, double t) const {
+  return u_rep(s, l) + u_dyn(s, l, t);
+}
+
+double PotentialField::u_apf(double s, double l, double t) const {
+  const double ub = u_b(l);
+  if (!std::isfinite(ub)) return ub;
+  return ub + u_obstacles(s, l, t);
+}
+
+Vec2 PotentialField::force(double s, double l, double t) const {
+  Vec2 f{0.0, 0.0};
+  if (in_band(l)) {
+    const double du = l - l_ub_, dl = l - l_lb_;
+    f.y += params_.eta / (du * du * du) + params_.eta / (dl * dl * dl);
+  }
+  constexpr double h = 1e-4;  // [m] central-difference step for the risk terms
+  for (std::size_t i = 0; i < obstacles_.size(); ++i) {
+    const auto& ob = obstacles_[i];
+    const auto& src = sources_[i];
+    const double tt = ob.dynamic ? t : 0.0;
+    const double so = ob.s_at(tt), lo = ob.l_at(tt);
+    if (std::abs(s - so) > src.reach_s) continue;
+    double gs = 0.0, gl = 0.0;
+    const OrientedBox box = ob.sl_box(tt, half_width_);
+    const double d = box_distance_gradient(box, s, l, gs, gl);
+    const double slope = distance_term_slope(k_mi(src, so, lo, s, l), d);
+    f.x -= slope * gs;
+    f.y -= slope * gl;
+    if (!ob.dynamic || d <= 0.0 || d > params_.d0) continue;
+    // The velocity and acceleration terms of U_dyn are steps in space: central differences.
+    auto risk_at = [&](double ss, double ll) {
+      const double dd = point_box_distance(box, ss, ll);
+      return dd > 0.0 && dd <= params_.d0 ? risk_terms(src, so, lo, ss, ll) : 0.0;
+    };
+    f.x -= (risk_at(s + h, l) - risk_at(s - h, l)) / (2.0 * h);
+    f.y -= (risk_at(s, l + h) - risk_at(s, l - h)) / (2.0 * h);
+  }
+  return f;
+}
+
+bool PotentialField::in_obstacle(double s, double l, double t, double extra) const {
+  for (const auto& ob : obstacles_) {
+    const double tt = ob.dynamic ? t : 0.0;
+    if (std::abs(s - ob.s_at(tt)) > 0.5 * (ob.length + ob.width) + half_width_ + extra) continue;
+    if (point_box_distance(ob.sl_box(tt, half_width_ + extra), s, l) <= 0.0) return true;
+  }
+  return false;
+}
+
+}  // namespace apfplan

@@ -1,0 +1,93 @@
+#pragma once
+
+#include <vector>
+
+#include "core/field/predicted_obstacle.h"
+#include "core/geometry/box.h"
+#include "core/params/params.h"
+
+namespace apfplan {
+
+/// The ego as the field sees it at the start of a planning cycle.
+struct FieldEgo {
+  double speed = 0.0;  ///< along the road [m/s]
+  double accel = 0.0;  ///< along the road [m/s^2]
+  double width = 1.9;  ///< [m]
+};
+
+/// The improved artificial potential field of PAPER.md Eqs. 5-13 over the SL plane:
+///   U_APF(s, l, t) = U_rep(s, l) + U_b(l) + U_dyn(s, l, t)
+/// U_rep sums the strip-leaf fields of the static obstacles, U_dyn the collision-risk fields of
+/// the moving ones at their constant-velocity positions at time t, U_b is the road boundary.
+///
+/// Readings (each also in the README):
+/// - d is the distance from the point (a candidate ego centre) to the obstacle footprint
+///   grown by half the ego width, not to the centroid: beside an obstacle d is then the lateral
+///   gap the ego would keep, so the field constants set that gap directly, and a long truck is
+///   as repulsive along its whole side as at its middle. Points inside that footprint have
+///   U = +inf.
+/// - (k_Mi/d - 1/d0) is clipped at 0: with k_Mi < 1 (a pedestrian) the paper's square would
+///   grow again between k_Mi d0 and d0; clipped, U_rep is 0 beyond min(d0, k_Mi d0) and
+///   decreasing inside, as a repulsive field must be.
+/// - k_Mi = k_d(alpha) M_i / M_ref with M_i from Eq. 6 with v in km/h; alpha is measured in
+///   the SL frame between +s (the ego's direction of travel) and the line from the point to
+///   the obstacle centroid.
+/// - U_dyn's velocity term uses v_e0 = |v_ego - v_obs| and beta between that relative velocity
+///   and the line from the point to the obstacle; it acts only for cos(beta) > 0 (closing in),
+///   as Eq. 10 says; the acceleration term likewise only for cos(gamma) > 0.
+class PotentialField {
+ public:
+  PotentialField(const ApfParams& params, double l_lb, double l_ub, const FieldEgo& ego,
+                 std::vector<PredictedObstacle> obstacles);
+
+  /// Eq. 6: M_i = m_i (1.566e-14 v^6.687 + 0.3345), v the relative speed in km/h.
+  static double equivalent_mass(double mass_kg, double relative_speed_mps);
+  /// Eq. 7: k_d = sin(alpha) + m_d for alpha in (0, pi/2), 1 + m_d otherwise.
+  double distance_factor(double alpha) const;
+
+  double u_rep(double s, double l) const;             ///< Eq. 7, static obstacles
+  double u_b(double l) const;                         ///< Eq. 9
+  double u_dyn(double s, double l, double t) const;   ///< Eq. 10, moving obstacles at time t
+  double u_apf(double s, double l, double t) const;   ///< the sum
+  /// U_rep + U_dyn: what the obstacles alone contribute.
+  double u_obstacles(double s, double l, double t) const;
+
+  /// The force -grad U_APF at (s, l, t), components along s and l. Analytic where the paper
+  /// gives it (Eq. 8 for the distance terms, with k_Mi held fixed as there; the derivative of
+  /// Eq. 9); the velocity and acceleration terms of U_dyn by central differences.
+  Vec2 force(double s, double l, double t) const;
+
+  /// True when (s, l) lies inside an obstacle footprint grown by half the ego width (plus
+  /// `extra`), obstacles at time t.
+  bool in_obstacle(double s, double l, double t, double extra = 0.0) const;
+  /// True when the ego centre at l keeps its footprint inside the band: U_b < inf.
+  bool in_band(double l) const { return l > l_lb_ + half_width_ && l < l_ub_ - half_width_; }
+
+  const std::vector<PredictedObstacle>& obstacles() const { return obstacles_; }
+  const ApfParams& params() const { return params_; }
+  double l_lb() const { return l_lb_; }
+  double l_ub() const { return l_ub_; }
+  double ego_half_width() const { return half_width_; }
+
+ private:
+  struct Source {        // per-obstacle constants of one cycle
+    double mass_ratio;   // M_i / M_ref
+    double rel_vs, rel_vl, rel_speed;  // v_ego - v_obs in SL [m/s]
+    double rel_as, rel_al, rel_accel;  // a_ego - a_obs in SL [m/s^2]
+    double reach_s;      // |s - s_obs| beyond this: no field (d0 + footprint)
+  };
+  /// 1/2 k_rep max(0, k/d - 1/d0)^2 and its derivative in d.
+  double distance_term(double k, double d) const;
+  double distance_term_slope(double k, double d) const;
+  double k_mi(const Source& src, double so, double lo, double s, double l) const;
+  /// U_dyn's velocity and acceleration terms for an obstacle centred at (so, lo).
+  double risk_terms(const Source& src, double so, double lo, double s, double l) const;
+
+  ApfParams params_;
+  double l_lb_, l_ub_, half_width_;
+  FieldEgo ego_;
+  std::vector<PredictedObstacle> obstacles_;
+  std::vector<Source> sources_;
+};
+
+}  // namespace apfplan

@@ -1,0 +1,30 @@
+#include "core/field/predicted_obstacle.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace apfplan {
+
+double PredictedObstacle::speed() const { return std::hypot(s_dot, l_dot); }
+
+OrientedBox PredictedObstacle::sl_box(double t, double inflate) const {
+  return OrientedBox{s_at(t), l_at(t), heading, length + 2.0 * inflate, width + 2.0 * inflate};
+}
+
+double point_box_distance(const OrientedBox& box, double s, double l) {
+  // In the box frame the distance to an axis-aligned rectangle is the norm of the excess.
+  const double c = std::cos(box.heading), sn = std::sin(box.heading);
+  const double ds = s - box.cx, dl = l - box.cy;
+  const double u = std::abs(ds * c + dl * sn) - 0.5 * box.length;
+  const double v = std::abs(-ds * sn + dl * c) - 0.5 * box.width;
+  const double eu = std::max(u, 0.0), ev = std::max(v, 0.0);
+  return std::sqrt(eu * eu + ev * ev);
+}
+
+void box_half_extents(const OrientedBox& box, double& half_s, double& half_l) {
+  const double c = std::abs(std::cos(box.heading)), sn = std::abs(std::sin(box.heading));
+  half_s = 0.5 * (box.length * c + box.width * sn);
+  half_l = 0.5 * (box.length * sn + box.width * c);
+}
+
+}  // namespace apfplan

@@ -1,0 +1,40 @@
+#pragma once
+
+#include <string>
+
+#include "core/geometry/box.h"
+#include "core/scenario/scenario.h"
+
+namespace apfplan {
+
+/// An obstacle as one planning cycle sees it: its current state in the Frenet frame of the
+/// reference line and a constant-velocity prediction. Reading (DESIGN.md says "constant
+/// velocity along their heading"): the prediction is made in the Frenet frame (s_dot and l_dot
+/// constant), which is the same as the Cartesian one on a straight road and keeps a car that
+/// follows a curved lane in its lane instead of sending it off the road tangent.
+struct PredictedObstacle {
+  std::string id;
+  ObstacleKind kind = ObstacleKind::kVehicle;
+  double length = 0.0, width = 0.0;  ///< [m]
+  double mass = 0.0;                 ///< [kg]
+  double s = 0.0, l = 0.0;           ///< footprint centre at the cycle's t = 0 [m]
+  double heading = 0.0;              ///< relative to the road tangent [rad]
+  double s_dot = 0.0, l_dot = 0.0;   ///< Frenet velocity [m/s]
+  double s_ddot = 0.0, l_ddot = 0.0; ///< Frenet acceleration [m/s^2] (for U_dyn's a term only)
+  bool dynamic = false;              ///< moving: U_dyn acts instead of U_rep
+
+  double s_at(double t) const { return s + s_dot * t; }
+  double l_at(double t) const { return l + l_dot * t; }
+  double speed() const;
+
+  /// The footprint in the SL plane at time t, grown by `inflate` on every side.
+  OrientedBox sl_box(double t, double inflate) const;
+};
+
+/// Distance in the SL plane from (s, l) to the box; 0 inside.
+double point_box_distance(const OrientedBox& box, double s, double l);
+
+/// Half of the box's extent along s and along l (its axis-aligned bounding box).
+void box_half_extents(const OrientedBox& box, double& half_s, double& half_l);
+
+}  // namespace apfplan

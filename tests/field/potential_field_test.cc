@@ -1,0 +1,157 @@
+// The improved APF against the paper's formulas (PAPER.md Eqs. 6-10) and the properties a
+// potential field must have.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <numbers>
+
+#include "core/field/potential_field.h"
+#include "core/params/registry.h"
+
+namespace apfplan {
+namespace {
+
+constexpr double kPi = std::numbers::pi;
+
+PredictedObstacle car(double s, double l, double s_dot = 0.0, double l_dot = 0.0) {
+  PredictedObstacle ob;
+  ob.id = "car";
+  ob.length = 4.8;
+  ob.width = 1.9;
+  ob.mass = 1500.0;
+  ob.s = s;
+  ob.l = l;
+  ob.s_dot = s_dot;
+  ob.l_dot = l_dot;
+  ob.dynamic = std::hypot(s_dot, l_dot) > 0.1;
+  return ob;
+}
+
+PotentialField field_with(std::vector<PredictedObstacle> obstacles, double l_lb = -1.75,
+                          double l_ub = 5.25, double ego_speed = 9.72) {
+  return PotentialField(default_params().apf, l_lb, l_ub, FieldEgo{ego_speed, 0.0, 1.9},
+                        std::move(obstacles));
+}
+
+TEST(PotentialField, EquivalentMassFollowsEq6InKilometresPerHour) {
+  EXPECT_NEAR(PotentialField::equivalent_mass(1500.0, 0.0), 1500.0 * 0.3345, 1e-9);
+  const double v = 100.0 / 3.6;  // 100 km/h
+  EXPECT_NEAR(PotentialField::equivalent_mass(1500.0, v),
+              1500.0 * (1.566e-14 * std::pow(100.0, 6.687) + 0.3345), 1e-6);
+  // Grows with the relative speed.
+  EXPECT_GT(PotentialField::equivalent_mass(1500.0, 30.0), PotentialField::equivalent_mass(1500.0, 10.0));
+}
+
+TEST(PotentialField, DistanceFactorIsThePapersPiecewiseForm) {
+  const auto f = field_with({});
+  const double m_d = default_params().apf.m_d;
+  for (const double alpha : {0.1, 0.5, 1.0, 1.5}) {
+    EXPECT_DOUBLE_EQ(f.distance_factor(alpha), std::sin(alpha) + m_d) << alpha;
+  }
+  for (const double alpha : {0.0, kPi / 2, 2.0, 3.0, kPi}) {
+    EXPECT_DOUBLE_EQ(f.distance_factor(alpha), 1.0 + m_d) << alpha;
+  }
+}
+
+TEST(PotentialField, RepulsionIsZeroBeyondD0AndDecreasingInside) {
+  const auto f = field_with({car(100.0, 0.0)});
+  const double d0 = default_params().apf.d0;
+  // Behind the obstacle along its axis (alpha = 0 region, k_d constant there by the paper's
+  // form) the distance to the grown footprint is 100 - 2.4 - 0.95 - s.
+  const double edge = 100.0 - 2.4 - 0.95;
+  EXPECT_EQ(f.u_rep(edge - d0 - 0.01, 0.0), 0.0);
+  EXPECT_EQ(f.u_rep(edge - d0 - 20.0, 0.0), 0.0);
+  double previous = 0.0;
+  for (double d = d0; d > 0.05; d -= 0.25) {
+    const double u = f.u_rep(edge - d, 0.0);
+    EXPECT_GE(u, previous) << "d = " << d;
+    previous = u;
+  }
+  EXPECT_GT(previous, 0.0);
+  // Beside it (alpha = pi/2) the same: decreasing with the lateral distance.
+  previous = std::numeric_limits<double>::infinity();
+  for (double l = 1.0 + 0.95 + 0.01; l < 5.0; l += 0.1) {
+    const double u = f.u_rep(100.0, l);
+    EXPECT_LE(u, previous);
+    previous = u;
+  }
+  // Inside the grown footprint it is infinite.
+  EXPECT_EQ(f.u_rep(100.0, 0.5), std::numeric_limits<double>::infinity());
+}
+
+TEST(PotentialField, RepulsionMatchesEq7Beside) {
+  // Straight beside the obstacle alpha = pi/2, k_d = 1 + m_d, and with the car's mass equal
+  // to the reference car's, k_Mi = (M_i / M_ref) (1 + m_d).
+  const Params p = default_params();
+  const auto f = field_with({car(100.0, 0.0)}, -1.75, 5.25, 0.0);
+  const double d = 1.0;
+  const double l = 0.95 + 0.95 + d;
+  const double k = PotentialField::equivalent_mass(1500.0, 0.0) / p.apf.m_ref * (1.0 + p.apf.m_d);
+  const double expected = 0.5 * p.apf.k_rep * std::pow(k / d - 1.0 / p.apf.d0, 2);
+  EXPECT_NEAR(f.u_rep(100.0, l), expected, 1e-9);
+}
+
+TEST(PotentialField, BoundaryIsInfiniteOutsideTheShrunkBandAndSymmetric) {
+  const auto f = field_with({}, -3.5, 3.5);
+  EXPECT_EQ(f.u_b(-3.5 + 0.95), std::numeric_limits<double>::infinity());
+  EXPECT_EQ(f.u_b(3.5 - 0.95), std::numeric_limits<double>::infinity());
+  EXPECT_EQ(f.u_b(-10.0), std::numeric_limits<double>::infinity());
+  EXPECT_TRUE(std::isfinite(f.u_b(-3.5 + 0.96)));
+  for (const double l : {0.0, 0.3, 1.0, 2.0, 2.5}) {
+    EXPECT_DOUBLE_EQ(f.u_b(l), f.u_b(-l)) << l;
+  }
+  // Eq. 9 at the centre: eta / 3.5^2.
+  EXPECT_NEAR(f.u_b(0.0), 0.5 * 2.0 * 5.0 / (3.5 * 3.5), 1e-12);
+  EXPECT_LT(f.u_b(0.0), f.u_b(1.0));
+}
+
+TEST(PotentialField, VelocityTermActsOnlyWhenClosingIn) {
+  // A car moving at 5 m/s towards -s (oncoming), ego at 10 m/s: the relative velocity points
+  // along +s. Points behind the obstacle (it lies ahead of them, cos(beta) > 0) get the
+  // velocity term; points past it (cos(beta) < 0) get only the distance term.
+  Params p = default_params();
+  p.apf.k_a = 0.0;
+  PredictedObstacle ob = car(100.0, 0.0, -5.0, 0.0);
+  const PotentialField with_v(p.apf, -1.75, 5.25, FieldEgo{10.0, 0.0, 1.9}, {ob});
+  p.apf.k_v = 0.0;
+  const PotentialField without_v(p.apf, -1.75, 5.25, FieldEgo{10.0, 0.0, 1.9}, {ob});
+  const double rel = 15.0;
+  const double k_v = default_params().apf.k_v;
+  // Straight ahead of the point: beta = 0, the term is k_v v^2.
+  EXPECT_NEAR(with_v.u_dyn(80.0, 0.0, 0.0) - without_v.u_dyn(80.0, 0.0, 0.0), k_v * rel * rel, 1e-9);
+  // At 60 degrees: cos(beta) = 0.5.
+  const double s60 = 100.0 - 3.0, l60 = -3.0 * std::tan(kPi / 3);
+  EXPECT_NEAR(with_v.u_dyn(s60, l60, 0.0) - without_v.u_dyn(s60, l60, 0.0),
+              k_v * rel * rel * (3.0 / std::hypot(3.0, l60)), 1e-9);
+  // Past it: nothing added.
+  EXPECT_DOUBLE_EQ(with_v.u_dyn(120.0, 0.0, 0.0), without_v.u_dyn(120.0, 0.0, 0.0));
+  EXPECT_DOUBLE_EQ(with_v.u_dyn(100.0, 4.0, 0.0), without_v.u_dyn(100.0, 4.0, 0.0));  // beta = 90 deg
+}
+
+TEST(PotentialField, DynamicObstacleMovesWithItsPrediction) {
+  const auto f = field_with({car(50.0, 3.5, 4.0, 0.0)});
+  // At t = 5 s the car is at s = 70: the field there equals the field at s = 50 at t = 0.
+  EXPECT_NEAR(f.u_dyn(60.0, 1.0, 5.0), f.u_dyn(40.0, 1.0, 0.0), 1e-12);
+  EXPECT_EQ(f.u_rep(40.0, 1.0), 0.0);  // moving obstacles do not add to U_rep
+  EXPECT_TRUE(f.in_obstacle(70.0, 3.5, 5.0));
+  EXPECT_FALSE(f.in_obstacle(70.0, 3.5, 0.0));
+}
+
+TEST(PotentialField, ForceIsMinusTheGradient) {
+  // Compare with central differences of U_APF where k_d does not change (alpha >= pi/2, so
+  // k_d = 1 + m_d): Eq. 8 holds k_Mi fixed, as the paper does.
+  const auto f = field_with({car(100.0, 0.0)});
+  const double h = 1e-6;
+  for (const auto& [s, l] : std::vector<std::pair<double, double>>{{100.0, 3.2}, {101.0, 3.0}, {103.0, 3.6}}) {
+    const Vec2 F = f.force(s, l, 0.0);
+    const double dl = (f.u_apf(s, l + h, 0.0) - f.u_apf(s, l - h, 0.0)) / (2 * h);
+    EXPECT_NEAR(F.y, -dl, 1e-5 * std::max(1.0, std::abs(dl))) << s << "," << l;
+  }
+  // Behind, on the axis, the force pushes back along -s.
+  const Vec2 F = f.force(80.0, 0.0, 0.0);
+  EXPECT_LT(F.x, 0.0);
+}
+
+}  // namespace
+}  // namespace apfplan

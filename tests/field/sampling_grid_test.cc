@@ -1,0 +1,90 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "core/field/sampling_grid.h"
+#include "core/params/registry.h"
+
+namespace apfplan {
+namespace {
+
+PredictedObstacle parked(double s, double l) {
+  PredictedObstacle ob;
+  ob.id = "parked";
+  ob.length = 4.8;
+  ob.width = 1.9;
+  ob.mass = 1500.0;
+  ob.s = s;
+  ob.l = l;
+  return ob;
+}
+
+SlGridSpec spec_for(SamplingMode mode) {
+  const Params p = default_params();
+  SlGridSpec spec;
+  spec.s0 = 0.0;
+  spec.horizon = p.sampling.horizon;
+  spec.ds = p.sampling.ds;
+  spec.dl = p.sampling.dl;
+  spec.u_max = p.sampling.u_max;
+  spec.mode = mode;
+  spec.time = TimeMapping{0.0, 9.72, 8.0};
+  return spec;
+}
+
+TEST(SamplingGrid, LateralsIncludeTheLaneCentreAndSpanTheBand) {
+  const PotentialField field(default_params().apf, -1.75, 5.25, FieldEgo{9.72, 0.0, 1.9}, {});
+  const auto grid = SamplingGrid::build(field, spec_for(SamplingMode::kUniform));
+  EXPECT_EQ(grid.num_stations(), 10);
+  EXPECT_DOUBLE_EQ(grid.stations().front(), 8.0);
+  EXPECT_DOUBLE_EQ(grid.stations().back(), 80.0);
+  EXPECT_NE(std::find(grid.laterals().begin(), grid.laterals().end(), 0.0), grid.laterals().end());
+  EXPECT_DOUBLE_EQ(grid.laterals().front(), -1.75);
+  EXPECT_DOUBLE_EQ(grid.laterals().back(), 5.25);
+  EXPECT_EQ(grid.total_count(), grid.num_stations() * grid.num_laterals());
+}
+
+TEST(SamplingGrid, UniformDropsOnlyObstaclesAndTheBandEdges) {
+  const PotentialField field(default_params().apf, -1.75, 5.25, FieldEgo{9.72, 0.0, 1.9},
+                             {parked(40.0, 0.3)});
+  const auto grid = SamplingGrid::build(field, spec_for(SamplingMode::kUniform));
+  for (const SlSample& p : grid.samples()) {
+    const bool band = field.in_band(p.l);
+    const bool obstacle = field.in_obstacle(p.s, p.l, p.t);
+    EXPECT_EQ(p.state == SampleState::kKept, band && !obstacle) << p.s << "," << p.l;
+    EXPECT_NE(p.state, SampleState::kHighPotential);
+  }
+}
+
+TEST(SamplingGrid, AdaptiveKeepsASubsetWithPotentialBelowTheThreshold) {
+  const PotentialField field(default_params().apf, -1.75, 5.25, FieldEgo{9.72, 0.0, 1.9},
+                             {parked(40.0, 0.3), parked(64.0, 3.8)});
+  const auto uniform = SamplingGrid::build(field, spec_for(SamplingMode::kUniform));
+  const auto adaptive = SamplingGrid::build(field, spec_for(SamplingMode::kAdaptive));
+  ASSERT_EQ(uniform.total_count(), adaptive.total_count());
+  EXPECT_LT(adaptive.kept_count(), uniform.kept_count());
+  for (std::size_t i = 0; i < adaptive.samples().size(); ++i) {
+    const auto& a = adaptive.samples()[i];
+    const auto& u = uniform.samples()[i];
+    if (a.state == SampleState::kKept) {
+      EXPECT_EQ(u.state, SampleState::kKept);  // a subset
+      EXPECT_LE(a.u, adaptive.spec().u_max);
+    }
+    if (u.state == SampleState::kKept && a.state != SampleState::kKept) {
+      EXPECT_EQ(a.state, SampleState::kHighPotential);
+      EXPECT_GT(a.u, adaptive.spec().u_max);
+    }
+  }
+}
+
+TEST(TimeMapping, UsesTheCurrentSpeedWithAFloorAndACap) {
+  const TimeMapping t{10.0, 5.0, 8.0};
+  EXPECT_DOUBLE_EQ(t.at(10.0), 0.0);
+  EXPECT_DOUBLE_EQ(t.at(35.0), 5.0);
+  EXPECT_DOUBLE_EQ(t.at(200.0), 8.0);
+  const TimeMapping stopped{0.0, 0.0, 8.0};
+  EXPECT_DOUBLE_EQ(stopped.at(3.0), 3.0 / TimeMapping::kMinSpeed);
+}
+
+}  // namespace
+}  // namespace apfplan
