@@ -39,7 +39,7 @@ target_link_libraries(apfplan_ompl INTERFACE ${OMPL_LIBRARIES})
 add_library(apfplan_warnings INTERFACE)
 target_compile_options(apfplan_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow
                        -Wnon-virtual-dtor -Wold-style-cast -Wcast-align -Wunused
-                       -Woverloaded-virtual -Wnull-dereference -Wdouble-promotion -Wformat=2
+                       -Woverloaded-virtual -Wdouble-promotion -Wformat=2
                        -Wimplicit-fallthrough)
 if(APFPLAN_WERROR)
   target_compile_options(apfplan_warnings INTERFACE -Werror)

@@ -1,0 +1,44 @@
+#pragma once
+
+#include <vector>
+
+#include "core/field/potential_field.h"
+#include "core/field/sampling_grid.h"
+#include "core/path/dp_path.h"
+#include "core/params/params.h"
+
+namespace apfplan {
+
+/// The convex corridor the DP path opens (Section 3.2): at each QP station the free lateral
+/// interval [l_min, l_max] for the ego centre that contains the DP path.
+struct Corridor {
+  std::vector<double> s, l_min, l_max;
+  /// Index of the first station where no interval is left (an obstacle blocks the road);
+  /// the corridor stops before it. -1 when the corridor spans the whole horizon.
+  int blocked_at = -1;
+  /// Per obstacle (in field order): +1 passed on its left, -1 on its right, 0 not in the way.
+  std::vector<int> side;
+
+  int size() const { return static_cast<int>(s.size()); }
+};
+
+struct CorridorSpec {
+  std::vector<double> stations;  ///< QP stations, increasing; stations[0] is the start
+  double ego_length = 4.8;       ///< [m]
+  double ego_width = 1.9;        ///< [m]
+  double buffer = 0.2;           ///< [m] beyond the ego footprint
+  TimeMapping time;
+};
+
+/// Builds the corridor around the DP path. The ego footprint at station s is the rectangle of
+/// its length and width at the DP path's heading atan(l'): it reaches
+///   half_s = L/2 cos + W/2 |sin| along the road and half_l = L/2 |sin| + W/2 cos across,
+/// so a steep path narrows the corridor and an obstacle counts wherever it overlaps that
+/// longer footprint, not just the centre point. The road band shrinks by half_l; each
+/// obstacle that overlaps along s (moving ones at the time the ego gets there) cuts the band
+/// at its lateral extent grown by half_l + buffer, on the side the DP path passes it (one
+/// decision per obstacle, from the DP path where they overlap most, so the corridor never
+/// flips sides). A moving obstacle that would leave no room is left to the speed planner.
+Corridor build_corridor(const PotentialField& field, const DpPath& dp, const CorridorSpec& spec);
+
+}  // namespace apfplan

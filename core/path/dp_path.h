@@ -1,0 +1,63 @@
+#pragma once
+
+#include <vector>
+
+#include "core/field/sampling_grid.h"
+#include "core/geometry/polynomial.h"
+#include "core/params/params.h"
+
+namespace apfplan {
+
+/// The start of a path: station and lateral state (l, l', l'').
+struct PathStart {
+  double s = 0.0;
+  double l = 0.0;
+  double dl = 0.0;
+  double ddl = 0.0;
+};
+
+/// The coarse DP path: one knot per grid station joined by quintic polynomials in s
+/// (Section 3.2); beyond the last knot it continues straight at the last l.
+struct DpPath {
+  std::vector<double> knot_s, knot_l;   ///< the start, then one knot per station
+  std::vector<int> knot_lateral;        ///< grid lateral index of each knot after the start
+  std::vector<QuinticPolynomial> edges; ///< edges[i] joins knot i and knot i + 1
+  double cost = 0.0;                    ///< J_dp of the path (Eq. 14)
+
+  bool empty() const { return edges.empty(); }
+  double end_s() const { return knot_s.empty() ? 0.0 : knot_s.back(); }
+  /// l and its derivatives (order 0..3) in s at station s.
+  double eval(double s, int order = 0) const;
+};
+
+enum class DpPathStatus { kOk, kNoPath };
+
+struct DpPathResult {
+  DpPathStatus status = DpPathStatus::kNoPath;
+  DpPath path;
+  int edges_evaluated = 0;  ///< quintic edges whose cost was computed
+  int edges_feasible = 0;   ///< ... of which neither left the band nor hit an obstacle
+};
+
+/// Forward DP over the kept points of a SamplingGrid (Eqs. 14-17): quintic edges from the
+/// start state to every kept point of the first station, then between kept points of
+/// consecutive stations (l' = l'' = 0 at the grid points), each costed on points every
+/// dp_path.eval_ds along it:
+///   J = w1 sum f'^2 + w2 sum f''^2 + w3 sum f'''^2            (J_smooth, Eq. 15)
+///     + sum g,  g = w4 / d  for d <= d_safe, else 0           (J_safe, Eq. 16; reading: w4/d)
+///     + w5 sum f^2                                             (J_ref, Eq. 17)
+/// with d the distance to the nearest obstacle footprint grown by half the ego width (the
+/// field's d), moving obstacles placed at the time the ego reaches that s at its current
+/// speed. An edge with a point outside the band or inside an obstacle is infeasible and
+/// never taken. The cheapest path to the last station that has a reachable point wins.
+class DpPathSearch {
+ public:
+  explicit DpPathSearch(const DpPathParams& params) : params_(params) {}
+  DpPathResult search(const PotentialField& field, const SamplingGrid& grid,
+                      const PathStart& start) const;
+
+ private:
+  DpPathParams params_;
+};
+
+}  // namespace apfplan

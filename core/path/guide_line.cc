@@ -1,0 +1,195 @@
+#include "core/path/guide_line.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "core/path/rrt.h"
+
+namespace apfplan {
+
+std::string_view to_string(GuideKind kind) {
+  switch (kind) {
+    case GuideKind::kTraditional:
+      return "traditional";
+    case GuideKind::kDp:
+      return "dp";
+    case GuideKind::kRrt:
+      return "rrt";
+    case GuideKind::kApf:
+      return "apf";
+  }
+  return "?";
+}
+
+std::optional<GuideKind> parse_guide_kind(std::string_view name) {
+  for (const GuideKind kind : kAllGuideKinds) {
+    if (to_string(kind) == name) return kind;
+  }
+  return std::nullopt;
+}
+
+double apf_guide_point(const PotentialField& field, double s, double t, double l_min, double l_max,
+                       double k_att) {
+  if (l_max <= l_min) return 0.5 * (l_min + l_max);
+  auto total = [&](double l) { return 0.5 * k_att * l * l + field.u_obstacles(s, l, t); };
+  const double free_min = std::clamp(0.0, l_min, l_max);
+  // Coarse scan for the basin, then golden-section refinement inside it.
+  constexpr double kScanStep = 0.1;  // [m]
+  const int steps = std::max(2, static_cast<int>(std::ceil((l_max - l_min) / kScanStep)));
+  double best_l = free_min, best_u = total(free_min);
+  for (int k = 0; k <= steps; ++k) {
+    const double l = l_min + (l_max - l_min) * k / steps;
+    const double u = total(l);
+    if (u < best_u) {
+      best_u = u;
+      best_l = l;
+    }
+  }
+  const double h = (l_max - l_min) / steps;
+  double a = std::max(l_min, best_l - h), b = std::min(l_max, best_l + h);
+  constexpr double kGolden = 0.6180339887498949;
+  double x1 = b - kGolden * (b - a), x2 = a + kGolden * (b - a);
+  double f1 = total(x1), f2 = total(x2);
+  for (int it = 0; it < 30 && b - a > 1e-4; ++it) {
+    if (f1 < f2) {
+      b = x2;
+      x2 = x1;
+      f2 = f1;
+      x1 = b - kGolden * (b - a);
+      f1 = total(x1);
+    } else {
+      a = x1;
+      x1 = x2;
+      f1 = f2;
+      x2 = a + kGolden * (b - a);
+      f2 = total(x2);
+    }
+  }
+  const double refined = 0.5 * (a + b);
+  return total(refined) < best_u ? refined : best_l;
+}
+
+namespace {
+
+GuideReference constant_weight(std::vector<double> ref, double weight) {
+  GuideReference g;
+  g.weight.assign(ref.size(), weight);
+  g.ref = std::move(ref);
+  return g;
+}
+
+class TraditionalGuide final : public GuideLine {
+ public:
+  GuideKind kind() const override { return GuideKind::kTraditional; }
+  GuideReference build(const GuideLineInput& in) const override {
+    // Eq. 18: the corridor midline with the constant weight w9.
+    const Corridor& c = in.corridor;
+    std::vector<double> ref(c.s.size());
+    for (std::size_t i = 0; i < ref.size(); ++i) ref[i] = 0.5 * (c.l_min[i] + c.l_max[i]);
+    return constant_weight(std::move(ref), in.params.path_qp.w9);
+  }
+};
+
+class DpGuide final : public GuideLine {
+ public:
+  GuideKind kind() const override { return GuideKind::kDp; }
+  GuideReference build(const GuideLineInput& in) const override {
+    std::vector<double> ref(in.corridor.s.size());
+    for (std::size_t i = 0; i < ref.size(); ++i) ref[i] = in.dp.eval(in.corridor.s[i]);
+    return constant_weight(std::move(ref), in.params.path_qp.w_dp);
+  }
+};
+
+class RrtGuide final : public GuideLine {
+ public:
+  GuideKind kind() const override { return GuideKind::kRrt; }
+  GuideReference build(const GuideLineInput& in) const override {
+    const Corridor& c = in.corridor;
+    GuideReference g;
+    if (c.s.empty()) {
+      g.ok = false;
+      return g;
+    }
+    RrtProblem problem;
+    problem.start = {in.start.s, in.start.l};
+    problem.goal_s = c.s.back();
+    problem.s_min = in.start.s;
+    problem.s_max = c.s.back() + in.params.rrt.range;
+    problem.l_min = in.field.l_lb() + in.field.ego_half_width();
+    problem.l_max = in.field.l_ub() - in.field.ego_half_width();
+    const PotentialField& field = in.field;
+    const TimeMapping time = in.time;
+    const double buffer = in.params.corridor.buffer;
+    problem.is_free = [&field, time, buffer](double s, double l) {
+      return field.in_band(l) && !field.in_obstacle(s, l, time.at(s), buffer);
+    };
+    problem.params = in.params.rrt;
+    problem.seed = in.seed;
+    const RrtResult rrt = plan_rrt(problem);
+    g.rrt_path = rrt.path;
+    g.rrt_solved = rrt.solved;
+    // The tree path as l(s): interpolate along the path's running maximum of s (an RRT path
+    // may step back in s), then keep it inside the corridor.
+    std::vector<Vec2> mono;
+    for (const Vec2& p : rrt.path) {
+      if (mono.empty() || p.x > mono.back().x + 1e-9) mono.push_back(p);
+    }
+    g.ref.resize(c.s.size());
+    for (std::size_t i = 0; i < c.s.size(); ++i) {
+      const double s = c.s[i];
+      double l = mono.empty() ? in.start.l : mono.back().y;
+      for (std::size_t k = 1; k < mono.size(); ++k) {
+        if (s <= mono[k].x) {
+          const double f = (s - mono[k - 1].x) / (mono[k].x - mono[k - 1].x);
+          l = mono[k - 1].y + std::clamp(f, 0.0, 1.0) * (mono[k].y - mono[k - 1].y);
+          break;
+        }
+      }
+      g.ref[i] = std::clamp(l, c.l_min[i], std::max(c.l_min[i], c.l_max[i]));
+    }
+    g.weight.assign(c.s.size(), in.params.path_qp.w_rrt);
+    return g;
+  }
+};
+
+class ApfGuide final : public GuideLine {
+ public:
+  GuideKind kind() const override { return GuideKind::kApf; }
+  GuideReference build(const GuideLineInput& in) const override {
+    // Eqs. 19-20 with the reading of PAPER.md: F_APF(s_i) minimises U_att + U_rep + U_dyn in
+    // the corridor; w10(s_i) = w10_base (1 + c U(s_i, F_APF) / U_ref), clipped to w10_max.
+    const Corridor& c = in.corridor;
+    const auto& q = in.params.path_qp;
+    GuideReference g;
+    g.ref.resize(c.s.size());
+    g.weight.resize(c.s.size());
+    for (std::size_t i = 0; i < c.s.size(); ++i) {
+      const double t = in.time.at(c.s[i]);
+      const double l = i == 0 ? in.start.l
+                              : apf_guide_point(in.field, c.s[i], t, c.l_min[i], c.l_max[i],
+                                                in.params.apf.k_att);
+      const double u = in.field.u_obstacles(c.s[i], l, t);
+      g.ref[i] = l;
+      g.weight[i] = std::min(q.w10_max, q.w10_base * (1.0 + q.w10_gain * u / q.u_ref));
+    }
+    return g;
+  }
+};
+
+}  // namespace
+
+std::unique_ptr<GuideLine> make_guide_line(GuideKind kind) {
+  switch (kind) {
+    case GuideKind::kTraditional:
+      return std::make_unique<TraditionalGuide>();
+    case GuideKind::kDp:
+      return std::make_unique<DpGuide>();
+    case GuideKind::kRrt:
+      return std::make_unique<RrtGuide>();
+    case GuideKind::kApf:
+      return std::make_unique<ApfGuide>();
+  }
+  return nullptr;
+}
+
+}  // namespace apfplan

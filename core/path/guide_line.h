@@ -1,0 +1,64 @@
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <string_view>
+#include <vector>
+
+#include "core/field/potential_field.h"
+#include "core/geometry/box.h"
+#include "core/path/corridor.h"
+#include "core/path/dp_path.h"
+#include "core/params/params.h"
+
+namespace apfplan {
+
+/// The four guide lines the paper compares through the same path QP (Section 4).
+enum class GuideKind { kTraditional, kDp, kRrt, kApf };
+std::string_view to_string(GuideKind kind);
+std::optional<GuideKind> parse_guide_kind(std::string_view name);
+inline constexpr GuideKind kAllGuideKinds[] = {GuideKind::kTraditional, GuideKind::kDp,
+                                               GuideKind::kRrt, GuideKind::kApf};
+
+/// What a guide line may look at: the corridor (whose stations it follows), the DP path, the
+/// field, and the start.
+struct GuideLineInput {
+  const Corridor& corridor;
+  const DpPath& dp;
+  const PotentialField& field;
+  PathStart start;
+  TimeMapping time;
+  const Params& params;
+  std::uint64_t seed = 0;  ///< for rrt: the scenario seed mixed with the cycle index
+};
+
+/// The guide-line term of the path QP: sum_i weight[i] (l_i - ref[i])^2 at the corridor's
+/// stations (Eqs. 18-20).
+struct GuideReference {
+  std::vector<double> ref;
+  std::vector<double> weight;
+  bool ok = true;                ///< false when the guide line could not be built
+  std::vector<Vec2> rrt_path;    ///< rrt only: the raw tree path (s, l), for figures
+  bool rrt_solved = false;
+};
+
+/// One interface, four kinds (selected by name).
+class GuideLine {
+ public:
+  virtual ~GuideLine() = default;
+  virtual GuideKind kind() const = 0;
+  virtual GuideReference build(const GuideLineInput& input) const = 0;
+};
+
+std::unique_ptr<GuideLine> make_guide_line(GuideKind kind);
+
+/// The APF guide line at one station (reading, PAPER.md "QP path"): the l in [l_min, l_max]
+/// minimising U_att(l) + U_rep(s, l) + U_dyn(s, l, t) with U_att = k_att l^2 / 2. U_b is
+/// left out: at eta = 5 its slope at the lane centre of a 3.5 m right lane is 0.9 /m, which
+/// would hold the free-road line 0.5 m off the centre; the corridor keeps the line in the
+/// band instead.
+double apf_guide_point(const PotentialField& field, double s, double t, double l_min, double l_max,
+                       double k_att);
+
+}  // namespace apfplan

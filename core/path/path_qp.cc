@@ -1,0 +1,80 @@
+#include "core/path/path_qp.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace apfplan {
+
+double LateralPath::eval(double station, int order) const {
+  const std::vector<double>& v = order == 0 ? l : order == 1 ? dl : ddl;
+  if (s.empty()) return 0.0;
+  if (station <= s.front()) return v.front();
+  if (station >= s.back()) return order == 0 ? v.back() : 0.0;
+  const auto it = std::upper_bound(s.begin(), s.end(), station);
+  const auto i = static_cast<std::size_t>(std::distance(s.begin(), it));
+  const double f = (station - s[i - 1]) / (s[i] - s[i - 1]);
+  return v[i - 1] + f * (v[i] - v[i - 1]);
+}
+
+PiecewiseJerkSpec PathQp::make_spec(const Corridor& corridor, const GuideReference& guide,
+                                    const PathStart& start,
+                                    const std::vector<double>& kappa_ref) const {
+  const auto n = static_cast<std::size_t>(corridor.size());
+  PiecewiseJerkSpec spec;
+  spec.n = static_cast<int>(n);
+  spec.delta = n > 1 ? corridor.s[1] - corridor.s[0] : params_.ds;
+  spec.init = {start.l, start.dl, start.ddl};
+  spec.x_lower = corridor.l_min;
+  spec.x_upper = corridor.l_max;
+  spec.dx_lower.assign(n, -params_.dl_max);
+  spec.dx_upper.assign(n, params_.dl_max);
+  spec.ddx_lower.resize(n);
+  spec.ddx_upper.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const double k = i < kappa_ref.size() ? kappa_ref[i] : 0.0;
+    spec.ddx_lower[i] = -params_.kappa_max - k;
+    spec.ddx_upper[i] = params_.kappa_max - k;
+  }
+  spec.dddx_max = params_.dddl_max;
+  spec.x_ref = guide.ref;
+  spec.w_x_ref = guide.weight;
+  spec.w_dx = params_.w6;
+  spec.w_ddx = params_.w7;
+  spec.w_dddx = params_.w8;
+  return spec;
+}
+
+PathQpResult PathQp::solve(QpSolver& solver, const Corridor& corridor, const GuideReference& guide,
+                           const PathStart& start, const std::vector<double>& kappa_ref,
+                           const QpWarmStart* warm_start) const {
+  PathQpResult result;
+  if (corridor.size() < 2 || guide.ref.size() != corridor.s.size()) {
+    result.status = QpStatus::kInvalidInput;
+    return result;
+  }
+  const PiecewiseJerkSpec spec = make_spec(corridor, guide, start, kappa_ref);
+  const QpProblem problem = build_piecewise_jerk_qp(spec);
+  const QpSolution sol = solver.solve(problem, warm_start);
+  result.status = sol.status;
+  result.iterations = sol.iterations;
+  if (sol.status != QpStatus::kOptimal) return result;
+  const PiecewiseJerkSolution pj = unpack_piecewise_jerk(spec, sol.x);
+  result.path.s = corridor.s;
+  result.path.l = pj.x;
+  result.path.dl = pj.dx;
+  result.path.ddl = pj.ddx;
+  return result;
+}
+
+LateralPath sample_dp_path(const DpPath& dp, const std::vector<double>& stations) {
+  LateralPath path;
+  path.s = stations;
+  for (const double s : stations) {
+    path.l.push_back(dp.eval(s, 0));
+    path.dl.push_back(dp.eval(s, 1));
+    path.ddl.push_back(dp.eval(s, 2));
+  }
+  return path;
+}
+
+}  // namespace apfplan

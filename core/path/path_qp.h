@@ -1,0 +1,50 @@
+#pragma once
+
+#include <vector>
+
+#include "core/path/corridor.h"
+#include "core/path/dp_path.h"
+#include "core/path/guide_line.h"
+#include "core/solver/piecewise_jerk.h"
+#include "core/solver/qp_solver.h"
+
+namespace apfplan {
+
+/// The lateral path l(s) the QP returns, at the corridor stations.
+struct LateralPath {
+  std::vector<double> s, l, dl, ddl;
+  bool empty() const { return s.empty(); }
+  /// Linear interpolation between stations (l, l', l'' by order 0..2); constant beyond.
+  double eval(double station, int order = 0) const;
+};
+
+struct PathQpResult {
+  QpStatus status = QpStatus::kNumericalError;
+  LateralPath path;
+  int iterations = 0;
+};
+
+/// The path QP of Eq. 21 on the piecewise-jerk builder: smoothness w6 l'^2 + w7 l''^2 +
+/// w8 l'''^2, the guide-line term, the start state, the corridor as bounds on l, |l'| <=
+/// dl_max, l'' within the vehicle's curvature limit less the reference curvature (kappa ~
+/// kappa_ref + l'' for small l and l'), |l'''| <= dddl_max.
+class PathQp {
+ public:
+  explicit PathQp(const PathQpParams& params) : params_(params) {}
+
+  /// kappa_ref[i]: reference-line curvature at corridor station i.
+  PiecewiseJerkSpec make_spec(const Corridor& corridor, const GuideReference& guide,
+                              const PathStart& start, const std::vector<double>& kappa_ref) const;
+
+  PathQpResult solve(QpSolver& solver, const Corridor& corridor, const GuideReference& guide,
+                     const PathStart& start, const std::vector<double>& kappa_ref,
+                     const QpWarmStart* warm_start) const;
+
+ private:
+  PathQpParams params_;
+};
+
+/// The DP path sampled at the given stations: the fallback when the QP fails.
+LateralPath sample_dp_path(const DpPath& dp, const std::vector<double>& stations);
+
+}  // namespace apfplan

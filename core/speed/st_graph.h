@@ -1,0 +1,76 @@
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "core/field/potential_field.h"
+#include "core/field/predicted_obstacle.h"
+#include "core/field/sampling_grid.h"
+#include "core/params/params.h"
+#include "core/path/path_qp.h"
+
+namespace apfplan {
+
+/// The region one obstacle occupies on the ST graph (Section 3.4): at each time step t[k]
+/// the interval [s_lo[k], s_hi[k]] of ego-centre stations along the planned path at which the
+/// ego's footprint would overlap the obstacle's footprint grown by half the ego width plus
+/// st.buffer (so the ego's length is in the interval: it is the set of centre stations, not
+/// of path points). occupied[k] is false where the obstacle is nowhere near the path.
+struct StBoundary {
+  int obstacle = -1;  ///< index into the obstacle list given to build_st_graph
+  std::string id;
+  std::vector<double> t, s_lo, s_hi;
+  std::vector<bool> occupied;
+  bool empty() const;
+};
+
+struct StGraphSpec {
+  double horizon = 8.0;   ///< [s]
+  double dt = 0.1;        ///< [s]
+  double buffer = 0.3;    ///< [m]
+  double ego_length = 4.8, ego_width = 1.9;  ///< [m]
+};
+
+struct StGraph {
+  std::vector<StBoundary> boundaries;  ///< only obstacles that touch the path in the horizon
+  double s_start = 0.0;  ///< the path's first station
+  double s_end = 0.0;    ///< the path's last station
+  double horizon = 0.0, dt = 0.0;
+};
+
+/// Projects each obstacle's constant-velocity prediction onto the path l(s).
+StGraph build_st_graph(const std::vector<PredictedObstacle>& obstacles, const LateralPath& path,
+                       const StGraphSpec& spec);
+
+/// ST sampling (paper Fig. 5 e/f): a grid of times every st_sampling.dt (columns, the first at
+/// dt) and stations every st_sampling.ds from the path start (rows, the first at the start)
+/// up to the path end. Both modes drop points inside an ST region; adaptive mode also drops
+/// points whose U_dyn(s, l(s), t) exceeds st_sampling.u_max.
+struct StSample {
+  double t = 0.0, s = 0.0, u = 0.0;
+  SampleState state = SampleState::kKept;  ///< kInObstacle: inside an ST region
+};
+
+class StSamplingGrid {
+ public:
+  static StSamplingGrid build(const StGraph& graph, const PotentialField& field,
+                              const LateralPath& path, const StSamplingParams& params,
+                              SamplingMode mode);
+  const std::vector<double>& times() const { return times_; }
+  const std::vector<double>& stations() const { return stations_; }
+  const StSample& at(int column, int row) const {
+    return samples_[static_cast<std::size_t>(column) * stations_.size() + static_cast<std::size_t>(row)];
+  }
+  const std::vector<StSample>& samples() const { return samples_; }
+  const std::vector<int>& kept(int column) const { return kept_[static_cast<std::size_t>(column)]; }
+  int total_count() const { return static_cast<int>(samples_.size()); }
+  int kept_count() const { return kept_count_; }
+
+ private:
+  std::vector<double> times_, stations_;
+  std::vector<StSample> samples_;
+  std::vector<std::vector<int>> kept_;
+  int kept_count_ = 0;
+};
+
+}  // namespace apfplan
