@@ -40,11 +40,11 @@ std::string_view to_string(QpStatus status);
 
 struct QpSolution {
   QpStatus status = QpStatus::kNumericalError;
-  Eigen::VectorXd x;        ///< primal solution (meaningful when kOptimal)
-  Eigen::VectorXd y_eq;     ///< multipliers of A_eq x = b_eq
-  Eigen::VectorXd y_in;     ///< multipliers of the A_in rows (positive: upper side active)
-  Eigen::VectorXd z_box;    ///< multipliers of the variable bounds (positive: upper active)
-  double objective = 0.0;   ///< 1/2 x'Px + q'x at x
+  Eigen::VectorXd x;       ///< primal solution (meaningful when kOptimal)
+  Eigen::VectorXd y_eq;    ///< multipliers of A_eq x = b_eq
+  Eigen::VectorXd y_in;    ///< multipliers of the A_in rows (positive: upper side active)
+  Eigen::VectorXd z_box;   ///< multipliers of the variable bounds (positive: upper active)
+  double objective = 0.0;  ///< 1/2 x'Px + q'x at x
   int iterations = 0;
 };
 

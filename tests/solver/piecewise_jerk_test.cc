@@ -1,0 +1,114 @@
+// The piecewise-jerk builder against the cost and constraints written out term by term
+// (piecewise_jerk.h), on random vectors: 1/2 x'Px + q'x equals the cost up to its dropped
+// constant, and the QP's rows hold exactly where piecewise_jerk_violation says the spec holds.
+#include "core/solver/piecewise_jerk.h"
+
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "tests/solver/qp_test_util.h"
+
+namespace apfplan {
+namespace {
+
+using testing::kInf;
+
+double spec_cost(const PiecewiseJerkSpec& spec, const PiecewiseJerkSolution& s) {
+  double cost = 0.0;
+  for (size_t i = 0; i < s.x.size(); ++i) {
+    cost += spec.w_x_ref[i] * (s.x[i] - spec.x_ref[i]) * (s.x[i] - spec.x_ref[i]);
+    cost += spec.w_dx * s.dx[i] * s.dx[i] + spec.w_ddx * s.ddx[i] * s.ddx[i];
+    cost += spec.w_dx_ref * (s.dx[i] - spec.dx_ref) * (s.dx[i] - spec.dx_ref);
+    if (i + 1 < s.x.size()) {
+      const double jerk = (s.ddx[i + 1] - s.ddx[i]) / spec.delta;
+      cost += spec.w_dddx * jerk * jerk;
+    }
+  }
+  return cost;
+}
+
+TEST(PiecewiseJerk, QuadraticFormIsTheCostUpToAConstant) {
+  std::mt19937_64 rng(7);
+  for (int trial = 0; trial < 20; ++trial) {
+    const PiecewiseJerkSpec spec = testing::random_spec(rng, {5, 40}, false);
+    PiecewiseJerkSpec weighted = spec;
+    weighted.dx_ref = 0.3;
+    weighted.w_dx_ref = 0.7;
+    const QpProblem qp = build_piecewise_jerk_qp(weighted);
+    ASSERT_EQ(qp.num_variables(), 3 * spec.n);
+    const PiecewiseJerkSolution zero =
+        unpack_piecewise_jerk(spec, Eigen::VectorXd::Zero(qp.num_variables()));
+    const double constant = spec_cost(weighted, zero);
+    std::normal_distribution<double> normal;
+    for (int k = 0; k < 5; ++k) {
+      Eigen::VectorXd x(qp.num_variables());
+      for (auto& e : x) e = normal(rng);
+      const double expected = spec_cost(weighted, unpack_piecewise_jerk(spec, x));
+      EXPECT_NEAR(qp.objective(x) + constant, expected, 1e-9 * (1.0 + std::abs(expected)));
+    }
+    // P is stored with both triangles and symmetric.
+    const Eigen::SparseMatrix<double> asym = qp.P - Eigen::SparseMatrix<double>(qp.P.transpose());
+    EXPECT_EQ(asym.norm(), 0.0);
+  }
+}
+
+TEST(PiecewiseJerk, RowsHoldExactlyWhenTheSpecHolds) {
+  std::mt19937_64 rng(11);
+  const PiecewiseJerkSpec spec = testing::random_spec(rng, {6, 30}, false);
+  const QpProblem qp = build_piecewise_jerk_qp(spec);
+  EXPECT_EQ(qp.A_eq.rows(), 3 + 2 * (spec.n - 1));
+  EXPECT_EQ(qp.A_in.rows(), spec.n - 1);
+  // Integrate a constant-jerk trajectory from the start state: it meets every equality row.
+  Eigen::VectorXd x(qp.num_variables());
+  double pos = spec.init[0], vel = spec.init[1], acc = spec.init[2];
+  for (int i = 0; i < spec.n; ++i) {
+    x[3 * i] = pos;
+    x[3 * i + 1] = vel;
+    x[3 * i + 2] = acc;
+    const double jerk = 0.1 * std::sin(i);
+    const double d = spec.delta;
+    pos += d * vel + d * d / 2 * acc + d * d * d / 6 * jerk;
+    vel += d * acc + d * d / 2 * jerk;
+    acc += d * jerk;
+  }
+  EXPECT_LT(testing::inf_norm(qp.A_eq * x - qp.b_eq), 1e-12);
+  // The jerk rows are the differences of x''.
+  const Eigen::VectorXd jerk_rows = qp.A_in * x;
+  for (int i = 0; i + 1 < spec.n; ++i) {
+    EXPECT_NEAR(jerk_rows[i], x[3 * (i + 1) + 2] - x[3 * i + 2], 1e-15);
+    EXPECT_EQ(qp.in_upper[i], spec.dddx_max * spec.delta);
+  }
+  // The bounds of point 0 are dropped; the others copied.
+  for (int k = 0; k < 3; ++k) {
+    EXPECT_EQ(qp.x_lower[k], -kInf);
+    EXPECT_EQ(qp.x_upper[k], kInf);
+  }
+  EXPECT_EQ(qp.x_lower[3], spec.x_lower[1]);
+  EXPECT_EQ(qp.x_upper[4], spec.dx_upper[1]);
+  EXPECT_EQ(qp.x_lower[3 * spec.n - 1], spec.ddx_lower[static_cast<size_t>(spec.n - 1)]);
+  EXPECT_EQ(testing::unbounded_spec(3, 0.1).n, 3);
+
+  // The violation function measures the same rows: zero on a point the QP accepts.
+  PiecewiseJerkSpec loose = testing::unbounded_spec(spec.n, spec.delta);
+  loose.init = spec.init;
+  EXPECT_LT(piecewise_jerk_violation(loose, unpack_piecewise_jerk(loose, x)), 1e-12);
+  Eigen::VectorXd bent = x;
+  bent[3 * 2] += 0.25;  // position continuity broken at both neighbouring intervals
+  EXPECT_NEAR(piecewise_jerk_violation(loose, unpack_piecewise_jerk(loose, bent)), 0.25, 1e-12);
+}
+
+TEST(PiecewiseJerk, BadSpecIsRejectedWithAnEmptyProblem) {
+  PiecewiseJerkSpec spec = testing::unbounded_spec(10, 0.1);
+  EXPECT_TRUE(check_piecewise_jerk_spec(spec).ok());
+  spec.x_ref.pop_back();
+  EXPECT_FALSE(check_piecewise_jerk_spec(spec).ok());
+  EXPECT_EQ(build_piecewise_jerk_qp(spec).num_variables(), 0);
+  spec = testing::unbounded_spec(10, 0.0);
+  EXPECT_FALSE(check_piecewise_jerk_spec(spec).ok());
+  spec = testing::unbounded_spec(1, 0.1);
+  EXPECT_FALSE(check_piecewise_jerk_spec(spec).ok());
+}
+
+}  // namespace
+}  // namespace apfplan

@@ -1,0 +1,165 @@
+#pragma once
+
+// Shared helpers of the solver tests: a direct dense KKT solve (the closed form the back ends
+// are checked against) and a generator of random piecewise-jerk specs.
+
+#include <Eigen/Dense>
+#include <cmath>
+#include <limits>
+#include <random>
+
+#include "core/solver/piecewise_jerk.h"
+#include "core/solver/qp_solver.h"
+
+namespace apfplan::testing {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+/// x and y of  min 1/2 x'Px + q'x  s.t.  A x = b  from the KKT system
+/// [P A'; A 0] [x; y] = [-q; b] (the stationarity convention P x + q + A'y = 0 of QpSolution).
+struct KktSolution {
+  Eigen::VectorXd x, y;
+};
+
+inline KktSolution solve_kkt_dense(const Eigen::SparseMatrix<double>& P, const Eigen::VectorXd& q,
+                                   const Eigen::SparseMatrix<double>& A, const Eigen::VectorXd& b) {
+  const Eigen::Index n = q.size(), m = b.size();
+  Eigen::MatrixXd K = Eigen::MatrixXd::Zero(n + m, n + m);
+  K.topLeftCorner(n, n) = Eigen::MatrixXd(P);
+  K.topRightCorner(n, m) = Eigen::MatrixXd(A).transpose();
+  K.bottomLeftCorner(m, n) = Eigen::MatrixXd(A);
+  Eigen::VectorXd rhs(n + m);
+  rhs << -q, b;
+  const Eigen::VectorXd sol = K.partialPivLu().solve(rhs);
+  return {sol.head(n), sol.tail(m)};
+}
+
+inline double inf_norm(const Eigen::VectorXd& v) { return v.lpNorm<Eigen::Infinity>(); }
+
+/// A spec with every bound infinite and a smooth reference, n points.
+inline PiecewiseJerkSpec unbounded_spec(int n, double delta) {
+  PiecewiseJerkSpec spec;
+  spec.n = n;
+  spec.delta = delta;
+  const auto un = static_cast<size_t>(n);
+  spec.x_lower.assign(un, -kInf);
+  spec.x_upper.assign(un, kInf);
+  spec.dx_lower.assign(un, -kInf);
+  spec.dx_upper.assign(un, kInf);
+  spec.ddx_lower.assign(un, -kInf);
+  spec.ddx_upper.assign(un, kInf);
+  spec.dddx_max = kInf;
+  spec.x_ref.assign(un, 0.0);
+  spec.w_x_ref.assign(un, 1.0);
+  return spec;
+}
+
+struct RandomSpecOptions {
+  int n_min = 20, n_max = 400;
+};
+
+/// A random piecewise-jerk problem, feasible by construction unless `infeasible`: a random
+/// trajectory is simulated first (a noisy acceleration controller under jerk limits), the
+/// derivative limits are set just above what it uses, and a corridor with random, partly zero,
+/// margins is put around it, so that the optimum (pulled to a random reference) presses on
+/// bounds in stretches. `infeasible` then demands at one point a value beyond what the start
+/// state can reach under the velocity and acceleration limits.
+inline PiecewiseJerkSpec random_spec(std::mt19937_64& rng, const RandomSpecOptions& opt,
+                                     bool infeasible) {
+  std::uniform_real_distribution<double> u01(0.0, 1.0);
+  const auto uniform = [&](double lo, double hi) { return lo + (hi - lo) * u01(rng); };
+  const int n = std::uniform_int_distribution<int>(opt.n_min, opt.n_max)(rng);
+  const auto un = static_cast<size_t>(n);
+  const double delta = uniform(0.05, 0.8);
+  PiecewiseJerkSpec spec = unbounded_spec(n, delta);
+  const double x_scale = uniform(0.5, 5.0);
+  spec.init = {uniform(-0.5, 0.5) * x_scale, uniform(-0.5, 0.5), uniform(-0.3, 0.3)};
+
+  // The feasible trajectory, integrated with the continuity equations of the spec.
+  const double jerk_cap = uniform(0.2, 3.0);
+  std::vector<double> x(un), v(un), a(un);
+  x[0] = spec.init[0];
+  v[0] = spec.init[1];
+  a[0] = spec.init[2];
+  double max_v = std::abs(v[0]), max_a = std::abs(a[0]), max_jerk = 0.0;
+  for (size_t i = 0; i + 1 < un; ++i) {
+    const double a_wanted = -0.8 * v[i] - 0.3 * x[i] / x_scale + uniform(-0.5, 0.5);
+    const double a_next = a[i] + std::clamp(a_wanted - a[i], -jerk_cap * delta, jerk_cap * delta);
+    a[i + 1] = a_next;
+    v[i + 1] = v[i] + 0.5 * delta * (a[i] + a_next);
+    x[i + 1] = x[i] + delta * v[i] + delta * delta / 3.0 * a[i] + delta * delta / 6.0 * a_next;
+    max_v = std::max(max_v, std::abs(v[i + 1]));
+    max_a = std::max(max_a, std::abs(a_next));
+    max_jerk = std::max(max_jerk, std::abs(a_next - a[i]) / delta);
+  }
+  const double dx_max = max_v * uniform(1.0, 1.5) + 1e-3;
+  const double ddx_max = max_a * uniform(1.0, 1.5) + 1e-3;
+  spec.dddx_max = u01(rng) < 0.2 ? kInf : max_jerk * uniform(1.0, 1.5) + 1e-3;
+
+  // Smooth random reference (two sines), offset so that it leaves the corridor at places.
+  const double f1 = uniform(0.01, 0.2), f2 = uniform(0.05, 0.5);
+  const double a1 = uniform(0.0, 2.0) * x_scale, a2 = uniform(0.0, 0.5) * x_scale;
+  const double phase = uniform(0.0, 6.0);
+  const double w_ref = std::pow(10.0, uniform(-1.0, 1.5));
+  double margin_lo = x_scale, margin_hi = x_scale;
+  for (size_t k = 0; k < un; ++k) {
+    const double s = static_cast<double>(k) * delta;
+    spec.x_ref[k] = a1 * std::sin(f1 * s + phase) + a2 * std::sin(f2 * s);
+    spec.w_x_ref[k] = u01(rng) < 0.1 ? 0.0 : w_ref * uniform(0.5, 1.5);
+    if (u01(rng) < 0.05) margin_lo = u01(rng) < 0.3 ? 0.0 : x_scale * uniform(0.0, 1.0);
+    if (u01(rng) < 0.05) margin_hi = u01(rng) < 0.3 ? 0.0 : x_scale * uniform(0.0, 1.0);
+    spec.x_lower[k] = u01(rng) < 0.03 ? -kInf : x[k] - margin_lo;
+    spec.x_upper[k] = u01(rng) < 0.03 ? kInf : x[k] + margin_hi;
+    spec.dx_lower[k] = -dx_max;
+    spec.dx_upper[k] = dx_max;
+    spec.ddx_lower[k] = -ddx_max;
+    spec.ddx_upper[k] = ddx_max;
+  }
+  if (u01(rng) < 0.05) {
+    // A fixed point (lower == upper) somewhere.
+    const size_t k = std::uniform_int_distribution<size_t>(1, un - 1)(rng);
+    spec.x_lower[k] = spec.x_upper[k] = x[k];
+  }
+  spec.w_dx = std::pow(10.0, uniform(-2.0, 1.0));
+  spec.w_ddx = std::pow(10.0, uniform(-2.0, 1.0));
+  spec.w_dddx = std::pow(10.0, uniform(-2.0, 1.0));
+  if (u01(rng) < 0.3) {
+    spec.dx_ref = uniform(-0.5, 0.5) * dx_max;
+    spec.w_dx_ref = uniform(0.1, 2.0);
+  }
+  if (infeasible) {
+    // |x_{i+1} - x_i| <= delta dx_max + delta^2 ddx_max / 2 by the position continuity row.
+    const int k = std::uniform_int_distribution<int>(1, std::min(n - 1, 10))(rng);
+    const auto kk = static_cast<size_t>(k);
+    const double reach =
+        std::abs(spec.init[0]) + k * (delta * dx_max + 0.5 * delta * delta * ddx_max);
+    const double beyond = reach + uniform(0.05, 1.0) * x_scale;
+    if (u01(rng) < 0.5) {
+      spec.x_lower[kk] = beyond;
+      spec.x_upper[kk] = beyond + x_scale;
+    } else {
+      spec.x_upper[kk] = -beyond;
+      spec.x_lower[kk] = -beyond - x_scale;
+    }
+  }
+  return spec;
+}
+
+/// x -> -x: bounds swapped and negated, references and start state negated.
+inline PiecewiseJerkSpec mirrored(const PiecewiseJerkSpec& spec) {
+  PiecewiseJerkSpec m = spec;
+  for (size_t i = 0; i < spec.x_lower.size(); ++i) {
+    m.x_lower[i] = -spec.x_upper[i];
+    m.x_upper[i] = -spec.x_lower[i];
+    m.dx_lower[i] = -spec.dx_upper[i];
+    m.dx_upper[i] = -spec.dx_lower[i];
+    m.ddx_lower[i] = -spec.ddx_upper[i];
+    m.ddx_upper[i] = -spec.ddx_lower[i];
+    m.x_ref[i] = -spec.x_ref[i];
+  }
+  for (double& v : m.init) v = -v;
+  m.dx_ref = -spec.dx_ref;
+  return m;
+}
+
+}  // namespace apfplan::testing
