@@ -28,6 +28,7 @@ struct RoadSpec {
 };
 
 /// The ego vehicle at t = 0: footprint centre in the Frenet frame, heading relative to the road.
+/// In the file, heading and accel are optional (default 0); the others are required.
 struct EgoSpec {
   double s = 0.0, l = 0.0;  ///< [m]
   double heading = 0.0;     ///< relative to the road tangent [rad]
@@ -53,6 +54,11 @@ struct Waypoint {
 /// moves along s with speed and accel, never backwards; `constant_velocity` moves on a
 /// straight Cartesian line along its initial heading (speed + accel t, stopping at 0);
 /// `waypoints` goes linearly from (s, l) through the waypoints. Until start_time it stands.
+/// In the file: id, kind, length, width, mass, s, l and motion are required; speed is required
+/// for lane_follow and constant_velocity (it is what moves them) and defaults to 0 otherwise;
+/// heading, accel and start_time default to 0; a static obstacle must have speed and accel 0;
+/// `waypoints` is required for motion waypoints and rejected for the others. Ids are 1-64
+/// characters of [A-Za-z0-9_.-], unique within the scenario.
 struct ObstacleSpec {
   std::string id;
   ObstacleKind kind = ObstacleKind::kVehicle;
@@ -86,10 +92,14 @@ struct Scenario {
 inline constexpr std::size_t kMaxScenarioBytes = 4u << 20;
 
 /// Reads, parses and validates an `apfplan.scenario/1` file. Every error is one line:
-/// "PATH: JSON_POINTER: what was wrong, what was expected (got ...)".
+/// "PATH: JSON_POINTER: what was wrong, what was expected (got ...)", the pointer RFC 6901 with
+/// "/" for the whole document; no exception escapes. Besides the ranges of DESIGN.md: no
+/// unknown or duplicate keys at any level, at most 64 levels of nesting, the segment lengths
+/// add up to at most 100 km, and check_params holds after the overrides.
 Result<Scenario> load_scenario(const std::filesystem::path& path);
 
-/// As load_scenario, from text; `source` names it in errors.
+/// As load_scenario, from text; `source` names it in errors and becomes source_path, and
+/// sha256 is that of `text`.
 Result<Scenario> parse_scenario(std::string_view text, std::string_view source);
 
 }  // namespace apfplan

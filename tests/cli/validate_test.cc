@@ -1,0 +1,250 @@
+// Runs the built apfplan binary (APFPLAN_BINARY) as a user would: `apfplan validate` on the
+// bad-input corpus (tests/bad_inputs/expected.txt) and on the shipped scenarios, and the
+// top-level options.
+#include <fcntl.h>
+#include <gtest/gtest.h>
+#include <spawn.h>
+#include <stdlib.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+#include <vector>
+
+extern char** environ;
+
+namespace {
+
+namespace fs = std::filesystem;
+
+const fs::path kSourceDir = APFPLAN_SOURCE_DIR;
+const fs::path kBinary = APFPLAN_BINARY;
+const fs::path kCorpus = kSourceDir / "tests" / "bad_inputs";
+
+class TempDir {
+ public:
+  TempDir() {
+    std::string pattern = (fs::temp_directory_path() / "apfplan_cli_XXXXXX").string();
+    path_ = ::mkdtemp(pattern.data());
+  }
+  ~TempDir() {
+    std::error_code ec;
+    fs::remove_all(path_, ec);
+  }
+  const fs::path& path() const { return path_; }
+
+ private:
+  fs::path path_;
+};
+
+std::string slurp(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream out;
+  out << in.rdbuf();
+  return out.str();
+}
+
+struct Run {
+  bool exited = false;  // normally, not by a signal
+  int exit_code = -1;
+  int signal = 0;
+  std::string out, err;
+};
+
+// posix_spawn with stdout and stderr sent to files, so that nothing is lost or interleaved.
+Run run_apfplan(const std::vector<std::string>& args) {
+  const TempDir dir;
+  const fs::path out_path = dir.path() / "stdout", err_path = dir.path() / "stderr";
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_addopen(&actions, STDIN_FILENO, "/dev/null", O_RDONLY, 0);
+  posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, out_path.c_str(),
+                                   O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  posix_spawn_file_actions_addopen(&actions, STDERR_FILENO, err_path.c_str(),
+                                   O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  std::vector<std::string> argv_storage = {kBinary.string()};
+  argv_storage.insert(argv_storage.end(), args.begin(), args.end());
+  std::vector<char*> argv;
+  for (auto& a : argv_storage) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  pid_t pid = 0;
+  Run run;
+  const int rc = posix_spawn(&pid, kBinary.c_str(), &actions, nullptr, argv.data(), environ);
+  posix_spawn_file_actions_destroy(&actions);
+  if (rc != 0) {
+    ADD_FAILURE() << "cannot start " << kBinary << ": " << std::strerror(rc);
+    return run;
+  }
+  int status = 0;
+  while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+  }
+  run.exited = WIFEXITED(status);
+  run.exit_code = run.exited ? WEXITSTATUS(status) : -1;
+  run.signal = WIFSIGNALED(status) ? WTERMSIG(status) : 0;
+  run.out = slurp(out_path);
+  run.err = slurp(err_path);
+  return run;
+}
+
+std::vector<std::string> lines_of(const std::string& text) {
+  std::vector<std::string> lines;
+  std::istringstream in(text);
+  std::string line;
+  while (std::getline(in, line)) lines.push_back(line);
+  return lines;
+}
+
+bool printable(const std::string& s) {
+  return std::all_of(s.begin(), s.end(), [](char c) { return c >= 0x20 && c <= 0x7E; });
+}
+
+struct Expectation {
+  std::string file, pointer, substring;
+};
+
+std::vector<Expectation> read_manifest() {
+  std::ifstream in(kCorpus / "expected.txt");
+  std::vector<Expectation> out;
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.empty() || line[0] == '#') continue;
+    std::istringstream fields(line);
+    Expectation e;
+    std::getline(fields, e.file, '\t');
+    std::getline(fields, e.pointer, '\t');
+    std::getline(fields, e.substring);
+    out.push_back(e);
+  }
+  return out;
+}
+
+// The contract of `apfplan validate BAD_FILE`: exit 2, no crash, nothing on stdout, exactly
+// one printable line on stderr that starts with the path and carries a JSON pointer.
+void expect_rejected(const fs::path& path, const std::string& pointer,
+                     const std::string& substring) {
+  const Run run = run_apfplan({"validate", path.string()});
+  EXPECT_TRUE(run.exited) << path << " killed by signal " << run.signal;
+  EXPECT_EQ(run.exit_code, 2) << path;
+  EXPECT_EQ(run.out, "") << path;
+  ASSERT_FALSE(run.err.empty()) << path;
+  EXPECT_EQ(run.err.back(), '\n') << path;
+  const auto lines = lines_of(run.err);
+  ASSERT_EQ(lines.size(), 1u) << path << "\n" << run.err;
+  const std::string& line = lines.front();
+  EXPECT_TRUE(printable(line)) << line;
+  EXPECT_EQ(line.rfind(path.string() + ": /", 0), 0u) << line;
+  const std::string head = path.string() + ": " + pointer + ": ";
+  EXPECT_EQ(line.rfind(head, 0), 0u) << "expected " << head << "\n  got " << line;
+  EXPECT_NE(line.find(substring, head.size()), std::string::npos)
+      << "expected '" << substring << "' in\n  " << line;
+}
+
+TEST(CliValidate, EveryBadInputIsRejectedWithItsOneLineError) {
+  const auto manifest = read_manifest();
+  ASSERT_GE(manifest.size(), 30u);
+  for (const auto& e : manifest) expect_rejected(kCorpus / e.file, e.pointer, e.substring);
+}
+
+TEST(CliValidate, EveryFileOfTheCorpusIsRejected) {
+  // Also the files someone adds without a manifest line (the scenario tests flag those).
+  for (const auto& entry : fs::directory_iterator(kCorpus)) {
+    const std::string name = entry.path().filename().string();
+    if (name == "README.md" || name == "expected.txt" || name == "generate.py") continue;
+    const Run run = run_apfplan({"validate", entry.path().string()});
+    EXPECT_TRUE(run.exited) << name;
+    EXPECT_EQ(run.exit_code, 2) << name;
+    EXPECT_EQ(lines_of(run.err).size(), 1u) << name;
+  }
+}
+
+TEST(CliValidate, TenMegabyteFileIsRejectedBeforeParsing) {
+  const TempDir dir;
+  const fs::path big = dir.path() / "ten_megabytes.json";
+  {
+    std::ofstream out(big, std::ios::binary);
+    out << "{\"schema\": \"apfplan.scenario/1\", \"description\": \"";
+    out << std::string(10u << 20, 'x') << "\"}";
+  }
+  expect_rejected(big, "/", "bytes, more than the");
+}
+
+TEST(CliValidate, MissingFileIsRejected) {
+  const TempDir dir;
+  expect_rejected(dir.path() / "missing.json", "/", "cannot read");
+}
+
+TEST(CliValidate, ManyFilesGiveOneLinePerBadFile) {
+  const auto manifest = read_manifest();
+  std::vector<std::string> args = {"validate",
+                                   (kSourceDir / "scenarios" / "s_curve.json").string()};
+  for (const auto& e : manifest) args.push_back((kCorpus / e.file).string());
+  const Run run = run_apfplan(args);
+  EXPECT_TRUE(run.exited);
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_EQ(run.out, "ok s_curve\n");
+  const auto lines = lines_of(run.err);
+  ASSERT_EQ(lines.size(), manifest.size());
+  for (std::size_t i = 0; i < lines.size(); ++i) {
+    EXPECT_EQ(lines[i].rfind((kCorpus / manifest[i].file).string() + ": /", 0), 0u) << lines[i];
+  }
+}
+
+TEST(CliValidate, EveryShippedScenarioIsValid) {
+  std::vector<fs::path> files;
+  for (const auto& entry : fs::directory_iterator(kSourceDir / "scenarios")) {
+    if (entry.path().extension() == ".json") files.push_back(entry.path());
+  }
+  std::sort(files.begin(), files.end());
+  ASSERT_GE(files.size(), 4u);
+  std::vector<std::string> args = {"validate"};
+  std::string expected_out;
+  for (const auto& file : files) {
+    args.push_back(file.string());
+    const auto doc = nlohmann::json::parse(slurp(file));
+    expected_out += "ok " + doc.at("name").get<std::string>() + "\n";
+  }
+  const Run run = run_apfplan(args);
+  EXPECT_TRUE(run.exited);
+  EXPECT_EQ(run.exit_code, 0) << run.err;
+  EXPECT_EQ(run.err, "");
+  EXPECT_EQ(run.out, expected_out);
+}
+
+TEST(CliValidate, NoFileIsAUsageError) {
+  const Run run = run_apfplan({"validate"});
+  EXPECT_TRUE(run.exited);
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_EQ(lines_of(run.err).size(), 1u);
+}
+
+TEST(CliTopLevel, HelpAndVersionExitZero) {
+  for (const auto& args :
+       std::vector<std::vector<std::string>>{{"--help"}, {"validate", "--help"}, {"--version"}}) {
+    const Run run = run_apfplan(args);
+    EXPECT_TRUE(run.exited) << args.front();
+    EXPECT_EQ(run.exit_code, 0) << args.front();
+    EXPECT_FALSE(run.out.empty()) << args.front();
+    EXPECT_EQ(run.err, "") << args.front();
+  }
+  EXPECT_NE(run_apfplan({"--help"}).out.find("validate"), std::string::npos);
+  EXPECT_EQ(run_apfplan({"validate", "--help"}).out.rfind("usage: apfplan validate", 0), 0u);
+  EXPECT_EQ(run_apfplan({"--version"}).out.rfind("apfplan ", 0), 0u);
+}
+
+TEST(CliTopLevel, UnknownCommandExitsTwo) {
+  const Run run = run_apfplan({"frobnicate"});
+  EXPECT_TRUE(run.exited);
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_EQ(run.out, "");
+  EXPECT_EQ(lines_of(run.err).size(), 1u);
+  EXPECT_NE(run.err.find("frobnicate"), std::string::npos);
+}
+
+}  // namespace
