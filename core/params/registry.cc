@@ -83,7 +83,7 @@ std::vector<ParamSpec> make_registry() {
     APFPLAN_REAL(st.buffer, "m", 0.3, 0.0, 10.0, "extra clearance of ST regions beyond half the ego width"),
     // ---- ST sampling
     APFPLAN_REAL(st_sampling.dt, "s", 0.5, 0.05, 4.0, "DP speed grid column spacing"),
-    APFPLAN_REAL(st_sampling.ds, "m", 1.0, 0.05, 10.0, "DP speed grid row spacing"),
+    APFPLAN_REAL(st_sampling.ds, "m", 0.25, 0.05, 10.0, "DP speed grid row spacing (the DP resolves a in steps of ds / dt^2)"),
     APFPLAN_REAL(st_sampling.u_max, "1", 4.0, 0.0, 1e9, "adaptive ST sampling drops points with U_dyn above this"),
     // ---- DP speed, Eqs. 22-25
     APFPLAN_REAL(dp_speed.w11, "s^2/m^2", 1.0, 0.0, 1e9, "DP speed weight w11 on (v - V_ref)^2"),

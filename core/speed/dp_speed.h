@@ -19,11 +19,15 @@ struct SpeedStart {
 };
 
 struct DpSpeedResult {
-  bool ok = false;
-  SpeedProfile profile;                ///< at the grid's times, starting with t = 0
+  bool ok = false;                     ///< false: no node of the first column is reachable
+  SpeedProfile profile;                ///< at t = 0 and the grid's times
   std::vector<StDecision> decisions;   ///< per StGraph boundary
-  double cost = 0.0;
-  int transitions_evaluated = 0;
+  double cost = 0.0;                   ///< J of the chosen chain (without any stop extension)
+  int transitions_evaluated = 0;       ///< node pairs whose kinematics were tested
+  int columns_reached = 0;             ///< grid columns the chain reaches by search
+  /// The search did not reach the last column: the cheapest chain to the farthest column
+  /// reached was extended by braking at a_min (finite differences) to v = 0, ignoring regions.
+  bool extended_by_stop = false;
 };
 
 struct SpeedLimits {
@@ -35,8 +39,16 @@ struct SpeedLimits {
   /// v_max_at[k]: speed limit from the path curvature sqrt(a_lat / |kappa|) at station
   /// stations[k] (increasing); empty = no curvature limit.
   std::vector<double> stations, v_max_at;
+  /// min(v_max, the curvature limit interpolated linearly at s, held beyond the ends).
   double limit_at(double s) const;
 };
+
+/// The limits from the speed-QP parameters (v_max, a_max, a_min, jerk_max) and the target
+/// speed; with kappa[k] the path's curvature at stations[k], v_max_at[k] = sqrt(lat_acc_max /
+/// |kappa[k]|) (no limit where kappa is 0).
+SpeedLimits make_speed_limits(const SpeedQpParams& params, double v_ref,
+                              const std::vector<double>& stations,
+                              const std::vector<double>& kappa);
 
 /// DP over the kept points of an StSamplingGrid, column by column in t (Eqs. 22-25):
 ///   J = w11 sum (v_i - V_ref)^2 + w12 sum a_i^2 + w13 sum j_i^2 + w14 sum_k cost_obs(k)
@@ -44,6 +56,32 @@ struct SpeedLimits {
 /// v_max and a_min <= a <= a_max, and cost_obs = +inf for d_min < 0.5 m, exp(1.5 - d_min) for
 /// 0.5 <= d_min <= 1.5 m, 0 beyond (Eq. 25), d_min the distance along s to the region at that
 /// time. The decisions follow from where the cheapest profile passes each region.
+///
+/// Details:
+/// - The start (s0, v0, a0) at t = 0 supplies the points before it by constant-acceleration
+///   extrapolation, s_{-k} = s0 - v0 k dt + a0 (k dt)^2 / 2, so the first column's a and
+///   jerk are measured against v0 and a0.
+/// - Each node keeps its cheapest predecessor only (as Apollo's DP speed optimizer does); the
+///   jerk of an edge uses that predecessor's own chain, so the search is exact in (s_i,
+///   s_{i-1}) and approximate in s_{i-2}.
+/// - Feasible edges: s non-decreasing, a within [a_min, a_max] (1e-6 m/s^2 tolerance), v <=
+///   limit_at(s) or, above the limit, braking at a_min to within one row (so a start above the
+///   limit is not infeasible); standing still (ds = 0) is feasible whenever a >= a_min allows.
+///   An edge may not pass through a region: at every ST-graph step from one end to the other
+///   (s linear in t) it must be outside every region and stay on one side of it while the
+///   region exists; at t = 0 a start inside a region is not checked.
+/// - A node inside a region, or nearer than 0.5 m to one (cost_obs = +inf), is unusable
+///   whatever w14 is.
+/// - At the last column the cheapest node is taken among those from which braking at a_min
+///   (speed = the last finite difference) keeps d_min >= 0.5 m below every region above it,
+///   each region's lower edge moving on at its last slope (>= 0); the cheapest node overall
+///   when none can. Without this the horizon's end invites a profile that crawls up to a
+///   stopped car and could not stop in the next cycle.
+/// - Profile: s at t = 0 and every column; v and a by central differences of s, the start's
+///   own v0 and a0 at t = 0, backward differences at the last point.
+/// - Decision for a region: kOvertake when the profile is above it (s > s_hi) at every
+///   ST-graph step where the region exists and the profile is outside it, and above at least
+///   once; kYield otherwise (also for a region the profile never comes near).
 class DpSpeedSearch {
  public:
   explicit DpSpeedSearch(const DpSpeedParams& params) : params_(params) {}

@@ -10,15 +10,35 @@ enum class SpeedSource { kQp, kDp, kStop };
 
 struct SpeedQpResult {
   QpStatus status = QpStatus::kNumericalError;
-  SpeedProfile profile;  ///< t every st.dt from 0 to st.horizon
+  SpeedProfile profile;  ///< t every st.dt from 0 to st.horizon (empty unless kOptimal)
   int iterations = 0;
+  /// The solver's raw solution and multipliers (variables as build_piecewise_jerk_qp orders
+  /// them): the next cycle's warm start; unpack_piecewise_jerk(spec, warm_start.x) gives the
+  /// unclipped s, v, a. Empty unless kOptimal.
+  QpWarmStart warm_start;
 };
 
 /// The speed QP of Eq. 26 with Eq. 27's limits on the piecewise-jerk builder (x = s, x' = v,
 /// x'' = a over steps of st.dt): w15 (s - s_dp)^2 + w16 a^2 + w17 jerk^2; start state fixed;
 /// 0 <= v <= min(v_max, curvature limit at s_dp(t)); a_min <= a <= a_max; |jerk| <= jerk_max;
 /// s within the path and on the side of each ST region that the DP chose (below a yielded
-/// region, above an overtaken one).
+/// region, above an overtaken one). N = horizon/dt + 1 points; the reference s_dp is the DP
+/// profile interpolated at the QP times (the stop profile when the DP gave none).
+///
+/// Bounds that the start state or the DP make inconsistent are relaxed, not failed:
+/// - every upper bound (path end, yielded regions, v, a) is kept at or above the hardest stop
+///   from the start (stop_profile with a_min and jerk_max, plus a margin of jerk_max dt^2 in v
+///   and jerk_max dt^2 (t + dt) in s), so braking always stays feasible: a start above the
+///   speed limit, beyond the a limits, or too close to a yielded region or the path end
+///   brakes as hard as allowed instead of making the QP infeasible; the jerk bound is raised
+///   to that stop's own jerk where it needs more (a start braking harder than jerk_max allows
+///   to end at v = 0);
+/// - a region bound that would exclude the DP's own s at that time (the start inside a region,
+///   the DP's stop extension) is moved to the DP's s;
+/// - a lower bound above the upper one is lowered to it.
+/// The SpeedLimits give the bounds (make_speed_limits builds them from SpeedQpParams); the
+/// SpeedQpParams give the weights. Fallbacks belong to the caller: a QP that does not reach
+/// kOptimal -> the DP profile; a DP that is not ok -> stop_profile.
 class SpeedQp {
  public:
   SpeedQp(const SpeedQpParams& qp, const StParams& st) : qp_(qp), st_(st) {}
@@ -34,7 +54,14 @@ class SpeedQp {
 };
 
 /// A stop within the deceleration limit: from the start state, brake with jerk_max up to
-/// a_min and hold it until v = 0, then stand, at steps of dt over the horizon.
+/// a_min and hold it until v = 0, then stand, at steps of dt over the horizon. So that jerk_max
+/// holds at the end too, a ramps back to 0 at jerk_max as v reaches 0 (stopping distance from
+/// a0 = 0: v0^2 / (2 |a_min|) + v0 |a_min| / (2 jerk_max)); too slow a start to reach a_min
+/// brakes in a triangle (peak a = -sqrt((a0^2 + 2 jerk_max v0) / 2)). The profile is the
+/// exact constant-jerk motion sampled at t = k dt, the start at t = 0 as given (v clamped at
+/// >= 0). Two cases cannot keep jerk_max: a start braking so hard that ramping back at
+/// jerk_max would pass v = 0 ramps with the jerk a0^2 / (2 v0) instead, and a start at v = 0
+/// stands with a = 0 from the first step. v >= 0 and s non-decreasing always.
 SpeedProfile stop_profile(const SpeedStart& start, double a_min, double jerk_max, double horizon,
                           double dt);
 

@@ -1,5 +1,6 @@
 #pragma once
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -11,17 +12,27 @@
 
 namespace apfplan {
 
+/// An interval of stations [lo, hi].
+struct StInterval {
+  double lo = 0.0, hi = 0.0;  ///< [m]
+};
+
 /// The region one obstacle occupies on the ST graph (Section 3.4): at each time step t[k]
 /// the interval [s_lo[k], s_hi[k]] of ego-centre stations along the planned path at which the
 /// ego's footprint would overlap the obstacle's footprint grown by half the ego width plus
 /// st.buffer (so the ego's length is in the interval: it is the set of centre stations, not
-/// of path points). occupied[k] is false where the obstacle is nowhere near the path.
+/// of path points). occupied[k] is false where the obstacle is nowhere near the path; s_lo and
+/// s_hi are 0 there. The vectors hold one entry per graph step t[k] = k dt, k = 0..horizon/dt.
 struct StBoundary {
   int obstacle = -1;  ///< index into the obstacle list given to build_st_graph
   std::string id;
   std::vector<double> t, s_lo, s_hi;
   std::vector<bool> occupied;
-  bool empty() const;
+  bool empty() const;  ///< occupied nowhere
+  /// The region at any time tt: linear between two neighbouring steps that are both occupied,
+  /// the occupied one's interval where only one of the two is (so a region is never shorter in
+  /// time than the steps show), nothing where neither is or tt is outside [t[0], t.back()].
+  std::optional<StInterval> interval_at(double tt) const;
 };
 
 struct StGraphSpec {
@@ -38,14 +49,26 @@ struct StGraph {
   double horizon = 0.0, dt = 0.0;
 };
 
-/// Projects each obstacle's constant-velocity prediction onto the path l(s).
+/// Spacing of the path points build_st_graph tests against the obstacles [m].
+inline constexpr double kStPathStep = 0.1;
+
+/// Projects each obstacle's constant-velocity prediction onto the path l(s). A path point
+/// (s', l(s')) is hit at time t when it lies inside the obstacle's SL box grown by ego_width/2 +
+/// buffer; the region is [min hit s' - L/2, max hit s' + L/2] (L the ego length; the hull per
+/// obstacle and step). The path is sampled every kStPathStep and the first and last hit
+/// refined by bisection to about 1e-9 m, so on a path that is linear between its stations the
+/// interval edges are exact to rounding. Only hits within [path start, path end] count.
 StGraph build_st_graph(const std::vector<PredictedObstacle>& obstacles, const LateralPath& path,
                        const StGraphSpec& spec);
 
 /// ST sampling (paper Fig. 5 e/f): a grid of times every st_sampling.dt (columns, the first at
 /// dt) and stations every st_sampling.ds from the path start (rows, the first at the start)
-/// up to the path end. Both modes drop points inside an ST region; adaptive mode also drops
-/// points whose U_dyn(s, l(s), t) exceeds st_sampling.u_max.
+/// up to the path end. Both modes drop points inside an ST region (s within [s_lo, s_hi] at
+/// the column time, StBoundary::interval_at); adaptive mode also drops points whose
+/// U_dyn(s, l(s), t) exceeds st_sampling.u_max (state kHighPotential). u is U_dyn at every
+/// point (+inf inside a region). The DP's acceleration resolution is ds / dt^2: keep it at or
+/// below about 1 m/s^2 (the defaults, 0.25 m and 0.5 s, give 1 m/s^2) and ds <= a_max dt^2, or
+/// a profile that starts from standstill cannot move.
 struct StSample {
   double t = 0.0, s = 0.0, u = 0.0;
   SampleState state = SampleState::kKept;  ///< kInObstacle: inside an ST region

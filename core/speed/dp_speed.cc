@@ -1,0 +1,333 @@
+#include "core/speed/dp_speed.h"
+
+#include <algorithm>
+#include <cmath>
+#include <iterator>
+#include <limits>
+
+namespace apfplan {
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr double kAccelTolerance = 1e-6;  // [m/s^2]
+constexpr double kSpeedTolerance = 1e-6;  // [m/s]
+constexpr double kStationEps = 1e-9;      // [m]
+constexpr double kTimeEps = 1e-9;         // [s]
+
+// Eq. 25.
+double collision_cost(double d_min) {
+  if (d_min < 0.5) return kInf;
+  if (d_min <= 1.5) return std::exp(1.5 - d_min);
+  return 0.0;
+}
+
+double distance_to(const StInterval& iv, double s) {
+  if (s < iv.lo) return iv.lo - s;
+  if (s > iv.hi) return s - iv.hi;
+  return 0.0;
+}
+
+// One DP node: the cheapest chain reaching it.
+struct Node {
+  double cost = kInf;
+  int prev = -1;       // row in the previous column; -1 for the start
+  double ds = 0.0;     // s - s_prev [m]
+  double accel = 0.0;  // a of Eq. 22 at this node [m/s^2]
+};
+
+// The regions of every boundary at every ST-graph step, with the steps' times.
+class RegionTable {
+ public:
+  explicit RegionTable(const StGraph& graph) : graph_(graph) {}
+
+  // Whether the straight ST segment from (t0, s0) to (t1, s1) meets a region at the graph steps
+  // strictly between its ends or at its ends (t0 = 0 excepted when the start is inside), or
+  // changes sides of one while it exists.
+  bool blocked(double t0, double s0, double t1, double s1) const {
+    if (!(graph_.dt > 0.0)) return false;
+    const double span = t1 - t0;
+    const auto first = static_cast<long>(std::ceil(t0 / graph_.dt - kTimeEps));
+    const auto last = static_cast<long>(std::floor(t1 / graph_.dt + kTimeEps));
+    for (const StBoundary& b : graph_.boundaries) {
+      int side = 0;
+      const long steps = static_cast<long>(b.t.size());
+      for (long k = std::max(first, 0L); k <= std::min(last, steps - 1); ++k) {
+        const auto idx = static_cast<std::size_t>(k);
+        if (!b.occupied[idx]) {
+          side = 0;
+          continue;
+        }
+        const double t = b.t[idx];
+        const double f = span > 0.0 ? std::clamp((t - t0) / span, 0.0, 1.0) : 1.0;
+        const double s = s0 + f * (s1 - s0);
+        if (s >= b.s_lo[idx] && s <= b.s_hi[idx]) {
+          if (t <= kTimeEps) continue;  // the start is where it is
+          return true;
+        }
+        const int now = s < b.s_lo[idx] ? -1 : 1;
+        if (side != 0 && now != side) return true;
+        side = now;
+      }
+    }
+    return false;
+  }
+
+ private:
+  const StGraph& graph_;
+};
+
+// Whether the ego at (t, s) with speed v, braking at a_min, stays at least kTerminalGap below
+// every region above it, each region's lower edge moving on at its last slope (never
+// backwards: a region coming down towards the ego cannot be escaped by braking anyway).
+constexpr double kTerminalGap = 0.5;  // [m] Eq. 25's hard d_min
+bool can_stop_clear(const StGraph& graph, double t, double s, double v, double a_min) {
+  for (const StBoundary& b : graph.boundaries) {
+    const auto now = b.interval_at(t);
+    if (!now || now->lo <= s) continue;
+    double v_region = 0.0;
+    if (const auto before = b.interval_at(t - graph.dt); before && graph.dt > 0.0) {
+      v_region = std::max(0.0, (now->lo - before->lo) / graph.dt);
+    }
+    const double closing = v - v_region;
+    const double travel = closing > 0.0 ? closing * closing / (2.0 * -a_min) : 0.0;
+    if (s + travel > now->lo - kTerminalGap) return false;
+  }
+  return true;
+}
+
+std::vector<StDecision> decide(const StGraph& graph, const SpeedProfile& profile) {
+  std::vector<StDecision> decisions;
+  decisions.reserve(graph.boundaries.size());
+  for (const StBoundary& b : graph.boundaries) {
+    int above = 0, below = 0;
+    for (std::size_t k = 0; k < b.t.size(); ++k) {
+      if (!b.occupied[k]) continue;
+      const double s = profile.eval(b.t[k]);
+      if (s > b.s_hi[k]) {
+        ++above;
+      } else if (s < b.s_lo[k]) {
+        ++below;
+      }
+    }
+    decisions.push_back(above > 0 && below == 0 ? StDecision::kOvertake : StDecision::kYield);
+  }
+  return decisions;
+}
+
+// v and a of the profile from its s (central differences), the start's own at t = 0.
+void differentiate(SpeedProfile& p, double v0, double a0, double dt) {
+  const std::size_t n = p.s.size();
+  p.v.assign(n, 0.0);
+  p.a.assign(n, 0.0);
+  if (n == 0) return;
+  p.v[0] = v0;
+  p.a[0] = a0;
+  if (n == 1 || !(dt > 0.0)) return;
+  for (std::size_t i = 1; i + 1 < n; ++i) {
+    p.v[i] = (p.s[i + 1] - p.s[i - 1]) / (2.0 * dt);
+    p.a[i] = (p.s[i + 1] - 2.0 * p.s[i] + p.s[i - 1]) / (dt * dt);
+  }
+  p.v[n - 1] = (p.s[n - 1] - p.s[n - 2]) / dt;
+  p.a[n - 1] = n > 2 ? p.a[n - 2] : (p.v[n - 1] - v0) / dt;
+}
+
+}  // namespace
+
+double SpeedLimits::limit_at(double s) const {
+  double cap = v_max;
+  if (!stations.empty() && stations.size() == v_max_at.size()) {
+    double curve = v_max_at.front();
+    if (s >= stations.back()) {
+      curve = v_max_at.back();
+    } else if (s > stations.front()) {
+      const auto it = std::upper_bound(stations.begin(), stations.end(), s);
+      const auto i = static_cast<std::size_t>(std::distance(stations.begin(), it));
+      const double span = stations[i] - stations[i - 1];
+      const double f = span > 0.0 ? (s - stations[i - 1]) / span : 1.0;
+      curve = v_max_at[i - 1] + f * (v_max_at[i] - v_max_at[i - 1]);
+    }
+    cap = std::min(cap, curve);
+  }
+  return std::max(cap, 0.0);
+}
+
+SpeedLimits make_speed_limits(const SpeedQpParams& params, double v_ref,
+                              const std::vector<double>& stations,
+                              const std::vector<double>& kappa) {
+  SpeedLimits limits;
+  limits.v_ref = v_ref;
+  limits.v_max = params.v_max;
+  limits.a_max = params.a_max;
+  limits.a_min = params.a_min;
+  limits.jerk_max = params.jerk_max;
+  if (stations.size() == kappa.size()) {
+    limits.stations = stations;
+    limits.v_max_at.reserve(kappa.size());
+    for (double k : kappa) {
+      const double magnitude = std::abs(k);
+      limits.v_max_at.push_back(magnitude > 0.0 ? std::sqrt(params.lat_acc_max / magnitude)
+                                                : params.v_max);
+    }
+  }
+  return limits;
+}
+
+DpSpeedResult DpSpeedSearch::search(const StSamplingGrid& grid, const StGraph& graph,
+                                    const SpeedStart& start, const SpeedLimits& limits) const {
+  DpSpeedResult result;
+  result.decisions.assign(graph.boundaries.size(), StDecision::kYield);
+  const auto& times = grid.times();
+  const auto& rows = grid.stations();
+  const int num_columns = static_cast<int>(times.size());
+  const int num_rows = static_cast<int>(rows.size());
+  if (num_columns == 0 || num_rows == 0) return result;
+  if (!std::isfinite(start.s) || !std::isfinite(start.v) || !std::isfinite(start.a)) {
+    return result;
+  }
+  const double dt = times.front();
+  if (!(dt > 0.0)) return result;
+  const double dt2 = dt * dt;
+  const double row_step = num_rows > 1 ? rows[1] - rows[0] : 0.0;
+  const double v0 = std::max(start.v, 0.0);
+  const double a0 = start.a;
+
+  // Eq. 25 per node: the sum over the regions at the column's time; +inf for an unusable node.
+  std::vector<double> node_obstacle(static_cast<std::size_t>(num_columns * num_rows), kInf);
+  std::vector<StInterval> regions;
+  for (int c = 0; c < num_columns; ++c) {
+    regions.clear();
+    for (const StBoundary& b : graph.boundaries) {
+      if (const auto iv = b.interval_at(times[static_cast<std::size_t>(c)])) regions.push_back(*iv);
+    }
+    for (int r : grid.kept(c)) {
+      const double s = rows[static_cast<std::size_t>(r)];
+      double sum = 0.0;
+      for (const StInterval& iv : regions) sum += collision_cost(distance_to(iv, s));
+      node_obstacle[static_cast<std::size_t>(c * num_rows + r)] = sum;
+    }
+  }
+
+  const RegionTable table(graph);
+  std::vector<Node> nodes(static_cast<std::size_t>(num_columns * num_rows));
+  const auto node_at = [&](int c, int r) -> Node& {
+    return nodes[static_cast<std::size_t>(c * num_rows + r)];
+  };
+  const double w11 = params_.w11, w12 = params_.w12, w13 = params_.w13, w14 = params_.w14;
+
+  // Relaxes every node of column c reachable from a predecessor at (t_p, s_p) whose chain has
+  // step ds_p and acceleration a_p.
+  const auto expand = [&](int c, int prev_row, double t_p, double s_p, double ds_p, double a_p,
+                          double cost_p) {
+    const double v_p = ds_p / dt;
+    const double ds_lo = std::max(0.0, ds_p + (limits.a_min - kAccelTolerance) * dt2);
+    const double ds_hi =
+        std::min(ds_p + (limits.a_max + kAccelTolerance) * dt2,
+                 (std::max(limits.v_max, v_p + limits.a_min * dt + row_step / dt) +
+                  kSpeedTolerance) * dt);
+    if (ds_hi < ds_lo) return;
+    int r_lo = 0, r_hi = 0;
+    if (row_step > 0.0) {
+      r_lo = static_cast<int>(std::ceil((s_p + ds_lo - rows.front()) / row_step - 1e-9));
+      r_hi = static_cast<int>(std::floor((s_p + ds_hi - rows.front()) / row_step + 1e-9));
+      r_lo = std::max(r_lo, 0);
+      r_hi = std::min(r_hi, num_rows - 1);
+    }
+    const double t_c = times[static_cast<std::size_t>(c)];
+    for (int r = r_lo; r <= r_hi; ++r) {
+      const double obstacle = node_obstacle[static_cast<std::size_t>(c * num_rows + r)];
+      if (!std::isfinite(obstacle)) continue;
+      const double s = rows[static_cast<std::size_t>(r)];
+      const double ds = s - s_p;
+      if (ds < -kStationEps) continue;
+      ++result.transitions_evaluated;
+      const double v = std::max(ds, 0.0) / dt;
+      const double a = (ds - ds_p) / dt2;
+      if (a < limits.a_min - kAccelTolerance || a > limits.a_max + kAccelTolerance) continue;
+      // Above the limit: brake as hard as the rows allow (one row short of a_min at most).
+      const double v_brake = v_p + limits.a_min * dt + row_step / dt;
+      if (v > std::max(limits.limit_at(s), v_brake) + kSpeedTolerance) continue;
+      const double jerk = (a - a_p) / dt;
+      const double dv = v - limits.v_ref;
+      const double cost = cost_p + w11 * dv * dv + w12 * a * a + w13 * jerk * jerk +
+                          (obstacle > 0.0 ? w14 * obstacle : 0.0);
+      Node& node = node_at(c, r);
+      if (!(cost < node.cost)) continue;
+      if (table.blocked(t_p, s_p, t_c, s)) continue;
+      node.cost = cost;
+      node.prev = prev_row;
+      node.ds = ds;
+      node.accel = a;
+    }
+  };
+
+  // The start's earlier point by constant-acceleration extrapolation (see the header).
+  const double ds_start = std::max(0.0, v0 * dt - 0.5 * a0 * dt2);
+  expand(0, -1, 0.0, start.s, ds_start, a0, 0.0);
+  for (int c = 1; c < num_columns; ++c) {
+    for (int r : grid.kept(c - 1)) {
+      const Node& p = node_at(c - 1, r);
+      if (!std::isfinite(p.cost)) continue;
+      expand(c, r, times[static_cast<std::size_t>(c - 1)], rows[static_cast<std::size_t>(r)],
+             p.ds, p.accel, p.cost);
+    }
+  }
+  // The farthest column the search reached.
+  int last = -1;
+  for (int c = num_columns - 1; c >= 0 && last < 0; --c) {
+    for (int r : grid.kept(c)) {
+      if (std::isfinite(node_at(c, r).cost)) {
+        last = c;
+        break;
+      }
+    }
+  }
+  if (last < 0) return result;
+
+  // At the horizon, prefer the cheapest end from which a stop at a_min still keeps clear of
+  // the regions ahead; without such an end, the cheapest.
+  const bool full = last + 1 == num_columns;
+  int best = -1, best_safe = -1;
+  for (int r : grid.kept(last)) {
+    const Node& node = node_at(last, r);
+    if (!std::isfinite(node.cost)) continue;
+    if (best < 0 || node.cost < node_at(last, best).cost) best = r;
+    if (full && (best_safe < 0 || node.cost < node_at(last, best_safe).cost) &&
+        can_stop_clear(graph, times.back(), rows[static_cast<std::size_t>(r)], node.ds / dt,
+                       limits.a_min)) {
+      best_safe = r;
+    }
+  }
+  if (best_safe >= 0) best = best_safe;
+  std::vector<double> chain(static_cast<std::size_t>(last) + 1);
+  int row = best;
+  for (int c = last; c >= 0; --c) {
+    chain[static_cast<std::size_t>(c)] = rows[static_cast<std::size_t>(row)];
+    row = node_at(c, row).prev;
+  }
+
+  SpeedProfile& profile = result.profile;
+  profile.t.push_back(0.0);
+  profile.s.push_back(start.s);
+  for (int c = 0; c <= last; ++c) {
+    profile.t.push_back(times[static_cast<std::size_t>(c)]);
+    profile.s.push_back(chain[static_cast<std::size_t>(c)]);
+  }
+  // Stop extension: brake at a_min in the same finite differences, never backwards, never
+  // beyond the last row.
+  double ds = node_at(last, best).ds;
+  for (int c = last + 1; c < num_columns; ++c) {
+    ds = std::max(0.0, ds + limits.a_min * dt2);
+    profile.t.push_back(times[static_cast<std::size_t>(c)]);
+    profile.s.push_back(std::min(profile.s.back() + ds, std::max(rows.back(), profile.s.back())));
+  }
+  differentiate(profile, v0, a0, dt);
+
+  result.ok = true;
+  result.cost = node_at(last, best).cost;
+  result.columns_reached = last + 1;
+  result.extended_by_stop = last + 1 < num_columns;
+  result.decisions = decide(graph, profile);
+  return result;
+}
+
+}  // namespace apfplan

@@ -1,0 +1,252 @@
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "tests/speed/speed_test_util.h"
+
+namespace apfplan {
+namespace {
+
+using testing::all_finite;
+using testing::car;
+using testing::expect_monotone;
+using testing::expect_on_decided_side;
+using testing::pedestrian;
+using testing::SpeedCase;
+
+// The finite-difference accelerations of the profile after the start, as Eq. 22 measures them.
+std::vector<double> accelerations(const SpeedProfile& p) {
+  std::vector<double> a;
+  for (std::size_t i = 1; i + 1 < p.s.size(); ++i) {
+    const double dt = p.t[i + 1] - p.t[i];
+    a.push_back((p.s[i + 1] - 2.0 * p.s[i] + p.s[i - 1]) / (dt * dt));
+  }
+  return a;
+}
+
+TEST(DpSpeed, EmptyGraphApproachesTheTargetSpeedWithinTheLimits) {
+  for (const double v0 : {0.0, 5.0, 9.72, 14.0}) {
+    SpeedCase c;
+    c.start = {0.0, v0, 0.0};
+    c.run();
+    ASSERT_TRUE(c.dp.ok) << v0;
+    EXPECT_FALSE(c.dp.extended_by_stop);
+    const SpeedProfile& p = c.dp.profile;
+    ASSERT_EQ(p.size(), 17);  // t = 0 and 16 columns of 0.5 s
+    EXPECT_DOUBLE_EQ(p.t.front(), 0.0);
+    EXPECT_DOUBLE_EQ(p.s.front(), 0.0);
+    expect_monotone(p);
+    for (double a : accelerations(p)) {
+      EXPECT_GE(a, c.limits.a_min - 1e-6);
+      EXPECT_LE(a, c.limits.a_max + 1e-6);
+    }
+    // The speed resolution of the grid is ds / dt = 0.5 m/s.
+    const double v_end = (p.s.back() - p.s[p.s.size() - 2]) / 0.5;
+    EXPECT_NEAR(v_end, c.limits.v_ref, 0.5) << "v0 = " << v0;
+    EXPECT_TRUE(all_finite(p));
+  }
+}
+
+TEST(DpSpeed, StopsBehindAStoppedCar) {
+  SpeedCase c;
+  c.obstacles = {car("stopped", 40.0, 0.0, 0.0)};
+  c.run();
+  ASSERT_TRUE(c.dp.ok);
+  ASSERT_EQ(c.graph.boundaries.size(), 1u);
+  EXPECT_EQ(c.dp.decisions[0], StDecision::kYield);
+  expect_monotone(c.dp.profile);
+  // d_min >= 0.5 m everywhere: the region is constant in s and the profile monotone.
+  expect_on_decided_side(c.dp.profile, c.graph, c.dp.decisions, 0.5);
+  const double s_lo = 40.0 - 6.05;
+  EXPECT_LE(c.dp.profile.s.back(), s_lo - 0.5 + 1e-9);
+  EXPECT_GT(c.dp.profile.s.back(), s_lo - 3.0);  // it drives up to the car, not far short
+  // From the end of the horizon a stop at a_min still keeps the 0.5 m.
+  const double v_end = c.dp.profile.v.back();
+  EXPECT_LE(c.dp.profile.s.back() + v_end * v_end / (2.0 * 4.0), s_lo - 0.5 + 1e-9);
+  for (double a : accelerations(c.dp.profile)) EXPECT_GE(a, c.limits.a_min - 1e-6);
+}
+
+TEST(DpSpeed, StopsAndStandsRightBehindAStoppedCar) {
+  // 2 m/s with the region 2.95 m ahead: the ego stands where Eq. 25's cost has gone (d_min
+  // >= 1.5 m, within a row of 0.25 m).
+  SpeedCase c;
+  c.obstacles = {car("stopped", 9.0, 0.0, 0.0)};
+  c.start = {0.0, 2.0, 0.0};
+  c.run();
+  ASSERT_TRUE(c.dp.ok);
+  EXPECT_EQ(c.dp.decisions[0], StDecision::kYield);
+  expect_on_decided_side(c.dp.profile, c.graph, c.dp.decisions, 0.5);
+  const SpeedProfile& p = c.dp.profile;
+  EXPECT_LE(p.s.back(), 2.95 - 1.5 + 1e-9);
+  EXPECT_GE(p.s.back(), 2.95 - 1.5 - 0.25 - 1e-9);
+  EXPECT_DOUBLE_EQ(p.v.back(), 0.0);
+  EXPECT_DOUBLE_EQ(p.s.back(), p.s[p.s.size() - 2]);
+}
+
+TEST(DpSpeed, YieldsToAPedestrianCrossingWhenTheEgoWouldArrive) {
+  // At constant speed the ego reaches the region [46.05, 53.95] at about 4.7 s, while the
+  // pedestrian is on the path from 3.71 s to 6.29 s; passing before it is out of reach.
+  SpeedCase c;
+  c.obstacles = {pedestrian("ped", 50.0, -6.0, 1.2)};
+  c.run();
+  ASSERT_TRUE(c.dp.ok);
+  ASSERT_EQ(c.dp.decisions.size(), 1u);
+  EXPECT_EQ(c.dp.decisions[0], StDecision::kYield);
+  expect_on_decided_side(c.dp.profile, c.graph, c.dp.decisions, 0.0);
+  EXPECT_LT(c.dp.profile.eval(6.2), 46.05);  // the last graph step of the band
+  const double v_min = *std::min_element(c.dp.profile.v.begin(), c.dp.profile.v.end());
+  EXPECT_LT(v_min, 9.72 - 1.0);  // it slows down
+  EXPECT_GT(c.dp.profile.s.back(), 53.95);  // and passes afterwards
+}
+
+TEST(DpSpeed, APedestrianThatCrossedBeforeTheEgoArrivesHasNoEffect) {
+  SpeedCase free_road;
+  free_road.run();
+  // On the path from t = 0 to 2.3 s, while the ego is still more than 20 m short of it.
+  SpeedCase early;
+  early.obstacles = {pedestrian("early", 50.0, -1.2, 1.2)};
+  early.run();
+  ASSERT_EQ(early.graph.boundaries.size(), 1u);
+  ASSERT_TRUE(early.dp.ok);
+  EXPECT_EQ(early.dp.profile.s, free_road.dp.profile.s);
+  EXPECT_DOUBLE_EQ(early.dp.cost, free_road.dp.cost);
+  // Long gone: no region at all.
+  SpeedCase gone;
+  gone.obstacles = {pedestrian("gone", 50.0, 7.2, 1.2)};
+  gone.run();
+  EXPECT_TRUE(gone.graph.boundaries.empty());
+  EXPECT_EQ(gone.dp.profile.s, free_road.dp.profile.s);
+}
+
+TEST(DpSpeed, FollowsASlowLeadCarBelowItsRegion) {
+  SpeedCase c;
+  c.obstacles = {car("slow", 25.0, 0.0, 5.0)};
+  c.run();
+  ASSERT_TRUE(c.dp.ok);
+  EXPECT_EQ(c.dp.decisions[0], StDecision::kYield);
+  expect_on_decided_side(c.dp.profile, c.graph, c.dp.decisions, 0.0);
+  // It slows towards the lead car's 5 m/s and ends where braking at a_min keeps 0.5 m.
+  const SpeedProfile& p = c.dp.profile;
+  EXPECT_LT(p.v.back(), 9.72 - 2.0);
+  const double closing = p.v.back() - 5.0;
+  const double s_lo_end = 25.0 + 5.0 * 8.0 - 6.05;
+  EXPECT_LE(p.s.back() + std::max(closing, 0.0) * closing / 8.0, s_lo_end - 0.5 + 1e-9);
+}
+
+TEST(DpSpeed, AFastCarFromBehindIsOutrun) {
+  // Catching up at 15 m/s from 25 m behind: keeping 9.72 m/s would be hit at about 3.6 s;
+  // accelerating at 2 m/s^2 keeps the ego ahead.
+  SpeedCase c;
+  c.obstacles = {car("fast_behind", -25.0, 0.0, 15.0)};
+  c.path = testing::straight_path(0.0, 150.0);  // room to run
+  c.start = {0.0, 9.72, 0.0};
+  c.run();
+  ASSERT_TRUE(c.dp.ok);
+  ASSERT_EQ(c.graph.boundaries.size(), 1u);
+  EXPECT_EQ(c.dp.decisions[0], StDecision::kOvertake);
+  expect_on_decided_side(c.dp.profile, c.graph, c.dp.decisions, 0.0);
+}
+
+TEST(DpSpeed, EdgesDoNotJumpThroughAShortRegion) {
+  // A cyclist crossing fast is on the path for 0.54 s: shorter than a DP column.
+  PredictedObstacle cyclist = pedestrian("cyclist", 40.0, -33.6, 8.0);  // on the path at 4.2 s
+  cyclist.length = 1.8;
+  SpeedCase c;
+  c.obstacles = {cyclist};
+  c.run();
+  ASSERT_TRUE(c.dp.ok);
+  ASSERT_EQ(c.graph.boundaries.size(), 1u);
+  expect_on_decided_side(c.dp.profile, c.graph, c.dp.decisions, 0.0);
+}
+
+TEST(DpSpeed, AdaptiveSamplingStillFindsAProfile) {
+  SpeedCase c;
+  c.obstacles = {car("slow", 30.0, 0.0, 5.0), pedestrian("ped", 60.0, -6.0, 1.2),
+                 car("other_lane", 50.0, 3.5, 12.0)};
+  c.mode = SamplingMode::kAdaptive;
+  c.run();
+  ASSERT_TRUE(c.dp.ok);
+  EXPECT_LT(c.grid.kept_count(), c.grid.total_count());
+  expect_on_decided_side(c.dp.profile, c.graph, c.dp.decisions, 0.0);
+  expect_monotone(c.dp.profile);
+}
+
+TEST(DpSpeed, AStopOutOfReachEndsInAStopExtension) {
+  // 9.72 m/s and the region 8.95 m ahead: the first columns are reachable, a stop is not.
+  SpeedCase c;
+  c.obstacles = {car("close", 15.0, 0.0, 0.0)};
+  c.run();
+  ASSERT_TRUE(c.dp.ok);
+  EXPECT_TRUE(c.dp.extended_by_stop);
+  EXPECT_EQ(c.dp.profile.size(), 17);
+  expect_monotone(c.dp.profile);
+  EXPECT_DOUBLE_EQ(c.dp.profile.v.back(), 0.0);
+}
+
+TEST(DpSpeed, ARegionSweepingOverTheStoppedEgoEndsInAStopExtension) {
+  // Stopped in front of a parked car with an oncoming car in the lane: no way out.
+  SpeedCase c;
+  c.obstacles = {car("parked", 20.0, 0.0, 0.0), car("oncoming", 60.0, 0.0, -10.0)};
+  c.start = {0.0, 0.0, 0.0};
+  c.run();
+  ASSERT_TRUE(c.dp.ok);
+  EXPECT_TRUE(c.dp.extended_by_stop);
+  EXPECT_LT(c.dp.columns_reached, 16);
+  EXPECT_EQ(c.dp.profile.size(), 17);
+  expect_monotone(c.dp.profile);
+  EXPECT_TRUE(all_finite(c.dp.profile));
+}
+
+TEST(DpSpeed, NoReachableFirstColumnIsAFailure) {
+  // 9.72 m/s and a stopped car whose region starts 1.95 m ahead: the first column (at least
+  // 3.86 m on at a_min) is out of reach.
+  SpeedCase c;
+  c.obstacles = {car("too_close", 8.0, 0.0, 0.0)};
+  c.run();
+  EXPECT_FALSE(c.dp.ok);
+  EXPECT_TRUE(c.dp.profile.empty());
+  EXPECT_EQ(c.dp.decisions.size(), 1u);
+}
+
+TEST(DpSpeed, StartAboveTheCurvatureLimitBrakes) {
+  SpeedCase c;
+  c.limits = make_speed_limits(default_params().speed_qp, 9.72, {0.0, 100.0}, {0.1, 0.1});
+  const double v_limit = std::sqrt(2.5 / 0.1);  // 5 m/s
+  EXPECT_NEAR(c.limits.limit_at(50.0), v_limit, 1e-12);
+  c.start = {0.0, 9.72, 0.0};
+  c.run();
+  ASSERT_TRUE(c.dp.ok);
+  const SpeedProfile& p = c.dp.profile;
+  EXPECT_LE((p.s.back() - p.s[p.s.size() - 2]) / 0.5, v_limit + 1e-6);
+}
+
+TEST(DpSpeed, DegenerateInputsGiveNoNaN) {
+  LateralPath point;
+  point.s = {10.0};
+  point.l = {0.0};
+  point.dl = {0.0};
+  point.ddl = {0.0};
+  for (const double v0 : {0.0, 9.72}) {
+    for (const bool with_obstacle : {false, true}) {
+      SpeedCase c;
+      c.path = point;
+      c.start = {10.0, v0, 0.0};
+      if (with_obstacle) c.obstacles = {car("on_it", 10.0, 0.0, 0.0)};
+      c.run();
+      EXPECT_EQ(c.grid.stations().size(), 1u);
+      if (v0 == 0.0 && !with_obstacle) {
+        ASSERT_TRUE(c.dp.ok);
+        for (double s : c.dp.profile.s) EXPECT_DOUBLE_EQ(s, 10.0);
+      }
+      EXPECT_TRUE(all_finite(c.dp.profile));
+    }
+  }
+  SpeedCase empty_path;
+  empty_path.path = LateralPath{};
+  empty_path.run();
+  EXPECT_TRUE(all_finite(empty_path.dp.profile));
+}
+
+}  // namespace
+}  // namespace apfplan
