@@ -220,10 +220,9 @@ DpSpeedResult DpSpeedSearch::search(const StSamplingGrid& grid, const StGraph& g
                           double cost_p) {
     const double v_p = ds_p / dt;
     const double ds_lo = std::max(0.0, ds_p + (limits.a_min - kAccelTolerance) * dt2);
-    const double ds_hi =
-        std::min(ds_p + (limits.a_max + kAccelTolerance) * dt2,
-                 (std::max(limits.v_max, v_p + limits.a_min * dt + row_step / dt) +
-                  kSpeedTolerance) * dt);
+    const double ds_hi = std::min(
+        ds_p + (limits.a_max + kAccelTolerance) * dt2,
+        (std::max(limits.v_max, v_p + limits.a_min * dt + row_step / dt) + kSpeedTolerance) * dt);
     if (ds_hi < ds_lo) return;
     int r_lo = 0, r_hi = 0;
     if (row_step > 0.0) {
@@ -267,8 +266,8 @@ DpSpeedResult DpSpeedSearch::search(const StSamplingGrid& grid, const StGraph& g
     for (int r : grid.kept(c - 1)) {
       const Node& p = node_at(c - 1, r);
       if (!std::isfinite(p.cost)) continue;
-      expand(c, r, times[static_cast<std::size_t>(c - 1)], rows[static_cast<std::size_t>(r)],
-             p.ds, p.accel, p.cost);
+      expand(c, r, times[static_cast<std::size_t>(c - 1)], rows[static_cast<std::size_t>(r)], p.ds,
+             p.accel, p.cost);
     }
   }
   // The farthest column the search reached.

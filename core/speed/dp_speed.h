@@ -19,23 +19,23 @@ struct SpeedStart {
 };
 
 struct DpSpeedResult {
-  bool ok = false;                     ///< false: no node of the first column is reachable
-  SpeedProfile profile;                ///< at t = 0 and the grid's times
-  std::vector<StDecision> decisions;   ///< per StGraph boundary
-  double cost = 0.0;                   ///< J of the chosen chain (without any stop extension)
-  int transitions_evaluated = 0;       ///< node pairs whose kinematics were tested
-  int columns_reached = 0;             ///< grid columns the chain reaches by search
+  bool ok = false;                    ///< false: no node of the first column is reachable
+  SpeedProfile profile;               ///< at t = 0 and the grid's times
+  std::vector<StDecision> decisions;  ///< per StGraph boundary
+  double cost = 0.0;                  ///< J of the chosen chain (without any stop extension)
+  int transitions_evaluated = 0;      ///< node pairs whose kinematics were tested
+  int columns_reached = 0;            ///< grid columns the chain reaches by search
   /// The search did not reach the last column: the cheapest chain to the farthest column
   /// reached was extended by braking at a_min (finite differences) to v = 0, ignoring regions.
   bool extended_by_stop = false;
 };
 
 struct SpeedLimits {
-  double v_ref = 9.72;      ///< V_ref of Eq. 22 (the ego's target speed) [m/s]
-  double v_max = 16.7;      ///< [m/s]
-  double a_max = 2.0;       ///< [m/s^2]
-  double a_min = -4.0;      ///< [m/s^2]
-  double jerk_max = 4.0;    ///< [m/s^3]
+  double v_ref = 9.72;    ///< V_ref of Eq. 22 (the ego's target speed) [m/s]
+  double v_max = 16.7;    ///< [m/s]
+  double a_max = 2.0;     ///< [m/s^2]
+  double a_min = -4.0;    ///< [m/s^2]
+  double jerk_max = 4.0;  ///< [m/s^3]
   /// v_max_at[k]: speed limit from the path curvature sqrt(a_lat / |kappa|) at station
   /// stations[k] (increasing); empty = no curvature limit.
   std::vector<double> stations, v_max_at;

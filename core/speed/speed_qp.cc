@@ -126,8 +126,7 @@ PiecewiseJerkSpec SpeedQp::make_spec(const DpSpeedResult& dp, const StGraph& gra
   // region, the DP's stop extension) is moved to that s.
   for (std::size_t b = 0; b < graph.boundaries.size(); ++b) {
     const StBoundary& boundary = graph.boundaries[b];
-    const StDecision decision =
-        b < dp.decisions.size() ? dp.decisions[b] : StDecision::kYield;
+    const StDecision decision = b < dp.decisions.size() ? dp.decisions[b] : StDecision::kYield;
     for (std::size_t i = 0; i < count; ++i) {
       const auto iv = boundary.interval_at(dt * static_cast<double>(i));
       if (!iv) continue;

@@ -36,16 +36,16 @@ struct StBoundary {
 };
 
 struct StGraphSpec {
-  double horizon = 8.0;   ///< [s]
-  double dt = 0.1;        ///< [s]
-  double buffer = 0.3;    ///< [m]
+  double horizon = 8.0;                      ///< [s]
+  double dt = 0.1;                           ///< [s]
+  double buffer = 0.3;                       ///< [m]
   double ego_length = 4.8, ego_width = 1.9;  ///< [m]
 };
 
 struct StGraph {
   std::vector<StBoundary> boundaries;  ///< only obstacles that touch the path in the horizon
-  double s_start = 0.0;  ///< the path's first station
-  double s_end = 0.0;    ///< the path's last station
+  double s_start = 0.0;                ///< the path's first station
+  double s_end = 0.0;                  ///< the path's last station
   double horizon = 0.0, dt = 0.0;
 };
 
@@ -82,7 +82,8 @@ class StSamplingGrid {
   const std::vector<double>& times() const { return times_; }
   const std::vector<double>& stations() const { return stations_; }
   const StSample& at(int column, int row) const {
-    return samples_[static_cast<std::size_t>(column) * stations_.size() + static_cast<std::size_t>(row)];
+    return samples_[static_cast<std::size_t>(column) * stations_.size() +
+                    static_cast<std::size_t>(row)];
   }
   const std::vector<StSample>& samples() const { return samples_; }
   const std::vector<int>& kept(int column) const { return kept_[static_cast<std::size_t>(column)]; }

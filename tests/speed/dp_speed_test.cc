@@ -96,7 +96,7 @@ TEST(DpSpeed, YieldsToAPedestrianCrossingWhenTheEgoWouldArrive) {
   expect_on_decided_side(c.dp.profile, c.graph, c.dp.decisions, 0.0);
   EXPECT_LT(c.dp.profile.eval(6.2), 46.05);  // the last graph step of the band
   const double v_min = *std::min_element(c.dp.profile.v.begin(), c.dp.profile.v.end());
-  EXPECT_LT(v_min, 9.72 - 1.0);  // it slows down
+  EXPECT_LT(v_min, 9.72 - 1.0);             // it slows down
   EXPECT_GT(c.dp.profile.s.back(), 53.95);  // and passes afterwards
 }
 

@@ -20,8 +20,8 @@ constexpr double kTol = 1e-6;
 
 TEST(StGraph, LeadCarIsAParallelogramWithTheCarsSlope) {
   const double v_o = 5.0;
-  const StGraph graph = build_st_graph({car("lead", 30.0, 0.0, v_o)}, straight_path(),
-                                       default_graph_spec());
+  const StGraph graph =
+      build_st_graph({car("lead", 30.0, 0.0, v_o)}, straight_path(), default_graph_spec());
   ASSERT_EQ(graph.boundaries.size(), 1u);
   const StBoundary& b = graph.boundaries[0];
   EXPECT_EQ(b.id, "lead");
@@ -44,8 +44,8 @@ TEST(StGraph, LeadCarIsAParallelogramWithTheCarsSlope) {
 }
 
 TEST(StGraph, IntervalAtInterpolatesBetweenSteps) {
-  const StGraph graph = build_st_graph({car("lead", 30.0, 0.0, 5.0)}, straight_path(),
-                                       default_graph_spec());
+  const StGraph graph =
+      build_st_graph({car("lead", 30.0, 0.0, 5.0)}, straight_path(), default_graph_spec());
   const auto iv = graph.boundaries[0].interval_at(2.25);
   ASSERT_TRUE(iv.has_value());
   EXPECT_NEAR(iv->lo, 23.95 + 5.0 * 2.25, kTol);
@@ -56,8 +56,8 @@ TEST(StGraph, IntervalAtInterpolatesBetweenSteps) {
 
 TEST(StGraph, CrossingPedestrianGivesABandInTimeConstantInS) {
   // At l = -6 at t = 0 walking at 1.2 m/s: on the path centre at t = 5 s.
-  const StGraph graph = build_st_graph({pedestrian("ped", 50.0, -6.0, 1.2)}, straight_path(),
-                                       default_graph_spec());
+  const StGraph graph =
+      build_st_graph({pedestrian("ped", 50.0, -6.0, 1.2)}, straight_path(), default_graph_spec());
   ASSERT_EQ(graph.boundaries.size(), 1u);
   const StBoundary& b = graph.boundaries[0];
   // Occupied while |l(t)| <= 0.6/2 + 1.25: a band of (0.6 + 1.9 + 2 0.3) / 1.2 s around t = 5.
@@ -76,8 +76,8 @@ TEST(StGraph, CrossingPedestrianGivesABandInTimeConstantInS) {
 }
 
 TEST(StGraph, OncomingCarRegionMovesDownInS) {
-  const StGraph graph = build_st_graph({car("oncoming", 80.0, 0.0, -8.0)}, straight_path(),
-                                       default_graph_spec());
+  const StGraph graph =
+      build_st_graph({car("oncoming", 80.0, 0.0, -8.0)}, straight_path(), default_graph_spec());
   ASSERT_EQ(graph.boundaries.size(), 1u);
   const StBoundary& b = graph.boundaries[0];
   for (std::size_t k = 0; k < b.t.size(); ++k) {
@@ -93,10 +93,10 @@ TEST(StGraph, OncomingCarRegionMovesDownInS) {
 
 TEST(StGraph, ObstaclesBesideOrBehindThePathGiveNoBoundary) {
   const std::vector<PredictedObstacle> obstacles = {
-      car("other_lane", 40.0, 3.5, 5.0),           // grown half width 2.2 < 3.5
+      car("other_lane", 40.0, 3.5, 5.0),  // grown half width 2.2 < 3.5
       car("oncoming_other_lane", 90.0, 3.5, -10.0),
-      car("parked_far_behind", -30.0, 0.0, 0.0),   // grown front at -26.35 < 0
-      car("gone_ahead", 150.0, 0.0, 10.0),         // beyond the path end for good
+      car("parked_far_behind", -30.0, 0.0, 0.0),  // grown front at -26.35 < 0
+      car("gone_ahead", 150.0, 0.0, 10.0),        // beyond the path end for good
       pedestrian("crossed_long_ago", 50.0, 7.2, 1.2),
   };
   const StGraph graph = build_st_graph(obstacles, straight_path(), default_graph_spec());
@@ -105,8 +105,8 @@ TEST(StGraph, ObstaclesBesideOrBehindThePathGiveNoBoundary) {
 
 TEST(StGraph, OnlyThePathsExtentCounts) {
   // Oncoming from beyond the path end: the grown front reaches s = 100 at t = (116.35 - 100)/10.
-  const StGraph graph = build_st_graph({car("late", 120.0, 0.0, -10.0)}, straight_path(),
-                                       default_graph_spec());
+  const StGraph graph =
+      build_st_graph({car("late", 120.0, 0.0, -10.0)}, straight_path(), default_graph_spec());
   ASSERT_EQ(graph.boundaries.size(), 1u);
   const StBoundary& b = graph.boundaries[0];
   const double t_enter = (120.0 - 3.65 - 100.0) / 10.0;  // 1.635 s
@@ -123,8 +123,8 @@ TEST(StGraph, PathLeavingTheLaneClipsTheRegion) {
   // The path leaves l = 0 at s = 20 and reaches l = 3.5 at s = 40; a parked car at s = 35 in
   // the ego lane is hit while l(s') <= 0.95 + 1.25 + 0.95, i.e. up to s' = 20 + 20 (2.2/3.5).
   const LateralPath path = testing::ramp_path(20.0, 40.0, 3.5);
-  const StGraph graph = build_st_graph({car("parked", 35.0, 0.0, 0.0), car("beyond", 50.0, 0.0, 0.0)},
-                                       path, default_graph_spec());
+  const StGraph graph = build_st_graph(
+      {car("parked", 35.0, 0.0, 0.0), car("beyond", 50.0, 0.0, 0.0)}, path, default_graph_spec());
   ASSERT_EQ(graph.boundaries.size(), 1u);  // at s = 50 the path is at l = 3.5: no contact
   const StBoundary& b = graph.boundaries[0];
   EXPECT_EQ(b.id, "parked");
@@ -146,8 +146,8 @@ TEST(StGraph, PedestrianNarrowerThanThePathStationsIsNotMissed) {
 }
 
 TEST(StGraph, DegenerateInputsGiveFiniteEmptyResults) {
-  const StGraph none = build_st_graph({car("a", 10.0, 0.0, 0.0)}, LateralPath{},
-                                      default_graph_spec());
+  const StGraph none =
+      build_st_graph({car("a", 10.0, 0.0, 0.0)}, LateralPath{}, default_graph_spec());
   EXPECT_TRUE(none.boundaries.empty());
   LateralPath point;
   point.s = {10.0};
