@@ -14,6 +14,7 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <set>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -51,7 +52,7 @@ std::string slurp(const fs::path& path) {
   return out.str();
 }
 
-struct Run {
+struct RunResult {
   bool exited = false;  // normally, not by a signal
   int exit_code = -1;
   int signal = 0;
@@ -59,7 +60,7 @@ struct Run {
 };
 
 // posix_spawn with stdout and stderr sent to files, so that nothing is lost or interleaved.
-Run run_apfplan(const std::vector<std::string>& args) {
+RunResult run_apfplan(const std::vector<std::string>& args) {
   const TempDir dir;
   const fs::path out_path = dir.path() / "stdout", err_path = dir.path() / "stderr";
   posix_spawn_file_actions_t actions;
@@ -75,7 +76,7 @@ Run run_apfplan(const std::vector<std::string>& args) {
   for (auto& a : argv_storage) argv.push_back(a.data());
   argv.push_back(nullptr);
   pid_t pid = 0;
-  Run run;
+  RunResult run;
   const int rc = posix_spawn(&pid, kBinary.c_str(), &actions, nullptr, argv.data(), environ);
   posix_spawn_file_actions_destroy(&actions);
   if (rc != 0) {
@@ -126,20 +127,25 @@ std::vector<Expectation> read_manifest() {
 }
 
 // The contract of `apfplan validate BAD_FILE`: exit 2, no crash, nothing on stdout, exactly
-// one printable line on stderr that starts with the path and carries a JSON pointer.
-void expect_rejected(const fs::path& path, const std::string& pointer,
-                     const std::string& substring) {
-  const Run run = run_apfplan({"validate", path.string()});
+// one printable line on stderr that starts with the path and carries a JSON pointer. Returns
+// that line ("" when the contract is broken).
+std::string expect_one_line_rejection(const fs::path& path) {
+  const RunResult run = run_apfplan({"validate", path.string()});
   EXPECT_TRUE(run.exited) << path << " killed by signal " << run.signal;
   EXPECT_EQ(run.exit_code, 2) << path;
   EXPECT_EQ(run.out, "") << path;
-  ASSERT_FALSE(run.err.empty()) << path;
-  EXPECT_EQ(run.err.back(), '\n') << path;
   const auto lines = lines_of(run.err);
-  ASSERT_EQ(lines.size(), 1u) << path << "\n" << run.err;
+  EXPECT_EQ(lines.size(), 1u) << path << "\n" << run.err;
+  if (lines.size() != 1 || run.err.back() != '\n') return "";
   const std::string& line = lines.front();
   EXPECT_TRUE(printable(line)) << line;
   EXPECT_EQ(line.rfind(path.string() + ": /", 0), 0u) << line;
+  return line;
+}
+
+void expect_rejected(const fs::path& path, const std::string& pointer,
+                     const std::string& substring) {
+  const std::string line = expect_one_line_rejection(path);
   const std::string head = path.string() + ": " + pointer + ": ";
   EXPECT_EQ(line.rfind(head, 0), 0u) << "expected " << head << "\n  got " << line;
   EXPECT_NE(line.find(substring, head.size()), std::string::npos)
@@ -152,15 +158,15 @@ TEST(CliValidate, EveryBadInputIsRejectedWithItsOneLineError) {
   for (const auto& e : manifest) expect_rejected(kCorpus / e.file, e.pointer, e.substring);
 }
 
-TEST(CliValidate, EveryFileOfTheCorpusIsRejected) {
-  // Also the files someone adds without a manifest line (the scenario tests flag those).
+TEST(CliValidate, FilesOfTheCorpusWithoutAManifestLineAreRejectedToo) {
+  // A file added without its line in expected.txt (the scenario tests flag those) still has
+  // to give the contract's one line.
+  std::set<std::string> listed;
+  for (const auto& e : read_manifest()) listed.insert(e.file);
   for (const auto& entry : fs::directory_iterator(kCorpus)) {
     const std::string name = entry.path().filename().string();
     if (name == "README.md" || name == "expected.txt" || name == "generate.py") continue;
-    const Run run = run_apfplan({"validate", entry.path().string()});
-    EXPECT_TRUE(run.exited) << name;
-    EXPECT_EQ(run.exit_code, 2) << name;
-    EXPECT_EQ(lines_of(run.err).size(), 1u) << name;
+    if (listed.count(name) == 0) expect_one_line_rejection(entry.path());
   }
 }
 
@@ -185,7 +191,7 @@ TEST(CliValidate, ManyFilesGiveOneLinePerBadFile) {
   std::vector<std::string> args = {"validate",
                                    (kSourceDir / "scenarios" / "s_curve.json").string()};
   for (const auto& e : manifest) args.push_back((kCorpus / e.file).string());
-  const Run run = run_apfplan(args);
+  const RunResult run = run_apfplan(args);
   EXPECT_TRUE(run.exited);
   EXPECT_EQ(run.exit_code, 2);
   EXPECT_EQ(run.out, "ok s_curve\n");
@@ -210,7 +216,7 @@ TEST(CliValidate, EveryShippedScenarioIsValid) {
     const auto doc = nlohmann::json::parse(slurp(file));
     expected_out += "ok " + doc.at("name").get<std::string>() + "\n";
   }
-  const Run run = run_apfplan(args);
+  const RunResult run = run_apfplan(args);
   EXPECT_TRUE(run.exited);
   EXPECT_EQ(run.exit_code, 0) << run.err;
   EXPECT_EQ(run.err, "");
@@ -218,7 +224,7 @@ TEST(CliValidate, EveryShippedScenarioIsValid) {
 }
 
 TEST(CliValidate, NoFileIsAUsageError) {
-  const Run run = run_apfplan({"validate"});
+  const RunResult run = run_apfplan({"validate"});
   EXPECT_TRUE(run.exited);
   EXPECT_EQ(run.exit_code, 2);
   EXPECT_EQ(lines_of(run.err).size(), 1u);
@@ -227,7 +233,7 @@ TEST(CliValidate, NoFileIsAUsageError) {
 TEST(CliTopLevel, HelpAndVersionExitZero) {
   for (const auto& args :
        std::vector<std::vector<std::string>>{{"--help"}, {"validate", "--help"}, {"--version"}}) {
-    const Run run = run_apfplan(args);
+    const RunResult run = run_apfplan(args);
     EXPECT_TRUE(run.exited) << args.front();
     EXPECT_EQ(run.exit_code, 0) << args.front();
     EXPECT_FALSE(run.out.empty()) << args.front();
@@ -239,7 +245,7 @@ TEST(CliTopLevel, HelpAndVersionExitZero) {
 }
 
 TEST(CliTopLevel, UnknownCommandExitsTwo) {
-  const Run run = run_apfplan({"frobnicate"});
+  const RunResult run = run_apfplan({"frobnicate"});
   EXPECT_TRUE(run.exited);
   EXPECT_EQ(run.exit_code, 2);
   EXPECT_EQ(run.out, "");

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <nlohmann/json.hpp>
 #include <numbers>
+#include <random>
 #include <string>
 
 #include "core/common/file_io.h"
@@ -435,6 +436,38 @@ TEST(ScenarioLoader, MessagesAreOnePrintableLineOfBoundedLength) {
     }
   }
   EXPECT_GT(rejected, 100);
+}
+
+TEST(ScenarioLoader, RandomByteEditsNeverEscapeAsExceptionsOrMultiLineErrors) {
+  const std::string original = kFullDocument;
+  std::mt19937 rng(12345);
+  std::uniform_int_distribution<std::size_t> position(0, original.size() - 1);
+  std::uniform_int_distribution<int> byte(0, 255), edits(1, 3), op(0, 2);
+  int rejected = 0;
+  for (int trial = 0; trial < 3000; ++trial) {
+    std::string text = original;
+    for (int e = edits(rng); e > 0; --e) {
+      const std::size_t at = position(rng) % text.size();
+      switch (op(rng)) {
+        case 0:
+          text[at] = static_cast<char>(byte(rng));
+          break;
+        case 1:
+          text.erase(at, 1);
+          break;
+        default:
+          text.insert(at, 1, "{}[],:\"0-e."[static_cast<std::size_t>(byte(rng)) % 12]);
+      }
+    }
+    const auto result = parse_scenario(text, "t.json");
+    if (result) continue;
+    ++rejected;
+    const std::string& m = result.error().message;
+    EXPECT_TRUE(is_one_printable_line(m)) << m;
+    EXPECT_EQ(m.rfind("t.json: /", 0), 0u) << m;
+    EXPECT_EQ(m.find("internal error"), std::string::npos) << m;
+  }
+  EXPECT_GT(rejected, 1000);
 }
 
 TEST(ScenarioLoader, NonJsonInputGivesACleanError) {
