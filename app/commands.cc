@@ -5,6 +5,10 @@ namespace apfplan::cli {
 const std::vector<Command>& commands() {
   static const std::vector<Command> table = {
       {"validate", "check scenario files against apfplan.scenario/1", kValidateHelp, run_validate},
+      {"run", "simulate scenarios x variants closed-loop; CSV, summaries, tables, manifest",
+       kRunHelp, run_run},
+      {"plan", "run one planning cycle and write its layers (path, corridor, samples, ...)",
+       kPlanHelp, run_plan},
       {"params", "list every parameter: name, unit, default, range, doc", kParamsHelp, run_params},
   };
   return table;

@@ -20,8 +20,12 @@ const std::vector<Command>& commands();
 
 int run_validate(const std::vector<std::string>& args);
 int run_params(const std::vector<std::string>& args);
+int run_plan(const std::vector<std::string>& args);
+int run_run(const std::vector<std::string>& args);
 
 extern const char* const kValidateHelp;
 extern const char* const kParamsHelp;
+extern const char* const kPlanHelp;
+extern const char* const kRunHelp;
 
 }  // namespace apfplan::cli

@@ -57,9 +57,49 @@ Corridor build_corridor(const PotentialField& field, const DpPath& dp, const Cor
   cor.s = spec.stations;
   cor.l_min.resize(n);
   cor.l_max.resize(n);
+  // The lanes each station's DP footprint touches, then widened to what is touched within one
+  // ego length along s, so a lane change is not squeezed at its ends.
+  const std::vector<double>& edges = spec.lane_edges;
+  std::vector<double> lane_lo(n, field.l_lb()), lane_hi(n, field.l_ub());
+  if (edges.size() >= 2) {
+    for (std::size_t i = 0; i < n; ++i) {
+      const double l = dp.eval(spec.stations[i]);
+      const double a = l - ego[i].half_l, b = l + ego[i].half_l;
+      // The ego lane (the one holding the reference line, l = 0) always belongs to the
+      // corridor: a borrowed lane is added to it, as Apollo's lane-borrow bounds do.
+      lane_lo[i] = edges.back();
+      lane_hi[i] = edges.front();
+      for (std::size_t k = 0; k + 1 < edges.size(); ++k) {
+        if (edges[k] <= 0.0 && edges[k + 1] >= 0.0) {
+          lane_lo[i] = edges[k];
+          lane_hi[i] = edges[k + 1];
+        }
+      }
+      for (std::size_t k = 0; k + 1 < edges.size(); ++k) {
+        if (b > edges[k] && a < edges[k + 1]) {
+          lane_lo[i] = std::min(lane_lo[i], edges[k]);
+          lane_hi[i] = std::max(lane_hi[i], edges[k + 1]);
+        }
+      }
+      if (lane_lo[i] > lane_hi[i]) {  // the footprint is off the road: the whole band
+        lane_lo[i] = edges.front();
+        lane_hi[i] = edges.back();
+      }
+    }
+  }
   for (std::size_t i = 0; i < n; ++i) {
-    cor.l_min[i] = field.l_lb() + ego[i].half_l;
-    cor.l_max[i] = field.l_ub() - ego[i].half_l;
+    double band_lo = lane_lo[i], band_hi = lane_hi[i];
+    const auto first = std::lower_bound(spec.stations.begin(), spec.stations.end(),
+                                        spec.stations[i] - spec.ego_length);
+    const auto last = std::upper_bound(spec.stations.begin(), spec.stations.end(),
+                                       spec.stations[i] + spec.ego_length);
+    for (auto j = static_cast<std::size_t>(first - spec.stations.begin());
+         j < static_cast<std::size_t>(last - spec.stations.begin()); ++j) {
+      band_lo = std::min(band_lo, lane_lo[j]);
+      band_hi = std::max(band_hi, lane_hi[j]);
+    }
+    cor.l_min[i] = std::max(band_lo, field.l_lb()) + ego[i].half_l;
+    cor.l_max[i] = std::min(band_hi, field.l_ub()) - ego[i].half_l;
   }
   // Static obstacles cut first; a moving one cuts only where room is left after the cut, since
   // where it fills the road the speed planner yields to it instead (it will have moved on).

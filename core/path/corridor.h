@@ -27,6 +27,9 @@ struct CorridorSpec {
   double ego_length = 4.8;       ///< [m]
   double ego_width = 1.9;        ///< [m]
   double buffer = 0.2;           ///< [m] beyond the ego footprint
+  /// Lane boundaries from the right road edge to the left one, increasing (at least the two
+  /// edges). The corridor spans the lanes the DP path's footprint occupies.
+  std::vector<double> lane_edges;
   TimeMapping time;
 };
 
@@ -34,7 +37,12 @@ struct CorridorSpec {
 /// its length and width at the DP path's heading atan(l'): it reaches
 ///   half_s = L/2 cos + W/2 |sin| along the road and half_l = L/2 |sin| + W/2 cos across,
 /// so a steep path narrows the corridor and an obstacle counts wherever it overlaps that
-/// longer footprint, not just the centre point. The road band shrinks by half_l; each
+/// longer footprint, not just the centre point. The lateral room at a station is the lanes the
+/// ego lane plus the lanes the DP path's footprint occupies within one ego length of it
+/// (reading: the DP path "opens" the corridor: it is the ego lane where the DP path keeps to
+/// it, the ego lane and the borrowed one where it borrows, as Apollo's lane-borrow path bounds
+/// are; the whole road would put the corridor midline on the lane line of a free two-lane
+/// road), shrunk by half_l; each
 /// obstacle that overlaps along s (moving ones at the time the ego gets there) cuts the band
 /// at its lateral extent grown by half_l + buffer, on the side the DP path passes it (one
 /// decision per obstacle, from the DP path where they overlap most, so the corridor never

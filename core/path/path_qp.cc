@@ -58,6 +58,7 @@ PathQpResult PathQp::solve(QpSolver& solver, const Corridor& corridor, const Gui
   result.status = sol.status;
   result.iterations = sol.iterations;
   if (sol.status != QpStatus::kOptimal) return result;
+  result.warm_start = QpWarmStart{sol.x, sol.y_eq, sol.y_in, sol.z_box};
   const PiecewiseJerkSolution pj = unpack_piecewise_jerk(spec, sol.x);
   result.path.s = corridor.s;
   result.path.l = pj.x;

@@ -22,6 +22,7 @@ struct PathQpResult {
   QpStatus status = QpStatus::kNumericalError;
   LateralPath path;
   int iterations = 0;
+  QpWarmStart warm_start;  ///< the solution, to start the next cycle's solve from
 };
 
 /// The path QP of Eq. 21 on the piecewise-jerk builder: smoothness w6 l'^2 + w7 l''^2 +

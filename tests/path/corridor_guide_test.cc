@@ -24,10 +24,11 @@ Planned plan(const World& w, const PotentialField& f) {
   spec.stations = w.qp_stations();
   spec.buffer = w.params.corridor.buffer;
   spec.time = w.time();
+  spec.lane_edges = {w.l_lb, 1.75, w.l_ub};
   return {dp.path, build_corridor(f, dp.path, spec)};
 }
 
-TEST(Corridor, EmptyRoadIsTheBandShrunkByHalfTheEgoWidth) {
+TEST(Corridor, EmptyRoadIsTheEgoLaneShrunkByHalfTheEgoWidth) {
   World w;
   const auto f = w.field();
   const auto p = plan(w, f);
@@ -35,8 +36,23 @@ TEST(Corridor, EmptyRoadIsTheBandShrunkByHalfTheEgoWidth) {
   EXPECT_EQ(p.corridor.blocked_at, -1);
   for (int i = 0; i < p.corridor.size(); ++i) {
     EXPECT_NEAR(p.corridor.l_min[i], -1.75 + 0.95, 1e-12);
-    EXPECT_NEAR(p.corridor.l_max[i], 5.25 - 0.95, 1e-12);
+    EXPECT_NEAR(p.corridor.l_max[i], 1.75 - 0.95, 1e-12);
   }
+}
+
+TEST(Corridor, SpansTheNextLaneWhereTheDpPathBorrowsIt) {
+  World w;
+  w.obstacles = {parked_car(40.0, 0.3)};
+  const auto f = w.field();
+  const auto p = plan(w, f);
+  for (int i = 0; i < p.corridor.size(); ++i) {
+    const double s = p.corridor.s[i];
+    if (p.dp.eval(s) > 1.75) {
+      EXPECT_GT(p.corridor.l_max[i], 1.75) << s;  // both lanes
+    }
+    EXPECT_LE(p.corridor.l_max[i], 5.25 - 0.95 + 1e-12);
+  }
+  EXPECT_NEAR(p.corridor.l_max.front(), 1.75 - 0.95, 1e-9);  // still in its lane at the start
 }
 
 TEST(Corridor, ObstacleCutsTheBandWhereTheEgoFootprintOverlapsIt) {

@@ -1,0 +1,68 @@
+#include "app/cli_util.h"
+
+#include <charconv>
+#include <cmath>
+
+#include "app/args.h"
+#include "core/params/registry.h"
+
+namespace apfplan::cli {
+
+Result<Scenario> load_with_overrides(const std::string& path,
+                                     const std::vector<std::string>& overrides) {
+  auto scenario = load_scenario(path);
+  if (!scenario) return scenario.error();
+  for (const std::string& o : overrides) {
+    if (Status st = apply_override(scenario->params, o); !st) {
+      return Error{"--set " + o + ": " + st.error().message};
+    }
+  }
+  if (Status st = check_params(scenario->params); !st) {
+    return Error{"--set: " + st.error().message};
+  }
+  return scenario;
+}
+
+Result<std::vector<GuideKind>> parse_variants(const std::string& text) {
+  if (text.empty() || text == "all") {
+    return std::vector<GuideKind>(std::begin(kAllGuideKinds), std::end(kAllGuideKinds));
+  }
+  std::vector<GuideKind> out;
+  for (const std::string& name : split_list(text)) {
+    const auto kind = parse_guide_kind(name);
+    if (!kind) {
+      return Error{"--variants: unknown variant '" + name +
+                   "' (expected traditional, dp, rrt, apf or all)"};
+    }
+    out.push_back(*kind);
+  }
+  if (out.empty()) return Error{"--variants: empty list"};
+  return out;
+}
+
+Result<std::vector<SamplingMode>> parse_sampling(const std::string& text) {
+  if (text == "both") return std::vector<SamplingMode>{SamplingMode::kAdaptive, SamplingMode::kUniform};
+  std::vector<SamplingMode> out;
+  for (const std::string& name : split_list(text.empty() ? "adaptive" : text)) {
+    if (name == "adaptive") {
+      out.push_back(SamplingMode::kAdaptive);
+    } else if (name == "uniform") {
+      out.push_back(SamplingMode::kUniform);
+    } else {
+      return Error{"--sampling: unknown mode '" + name + "' (expected adaptive, uniform or both)"};
+    }
+  }
+  if (out.empty()) return Error{"--sampling: empty list"};
+  return out;
+}
+
+Result<double> parse_number(const std::string& option, const std::string& text) {
+  double v = 0.0;
+  const auto [ptr, ec] = std::from_chars(text.data(), text.data() + text.size(), v);
+  if (ec != std::errc() || ptr != text.data() + text.size() || !std::isfinite(v) || v < 0.0) {
+    return Error{"--" + option + ": expected a non-negative number, got '" + text + "'"};
+  }
+  return v;
+}
+
+}  // namespace apfplan::cli

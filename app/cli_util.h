@@ -1,0 +1,28 @@
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/common/result.h"
+#include "core/field/sampling_grid.h"
+#include "core/path/guide_line.h"
+#include "core/scenario/scenario.h"
+
+namespace apfplan::cli {
+
+/// Loads a scenario and applies --set KEY=VALUE overrides on top of its own parameters, then
+/// re-checks the cross-parameter rules. Errors are one line naming the file or the override.
+Result<Scenario> load_with_overrides(const std::string& path,
+                                     const std::vector<std::string>& overrides);
+
+/// "traditional,dp" -> kinds; "all" or empty -> all four. Error names the bad entry.
+Result<std::vector<GuideKind>> parse_variants(const std::string& text);
+
+/// "adaptive,uniform" -> modes; "both" -> both. Error names the bad entry.
+Result<std::vector<SamplingMode>> parse_sampling(const std::string& text);
+
+/// A non-negative number from an option value, or an error naming the option.
+Result<double> parse_number(const std::string& option, const std::string& text);
+
+}  // namespace apfplan::cli

@@ -1,0 +1,130 @@
+#include <unistd.h>
+
+#include <cstdio>
+#include <iostream>
+#include <nlohmann/json.hpp>
+#include <set>
+
+#include "app/args.h"
+#include "app/cli_util.h"
+#include "app/commands.h"
+#include "core/common/file_io.h"
+#include "core/eval/batch.h"
+#include "core/eval/manifest.h"
+#include "core/eval/tables.h"
+
+namespace apfplan::cli {
+
+const char* const kRunHelp =
+    "usage: apfplan run SCENARIO... --out DIR [--variants LIST] [--sampling LIST]\n"
+    "                   [--set KEY=VALUE]... [--jobs N]\n\n"
+    "Simulates each scenario closed-loop (simulation.duration at simulation.dt) with each\n"
+    "guide-line variant and sampling mode, and writes:\n"
+    "  DIR/<scenario>/<variant>/ego.csv, obstacles.csv, summary.json  (uniform sampling:\n"
+    "      folder <variant>-uniform)\n"
+    "  DIR/tables/runs.{csv,md}, clearance.{csv,md}   all runs side by side\n"
+    "  DIR/manifest.json   version, git revision, build, CPU, command line, start time,\n"
+    "      scenario paths and sha256, the full resolved parameters and seeds\n"
+    "Every file is written to a temporary name and renamed, so an interrupted run leaves no\n"
+    "half-written file. Results do not depend on --jobs.\n\n"
+    "  --variants LIST   comma-separated: traditional,dp,rrt,apf (default: all four)\n"
+    "  --sampling LIST   adaptive (default), uniform, or adaptive,uniform (= both)\n"
+    "  --set KEY=VALUE   override a registered parameter for every scenario (repeatable;\n"
+    "                    apfplan params lists them)\n"
+    "  --jobs N          parallel runs (default: the number of hardware threads)\n"
+    "  --out DIR         output folder\n\n"
+    "Exit codes: 0 all runs written, 1 a file could not be written, 2 bad arguments or input.\n";
+
+int run_run(const std::vector<std::string>& argv) {
+  Args args({"out", "variants", "sampling", "set", "jobs"}, {});
+  if (!args.parse(argv)) {
+    std::cerr << "apfplan run: " << args.error() << "\n";
+    return kExitUsage;
+  }
+  if (args.positional().empty() || !args.value("out")) {
+    std::cerr << "apfplan run: need at least one SCENARIO and --out DIR (apfplan run --help)\n";
+    return kExitUsage;
+  }
+  auto variants = parse_variants(args.value("variants").value_or("all"));
+  auto sampling = parse_sampling(args.value("sampling").value_or("adaptive"));
+  if (!variants || !sampling) {
+    std::cerr << "apfplan run: " << (!variants ? variants.error() : sampling.error()).message << "\n";
+    return kExitUsage;
+  }
+  int jobs = default_jobs();
+  if (auto j = args.value("jobs")) {
+    auto n = parse_number("jobs", *j);
+    if (!n || *n < 1 || *n != static_cast<int>(*n)) {
+      std::cerr << "apfplan run: --jobs: expected a positive integer, got '" << *j << "'\n";
+      return kExitUsage;
+    }
+    jobs = static_cast<int>(*n);
+  }
+  std::vector<Scenario> scenarios;
+  std::set<std::string> names;
+  for (const std::string& path : args.positional()) {
+    auto s = load_with_overrides(path, args.values("set"));
+    if (!s) {
+      std::cerr << s.error().message << "\n";
+      return kExitUsage;
+    }
+    if (!names.insert(s->name).second) {
+      std::cerr << path << ": /name: '" << s->name
+                << "' is the name of another scenario of this run (output folders would clash)\n";
+      return kExitUsage;
+    }
+    scenarios.push_back(std::move(s).value());
+  }
+  const std::string start = utc_now_iso8601();
+  std::vector<RunJob> list;
+  std::vector<const Scenario*> scenario_ptrs;
+  for (const Scenario& s : scenarios) {
+    scenario_ptrs.push_back(&s);
+    for (const GuideKind v : *variants) {
+      for (const SamplingMode m : *sampling) list.push_back({&s, v, m});
+    }
+  }
+  const std::filesystem::path out = *args.value("out");
+  const bool tty = ::isatty(STDERR_FILENO) != 0;
+  const auto outcomes = run_jobs(list, jobs, out, [&](const RunOutcome& o, int done) {
+    if (!tty) return;
+    std::fprintf(stderr, "\r%d/%zu runs done (last: %s %s %s, %.1f s)   ", done, list.size(),
+                 o.job.scenario->name.c_str(), std::string(to_string(o.job.variant)).c_str(),
+                 std::string(to_string(o.job.sampling)).c_str(), o.wall_s);
+    if (static_cast<std::size_t>(done) == list.size()) std::fprintf(stderr, "\n");
+  });
+  int rc = kExitOk;
+  std::vector<RunMetrics> metrics;
+  for (const RunOutcome& o : outcomes) {
+    if (!o.written) {
+      std::cerr << "apfplan run: " << o.written.error().message << "\n";
+      rc = kExitFailure;
+    }
+    metrics.push_back(o.metrics);
+  }
+  const Params& p0 = scenarios.front().params;
+  for (const auto& [name, table] :
+       {std::pair{std::string("runs"), runs_table(metrics)},
+        std::pair{std::string("clearance"), clearance_table(metrics, p0.safety.gap_min, p0.safety.gap_max)}}) {
+    if (Status st = write_table(out / "tables", name, table); !st) {
+      std::cerr << "apfplan run: " << st.error().message << "\n";
+      rc = kExitFailure;
+    }
+  }
+  std::vector<std::string> command = {"apfplan", "run"};
+  command.insert(command.end(), argv.begin(), argv.end());
+  const auto manifest = make_manifest(scenario_ptrs, outcomes, command, start, jobs);
+  if (Status st = write_file_atomic(out / "manifest.json", manifest.dump(2) + "\n"); !st) {
+    std::cerr << "apfplan run: " << st.error().message << "\n";
+    rc = kExitFailure;
+  }
+  for (const RunMetrics& m : metrics) {
+    std::cout << m.scenario << " " << m.variant << " " << m.sampling << ": progress "
+              << fixed(m.progress, 1) << " m, collisions " << m.collision_steps << ", ok/fallback/stop "
+              << m.status_ok << "/" << m.status_fallback << "/" << m.status_stop
+              << ", plan median " << fixed(m.timing.plan_median, 2) << " ms\n";
+  }
+  return rc;
+}
+
+}  // namespace apfplan::cli

@@ -1,0 +1,42 @@
+#pragma once
+
+#include <filesystem>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "core/common/result.h"
+#include "core/eval/metrics.h"
+#include "core/field/sampling_grid.h"
+#include "core/path/guide_line.h"
+#include "core/scenario/scenario.h"
+
+namespace apfplan {
+
+/// One closed-loop run: a scenario with its resolved parameters, a guide line and a sampling
+/// mode.
+struct RunJob {
+  const Scenario* scenario = nullptr;
+  GuideKind variant = GuideKind::kApf;
+  SamplingMode sampling = SamplingMode::kAdaptive;
+};
+
+struct RunOutcome {
+  RunJob job;
+  RunMetrics metrics;
+  double wall_s = 0.0;  ///< wall time of the simulation [s]
+  Status written;       ///< writing its files (ok when nothing was to be written)
+};
+
+/// Runs the jobs on `threads` worker threads (each job alone on one thread, so the results do
+/// not depend on the thread count) and, when out_dir is not empty, writes each run's ego.csv,
+/// obstacles.csv and summary.json into out_dir/<scenario>/<variant folder>/. Outcomes are in
+/// job order. `progress` (optional) is called from the workers, serialised, after each job.
+std::vector<RunOutcome> run_jobs(const std::vector<RunJob>& jobs, int threads,
+                                 const std::filesystem::path& out_dir,
+                                 const std::function<void(const RunOutcome&, int done)>& progress = {});
+
+/// The number of hardware threads (at least 1).
+int default_jobs();
+
+}  // namespace apfplan

@@ -1,0 +1,68 @@
+#include "core/eval/manifest.h"
+
+#include <chrono>
+#include <ctime>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "core/common/build_info.h"
+#include "core/params/registry.h"
+
+namespace apfplan {
+
+std::string utc_now_iso8601() {
+  const std::time_t now = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
+  std::tm tm{};
+  gmtime_r(&now, &tm);
+  char buf[32];
+  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
+  return buf;
+}
+
+std::string cpu_model() {
+  std::ifstream in("/proc/cpuinfo");
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.rfind("model name", 0) == 0) {
+      const auto colon = line.find(':');
+      if (colon != std::string::npos) return line.substr(line.find_first_not_of(' ', colon + 1));
+    }
+  }
+  return "unknown";
+}
+
+nlohmann::json make_manifest(const std::vector<const Scenario*>& scenarios,
+                             const std::vector<RunOutcome>& outcomes,
+                             const std::vector<std::string>& command_line,
+                             const std::string& start_time_utc, int jobs) {
+  const BuildInfo& info = build_info();
+  nlohmann::json sc = nlohmann::json::array();
+  for (const Scenario* s : scenarios) {
+    sc.push_back({{"name", s->name},
+                  {"path", s->source_path},
+                  {"sha256", s->sha256},
+                  {"seed", s->params.simulation.seed},
+                  {"params", params_to_json(s->params)},
+                  {"params_changed_from_defaults", params_diff_json(s->params, default_params())}});
+  }
+  nlohmann::json runs = nlohmann::json::array();
+  for (const RunOutcome& o : outcomes) {
+    runs.push_back({{"scenario", o.job.scenario->name},
+                    {"variant", to_string(o.job.variant)},
+                    {"sampling", to_string(o.job.sampling)},
+                    {"wall_s", o.wall_s}});
+  }
+  return {{"tool", "apfplan"},
+          {"version", info.version},
+          {"git_revision", info.git_revision},
+          {"build_type", info.build_type},
+          {"compiler", info.compiler},
+          {"cpu", cpu_model()},
+          {"command_line", command_line},
+          {"start_time_utc", start_time_utc},
+          {"jobs", jobs},
+          {"scenarios", sc},
+          {"runs", runs}};
+}
+
+}  // namespace apfplan

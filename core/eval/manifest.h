@@ -1,0 +1,27 @@
+#pragma once
+
+#include <nlohmann/json_fwd.hpp>
+#include <string>
+#include <vector>
+
+#include "core/eval/batch.h"
+#include "core/scenario/scenario.h"
+
+namespace apfplan {
+
+/// manifest.json of an output folder: what ran, with what, where and when, so that anyone can
+/// repeat it: tool version and git revision, build type, compiler, CPU model, command line,
+/// start time (UTC), each scenario's path, sha256 and full resolved parameters (and so its
+/// seeds), the variants and sampling modes, the job count, and each run's wall time.
+nlohmann::json make_manifest(const std::vector<const Scenario*>& scenarios,
+                             const std::vector<RunOutcome>& outcomes,
+                             const std::vector<std::string>& command_line,
+                             const std::string& start_time_utc, int jobs);
+
+/// "2026-12-14T17:13:06Z".
+std::string utc_now_iso8601();
+
+/// The CPU model from /proc/cpuinfo ("unknown" when absent).
+std::string cpu_model();
+
+}  // namespace apfplan

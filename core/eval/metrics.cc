@@ -1,0 +1,346 @@
+#include "core/eval/metrics.h"
+
+#include <algorithm>
+#include <cmath>
+#include <nlohmann/json.hpp>
+#include <numeric>
+
+#include "core/geometry/frenet.h"
+
+namespace apfplan {
+
+namespace {
+
+// nuPlan's ego comfort limits (nuplan-devkit, ego_is_comfortable).
+constexpr double kLonAccMin = -4.05, kLonAccMax = 2.40;  // [m/s^2]
+constexpr double kLatAccMax = 4.89;                      // [m/s^2]
+constexpr double kYawRateMax = 0.95;                     // [rad/s]
+constexpr double kYawAccMax = 1.93;                      // [rad/s^2]
+constexpr double kLonJerkMax = 4.13;                     // [m/s^3]
+constexpr double kJerkMax = 8.37;                        // [m/s^3]
+
+double rms(const std::vector<double>& v) {
+  if (v.empty()) return 0.0;
+  double sum = 0.0;
+  for (const double x : v) sum += x * x;
+  return std::sqrt(sum / static_cast<double>(v.size()));
+}
+
+double max_abs(const std::vector<double>& v) {
+  double m = 0.0;
+  for (const double x : v) m = std::max(m, std::abs(x));
+  return m;
+}
+
+double mean(const std::vector<double>& v) {
+  if (v.empty()) return 0.0;
+  return std::accumulate(v.begin(), v.end(), 0.0) / static_cast<double>(v.size());
+}
+
+// Central differences (one-sided at the ends) of a uniformly sampled signal.
+std::vector<double> derivative(const std::vector<double>& v, double dt) {
+  const std::size_t n = v.size();
+  std::vector<double> d(n, 0.0);
+  if (n < 2) return d;
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::size_t a = i == 0 ? 0 : i - 1, b = i + 1 == n ? n - 1 : i + 1;
+    d[i] = (v[b] - v[a]) / (static_cast<double>(b - a) * dt);
+  }
+  return d;
+}
+
+nlohmann::json number_or_null(double v) {
+  return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
+}
+
+double number_or_nan(const nlohmann::json& j, const char* key) {
+  if (!j.contains(key) || !j[key].is_number()) return kNaN;
+  return j[key].get<double>();
+}
+
+}  // namespace
+
+double quantile(std::vector<double> values, double q) {
+  if (values.empty()) return kNaN;
+  std::sort(values.begin(), values.end());
+  const double pos = q * static_cast<double>(values.size() - 1);
+  const auto i = static_cast<std::size_t>(std::floor(pos));
+  const std::size_t j = std::min(i + 1, values.size() - 1);
+  return values[i] + (pos - static_cast<double>(i)) * (values[j] - values[i]);
+}
+
+RunMetrics compute_metrics(const Scenario& scenario, const Params& params,
+                           const SimulationResult& result, std::string variant,
+                           std::string sampling) {
+  RunMetrics m;
+  m.scenario = scenario.name;
+  m.variant = std::move(variant);
+  m.sampling = std::move(sampling);
+  m.steps = static_cast<int>(result.ego.size());
+  if (result.ego.empty()) return m;
+  const double dt = params.simulation.dt;
+  const double band_lo = params.safety.gap_min, band_hi = params.safety.gap_max;
+
+  // ---- clearance per obstacle over its passing window
+  std::map<std::string, std::size_t> index;
+  for (const auto& spec : scenario.obstacles) {
+    index[spec.id] = m.obstacles.size();
+    ClearanceMetrics c;
+    c.id = spec.id;
+    m.obstacles.push_back(c);
+  }
+  std::vector<double> gaps_sum(m.obstacles.size(), 0.0);
+  std::vector<int> in_band(m.obstacles.size(), 0);
+  const std::size_t per_step = scenario.obstacles.size();
+  for (std::size_t k = 0; k < result.obstacles.size(); ++k) {
+    const ObstacleRecord& o = result.obstacles[k];
+    const EgoRecord& e = result.ego[per_step ? k / per_step : 0];
+    ClearanceMetrics& c = m.obstacles[index.at(o.id)];
+    c.min_distance = std::isnan(c.min_distance) ? o.distance : std::min(c.min_distance, o.distance);
+    if (o.distance <= 0.0) ++c.collision_steps;
+    if (!o.overlap) continue;
+    const std::size_t i = index.at(o.id);
+    if (c.passing_steps == 0) {
+      c.passing_start = o.t;
+      c.gap_min = c.gap_max = o.lateral_gap;
+      c.max_lateral_offset = std::abs(e.l);
+    }
+    ++c.passing_steps;
+    c.passing_end = o.t;
+    c.gap_min = std::min(c.gap_min, o.lateral_gap);
+    c.gap_max = std::max(c.gap_max, o.lateral_gap);
+    c.max_lateral_offset = std::max(c.max_lateral_offset, std::abs(e.l));
+    gaps_sum[i] += o.lateral_gap;
+    if (o.lateral_gap >= band_lo && o.lateral_gap <= band_hi) ++in_band[i];
+  }
+  for (std::size_t i = 0; i < m.obstacles.size(); ++i) {
+    ClearanceMetrics& c = m.obstacles[i];
+    if (c.passing_steps > 0) {
+      c.gap_mean = gaps_sum[i] / c.passing_steps;
+      c.in_band_share = static_cast<double>(in_band[i]) / c.passing_steps;
+    }
+  }
+  m.collision_steps = result.collisions;
+
+  // ---- heading smoothness and comfort
+  const std::size_t n = result.ego.size();
+  std::vector<double> yaw_rate(n, 0.0), speed(n), accel(n), rel_heading(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    speed[k] = result.ego[k].speed;
+    accel[k] = result.ego[k].accel;
+    rel_heading[k] = normalize_angle(result.ego[k].heading -
+                                     scenario.reference_line.at(result.ego[k].s).heading);
+  }
+  for (std::size_t k = 0; k < n; ++k) {
+    const std::size_t a = k == 0 ? 0 : k - 1, b = k + 1 == n ? n - 1 : k + 1;
+    if (b > a) {
+      yaw_rate[k] = normalize_angle(result.ego[b].heading - result.ego[a].heading) /
+                    (static_cast<double>(b - a) * dt);
+    }
+  }
+  std::vector<double> lat_acc(n);
+  for (std::size_t k = 0; k < n; ++k) lat_acc[k] = speed[k] * yaw_rate[k];
+  const std::vector<double> lat_jerk = derivative(lat_acc, dt);
+  const std::vector<double> lon_jerk = derivative(accel, dt);
+  const std::vector<double> yaw_acc = derivative(yaw_rate, dt);
+  SmoothnessMetrics& sm = m.smoothness;
+  sm.yaw_rate_rms = rms(yaw_rate);
+  sm.yaw_rate_max = max_abs(yaw_rate);
+  int last_sign = 0;
+  for (const double r : yaw_rate) {
+    if (std::abs(r) <= params.eval.yaw_rate_deadband) continue;
+    const int sign = r > 0 ? 1 : -1;
+    if (last_sign != 0 && sign != last_sign) ++sm.yaw_rate_sign_changes;
+    last_sign = sign;
+  }
+  sm.lat_acc_peak = max_abs(lat_acc);
+  sm.lat_jerk_rms = rms(lat_jerk);
+  for (const auto& e : result.ego) sm.curvature_max = std::max(sm.curvature_max, std::abs(e.curvature));
+  const auto [hmin, hmax] = std::minmax_element(rel_heading.begin(), rel_heading.end());
+  sm.heading_range = *hmax - *hmin;
+
+  ComfortMetrics& cm = m.comfort;
+  int all = 0;
+  for (std::size_t k = 0; k < n; ++k) {
+    const bool lon = accel[k] >= kLonAccMin && accel[k] <= kLonAccMax;
+    const bool lat = std::abs(lat_acc[k]) <= kLatAccMax;
+    const bool yr = std::abs(yaw_rate[k]) <= kYawRateMax;
+    const bool ya = std::abs(yaw_acc[k]) <= kYawAccMax;
+    const bool lj = std::abs(lon_jerk[k]) <= kLonJerkMax;
+    const bool j = std::hypot(lon_jerk[k], lat_jerk[k]) <= kJerkMax;
+    cm.lon_acc += lon;
+    cm.lat_acc += lat;
+    cm.yaw_rate += yr;
+    cm.yaw_acc += ya;
+    cm.lon_jerk += lj;
+    cm.jerk += j;
+    all += lon && lat && yr && ya && lj && j;
+  }
+  const double nn = static_cast<double>(n);
+  cm.lon_acc /= nn;
+  cm.lat_acc /= nn;
+  cm.yaw_rate /= nn;
+  cm.yaw_acc /= nn;
+  cm.lon_jerk /= nn;
+  cm.jerk /= nn;
+  cm.all = all / nn;
+
+  // ---- progress, status, timing
+  m.s_end = result.ego.back().s;
+  m.progress = result.ego.back().s - result.ego.front().s;
+  m.l_end = result.ego.back().l;
+  m.speed_min = *std::min_element(speed.begin(), speed.end());
+  std::vector<double> plan, sampling_ms, dp_path, corridor, guide, qp_path, st_graph, dp_speed,
+      qp_speed, kept, total, st_kept, st_total;
+  for (const auto& e : result.ego) {
+    m.status_ok += e.status == PlanStatus::kOk;
+    m.status_fallback += e.status == PlanStatus::kFallback;
+    m.status_stop += e.status == PlanStatus::kStop;
+    plan.push_back(e.ms.total);
+    sampling_ms.push_back(e.ms.sampling);
+    dp_path.push_back(e.ms.dp_path);
+    corridor.push_back(e.ms.corridor);
+    guide.push_back(e.ms.guide);
+    qp_path.push_back(e.ms.qp_path);
+    st_graph.push_back(e.ms.st_graph);
+    dp_speed.push_back(e.ms.dp_speed);
+    qp_speed.push_back(e.ms.qp_speed);
+    kept.push_back(e.samples_kept);
+    total.push_back(e.samples_total);
+    st_kept.push_back(e.st_samples_kept);
+    st_total.push_back(e.st_samples_total);
+  }
+  TimingMetrics& tm = m.timing;
+  tm.plan_median = quantile(plan, 0.5);
+  tm.plan_p95 = quantile(plan, 0.95);
+  tm.plan_max = quantile(plan, 1.0);
+  tm.plan_mean = mean(plan);
+  const std::pair<const char*, const std::vector<double>*> stages[] = {
+      {"sampling", &sampling_ms}, {"dp_path", &dp_path},   {"corridor", &corridor},
+      {"guide", &guide},          {"qp_path", &qp_path},   {"st_graph", &st_graph},
+      {"dp_speed", &dp_speed},    {"qp_speed", &qp_speed}};
+  for (const auto& [name, values] : stages) {
+    tm.stage_median[name] = quantile(*values, 0.5);
+    tm.stage_mean[name] = mean(*values);
+  }
+  tm.samples_total_mean = mean(total);
+  tm.samples_kept_mean = mean(kept);
+  tm.st_samples_total_mean = mean(st_total);
+  tm.st_samples_kept_mean = mean(st_kept);
+  return m;
+}
+
+nlohmann::json metrics_to_json(const RunMetrics& m) {
+  nlohmann::json obstacles = nlohmann::json::array();
+  for (const auto& c : m.obstacles) {
+    obstacles.push_back({{"id", c.id},
+                         {"passing_steps", c.passing_steps},
+                         {"passing_start_s", number_or_null(c.passing_start)},
+                         {"passing_end_s", number_or_null(c.passing_end)},
+                         {"gap_min_m", number_or_null(c.gap_min)},
+                         {"gap_max_m", number_or_null(c.gap_max)},
+                         {"gap_mean_m", number_or_null(c.gap_mean)},
+                         {"in_band_share", number_or_null(c.in_band_share)},
+                         {"max_lateral_offset_m", number_or_null(c.max_lateral_offset)},
+                         {"min_distance_m", number_or_null(c.min_distance)},
+                         {"collision_steps", c.collision_steps}});
+  }
+  const auto& sm = m.smoothness;
+  const auto& cm = m.comfort;
+  const auto& tm = m.timing;
+  nlohmann::json stage_median, stage_mean;
+  for (const auto& [k, v] : tm.stage_median) stage_median[k + "_ms"] = v;
+  for (const auto& [k, v] : tm.stage_mean) stage_mean[k + "_ms"] = v;
+  return {
+      {"scenario", m.scenario},
+      {"variant", m.variant},
+      {"sampling", m.sampling},
+      {"steps", m.steps},
+      {"obstacles", obstacles},
+      {"smoothness",
+       {{"yaw_rate_rms_radps", sm.yaw_rate_rms}, {"yaw_rate_max_radps", sm.yaw_rate_max},
+        {"yaw_rate_sign_changes", sm.yaw_rate_sign_changes}, {"lat_acc_peak_mps2", sm.lat_acc_peak},
+        {"lat_jerk_rms_mps3", sm.lat_jerk_rms}, {"curvature_max_per_m", sm.curvature_max},
+        {"heading_range_rad", sm.heading_range}}},
+      {"comfort_share",
+       {{"lon_acc", cm.lon_acc}, {"lat_acc", cm.lat_acc}, {"yaw_rate", cm.yaw_rate},
+        {"yaw_acc", cm.yaw_acc}, {"lon_jerk", cm.lon_jerk}, {"jerk", cm.jerk}, {"all", cm.all}}},
+      {"progress", {{"s_end_m", m.s_end}, {"progress_m", m.progress}, {"l_end_m", m.l_end},
+                    {"speed_min_mps", m.speed_min}}},
+      {"timing",
+       {{"plan_ms_median", tm.plan_median}, {"plan_ms_p95", tm.plan_p95}, {"plan_ms_max", tm.plan_max},
+        {"plan_ms_mean", tm.plan_mean}, {"stage_median", stage_median}, {"stage_mean", stage_mean},
+        {"samples_total_mean", tm.samples_total_mean}, {"samples_kept_mean", tm.samples_kept_mean},
+        {"st_samples_total_mean", tm.st_samples_total_mean},
+        {"st_samples_kept_mean", tm.st_samples_kept_mean}}},
+      {"status", {{"ok", m.status_ok}, {"fallback", m.status_fallback}, {"stop", m.status_stop}}},
+      {"collision_steps", m.collision_steps},
+  };
+}
+
+RunMetrics metrics_from_json(const nlohmann::json& j) {
+  RunMetrics m;
+  m.scenario = j.value("scenario", "");
+  m.variant = j.value("variant", "");
+  m.sampling = j.value("sampling", "");
+  m.steps = j.value("steps", 0);
+  for (const auto& o : j.value("obstacles", nlohmann::json::array())) {
+    ClearanceMetrics c;
+    c.id = o.value("id", "");
+    c.passing_steps = o.value("passing_steps", 0);
+    c.passing_start = number_or_nan(o, "passing_start_s");
+    c.passing_end = number_or_nan(o, "passing_end_s");
+    c.gap_min = number_or_nan(o, "gap_min_m");
+    c.gap_max = number_or_nan(o, "gap_max_m");
+    c.gap_mean = number_or_nan(o, "gap_mean_m");
+    c.in_band_share = number_or_nan(o, "in_band_share");
+    c.max_lateral_offset = number_or_nan(o, "max_lateral_offset_m");
+    c.min_distance = number_or_nan(o, "min_distance_m");
+    c.collision_steps = o.value("collision_steps", 0);
+    m.obstacles.push_back(c);
+  }
+  const auto sm = j.value("smoothness", nlohmann::json::object());
+  m.smoothness.yaw_rate_rms = number_or_nan(sm, "yaw_rate_rms_radps");
+  m.smoothness.yaw_rate_max = number_or_nan(sm, "yaw_rate_max_radps");
+  m.smoothness.yaw_rate_sign_changes = sm.value("yaw_rate_sign_changes", 0);
+  m.smoothness.lat_acc_peak = number_or_nan(sm, "lat_acc_peak_mps2");
+  m.smoothness.lat_jerk_rms = number_or_nan(sm, "lat_jerk_rms_mps3");
+  m.smoothness.curvature_max = number_or_nan(sm, "curvature_max_per_m");
+  m.smoothness.heading_range = number_or_nan(sm, "heading_range_rad");
+  const auto cm = j.value("comfort_share", nlohmann::json::object());
+  m.comfort.lon_acc = number_or_nan(cm, "lon_acc");
+  m.comfort.lat_acc = number_or_nan(cm, "lat_acc");
+  m.comfort.yaw_rate = number_or_nan(cm, "yaw_rate");
+  m.comfort.yaw_acc = number_or_nan(cm, "yaw_acc");
+  m.comfort.lon_jerk = number_or_nan(cm, "lon_jerk");
+  m.comfort.jerk = number_or_nan(cm, "jerk");
+  m.comfort.all = number_or_nan(cm, "all");
+  const auto pr = j.value("progress", nlohmann::json::object());
+  m.s_end = number_or_nan(pr, "s_end_m");
+  m.progress = number_or_nan(pr, "progress_m");
+  m.l_end = number_or_nan(pr, "l_end_m");
+  m.speed_min = number_or_nan(pr, "speed_min_mps");
+  const auto tm = j.value("timing", nlohmann::json::object());
+  m.timing.plan_median = number_or_nan(tm, "plan_ms_median");
+  m.timing.plan_p95 = number_or_nan(tm, "plan_ms_p95");
+  m.timing.plan_max = number_or_nan(tm, "plan_ms_max");
+  m.timing.plan_mean = number_or_nan(tm, "plan_ms_mean");
+  for (const char* key : {"stage_median", "stage_mean"}) {
+    auto& target = std::string(key) == "stage_median" ? m.timing.stage_median : m.timing.stage_mean;
+    for (const auto& [k, v] : tm.value(key, nlohmann::json::object()).items()) {
+      target[k.substr(0, k.size() - 3)] = v.get<double>();
+    }
+  }
+  m.timing.samples_total_mean = number_or_nan(tm, "samples_total_mean");
+  m.timing.samples_kept_mean = number_or_nan(tm, "samples_kept_mean");
+  m.timing.st_samples_total_mean = number_or_nan(tm, "st_samples_total_mean");
+  m.timing.st_samples_kept_mean = number_or_nan(tm, "st_samples_kept_mean");
+  const auto st = j.value("status", nlohmann::json::object());
+  m.status_ok = st.value("ok", 0);
+  m.status_fallback = st.value("fallback", 0);
+  m.status_stop = st.value("stop", 0);
+  m.collision_steps = j.value("collision_steps", 0);
+  return m;
+}
+
+}  // namespace apfplan

@@ -1,0 +1,89 @@
+#pragma once
+
+#include <limits>
+#include <map>
+#include <nlohmann/json_fwd.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/params/params.h"
+#include "core/scenario/scenario.h"
+#include "core/sim/simulator.h"
+
+namespace apfplan {
+
+inline constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+/// Clearance to one obstacle over its passing window (DESIGN.md "Metrics"): the steps where
+/// the longitudinal extents of ego and obstacle overlap.
+struct ClearanceMetrics {
+  std::string id;
+  int passing_steps = 0;             ///< 0: never passed (then the gap fields are NaN)
+  double passing_start = kNaN, passing_end = kNaN;  ///< [s]
+  double gap_min = kNaN, gap_max = kNaN, gap_mean = kNaN;  ///< lateral gap [m]
+  double in_band_share = kNaN;        ///< share of the window with gap in [gap_min, gap_max] of the band
+  double max_lateral_offset = kNaN;   ///< max |l_ego| during the window [m]
+  double min_distance = kNaN;         ///< least footprint distance over the whole run [m]
+  int collision_steps = 0;           ///< steps with the footprints touching
+};
+
+/// Heading smoothness of the ego over the run.
+struct SmoothnessMetrics {
+  double yaw_rate_rms = 0.0, yaw_rate_max = 0.0;  ///< [rad/s]
+  int yaw_rate_sign_changes = 0;                  ///< beyond eval.yaw_rate_deadband
+  double lat_acc_peak = 0.0;                      ///< |v yaw_rate| [m/s^2]
+  double lat_jerk_rms = 0.0;                      ///< [m/s^3]
+  double curvature_max = 0.0;                     ///< [1/m]
+  double heading_range = 0.0;                     ///< max - min heading relative to the road [rad]
+};
+
+/// Share of steps within nuPlan's comfort limits.
+struct ComfortMetrics {
+  double lon_acc = 0.0;    ///< a in [-4.05, 2.40] m/s^2
+  double lat_acc = 0.0;    ///< |a_lat| <= 4.89 m/s^2
+  double yaw_rate = 0.0;   ///< |yaw rate| <= 0.95 rad/s
+  double yaw_acc = 0.0;    ///< |yaw acceleration| <= 1.93 rad/s^2
+  double lon_jerk = 0.0;   ///< |longitudinal jerk| <= 4.13 m/s^3
+  double jerk = 0.0;       ///< |jerk vector| <= 8.37 m/s^3
+  double all = 0.0;        ///< all six at once
+};
+
+/// Per-cycle planning time statistics [ms] and sample counts.
+struct TimingMetrics {
+  double plan_median = 0.0, plan_p95 = 0.0, plan_max = 0.0, plan_mean = 0.0;
+  std::map<std::string, double> stage_median;  ///< "sampling", "dp_path", ...
+  std::map<std::string, double> stage_mean;
+  double samples_total_mean = 0.0, samples_kept_mean = 0.0;
+  double st_samples_total_mean = 0.0, st_samples_kept_mean = 0.0;
+};
+
+struct RunMetrics {
+  std::string scenario, variant, sampling;
+  std::vector<ClearanceMetrics> obstacles;  ///< in scenario order
+  SmoothnessMetrics smoothness;
+  ComfortMetrics comfort;
+  TimingMetrics timing;
+  double s_end = 0.0;        ///< station at the end [m]
+  double progress = 0.0;     ///< s_end - s_start [m]
+  double l_end = 0.0;        ///< lateral position at the end [m]
+  double speed_min = 0.0;    ///< [m/s]
+  int status_ok = 0, status_fallback = 0, status_stop = 0;
+  int collision_steps = 0;
+  int steps = 0;
+};
+
+/// Every metric of one run (one scenario, variant and sampling mode), from its records.
+RunMetrics compute_metrics(const Scenario& scenario, const Params& params,
+                           const SimulationResult& result, std::string variant,
+                           std::string sampling);
+
+/// summary.json: the metrics with units in every key (e.g. "gap_min_m").
+nlohmann::json metrics_to_json(const RunMetrics& metrics);
+/// Reads summary.json back (for tables and figures of an existing run).
+RunMetrics metrics_from_json(const nlohmann::json& json);
+
+/// Quantile q in [0, 1] of the values (linear interpolation); NaN when empty.
+double quantile(std::vector<double> values, double q);
+
+}  // namespace apfplan

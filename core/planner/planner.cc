@@ -1,0 +1,338 @@
+#include "core/planner/planner.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+namespace apfplan {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double ms_since(Clock::time_point start) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
+}
+
+// A path that holds the start's lateral position: what the ego follows when no path is found.
+LateralPath hold_lane(double s0, double l, double length) {
+  LateralPath p;
+  p.s = {s0, s0 + length};
+  p.l = {l, l};
+  p.dl = {0.0, 0.0};
+  p.ddl = {0.0, 0.0};
+  return p;
+}
+
+// The path continued straight beyond its last station up to `s_end`, so that the speed
+// planner is not held back by the end of the path horizon when nothing blocks the road.
+LateralPath extend_path(LateralPath path, double s_end, double ds) {
+  if (path.empty()) return path;
+  const double l = path.l.back();
+  for (double s = path.s.back() + ds; s <= s_end + 1e-9; s += ds) {
+    path.s.push_back(s);
+    path.l.push_back(l);
+    path.dl.push_back(0.0);
+    path.ddl.push_back(0.0);
+  }
+  return path;
+}
+
+bool same_shape(const QpWarmStart& w, const PiecewiseJerkSpec& spec) {
+  return w.x.size() == 3 * static_cast<Eigen::Index>(spec.n);
+}
+
+}  // namespace
+
+std::string_view to_string(PlanStatus status) {
+  switch (status) {
+    case PlanStatus::kOk:
+      return "ok";
+    case PlanStatus::kFallback:
+      return "fallback";
+    case PlanStatus::kStop:
+      return "stop";
+  }
+  return "?";
+}
+
+std::string_view to_string(PathSource source) {
+  switch (source) {
+    case PathSource::kQp:
+      return "qp";
+    case PathSource::kDp:
+      return "dp";
+    case PathSource::kNone:
+      return "none";
+  }
+  return "?";
+}
+
+std::string_view to_string(SpeedSource source) {
+  switch (source) {
+    case SpeedSource::kQp:
+      return "qp";
+    case SpeedSource::kDp:
+      return "dp";
+    case SpeedSource::kStop:
+      return "stop";
+  }
+  return "?";
+}
+
+std::uint64_t cycle_seed(std::uint64_t run_seed, std::uint64_t cycle) {
+  std::uint64_t z = run_seed * 0x9E3779B97F4A7C15ull + cycle + 0x632BE59BD9B4E019ull;
+  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+  return z ^ (z >> 31);
+}
+
+Planner::Planner(const Scenario& scenario, const Params& params, const PlannerConfig& config)
+    : road_(scenario.road),
+      line_(scenario.reference_line),
+      ego_(scenario.ego),
+      params_(params),
+      config_(config),
+      path_solver_(make_qp_solver(params.solver.backend, params.solver)),
+      speed_solver_(make_qp_solver(params.solver.backend, params.solver)) {
+  lane_edges_.push_back(road_.l_lb());
+  for (const double l : road_.lane_lines()) lane_edges_.push_back(l);
+  lane_edges_.push_back(road_.l_ub());
+}
+
+Planner::~Planner() = default;
+
+std::vector<PredictedObstacle> Planner::predict(const std::vector<ObstacleState>& obstacles,
+                                                double ego_s) const {
+  std::vector<PredictedObstacle> out;
+  const double behind = params_.apf.d0;
+  const double ahead = std::max(params_.sampling.horizon,
+                                params_.speed_qp.v_max * params_.st.horizon) + params_.apf.d0;
+  for (const ObstacleState& o : obstacles) {
+    double s = 0.0, l = 0.0;
+    xy_to_frenet(line_, o.x, o.y, s, l);
+    // Anything that can reach the horizon within it stays: a fast car from behind matters.
+    const double reach = o.speed * params_.st.horizon;
+    if (s < ego_s - behind - reach || s > ego_s + ahead + reach) continue;
+    const RefPoint r = line_.at(s);
+    const double dtheta = normalize_angle(o.heading - r.heading);
+    const double one_minus_kl = std::max(1.0 - r.kappa * l, 1e-3);
+    PredictedObstacle p;
+    p.id = o.id;
+    p.kind = o.kind;
+    p.length = o.length;
+    p.width = o.width;
+    p.mass = o.mass;
+    p.s = s;
+    p.l = l;
+    p.heading = dtheta;
+    p.s_dot = o.speed * std::cos(dtheta) / one_minus_kl;
+    p.l_dot = o.speed * std::sin(dtheta);
+    p.s_ddot = o.accel * std::cos(dtheta) / one_minus_kl;
+    p.l_ddot = o.accel * std::sin(dtheta);
+    p.dynamic = o.speed > params_.apf.moving_speed;
+    out.push_back(std::move(p));
+  }
+  return out;
+}
+
+FrenetState Planner::stitch(const PlanningInput& input, bool& replanned) const {
+  replanned = true;
+  if (!last_.empty() && input.time >= last_.start_time() && input.time <= last_.end_time()) {
+    // Apollo's trajectory stitcher: continue the last plan where the ego should be now, unless
+    // the ego has drifted too far from it.
+    const TrajectoryPoint p = last_.at(input.time);
+    const double dx = input.ego.x - p.x, dy = input.ego.y - p.y;
+    const double c = std::cos(p.heading), sn = std::sin(p.heading);
+    const double lon = dx * c + dy * sn, lat = -dx * sn + dy * c;
+    if (std::abs(lat) <= params_.planner.stitch_lateral &&
+        std::abs(lon) <= params_.planner.stitch_longitudinal) {
+      replanned = false;
+      return p.frenet();
+    }
+  }
+  return to_frenet(line_, input.ego);
+}
+
+PlanningResult Planner::plan(const PlanningInput& input) {
+  const auto t_cycle = Clock::now();
+  PlanningResult out;
+  const Params& p = params_;
+  const std::uint64_t cycle = cycle_++;
+  out.start = stitch(input, out.replanned);
+  const FrenetState& start = out.start;
+  const double v0 = std::max(start.s_dot, 0.0);
+
+  // ---- field and SL sampling
+  auto t0 = Clock::now();
+  const PotentialField field(p.apf, road_.l_lb(), road_.l_ub(),
+                             FieldEgo{v0, start.s_ddot, ego_.width},
+                             predict(input.obstacles, start.s));
+  const TimeMapping time{start.s, v0, p.st.horizon};
+  SlGridSpec grid_spec;
+  grid_spec.s0 = start.s;
+  grid_spec.horizon = p.sampling.horizon;
+  grid_spec.ds = p.sampling.ds;
+  grid_spec.dl = p.sampling.dl;
+  grid_spec.u_max = p.sampling.u_max;
+  grid_spec.mode = config_.sampling;
+  grid_spec.time = time;
+  SamplingGrid grid = SamplingGrid::build(field, grid_spec);
+  out.samples_total = grid.total_count();
+  out.samples_kept = grid.kept_count();
+  out.ms.sampling = ms_since(t0);
+
+  // ---- DP path
+  t0 = Clock::now();
+  const PathStart path_start{start.s, start.l, start.dl, start.ddl};
+  DpPathResult dp = DpPathSearch(p.dp_path).search(field, grid, path_start);
+  out.dp_edges = dp.edges_evaluated;
+  out.ms.dp_path = ms_since(t0);
+
+  // ---- corridor, guide line, path QP
+  LateralPath path;
+  Corridor corridor;
+  GuideReference guide;
+  bool blocked = true;
+  if (dp.status == DpPathStatus::kOk) {
+    t0 = Clock::now();
+    CorridorSpec cspec;
+    const int n = static_cast<int>(std::floor((dp.path.end_s() - start.s) / p.path_qp.ds + 1e-9));
+    for (int i = 0; i <= n; ++i) cspec.stations.push_back(start.s + i * p.path_qp.ds);
+    cspec.ego_length = ego_.length;
+    cspec.ego_width = ego_.width;
+    cspec.buffer = p.corridor.buffer;
+    cspec.lane_edges = lane_edges_;
+    cspec.time = time;
+    corridor = build_corridor(field, dp.path, cspec);
+    blocked = corridor.blocked_at >= 0 ||
+              dp.path.end_s() < start.s + p.sampling.horizon - 0.5 * p.sampling.ds;
+    out.ms.corridor = ms_since(t0);
+
+    if (corridor.size() >= 2) {
+      t0 = Clock::now();
+      const GuideLineInput gin{corridor, dp.path, field, path_start, time, p,
+                               cycle_seed(static_cast<std::uint64_t>(p.simulation.seed), cycle)};
+      guide = make_guide_line(config_.guide)->build(gin);
+      out.ms.guide = ms_since(t0);
+
+      t0 = Clock::now();
+      std::vector<double> kappa_ref(corridor.s.size());
+      for (std::size_t i = 0; i < corridor.s.size(); ++i) kappa_ref[i] = line_.at(corridor.s[i]).kappa;
+      const PathQp qp(p.path_qp);
+      const PiecewiseJerkSpec shape = qp.make_spec(corridor, guide, path_start, kappa_ref);
+      const QpWarmStart* warm =
+          path_warm_ && same_shape(*path_warm_, shape) ? &*path_warm_ : nullptr;
+      PathQpResult qp_result =
+          guide.ok ? qp.solve(*path_solver_, corridor, guide, path_start, kappa_ref, warm)
+                   : PathQpResult{};
+      out.path_qp_status = qp_result.status;
+      if (qp_result.status == QpStatus::kOptimal) {
+        path = std::move(qp_result.path);
+        path_warm_ = std::move(qp_result.warm_start);
+        out.path_source = PathSource::kQp;
+      } else {
+        path = sample_dp_path(dp.path, corridor.s);
+        path_warm_.reset();
+        out.path_source = PathSource::kDp;
+      }
+      out.ms.qp_path = ms_since(t0);
+    }
+  }
+  const bool have_path = !path.empty();
+  if (!have_path) path = hold_lane(start.s, start.l, 1.0);
+
+  // ---- ST graph, ST sampling, DP speed, speed QP
+  const double reach = std::max(p.sampling.horizon, p.speed_qp.v_max * p.st.horizon);
+  const LateralPath speed_path =
+      have_path && !blocked ? extend_path(path, start.s + reach, p.path_qp.ds) : path;
+  const SpeedStart speed_start{start.s, v0, start.s_ddot};
+  SpeedProfile profile;
+  StGraph graph;
+  std::optional<StSamplingGrid> st_grid;
+  DpSpeedResult dp_speed;
+  if (have_path) {
+    t0 = Clock::now();
+    StGraphSpec gspec;
+    gspec.horizon = p.st.horizon;
+    gspec.dt = p.st.dt;
+    gspec.buffer = p.st.buffer;
+    gspec.ego_length = ego_.length;
+    gspec.ego_width = ego_.width;
+    graph = build_st_graph(field.obstacles(), speed_path, gspec);
+    st_grid = StSamplingGrid::build(graph, field, speed_path, p.st_sampling, config_.sampling);
+    out.st_samples_total = st_grid->total_count();
+    out.st_samples_kept = st_grid->kept_count();
+    out.ms.st_graph = ms_since(t0);
+
+    SpeedLimits limits;
+    limits.v_ref = ego_.target_speed;
+    limits.v_max = p.speed_qp.v_max;
+    limits.a_max = p.speed_qp.a_max;
+    limits.a_min = p.speed_qp.a_min;
+    limits.jerk_max = p.speed_qp.jerk_max;
+    limits.stations = speed_path.s;
+    limits.v_max_at.resize(speed_path.s.size());
+    for (std::size_t i = 0; i < speed_path.s.size(); ++i) {
+      // kappa ~ kappa_ref + l'' for small l and l'.
+      const double kappa = std::abs(line_.at(speed_path.s[i]).kappa + speed_path.ddl[i]);
+      limits.v_max_at[i] = kappa > 1e-6 ? std::sqrt(p.speed_qp.lat_acc_max / kappa) : p.speed_qp.v_max;
+    }
+
+    t0 = Clock::now();
+    dp_speed = DpSpeedSearch(p.dp_speed).search(*st_grid, graph, speed_start, limits);
+    out.ms.dp_speed = ms_since(t0);
+
+    t0 = Clock::now();
+    if (dp_speed.ok) {
+      const SpeedQp sqp(p.speed_qp, p.st);
+      const PiecewiseJerkSpec shape = sqp.make_spec(dp_speed, graph, speed_start, limits);
+      const QpWarmStart* warm =
+          speed_warm_ && same_shape(*speed_warm_, shape) ? &*speed_warm_ : nullptr;
+      SpeedQpResult qp_result = sqp.solve(*speed_solver_, dp_speed, graph, speed_start, limits, warm);
+      out.speed_qp_status = qp_result.status;
+      if (qp_result.status == QpStatus::kOptimal) {
+        profile = std::move(qp_result.profile);
+        out.speed_source = SpeedSource::kQp;
+      } else {
+        profile = dp_speed.profile;
+        out.speed_source = SpeedSource::kDp;
+      }
+    }
+    out.ms.qp_speed = ms_since(t0);
+  }
+  if (profile.empty()) {
+    profile = stop_profile(speed_start, p.speed_qp.a_min, p.speed_qp.jerk_max, p.st.horizon, p.st.dt);
+    out.speed_source = SpeedSource::kStop;
+  }
+
+  out.trajectory = combine_trajectory(line_, speed_path, profile, input.time);
+  last_ = out.trajectory;
+  if (out.path_source == PathSource::kNone || out.speed_source == SpeedSource::kStop) {
+    out.status = PlanStatus::kStop;
+  } else if (out.path_source == PathSource::kQp && out.speed_source == SpeedSource::kQp) {
+    out.status = PlanStatus::kOk;
+  } else {
+    out.status = PlanStatus::kFallback;
+  }
+  out.ms.total = ms_since(t_cycle);
+
+  if (config_.keep_debug) {
+    auto debug = std::make_shared<PlanningDebug>();
+    debug->obstacles = field.obstacles();
+    debug->grid = std::move(grid);
+    debug->dp_path = std::move(dp.path);
+    debug->corridor = std::move(corridor);
+    debug->guide = std::move(guide);
+    debug->path = path;
+    debug->st_graph = std::move(graph);
+    debug->st_grid = std::move(st_grid);
+    debug->dp_speed = std::move(dp_speed);
+    if (out.speed_source == SpeedSource::kQp) debug->qp_speed = profile;
+    debug->field.emplace(field);
+    out.debug = std::move(debug);
+  }
+  return out;
+}
+
+}  // namespace apfplan
