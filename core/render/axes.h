@@ -69,7 +69,7 @@ struct OrientedBox {
 struct Grid2D {
   int nx = 0, ny = 0;
   double x0 = 0.0, x1 = 1.0, y0 = 0.0, y1 = 1.0;
-  std::vector<double> values;
+  std::vector<double> values{};
 };
 
 /// Data <-> pixel along one axis: lo maps to px_lo and hi to px_hi (for y, px_lo is the

@@ -7,7 +7,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <filesystem>
 #include <limits>
 #include <numbers>
@@ -217,8 +216,6 @@ TEST(Canvas, DashStylesDifferInGreyscale) {
     const auto dots =
         std::count_if(runs.begin(), runs.end(), [&](int r) { return r < 8 && r < longest; });
     looks.push_back({coverage, int(runs.size()), runs.empty() ? 0.0 : double(dots) / runs.size()});
-    std::printf("dash %d: coverage %.2f runs %zu dots %.2f\n", int(dash), coverage, runs.size(),
-                looks.back().dots);
   }
   EXPECT_GT(looks[0].coverage, 0.97);
   EXPECT_EQ(looks[0].runs, 1);
