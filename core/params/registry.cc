@@ -80,7 +80,7 @@ std::vector<ParamSpec> make_registry() {
     // ---- ST graph
     APFPLAN_REAL(st.horizon, "s", 8.0, 1.0, 30.0, "speed planning horizon"),
     APFPLAN_REAL(st.dt, "s", 0.1, 0.01, 1.0, "ST graph and speed QP time step"),
-    APFPLAN_REAL(st.buffer, "m", 0.3, 0.0, 10.0, "extra clearance of ST regions beyond half the ego width"),
+    APFPLAN_REAL(st.buffer, "m", 0.1, 0.0, 10.0, "extra clearance of ST regions beyond half the ego width (keep it below corridor.buffer, or a path the corridor allows counts as a collision)"),
     // ---- ST sampling
     APFPLAN_REAL(st_sampling.dt, "s", 0.5, 0.05, 4.0, "DP speed grid column spacing"),
     APFPLAN_REAL(st_sampling.ds, "m", 0.25, 0.05, 10.0, "DP speed grid row spacing (the DP resolves a in steps of ds / dt^2)"),

@@ -28,11 +28,24 @@ std::optional<GuideKind> parse_guide_kind(std::string_view name) {
   return std::nullopt;
 }
 
+double lane_centre_at(const std::vector<double>& lane_edges, double l) {
+  for (std::size_t k = 0; k + 1 < lane_edges.size(); ++k) {
+    if (l >= lane_edges[k] && l <= lane_edges[k + 1]) return 0.5 * (lane_edges[k] + lane_edges[k + 1]);
+  }
+  if (lane_edges.size() >= 2) {
+    return l < lane_edges.front() ? 0.5 * (lane_edges[0] + lane_edges[1])
+                                  : 0.5 * (lane_edges[lane_edges.size() - 2] + lane_edges.back());
+  }
+  return l;
+}
+
 double apf_guide_point(const PotentialField& field, double s, double t, double l_min, double l_max,
-                       double k_att) {
+                       double k_att, double l_att) {
   if (l_max <= l_min) return 0.5 * (l_min + l_max);
-  auto total = [&](double l) { return 0.5 * k_att * l * l + field.u_obstacles(s, l, t); };
-  const double free_min = std::clamp(0.0, l_min, l_max);
+  auto total = [&](double l) {
+    return 0.5 * k_att * (l - l_att) * (l - l_att) + field.u_obstacles(s, l, t);
+  };
+  const double free_min = std::clamp(l_att, l_min, l_max);
   // Coarse scan for the basin, then golden-section refinement inside it.
   constexpr double kScanStep = 0.1;  // [m]
   const int steps = std::max(2, static_cast<int>(std::ceil((l_max - l_min) / kScanStep)));
@@ -163,11 +176,26 @@ class ApfGuide final : public GuideLine {
     GuideReference g;
     g.ref.resize(c.s.size());
     g.weight.resize(c.s.size());
+    // The attracting lane centre: of the lane the DP path is in, held over one ego length on
+    // either side (the corridor's lane window), so the line does not head back to its lane
+    // while the ego is still beside the obstacle it borrowed the lane for.
+    std::vector<double> dp_centre(c.s.size(), 0.0), l_att(c.s.size(), 0.0);
+    for (std::size_t i = 0; i < c.s.size() && !in.lane_edges.empty(); ++i) {
+      dp_centre[i] = lane_centre_at(in.lane_edges, in.dp.eval(c.s[i]));
+    }
+    const double window = in.ego_length;
+    for (std::size_t i = 0, lo = 0, hi = 0; i < c.s.size(); ++i) {
+      while (c.s[lo] < c.s[i] - window) ++lo;
+      while (hi + 1 < c.s.size() && c.s[hi + 1] <= c.s[i] + window) ++hi;
+      for (std::size_t j = lo; j <= hi; ++j) {
+        if (std::abs(dp_centre[j]) > std::abs(l_att[i])) l_att[i] = dp_centre[j];
+      }
+    }
     for (std::size_t i = 0; i < c.s.size(); ++i) {
       const double t = in.time.at(c.s[i]);
       const double l = i == 0 ? in.start.l
                               : apf_guide_point(in.field, c.s[i], t, c.l_min[i], c.l_max[i],
-                                                in.params.apf.k_att);
+                                                in.params.apf.k_att, l_att[i]);
       const double u = in.field.u_obstacles(c.s[i], l, t);
       g.ref[i] = l;
       g.weight[i] = std::min(q.w10_max, q.w10_base * (1.0 + q.w10_gain * u / q.u_ref));

@@ -31,6 +31,10 @@ struct GuideLineInput {
   TimeMapping time;
   const Params& params;
   std::uint64_t seed = 0;  ///< for rrt: the scenario seed mixed with the cycle index
+  /// Lane boundaries from the right road edge to the left one, increasing (for apf: the lane
+  /// whose centre attracts the line).
+  std::vector<double> lane_edges;
+  double ego_length = 4.8;  ///< [m]
 };
 
 /// The guide-line term of the path QP: sum_i weight[i] (l_i - ref[i])^2 at the corridor's
@@ -54,11 +58,17 @@ class GuideLine {
 std::unique_ptr<GuideLine> make_guide_line(GuideKind kind);
 
 /// The APF guide line at one station (reading, PAPER.md "QP path"): the l in [l_min, l_max]
-/// minimising U_att(l) + U_rep(s, l) + U_dyn(s, l, t) with U_att = k_att l^2 / 2. U_b is
-/// left out: at eta = 5 its slope at the lane centre of a 3.5 m right lane is 0.9 /m, which
-/// would hold the free-road line 0.5 m off the centre; the corridor keeps the line in the
-/// band instead.
+/// minimising U_att(l) + U_rep(s, l) + U_dyn(s, l, t) with U_att = k_att (l - l_att)^2 / 2,
+/// l_att the centre of the lane the DP path is in within one ego length of s (the ego lane,
+/// l_att = 0, unless the DP path borrows the next lane). Attraction to the ego-lane centre alone would pull the line
+/// back to l = 0 all along a lane borrow except right beside the obstacle, and the QP would
+/// cut the corner (measured: gaps of 0.45-0.7 m on paper_static). U_b is left out: at eta = 5
+/// its slope at the centre of a 3.5 m lane at the road edge is 0.9 /m, which would hold the
+/// free-road line 0.5 m off the centre; the corridor keeps the line in the band instead.
 double apf_guide_point(const PotentialField& field, double s, double t, double l_min, double l_max,
-                       double k_att);
+                       double k_att, double l_att);
+
+/// The centre of the lane holding l (lane_edges increasing); l itself when off the road.
+double lane_centre_at(const std::vector<double>& lane_edges, double l);
 
 }  // namespace apfplan

@@ -187,6 +187,25 @@ PlanningResult Planner::plan(const PlanningInput& input) {
   const PathStart path_start{start.s, start.l, start.dl, start.ddl};
   DpPathResult dp = DpPathSearch(p.dp_path).search(field, grid, path_start);
   out.dp_edges = dp.edges_evaluated;
+  // Adaptive sampling may drop every point of a narrow passage (their potential is high
+  // exactly because they are near obstacles); when its DP cannot reach the horizon, the cycle
+  // searches the uniform grid again and reports a fallback, so that only a real blockage
+  // shortens the path.
+  bool sampling_fallback = false;
+  if (config_.sampling == SamplingMode::kAdaptive &&
+      (dp.status != DpPathStatus::kOk || dp.path.knot_s.size() < grid.stations().size() + 1)) {
+    SlGridSpec uniform_spec = grid_spec;
+    uniform_spec.mode = SamplingMode::kUniform;
+    SamplingGrid uniform = SamplingGrid::build(field, uniform_spec);
+    DpPathResult retry = DpPathSearch(p.dp_path).search(field, uniform, path_start);
+    out.dp_edges += retry.edges_evaluated;
+    if (retry.status == DpPathStatus::kOk &&
+        (dp.status != DpPathStatus::kOk || retry.path.end_s() > dp.path.end_s() + 1e-9)) {
+      dp = std::move(retry);
+      grid = std::move(uniform);
+      sampling_fallback = true;
+    }
+  }
   out.ms.dp_path = ms_since(t0);
 
   // ---- corridor, guide line, path QP
@@ -212,7 +231,8 @@ PlanningResult Planner::plan(const PlanningInput& input) {
     if (corridor.size() >= 2) {
       t0 = Clock::now();
       const GuideLineInput gin{corridor, dp.path, field, path_start, time, p,
-                               cycle_seed(static_cast<std::uint64_t>(p.simulation.seed), cycle)};
+                               cycle_seed(static_cast<std::uint64_t>(p.simulation.seed), cycle),
+                               lane_edges_, ego_.length};
       guide = make_guide_line(config_.guide)->build(gin);
       out.ms.guide = ms_since(t0);
 
@@ -259,8 +279,19 @@ PlanningResult Planner::plan(const PlanningInput& input) {
     gspec.buffer = p.st.buffer;
     gspec.ego_length = ego_.length;
     gspec.ego_width = ego_.width;
-    graph = build_st_graph(field.obstacles(), speed_path, gspec);
-    st_grid = StSamplingGrid::build(graph, field, speed_path, p.st_sampling, config_.sampling);
+    // Regions come from the planned path only: beyond its end the straight continuation would
+    // run into obstacles that the next cycles' paths go around. Unless the road is blocked, the
+    // speed planner may still go past the end (the continuation sets the rows and the bound).
+    graph = build_st_graph(field.obstacles(), path, gspec);
+    graph.s_end = std::max(graph.s_end, speed_path.s.back());
+    // The DP resolves speed in steps of ds/dt: the row spacing is nudged (by at most half a
+    // step) so that V_ref is a whole number of rows per column and free-road cruising is exact.
+    StSamplingParams st_sampling = p.st_sampling;
+    const double rows_per_column = ego_.target_speed * st_sampling.dt / st_sampling.ds;
+    if (rows_per_column >= 1.0) {
+      st_sampling.ds = ego_.target_speed * st_sampling.dt / std::round(rows_per_column);
+    }
+    st_grid = StSamplingGrid::build(graph, field, speed_path, st_sampling, config_.sampling);
     out.st_samples_total = st_grid->total_count();
     out.st_samples_kept = st_grid->kept_count();
     out.ms.st_graph = ms_since(t0);
@@ -310,7 +341,8 @@ PlanningResult Planner::plan(const PlanningInput& input) {
   last_ = out.trajectory;
   if (out.path_source == PathSource::kNone || out.speed_source == SpeedSource::kStop) {
     out.status = PlanStatus::kStop;
-  } else if (out.path_source == PathSource::kQp && out.speed_source == SpeedSource::kQp) {
+  } else if (out.path_source == PathSource::kQp && out.speed_source == SpeedSource::kQp &&
+             !sampling_fallback) {
     out.status = PlanStatus::kOk;
   } else {
     out.status = PlanStatus::kFallback;

@@ -233,6 +233,7 @@ QpSolution IpoptQpSolver::solve(const QpProblem& problem, const QpWarmStart* war
       return out;
     case qp_detail::QpCheck::kBoundsContradict:
       out.status = QpStatus::kInfeasible;
+      out.x = Eigen::VectorXd::Zero(problem.num_variables());
       return out;
     case qp_detail::QpCheck::kOk:
       break;
@@ -265,6 +266,9 @@ QpSolution IpoptQpSolver::solve(const QpProblem& problem, const QpWarmStart* war
   o.SetStringValue("jac_c_constant", "yes");
   o.SetStringValue("jac_d_constant", "yes");
   o.SetStringValue("fixed_variable_treatment", "make_parameter");
+  // No relaxation of the bounds: the reference answer must satisfy them exactly, as the IPM does.
+  o.SetNumericValue("bound_relax_factor", 0.0);
+  o.SetStringValue("honor_original_bounds", "yes");
   o.SetNumericValue("tol", s.params.tolerance);
   o.SetIntegerValue("max_iter", s.params.max_iterations);
   o.SetStringValue("warm_start_init_point", warm ? "yes" : "no");

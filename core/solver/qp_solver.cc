@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/solver/ipm_qp_solver.h"
 #include "core/solver/ipopt_qp_solver.h"
 #include "core/solver/qp_check.h"
 
@@ -31,8 +32,7 @@ std::unique_ptr<QpSolver> make_qp_solver(QpBackend backend, const SolverParams& 
     case QpBackend::kIpm:
       break;
   }
-  // The interior-point back end is not written yet; until then both names give Ipopt.
-  return std::make_unique<IpoptQpSolver>(params);
+  return std::make_unique<IpmQpSolver>(params);
 }
 
 namespace qp_detail {

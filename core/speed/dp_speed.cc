@@ -242,9 +242,14 @@ DpSpeedResult DpSpeedSearch::search(const StSamplingGrid& grid, const StGraph& g
       const double v = std::max(ds, 0.0) / dt;
       const double a = (ds - ds_p) / dt2;
       if (a < limits.a_min - kAccelTolerance || a > limits.a_max + kAccelTolerance) continue;
-      // Above the limit: brake as hard as the rows allow (one row short of a_min at most).
-      const double v_brake = v_p + limits.a_min * dt + row_step / dt;
-      if (v > std::max(limits.limit_at(s), v_brake) + kSpeedTolerance) continue;
+      // Above the limit only when already above it (a start faster than the limit), and then
+      // braking as hard as the rows allow (one row short of a_min at most): a chain below the
+      // limit may not speed past it and brake later.
+      if (v > limits.limit_at(s) + kSpeedTolerance) {
+        const double v_brake = v_p + limits.a_min * dt + row_step / dt;
+        const bool was_above = v_p > limits.limit_at(s_p) + kSpeedTolerance;
+        if (!was_above || v > v_brake + kSpeedTolerance) continue;
+      }
       const double jerk = (a - a_p) / dt;
       const double dv = v - limits.v_ref;
       const double cost = cost_p + w11 * dv * dv + w12 * a * a + w13 * jerk * jerk +

@@ -100,7 +100,8 @@ TEST(GuideLine, TraditionalIsTheMidlineAndDpIsTheDpPath) {
   w.obstacles = {parked_car(40.0, 0.3)};
   const auto f = w.field();
   const auto p = plan(w, f);
-  const GuideLineInput in{p.corridor, p.dp, f, PathStart{}, w.time(), w.params, 1};
+  const GuideLineInput in{p.corridor, p.dp, f, PathStart{}, w.time(), w.params, 1,
+                          {w.l_lb, 1.75, w.l_ub}};
   const auto trad = make_guide_line(GuideKind::kTraditional)->build(in);
   const auto dp = make_guide_line(GuideKind::kDp)->build(in);
   for (int i = 0; i < p.corridor.size(); ++i) {
@@ -114,7 +115,8 @@ TEST(GuideLine, ApfLineIsTheLaneCentreWhereNoObstacleActs) {
   World w;
   const auto f = w.field();
   const auto p = plan(w, f);
-  const GuideLineInput in{p.corridor, p.dp, f, PathStart{}, w.time(), w.params, 1};
+  const GuideLineInput in{p.corridor, p.dp, f, PathStart{}, w.time(), w.params, 1,
+                          {w.l_lb, 1.75, w.l_ub}};
   const auto apf = make_guide_line(GuideKind::kApf)->build(in);
   for (int i = 0; i < p.corridor.size(); ++i) {
     EXPECT_NEAR(apf.ref[i], 0.0, 1e-3);
@@ -127,7 +129,8 @@ TEST(GuideLine, ApfLineBesideAnObstacleBalancesAttractionAndRepulsion) {
   w.obstacles = {parked_car(40.0, 0.3)};
   const auto f = w.field();
   const auto p = plan(w, f);
-  const GuideLineInput in{p.corridor, p.dp, f, PathStart{}, w.time(), w.params, 1};
+  const GuideLineInput in{p.corridor, p.dp, f, PathStart{}, w.time(), w.params, 1,
+                          {w.l_lb, 1.75, w.l_ub}};
   const auto apf = make_guide_line(GuideKind::kApf)->build(in);
   const auto i = static_cast<std::size_t>(40.0 / w.params.path_qp.ds);
   ASSERT_NEAR(p.corridor.s[i], 40.0, 1e-9);
@@ -135,13 +138,24 @@ TEST(GuideLine, ApfLineBesideAnObstacleBalancesAttractionAndRepulsion) {
   EXPECT_GE(l, p.corridor.l_min[i]);
   EXPECT_LE(l, p.corridor.l_max[i]);
   if (l > p.corridor.l_min[i] + 1e-3 && l < p.corridor.l_max[i] - 1e-3) {
-    // Stationary point of k_att l^2 / 2 + U_rep(l): k_att l = F_rep (central difference).
+    // Stationary point of k_att (l - l_att)^2 / 2 + U_rep(l), l_att the centre of the lane
+    // the DP path is in (here the left one): k_att (l - l_att) = F_rep (central difference).
+    const double l_att = p.dp.eval(40.0) > 1.75 ? 3.5 : 0.0;
+    EXPECT_DOUBLE_EQ(l_att, 3.5);
     const double h = 1e-5;
     const double du = (f.u_obstacles(40.0, l + h, 0.0) - f.u_obstacles(40.0, l - h, 0.0)) / (2 * h);
-    EXPECT_NEAR(w.params.apf.k_att * l + du, 0.0, 1e-3);
+    EXPECT_NEAR(w.params.apf.k_att * (l - l_att) + du, 0.0, 1e-3);
   }
   EXPECT_GT(apf.weight[i], w.params.path_qp.w10_base);  // the weight grows with the field
   EXPECT_LE(apf.weight[i], w.params.path_qp.w10_max);
+}
+
+TEST(GuideLine, LaneCentreFollowsTheLaneEdges) {
+  const std::vector<double> edges = {-1.75, 1.75, 5.25};
+  EXPECT_DOUBLE_EQ(lane_centre_at(edges, 0.3), 0.0);
+  EXPECT_DOUBLE_EQ(lane_centre_at(edges, 2.0), 3.5);
+  EXPECT_DOUBLE_EQ(lane_centre_at(edges, -9.0), 0.0);
+  EXPECT_DOUBLE_EQ(lane_centre_at(edges, 9.0), 3.5);
 }
 
 TEST(GuideLine, ParsesItsNames) {

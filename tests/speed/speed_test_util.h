@@ -77,12 +77,15 @@ inline PredictedObstacle pedestrian(const std::string& id, double s, double l, d
   return ob;
 }
 
+/// ST buffer of the test graphs [m], fixed so the hand-computed regions do not follow the default.
+inline constexpr double kTestBuffer = 0.3;
+
 inline StGraphSpec default_graph_spec() {
   const Params p = default_params();
   StGraphSpec spec;
   spec.horizon = p.st.horizon;
   spec.dt = p.st.dt;
-  spec.buffer = p.st.buffer;
+  spec.buffer = kTestBuffer;  // the hand computations of the tests assume this buffer
   spec.ego_length = kEgoLength;
   spec.ego_width = kEgoWidth;
   return spec;
