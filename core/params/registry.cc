@@ -33,7 +33,7 @@ std::vector<ParamSpec> make_registry() {
   // clang-format off
   return {
     // ---- improved APF, Eqs. 5-13
-    APFPLAN_REAL(apf.k_rep, "1", 2.0, 0.0, 1e6, "repulsive gain k_rep of U_rep and U_dyn (Eqs. 7, 10)"),
+    APFPLAN_REAL(apf.k_rep, "1", 0.1, 0.0, 1e6, "repulsive gain k_rep of U_rep and U_dyn (Eqs. 7, 10)"),
     APFPLAN_REAL(apf.d0, "m", 40.0, 30.0, 60.0, "influence distance d0 of the repulsive fields (paper: 30-60 m)"),
     APFPLAN_REAL(apf.m_d, "1", 0.6, 0.0, 10.0, "constant m_d of the distance factor k_d(alpha) (paper: 0.6)"),
     APFPLAN_REAL(apf.m_ref, "kg", 501.75, 1.0, 1e6, "reference equivalent mass M_ref in k_Mi = k_d M_i / M_ref (reading; default: a 1500 kg car at rest, Eq. 6)"),
@@ -48,11 +48,11 @@ std::vector<ParamSpec> make_registry() {
     APFPLAN_REAL(sampling.dl, "m", 0.25, 0.05, 2.0, "SL grid lateral spacing"),
     APFPLAN_REAL(sampling.u_max, "1", 4.0, 0.0, 1e9, "adaptive sampling drops SL points with U_APF above this"),
     // ---- DP path, Eqs. 14-17
-    APFPLAN_REAL(dp_path.w1, "1", 10.0, 0.0, 1e9, "DP path weight w1 on l'^2"),
+    APFPLAN_REAL(dp_path.w1, "1", 100.0, 0.0, 1e9, "DP path weight w1 on l'^2"),
     APFPLAN_REAL(dp_path.w2, "m^2", 100.0, 0.0, 1e9, "DP path weight w2 on l''^2"),
-    APFPLAN_REAL(dp_path.w3, "m^4", 1000.0, 0.0, 1e9, "DP path weight w3 on l'''^2"),
+    APFPLAN_REAL(dp_path.w3, "m^4", 100.0, 0.0, 1e9, "DP path weight w3 on l'''^2"),
     APFPLAN_REAL(dp_path.w4, "m", 1.0, 0.0, 1e9, "DP path safety weight w4 in g = w4 / d_sl (reading)"),
-    APFPLAN_REAL(dp_path.w5, "1/m^2", 0.05, 0.0, 1e9, "DP path weight w5 on l^2 (lane centre)"),
+    APFPLAN_REAL(dp_path.w5, "1/m^2", 0.5, 0.0, 1e9, "DP path weight w5 on l^2 (lane centre)"),
     APFPLAN_REAL(dp_path.d_safe, "m", 2.0, 0.0, 50.0, "DP path safety cost acts below this distance to an obstacle"),
     APFPLAN_REAL(dp_path.eval_ds, "m", 1.0, 0.1, 10.0, "spacing of the cost points along each quintic DP edge"),
     // ---- corridor
@@ -60,15 +60,15 @@ std::vector<ParamSpec> make_registry() {
     // ---- path QP, Eqs. 18-21
     APFPLAN_REAL(path_qp.ds, "m", 0.4, 0.05, 5.0, "path QP station spacing"),
     APFPLAN_REAL(path_qp.w6, "1", 1.0, 0.0, 1e9, "path QP weight w6 on l'^2"),
-    APFPLAN_REAL(path_qp.w7, "m^2", 50.0, 0.0, 1e9, "path QP weight w7 on l''^2"),
-    APFPLAN_REAL(path_qp.w8, "m^4", 1000.0, 0.0, 1e9, "path QP weight w8 on l'''^2"),
+    APFPLAN_REAL(path_qp.w7, "m^2", 500.0, 0.0, 1e9, "path QP weight w7 on l''^2"),
+    APFPLAN_REAL(path_qp.w8, "m^4", 2e5, 0.0, 1e9, "path QP weight w8 on l'''^2"),
     APFPLAN_REAL(path_qp.w9, "1/m^2", 10.0, 0.0, 1e9, "traditional guide line (corridor midline) weight w9, constant (Eq. 18)"),
     APFPLAN_REAL(path_qp.w_dp, "1/m^2", 1.0, 0.0, 1e9, "DP guide line weight"),
     APFPLAN_REAL(path_qp.w_rrt, "1/m^2", 1.0, 0.0, 1e9, "RRT guide line weight"),
     APFPLAN_REAL(path_qp.w10_base, "1/m^2", 0.5, 0.0, 1e9, "APF guide line base weight w10 (Eq. 19)"),
-    APFPLAN_REAL(path_qp.w10_gain, "1", 4.0, 0.0, 1e9, "c in w10 = w10_base (1 + c U_rep / U_ref) (reading)"),
-    APFPLAN_REAL(path_qp.w10_max, "1/m^2", 10.0, 0.0, 1e9, "upper clip of the adaptive weight w10"),
-    APFPLAN_REAL(path_qp.u_ref, "1", 1.0, 1e-9, 1e9, "U_ref in the adaptive weight w10"),
+    APFPLAN_REAL(path_qp.w10_gain, "1", 20.0, 0.0, 1e9, "c in w10 = w10_base (1 + c U_rep / U_ref) (reading)"),
+    APFPLAN_REAL(path_qp.w10_max, "1/m^2", 20.0, 0.0, 1e9, "upper clip of the adaptive weight w10"),
+    APFPLAN_REAL(path_qp.u_ref, "1", 0.2, 1e-9, 1e9, "U_ref in the adaptive weight w10"),
     APFPLAN_REAL(path_qp.dl_max, "1", 0.5, 0.01, 2.0, "bound on |l'| (heading relative to the road)"),
     APFPLAN_REAL(path_qp.kappa_max, "1/m", 0.2, 0.001, 1.0, "vehicle curvature limit; bounds l'' with the reference curvature"),
     APFPLAN_REAL(path_qp.dddl_max, "1/m^2", 0.1, 1e-4, 100.0, "bound on |l'''|"),

@@ -324,9 +324,11 @@ PlanningResult Planner::plan(const PlanningInput& input) {
       out.speed_qp_status = qp_result.status;
       if (qp_result.status == QpStatus::kOptimal) {
         profile = std::move(qp_result.profile);
+        speed_warm_ = std::move(qp_result.warm_start);
         out.speed_source = SpeedSource::kQp;
       } else {
         profile = dp_speed.profile;
+        speed_warm_.reset();
         out.speed_source = SpeedSource::kDp;
       }
     }
