@@ -20,6 +20,7 @@ const char* const kRunHelp =
     "                   [--set KEY=VALUE]... [--jobs N]\n\n"
     "Simulates each scenario closed-loop (simulation.duration at simulation.dt) with each\n"
     "guide-line variant and sampling mode, and writes:\n"
+    "  DIR/<scenario>/scenario.json  a copy of the scenario file\n"
     "  DIR/<scenario>/<variant>/ego.csv, obstacles.csv, summary.json  (uniform sampling:\n"
     "      folder <variant>-uniform)\n"
     "  DIR/tables/runs.{csv,md}, clearance.{csv,md}   all runs side by side\n"
@@ -85,6 +86,15 @@ int run_run(const std::vector<std::string>& argv) {
     }
   }
   const std::filesystem::path out = *args.value("out");
+  // Each scenario file is copied next to its runs, so figures and re-runs need nothing else.
+  for (const Scenario& s : scenarios) {
+    auto bytes = read_file(s.source_path, kMaxScenarioBytes);
+    Status st = bytes ? write_file_atomic(out / s.name / "scenario.json", *bytes) : Status(bytes.error());
+    if (!st) {
+      std::cerr << "apfplan run: " << st.error().message << "\n";
+      return kExitFailure;
+    }
+  }
   const bool tty = ::isatty(STDERR_FILENO) != 0;
   const auto outcomes = run_jobs(list, jobs, out, [&](const RunOutcome& o, int done) {
     if (!tty) return;

@@ -15,6 +15,30 @@ namespace apfplan {
 
 int default_jobs() { return std::max(1, static_cast<int>(std::thread::hardware_concurrency())); }
 
+RunOutcome run_one(const RunJob& job, const std::filesystem::path& out_dir) {
+  RunOutcome out;
+  out.job = job;
+  const Scenario& scenario = *job.scenario;
+  PlannerConfig config;
+  config.guide = job.variant;
+  config.sampling = job.sampling;
+  const auto start = std::chrono::steady_clock::now();
+  Simulator sim(scenario, scenario.params, config);
+  const SimulationResult result = sim.run();
+  out.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const std::string variant(to_string(job.variant)), sampling(to_string(job.sampling));
+  out.metrics = compute_metrics(scenario, scenario.params, result, variant, sampling);
+  if (!out_dir.empty()) {
+    const auto dir = out_dir / scenario.name / variant_folder(variant, sampling);
+    out.written = write_run_csv(dir, result);
+    if (out.written) {
+      out.written =
+          write_file_atomic(dir / "summary.json", metrics_to_json(out.metrics).dump(2) + "\n");
+    }
+  }
+  return out;
+}
+
 std::vector<RunOutcome> run_jobs(const std::vector<RunJob>& jobs, int threads,
                                  const std::filesystem::path& out_dir,
                                  const std::function<void(const RunOutcome&, int done)>& progress) {
@@ -24,30 +48,10 @@ std::vector<RunOutcome> run_jobs(const std::vector<RunJob>& jobs, int threads,
   int done = 0;
   auto worker = [&] {
     for (std::size_t i = next++; i < jobs.size(); i = next++) {
-      const RunJob& job = jobs[i];
-      RunOutcome& out = outcomes[i];
-      out.job = job;
-      const Scenario& scenario = *job.scenario;
-      PlannerConfig config;
-      config.guide = job.variant;
-      config.sampling = job.sampling;
-      const auto start = std::chrono::steady_clock::now();
-      Simulator sim(scenario, scenario.params, config);
-      const SimulationResult result = sim.run();
-      out.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-      const std::string variant(to_string(job.variant)), sampling(to_string(job.sampling));
-      out.metrics = compute_metrics(scenario, scenario.params, result, variant, sampling);
-      if (!out_dir.empty()) {
-        const auto dir = out_dir / scenario.name / variant_folder(variant, sampling);
-        out.written = write_run_csv(dir, result);
-        if (out.written) {
-          out.written = write_file_atomic(dir / "summary.json",
-                                          metrics_to_json(out.metrics).dump(2) + "\n");
-        }
-      }
+      outcomes[i] = run_one(jobs[i], out_dir);
       if (progress) {
         std::lock_guard<std::mutex> lock(progress_mutex);
-        progress(out, ++done);
+        progress(outcomes[i], ++done);
       }
     }
   };

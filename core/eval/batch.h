@@ -28,6 +28,10 @@ struct RunOutcome {
   Status written;       ///< writing its files (ok when nothing was to be written)
 };
 
+/// Runs one job on the calling thread and, when out_dir is not empty, writes its files (as
+/// run_jobs does).
+RunOutcome run_one(const RunJob& job, const std::filesystem::path& out_dir);
+
 /// Runs the jobs on `threads` worker threads (each job alone on one thread, so the results do
 /// not depend on the thread count) and, when out_dir is not empty, writes each run's ego.csv,
 /// obstacles.csv and summary.json into out_dir/<scenario>/<variant folder>/. Outcomes are in
