@@ -89,7 +89,8 @@ struct StandardForm {
   // One-sided constraints sigma_k (g_{row_k}(x) - beta_k) >= 0.
   std::vector<Index> k_row;
   std::vector<double> k_sigma, k_beta;
-  std::vector<int> row_count;  // constraints per G row (1 or 2)
+  std::vector<int> row_count;   // constraints per G row (1 or 2)
+  std::vector<Index> row_first;  // index of the first constraint of each G row
 
   Index me() const { return static_cast<Index>(e_rhs.size()); }
   Index mc() const { return static_cast<Index>(c_src.size()); }
@@ -183,8 +184,10 @@ void build_standard_form(const QpProblem& p, StandardForm& sf, Scratch& in_rows)
   sf.k_sigma.clear();
   sf.k_beta.clear();
   sf.row_count.clear();
+  sf.row_first.clear();
   const auto add_constraints = [&sf](Index g_row, int code, double lower, double upper) {
     int count = 0;
+    sf.row_first.push_back(static_cast<Index>(sf.k_row.size()));
     if (code & kLower) {
       sf.k_row.push_back(g_row);
       sf.k_sigma.push_back(1.0);
@@ -240,6 +243,7 @@ void build_standard_form(const QpProblem& p, StandardForm& sf, Scratch& in_rows)
 }
 
 // The KKT matrix in elimination order: pattern, value slots of every contribution, factor.
+// Unknowns (original order): [dx (n) | u (mc), one per inequality row of A_in | dy (me)].
 struct Kkt {
   Index dim = 0;
   std::vector<Index> new_of_old;
@@ -248,22 +252,21 @@ struct Kkt {
   std::vector<double> sign;              // expected pivot sign per permuted index
   std::vector<Index> diag_slot;          // per original index
   std::vector<Index> p_slot;             // per P entry (-1: lower triangle, -2: diagonal)
+  std::vector<Index> c_slot;             // per entry of the A_in inequality rows
   std::vector<Index> e_slot;             // per E entry
-  std::vector<Index> pair_ptr, pair_slot;  // G' D G contributions of the A_in rows
-  std::vector<Index> pair_a, pair_b;       // entry positions in c_idx/c_val of each pair
   SparseLdlt ldlt;
 };
 
 void build_kkt_structure(const StandardForm& sf, Kkt& kkt) {
-  const Index n = sf.n, me = sf.me();
-  kkt.dim = n + me;
+  const Index n = sf.n, mc = sf.mc(), me = sf.me();
+  kkt.dim = n + mc + me;
   // Contributions as (row, col) in original numbering, upper triangle.
   struct Entry {
     Index row, col;
   };
   std::vector<Entry> entries;
   entries.reserve(static_cast<size_t>(kkt.dim) + sf.p_idx.size() + sf.e_idx.size() +
-                  2 * sf.c_idx.size());
+                  sf.c_idx.size());
   for (Index i = 0; i < kkt.dim; ++i) entries.push_back({i, i});
   kkt.p_slot.assign(sf.p_idx.size(), -1);
   for (Index c = 0; c < n; ++c) {
@@ -273,27 +276,16 @@ void build_kkt_structure(const StandardForm& sf, Kkt& kkt) {
       if (r == c) kkt.p_slot[static_cast<size_t>(a)] = -2;
     }
   }
+  for (Index r = 0; r < mc; ++r) {
+    for (Index a = sf.c_ptr[static_cast<size_t>(r)]; a < sf.c_ptr[static_cast<size_t>(r) + 1]; ++a) {
+      entries.push_back({sf.c_idx[static_cast<size_t>(a)], n + r});
+    }
+  }
   for (Index e = 0; e < me; ++e) {
     for (Index a = sf.e_ptr[static_cast<size_t>(e)]; a < sf.e_ptr[static_cast<size_t>(e) + 1]; ++a) {
-      entries.push_back({sf.e_idx[static_cast<size_t>(a)], n + e});
+      entries.push_back({sf.e_idx[static_cast<size_t>(a)], n + mc + e});
     }
   }
-  kkt.pair_ptr.assign(1, 0);
-  kkt.pair_a.clear();
-  kkt.pair_b.clear();
-  for (Index r = 0; r < sf.mc(); ++r) {
-    const Index begin = sf.c_ptr[static_cast<size_t>(r)], end = sf.c_ptr[static_cast<size_t>(r) + 1];
-    for (Index a = begin; a < end; ++a) {
-      for (Index b = a; b < end; ++b) {
-        const Index i = sf.c_idx[static_cast<size_t>(a)], j = sf.c_idx[static_cast<size_t>(b)];
-        entries.push_back({std::min(i, j), std::max(i, j)});
-        kkt.pair_a.push_back(a);
-        kkt.pair_b.push_back(b);
-      }
-    }
-    kkt.pair_ptr.push_back(static_cast<Index>(kkt.pair_a.size()));
-  }
-
   // Fill-reducing order (approximate minimum degree) of the symmetric pattern.
   std::vector<Eigen::Triplet<double>> triplets;
   triplets.reserve(2 * entries.size());
@@ -343,10 +335,10 @@ void build_kkt_structure(const StandardForm& sf, Kkt& kkt) {
         sf.p_ptr.begin() - 1);
     if (sf.p_idx[a] < c) kkt.p_slot[a] = slot_of_entry[t++];
   }
+  kkt.c_slot.resize(sf.c_idx.size());
+  for (size_t a = 0; a < sf.c_idx.size(); ++a) kkt.c_slot[a] = slot_of_entry[t++];
   kkt.e_slot.resize(sf.e_idx.size());
   for (size_t a = 0; a < sf.e_idx.size(); ++a) kkt.e_slot[a] = slot_of_entry[t++];
-  kkt.pair_slot.resize(kkt.pair_a.size());
-  for (size_t a = 0; a < kkt.pair_a.size(); ++a) kkt.pair_slot[a] = slot_of_entry[t++];
 
   kkt.base.assign(kkt.row_idx.size(), 0.0);
   kkt.val.assign(kkt.row_idx.size(), 0.0);
@@ -378,6 +370,9 @@ void fill_kkt_base(const StandardForm& sf, Kkt& kkt) {
       }
     }
   }
+  for (size_t a = 0; a < sf.c_idx.size(); ++a) {
+    kkt.base[static_cast<size_t>(kkt.c_slot[a])] += sf.c_val[a];
+  }
   for (size_t a = 0; a < sf.e_idx.size(); ++a) {
     kkt.base[static_cast<size_t>(kkt.e_slot[a])] += sf.e_val[a];
   }
@@ -387,17 +382,18 @@ void fill_kkt_base(const StandardForm& sf, Kkt& kkt) {
 struct Workspace {
   std::vector<double> x, y, s, z;
   std::vector<double> dx, dy, ds, dz, ds_aff, dz_aff;
-  std::vector<double> g, dg, d_row, h_row, w_row;
+  std::vector<double> g, dg, d_row, h_row, w_row, dw_row;
+  std::vector<double> stationarity;  // P dx + E' dy + C' u
   std::vector<double> rd, rp, rs, rc, px;
   std::vector<double> rhs, sol, pb, px_perm, pr, pk;
 
   void resize(const StandardForm& sf, Index dim) {
     const auto n = static_cast<size_t>(sf.n), me = static_cast<size_t>(sf.me());
     const auto mg = static_cast<size_t>(sf.mg()), mk = static_cast<size_t>(sf.mk());
-    for (auto* v : {&x, &dx, &rd, &px}) v->assign(n, 0.0);
+    for (auto* v : {&x, &dx, &rd, &px, &stationarity}) v->assign(n, 0.0);
     for (auto* v : {&y, &dy, &rp}) v->assign(me, 0.0);
     for (auto* v : {&s, &z, &ds, &dz, &ds_aff, &dz_aff, &rs, &rc}) v->assign(mk, 0.0);
-    for (auto* v : {&g, &dg, &d_row, &h_row, &w_row}) v->assign(mg, 0.0);
+    for (auto* v : {&g, &dg, &d_row, &h_row, &w_row, &dw_row}) v->assign(mg, 0.0);
     for (auto* v : {&rhs, &sol, &pb, &px_perm, &pr, &pk}) v->assign(static_cast<size_t>(dim), 0.0);
   }
 };
@@ -463,6 +459,17 @@ void add_g_transpose(const StandardForm& sf, const std::vector<double>& w, doubl
   }
 }
 
+// out += C' u over the A_in inequality rows only (u has at least mc entries)
+void add_g_transpose_rows(const StandardForm& sf, const std::vector<double>& u,
+                          std::vector<double>& out) {
+  for (Index r = 0; r < sf.mc(); ++r) {
+    const double ur = u[static_cast<size_t>(r)];
+    for (Index a = sf.c_ptr[static_cast<size_t>(r)]; a < sf.c_ptr[static_cast<size_t>(r) + 1]; ++a) {
+      out[static_cast<size_t>(sf.c_idx[static_cast<size_t>(a)])] += sf.c_val[static_cast<size_t>(a)] * ur;
+    }
+  }
+}
+
 // y = K0 x for the permuted upper triangle, K0 = K without the static regularisation.
 void multiply_kkt(const Kkt& kkt, const std::vector<double>& x, std::vector<double>& y) {
   const auto dim = static_cast<size_t>(kkt.dim);
@@ -513,18 +520,16 @@ struct IpmCore {
     factor_nonzeros = kkt.ldlt.nonzeros_l();
   }
 
-  // Factorises K with D = diag(d_row) on the G rows.
+  // Factorises K with D = diag(d_row) on the G rows: -1/D on the diagonal of the A_in rows
+  // (kept in the system: a huge D of an active row eliminated into the primal block would
+  // cancel catastrophically), +D on the diagonal of bounded variables.
   bool factorize() {
     Kkt& k = kkt;
     std::copy(k.base.begin(), k.base.end(), k.val.begin());
-    const Index mc = sf.mc();
+    const Index n = sf.n, mc = sf.mc();
     for (Index r = 0; r < mc; ++r) {
-      const double d = ws.d_row[static_cast<size_t>(r)];
-      for (Index t = k.pair_ptr[static_cast<size_t>(r)]; t < k.pair_ptr[static_cast<size_t>(r) + 1]; ++t) {
-        const auto tt = static_cast<size_t>(t);
-        k.val[static_cast<size_t>(k.pair_slot[tt])] +=
-            d * sf.c_val[static_cast<size_t>(k.pair_a[tt])] * sf.c_val[static_cast<size_t>(k.pair_b[tt])];
-      }
+      k.val[static_cast<size_t>(k.diag_slot[static_cast<size_t>(n + r)])] -=
+          1.0 / ws.d_row[static_cast<size_t>(r)];
     }
     for (size_t t = 0; t < sf.bvar.size(); ++t) {
       k.val[static_cast<size_t>(k.diag_slot[static_cast<size_t>(sf.bvar[t])])] +=
@@ -568,29 +573,67 @@ struct IpmCore {
     for (size_t i = 0; i < dim; ++i) w.sol[i] = w.px_perm[static_cast<size_t>(kkt.new_of_old[i])];
   }
 
+  // Solves the KKT system for the right-hand side [rhs_x + G_b' h_b; h_c / D_c; rhs_y] and
+  // returns dx, dy, and u (the A_in part) in ws.sol.
+  void solve_reduced(const double* rhs_x, const double* rhs_y) {
+    Workspace& w = ws;
+    const auto n = static_cast<size_t>(sf.n), mc = static_cast<size_t>(sf.mc());
+    const auto me = static_cast<size_t>(sf.me());
+    for (size_t i = 0; i < n; ++i) w.rhs[i] = rhs_x[i];
+    for (size_t t = 0; t < sf.bvar.size(); ++t) {
+      w.rhs[static_cast<size_t>(sf.bvar[t])] += w.h_row[mc + t];
+    }
+    for (size_t r = 0; r < mc; ++r) w.rhs[n + r] = w.h_row[r] / w.d_row[r];
+    for (size_t e = 0; e < me; ++e) w.rhs[n + mc + e] = rhs_y[e];
+    solve_kkt();
+    std::copy(w.sol.begin(), w.sol.begin() + static_cast<long>(n), w.dx.begin());
+    std::copy(w.sol.begin() + static_cast<long>(n + mc), w.sol.end(), w.dy.begin());
+  }
+
   // Newton direction for the complementarity residual ws.rc (s z - target), given the
   // residuals rd, rp, rs of the current iterate and a factorisation with D = z / s.
+  // Per G row r with constraints k: dw_r = sum sigma_k dz_k = h_r - D_r g_r'dx, where
+  // h_r = sum sigma_k (-rc_k - z_k rs_k) / s_k; the A_in rows carry u = -dw in the system.
   void newton(std::vector<double>& ds, std::vector<double>& dz) {
     Workspace& w = ws;
-    const auto n = static_cast<size_t>(sf.n), me = static_cast<size_t>(sf.me());
+    const auto n = static_cast<size_t>(sf.n), mc = static_cast<size_t>(sf.mc());
     std::fill(w.h_row.begin(), w.h_row.end(), 0.0);
     for (size_t k = 0; k < w.s.size(); ++k) {
       w.h_row[static_cast<size_t>(sf.k_row[k])] +=
           sf.k_sigma[k] * (-w.rc[k] - w.z[k] * w.rs[k]) / w.s[k];
     }
-    for (size_t i = 0; i < n; ++i) w.rhs[i] = -w.rd[i];
-    std::vector<double>& rhs_x = w.dx;  // scratch for G' h
-    std::fill(rhs_x.begin(), rhs_x.end(), 0.0);
-    add_g_transpose(sf, w.h_row, 1.0, rhs_x);
-    for (size_t i = 0; i < n; ++i) w.rhs[i] += rhs_x[i];
-    for (size_t e = 0; e < me; ++e) w.rhs[n + e] = -w.rp[e];
-    solve_kkt();
-    std::copy(w.sol.begin(), w.sol.begin() + static_cast<long>(n), w.dx.begin());
-    std::copy(w.sol.begin() + static_cast<long>(n), w.sol.end(), w.dy.begin());
+    for (size_t i = 0; i < n; ++i) w.stationarity[i] = -w.rd[i];  // scratch rhs
+    for (size_t e = 0; e < w.rp.size(); ++e) w.dy[e] = -w.rp[e];
+    solve_reduced(w.stationarity.data(), w.dy.data());
+
+    // Multiplier steps: of the A_in rows from the system, of the bounds from the linearised
+    // stationarity row itself, so that the dual residual shrinks exactly with the step.
+    for (size_t r = 0; r < mc; ++r) w.dw_row[r] = -w.sol[n + r];
+    multiply_p(sf, w.dx, w.stationarity);
+    add_e_transpose(sf, w.dy, 1.0, w.stationarity);
+    for (size_t r = 0; r < mc; ++r) w.h_row[r] = w.sol[n + r];  // u, as scratch
+    add_g_transpose_rows(sf, w.h_row, w.stationarity);
+    for (size_t t = 0; t < sf.bvar.size(); ++t) {
+      const auto j = static_cast<size_t>(sf.bvar[t]);
+      w.dw_row[mc + t] = w.stationarity[j] + w.rd[j];
+    }
+    // Slack steps from the linearised slack definitions; dual steps from dw (one side) or,
+    // on two-sided rows, the less active side from its complementarity row, the other from dw.
     multiply_g(sf, w.dx.data(), w.dg);
-    for (size_t k = 0; k < w.s.size(); ++k) {
-      ds[k] = sf.k_sigma[k] * w.dg[static_cast<size_t>(sf.k_row[k])] + w.rs[k];
-      dz[k] = (-w.rc[k] - w.z[k] * ds[k]) / w.s[k];
+    for (size_t r = 0; r < w.dw_row.size(); ++r) {
+      const auto first = static_cast<size_t>(sf.row_first[r]);
+      const int count = sf.row_count[r];
+      for (size_t k = first; k < first + static_cast<size_t>(count); ++k) {
+        ds[k] = sf.k_sigma[k] * w.dg[r] + w.rs[k];
+      }
+      if (count == 1) {
+        dz[first] = sf.k_sigma[first] * w.dw_row[r];
+      } else {
+        const size_t a = w.z[first] * w.s[first + 1] < w.z[first + 1] * w.s[first] ? first : first + 1;
+        const size_t b = a == first ? first + 1 : first;
+        dz[a] = (-w.rc[a] - w.z[a] * ds[a]) / w.s[a];
+        dz[b] = sf.k_sigma[b] * (w.dw_row[r] - sf.k_sigma[a] * dz[a]);
+      }
     }
   }
 
@@ -610,14 +653,10 @@ struct IpmCore {
     for (size_t k = 0; k < w.s.size(); ++k) {
       w.w_row[static_cast<size_t>(sf.k_row[k])] += sf.k_sigma[k] * w.z[k];
     }
-    // rd = P x + q + E' y - G' w; kept apart as Farkas residual E'y - G'w first.
+    // rd = P x + q + E' y - G' w, with the Farkas residual E'y - G'w on the way.
     std::fill(w.rd.begin(), w.rd.end(), 0.0);
     add_e_transpose(sf, w.y, 1.0, w.rd);
-    const double ety = inf_norm(w.rd);
-    std::fill(w.dx.begin(), w.dx.end(), 0.0);  // scratch: G'w
-    add_g_transpose(sf, w.w_row, 1.0, w.dx);
-    const double gtw = inf_norm(w.dx);
-    for (size_t i = 0; i < w.rd.size(); ++i) w.rd[i] -= w.dx[i];
+    add_g_transpose(sf, w.w_row, -1.0, w.rd);
     r.farkas_residual = inf_norm(w.rd);
     for (size_t i = 0; i < w.rd.size(); ++i) w.rd[i] += w.px[i] + sf.q[i];
     r.dual = inf_norm(w.rd);
@@ -630,29 +669,23 @@ struct IpmCore {
         multipliers_l1 / std::max<double>(1.0, static_cast<double>(w.y.size() + w.z.size()));
     r.scale_dual = (1.0 + std::max(inf_norm(w.px), inf_norm(sf.q))) *
                    std::max(1.0, mean_multiplier / 100.0);
-    (void)ety;
-    (void)gtw;
 
     multiply_e(sf, w.x.data(), w.rp.data());
-    const double ex = inf_norm(w.rp);
     for (size_t e = 0; e < w.rp.size(); ++e) w.rp[e] -= sf.e_rhs[e];
     r.primal_eq = inf_norm(w.rp);
     r.scale_eq = 1.0 + inf_norm(sf.e_rhs);
-    (void)ex;
 
     multiply_g(sf, w.x.data(), w.g);
-    double g_norm = 0.0, beta_norm = 0.0;
+    double beta_norm = 0.0;
     r.farkas_gap = dot(sf.e_rhs, w.y);
     for (size_t k = 0; k < w.s.size(); ++k) {
       const double gk = w.g[static_cast<size_t>(sf.k_row[k])];
       w.rs[k] = sf.k_sigma[k] * (gk - sf.k_beta[k]) - w.s[k];
-      g_norm = std::max(g_norm, std::abs(gk));
       beta_norm = std::max(beta_norm, std::abs(sf.k_beta[k]));
       r.farkas_gap -= sf.k_sigma[k] * sf.k_beta[k] * w.z[k];
     }
     r.primal_in = inf_norm(w.rs);
     r.scale_in = 1.0 + beta_norm;
-    (void)g_norm;
     r.gap = dot(w.s, w.z);
     for (size_t k = 0; k < w.s.size(); ++k) {
       r.max_complementarity = std::max(r.max_complementarity, w.s[k] * w.z[k]);
@@ -666,18 +699,15 @@ struct IpmCore {
   // shifted into the interior (the rule of CVXOPT's coneqp).
   bool initialize_cold() {
     Workspace& w = ws;
-    const auto n = static_cast<size_t>(sf.n), me = static_cast<size_t>(sf.me());
+    const auto n = static_cast<size_t>(sf.n);
     for (size_t r = 0; r < w.d_row.size(); ++r) w.d_row[r] = sf.row_count[r];
     if (!factorize()) return false;
     std::fill(w.h_row.begin(), w.h_row.end(), 0.0);
     for (size_t k = 0; k < w.s.size(); ++k) w.h_row[static_cast<size_t>(sf.k_row[k])] += sf.k_beta[k];
-    std::fill(w.dx.begin(), w.dx.end(), 0.0);
-    add_g_transpose(sf, w.h_row, 1.0, w.dx);
-    for (size_t i = 0; i < n; ++i) w.rhs[i] = -sf.q[i] + w.dx[i];
-    for (size_t e = 0; e < me; ++e) w.rhs[n + e] = sf.e_rhs[e];
-    solve_kkt();
-    std::copy(w.sol.begin(), w.sol.begin() + static_cast<long>(n), w.x.begin());
-    std::copy(w.sol.begin() + static_cast<long>(n), w.sol.end(), w.y.begin());
+    for (size_t i = 0; i < n; ++i) w.stationarity[i] = -sf.q[i];
+    solve_reduced(w.stationarity.data(), sf.e_rhs.data());
+    std::copy(w.dx.begin(), w.dx.end(), w.x.begin());
+    std::copy(w.dy.begin(), w.dy.end(), w.y.begin());
     multiply_g(sf, w.x.data(), w.g);
     double min_s = HUGE_VAL, min_z = HUGE_VAL;
     for (size_t k = 0; k < w.s.size(); ++k) {

@@ -214,7 +214,7 @@ std::string backend_name(const ::testing::TestParamInfo<QpBackend>& info) {
   return info.param == QpBackend::kIpopt ? "Ipopt" : "Ipm";
 }
 
-INSTANTIATE_TEST_SUITE_P(Backends, QpBackendTest, ::testing::Values(QpBackend::kIpopt),
+INSTANTIATE_TEST_SUITE_P(Backends, QpBackendTest, ::testing::Values(QpBackend::kIpopt, QpBackend::kIpm),
                          backend_name);
 
 }  // namespace

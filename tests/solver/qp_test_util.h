@@ -75,28 +75,42 @@ inline PiecewiseJerkSpec random_spec(std::mt19937_64& rng, const RandomSpecOptio
   const double x_scale = uniform(0.5, 5.0);
   spec.init = {uniform(-0.5, 0.5) * x_scale, uniform(-0.5, 0.5), uniform(-0.3, 0.3)};
 
-  // The feasible trajectory, integrated with the continuity equations of the spec.
+  // The feasible trajectory: a stable third-order loop (triple pole at -p) driven by random
+  // jerk, integrated with the continuity equations of the spec, then scaled (everything is
+  // linear) so that |x| stays within x_scale.
   const double jerk_cap = uniform(0.2, 3.0);
+  const double pole = std::min(0.8, 0.3 / delta);
   std::vector<double> x(un), v(un), a(un);
   x[0] = spec.init[0];
   v[0] = spec.init[1];
   a[0] = spec.init[2];
-  double max_v = std::abs(v[0]), max_a = std::abs(a[0]), max_jerk = 0.0;
   for (size_t i = 0; i + 1 < un; ++i) {
-    const double a_wanted = -0.8 * v[i] - 0.3 * x[i] / x_scale + uniform(-0.5, 0.5);
-    const double a_next = a[i] + std::clamp(a_wanted - a[i], -jerk_cap * delta, jerk_cap * delta);
+    const double jerk = -3 * pole * a[i] - 3 * pole * pole * v[i] - pole * pole * pole * x[i] +
+                        uniform(-1.0, 1.0) * jerk_cap;
+    const double a_next = a[i] + delta * std::clamp(jerk, -jerk_cap, jerk_cap);
     a[i + 1] = a_next;
     v[i + 1] = v[i] + 0.5 * delta * (a[i] + a_next);
     x[i + 1] = x[i] + delta * v[i] + delta * delta / 3.0 * a[i] + delta * delta / 6.0 * a_next;
-    max_v = std::max(max_v, std::abs(v[i + 1]));
-    max_a = std::max(max_a, std::abs(a_next));
-    max_jerk = std::max(max_jerk, std::abs(a_next - a[i]) / delta);
   }
+  double max_x = 1e-9;
+  for (double e : x) max_x = std::max(max_x, std::abs(e));
+  const double scale = std::min(1.0, x_scale / max_x);
+  double max_v = 0.0, max_a = 0.0, max_jerk = 0.0;
+  for (size_t i = 0; i < un; ++i) {
+    x[i] *= scale;
+    v[i] *= scale;
+    a[i] *= scale;
+    max_v = std::max(max_v, std::abs(v[i]));
+    max_a = std::max(max_a, std::abs(a[i]));
+    if (i > 0) max_jerk = std::max(max_jerk, std::abs(a[i] - a[i - 1]) / delta);
+  }
+  spec.init = {x[0], v[0], a[0]};
   const double dx_max = max_v * uniform(1.0, 1.5) + 1e-3;
   const double ddx_max = max_a * uniform(1.0, 1.5) + 1e-3;
   spec.dddx_max = u01(rng) < 0.2 ? kInf : max_jerk * uniform(1.0, 1.5) + 1e-3;
 
-  // Smooth random reference (two sines), offset so that it leaves the corridor at places.
+  // Smooth random reference: the trajectory plus two sines, so that it leaves the corridor in
+  // places but stays at the scale of the problem.
   const double f1 = uniform(0.01, 0.2), f2 = uniform(0.05, 0.5);
   const double a1 = uniform(0.0, 2.0) * x_scale, a2 = uniform(0.0, 0.5) * x_scale;
   const double phase = uniform(0.0, 6.0);
@@ -104,10 +118,13 @@ inline PiecewiseJerkSpec random_spec(std::mt19937_64& rng, const RandomSpecOptio
   double margin_lo = x_scale, margin_hi = x_scale;
   for (size_t k = 0; k < un; ++k) {
     const double s = static_cast<double>(k) * delta;
-    spec.x_ref[k] = a1 * std::sin(f1 * s + phase) + a2 * std::sin(f2 * s);
+    spec.x_ref[k] = x[k] + a1 * std::sin(f1 * s + phase) + a2 * std::sin(f2 * s);
     spec.w_x_ref[k] = u01(rng) < 0.1 ? 0.0 : w_ref * uniform(0.5, 1.5);
-    if (u01(rng) < 0.05) margin_lo = u01(rng) < 0.3 ? 0.0 : x_scale * uniform(0.0, 1.0);
-    if (u01(rng) < 0.05) margin_hi = u01(rng) < 0.3 ? 0.0 : x_scale * uniform(0.0, 1.0);
+    // A zero margin on one side at a time: a corridor of zero width over a stretch would fix
+    // the positions there, and x'' recovered from fixed positions through the continuity rows
+    // grows like (2 + sqrt 3)^k, an ill-posed problem rather than a test of the solvers.
+    if (u01(rng) < 0.05) margin_lo = u01(rng) < 0.3 && margin_hi > 0 ? 0.0 : x_scale * uniform(0.01, 1.0);
+    if (u01(rng) < 0.05) margin_hi = u01(rng) < 0.3 && margin_lo > 0 ? 0.0 : x_scale * uniform(0.01, 1.0);
     spec.x_lower[k] = u01(rng) < 0.03 ? -kInf : x[k] - margin_lo;
     spec.x_upper[k] = u01(rng) < 0.03 ? kInf : x[k] + margin_hi;
     spec.dx_lower[k] = -dx_max;
