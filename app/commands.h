@@ -22,10 +22,12 @@ int run_validate(const std::vector<std::string>& args);
 int run_params(const std::vector<std::string>& args);
 int run_plan(const std::vector<std::string>& args);
 int run_run(const std::vector<std::string>& args);
+int run_reproduce(const std::vector<std::string>& args);
 
 extern const char* const kValidateHelp;
 extern const char* const kParamsHelp;
 extern const char* const kPlanHelp;
 extern const char* const kRunHelp;
+extern const char* const kReproduceHelp;
 
 }  // namespace apfplan::cli

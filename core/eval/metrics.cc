@@ -18,6 +18,7 @@ constexpr double kYawRateMax = 0.95;                     // [rad/s]
 constexpr double kYawAccMax = 1.93;                      // [rad/s^2]
 constexpr double kLonJerkMax = 4.13;                     // [m/s^3]
 constexpr double kJerkMax = 8.37;                        // [m/s^3]
+constexpr double kNearAhead = 30.0;  // [m] an obstacle this close ahead is one the ego reacts to
 
 double rms(const std::vector<double>& v) {
   if (v.empty()) return 0.0;
@@ -97,6 +98,11 @@ RunMetrics compute_metrics(const Scenario& scenario, const Params& params,
     const EgoRecord& e = result.ego[per_step ? k / per_step : 0];
     ClearanceMetrics& c = m.obstacles[index.at(o.id)];
     c.min_distance = std::isnan(c.min_distance) ? o.distance : std::min(c.min_distance, o.distance);
+    const double ahead = o.s - e.s;
+    if (ahead >= 0.0 && ahead <= kNearAhead) {
+      c.ego_speed_min_near =
+          std::isnan(c.ego_speed_min_near) ? e.speed : std::min(c.ego_speed_min_near, e.speed);
+    }
     if (o.distance <= 0.0) ++c.collision_steps;
     if (!o.overlap) continue;
     const std::size_t i = index.at(o.id);
@@ -112,6 +118,15 @@ RunMetrics compute_metrics(const Scenario& scenario, const Params& params,
     c.max_lateral_offset = std::max(c.max_lateral_offset, std::abs(e.l));
     gaps_sum[i] += o.lateral_gap;
     if (o.lateral_gap >= band_lo && o.lateral_gap <= band_hi) ++in_band[i];
+  }
+  if (per_step > 0 && !result.obstacles.empty()) {
+    const EgoRecord& last = result.ego.back();
+    for (std::size_t k = result.obstacles.size() - per_step; k < result.obstacles.size(); ++k) {
+      const ObstacleRecord& o = result.obstacles[k];
+      ClearanceMetrics& c = m.obstacles[index.at(o.id)];
+      c.overtaken = c.passing_steps > 0 &&
+                    last.s - 0.5 * scenario.ego.length > o.s + 0.5 * o.length;
+    }
   }
   for (std::size_t i = 0; i < m.obstacles.size(); ++i) {
     ClearanceMetrics& c = m.obstacles[i];
@@ -190,6 +205,7 @@ RunMetrics compute_metrics(const Scenario& scenario, const Params& params,
   m.progress = result.ego.back().s - result.ego.front().s;
   m.l_end = result.ego.back().l;
   m.speed_min = *std::min_element(speed.begin(), speed.end());
+  m.target_speed = scenario.ego.target_speed;
   std::vector<double> plan, sampling_ms, dp_path, corridor, guide, qp_path, st_graph, dp_speed,
       qp_speed, kept, total, st_kept, st_total;
   for (const auto& e : result.ego) {
@@ -243,7 +259,9 @@ nlohmann::json metrics_to_json(const RunMetrics& m) {
                          {"in_band_share", number_or_null(c.in_band_share)},
                          {"max_lateral_offset_m", number_or_null(c.max_lateral_offset)},
                          {"min_distance_m", number_or_null(c.min_distance)},
-                         {"collision_steps", c.collision_steps}});
+                         {"collision_steps", c.collision_steps},
+                         {"ego_speed_min_near_mps", number_or_null(c.ego_speed_min_near)},
+                         {"overtaken", c.overtaken}});
   }
   const auto& sm = m.smoothness;
   const auto& cm = m.comfort;
@@ -266,7 +284,7 @@ nlohmann::json metrics_to_json(const RunMetrics& m) {
        {{"lon_acc", cm.lon_acc}, {"lat_acc", cm.lat_acc}, {"yaw_rate", cm.yaw_rate},
         {"yaw_acc", cm.yaw_acc}, {"lon_jerk", cm.lon_jerk}, {"jerk", cm.jerk}, {"all", cm.all}}},
       {"progress", {{"s_end_m", m.s_end}, {"progress_m", m.progress}, {"l_end_m", m.l_end},
-                    {"speed_min_mps", m.speed_min}}},
+                    {"speed_min_mps", m.speed_min}, {"target_speed_mps", m.target_speed}}},
       {"timing",
        {{"plan_ms_median", tm.plan_median}, {"plan_ms_p95", tm.plan_p95}, {"plan_ms_max", tm.plan_max},
         {"plan_ms_mean", tm.plan_mean}, {"stage_median", stage_median}, {"stage_mean", stage_mean},
@@ -297,6 +315,8 @@ RunMetrics metrics_from_json(const nlohmann::json& j) {
     c.max_lateral_offset = number_or_nan(o, "max_lateral_offset_m");
     c.min_distance = number_or_nan(o, "min_distance_m");
     c.collision_steps = o.value("collision_steps", 0);
+    c.ego_speed_min_near = number_or_nan(o, "ego_speed_min_near_mps");
+    c.overtaken = o.value("overtaken", false);
     m.obstacles.push_back(c);
   }
   const auto sm = j.value("smoothness", nlohmann::json::object());
@@ -320,6 +340,7 @@ RunMetrics metrics_from_json(const nlohmann::json& j) {
   m.progress = number_or_nan(pr, "progress_m");
   m.l_end = number_or_nan(pr, "l_end_m");
   m.speed_min = number_or_nan(pr, "speed_min_mps");
+  m.target_speed = number_or_nan(pr, "target_speed_mps");
   const auto tm = j.value("timing", nlohmann::json::object());
   m.timing.plan_median = number_or_nan(tm, "plan_ms_median");
   m.timing.plan_p95 = number_or_nan(tm, "plan_ms_p95");

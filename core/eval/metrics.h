@@ -26,6 +26,11 @@ struct ClearanceMetrics {
   double max_lateral_offset = kNaN;   ///< max |l_ego| during the window [m]
   double min_distance = kNaN;         ///< least footprint distance over the whole run [m]
   int collision_steps = 0;           ///< steps with the footprints touching
+  /// Least ego speed while the obstacle's centre is 0-30 m ahead of the ego's [m/s] (NaN if
+  /// never): how much the ego slowed for it.
+  double ego_speed_min_near = kNaN;
+  /// The ego passed it and ended ahead of it (its rear beyond the obstacle's front).
+  bool overtaken = false;
 };
 
 /// Heading smoothness of the ego over the run.
@@ -68,6 +73,7 @@ struct RunMetrics {
   double progress = 0.0;     ///< s_end - s_start [m]
   double l_end = 0.0;        ///< lateral position at the end [m]
   double speed_min = 0.0;    ///< [m/s]
+  double target_speed = 0.0; ///< the ego's V_ref [m/s]
   int status_ok = 0, status_fallback = 0, status_stop = 0;
   int collision_steps = 0;
   int steps = 0;

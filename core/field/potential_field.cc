@@ -33,11 +33,14 @@ double box_distance_gradient(const OrientedBox& box, double s, double l, double&
 }  // namespace
 
 PotentialField::PotentialField(const ApfParams& params, double l_lb, double l_ub,
-                               const FieldEgo& ego, std::vector<PredictedObstacle> obstacles)
+                               const FieldEgo& ego, std::vector<PredictedObstacle> obstacles,
+                               std::vector<double> lane_edges)
     : params_(params),
       l_lb_(l_lb),
       l_ub_(l_ub),
       half_width_(0.5 * ego.width),
+      lane_edges_(params.boundary == BoundaryField::kLanes ? std::move(lane_edges)
+                                                           : std::vector<double>{}),
       ego_(ego),
       obstacles_(std::move(obstacles)) {
   sources_.reserve(obstacles_.size());
@@ -97,9 +100,24 @@ double PotentialField::u_rep(double s, double l) const {
   return u;
 }
 
+void PotentialField::boundary_pair(double l, double& lo, double& hi) const {
+  lo = l_lb_;
+  hi = l_ub_;
+  for (std::size_t k = 0; k + 1 < lane_edges_.size(); ++k) {
+    if (l >= lane_edges_[k] && l <= lane_edges_[k + 1]) {
+      lo = lane_edges_[k];
+      hi = lane_edges_[k + 1];
+      return;
+    }
+  }
+}
+
 double PotentialField::u_b(double l) const {
   if (!in_band(l)) return kInf;
-  const double du = l - l_ub_, dl = l - l_lb_;
+  double lo = 0.0, hi = 0.0;
+  boundary_pair(l, lo, hi);
+  const double du = l - hi, dl = l - lo;
+  if (du == 0.0 || dl == 0.0) return kInf;  // on a lane line
   return 0.5 * (params_.eta / (du * du) + params_.eta / (dl * dl));
 }
 
@@ -148,8 +166,10 @@ double PotentialField::u_apf(double s, double l, double t) const {
 Vec2 PotentialField::force(double s, double l, double t) const {
   Vec2 f{0.0, 0.0};
   if (in_band(l)) {
-    const double du = l - l_ub_, dl = l - l_lb_;
-    f.y += params_.eta / (du * du * du) + params_.eta / (dl * dl * dl);
+    double lo = 0.0, hi = 0.0;
+    boundary_pair(l, lo, hi);
+    const double du = l - hi, dl = l - lo;
+    if (du != 0.0 && dl != 0.0) f.y += params_.eta / (du * du * du) + params_.eta / (dl * dl * dl);
   }
   constexpr double h = 1e-4;  // [m] central-difference step for the risk terms
   for (std::size_t i = 0; i < obstacles_.size(); ++i) {

@@ -32,13 +32,22 @@ struct FieldEgo {
 /// - k_Mi = k_d(alpha) M_i / M_ref with M_i from Eq. 6 with v in km/h; alpha is measured in
 ///   the SL frame between +s (the ego's direction of travel) and the line from the point to
 ///   the obstacle centroid.
+/// - U_b (Eq. 9) is infinite outside the road band shrunk by half the ego width, as written;
+///   its finite part is measured to the boundaries of the lane that holds the point
+///   (apf.boundary = lanes, default), since the paper's Fig. 5 shows the adaptive grid thinned
+///   "around lane lines and obstacles" and measured to the road edges the field would pull the
+///   free-road ego off its lane centre (0.9 /m at eta = 5 in a 3.5 m edge lane). Each lane
+///   centre is then a well of U_b. apf.boundary = road gives the formula with the road edges.
 /// - U_dyn's velocity term uses v_e0 = |v_ego - v_obs| and beta between that relative velocity
 ///   and the line from the point to the obstacle; it acts only for cos(beta) > 0 (closing in),
 ///   as Eq. 10 says; the acceleration term likewise only for cos(gamma) > 0.
 class PotentialField {
  public:
+  /// lane_edges: lane boundaries from the right road edge to the left one, increasing; with
+  /// apf.boundary = lanes, U_b is measured to the edges of the lane holding the point (empty:
+  /// the road edges l_lb, l_ub).
   PotentialField(const ApfParams& params, double l_lb, double l_ub, const FieldEgo& ego,
-                 std::vector<PredictedObstacle> obstacles);
+                 std::vector<PredictedObstacle> obstacles, std::vector<double> lane_edges = {});
 
   /// Eq. 6: M_i = m_i (1.566e-14 v^6.687 + 0.3345), v the relative speed in km/h.
   static double equivalent_mass(double mass_kg, double relative_speed_mps);
@@ -46,7 +55,7 @@ class PotentialField {
   double distance_factor(double alpha) const;
 
   double u_rep(double s, double l) const;             ///< Eq. 7, static obstacles
-  double u_b(double l) const;                         ///< Eq. 9
+  double u_b(double l) const;                         ///< Eq. 9 (+inf on a lane line for lanes)
   double u_dyn(double s, double l, double t) const;   ///< Eq. 10, moving obstacles at time t
   double u_apf(double s, double l, double t) const;   ///< the sum
   /// U_rep + U_dyn: what the obstacles alone contribute.
@@ -84,7 +93,11 @@ class PotentialField {
   double risk_terms(const Source& src, double so, double lo, double s, double l) const;
 
   ApfParams params_;
+  /// The boundaries U_b is measured to for a point at l.
+  void boundary_pair(double l, double& lo, double& hi) const;
+
   double l_lb_, l_ub_, half_width_;
+  std::vector<double> lane_edges_;
   FieldEgo ego_;
   std::vector<PredictedObstacle> obstacles_;
   std::vector<Source> sources_;

@@ -9,6 +9,7 @@ namespace apfplan {
 
 enum class Tracking : int { kIdeal = 0, kKinematicBicycle = 1 };
 enum class QpBackend : int { kIpm = 0, kIpopt = 1 };
+enum class BoundaryField : int { kLanes = 0, kRoad = 1 };
 
 struct ApfParams {           // the improved artificial potential field, Eqs. 5-13
   double k_rep{};            // repulsive gain k_rep (Eqs. 7, 10)
@@ -20,6 +21,7 @@ struct ApfParams {           // the improved artificial potential field, Eqs. 5-
   double k_a{};              // relative-acceleration gain k_a (Eq. 10)
   double k_att{};            // attraction to the lane centre for the APF guide line
   double moving_speed{};     // obstacles faster than this get U_dyn instead of U_rep [m/s]
+  BoundaryField boundary{};  // Eq. 9 measured to the edges of the point's lane, or of the road
 };
 
 struct SamplingParams {      // SL sampling grid (uniform | adaptive)

@@ -167,7 +167,7 @@ PlanningResult Planner::plan(const PlanningInput& input) {
   auto t0 = Clock::now();
   const PotentialField field(p.apf, road_.l_lb(), road_.l_ub(),
                              FieldEgo{v0, start.s_ddot, ego_.width},
-                             predict(input.obstacles, start.s));
+                             predict(input.obstacles, start.s), lane_edges_);
   const TimeMapping time{start.s, v0, p.st.horizon};
   SlGridSpec grid_spec;
   grid_spec.s0 = start.s;

@@ -1,0 +1,195 @@
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+#include <nlohmann/json.hpp>
+
+#include "app/args.h"
+#include "app/cli_util.h"
+#include "app/commands.h"
+#include "core/common/csv.h"
+#include "core/common/file_io.h"
+#include "core/eval/batch.h"
+#include "core/eval/cycle_files.h"
+#include "core/eval/manifest.h"
+#include "core/eval/paper_tables.h"
+#include "core/eval/run_files.h"
+#include "core/eval/tables.h"
+#include "core/sim/simulator.h"
+
+namespace apfplan::cli {
+
+const char* const kReproduceHelp =
+    "usage: apfplan reproduce [--out DIR] [--scenarios DIR] [--jobs N] [--set KEY=VALUE]...\n\n"
+    "Reproduces the paper's comparison (Gao et al. 2026, Section 4): paper_static and\n"
+    "paper_dynamic from the scenarios folder, each with the four guide lines (traditional, dp,\n"
+    "rrt, apf) with adaptive sampling, and again with uniform sampling (the paper's\n"
+    "computation-time comparison): 16 closed-loop runs. Writes into DIR (default results/paper):\n"
+    "  <scenario>/<variant>[-uniform]/  ego.csv, obstacles.csv, summary.json of each run\n"
+    "  cycles/<scenario>/<variant>[-uniform]/  the layers of one planning cycle (the first at\n"
+    "      which obs_1, resp. obs_3, is 20 m ahead of the ego) for figures\n"
+    "  tables/  clearance, smoothness, timing, gains and paper_vs_ours (.md and .csv), and the\n"
+    "      runs and clearance tables of `apfplan run`\n"
+    "  manifest.json  what ran, with what parameters, on what machine\n\n"
+    "  --out DIR        output folder (default results/paper)\n"
+    "  --scenarios DIR  folder holding paper_static.json and paper_dynamic.json (default scenarios)\n"
+    "  --jobs N         parallel runs (default: the number of hardware threads)\n"
+    "  --set KEY=VALUE  override a registered parameter for both scenarios (repeatable)\n\n"
+    "Every number in the tables is computed from the runs; only the paper's own values in\n"
+    "paper_vs_ours are typed in, beside ours. Results do not depend on --jobs.\n\n"
+    "Exit codes: 0 written, 1 a file could not be written, 2 bad arguments or scenarios.\n";
+
+namespace {
+
+// The paper scenarios and the obstacle whose approach picks the cycle drawn in the figures.
+struct PaperScenario {
+  const char* file;
+  const char* key_obstacle;
+};
+constexpr PaperScenario kPaperScenarios[] = {{"paper_static.json", "obs_1"},
+                                             {"paper_dynamic.json", "obs_3"}};
+constexpr double kCycleDistance = 20.0;  // [m] the key obstacle this far ahead
+
+// The first time in a run's records at which the obstacle's centre is within `distance`
+// ahead of the ego's; 0 when never.
+double time_obstacle_ahead(const std::filesystem::path& run_dir, const std::string& id,
+                           double distance) {
+  auto ego_text = read_file(run_dir / "ego.csv", 64u << 20);
+  auto obs_text = read_file(run_dir / "obstacles.csv", 256u << 20);
+  if (!ego_text || !obs_text) return 0.0;
+  const CsvData ego = parse_csv(*ego_text), obs = parse_csv(*obs_text);
+  const auto ego_t = ego.numbers("t"), ego_s = ego.numbers("s");
+  const int c_id = obs.column("id");
+  const auto obs_t = obs.numbers("t"), obs_s = obs.numbers("s");
+  for (std::size_t k = 0; k < obs.rows.size(); ++k) {
+    if (c_id < 0 || obs.rows[k][static_cast<std::size_t>(c_id)] != id) continue;
+    for (std::size_t i = 0; i < ego_t.size(); ++i) {
+      if (std::abs(ego_t[i] - obs_t[k]) > 1e-9) continue;
+      if (obs_s[k] - ego_s[i] <= distance) return obs_t[k];
+    }
+  }
+  return 0.0;
+}
+
+}  // namespace
+
+int run_reproduce(const std::vector<std::string>& argv) {
+  Args args({"out", "scenarios", "jobs", "set"}, {});
+  if (!args.parse(argv) || !args.positional().empty()) {
+    std::cerr << "apfplan reproduce: "
+              << (args.error().empty() ? "takes no positional arguments" : args.error()) << "\n";
+    return kExitUsage;
+  }
+  int jobs = default_jobs();
+  if (auto j = args.value("jobs")) {
+    auto n = parse_number("jobs", *j);
+    if (!n || *n < 1 || *n != static_cast<int>(*n)) {
+      std::cerr << "apfplan reproduce: --jobs: expected a positive integer, got '" << *j << "'\n";
+      return kExitUsage;
+    }
+    jobs = static_cast<int>(*n);
+  }
+  const std::filesystem::path out = args.value("out").value_or("results/paper");
+  const std::filesystem::path dir = args.value("scenarios").value_or("scenarios");
+  std::vector<Scenario> scenarios;
+  for (const PaperScenario& ps : kPaperScenarios) {
+    auto s = load_with_overrides((dir / ps.file).string(), args.values("set"));
+    if (!s) {
+      std::cerr << s.error().message << "\n";
+      return kExitUsage;
+    }
+    scenarios.push_back(std::move(s).value());
+  }
+  const std::string start = utc_now_iso8601();
+  for (const Scenario& s : scenarios) {
+    auto bytes = read_file(s.source_path, kMaxScenarioBytes);
+    Status st = bytes ? write_file_atomic(out / s.name / "scenario.json", *bytes) : Status(bytes.error());
+    if (!st) {
+      std::cerr << "apfplan reproduce: " << st.error().message << "\n";
+      return kExitFailure;
+    }
+  }
+
+  // ---- 2 scenarios x 4 variants x {adaptive, uniform}
+  std::vector<RunJob> list;
+  std::vector<const Scenario*> ptrs;
+  for (const Scenario& s : scenarios) {
+    ptrs.push_back(&s);
+    for (const SamplingMode m : {SamplingMode::kAdaptive, SamplingMode::kUniform}) {
+      for (const GuideKind v : kAllGuideKinds) list.push_back({&s, v, m});
+    }
+  }
+  const bool tty = ::isatty(STDERR_FILENO) != 0;
+  const auto outcomes = run_jobs(list, jobs, out, [&](const RunOutcome& o, int done) {
+    if (tty) {
+      std::fprintf(stderr, "\rreproduce: %d/%zu runs (last: %s %s %s)      ", done, list.size(),
+                   o.job.scenario->name.c_str(), std::string(to_string(o.job.variant)).c_str(),
+                   std::string(to_string(o.job.sampling)).c_str());
+      if (static_cast<std::size_t>(done) == list.size()) std::fprintf(stderr, "\n");
+    }
+  });
+  int rc = kExitOk;
+  std::vector<RunMetrics> metrics;
+  for (const RunOutcome& o : outcomes) {
+    if (!o.written) {
+      std::cerr << "apfplan reproduce: " << o.written.error().message << "\n";
+      rc = kExitFailure;
+    }
+    metrics.push_back(o.metrics);
+  }
+
+  // ---- one planning cycle per scenario and variant, for the figures
+  for (std::size_t k = 0; k < scenarios.size(); ++k) {
+    const Scenario& s = scenarios[k];
+    const double t = time_obstacle_ahead(out / s.name / "apf", kPaperScenarios[k].key_obstacle,
+                                         kCycleDistance);
+    std::vector<std::pair<GuideKind, SamplingMode>> cycles;
+    for (const GuideKind v : kAllGuideKinds) cycles.emplace_back(v, SamplingMode::kAdaptive);
+    cycles.emplace_back(GuideKind::kApf, SamplingMode::kUniform);
+    for (const auto& [v, m] : cycles) {
+      PlannerConfig config;
+      config.guide = v;
+      config.sampling = m;
+      Simulator sim(s, s.params, config);
+      PlanningInput input;
+      const PlanningResult plan = sim.run_until(t, input);
+      const auto cdir = out / "cycles" / s.name / variant_folder(to_string(v), to_string(m));
+      if (Status st = write_cycle_files(cdir, s, plan, input); !st) {
+        std::cerr << "apfplan reproduce: " << st.error().message << "\n";
+        rc = kExitFailure;
+      }
+    }
+  }
+
+  // ---- tables
+  const Params& p0 = scenarios.front().params;
+  const double lo = p0.safety.gap_min, hi = p0.safety.gap_max;
+  const std::vector<std::pair<std::string, Table>> tables = {
+      {"clearance", paper_clearance_table(metrics, lo, hi)},
+      {"smoothness", paper_smoothness_table(metrics)},
+      {"timing", paper_timing_table(metrics)},
+      {"gains", paper_gains_table(metrics)},
+      {"paper_vs_ours", paper_vs_ours_table(metrics, lo, hi)},
+      {"runs", runs_table(metrics)},
+      {"clearance_all", clearance_table(metrics, lo, hi)},
+  };
+  for (const auto& [name, table] : tables) {
+    if (Status st = write_table(out / "tables", name, table); !st) {
+      std::cerr << "apfplan reproduce: " << st.error().message << "\n";
+      rc = kExitFailure;
+    }
+  }
+  std::vector<std::string> command = {"apfplan", "reproduce"};
+  command.insert(command.end(), argv.begin(), argv.end());
+  if (Status st = write_file_atomic(out / "manifest.json",
+                                    make_manifest(ptrs, outcomes, command, start, jobs).dump(2) + "\n");
+      !st) {
+    std::cerr << "apfplan reproduce: " << st.error().message << "\n";
+    rc = kExitFailure;
+  }
+  std::cout << tables[4].second.markdown() << "\nwritten to " << out.string() << "\n";
+  return rc;
+}
+
+}  // namespace apfplan::cli

@@ -1,0 +1,147 @@
+// One planning cycle end to end, and the stitching between cycles.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "core/planner/planner.h"
+#include "core/scenario/scenario.h"
+
+namespace apfplan {
+namespace {
+
+Scenario shipped(const std::string& name) {
+  auto s = load_scenario(std::string(APFPLAN_SOURCE_DIR) + "/scenarios/" + name + ".json");
+  EXPECT_TRUE(s.ok()) << (s.ok() ? "" : s.error().message);
+  return std::move(s).value();
+}
+
+// The planner's input with the ego at station s (lane centre, target speed) and every
+// obstacle of the scenario at its t = 0 state.
+PlanningInput input_at(const Scenario& sc, double s, double t = 0.0) {
+  PlanningInput in;
+  in.time = t;
+  FrenetState f;
+  f.s = s;
+  f.s_dot = sc.ego.target_speed;
+  in.ego = to_cartesian(sc.reference_line, f);
+  for (const auto& o : sc.obstacles) {
+    ObstacleState st;
+    st.id = o.id;
+    st.kind = o.kind;
+    frenet_to_xy(sc.reference_line, o.s, o.l, st.x, st.y);
+    st.heading = sc.reference_line.at(o.s).heading + o.heading;
+    st.speed = o.start_time > 0 ? 0.0 : o.speed;
+    st.length = o.length;
+    st.width = o.width;
+    st.mass = o.mass;
+    in.obstacles.push_back(st);
+  }
+  return in;
+}
+
+TEST(Planner, EachVariantPlansACollisionFreePathInsideTheCorridorWhenObs1Is20mAhead) {
+  const Scenario sc = shipped("paper_static");
+  const PlanningInput in = input_at(sc, 70.0 - 20.0);
+  std::vector<LateralPath> paths;
+  for (const GuideKind g : kAllGuideKinds) {
+    Planner planner(sc, sc.params, PlannerConfig{g, SamplingMode::kAdaptive, true});
+    const PlanningResult r = planner.plan(in);
+    ASSERT_TRUE(r.debug);
+    EXPECT_EQ(r.path_source, PathSource::kQp) << to_string(g);
+    const LateralPath& p = r.debug->path;
+    const Corridor& c = r.debug->corridor;
+    ASSERT_EQ(p.s.size(), c.s.size()) << to_string(g);
+    const PotentialField& field = *r.debug->field;
+    for (std::size_t i = 1; i < p.s.size(); ++i) {
+      EXPECT_GE(p.l[i], c.l_min[i] - 1e-6) << to_string(g) << " s=" << p.s[i];
+      EXPECT_LE(p.l[i], c.l_max[i] + 1e-6) << to_string(g) << " s=" << p.s[i];
+      EXPECT_FALSE(field.in_obstacle(p.s[i], p.l[i], 0.0)) << to_string(g) << " s=" << p.s[i];
+    }
+    // Past obs_1 on its left.
+    EXPECT_GT(p.eval(70.0), 0.55 + 0.95 + 0.95) << to_string(g);
+    paths.push_back(p);
+  }
+  // The four guide lines give four different paths.
+  for (std::size_t a = 0; a < paths.size(); ++a) {
+    for (std::size_t b = a + 1; b < paths.size(); ++b) {
+      double diff = 0.0;
+      for (std::size_t i = 0; i < std::min(paths[a].l.size(), paths[b].l.size()); ++i) {
+        diff = std::max(diff, std::abs(paths[a].l[i] - paths[b].l[i]));
+      }
+      EXPECT_GT(diff, 0.05) << to_string(kAllGuideKinds[a]) << " vs " << to_string(kAllGuideKinds[b]);
+    }
+  }
+}
+
+TEST(Planner, AdaptiveSamplingKeepsFewerPointsThanUniformOnBothPaperScenarios) {
+  for (const char* name : {"paper_static", "paper_dynamic"}) {
+    const Scenario sc = shipped(name);
+    const PlanningInput in = input_at(sc, 50.0);
+    Planner adaptive(sc, sc.params, PlannerConfig{GuideKind::kApf, SamplingMode::kAdaptive, false});
+    Planner uniform(sc, sc.params, PlannerConfig{GuideKind::kApf, SamplingMode::kUniform, false});
+    const PlanningResult a = adaptive.plan(in), u = uniform.plan(in);
+    EXPECT_EQ(a.samples_total, u.samples_total) << name;
+    EXPECT_LT(a.samples_kept, u.samples_kept) << name;
+    // U_dyn thins the ST grid only where something moves.
+    if (std::string(name) == "paper_dynamic") EXPECT_LT(a.st_samples_kept, u.st_samples_kept);
+  }
+}
+
+TEST(Planner, TrajectoryHasNoNaNAndStartsAtTheStitchedState) {
+  const Scenario sc = shipped("paper_dynamic");
+  Planner planner(sc, sc.params, PlannerConfig{GuideKind::kApf, SamplingMode::kAdaptive, false});
+  const PlanningResult r = planner.plan(input_at(sc, 30.0));
+  ASSERT_FALSE(r.trajectory.empty());
+  for (const TrajectoryPoint& p : r.trajectory.points) {
+    ASSERT_TRUE(std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.heading) &&
+                std::isfinite(p.v) && std::isfinite(p.a) && std::isfinite(p.kappa));
+  }
+  EXPECT_NEAR(r.trajectory.points.front().s, 30.0, 1e-6);
+  EXPECT_NEAR(r.trajectory.points.front().v, sc.ego.target_speed, 1e-6);
+}
+
+TEST(Planner, StitchedTrajectoriesAreContinuousAcrossCycles) {
+  // The ego follows each plan exactly (ideal tracking); each new plan must start where the
+  // last one is at that time, in position, speed and acceleration.
+  const Scenario sc = shipped("paper_static");
+  Planner planner(sc, sc.params, PlannerConfig{GuideKind::kApf, SamplingMode::kAdaptive, false});
+  PlanningInput in = input_at(sc, 40.0);
+  Trajectory last;
+  for (int k = 0; k < 40; ++k) {
+    in.time = 0.1 * k;
+    const PlanningResult r = planner.plan(in);
+    ASSERT_FALSE(r.trajectory.empty());
+    if (!last.empty()) {
+      EXPECT_FALSE(r.replanned) << "cycle " << k;
+      const TrajectoryPoint a = last.at(in.time), b = r.trajectory.points.front();
+      EXPECT_NEAR(a.x, b.x, 1e-6) << "cycle " << k;
+      EXPECT_NEAR(a.y, b.y, 1e-6) << "cycle " << k;
+      EXPECT_NEAR(a.v, b.v, 1e-6) << "cycle " << k;
+      EXPECT_NEAR(a.a, b.a, 1e-6) << "cycle " << k;
+    }
+    last = r.trajectory;
+    in.ego = last.at(in.time + 0.1).cartesian();
+  }
+}
+
+TEST(Planner, ReplansFromTheMeasuredStateWhenTheEgoDriftsAway) {
+  const Scenario sc = shipped("paper_static");
+  Planner planner(sc, sc.params, PlannerConfig{GuideKind::kApf, SamplingMode::kAdaptive, false});
+  PlanningInput in = input_at(sc, 20.0);
+  const PlanningResult first = planner.plan(in);
+  in.time = 0.1;
+  in.ego = first.trajectory.at(0.1).cartesian();
+  in.ego.y += 0.8;  // beyond planner.stitch_lateral (0.5 m)
+  const PlanningResult second = planner.plan(in);
+  EXPECT_TRUE(second.replanned);
+  EXPECT_NEAR(second.start.l, first.trajectory.at(0.1).l + 0.8, 1e-6);
+}
+
+TEST(Planner, CycleSeedsDifferPerCycleAndRepeat) {
+  EXPECT_EQ(cycle_seed(1, 5), cycle_seed(1, 5));
+  EXPECT_NE(cycle_seed(1, 5), cycle_seed(1, 6));
+  EXPECT_NE(cycle_seed(1, 5), cycle_seed(2, 5));
+}
+
+}  // namespace
+}  // namespace apfplan
