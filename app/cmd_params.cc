@@ -20,14 +20,22 @@ namespace {
 std::string range_of(const ParamSpec& spec) {
   if (spec.type == ParamType::kChoice) {
     std::string out;
-    for (const auto& c : spec.choices) out += (out.empty() ? "" : "|") + std::string(c);
+    for (const auto& c : spec.choices) {
+      if (!out.empty()) out += '|';
+      out.append(c.data(), c.size());
+    }
     return out;
   }
   Params p = default_params();
   spec.set(p, spec.min_value);
   std::string lo = format_param(spec, p);
   spec.set(p, spec.max_value);
-  return "[" + lo + ", " + format_param(spec, p) + "]";
+  std::string out = "[";
+  out += lo;
+  out += ", ";
+  out += format_param(spec, p);
+  out += ']';
+  return out;
 }
 
 }  // namespace

@@ -198,6 +198,7 @@ Vec2 PotentialField::force(double s, double l, double t) const {
 
 bool PotentialField::in_obstacle(double s, double l, double t, double extra) const {
   for (const auto& ob : obstacles_) {
+    if (ob.crossing) continue;
     const double tt = ob.dynamic ? t : 0.0;
     if (std::abs(s - ob.s_at(tt)) > 0.5 * (ob.length + ob.width) + half_width_ + extra) continue;
     if (point_box_distance(ob.sl_box(tt, half_width_ + extra), s, l) <= 0.0) return true;

@@ -32,12 +32,12 @@ struct FieldEgo {
 /// - k_Mi = k_d(alpha) M_i / M_ref with M_i from Eq. 6 with v in km/h; alpha is measured in
 ///   the SL frame between +s (the ego's direction of travel) and the line from the point to
 ///   the obstacle centroid.
-/// - U_b (Eq. 9) is infinite outside the road band shrunk by half the ego width, as written;
-///   its finite part is measured to the boundaries of the lane that holds the point
-///   (apf.boundary = lanes, default), since the paper's Fig. 5 shows the adaptive grid thinned
-///   "around lane lines and obstacles" and measured to the road edges the field would pull the
-///   free-road ego off its lane centre (0.9 /m at eta = 5 in a 3.5 m edge lane). Each lane
-///   centre is then a well of U_b. apf.boundary = road gives the formula with the road edges.
+/// - U_b (Eq. 9) is infinite outside the road band shrunk by half the ego width, and its finite
+///   part is measured to the road edges (apf.boundary = road, default: the formula as
+///   written). apf.boundary = lanes measures it to the boundaries of the lane that holds the
+///   point, which thins the grid "around lane lines" as the paper's Fig. 5 describes (each lane
+///   centre a well of U_b); it keeps a third fewer samples but forbids DP knots near lane lines,
+///   so lane changes come later and sharper (README, "Readings").
 /// - U_dyn's velocity term uses v_e0 = |v_ego - v_obs| and beta between that relative velocity
 ///   and the line from the point to the obstacle; it acts only for cos(beta) > 0 (closing in),
 ///   as Eq. 10 says; the acceleration term likewise only for cos(gamma) > 0.
@@ -67,7 +67,8 @@ class PotentialField {
   Vec2 force(double s, double l, double t) const;
 
   /// True when (s, l) lies inside an obstacle footprint grown by half the ego width (plus
-  /// `extra`), obstacles at time t.
+  /// `extra`), obstacles at time t; crossing obstacles are not path obstacles (see
+  /// PredictedObstacle::crossing).
   bool in_obstacle(double s, double l, double t, double extra = 0.0) const;
   /// True when the ego centre at l keeps its footprint inside the band: U_b < inf.
   bool in_band(double l) const { return l > l_lb_ + half_width_ && l < l_ub_ - half_width_; }

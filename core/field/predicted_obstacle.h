@@ -22,6 +22,11 @@ struct PredictedObstacle {
   double s_dot = 0.0, l_dot = 0.0;   ///< Frenet velocity [m/s]
   double s_ddot = 0.0, l_ddot = 0.0; ///< Frenet acceleration [m/s^2] (for U_dyn's a term only)
   bool dynamic = false;              ///< moving: U_dyn acts instead of U_rep
+  /// Crossing the road (|l_dot| above planner.crossing_speed): the path stages leave it to the
+  /// speed planner, which yields to it on the ST graph; its field still counts. Dodging a
+  /// crossing pedestrian sideways would steer into where it is going, at a time that assumes
+  /// the ego keeps its speed.
+  bool crossing = false;
 
   double s_at(double t) const { return s + s_dot * t; }
   double l_at(double t) const { return l + l_dot * t; }

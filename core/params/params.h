@@ -104,6 +104,7 @@ struct SolverParams {
 struct PlannerParams {
   double stitch_lateral{};       // replan from the measured state beyond this lateral error [m]
   double stitch_longitudinal{};  // ... or beyond this longitudinal error [m]
+  double crossing_speed{};       // obstacles crossing faster than this are left to the speed planner [m/s]
 };
 
 struct TrackingParams {      // kinematic bicycle ego and its controllers

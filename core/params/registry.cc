@@ -41,7 +41,7 @@ std::vector<ParamSpec> make_registry() {
     APFPLAN_REAL(apf.k_v, "s^2/m^2", 0.01, 0.0, 1e6, "relative-velocity gain k_v of U_dyn (Eq. 10)"),
     APFPLAN_REAL(apf.k_a, "s^4/m^2", 0.01, 0.0, 1e6, "relative-acceleration gain k_a of U_dyn (Eq. 10)"),
     APFPLAN_REAL(apf.k_att, "1/m^2", 1.0, 0.0, 1e6, "attraction to the lane centre, U_att = k_att l^2 / 2, of the APF guide line (reading)"),
-    APFPLAN_CHOICE(apf.boundary, 0, "U_b (Eq. 9) measured to the boundaries of the sample's lane (reading: the paper's Fig. 5 thins samples around lane lines) or of the road (the formula's l_lb, l_ub); +inf outside the road band either way", "lanes", "road"),
+    APFPLAN_CHOICE(apf.boundary, 1, "U_b (Eq. 9) measured to the road edges l_lb, l_ub (road: the formula as written) or to the boundaries of the sample's own lane (lanes: thins samples around lane lines, as the paper's Fig. 5 describes); +inf outside the road band either way", "lanes", "road"),
     APFPLAN_REAL(apf.moving_speed, "m/s", 0.1, 0.0, 10.0, "obstacles faster than this are dynamic (U_dyn), the others static (U_rep)"),
     // ---- SL sampling
     APFPLAN_REAL(sampling.horizon, "m", 80.0, 10.0, 300.0, "path planning horizon ahead of the start station"),
@@ -106,6 +106,7 @@ std::vector<ParamSpec> make_registry() {
     APFPLAN_REAL(solver.tolerance, "1", 1e-8, 1e-14, 1e-2, "QP optimality tolerance"),
     // ---- planning cycle
     APFPLAN_REAL(planner.stitch_lateral, "m", 0.5, 0.0, 10.0, "replan from the measured state beyond this lateral error to the last trajectory"),
+    APFPLAN_REAL(planner.crossing_speed, "m/s", 0.5, 0.0, 100.0, "obstacles moving across the road faster than this are not path obstacles; the speed planner yields to them"),
     APFPLAN_REAL(planner.stitch_longitudinal, "m", 2.5, 0.0, 50.0, "replan from the measured state beyond this longitudinal error"),
     // ---- ego tracking (kinematic_bicycle)
     APFPLAN_REAL(tracking.wheelbase, "m", 2.8, 0.5, 10.0, "ego wheelbase of the kinematic bicycle"),

@@ -53,6 +53,7 @@ Corridor build_corridor(const PotentialField& field, const DpPath& dp, const Cor
   // overlap, so the stations beside the obstacle decide rather than those barely touching.
   cor.side.assign(obstacles.size(), 0);
   for (std::size_t k = 0; k < obstacles.size(); ++k) {
+    if (obstacles[k].crossing) continue;  // left to the speed planner
     double vote = 0.0;
     bool any = false;
     for (std::size_t i = 0; i < n; ++i) {
@@ -65,8 +66,7 @@ Corridor build_corridor(const PotentialField& field, const DpPath& dp, const Cor
   }
 
   // The lanes each station's DP footprint touches (the ego lane always), then widened to
-  // what is touched within one ego length along s, so a lane change is not squeezed at its
-  // ends.
+  // what is touched within lane_window along s, so a lane change is not squeezed at its ends.
   const std::vector<double>& edges = spec.lane_edges;
   std::vector<double> lane_lo(n, field.l_lb()), lane_hi(n, field.l_ub());
   if (edges.size() >= 2) {
@@ -94,10 +94,11 @@ Corridor build_corridor(const PotentialField& field, const DpPath& dp, const Cor
   for (std::size_t i = 0; i < n; ++i) {
     band_lo[i] = lane_lo[i];
     band_hi[i] = lane_hi[i];
+    const double window = std::max(spec.lane_window, spec.ego_length);
     const auto first = std::lower_bound(spec.stations.begin(), spec.stations.end(),
-                                        spec.stations[i] - spec.ego_length);
+                                        spec.stations[i] - window);
     const auto last = std::upper_bound(spec.stations.begin(), spec.stations.end(),
-                                       spec.stations[i] + spec.ego_length);
+                                       spec.stations[i] + window);
     for (auto j = static_cast<std::size_t>(first - spec.stations.begin());
          j < static_cast<std::size_t>(last - spec.stations.begin()); ++j) {
       band_lo[i] = std::min(band_lo[i], lane_lo[j]);

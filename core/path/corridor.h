@@ -30,6 +30,10 @@ struct CorridorSpec {
   /// Lane boundaries from the right road edge to the left one, increasing (at least the two
   /// edges). The corridor spans the lanes the DP path's footprint occupies.
   std::vector<double> lane_edges;
+  /// A lane the DP path occupies at some station is open within this distance of it [m]
+  /// (at least the ego length), so the QP may start and end a lane change before and after
+  /// the coarse DP edge that makes it.
+  double lane_window = 4.8;
   TimeMapping time;
 };
 
@@ -38,7 +42,7 @@ struct CorridorSpec {
 ///   half_s = L/2 cos + W/2 |sin| along the road and half_l = L/2 |sin| + W/2 cos across,
 /// so a steep path narrows the corridor and an obstacle counts wherever it overlaps that
 /// longer footprint, not just the centre point. The lateral room at a station is the lanes the
-/// ego lane plus the lanes the DP path's footprint occupies within one ego length of it
+/// ego lane plus the lanes the DP path's footprint occupies within lane_window of it
 /// (reading: the DP path "opens" the corridor: it is the ego lane where the DP path keeps to
 /// it, the ego lane and the borrowed one where it borrows, as Apollo's lane-borrow path bounds
 /// are; the whole road would put the corridor midline on the lane line of a free two-lane

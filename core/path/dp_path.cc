@@ -33,6 +33,7 @@ Interval make_interval(const PotentialField& field, const TimeMapping& time, dou
     const double t = time.at(s);
     iv.s[static_cast<std::size_t>(k)] = s;
     for (const auto& ob : field.obstacles()) {
+      if (ob.crossing) continue;  // left to the speed planner
       const double tt = ob.dynamic ? t : 0.0;
       const double reach = 0.5 * (ob.length + ob.width) + field.ego_half_width() + d_safe;
       if (std::abs(s - ob.s_at(tt)) > reach) continue;

@@ -176,14 +176,14 @@ class ApfGuide final : public GuideLine {
     GuideReference g;
     g.ref.resize(c.s.size());
     g.weight.resize(c.s.size());
-    // The attracting lane centre: of the lane the DP path is in, held over one ego length on
-    // either side (the corridor's lane window), so the line does not head back to its lane
-    // while the ego is still beside the obstacle it borrowed the lane for.
+    // The attracting lane centre: of the lane the DP path is in, held over the corridor's lane
+    // window on either side, so the line does not head back to its lane while the ego is
+    // still beside the obstacle it borrowed the lane for.
     std::vector<double> dp_centre(c.s.size(), 0.0), l_att(c.s.size(), 0.0);
     for (std::size_t i = 0; i < c.s.size() && !in.lane_edges.empty(); ++i) {
       dp_centre[i] = lane_centre_at(in.lane_edges, in.dp.eval(c.s[i]));
     }
-    const double window = in.ego_length;
+    const double window = in.lane_window;
     for (std::size_t i = 0, lo = 0, hi = 0; i < c.s.size(); ++i) {
       while (c.s[lo] < c.s[i] - window) ++lo;
       while (hi + 1 < c.s.size() && c.s[hi + 1] <= c.s[i] + window) ++hi;

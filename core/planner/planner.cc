@@ -131,6 +131,7 @@ std::vector<PredictedObstacle> Planner::predict(const std::vector<ObstacleState>
     p.s_ddot = o.accel * std::cos(dtheta) / one_minus_kl;
     p.l_ddot = o.accel * std::sin(dtheta);
     p.dynamic = o.speed > params_.apf.moving_speed;
+    p.crossing = std::abs(p.l_dot) > params_.planner.crossing_speed;
     out.push_back(std::move(p));
   }
   return out;
@@ -222,6 +223,7 @@ PlanningResult Planner::plan(const PlanningInput& input) {
     cspec.ego_width = ego_.width;
     cspec.buffer = p.corridor.buffer;
     cspec.lane_edges = lane_edges_;
+    cspec.lane_window = std::max(ego_.length, 2.0 * p.sampling.ds);
     cspec.time = time;
     corridor = build_corridor(field, dp.path, cspec);
     blocked = corridor.blocked_at >= 0 ||
@@ -232,7 +234,7 @@ PlanningResult Planner::plan(const PlanningInput& input) {
       t0 = Clock::now();
       const GuideLineInput gin{corridor, dp.path, field, path_start, time, p,
                                cycle_seed(static_cast<std::uint64_t>(p.simulation.seed), cycle),
-                               lane_edges_, ego_.length};
+                               lane_edges_, cspec.lane_window};
       guide = make_guide_line(config_.guide)->build(gin);
       out.ms.guide = ms_since(t0);
 
