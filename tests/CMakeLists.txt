@@ -25,7 +25,7 @@ foreach(_dir ${_test_dirs})
   target_compile_definitions(${_target} PRIVATE
     APFPLAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     APFPLAN_BINARY="$<TARGET_FILE:apfplan>")
-  if(_module STREQUAL "integration" OR _module STREQUAL "cli")
+  if(_module STREQUAL "integration" OR _module STREQUAL "cli" OR _module STREQUAL "sweep")
     add_dependencies(${_target} apfplan)  # these drive the binary
   endif()
   gtest_discover_tests(${_target} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}

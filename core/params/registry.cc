@@ -33,21 +33,21 @@ std::vector<ParamSpec> make_registry() {
   // clang-format off
   return {
     // ---- improved APF, Eqs. 5-13
-    APFPLAN_REAL(apf.k_rep, "1", 0.1, 0.0, 1e6, "repulsive gain k_rep of U_rep and U_dyn (Eqs. 7, 10)"),
+    APFPLAN_REAL(apf.k_rep, "1", 1.0, 0.0, 1e6, "repulsive gain k_rep of U_rep and U_dyn (Eqs. 7, 10)"),
     APFPLAN_REAL(apf.d0, "m", 40.0, 30.0, 60.0, "influence distance d0 of the repulsive fields (paper: 30-60 m)"),
     APFPLAN_REAL(apf.m_d, "1", 0.6, 0.0, 10.0, "constant m_d of the distance factor k_d(alpha) (paper: 0.6)"),
     APFPLAN_REAL(apf.m_ref, "kg", 501.75, 1.0, 1e6, "reference equivalent mass M_ref in k_Mi = k_d M_i / M_ref (reading; default: a 1500 kg car at rest, Eq. 6)"),
     APFPLAN_REAL(apf.eta, "1", 5.0, 0.0, 1e6, "road-boundary gain eta of U_b (Eq. 9; paper: 5)"),
     APFPLAN_REAL(apf.k_v, "s^2/m^2", 0.01, 0.0, 1e6, "relative-velocity gain k_v of U_dyn (Eq. 10)"),
     APFPLAN_REAL(apf.k_a, "s^4/m^2", 0.01, 0.0, 1e6, "relative-acceleration gain k_a of U_dyn (Eq. 10)"),
-    APFPLAN_REAL(apf.k_att, "1/m^2", 1.0, 0.0, 1e6, "attraction to the lane centre, U_att = k_att l^2 / 2, of the APF guide line (reading)"),
+    APFPLAN_REAL(apf.k_att, "1/m^2", 10.0, 0.0, 1e6, "attraction to the lane centre, U_att = k_att l^2 / 2, of the APF guide line (reading)"),
     APFPLAN_CHOICE(apf.boundary, 1, "U_b (Eq. 9) measured to the road edges l_lb, l_ub (road: the formula as written) or to the boundaries of the sample's own lane (lanes: thins samples around lane lines, as the paper's Fig. 5 describes); +inf outside the road band either way", "lanes", "road"),
     APFPLAN_REAL(apf.moving_speed, "m/s", 0.1, 0.0, 10.0, "obstacles faster than this are dynamic (U_dyn), the others static (U_rep)"),
     // ---- SL sampling
     APFPLAN_REAL(sampling.horizon, "m", 80.0, 10.0, 300.0, "path planning horizon ahead of the start station"),
     APFPLAN_REAL(sampling.ds, "m", 8.0, 1.0, 50.0, "SL grid station spacing"),
     APFPLAN_REAL(sampling.dl, "m", 0.25, 0.05, 2.0, "SL grid lateral spacing"),
-    APFPLAN_REAL(sampling.u_max, "1", 4.0, 0.0, 1e9, "adaptive sampling drops SL points with U_APF above this"),
+    APFPLAN_REAL(sampling.u_max, "1", 2.5, 0.0, 1e9, "adaptive sampling drops SL points with U_APF above this"),
     // ---- DP path, Eqs. 14-17
     APFPLAN_REAL(dp_path.w1, "1", 100.0, 0.0, 1e9, "DP path weight w1 on l'^2"),
     APFPLAN_REAL(dp_path.w2, "m^2", 100.0, 0.0, 1e9, "DP path weight w2 on l''^2"),
@@ -69,7 +69,7 @@ std::vector<ParamSpec> make_registry() {
     APFPLAN_REAL(path_qp.w10_base, "1/m^2", 0.5, 0.0, 1e9, "APF guide line base weight w10 (Eq. 19)"),
     APFPLAN_REAL(path_qp.w10_gain, "1", 20.0, 0.0, 1e9, "c in w10 = w10_base (1 + c U_rep / U_ref) (reading)"),
     APFPLAN_REAL(path_qp.w10_max, "1/m^2", 20.0, 0.0, 1e9, "upper clip of the adaptive weight w10"),
-    APFPLAN_REAL(path_qp.u_ref, "1", 0.2, 1e-9, 1e9, "U_ref in the adaptive weight w10"),
+    APFPLAN_REAL(path_qp.u_ref, "1", 2.0, 1e-9, 1e9, "U_ref in the adaptive weight w10"),
     APFPLAN_REAL(path_qp.dl_max, "1", 0.5, 0.01, 2.0, "bound on |l'| (heading relative to the road)"),
     APFPLAN_REAL(path_qp.kappa_max, "1/m", 0.2, 0.001, 1.0, "vehicle curvature limit; bounds l'' with the reference curvature"),
     APFPLAN_REAL(path_qp.dddl_max, "1/m^2", 0.1, 1e-4, 100.0, "bound on |l'''|"),

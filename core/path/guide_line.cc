@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "core/path/rrt.h"
 
@@ -176,19 +177,35 @@ class ApfGuide final : public GuideLine {
     GuideReference g;
     g.ref.resize(c.s.size());
     g.weight.resize(c.s.size());
-    // The attracting lane centre: of the lane the DP path is in, held over the corridor's lane
-    // window on either side, so the line does not head back to its lane while the ego is
-    // still beside the obstacle it borrowed the lane for.
+    // The attracting lane centre: of the lane the DP path is in, looked up to the corridor's
+    // lane window ahead, so the line heads for a borrowed lane as early as the corridor opens
+    // it. Not behind: holding the borrowed lane after the DP path has left it would make the
+    // line put off its return cycle after cycle; the corridor keeps the ego clear of the
+    // obstacle while it is still beside it.
     std::vector<double> dp_centre(c.s.size(), 0.0), l_att(c.s.size(), 0.0);
     for (std::size_t i = 0; i < c.s.size() && !in.lane_edges.empty(); ++i) {
       dp_centre[i] = lane_centre_at(in.lane_edges, in.dp.eval(c.s[i]));
     }
     const double window = in.lane_window;
-    for (std::size_t i = 0, lo = 0, hi = 0; i < c.s.size(); ++i) {
-      while (c.s[lo] < c.s[i] - window) ++lo;
+    for (std::size_t i = 0, hi = 0; i < c.s.size(); ++i) {
+      hi = std::max(hi, i);
       while (hi + 1 < c.s.size() && c.s[hi + 1] <= c.s[i] + window) ++hi;
-      for (std::size_t j = lo; j <= hi; ++j) {
+      for (std::size_t j = i; j <= hi; ++j) {
         if (std::abs(dp_centre[j]) > std::abs(l_att[i])) l_att[i] = dp_centre[j];
+      }
+      // Where the corridor shuts that lane's centre out (beside an obstacle), the nearest lane
+      // centre it leaves open attracts instead.
+      if (l_att[i] < c.l_min[i] || l_att[i] > c.l_max[i]) {
+        double best = l_att[i], best_d = std::numeric_limits<double>::infinity();
+        for (std::size_t k = 0; k + 1 < in.lane_edges.size(); ++k) {
+          const double centre = 0.5 * (in.lane_edges[k] + in.lane_edges[k + 1]);
+          if (centre < c.l_min[i] || centre > c.l_max[i]) continue;
+          if (std::abs(centre - l_att[i]) < best_d) {
+            best_d = std::abs(centre - l_att[i]);
+            best = centre;
+          }
+        }
+        l_att[i] = best;
       }
     }
     for (std::size_t i = 0; i < c.s.size(); ++i) {

@@ -59,7 +59,7 @@ std::unique_ptr<GuideLine> make_guide_line(GuideKind kind);
 
 /// The APF guide line at one station (reading, PAPER.md "QP path"): the l in [l_min, l_max]
 /// minimising U_att(l) + U_rep(s, l) + U_dyn(s, l, t) with U_att = k_att (l - l_att)^2 / 2,
-/// l_att the centre of the lane the DP path is in within the corridor's lane window of s (the ego lane,
+/// l_att the centre of the lane the DP path is in up to the corridor's lane window ahead of s (the ego lane,
 /// l_att = 0, unless the DP path borrows the next lane). Attraction to the ego-lane centre alone would pull the line
 /// back to l = 0 all along a lane borrow except right beside the obstacle, and the QP would
 /// cut the corner (measured: gaps of 0.45-0.7 m on paper_static). U_b is left out: at eta = 5

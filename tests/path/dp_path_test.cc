@@ -56,7 +56,11 @@ TEST(DpPathSearch, AvoidsAnObstacleInTheLaneWithoutTouchingIt) {
     ASSERT_EQ(result.status, DpPathStatus::kOk);
     expect_collision_free(w, f, result.path);
     EXPECT_GT(result.path.eval(40.0), 0.3 + 0.95 + 0.95);  // passes on the left
-    EXPECT_LT(result.edges_feasible, result.edges_evaluated);
+    // Uniform sampling keeps points whose edges cross the obstacle (never taken); adaptive
+    // sampling has dropped the points around it.
+    if (mode == SamplingMode::kUniform) {
+      EXPECT_LT(result.edges_feasible, result.edges_evaluated);
+    }
   }
 }
 

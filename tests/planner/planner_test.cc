@@ -83,7 +83,9 @@ TEST(Planner, AdaptiveSamplingKeepsFewerPointsThanUniformOnBothPaperScenarios) {
     EXPECT_EQ(a.samples_total, u.samples_total) << name;
     EXPECT_LT(a.samples_kept, u.samples_kept) << name;
     // U_dyn thins the ST grid only where something moves.
-    if (std::string(name) == "paper_dynamic") EXPECT_LT(a.st_samples_kept, u.st_samples_kept);
+    if (std::string(name) == "paper_dynamic") {
+      EXPECT_LT(a.st_samples_kept, u.st_samples_kept);
+    }
   }
 }
 

@@ -268,7 +268,7 @@ TEST(ScenarioLoader, EachClassOfErrorNamesThePointerAndTheExpectation) {
        "t.json: /road/lane_width: must be wider than the ego (width 1.9 m) (got 1.8)"},
       {"unknown planner parameter", with(base, "/planner", {{"apf", {{"d00", 1}}}}),
        "t.json: /planner/apf/d00: unknown parameter 'apf.d00' (expected one of k_rep, d0, m_d, "
-       "m_ref, eta, k_v, k_a, k_att, moving_speed)"},
+       "m_ref, eta, k_v, k_a, k_att, boundary, moving_speed)"},
       {"planner override out of range", with(base, "/planner", {{"apf", {{"d0", 70}}}}),
        "t.json: /planner/apf/d0: must be in [30, 60] m (got 70)"},
       {"planner group not an object", with(base, "/planner", {{"apf", 40}}),

@@ -4,6 +4,7 @@
 // are checked against) and a generator of random piecewise-jerk specs.
 
 #include <Eigen/Dense>
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <random>
@@ -35,6 +36,46 @@ inline KktSolution solve_kkt_dense(const Eigen::SparseMatrix<double>& P, const E
 }
 
 inline double inf_norm(const Eigen::VectorXd& v) { return v.lpNorm<Eigen::Infinity>(); }
+
+/// How far a primal-dual pair is from the KKT conditions of the convex QP (which are also
+/// sufficient): constraint violation, stationarity P x + q + A_eq'y + A_in'y_in + z = 0,
+/// multipliers of the right sign (positive only on a finite upper side, negative only on a
+/// finite lower side), and complementarity |multiplier| * distance to its bound.
+struct KktReport {
+  double violation = 0, stationarity = 0, wrong_sign = 0, complementarity = 0;
+  double worst() const { return std::max({violation, stationarity, wrong_sign, complementarity}); }
+};
+
+inline void check_multiplier(double value, double multiplier, double lower, double upper,
+                             KktReport& r) {
+  if (multiplier > 0) {
+    if (!std::isfinite(upper)) r.wrong_sign = std::max(r.wrong_sign, multiplier);
+    else r.complementarity = std::max(r.complementarity, multiplier * std::abs(upper - value));
+  } else if (multiplier < 0) {
+    if (!std::isfinite(lower)) r.wrong_sign = std::max(r.wrong_sign, -multiplier);
+    else r.complementarity = std::max(r.complementarity, -multiplier * std::abs(value - lower));
+  }
+}
+
+inline KktReport kkt_report(const QpProblem& p, const QpSolution& s) {
+  KktReport r;
+  const Eigen::VectorXd& x = s.x;
+  const Eigen::VectorXd g = p.A_in * x;
+  r.violation = std::max(0.0, (p.A_eq * x - p.b_eq).lpNorm<Eigen::Infinity>());
+  for (Eigen::Index j = 0; j < x.size(); ++j) {
+    r.violation = std::max({r.violation, p.x_lower[j] - x[j], x[j] - p.x_upper[j]});
+    check_multiplier(x[j], s.z_box[j], p.x_lower[j], p.x_upper[j], r);
+  }
+  for (Eigen::Index i = 0; i < g.size(); ++i) {
+    r.violation = std::max({r.violation, p.in_lower[i] - g[i], g[i] - p.in_upper[i]});
+    check_multiplier(g[i], s.y_in[i], p.in_lower[i], p.in_upper[i], r);
+  }
+  const Eigen::VectorXd px = p.P * x;
+  const Eigen::VectorXd residual = px + p.q + Eigen::SparseMatrix<double>(p.A_eq.transpose()) * s.y_eq +
+                                   Eigen::SparseMatrix<double>(p.A_in.transpose()) * s.y_in + s.z_box;
+  r.stationarity = inf_norm(residual) / (1.0 + std::max(inf_norm(px), inf_norm(p.q)));
+  return r;
+}
 
 /// A spec with every bound infinite and a smooth reference, n points.
 inline PiecewiseJerkSpec unbounded_spec(int n, double delta) {
