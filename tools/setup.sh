@@ -14,7 +14,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   libompl-dev libboost-serialization-dev libboost-filesystem-dev libboost-system-dev
   libsqlite3-dev libssl-dev
-  parallel time
+  parallel time python3
 )
 missing=()
 for p in "${packages[@]}"; do

@@ -97,7 +97,7 @@ Simulator::EgoState Simulator::initial_ego() const {
   return ego;
 }
 
-SimulationResult Simulator::run() {
+SimulationResult Simulator::run(std::vector<PlanningInput>* inputs_seen) {
   SimulationResult result;
   Planner planner(scenario_, params_, config_);
   const ReferenceLine& line = scenario_.reference_line;
@@ -110,6 +110,7 @@ SimulationResult Simulator::run() {
     const double t = k * dt;
     const PlanningInput input = input_at(t, ego);
     const PlanningResult plan = planner.plan(input);
+    if (inputs_seen) inputs_seen->push_back(input);
 
     EgoRecord rec;
     rec.t = t;

@@ -55,7 +55,8 @@ class Simulator {
  public:
   Simulator(const Scenario& scenario, const Params& params, const PlannerConfig& config);
 
-  SimulationResult run();
+  /// inputs_seen (optional) receives the planner's input of every step, for replaying.
+  SimulationResult run(std::vector<PlanningInput>* inputs_seen = nullptr);
 
   /// For `apfplan plan --at T`: runs the loop until the first step at or after T and returns
   /// that step's planning result with its debug layers (and the states the planner saw).

@@ -1,0 +1,300 @@
+// The planner's stages and whole cycles on fixed cycles of paper_static and paper_dynamic
+// (issue "Performance"). tools/bench.sh runs this and writes results/bench/bench.{json,md}.
+//
+// A fixed cycle is the planning input of the closed-loop apf run at a given time (obs_1 and
+// the pedestrian obs_3 20 m ahead): every stage is timed on the same input each iteration.
+// The whole-cycle benchmarks replay all 201 inputs of a run in order through one planner (so
+// stitching and warm starts work as in a run) and report the per-cycle median and p99.
+#include <benchmark/benchmark.h>
+
+#include <algorithm>
+#include <chrono>
+#include <map>
+#include <memory>
+#include <string>
+
+#include "core/eval/metrics.h"
+#include "core/path/corridor.h"
+#include "core/path/dp_path.h"
+#include "core/path/guide_line.h"
+#include "core/path/path_qp.h"
+#include "core/planner/planner.h"
+#include "core/scenario/scenario.h"
+#include "core/sim/simulator.h"
+#include "core/speed/dp_speed.h"
+#include "core/speed/speed_qp.h"
+#include "core/speed/st_graph.h"
+
+namespace apfplan {
+namespace {
+
+const Scenario& scenario(const std::string& name) {
+  static std::map<std::string, Scenario> cache;
+  auto it = cache.find(name);
+  if (it == cache.end()) {
+    auto s = load_scenario(std::string(APFPLAN_SOURCE_DIR) + "/scenarios/" + name + ".json");
+    if (!s) throw std::runtime_error(s.error().message);
+    it = cache.emplace(name, std::move(s).value()).first;
+  }
+  return it->second;
+}
+
+// One planning cycle with all its layers, planned once.
+struct FixedCycle {
+  const Scenario* scenario = nullptr;
+  PlanningInput input;
+  PlanningResult result;  // with debug layers
+  std::vector<double> kappa_ref;
+};
+
+const FixedCycle& fixed_cycle(const std::string& name, SamplingMode sampling) {
+  static std::map<std::pair<std::string, int>, std::unique_ptr<FixedCycle>> cache;
+  auto& slot = cache[{name, static_cast<int>(sampling)}];
+  if (!slot) {
+    slot = std::make_unique<FixedCycle>();
+    slot->scenario = &scenario(name);
+    const double t = name == "paper_static" ? 4.0 : 2.5;  // obs_1 / obs_3 about 20 m ahead
+    PlannerConfig config;
+    config.guide = GuideKind::kApf;
+    config.sampling = sampling;
+    Simulator sim(*slot->scenario, slot->scenario->params, config);
+    slot->result = sim.run_until(t, slot->input);
+    for (const double s : slot->result.debug->corridor.s) {
+      slot->kappa_ref.push_back(slot->scenario->reference_line.at(s).kappa);
+    }
+  }
+  return *slot;
+}
+
+SlGridSpec grid_spec(const FixedCycle& c, SamplingMode mode) {
+  const Params& p = c.scenario->params;
+  SlGridSpec spec;
+  spec.s0 = c.result.start.s;
+  spec.horizon = p.sampling.horizon;
+  spec.ds = p.sampling.ds;
+  spec.dl = p.sampling.dl;
+  spec.u_max = p.sampling.u_max;
+  spec.mode = mode;
+  spec.time = TimeMapping{c.result.start.s, std::max(c.result.start.s_dot, 0.0), p.st.horizon};
+  return spec;
+}
+
+PathStart path_start(const FixedCycle& c) {
+  return {c.result.start.s, c.result.start.l, c.result.start.dl, c.result.start.ddl};
+}
+
+void BM_FieldEvaluation(benchmark::State& state, std::string name) {
+  const FixedCycle& c = fixed_cycle(name, SamplingMode::kAdaptive);
+  const PotentialField& f = *c.result.debug->field;
+  const double s0 = c.result.start.s;
+  for (auto _ : state) {
+    double sum = 0.0;
+    for (int i = 0; i < 100; ++i) {
+      for (int j = 0; j < 29; ++j) sum += f.u_apf(s0 + 0.8 * i, -1.75 + 0.25 * j, 0.08 * i);
+    }
+    benchmark::DoNotOptimize(sum);
+  }
+  state.counters["points"] = 2900;
+}
+
+void BM_SlSampling(benchmark::State& state, std::string name, SamplingMode mode) {
+  const FixedCycle& c = fixed_cycle(name, mode);
+  const PotentialField& f = *c.result.debug->field;
+  const SlGridSpec spec = grid_spec(c, mode);
+  int kept = 0;
+  for (auto _ : state) {
+    const SamplingGrid g = SamplingGrid::build(f, spec);
+    kept = g.kept_count();
+    benchmark::DoNotOptimize(kept);
+  }
+  state.counters["kept"] = kept;
+}
+
+void BM_DpPath(benchmark::State& state, std::string name, SamplingMode mode) {
+  const FixedCycle& c = fixed_cycle(name, mode);
+  const PotentialField& f = *c.result.debug->field;
+  const SamplingGrid g = SamplingGrid::build(f, grid_spec(c, mode));
+  const DpPathSearch search(c.scenario->params.dp_path);
+  int edges = 0;
+  for (auto _ : state) {
+    const DpPathResult r = search.search(f, g, path_start(c));
+    edges = r.edges_evaluated;
+    benchmark::DoNotOptimize(r.path.cost);
+  }
+  state.counters["kept"] = g.kept_count();
+  state.counters["edges"] = edges;
+}
+
+void BM_Corridor(benchmark::State& state, std::string name) {
+  const FixedCycle& c = fixed_cycle(name, SamplingMode::kAdaptive);
+  const PlanningDebug& d = *c.result.debug;
+  const Params& p = c.scenario->params;
+  CorridorSpec spec;
+  spec.stations = d.corridor.s;
+  spec.ego_length = c.scenario->ego.length;
+  spec.ego_width = c.scenario->ego.width;
+  spec.buffer = p.corridor.buffer;
+  spec.lane_edges = {c.scenario->road.l_lb()};
+  for (const double l : c.scenario->road.lane_lines()) spec.lane_edges.push_back(l);
+  spec.lane_edges.push_back(c.scenario->road.l_ub());
+  spec.lane_window = 2.0 * p.sampling.ds;
+  spec.time = TimeMapping{c.result.start.s, c.result.start.s_dot, p.st.horizon};
+  for (auto _ : state) benchmark::DoNotOptimize(build_corridor(*d.field, d.dp_path, spec).l_min.data());
+}
+
+void BM_GuideLine(benchmark::State& state, std::string name, GuideKind kind) {
+  const FixedCycle& c = fixed_cycle(name, SamplingMode::kAdaptive);
+  const PlanningDebug& d = *c.result.debug;
+  const Params& p = c.scenario->params;
+  std::vector<double> edges = {c.scenario->road.l_lb()};
+  for (const double l : c.scenario->road.lane_lines()) edges.push_back(l);
+  edges.push_back(c.scenario->road.l_ub());
+  const GuideLineInput in{d.corridor, d.dp_path, *d.field, path_start(c),
+                          TimeMapping{c.result.start.s, c.result.start.s_dot, p.st.horizon}, p,
+                          cycle_seed(1, 40), edges, 2.0 * p.sampling.ds};
+  const auto guide = make_guide_line(kind);
+  for (auto _ : state) benchmark::DoNotOptimize(guide->build(in).ref.data());
+}
+
+void BM_PathQpCycle(benchmark::State& state, std::string name, QpBackend backend) {
+  const FixedCycle& c = fixed_cycle(name, SamplingMode::kAdaptive);
+  const PlanningDebug& d = *c.result.debug;
+  const PathQp qp(c.scenario->params.path_qp);
+  auto solver = make_qp_solver(backend, c.scenario->params.solver);
+  for (auto _ : state) {
+    const PathQpResult r = qp.solve(*solver, d.corridor, d.guide, path_start(c), c.kappa_ref, nullptr);
+    benchmark::DoNotOptimize(r.path.l.data());
+  }
+  state.counters["n"] = d.corridor.size();
+}
+
+void BM_StGraph(benchmark::State& state, std::string name) {
+  const FixedCycle& c = fixed_cycle(name, SamplingMode::kAdaptive);
+  const PlanningDebug& d = *c.result.debug;
+  const Params& p = c.scenario->params;
+  StGraphSpec spec;
+  spec.horizon = p.st.horizon;
+  spec.dt = p.st.dt;
+  spec.buffer = p.st.buffer;
+  spec.ego_length = c.scenario->ego.length;
+  spec.ego_width = c.scenario->ego.width;
+  for (auto _ : state) benchmark::DoNotOptimize(build_st_graph(d.obstacles, d.path, spec).boundaries.size());
+}
+
+void BM_StSampling(benchmark::State& state, std::string name, SamplingMode mode) {
+  const FixedCycle& c = fixed_cycle(name, mode);
+  const PlanningDebug& d = *c.result.debug;
+  for (auto _ : state) {
+    const StSamplingGrid g = StSamplingGrid::build(d.st_graph, *d.field, d.path,
+                                                   c.scenario->params.st_sampling, mode);
+    benchmark::DoNotOptimize(g.kept_count());
+  }
+}
+
+SpeedLimits limits_of(const FixedCycle& c) {
+  const Params& p = c.scenario->params;
+  SpeedLimits limits;
+  limits.v_ref = c.scenario->ego.target_speed;
+  limits.v_max = p.speed_qp.v_max;
+  limits.a_max = p.speed_qp.a_max;
+  limits.a_min = p.speed_qp.a_min;
+  limits.jerk_max = p.speed_qp.jerk_max;
+  return limits;
+}
+
+void BM_DpSpeed(benchmark::State& state, std::string name, SamplingMode mode) {
+  const FixedCycle& c = fixed_cycle(name, mode);
+  const PlanningDebug& d = *c.result.debug;
+  const SpeedStart start{c.result.start.s, std::max(c.result.start.s_dot, 0.0), c.result.start.s_ddot};
+  const DpSpeedSearch search(c.scenario->params.dp_speed);
+  for (auto _ : state) benchmark::DoNotOptimize(search.search(*d.st_grid, d.st_graph, start, limits_of(c)).cost);
+}
+
+void BM_SpeedQpCycle(benchmark::State& state, std::string name, QpBackend backend) {
+  const FixedCycle& c = fixed_cycle(name, SamplingMode::kAdaptive);
+  const PlanningDebug& d = *c.result.debug;
+  const SpeedStart start{c.result.start.s, std::max(c.result.start.s_dot, 0.0), c.result.start.s_ddot};
+  const SpeedQp qp(c.scenario->params.speed_qp, c.scenario->params.st);
+  auto solver = make_qp_solver(backend, c.scenario->params.solver);
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(qp.solve(*solver, d.dp_speed, d.st_graph, start, limits_of(c), nullptr).profile.s.data());
+  }
+}
+
+// The inputs of every cycle of a closed-loop run (ideal tracking), replayed in order.
+const std::vector<PlanningInput>& run_inputs(const std::string& name, GuideKind kind, SamplingMode mode) {
+  static std::map<std::tuple<std::string, int, int>, std::vector<PlanningInput>> cache;
+  auto& inputs = cache[{name, static_cast<int>(kind), static_cast<int>(mode)}];
+  if (inputs.empty()) {
+    const Scenario& sc = scenario(name);
+    PlannerConfig config;
+    config.guide = kind;
+    config.sampling = mode;
+    Simulator(sc, sc.params, config).run(&inputs);
+  }
+  return inputs;
+}
+
+void BM_Cycle(benchmark::State& state, std::string name, GuideKind kind, SamplingMode mode) {
+  const Scenario& sc = scenario(name);
+  const auto& inputs = run_inputs(name, kind, mode);
+  PlannerConfig config;
+  config.guide = kind;
+  config.sampling = mode;
+  auto planner = std::make_unique<Planner>(sc, sc.params, config);
+  std::size_t k = 0;
+  std::vector<double> ms;
+  for (auto _ : state) {
+    if (k == inputs.size()) {
+      state.PauseTiming();
+      planner = std::make_unique<Planner>(sc, sc.params, config);
+      k = 0;
+      state.ResumeTiming();
+    }
+    const auto t0 = std::chrono::steady_clock::now();
+    const PlanningResult r = planner->plan(inputs[k++]);
+    ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+    benchmark::DoNotOptimize(r.trajectory.points.data());
+  }
+  state.counters["median_ms"] = quantile(ms, 0.5);
+  state.counters["p99_ms"] = quantile(ms, 0.99);
+  state.counters["max_ms"] = quantile(ms, 1.0);
+}
+
+void register_all() {
+  for (const std::string name : {"paper_static", "paper_dynamic"}) {
+    const std::string n = name + "/";
+    benchmark::RegisterBenchmark(("field/" + n + "2900_points").c_str(), BM_FieldEvaluation, name)->Unit(benchmark::kMicrosecond);
+    for (const SamplingMode m : {SamplingMode::kUniform, SamplingMode::kAdaptive}) {
+      const std::string mode(to_string(m));
+      benchmark::RegisterBenchmark(("sl_sampling/" + n + mode).c_str(), BM_SlSampling, name, m)->Unit(benchmark::kMicrosecond);
+      benchmark::RegisterBenchmark(("dp_path/" + n + mode).c_str(), BM_DpPath, name, m)->Unit(benchmark::kMicrosecond);
+      benchmark::RegisterBenchmark(("st_sampling/" + n + mode).c_str(), BM_StSampling, name, m)->Unit(benchmark::kMicrosecond);
+      benchmark::RegisterBenchmark(("dp_speed/" + n + mode).c_str(), BM_DpSpeed, name, m)->Unit(benchmark::kMicrosecond);
+    }
+    benchmark::RegisterBenchmark(("corridor/" + n).c_str(), BM_Corridor, name)->Unit(benchmark::kMicrosecond);
+    for (const GuideKind g : kAllGuideKinds) {
+      benchmark::RegisterBenchmark(("guide/" + n + std::string(to_string(g))).c_str(), BM_GuideLine, name, g)->Unit(benchmark::kMicrosecond);
+    }
+    for (const QpBackend b : {QpBackend::kIpm, QpBackend::kIpopt}) {
+      const std::string back = b == QpBackend::kIpm ? "ipm" : "ipopt";
+      benchmark::RegisterBenchmark(("path_qp/" + n + back).c_str(), BM_PathQpCycle, name, b)->Unit(benchmark::kMicrosecond);
+      benchmark::RegisterBenchmark(("speed_qp/" + n + back).c_str(), BM_SpeedQpCycle, name, b)->Unit(benchmark::kMicrosecond);
+    }
+    benchmark::RegisterBenchmark(("st_graph/" + n).c_str(), BM_StGraph, name)->Unit(benchmark::kMicrosecond);
+    for (const GuideKind g : kAllGuideKinds) {
+      for (const SamplingMode m : {SamplingMode::kAdaptive, SamplingMode::kUniform}) {
+        if (m == SamplingMode::kUniform && g != GuideKind::kApf) continue;
+        benchmark::RegisterBenchmark(("cycle/" + n + std::string(to_string(g)) + "/" + std::string(to_string(m))).c_str(),
+                                     BM_Cycle, name, g, m)
+            ->Unit(benchmark::kMillisecond)
+            ->Iterations(402);
+      }
+    }
+  }
+}
+
+const int kRegistered = (register_all(), 0);
+
+}  // namespace
+}  // namespace apfplan
