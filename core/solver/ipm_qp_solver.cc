@@ -2,12 +2,10 @@
 
 #include <Eigen/OrderingMethods>
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <numeric>
 #include <vector>
-#ifdef APFPLAN_IPM_TRACE
-#include <cstdio>
-#endif
 
 #include "core/solver/qp_check.h"
 #include "core/solver/sparse_ldlt.h"
@@ -17,15 +15,20 @@ namespace {
 
 // Quasi-definite regularisation of the KKT matrix: +delta on the primal, -delta on the dual
 // block (Vanderbei 1995: a quasi-definite matrix has an LDL' factorisation for any symmetric
-// permutation). Iterative refinement against the unregularised matrix removes its effect.
+// permutation). Refinement against the unregularised matrix removes its effect; the dual one is
+// small because a step's error in the equality rows is about kRegDual |dy|, and multipliers of
+// 1e5 occur (a position pinned between stiff jerk terms).
 constexpr double kRegPrimal = 1e-9;
-constexpr double kRegDual = 1e-9;
+constexpr double kRegDual = 1e-11;
 constexpr double kPivotFloor = 1e-13;
 constexpr double kPivotReplacement = 1e-8;
 constexpr int kMaxRefinementSteps = 4;
-// Refinement stops at a residual of kRefinementRelative |rhs| + kRefinementFloor (the factor's
-// rounding floor is near 1e-13) or when a step no longer halves the residual.
-constexpr double kRefinementRelative = 1e-7;
+// Inexact Newton: the KKT solve must leave, per block, a residual well below what the step is
+// meant to remove (the iterate's dual residual for the x rows, its equality residual for the
+// E rows) and below kRefinementRelative of that block's right-hand side, down to the rounding
+// floor of the factor; refinement also stops when a step no longer halves the residual.
+constexpr double kRefinementContraction = 1e-3;
+constexpr double kRefinementRelative = 1e-9;
 constexpr double kRefinementFloor = 1e-13;
 // Fraction of the step to the boundary of s, z >= 0 that is taken.
 constexpr double kStepFraction = 0.995;
@@ -48,17 +51,14 @@ double inf_norm(const std::vector<double>& v) {
   return m;
 }
 
-double dot(const std::vector<double>& a, const std::vector<double>& b) {
-  double s = 0.0;
-  for (size_t i = 0; i < a.size(); ++i) s += a[i] * b[i];
-  return s;
-}
-
-// Longest step alpha in (0, 1] with v + alpha dv >= 0.
-double max_step(const std::vector<double>& v, const std::vector<double>& dv) {
+// Longest step alpha in (0, 1] with s + alpha ds >= 0 and z + alpha dz >= 0 (a division only
+// where the current alpha would cross the boundary).
+double max_step(const std::vector<double>& s, const std::vector<double>& ds,
+                const std::vector<double>& z, const std::vector<double>& dz) {
   double alpha = 1.0;
-  for (size_t i = 0; i < v.size(); ++i) {
-    if (dv[i] < 0.0) alpha = std::min(alpha, -v[i] / dv[i]);
+  for (size_t i = 0; i < s.size(); ++i) {
+    if (s[i] + alpha * ds[i] < 0.0) alpha = -s[i] / ds[i];
+    if (z[i] + alpha * dz[i] < 0.0) alpha = -z[i] / dz[i];
   }
   return alpha;
 }
@@ -80,16 +80,24 @@ struct StandardForm {
   // Equality rows E (row-compressed): A_eq, then fixed A_in rows, then fixed variables.
   std::vector<Index> e_ptr, e_idx;
   std::vector<double> e_val, e_rhs;
-  std::vector<int> e_kind;  // 0: A_eq row, 1: A_in row, 2: variable
+  std::vector<int> e_kind;  // 0: A_eq row, 1: A_in row (fixed by equal bounds)
   std::vector<Index> e_src;
+  // Presolve: variables fixed by equal bounds or by a singleton row of A_eq are substituted
+  // out; the rest are renumbered 0..n-1.
+  Index n_original = 0;
+  std::vector<Index> column;        // per original variable: its index, or -1 when fixed
+  std::vector<Index> original;      // per variable: its original index
+  std::vector<double> fixed_value;  // per original variable (meaningful where column < 0)
+  std::vector<Index> fixed_by_row;  // per original variable: the A_eq row fixing it, or -1
+  bool presolve_infeasible = false;
   // Inequality rows G: the first mc are A_in rows (row-compressed), then bounded variables.
   std::vector<Index> c_ptr, c_idx, c_src;
   std::vector<double> c_val;
-  std::vector<Index> bvar;
+  std::vector<Index> bvar;  // bounded variables (new numbering)
   // One-sided constraints sigma_k (g_{row_k}(x) - beta_k) >= 0.
   std::vector<Index> k_row;
   std::vector<double> k_sigma, k_beta;
-  std::vector<int> row_count;   // constraints per G row (1 or 2)
+  std::vector<int> row_count;    // constraints per G row (1 or 2)
   std::vector<Index> row_first;  // index of the first constraint of each G row
 
   Index me() const { return static_cast<Index>(e_rhs.size()); }
@@ -107,74 +115,145 @@ void for_each_entry(const Eigen::SparseMatrix<double>& m, F&& f) {
   }
 }
 
-void append_pattern(const Eigen::SparseMatrix<double>& m, std::vector<int>& sig) {
-  sig.push_back(static_cast<int>(m.rows()));
-  sig.push_back(static_cast<int>(m.cols()));
-  for (Eigen::Index c = 0; c < m.outerSize(); ++c) {
-    sig.push_back(-1);  // column separator
-    for (Eigen::SparseMatrix<double>::InnerIterator it(m, c); it; ++it) {
-      sig.push_back(static_cast<int>(it.row()));
-    }
-  }
-}
-
 // Row-compressed copy of a column-compressed matrix, into reused vectors.
-void to_rows(const Eigen::SparseMatrix<double>& m, std::vector<Index>& ptr,
-             std::vector<Index>& idx, std::vector<double>& val) {
+void to_rows(const Eigen::SparseMatrix<double>& m, std::vector<Index>& ptr, std::vector<Index>& idx,
+             std::vector<double>& val, std::vector<Index>& fill) {
   const auto rows = static_cast<size_t>(m.rows());
   ptr.assign(rows + 1, 0);
-  for_each_entry(m, [&](Index r, Index, double) { ++ptr[static_cast<size_t>(r) + 1]; });
+  for_each_entry(m, [&](Index r, Index, double) { ++ptr[r + 1]; });
   for (size_t r = 0; r < rows; ++r) ptr[r + 1] += ptr[r];
   idx.resize(static_cast<size_t>(ptr[rows]));
   val.resize(static_cast<size_t>(ptr[rows]));
-  std::vector<Index> fill(ptr.begin(), ptr.end() - 1);
+  fill.assign(ptr.begin(), ptr.end() - 1);
   for_each_entry(m, [&](Index r, Index c, double v) {
-    const auto at = static_cast<size_t>(fill[static_cast<size_t>(r)]++);
+    const auto at = static_cast<size_t>(fill[r]++);
     idx[at] = c;
     val[at] = v;
   });
 }
 
-// Signature of everything the symbolic analysis depends on.
-void pattern_signature(const QpProblem& p, std::vector<int>& sig) {
-  sig.clear();
-  append_pattern(p.P, sig);
-  append_pattern(p.A_eq, sig);
-  append_pattern(p.A_in, sig);
-  for (Eigen::Index j = 0; j < p.x_lower.size(); ++j) {
-    sig.push_back(bound_code(p.x_lower[j], p.x_upper[j]));
-  }
-  for (Eigen::Index r = 0; r < p.in_lower.size(); ++r) {
-    sig.push_back(bound_code(p.in_lower[r], p.in_upper[r]));
-  }
-}
-
 struct Scratch {  // per-solve buffers of the standard-form build (capacity reused)
   std::vector<Index> ptr, idx;
   std::vector<double> val;
+  std::vector<char> flags, singleton;
+  std::vector<Index> fill;
 };
 
-void build_standard_form(const QpProblem& p, StandardForm& sf, Scratch& in_rows) {
-  sf.n = static_cast<Index>(p.q.size());
+// Relative agreement demanded of two values that both fix one variable, or of a row left with
+// no free variable and its right-hand side.
+constexpr double kPresolveTolerance = 1e-9;
+
+bool agree(double a, double b) {
+  return std::abs(a - b) <= kPresolveTolerance * (1.0 + std::max(std::abs(a), std::abs(b)));
+}
+
+void build_standard_form(const QpProblem& p, StandardForm& sf, Scratch& rows) {
+  const auto n0 = static_cast<Index>(p.q.size());
+  sf.n_original = n0;
+  sf.presolve_infeasible = false;
+  sf.fixed_value.assign(static_cast<size_t>(n0), 0.0);
+  sf.fixed_by_row.assign(static_cast<size_t>(n0), -1);
+  std::vector<char>& fixed = rows.flags;
+  fixed.assign(static_cast<size_t>(n0), 0);
+  for (Index j = 0; j < n0; ++j) {
+    if (bound_code(p.x_lower[j], p.x_upper[j]) == kFixed) {
+      fixed[j] = 1;
+      sf.fixed_value[j] = p.x_lower[j];
+    }
+  }
+  // Singleton rows a x_j = b of A_eq (the start state of a piecewise-jerk problem) fix x_j.
+  to_rows(p.A_eq, rows.ptr, rows.idx, rows.val, rows.fill);
+  const auto m_eq = static_cast<Index>(p.A_eq.rows());
+  std::vector<char>& singleton = rows.singleton;
+  singleton.assign(static_cast<size_t>(m_eq), 0);
+  for (Index r = 0; r < m_eq; ++r) {
+    if (rows.ptr[r + 1] - rows.ptr[r] != 1 || rows.val[rows.ptr[r]] == 0.0)
+      continue;  // a stored zero stays an ordinary row
+    singleton[r] = 1;
+    const Index j = rows.idx[rows.ptr[r]];
+    const double value = p.b_eq[r] / rows.val[rows.ptr[r]];
+    if (fixed[j]) {
+      if (!agree(value, sf.fixed_value[j])) sf.presolve_infeasible = true;
+      if (sf.fixed_by_row[j] < 0 && bound_code(p.x_lower[j], p.x_upper[j]) != kFixed) {
+        sf.fixed_by_row[j] = r;
+      }
+      continue;
+    }
+    const double slack = kPresolveTolerance * (1.0 + std::abs(value));
+    if (value < p.x_lower[j] - slack || value > p.x_upper[j] + slack) sf.presolve_infeasible = true;
+    fixed[j] = 1;
+    sf.fixed_value[j] = value;
+    sf.fixed_by_row[j] = r;
+  }
+  sf.column.assign(static_cast<size_t>(n0), -1);
+  sf.original.clear();
+  for (Index j = 0; j < n0; ++j) {
+    if (fixed[j]) continue;
+    sf.column[j] = static_cast<Index>(sf.original.size());
+    sf.original.push_back(j);
+  }
+  sf.n = static_cast<Index>(sf.original.size());
+
+  // P on the free variables; its coupling to the fixed ones moves into q.
+  sf.q.assign(static_cast<size_t>(sf.n), 0.0);
+  for (Index c = 0; c < sf.n; ++c) sf.q[c] = p.q[sf.original[c]];
   sf.p_ptr.assign(static_cast<size_t>(sf.n) + 1, 0);
   sf.p_idx.clear();
   sf.p_val.clear();
-  for (Eigen::Index c = 0; c < p.P.outerSize(); ++c) {
-    for (Eigen::SparseMatrix<double>::InnerIterator it(p.P, c); it; ++it) {
-      sf.p_idx.push_back(static_cast<Index>(it.row()));
-      sf.p_val.push_back(it.value());
+  for (Eigen::Index c0 = 0; c0 < p.P.outerSize(); ++c0) {
+    const Index c = sf.column[c0];
+    for (Eigen::SparseMatrix<double>::InnerIterator it(p.P, c0); it; ++it) {
+      const Index r = sf.column[it.row()];
+      if (r < 0) continue;
+      if (c < 0) {
+        sf.q[r] += it.value() * sf.fixed_value[c0];
+      } else {
+        sf.p_idx.push_back(r);
+        sf.p_val.push_back(it.value());
+      }
     }
-    sf.p_ptr[static_cast<size_t>(c) + 1] = static_cast<Index>(sf.p_idx.size());
+    if (c >= 0) sf.p_ptr[c + 1] = static_cast<Index>(sf.p_idx.size());
   }
-  sf.q.assign(p.q.data(), p.q.data() + p.q.size());
 
-  to_rows(p.A_eq, sf.e_ptr, sf.e_idx, sf.e_val);
-  sf.e_rhs.assign(p.b_eq.data(), p.b_eq.data() + p.b_eq.size());
-  sf.e_kind.assign(sf.e_rhs.size(), 0);
-  sf.e_src.resize(sf.e_rhs.size());
-  std::iota(sf.e_src.begin(), sf.e_src.end(), 0);
+  // Row r of m over the free variables, appended to idx/val; the fixed ones go into `shift`.
+  // False for a row with no free variable.
+  const auto free_part = [&sf](const Scratch& m, Index r, std::vector<Index>& idx,
+                               std::vector<double>& val, double& shift) {
+    shift = 0.0;
+    bool any = false;
+    for (Index a = m.ptr[r]; a < m.ptr[r + 1]; ++a) {
+      const Index c = sf.column[m.idx[a]];
+      if (c < 0) {
+        shift += m.val[a] * sf.fixed_value[m.idx[a]];
+      } else {
+        idx.push_back(c);
+        val.push_back(m.val[a]);
+        any = true;
+      }
+    }
+    return any;
+  };
 
-  to_rows(p.A_in, in_rows.ptr, in_rows.idx, in_rows.val);
+  sf.e_ptr.assign(1, 0);
+  sf.e_idx.clear();
+  sf.e_val.clear();
+  sf.e_rhs.clear();
+  sf.e_kind.clear();
+  sf.e_src.clear();
+  for (Index r = 0; r < m_eq; ++r) {
+    if (singleton[r]) continue;
+    double shift = 0.0;
+    if (!free_part(rows, r, sf.e_idx, sf.e_val, shift)) {
+      if (!agree(shift, p.b_eq[r])) sf.presolve_infeasible = true;
+      continue;
+    }
+    sf.e_ptr.push_back(static_cast<Index>(sf.e_idx.size()));
+    sf.e_rhs.push_back(p.b_eq[r] - shift);
+    sf.e_kind.push_back(0);
+    sf.e_src.push_back(r);
+  }
+
+  to_rows(p.A_in, rows.ptr, rows.idx, rows.val, rows.fill);
   sf.c_ptr.assign(1, 0);
   sf.c_idx.clear();
   sf.c_val.clear();
@@ -204,56 +283,76 @@ void build_standard_form(const QpProblem& p, StandardForm& sf, Scratch& in_rows)
   };
   for (Index r = 0; r < static_cast<Index>(p.A_in.rows()); ++r) {
     const int code = bound_code(p.in_lower[r], p.in_upper[r]);
-    const auto begin = static_cast<size_t>(in_rows.ptr[static_cast<size_t>(r)]);
-    const auto end = static_cast<size_t>(in_rows.ptr[static_cast<size_t>(r) + 1]);
+    if (code == kNone) continue;
+    double shift = 0.0;
     if (code == kFixed) {
-      for (size_t a = begin; a < end; ++a) {
-        sf.e_idx.push_back(in_rows.idx[a]);
-        sf.e_val.push_back(in_rows.val[a]);
+      if (!free_part(rows, r, sf.e_idx, sf.e_val, shift)) {
+        if (!agree(shift, p.in_lower[r])) sf.presolve_infeasible = true;
+        continue;
       }
       sf.e_ptr.push_back(static_cast<Index>(sf.e_idx.size()));
-      sf.e_rhs.push_back(p.in_lower[r]);
+      sf.e_rhs.push_back(p.in_lower[r] - shift);
       sf.e_kind.push_back(1);
       sf.e_src.push_back(r);
-    } else if (code != kNone) {
-      for (size_t a = begin; a < end; ++a) {
-        sf.c_idx.push_back(in_rows.idx[a]);
-        sf.c_val.push_back(in_rows.val[a]);
+      continue;
+    }
+    if (!free_part(rows, r, sf.c_idx, sf.c_val, shift)) {
+      const double slack = kPresolveTolerance * (1.0 + std::abs(shift));
+      if (shift < p.in_lower[r] - slack || shift > p.in_upper[r] + slack) {
+        sf.presolve_infeasible = true;
       }
-      sf.c_ptr.push_back(static_cast<Index>(sf.c_idx.size()));
-      add_constraints(sf.mc(), code, p.in_lower[r], p.in_upper[r]);
-      sf.c_src.push_back(r);
+      continue;
     }
+    sf.c_ptr.push_back(static_cast<Index>(sf.c_idx.size()));
+    add_constraints(sf.mc(), code, p.in_lower[r] - shift, p.in_upper[r] - shift);
+    sf.c_src.push_back(r);
   }
-  for (Index j = 0; j < sf.n; ++j) {
+  for (Index c = 0; c < sf.n; ++c) {
+    const Index j = sf.original[c];
     const int code = bound_code(p.x_lower[j], p.x_upper[j]);
-    if (code == kFixed) {
-      sf.e_idx.push_back(j);
-      sf.e_val.push_back(1.0);
-      sf.e_ptr.push_back(static_cast<Index>(sf.e_idx.size()));
-      sf.e_rhs.push_back(p.x_lower[j]);
-      sf.e_kind.push_back(2);
-      sf.e_src.push_back(j);
-    } else if (code != kNone) {
-      add_constraints(sf.mc() + static_cast<Index>(sf.bvar.size()), code, p.x_lower[j],
-                      p.x_upper[j]);
-      sf.bvar.push_back(j);
-    }
+    if (code == kNone) continue;
+    add_constraints(sf.mc() + static_cast<Index>(sf.bvar.size()), code, p.x_lower[j], p.x_upper[j]);
+    sf.bvar.push_back(c);
   }
 }
+
+// The index arrays of a standard form, all that its KKT structure depends on.
+struct Structure {
+  Index n = -1;
+  std::vector<Index> p_ptr, p_idx, e_ptr, e_idx, c_ptr, c_idx, bvar;
+  std::vector<int> row_count;
+
+  bool matches(const StandardForm& sf) const {
+    return n == sf.n && p_ptr == sf.p_ptr && p_idx == sf.p_idx && e_ptr == sf.e_ptr &&
+           e_idx == sf.e_idx && c_ptr == sf.c_ptr && c_idx == sf.c_idx && bvar == sf.bvar &&
+           row_count == sf.row_count;
+  }
+  void assign(const StandardForm& sf) {
+    n = sf.n;
+    p_ptr = sf.p_ptr;
+    p_idx = sf.p_idx;
+    e_ptr = sf.e_ptr;
+    e_idx = sf.e_idx;
+    c_ptr = sf.c_ptr;
+    c_idx = sf.c_idx;
+    bvar = sf.bvar;
+    row_count = sf.row_count;
+  }
+};
 
 // The KKT matrix in elimination order: pattern, value slots of every contribution, factor.
 // Unknowns (original order): [dx (n) | u (mc), one per inequality row of A_in | dy (me)].
 struct Kkt {
   Index dim = 0;
   std::vector<Index> new_of_old;
-  std::vector<Index> col_ptr, row_idx;   // upper triangle, permuted, column-compressed
-  std::vector<double> base, val, reg;    // reg: the static regularisation per permuted index
-  std::vector<double> sign;              // expected pivot sign per permuted index
-  std::vector<Index> diag_slot;          // per original index
-  std::vector<Index> p_slot;             // per P entry (-1: lower triangle, -2: diagonal)
-  std::vector<Index> c_slot;             // per entry of the A_in inequality rows
-  std::vector<Index> e_slot;             // per E entry
+  std::vector<Index> col_ptr, row_idx;  // upper triangle, permuted, column-compressed
+  std::vector<double> base, val, reg;   // reg: the static regularisation per permuted index
+  std::vector<double> sign;             // expected pivot sign per permuted index
+  std::vector<int> block;               // per permuted index: 0 x, 1 u (A_in rows), 2 y (E rows)
+  std::vector<Index> diag_slot;         // per original index
+  std::vector<Index> p_slot;            // per P entry (-1: lower triangle, -2: diagonal)
+  std::vector<Index> c_slot;            // per entry of the A_in inequality rows
+  std::vector<Index> e_slot;            // per E entry
   SparseLdlt ldlt;
 };
 
@@ -270,20 +369,20 @@ void build_kkt_structure(const StandardForm& sf, Kkt& kkt) {
   for (Index i = 0; i < kkt.dim; ++i) entries.push_back({i, i});
   kkt.p_slot.assign(sf.p_idx.size(), -1);
   for (Index c = 0; c < n; ++c) {
-    for (Index a = sf.p_ptr[static_cast<size_t>(c)]; a < sf.p_ptr[static_cast<size_t>(c) + 1]; ++a) {
-      const Index r = sf.p_idx[static_cast<size_t>(a)];
+    for (Index a = sf.p_ptr[c]; a < sf.p_ptr[c + 1]; ++a) {
+      const Index r = sf.p_idx[a];
       if (r < c) entries.push_back({r, c});
-      if (r == c) kkt.p_slot[static_cast<size_t>(a)] = -2;
+      if (r == c) kkt.p_slot[a] = -2;
     }
   }
   for (Index r = 0; r < mc; ++r) {
-    for (Index a = sf.c_ptr[static_cast<size_t>(r)]; a < sf.c_ptr[static_cast<size_t>(r) + 1]; ++a) {
-      entries.push_back({sf.c_idx[static_cast<size_t>(a)], n + r});
+    for (Index a = sf.c_ptr[r]; a < sf.c_ptr[r + 1]; ++a) {
+      entries.push_back({sf.c_idx[a], n + r});
     }
   }
   for (Index e = 0; e < me; ++e) {
-    for (Index a = sf.e_ptr[static_cast<size_t>(e)]; a < sf.e_ptr[static_cast<size_t>(e) + 1]; ++a) {
-      entries.push_back({sf.e_idx[static_cast<size_t>(a)], n + mc + e});
+    for (Index a = sf.e_ptr[e]; a < sf.e_ptr[e + 1]; ++a) {
+      entries.push_back({sf.e_idx[a], n + mc + e});
     }
   }
   // Fill-reducing order (approximate minimum degree) of the symmetric pattern.
@@ -307,8 +406,8 @@ void build_kkt_structure(const StandardForm& sf, Kkt& kkt) {
   };
   std::vector<Keyed> keyed(entries.size());
   for (size_t t = 0; t < entries.size(); ++t) {
-    const Index a = kkt.new_of_old[static_cast<size_t>(entries[t].row)];
-    const Index b = kkt.new_of_old[static_cast<size_t>(entries[t].col)];
+    const Index a = kkt.new_of_old[entries[t].row];
+    const Index b = kkt.new_of_old[entries[t].col];
     keyed[t] = {std::max(a, b), std::min(a, b), static_cast<Index>(t)};
   }
   std::sort(keyed.begin(), keyed.end(), [](const Keyed& x, const Keyed& y) {
@@ -320,9 +419,9 @@ void build_kkt_structure(const StandardForm& sf, Kkt& kkt) {
   for (size_t t = 0; t < keyed.size(); ++t) {
     if (t == 0 || keyed[t].col != keyed[t - 1].col || keyed[t].row != keyed[t - 1].row) {
       kkt.row_idx.push_back(keyed[t].row);
-      ++kkt.col_ptr[static_cast<size_t>(keyed[t].col) + 1];
+      ++kkt.col_ptr[keyed[t].col + 1];
     }
-    slot_of_entry[static_cast<size_t>(keyed[t].entry)] = static_cast<Index>(kkt.row_idx.size()) - 1;
+    slot_of_entry[keyed[t].entry] = static_cast<Index>(kkt.row_idx.size()) - 1;
   }
   for (size_t k = 0; k < dim; ++k) kkt.col_ptr[k + 1] += kkt.col_ptr[k];
 
@@ -344,11 +443,13 @@ void build_kkt_structure(const StandardForm& sf, Kkt& kkt) {
   kkt.val.assign(kkt.row_idx.size(), 0.0);
   kkt.reg.assign(dim, 0.0);
   kkt.sign.assign(dim, 0.0);
+  kkt.block.assign(dim, 0);
   for (size_t i = 0; i < dim; ++i) {
     const auto k = static_cast<size_t>(kkt.new_of_old[i]);
     const bool primal = i < static_cast<size_t>(n);
     kkt.reg[k] = primal ? kRegPrimal : -kRegDual;
     kkt.sign[k] = primal ? 1.0 : -1.0;
+    kkt.block[k] = primal ? 0 : i < static_cast<size_t>(n + mc) ? 1 : 2;
   }
   kkt.ldlt.analyze(kkt.dim, kkt.col_ptr, kkt.row_idx);
 }
@@ -357,30 +458,29 @@ void build_kkt_structure(const StandardForm& sf, Kkt& kkt) {
 void fill_kkt_base(const StandardForm& sf, Kkt& kkt) {
   std::fill(kkt.base.begin(), kkt.base.end(), 0.0);
   for (Index i = 0; i < kkt.dim; ++i) {
-    kkt.base[static_cast<size_t>(kkt.diag_slot[static_cast<size_t>(i)])] =
-        kkt.reg[static_cast<size_t>(kkt.new_of_old[static_cast<size_t>(i)])];
+    kkt.base[kkt.diag_slot[i]] = kkt.reg[kkt.new_of_old[i]];
   }
   for (Index c = 0; c < sf.n; ++c) {
-    for (Index a = sf.p_ptr[static_cast<size_t>(c)]; a < sf.p_ptr[static_cast<size_t>(c) + 1]; ++a) {
-      const Index slot = kkt.p_slot[static_cast<size_t>(a)];
+    for (Index a = sf.p_ptr[c]; a < sf.p_ptr[c + 1]; ++a) {
+      const Index slot = kkt.p_slot[a];
       if (slot == -2) {
-        kkt.base[static_cast<size_t>(kkt.diag_slot[static_cast<size_t>(c)])] += sf.p_val[static_cast<size_t>(a)];
+        kkt.base[kkt.diag_slot[c]] += sf.p_val[a];
       } else if (slot >= 0) {
-        kkt.base[static_cast<size_t>(slot)] += sf.p_val[static_cast<size_t>(a)];
+        kkt.base[slot] += sf.p_val[a];
       }
     }
   }
   for (size_t a = 0; a < sf.c_idx.size(); ++a) {
-    kkt.base[static_cast<size_t>(kkt.c_slot[a])] += sf.c_val[a];
+    kkt.base[kkt.c_slot[a]] += sf.c_val[a];
   }
   for (size_t a = 0; a < sf.e_idx.size(); ++a) {
-    kkt.base[static_cast<size_t>(kkt.e_slot[a])] += sf.e_val[a];
+    kkt.base[kkt.e_slot[a]] += sf.e_val[a];
   }
 }
 
 // Iterates and workspace, sized once per pattern.
 struct Workspace {
-  std::vector<double> x, y, s, z;
+  std::vector<double> x, y, s, z, inv_s;
   std::vector<double> dx, dy, ds, dz, ds_aff, dz_aff;
   std::vector<double> g, dg, d_row, h_row, w_row, dw_row;
   std::vector<double> stationarity;  // P dx + E' dy + C' u
@@ -392,7 +492,7 @@ struct Workspace {
     const auto mg = static_cast<size_t>(sf.mg()), mk = static_cast<size_t>(sf.mk());
     for (auto* v : {&x, &dx, &rd, &px, &stationarity}) v->assign(n, 0.0);
     for (auto* v : {&y, &dy, &rp}) v->assign(me, 0.0);
-    for (auto* v : {&s, &z, &ds, &dz, &ds_aff, &dz_aff, &rs, &rc}) v->assign(mk, 0.0);
+    for (auto* v : {&s, &z, &inv_s, &ds, &dz, &ds_aff, &dz_aff, &rs, &rc}) v->assign(mk, 0.0);
     for (auto* v : {&g, &dg, &d_row, &h_row, &w_row, &dw_row}) v->assign(mg, 0.0);
     for (auto* v : {&rhs, &sol, &pb, &px_perm, &pr, &pk}) v->assign(static_cast<size_t>(dim), 0.0);
   }
@@ -402,9 +502,9 @@ struct Workspace {
 void multiply_p(const StandardForm& sf, const std::vector<double>& x, std::vector<double>& y) {
   std::fill(y.begin(), y.end(), 0.0);
   for (Index c = 0; c < sf.n; ++c) {
-    const double xc = x[static_cast<size_t>(c)];
-    for (Index a = sf.p_ptr[static_cast<size_t>(c)]; a < sf.p_ptr[static_cast<size_t>(c) + 1]; ++a) {
-      y[static_cast<size_t>(sf.p_idx[static_cast<size_t>(a)])] += sf.p_val[static_cast<size_t>(a)] * xc;
+    const double xc = x[c];
+    for (Index a = sf.p_ptr[c]; a < sf.p_ptr[c + 1]; ++a) {
+      y[sf.p_idx[a]] += sf.p_val[a] * xc;
     }
   }
 }
@@ -413,8 +513,8 @@ void multiply_p(const StandardForm& sf, const std::vector<double>& x, std::vecto
 void multiply_e(const StandardForm& sf, const double* x, double* y) {
   for (Index e = 0; e < sf.me(); ++e) {
     double sum = 0.0;
-    for (Index a = sf.e_ptr[static_cast<size_t>(e)]; a < sf.e_ptr[static_cast<size_t>(e) + 1]; ++a) {
-      sum += sf.e_val[static_cast<size_t>(a)] * x[sf.e_idx[static_cast<size_t>(a)]];
+    for (Index a = sf.e_ptr[e]; a < sf.e_ptr[e + 1]; ++a) {
+      sum += sf.e_val[a] * x[sf.e_idx[a]];
     }
     y[e] = sum;
   }
@@ -424,9 +524,9 @@ void multiply_e(const StandardForm& sf, const double* x, double* y) {
 void add_e_transpose(const StandardForm& sf, const std::vector<double>& y, double factor,
                      std::vector<double>& out) {
   for (Index e = 0; e < sf.me(); ++e) {
-    const double ye = factor * y[static_cast<size_t>(e)];
-    for (Index a = sf.e_ptr[static_cast<size_t>(e)]; a < sf.e_ptr[static_cast<size_t>(e) + 1]; ++a) {
-      out[static_cast<size_t>(sf.e_idx[static_cast<size_t>(a)])] += sf.e_val[static_cast<size_t>(a)] * ye;
+    const double ye = factor * y[e];
+    for (Index a = sf.e_ptr[e]; a < sf.e_ptr[e + 1]; ++a) {
+      out[sf.e_idx[a]] += sf.e_val[a] * ye;
     }
   }
 }
@@ -436,10 +536,10 @@ void multiply_g(const StandardForm& sf, const double* x, std::vector<double>& y)
   const Index mc = sf.mc();
   for (Index r = 0; r < mc; ++r) {
     double sum = 0.0;
-    for (Index a = sf.c_ptr[static_cast<size_t>(r)]; a < sf.c_ptr[static_cast<size_t>(r) + 1]; ++a) {
-      sum += sf.c_val[static_cast<size_t>(a)] * x[sf.c_idx[static_cast<size_t>(a)]];
+    for (Index a = sf.c_ptr[r]; a < sf.c_ptr[r + 1]; ++a) {
+      sum += sf.c_val[a] * x[sf.c_idx[a]];
     }
-    y[static_cast<size_t>(r)] = sum;
+    y[r] = sum;
   }
   for (size_t t = 0; t < sf.bvar.size(); ++t) y[static_cast<size_t>(mc) + t] = x[sf.bvar[t]];
 }
@@ -449,13 +549,13 @@ void add_g_transpose(const StandardForm& sf, const std::vector<double>& w, doubl
                      std::vector<double>& out) {
   const Index mc = sf.mc();
   for (Index r = 0; r < mc; ++r) {
-    const double wr = factor * w[static_cast<size_t>(r)];
-    for (Index a = sf.c_ptr[static_cast<size_t>(r)]; a < sf.c_ptr[static_cast<size_t>(r) + 1]; ++a) {
-      out[static_cast<size_t>(sf.c_idx[static_cast<size_t>(a)])] += sf.c_val[static_cast<size_t>(a)] * wr;
+    const double wr = factor * w[r];
+    for (Index a = sf.c_ptr[r]; a < sf.c_ptr[r + 1]; ++a) {
+      out[sf.c_idx[a]] += sf.c_val[a] * wr;
     }
   }
   for (size_t t = 0; t < sf.bvar.size(); ++t) {
-    out[static_cast<size_t>(sf.bvar[t])] += factor * w[static_cast<size_t>(mc) + t];
+    out[sf.bvar[t]] += factor * w[static_cast<size_t>(mc) + t];
   }
 }
 
@@ -463,9 +563,9 @@ void add_g_transpose(const StandardForm& sf, const std::vector<double>& w, doubl
 void add_g_transpose_rows(const StandardForm& sf, const std::vector<double>& u,
                           std::vector<double>& out) {
   for (Index r = 0; r < sf.mc(); ++r) {
-    const double ur = u[static_cast<size_t>(r)];
-    for (Index a = sf.c_ptr[static_cast<size_t>(r)]; a < sf.c_ptr[static_cast<size_t>(r) + 1]; ++a) {
-      out[static_cast<size_t>(sf.c_idx[static_cast<size_t>(a)])] += sf.c_val[static_cast<size_t>(a)] * ur;
+    const double ur = u[r];
+    for (Index a = sf.c_ptr[r]; a < sf.c_ptr[r + 1]; ++a) {
+      out[sf.c_idx[a]] += sf.c_val[a] * ur;
     }
   }
 }
@@ -478,8 +578,8 @@ void multiply_kkt(const Kkt& kkt, const std::vector<double>& x, std::vector<doub
     const double xc = x[c];
     double yc = 0.0;
     for (Index a = kkt.col_ptr[c]; a < kkt.col_ptr[c + 1]; ++a) {
-      const auto r = static_cast<size_t>(kkt.row_idx[static_cast<size_t>(a)]);
-      const double v = kkt.val[static_cast<size_t>(a)];
+      const auto r = static_cast<size_t>(kkt.row_idx[a]);
+      const double v = kkt.val[a];
       if (r == c) {
         yc += v * xc;
       } else {
@@ -497,20 +597,24 @@ void multiply_kkt(const Kkt& kkt, const std::vector<double>& x, std::vector<doub
 struct IpmCore {
   StandardForm sf;
   Scratch scratch;
-  std::vector<int> signature, next_signature;
+  Structure structure;  // of the last analysis
   Kkt kkt;
   Workspace ws;
   bool analysed = false;
   int analyses = 0;
   int regularized = 0;
   long factor_nonzeros = 0;
+  double q_norm = 0.0, scale_eq = 1.0, scale_in = 1.0;  // constants of the loaded problem
+  double tolerance = 1e-8;                              // of the current solve
+  double scale_dual = 1.0;                              // of the current iterate
 
-  // Loads the problem, re-running the symbolic analysis only on a new pattern.
+  // Loads the problem, re-running the symbolic analysis only on a new pattern (of the
+  // presolved problem: which variables are fixed, which bounds finite, the sparsity).
   void load(const QpProblem& problem) {
-    pattern_signature(problem, next_signature);
     build_standard_form(problem, sf, scratch);
-    if (!analysed || next_signature != signature) {
-      signature.swap(next_signature);
+    if (sf.n == 0) return;  // everything fixed by the presolve: no system to solve
+    if (!analysed || !structure.matches(sf)) {
+      structure.assign(sf);
       build_kkt_structure(sf, kkt);
       ws.resize(sf, kkt.dim);
       analysed = true;
@@ -518,6 +622,9 @@ struct IpmCore {
     }
     fill_kkt_base(sf, kkt);
     factor_nonzeros = kkt.ldlt.nonzeros_l();
+    q_norm = inf_norm(sf.q);
+    scale_eq = 1.0 + inf_norm(sf.e_rhs);
+    scale_in = 1.0 + inf_norm(sf.k_beta);
   }
 
   // Factorises K with D = diag(d_row) on the G rows: -1/D on the diagonal of the A_in rows
@@ -528,64 +635,69 @@ struct IpmCore {
     std::copy(k.base.begin(), k.base.end(), k.val.begin());
     const Index n = sf.n, mc = sf.mc();
     for (Index r = 0; r < mc; ++r) {
-      k.val[static_cast<size_t>(k.diag_slot[static_cast<size_t>(n + r)])] -=
-          1.0 / ws.d_row[static_cast<size_t>(r)];
+      k.val[k.diag_slot[n + r]] -= 1.0 / ws.d_row[r];
     }
     for (size_t t = 0; t < sf.bvar.size(); ++t) {
-      k.val[static_cast<size_t>(k.diag_slot[static_cast<size_t>(sf.bvar[t])])] +=
-          ws.d_row[static_cast<size_t>(mc) + t];
+      k.val[static_cast<size_t>(k.diag_slot[sf.bvar[t]])] += ws.d_row[static_cast<size_t>(mc) + t];
     }
     int replaced = 0;
     const bool ok = k.ldlt.factorize(k.col_ptr, k.row_idx, k.val, k.sign, kPivotFloor,
                                      kPivotReplacement, replaced);
     regularized += replaced;
-#ifdef APFPLAN_IPM_TRACE
-    std::fprintf(stderr, "   factor: %d pivots replaced\n", replaced);
-#endif
     return ok;
   }
 
-  // ws.sol = K0^{-1} ws.rhs (original order) by the regularised factor plus refinement.
-  void solve_kkt() {
+  // ws.sol = K0^{-1} ws.rhs (original order) by the regularised factor plus refinement, to the
+  // per-block residual targets `aim` (x, u, y rows) on top of the relative ones.
+  void solve_kkt(const std::array<double, 3>& aim) {
     Workspace& w = ws;
     const auto dim = static_cast<size_t>(kkt.dim);
-    for (size_t i = 0; i < dim; ++i) w.pb[static_cast<size_t>(kkt.new_of_old[i])] = w.rhs[i];
-    std::copy(w.pb.begin(), w.pb.end(), w.px_perm.begin());
+    const Index* const new_of_old = kkt.new_of_old.data();
+    std::array<double, 3> target{0.0, 0.0, 0.0};
+    for (size_t i = 0; i < dim; ++i) {
+      const auto k = static_cast<size_t>(new_of_old[i]);
+      w.pb[k] = w.px_perm[k] = w.rhs[i];
+      double& t = target[static_cast<size_t>(kkt.block[k])];
+      t = std::max(t, std::abs(w.rhs[i]));
+    }
+    for (size_t b = 0; b < 3; ++b)
+      target[b] = kRefinementRelative * target[b] + aim[b] + kRefinementFloor;
     kkt.ldlt.solve(w.px_perm.data());
-    // Inexact Newton: the direction needs an accuracy relative to the right-hand side (which
-    // shrinks with the residuals of the iterate), down to the rounding floor of the factor.
-    const double target = kRefinementRelative * inf_norm(w.pb) + kRefinementFloor;
+    // The regularised factor solves K0 + diag(reg) to near machine precision, so the residual
+    // against K0 is about reg .* x: when that is well inside the targets, no check is needed.
+    bool refine = false;
+    for (size_t k = 0; k < dim && !refine; ++k) {
+      refine = std::abs(kkt.reg[k] * w.px_perm[k]) > 0.1 * target[kkt.block[k]];
+    }
     double last = HUGE_VAL;
-    for (int step = 0; step < kMaxRefinementSteps; ++step) {
+    for (int step = 0; refine && step < kMaxRefinementSteps; ++step) {
       multiply_kkt(kkt, w.px_perm, w.pk);
-      for (size_t i = 0; i < dim; ++i) w.pr[i] = w.pb[i] - w.pk[i];
-      const double residual = inf_norm(w.pr);
-#ifdef APFPLAN_IPM_TRACE
-      double reg_res = 0.0;
-      for (size_t i = 0; i < dim; ++i) reg_res = std::max(reg_res, std::abs(w.pr[i] - kkt.reg[i] * w.px_perm[i]));
-      std::fprintf(stderr, "   refine %d: %.3e (vs K_reg %.3e, target %.3e)\n", step, residual, reg_res, target);
-#endif
-      if (!(residual > target) || residual > 0.5 * last) break;
-      last = residual;
+      double excess = 0.0;  // largest residual relative to its block's target
+      for (size_t i = 0; i < dim; ++i) {
+        w.pr[i] = w.pb[i] - w.pk[i];
+        excess = std::max(excess, std::abs(w.pr[i]) / target[static_cast<size_t>(kkt.block[i])]);
+      }
+      if (!(excess > 1.0) || excess > 0.5 * last) break;
+      last = excess;
       kkt.ldlt.solve(w.pr.data());
       for (size_t i = 0; i < dim; ++i) w.px_perm[i] += w.pr[i];
     }
-    for (size_t i = 0; i < dim; ++i) w.sol[i] = w.px_perm[static_cast<size_t>(kkt.new_of_old[i])];
+    for (size_t i = 0; i < dim; ++i) w.sol[i] = w.px_perm[new_of_old[i]];
   }
 
   // Solves the KKT system for the right-hand side [rhs_x + G_b' h_b; h_c / D_c; rhs_y] and
   // returns dx, dy, and u (the A_in part) in ws.sol.
-  void solve_reduced(const double* rhs_x, const double* rhs_y) {
+  void solve_reduced(const double* rhs_x, const double* rhs_y, const std::array<double, 3>& aim) {
     Workspace& w = ws;
     const auto n = static_cast<size_t>(sf.n), mc = static_cast<size_t>(sf.mc());
     const auto me = static_cast<size_t>(sf.me());
     for (size_t i = 0; i < n; ++i) w.rhs[i] = rhs_x[i];
     for (size_t t = 0; t < sf.bvar.size(); ++t) {
-      w.rhs[static_cast<size_t>(sf.bvar[t])] += w.h_row[mc + t];
+      w.rhs[sf.bvar[t]] += w.h_row[mc + t];
     }
     for (size_t r = 0; r < mc; ++r) w.rhs[n + r] = w.h_row[r] / w.d_row[r];
     for (size_t e = 0; e < me; ++e) w.rhs[n + mc + e] = rhs_y[e];
-    solve_kkt();
+    solve_kkt(aim);
     std::copy(w.sol.begin(), w.sol.begin() + static_cast<long>(n), w.dx.begin());
     std::copy(w.sol.begin() + static_cast<long>(n + mc), w.sol.end(), w.dy.begin());
   }
@@ -599,12 +711,16 @@ struct IpmCore {
     const auto n = static_cast<size_t>(sf.n), mc = static_cast<size_t>(sf.mc());
     std::fill(w.h_row.begin(), w.h_row.end(), 0.0);
     for (size_t k = 0; k < w.s.size(); ++k) {
-      w.h_row[static_cast<size_t>(sf.k_row[k])] +=
-          sf.k_sigma[k] * (-w.rc[k] - w.z[k] * w.rs[k]) / w.s[k];
+      w.h_row[sf.k_row[k]] += sf.k_sigma[k] * (-w.rc[k] - w.z[k] * w.rs[k]) * w.inv_s[k];
     }
     for (size_t i = 0; i < n; ++i) w.stationarity[i] = -w.rd[i];  // scratch rhs
     for (size_t e = 0; e < w.rp.size(); ++e) w.dy[e] = -w.rp[e];
-    solve_reduced(w.stationarity.data(), w.dy.data());
+    // Accuracy a step needs: to shrink the residual it corrects, but not below a tenth of
+    // the tolerance (refining further would cost solves and buy nothing).
+    solve_reduced(
+        w.stationarity.data(), w.dy.data(),
+        {std::max(kRefinementContraction * inf_norm(w.rd), 0.1 * tolerance * scale_dual), 0.0,
+         std::max(kRefinementContraction * inf_norm(w.rp), 0.1 * tolerance * scale_eq)});
 
     // Multiplier steps: of the A_in rows from the system, of the bounds from the linearised
     // stationarity row itself, so that the dual residual shrinks exactly with the step.
@@ -629,9 +745,10 @@ struct IpmCore {
       if (count == 1) {
         dz[first] = sf.k_sigma[first] * w.dw_row[r];
       } else {
-        const size_t a = w.z[first] * w.s[first + 1] < w.z[first + 1] * w.s[first] ? first : first + 1;
+        const size_t a =
+            w.z[first] * w.s[first + 1] < w.z[first + 1] * w.s[first] ? first : first + 1;
         const size_t b = a == first ? first + 1 : first;
-        dz[a] = (-w.rc[a] - w.z[a] * ds[a]) / w.s[a];
+        dz[a] = (-w.rc[a] - w.z[a] * ds[a]) * w.inv_s[a];
         dz[b] = sf.k_sigma[b] * (w.dw_row[r] - sf.k_sigma[a] * dz[a]);
       }
     }
@@ -647,50 +764,69 @@ struct IpmCore {
   Residuals evaluate() {
     Workspace& w = ws;
     Residuals r;
+    const size_t n = w.x.size(), me = w.y.size(), mk = w.s.size();
     multiply_p(sf, w.x, w.px);
-    r.objective = 0.5 * dot(w.x, w.px) + dot(sf.q, w.x);
-    std::fill(w.w_row.begin(), w.w_row.end(), 0.0);
-    for (size_t k = 0; k < w.s.size(); ++k) {
-      w.w_row[static_cast<size_t>(sf.k_row[k])] += sf.k_sigma[k] * w.z[k];
+    double px_norm = 0.0, objective = 0.0;
+    for (size_t i = 0; i < n; ++i) {
+      objective += w.x[i] * (0.5 * w.px[i] + sf.q[i]);
+      px_norm = std::max(px_norm, std::abs(w.px[i]));
+      w.rd[i] = 0.0;
     }
+    r.objective = objective;
+    std::fill(w.w_row.begin(), w.w_row.end(), 0.0);
+    double z_sum = 0.0, z_max = 0.0, gap = 0.0, max_complementarity = 0.0, beta_z = 0.0;
+    for (size_t k = 0; k < mk; ++k) {
+      const double zk = w.z[k];
+      w.w_row[sf.k_row[k]] += sf.k_sigma[k] * zk;
+      z_sum += zk;
+      z_max = std::max(z_max, zk);
+      const double sz = w.s[k] * zk;
+      gap += sz;
+      max_complementarity = std::max(max_complementarity, sz);
+      beta_z += sf.k_sigma[k] * sf.k_beta[k] * zk;
+    }
+    r.gap = gap;
+    r.max_complementarity = max_complementarity;
     // rd = P x + q + E' y - G' w, with the Farkas residual E'y - G'w on the way.
-    std::fill(w.rd.begin(), w.rd.end(), 0.0);
     add_e_transpose(sf, w.y, 1.0, w.rd);
     add_g_transpose(sf, w.w_row, -1.0, w.rd);
-    r.farkas_residual = inf_norm(w.rd);
-    for (size_t i = 0; i < w.rd.size(); ++i) w.rd[i] += w.px[i] + sf.q[i];
-    r.dual = inf_norm(w.rd);
-    // Scaled like Ipopt's optimality test: by the data, and by the mean multiplier once that
-    // exceeds 100 (cancellation in E'y - G'w then limits the attainable residual).
-    double multipliers_l1 = 0.0;
-    for (double e : w.y) multipliers_l1 += std::abs(e);
-    for (double e : w.z) multipliers_l1 += e;
-    const double mean_multiplier =
-        multipliers_l1 / std::max<double>(1.0, static_cast<double>(w.y.size() + w.z.size()));
-    r.scale_dual = (1.0 + std::max(inf_norm(w.px), inf_norm(sf.q))) *
-                   std::max(1.0, mean_multiplier / 100.0);
+    double farkas = 0.0, dual = 0.0;
+    for (size_t i = 0; i < n; ++i) {
+      farkas = std::max(farkas, std::abs(w.rd[i]));
+      w.rd[i] += w.px[i] + sf.q[i];
+      dual = std::max(dual, std::abs(w.rd[i]));
+    }
+    r.farkas_residual = farkas;
+    r.dual = dual;
 
     multiply_e(sf, w.x.data(), w.rp.data());
-    for (size_t e = 0; e < w.rp.size(); ++e) w.rp[e] -= sf.e_rhs[e];
-    r.primal_eq = inf_norm(w.rp);
-    r.scale_eq = 1.0 + inf_norm(sf.e_rhs);
+    double y_sum = 0.0, y_max = 0.0, primal_eq = 0.0, b_y = 0.0;
+    for (size_t e = 0; e < me; ++e) {
+      w.rp[e] -= sf.e_rhs[e];
+      primal_eq = std::max(primal_eq, std::abs(w.rp[e]));
+      y_sum += std::abs(w.y[e]);
+      y_max = std::max(y_max, std::abs(w.y[e]));
+      b_y += sf.e_rhs[e] * w.y[e];
+    }
+    r.primal_eq = primal_eq;
+    r.scale_eq = scale_eq;
+    r.farkas_gap = b_y - beta_z;
+    r.dual_norm = std::max(y_max, z_max);
+    // Scaled like Ipopt's optimality test: by the data, and by the mean multiplier once that
+    // exceeds 100 (cancellation in E'y - G'w then limits the attainable residual).
+    const double mean_multiplier =
+        (y_sum + z_sum) / std::max<double>(1.0, static_cast<double>(me + mk));
+    r.scale_dual = (1.0 + std::max(px_norm, q_norm)) * std::max(1.0, mean_multiplier / 100.0);
+    scale_dual = r.scale_dual;
 
     multiply_g(sf, w.x.data(), w.g);
-    double beta_norm = 0.0;
-    r.farkas_gap = dot(sf.e_rhs, w.y);
-    for (size_t k = 0; k < w.s.size(); ++k) {
-      const double gk = w.g[static_cast<size_t>(sf.k_row[k])];
-      w.rs[k] = sf.k_sigma[k] * (gk - sf.k_beta[k]) - w.s[k];
-      beta_norm = std::max(beta_norm, std::abs(sf.k_beta[k]));
-      r.farkas_gap -= sf.k_sigma[k] * sf.k_beta[k] * w.z[k];
+    double primal_in = 0.0;
+    for (size_t k = 0; k < mk; ++k) {
+      w.rs[k] = sf.k_sigma[k] * (w.g[sf.k_row[k]] - sf.k_beta[k]) - w.s[k];
+      primal_in = std::max(primal_in, std::abs(w.rs[k]));
     }
-    r.primal_in = inf_norm(w.rs);
-    r.scale_in = 1.0 + beta_norm;
-    r.gap = dot(w.s, w.z);
-    for (size_t k = 0; k < w.s.size(); ++k) {
-      r.max_complementarity = std::max(r.max_complementarity, w.s[k] * w.z[k]);
-    }
-    r.dual_norm = std::max(inf_norm(w.y), inf_norm(w.z));
+    r.primal_in = primal_in;
+    r.scale_in = scale_in;
     return r;
   }
 
@@ -703,15 +839,15 @@ struct IpmCore {
     for (size_t r = 0; r < w.d_row.size(); ++r) w.d_row[r] = sf.row_count[r];
     if (!factorize()) return false;
     std::fill(w.h_row.begin(), w.h_row.end(), 0.0);
-    for (size_t k = 0; k < w.s.size(); ++k) w.h_row[static_cast<size_t>(sf.k_row[k])] += sf.k_beta[k];
+    for (size_t k = 0; k < w.s.size(); ++k) w.h_row[sf.k_row[k]] += sf.k_beta[k];
     for (size_t i = 0; i < n; ++i) w.stationarity[i] = -sf.q[i];
-    solve_reduced(w.stationarity.data(), sf.e_rhs.data());
+    solve_reduced(w.stationarity.data(), sf.e_rhs.data(), {0.0, 0.0, 0.0});
     std::copy(w.dx.begin(), w.dx.end(), w.x.begin());
     std::copy(w.dy.begin(), w.dy.end(), w.y.begin());
     multiply_g(sf, w.x.data(), w.g);
     double min_s = HUGE_VAL, min_z = HUGE_VAL;
     for (size_t k = 0; k < w.s.size(); ++k) {
-      w.s[k] = sf.k_sigma[k] * (w.g[static_cast<size_t>(sf.k_row[k])] - sf.k_beta[k]);
+      w.s[k] = sf.k_sigma[k] * (w.g[sf.k_row[k]] - sf.k_beta[k]);
       w.z[k] = -w.s[k];
       min_s = std::min(min_s, w.s[k]);
       min_z = std::min(min_z, w.z[k]);
@@ -729,26 +865,27 @@ struct IpmCore {
   // kept at least `floor` away from the boundary.
   void initialize_warm(const QpWarmStart& warm) {
     Workspace& w = ws;
-    std::copy(warm.x.data(), warm.x.data() + warm.x.size(), w.x.begin());
+    for (Index c = 0; c < sf.n; ++c) w.x[c] = warm.x[sf.original[c]];
     for (Index e = 0; e < sf.me(); ++e) {
-      const auto src = static_cast<Eigen::Index>(sf.e_src[static_cast<size_t>(e)]);
-      const int kind = sf.e_kind[static_cast<size_t>(e)];
-      w.y[static_cast<size_t>(e)] = kind == 0 ? warm.y_eq[src] : kind == 1 ? warm.y_in[src] : warm.z_box[src];
+      const auto src = static_cast<Eigen::Index>(sf.e_src[e]);
+      w.y[e] = sf.e_kind[e] == 0 ? warm.y_eq[src] : warm.y_in[src];
     }
     multiply_g(sf, w.x.data(), w.g);
     const Index mc = sf.mc();
     double mu = 0.0;
     for (size_t k = 0; k < w.s.size(); ++k) {
       const auto row = static_cast<size_t>(sf.k_row[k]);
-      const double multiplier = row < static_cast<size_t>(mc)
-                                    ? warm.y_in[sf.c_src[row]]
-                                    : warm.z_box[sf.bvar[row - static_cast<size_t>(mc)]];
+      const double multiplier =
+          row < static_cast<size_t>(mc)
+              ? warm.y_in[sf.c_src[row]]
+              : warm.z_box[sf.original[sf.bvar[row - static_cast<size_t>(mc)]]];
       // y_in, z_box are positive on an active upper side: z_k = -sigma_k multiplier.
       w.s[k] = sf.k_sigma[k] * (w.g[row] - sf.k_beta[k]);
       w.z[k] = -sf.k_sigma[k] * multiplier;
       mu += std::abs(w.s[k] * w.z[k]);
     }
-    const double floor = std::max(1e-4, std::sqrt(mu / std::max<double>(1.0, static_cast<double>(w.s.size()))));
+    const double floor =
+        std::max(1e-4, std::sqrt(mu / std::max<double>(1.0, static_cast<double>(w.s.size()))));
     for (size_t k = 0; k < w.s.size(); ++k) {
       w.s[k] = std::max(w.s[k], floor);
       w.z[k] = std::max(w.z[k], floor);
@@ -765,8 +902,8 @@ struct IpmQpSolver::Impl {
   enum class Feasibility { kFeasible, kInfeasible, kUnknown };
   Feasibility check_feasibility(const IpmCore& core, Eigen::VectorXd& least_violation_x);
 
-  QpSolution run(IpmCore& core, const QpProblem& problem, const QpWarmStart* warm,
-                 double tolerance, bool allow_phase_one);
+  QpSolution run(IpmCore& core, const QpProblem& problem, const QpWarmStart* warm, double tolerance,
+                 bool allow_phase_one);
 };
 
 namespace {
@@ -793,8 +930,8 @@ QpProblem elastic_problem(const StandardForm& sf) {
   lp.q.head(n).setZero();
   t.clear();
   for (Index e = 0; e < me; ++e) {
-    for (Index a = sf.e_ptr[static_cast<size_t>(e)]; a < sf.e_ptr[static_cast<size_t>(e) + 1]; ++a) {
-      t.emplace_back(e, sf.e_idx[static_cast<size_t>(a)], sf.e_val[static_cast<size_t>(a)]);
+    for (Index a = sf.e_ptr[e]; a < sf.e_ptr[e + 1]; ++a) {
+      t.emplace_back(e, sf.e_idx[a], sf.e_val[a]);
     }
     t.emplace_back(e, n + mk + e, 1.0);
     t.emplace_back(e, n + mk + me + e, -1.0);
@@ -810,11 +947,11 @@ QpProblem elastic_problem(const StandardForm& sf) {
     const Index row = sf.k_row[kk];
     const double sigma = sf.k_sigma[kk];
     if (row < mc) {
-      for (Index a = sf.c_ptr[static_cast<size_t>(row)]; a < sf.c_ptr[static_cast<size_t>(row) + 1]; ++a) {
-        t.emplace_back(k, sf.c_idx[static_cast<size_t>(a)], sigma * sf.c_val[static_cast<size_t>(a)]);
+      for (Index a = sf.c_ptr[row]; a < sf.c_ptr[row + 1]; ++a) {
+        t.emplace_back(k, sf.c_idx[a], sigma * sf.c_val[a]);
       }
     } else {
-      t.emplace_back(k, sf.bvar[static_cast<size_t>(row - mc)], sigma);
+      t.emplace_back(k, sf.bvar[row - mc], sigma);
     }
     t.emplace_back(k, n + k, 1.0);
     lp.in_lower[k] = sigma * sf.k_beta[kk];
@@ -831,21 +968,61 @@ QpProblem elastic_problem(const StandardForm& sf) {
 double l1_violation(const StandardForm& sf, const double* x, std::vector<double>& g_buffer) {
   double v = 0.0;
   for (Index e = 0; e < sf.me(); ++e) {
-    double sum = -sf.e_rhs[static_cast<size_t>(e)];
-    for (Index a = sf.e_ptr[static_cast<size_t>(e)]; a < sf.e_ptr[static_cast<size_t>(e) + 1]; ++a) {
-      sum += sf.e_val[static_cast<size_t>(a)] * x[sf.e_idx[static_cast<size_t>(a)]];
+    double sum = -sf.e_rhs[e];
+    for (Index a = sf.e_ptr[e]; a < sf.e_ptr[e + 1]; ++a) {
+      sum += sf.e_val[a] * x[sf.e_idx[a]];
     }
     v += std::abs(sum);
   }
   multiply_g(sf, x, g_buffer);
   for (size_t k = 0; k < sf.k_row.size(); ++k) {
-    v += std::max(0.0, -sf.k_sigma[k] * (g_buffer[static_cast<size_t>(sf.k_row[k])] - sf.k_beta[k]));
+    v += std::max(0.0, -sf.k_sigma[k] * (g_buffer[sf.k_row[k]] - sf.k_beta[k]));
   }
   return v;
 }
 
 double data_scale(const StandardForm& sf) {
   return 1.0 + std::max(inf_norm(sf.e_rhs), inf_norm(sf.k_beta));
+}
+
+// The solution in the problem's own terms: fixed variables put back, multipliers mapped
+// (stationarity P x + q + A_eq'y_eq + A_in'y_in + z_box = 0 against ours, P x + q + E'y - G'w
+// with w_r = sum sigma_k z_k), and those of the presolved variables and singleton rows
+// recovered from the stationarity rows of the original problem.
+void write_solution(const QpProblem& problem, const IpmCore& core, const double* x,
+                    QpSolution& out) {
+  const StandardForm& sf = core.sf;
+  const Workspace& w = core.ws;
+  const Eigen::Index n = problem.num_variables();
+  out.x.resize(n);
+  for (Eigen::Index j = 0; j < n; ++j) {
+    out.x[j] = sf.column[j] < 0 ? sf.fixed_value[j] : x[sf.column[j]];
+  }
+  out.y_eq = Eigen::VectorXd::Zero(problem.A_eq.rows());
+  out.y_in = Eigen::VectorXd::Zero(problem.A_in.rows());
+  out.z_box = Eigen::VectorXd::Zero(n);
+  for (Index e = 0; e < sf.me(); ++e) {
+    (sf.e_kind[e] == 0 ? out.y_eq : out.y_in)[sf.e_src[e]] = w.y[e];
+  }
+  std::vector<double> w_row(static_cast<size_t>(sf.mg()), 0.0);
+  for (size_t k = 0; k < w.s.size(); ++k) w_row[sf.k_row[k]] += sf.k_sigma[k] * w.z[k];
+  for (Index r = 0; r < sf.mc(); ++r) out.y_in[sf.c_src[r]] = -w_row[r];
+  for (size_t t = 0; t < sf.bvar.size(); ++t) {
+    out.z_box[sf.original[sf.bvar[t]]] = -w_row[static_cast<size_t>(sf.mc()) + t];
+  }
+  if (sf.n == n) return;
+  const Eigen::VectorXd residual = problem.P * out.x + problem.q +
+                                   problem.A_eq.transpose() * out.y_eq +
+                                   problem.A_in.transpose() * out.y_in + out.z_box;
+  for (Eigen::Index j = 0; j < n; ++j) {
+    if (sf.column[j] >= 0) continue;
+    const Index row = sf.fixed_by_row[j];
+    if (row >= 0) {
+      out.y_eq[row] -= residual[j] / problem.A_eq.coeff(row, j);
+    } else {
+      out.z_box[j] -= residual[j];
+    }
+  }
 }
 
 }  // namespace
@@ -871,9 +1048,17 @@ QpSolution IpmQpSolver::Impl::run(IpmCore& core, const QpProblem& problem, const
                                   double tolerance, bool allow_phase_one) {
   QpSolution out;
   core.regularized = 0;
+  core.tolerance = tolerance;
   core.load(problem);
   const StandardForm& sf = core.sf;
   Workspace& w = core.ws;
+  if (sf.presolve_infeasible || sf.n == 0) {
+    // Contradicting fixings, or nothing left to optimise (every row already checked).
+    out.status = sf.presolve_infeasible ? QpStatus::kInfeasible : QpStatus::kOptimal;
+    write_solution(problem, core, w.x.data(), out);
+    out.objective = problem.objective(out.x);
+    return out;
+  }
   const double tol = tolerance;
   const bool has_constraints = sf.mk() > 0;
 
@@ -902,15 +1087,10 @@ QpSolution IpmQpSolver::Impl::run(IpmCore& core, const QpProblem& problem, const
       status = QpStatus::kOptimal;
       break;
     }
-#ifdef APFPLAN_IPM_TRACE
-    std::fprintf(stderr, "it %2d pe %.2e pi %.2e d %.2e gap %.2e obj %.6e fg %.2e fr %.2e yz %.2e\n",
-                 iteration, r.primal_eq / r.scale_eq, r.primal_in / r.scale_in,
-                 r.dual / r.scale_dual, r.gap, r.objective, r.farkas_gap, r.farkas_residual,
-                 r.dual_norm);
-#endif
     if (iteration == params.max_iterations) break;
-    // Farkas: for any feasible x, b'y - sum sigma beta z = (E'y - G'w)'x + sum z s >= -|E'y - G'w| |x|,
-    // so a negative gap much larger than the residual times |x| says "no feasible point".
+    // Farkas: for any feasible x, b'y - sum sigma beta z = (E'y - G'w)'x + sum z s, which is
+    // >= -|E'y - G'w| |x|; a negative left side far beyond that bound on growing duals points
+    // to an infeasible problem (only a trigger: the elastic LP decides).
     const bool farkas = r.farkas_gap < 0.0 && r.dual_norm > 1e6 &&
                         r.farkas_residual * (1.0 + inf_norm(w.x)) < 1e-3 * -r.farkas_gap;
     if (!phase_one_done && (farkas || iteration == kPhaseOneIteration)) {
@@ -923,7 +1103,8 @@ QpSolution IpmQpSolver::Impl::run(IpmCore& core, const QpProblem& problem, const
 
     for (size_t r_i = 0; r_i < w.d_row.size(); ++r_i) w.d_row[r_i] = 0.0;
     for (size_t k = 0; k < w.s.size(); ++k) {
-      w.d_row[static_cast<size_t>(sf.k_row[k])] += w.z[k] / w.s[k];
+      w.inv_s[k] = 1.0 / w.s[k];
+      w.d_row[sf.k_row[k]] += w.z[k] * w.inv_s[k];
     }
     if (!core.factorize()) {
       status = QpStatus::kNumericalError;
@@ -935,19 +1116,20 @@ QpSolution IpmQpSolver::Impl::run(IpmCore& core, const QpProblem& problem, const
     core.newton(w.ds_aff, w.dz_aff);
     double alpha = 1.0;
     if (has_constraints) {
-      const double alpha_aff = std::min(max_step(w.s, w.ds_aff), max_step(w.z, w.dz_aff));
+      const double alpha_aff = max_step(w.s, w.ds_aff, w.z, w.dz_aff);
       double mu_aff = 0.0;
       for (size_t k = 0; k < w.s.size(); ++k) {
         mu_aff += (w.s[k] + alpha_aff * w.ds_aff[k]) * (w.z[k] + alpha_aff * w.dz_aff[k]);
       }
       mu_aff /= static_cast<double>(sf.mk());
-      const double sigma = std::clamp(std::pow(mu_aff / mu, 3.0), 0.0, 1.0);
+      // Mehrotra's centring parameter; mu > 0 while s, z > 0, but underflow must not give NaN.
+      const double sigma = mu > 0.0 ? std::clamp(std::pow(mu_aff / mu, 3.0), 0.0, 1.0) : 0.0;
       // Corrector: centring plus the second-order term of the complementarity.
       for (size_t k = 0; k < w.s.size(); ++k) {
         w.rc[k] = w.s[k] * w.z[k] + w.ds_aff[k] * w.dz_aff[k] - sigma * mu;
       }
       core.newton(w.ds, w.dz);
-      alpha = std::min(1.0, kStepFraction * std::min(max_step(w.s, w.ds), max_step(w.z, w.dz)));
+      alpha = std::min(1.0, kStepFraction * max_step(w.s, w.ds, w.z, w.dz));
     } else {
       std::swap(w.ds, w.ds_aff);
       std::swap(w.dz, w.dz_aff);
@@ -973,32 +1155,11 @@ QpSolution IpmQpSolver::Impl::run(IpmCore& core, const QpProblem& problem, const
 
   out.status = status;
   out.iterations = std::min(iteration, params.max_iterations);
-  const Eigen::Index n = problem.num_variables();
-  if (status == QpStatus::kInfeasible && least_violation_x.size() == n) {
-    out.x = least_violation_x;  // the point of least l1 violation
-  } else {
-    out.x = Eigen::Map<const Eigen::VectorXd>(w.x.data(), n);
-  }
-  out.y_eq = Eigen::VectorXd::Zero(problem.A_eq.rows());
-  out.y_in = Eigen::VectorXd::Zero(problem.A_in.rows());
-  out.z_box = Eigen::VectorXd::Zero(n);
-  // Stationarity P x + q + A_eq' y_eq + A_in' y_in + z_box = 0 against ours,
-  // P x + q + E' y - G' w with w_r = sum sigma_k z_k.
-  for (Index e = 0; e < sf.me(); ++e) {
-    const double ye = w.y[static_cast<size_t>(e)];
-    const Eigen::Index src = sf.e_src[static_cast<size_t>(e)];
-    switch (sf.e_kind[static_cast<size_t>(e)]) {
-      case 0: out.y_eq[src] = ye; break;
-      case 1: out.y_in[src] = ye; break;
-      default: out.z_box[src] = ye; break;
-    }
-  }
-  std::fill(w.w_row.begin(), w.w_row.end(), 0.0);
-  for (size_t k = 0; k < w.s.size(); ++k) w.w_row[static_cast<size_t>(sf.k_row[k])] += sf.k_sigma[k] * w.z[k];
-  for (Index r = 0; r < sf.mc(); ++r) out.y_in[sf.c_src[static_cast<size_t>(r)]] = -w.w_row[static_cast<size_t>(r)];
-  for (size_t t = 0; t < sf.bvar.size(); ++t) {
-    out.z_box[sf.bvar[t]] = -w.w_row[static_cast<size_t>(sf.mc()) + t];
-  }
+  write_solution(problem, core,
+                 status == QpStatus::kInfeasible && least_violation_x.size() == sf.n
+                     ? least_violation_x.data()  // the point of least l1 violation
+                     : w.x.data(),
+                 out);
   if (!out.x.allFinite() || !out.y_eq.allFinite() || !out.y_in.allFinite() ||
       !out.z_box.allFinite()) {
     out.status = QpStatus::kNumericalError;

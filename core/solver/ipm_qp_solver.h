@@ -9,31 +9,40 @@ namespace apfplan {
 /// The fast default back end: a primal-dual interior-point method (Mehrotra predictor-
 /// corrector) for QpProblem.
 ///
-/// Every finite side of a bound or A_in row is a one-sided constraint sigma (g(x) - beta) >= 0
-/// with slack s > 0 and dual z > 0 (sigma = +1 for a lower, -1 for an upper side). Rows and
-/// variables whose lower and upper bounds coincide become equality rows; rows with both sides
-/// infinite are dropped. Eliminating s and z leaves the quasi-definite KKT system
-///   [ P + G' D G + delta I   E'        ] [dx]   [r_x]
-///   [ E                      -delta I  ] [dy] = [r_y],   D = diag(z / s) summed per row,
-/// E = [A_eq; fixed rows], G = [inequality rows of A_in; identity rows of bounded variables].
-/// It is factorised by SparseLdlt in an approximate-minimum-degree order (for the banded
-/// piecewise-jerk problems the fill stays banded) with dynamic pivot regularisation and
-/// iterative refinement against the unregularised matrix. The ordering, the elimination tree
-/// and all workspace are computed once per sparsity pattern and reused across iterations and
-/// across solves while the pattern (including which bounds are finite or fixed) is unchanged;
-/// the iteration loop allocates nothing.
+/// Every finite side of a bound or A_in row is a one-sided constraint
+/// sigma_k (g_k(x) - beta_k) = s_k >= 0 with dual z_k >= 0 (sigma = +1 for a lower, -1 for an
+/// upper side). Rows and variables whose lower and upper bounds coincide become equality rows;
+/// rows with both sides infinite are dropped. Eliminating s and z leaves, with D = z / s summed
+/// per row, the quasi-definite KKT system
+///   [ P + D_b + delta I   C'                  E'       ] [dx]
+///   [ C                   -D_c^-1 - delta I   0        ] [u ]  = rhs,
+///   [ E                   0                   -delta I ] [dy]
+/// E = [A_eq; fixed rows], C the inequality rows of A_in (kept in the system: eliminating an
+/// active row, whose z/s grows without bound, into the primal block cancels catastrophically),
+/// D_b on the diagonal of the bounded variables. SparseLdlt factorises it in an approximate-
+/// minimum-degree order (banded fill for the piecewise-jerk problems) with dynamic pivot
+/// regularisation; iterative refinement against the unregularised matrix runs when the
+/// regularisation could matter. Bound multipliers are recovered from the linearised
+/// stationarity rows, so the dual residual shrinks exactly with the step. The ordering, the
+/// elimination tree, the pattern of L and all workspace are computed once per sparsity pattern
+/// (including which bounds are finite or fixed) and reused across iterations and solves; the
+/// iteration loop allocates nothing (the feasibility check below aside).
 ///
-/// Infeasibility: crossed bounds are rejected up front; when the iterates look infeasible
-/// (a Farkas-type test on the growing dual iterates) or after kPhaseOneIteration iterations or
-/// at the iteration cap, the minimal l1 constraint violation is computed by an elastic LP
-/// (solved by this same method, whose pattern is cached separately); the problem is reported
-/// kInfeasible only when that violation exceeds the feasibility tolerance, and kOptimal only
-/// when primal and dual residuals and the complementarity gap are below the tolerance, so an
-/// infeasible problem is never kOptimal. Non-finite iterates give kNumericalError, never NaN.
+/// Termination, like Ipopt's optimality test: primal residuals <= tol (1 + |data|), dual
+/// residual <= tol (1 + max(|Px|, |q|)) (scaled up once the mean multiplier exceeds 100), and
+/// every s_k z_k <= tol. Only then kOptimal, so an infeasible problem is never kOptimal.
 ///
-/// Warm start: a QpWarmStart of the right shape supplies the initial x and multipliers; the
-/// slacks and duals are pushed into the interior (interior-point methods gain little from a
-/// warm point; the reuse of the symbolic analysis is where repeated solves save).
+/// Infeasibility: crossed bounds are rejected up front; when the iterates look infeasible (a
+/// Farkas-type test on the growing dual iterates), after kPhaseOneIteration iterations, or at
+/// the iteration cap, an elastic LP (solved by this same method, its pattern cached apart)
+/// computes the least l1 constraint violation, and the problem is kInfeasible when that exceeds
+/// max(1e-6, 100 tol) times the data scale; x is then the least-violation point. Non-finite
+/// iterates give kNumericalError and a zero x, never NaN.
+///
+/// Warm start: a QpWarmStart of the right shape supplies the initial x and multipliers; slacks
+/// and duals are pushed into the interior. Interior-point methods gain little from a warm point
+/// (one or two iterations here); the reuse of the symbolic analysis is where repeated solves
+/// save most.
 class IpmQpSolver final : public QpSolver {
  public:
   explicit IpmQpSolver(const SolverParams& params);
@@ -46,10 +55,10 @@ class IpmQpSolver final : public QpSolver {
 
   /// Diagnostics of the solver object and of its last solve.
   struct Stats {
-    int symbolic_analyses = 0;      ///< orderings + elimination trees computed so far (main problem)
-    bool phase_one_ran = false;     ///< last solve ran the elastic feasibility LP
-    long factor_nonzeros = 0;       ///< nonzeros of L of the last main KKT factorisation
-    int regularized_pivots = 0;     ///< dynamically regularised pivots in the last solve
+    int symbolic_analyses = 0;   ///< orderings + elimination trees computed so far (main problem)
+    bool phase_one_ran = false;  ///< last solve ran the elastic feasibility LP
+    long factor_nonzeros = 0;    ///< nonzeros of L of the last main KKT factorisation
+    int regularized_pivots = 0;  ///< dynamically regularised pivots in the last solve
   };
   Stats stats() const;
 
