@@ -90,7 +90,7 @@ apfplan_module(planner DEPS apfplan_speed)
 apfplan_module(sim DEPS apfplan_planner)
 apfplan_module(eval DEPS apfplan_sim)
 apfplan_module(render DEPS apfplan_eval OpenCVParts::OpenCVParts)
-apfplan_module(sweep DEPS apfplan_eval NLopt::nlopt SQLite::SQLite3)
+apfplan_module(sweep DEPS apfplan_eval apfplan_render NLopt::nlopt SQLite::SQLite3)
 
 add_library(apfplan_core INTERFACE)
 target_link_libraries(apfplan_core INTERFACE apfplan_common apfplan_params apfplan_geometry

@@ -11,6 +11,14 @@ const std::vector<Command>& commands() {
        kRunHelp, run_run},
       {"plan", "run one planning cycle and write its layers (path, corridor, samples, ...)",
        kPlanHelp, run_plan},
+      {"sweep", "run a parameter sweep file on a thread pool into DIR/sweep.sqlite (resumable, "
+       "shardable)", kSweepHelp, run_sweep},
+      {"merge", "merge the sweep.sqlite databases of a sweep's shards", kMergeHelp, run_merge},
+      {"export", "write a sweep database's tables as CSV", kExportHelp, run_export},
+      {"sweep-report", "Markdown tables and figures of a sweep: best/worst runs, effects",
+       kSweepReportHelp, run_sweep_report},
+      {"tune", "NLopt tuning of planner parameters over scenarios; a planner override block",
+       kTuneHelp, run_tune},
       {"params", "list every parameter: name, unit, default, range, doc", kParamsHelp, run_params},
   };
   return table;

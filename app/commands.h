@@ -23,6 +23,17 @@ int run_params(const std::vector<std::string>& args);
 int run_plan(const std::vector<std::string>& args);
 int run_run(const std::vector<std::string>& args);
 int run_reproduce(const std::vector<std::string>& args);
+// Sweeps at scale (cmd_sweep.cc).
+int run_sweep(const std::vector<std::string>& args);
+int run_merge(const std::vector<std::string>& args);
+int run_export(const std::vector<std::string>& args);
+int run_sweep_report(const std::vector<std::string>& args);
+int run_tune(const std::vector<std::string>& args);
+extern const char* const kSweepHelp;
+extern const char* const kMergeHelp;
+extern const char* const kExportHelp;
+extern const char* const kSweepReportHelp;
+extern const char* const kTuneHelp;
 
 extern const char* const kValidateHelp;
 extern const char* const kParamsHelp;

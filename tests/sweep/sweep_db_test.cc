@@ -24,16 +24,15 @@ std::vector<const ParamSpec*> columns() {
   return {find_param("apf.d0"), find_param("rrt.max_iterations"), find_param("solver.backend")};
 }
 
+// Built, not assigned: g++ 12 gives a false -Wrestrict on assigning string literals here.
 DbInfo info(const std::string& sha = "s1") {
-  DbInfo i;
-  i.kind = "sweep";
-  i.name = "t";
-  i.source = "t.json";
-  i.sha256 = sha;
-  i.spec_text = "{\"a\": 'quoted', \"b\": \"x,y\"}\n";
-  i.run_count = 3;
-  i.parameters = parameters_json(columns());
-  return i;
+  return DbInfo{.kind = "sweep",
+                .name = "t",
+                .source = "t.json",
+                .sha256 = sha,
+                .spec_text = "{\"a\": 'quoted', \"b\": \"x,y\"}\n",
+                .run_count = 3,
+                .parameters = parameters_json(columns())};
 }
 
 RunRecord record(const std::string& id, std::size_t index, double gap) {
@@ -219,8 +218,12 @@ TEST(SweepDb, ExportWritesEveryTableShortestExact) {
   ASSERT_EQ(metrics.header, (std::vector<std::string>{"run_id", "metric", "value"}));
   ASSERT_EQ(metrics.rows.size(), 3u);
   for (const auto& row : metrics.rows) {
-    if (row[1] == "summary.gap_min_m") EXPECT_EQ(std::stod(row[2]), 0.1 + 0.2);
-    if (row[1] == "obstacles.o.gap_min_m") EXPECT_EQ(row[2], "");
+    if (row[1] == "summary.gap_min_m") {
+      EXPECT_EQ(std::stod(row[2]), 0.1 + 0.2);
+    }
+    if (row[1] == "obstacles.o.gap_min_m") {
+      EXPECT_EQ(row[2], "");
+    }
   }
   EXPECT_NE(testing::slurp(dir.path() / "csv" / "sweep.csv").find("apfplan.sweepdb/1"),
             std::string::npos);

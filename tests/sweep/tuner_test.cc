@@ -122,16 +122,16 @@ TEST_F(TuneFileTest, ReadsBoundsStartScaleAndWeights) {
 
 TEST_F(TuneFileTest, MalformedFilesGiveOneLineWithTheirPointer) {
   const std::vector<std::pair<std::string, std::string>> cases = {
-      {R"(, "parameters": {}})", "/parameters"},
-      {R"(, "parameters": {"simulation.duration": {}}})", "/parameters/simulation.duration"},
-      {R"(, "parameters": {"solver.backend": {}}})", "/parameters/solver.backend"},
-      {R"(, "parameters": {"apf.d0": {"from": 20}}})", "/parameters/apf.d0/from"},
-      {R"(, "parameters": {"apf.d0": {"from": 40, "to": 50, "start": 55}}})",
+      {R"(, "parameters": {})", "/parameters"},
+      {R"(, "parameters": {"simulation.duration": {}})", "/parameters/simulation.duration"},
+      {R"(, "parameters": {"solver.backend": {}})", "/parameters/solver.backend"},
+      {R"(, "parameters": {"apf.d0": {"from": 20}})", "/parameters/apf.d0/from"},
+      {R"(, "parameters": {"apf.d0": {"from": 40, "to": 50, "start": 55}})",
        "/parameters/apf.d0/start"},
-      {R"(, "parameters": {"dp_path.w5": {"scale": "log"}}})", "/parameters/dp_path.w5/from"},
-      {R"(, "parameters": {"apf.d0": {}}, "weights": {"comfort": 1}})", "/weights/comfort"},
-      {R"(, "parameters": {"apf.d0": {}}, "initial_step": 0})", "/initial_step"},
-      {R"(, "parameters": {"apf.d0": {}}, "max_evaluations": 0})", "/max_evaluations"},
+      {R"(, "parameters": {"dp_path.w5": {"scale": "log"}})", "/parameters/dp_path.w5/from"},
+      {R"(, "parameters": {"apf.d0": {}}, "weights": {"comfort": 1})", "/weights/comfort"},
+      {R"(, "parameters": {"apf.d0": {}}, "initial_step": 0)", "/initial_step"},
+      {R"(, "parameters": {"apf.d0": {}}, "max_evaluations": 0)", "/max_evaluations"},
   };
   for (const auto& [body, pointer] : cases) {
     auto spec = parse(body);
@@ -152,7 +152,7 @@ TEST_F(TuneFileTest, MalformedFilesGiveOneLineWithTheirPointer) {
 }
 
 TEST_F(TuneFileTest, ARealTuneIsRecordedAndReplayedFromItsDatabase) {
-  auto spec = parse(R"(, "parameters": {"apf.d0": {"from": 30, "to": 60}}})");
+  auto spec = parse(R"(, "parameters": {"apf.d0": {"from": 30, "to": 60}})");
   ASSERT_TRUE(spec) << spec.error().message;
   const auto file = dir_.path() / "out" / "sweep.sqlite";
   std::vector<double> objectives;

@@ -1,0 +1,378 @@
+#include "core/sweep/tuner.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <nlopt.hpp>
+#include <sqlite3.h>
+
+#include "core/common/file_io.h"
+#include "core/scenario/json_reader.h"
+#include "core/sweep/spec_json.h"
+#include "core/sweep/sweep_runner.h"
+
+namespace apfplan::sweep {
+
+namespace {
+
+namespace sj = scenario_json;
+using sj::JsonReader;
+
+constexpr double kUnitTolerance = 1e-4;  // of u in [0, 1]: far below any parameter's effect
+
+TuneParam read_tune_param(const JsonReader& r, const ParamSpec& spec) {
+  r.check_keys({"from", "to", "start", "scale"});
+  TuneParam p;
+  p.spec = &spec;
+  p.from = spec.min_value;
+  p.to = spec.max_value;
+  if (const auto f = r.optional("from")) p.from = spec_json::read_param_value(*f, spec);
+  if (const auto t = r.optional("to")) {
+    p.to = spec_json::read_param_value(*t, spec);
+    if (!(p.to > p.from)) {
+      t->fail("must be > from = " + sj::format_number(p.from) + " (got " +
+              sj::format_number(p.to) + ")");
+    }
+  } else if (!(p.to > p.from)) {
+    r.fail_at("to", "must be given and be > from = " + sj::format_number(p.from));
+  }
+  p.scale = spec_json::read_scale(r);
+  if (p.scale == ValueScale::kLog && !(p.from > 0.0)) {
+    r.fail_at("from", "must be given and be > 0 with scale log (the range starts at " +
+                          sj::format_number(p.from) + ")");
+  }
+  if (const auto s = r.optional("start")) {
+    const double v = spec_json::read_param_value(*s, spec);
+    if (v < p.from || v > p.to) {
+      s->fail("must be within [" + sj::format_number(p.from) + ", " + sj::format_number(p.to) +
+              "] (got " + sj::format_number(v) + ")");
+    }
+    p.start = v;
+  }
+  return p;
+}
+
+TuneSpec read_tune(const JsonReader& root, const std::filesystem::path& base_dir) {
+  spec_json::check_schema(root, kTuneSchema);
+  root.check_keys({"schema", "name", "description", "scenarios", "variant", "sampling", "seed",
+                   "algorithm", "max_evaluations", "initial_step", "parameters", "weights"});
+  TuneSpec spec;
+  const JsonReader name = root.required("name");
+  spec.name = name.string();
+  if (!spec_json::is_name(spec.name)) {
+    name.fail("must be 1-64 characters of A-Z a-z 0-9 _ - (got " + sj::describe(name.json()) +
+              ")");
+  }
+  spec.description = root.optional_string("description", "");
+  spec.scenarios = spec_json::read_scenario_entries(root.required("scenarios"), base_dir);
+  {
+    const JsonReader v = root.required("variant");
+    const auto kind = v.is_string() ? parse_guide_kind(v.string()) : std::nullopt;
+    if (!kind) {
+      v.fail("must be one of traditional | dp | rrt | apf (got " + sj::describe(v.json()) + ")");
+    }
+    spec.variant = *kind;
+  }
+  if (root.has("sampling")) {
+    spec.sampling = root.required_choice("sampling", {"adaptive", "uniform"}) == 0
+                        ? SamplingMode::kAdaptive
+                        : SamplingMode::kUniform;
+  }
+  if (const auto s = root.optional("seed")) spec.seed = s->integer(0, 2147483647);
+  static const std::vector<std::string_view> kAlgorithms = {"bobyqa", "cobyla", "neldermead"};
+  spec.algorithm = static_cast<TuneAlgorithm>(root.required_choice("algorithm", kAlgorithms));
+  spec.max_evaluations = root.required_integer("max_evaluations", 1, 100000);
+  spec.initial_step =
+      root.optional_number("initial_step", sj::Bound::above(0.0, 1.0, ""), spec.initial_step);
+
+  const JsonReader params = root.required("parameters");
+  params.expect_object();
+  if (params.keys().empty()) params.fail("must name at least one parameter to tune");
+  for (const auto& key : params.keys()) {
+    const ParamSpec* p = find_param(key);
+    if (p == nullptr) params.fail_at(key, "unknown parameter (apfplan params lists them)");
+    if (p->group() == "simulation") {
+      params.fail_at(key, "simulation parameters cannot be tuned (they define the experiment)");
+    }
+    if (p->type == ParamType::kChoice) {
+      params.fail_at(key, "a choice parameter cannot be tuned (sweep its names instead)");
+    }
+    spec.params.push_back(read_tune_param(params.required(key), *p));
+  }
+  std::sort(spec.params.begin(), spec.params.end(), [](const TuneParam& a, const TuneParam& b) {
+    return spec_json::registry_index(a.spec) < spec_json::registry_index(b.spec);
+  });
+  if (const auto w = root.optional("weights")) {
+    w->check_keys({"in_band", "yaw_rate_rms", "collision"});
+    const auto nonneg = sj::Bound::closed(0.0, 1e9, "");
+    spec.weights.in_band = w->optional_number("in_band", nonneg, spec.weights.in_band);
+    spec.weights.yaw_rate_rms =
+        w->optional_number("yaw_rate_rms", sj::Bound::closed(0.0, 1e9, "s/rad"),
+                           spec.weights.yaw_rate_rms);
+    spec.weights.collision = w->optional_number("collision", nonneg, spec.weights.collision);
+  }
+  return spec;
+}
+
+double to_unit(const TuneParam& p, double v) {
+  const double u = p.scale == ValueScale::kLog ? std::log(v / p.from) / std::log(p.to / p.from)
+                                               : (v - p.from) / (p.to - p.from);
+  return std::clamp(u, 0.0, 1.0);
+}
+
+// Kept to 10 significant digits (round_significant), so that the start value maps back to
+// itself through exp(log(.)).
+double from_unit(const TuneParam& p, double u) {
+  const double v = map_unit(std::clamp(u, 0.0, 1.0), p.from, p.to, p.scale);
+  if (p.spec->type == ParamType::kInteger) return std::clamp(std::round(v), p.from, p.to);
+  return std::clamp(round_significant(v, 10), p.from, p.to);
+}
+
+nlopt::algorithm nlopt_algorithm(TuneAlgorithm a) {
+  switch (a) {
+    case TuneAlgorithm::kBobyqa:
+      return nlopt::LN_BOBYQA;
+    case TuneAlgorithm::kCobyla:
+      return nlopt::LN_COBYLA;
+    case TuneAlgorithm::kNelderMead:
+      return nlopt::LN_NELDERMEAD;
+  }
+  return nlopt::LN_BOBYQA;
+}
+
+struct Objective {
+  const std::function<double(const std::vector<double>&)>* f;
+  OptimizeResult* best;
+  bool any = false;
+};
+
+double nlopt_objective(const std::vector<double>& x, std::vector<double>& /*grad*/, void* data) {
+  auto* o = static_cast<Objective*>(data);
+  const double f = (*o->f)(x);
+  ++o->best->evaluations;
+  if (!o->any || f > o->best->f) {
+    o->any = true;
+    o->best->f = f;
+    o->best->x = x;
+  }
+  return f;
+}
+
+Status record_evaluation(const SweepDb& db, int index, double objective, const std::string& values,
+                         const std::string& run_ids) {
+  sqlite3_stmt* stmt = nullptr;
+  const char* sql = "INSERT OR REPLACE INTO evaluations VALUES (?, ?, ?, ?)";
+  if (sqlite3_prepare_v2(db.handle(), sql, -1, &stmt, nullptr) != SQLITE_OK) {
+    return Error{db.path().string() + ": " + sqlite3_errmsg(db.handle())};
+  }
+  sqlite3_bind_int(stmt, 1, index);
+  sqlite3_bind_double(stmt, 2, objective);
+  sqlite3_bind_text(stmt, 3, values.c_str(), -1, SQLITE_TRANSIENT);
+  sqlite3_bind_text(stmt, 4, run_ids.c_str(), -1, SQLITE_TRANSIENT);
+  const int rc = sqlite3_step(stmt);
+  sqlite3_finalize(stmt);
+  if (rc != SQLITE_DONE) return Error{db.path().string() + ": " + sqlite3_errmsg(db.handle())};
+  return {};
+}
+
+}  // namespace
+
+std::string_view to_string(TuneAlgorithm algorithm) {
+  switch (algorithm) {
+    case TuneAlgorithm::kBobyqa:
+      return "bobyqa";
+    case TuneAlgorithm::kCobyla:
+      return "cobyla";
+    case TuneAlgorithm::kNelderMead:
+      return "neldermead";
+  }
+  return "bobyqa";
+}
+
+Result<TuneSpec> parse_tune(std::string_view text, std::string_view source,
+                            const std::filesystem::path& base_dir) {
+  return spec_json::guarded<TuneSpec>(source, "tune file", [&] {
+    const nlohmann::json document = sj::parse_strict(text);
+    TuneSpec spec = read_tune(JsonReader(document, "/"), base_dir);
+    spec.source_path = std::string(source);
+    spec.sha256 = sha256_hex(text);
+    spec.text = std::string(text);
+    return spec;
+  });
+}
+
+Result<TuneSpec> load_tune(const std::filesystem::path& path) {
+  const std::string source = path.string();
+  auto text = read_file(path, kMaxSpecBytes);
+  if (!text) {
+    std::string reason = text.error().message;
+    if (reason.starts_with(source + ": ")) reason.erase(0, source.size() + 2);
+    return spec_json::make_error(source, "/", reason);
+  }
+  return parse_tune(*text, source, path.parent_path());
+}
+
+double scenario_objective(const std::map<std::string, double>& metrics, bool collided_or_failed,
+                          const TuneWeights& w) {
+  const auto get = [&](const char* name) {
+    const auto it = metrics.find(name);
+    return it == metrics.end() || !std::isfinite(it->second) ? 0.0 : it->second;
+  };
+  return w.in_band * get("summary.in_band_share") -
+         w.yaw_rate_rms * get("smoothness.yaw_rate_rms_radps") -
+         (collided_or_failed ? w.collision : 0.0);
+}
+
+Result<OptimizeResult> maximize(TuneAlgorithm algorithm,
+                                const std::function<double(const std::vector<double>&)>& f,
+                                const std::vector<double>& lower, const std::vector<double>& upper,
+                                const std::vector<double>& start, int max_evaluations,
+                                std::vector<double> initial_step, double x_tolerance) {
+  const std::size_t n = start.size();
+  OptimizeResult best;
+  Objective objective{&f, &best};
+  try {
+    nlopt::srand(1);  // none of the three draws random numbers; this keeps it so if one did
+    nlopt::opt opt(nlopt_algorithm(algorithm), static_cast<unsigned>(n));
+    opt.set_lower_bounds(lower);
+    opt.set_upper_bounds(upper);
+    opt.set_max_objective(nlopt_objective, &objective);
+    opt.set_maxeval(max_evaluations);
+    opt.set_xtol_abs(std::vector<double>(n, x_tolerance));
+    opt.set_initial_step(initial_step);
+    std::vector<double> x = start;
+    double fx = 0.0;
+    const nlopt::result r = opt.optimize(x, fx);
+    best.stop_reason = nlopt_result_to_string(static_cast<nlopt_result>(r));
+  } catch (const nlopt::roundoff_limited&) {
+    best.stop_reason = "ROUNDOFF_LIMITED";
+  } catch (const nlopt::forced_stop&) {
+    best.stop_reason = "FORCED_STOP";
+  } catch (const std::exception& e) {
+    if (!objective.any) return Error{std::string("NLopt: ") + e.what()};
+    best.stop_reason = std::string("FAILURE (") + e.what() + ")";
+  }
+  if (!objective.any) return Error{"NLopt stopped before evaluating the objective"};
+  return best;
+}
+
+DbInfo tune_db_info(const TuneSpec& spec) {
+  DbInfo info;
+  info.kind = "tune";
+  info.name = spec.name;
+  info.source = spec.source_path;
+  info.sha256 = spec.sha256;
+  info.spec_text = spec.text;
+  info.run_count = static_cast<std::size_t>(spec.max_evaluations) * spec.scenarios.size();
+  info.parameters = parameters_json(tune_columns(spec));
+  return info;
+}
+
+std::vector<const ParamSpec*> tune_columns(const TuneSpec& spec) {
+  std::vector<const ParamSpec*> out;
+  for (const TuneParam& p : spec.params) out.push_back(p.spec);
+  return out;
+}
+
+Result<TuneResult> run_tune(const TuneSpec& spec, SweepDb& db, int jobs,
+                            const std::function<void(const TuneEvaluation&)>& on_evaluation) {
+  SweepPlan plan;
+  auto scenarios = load_scenarios(spec.scenarios, spec.source_path);
+  if (!scenarios) return scenarios.error();
+  plan.scenarios = std::move(scenarios).value();
+  plan.params = tune_columns(spec);
+  if (Status st = db.exec(
+          "CREATE TABLE IF NOT EXISTS evaluations (evaluation INTEGER PRIMARY KEY, objective "
+          "REAL NOT NULL, parameters TEXT NOT NULL, run_ids TEXT NOT NULL);");
+      !st) {
+    return st.error();
+  }
+
+  const std::size_t n = spec.params.size();
+  std::vector<double> start(n), lower(n, 0.0), upper(n, 1.0);
+  for (std::size_t j = 0; j < n; ++j) {
+    const TuneParam& p = spec.params[j];
+    const double v0 = p.start ? *p.start
+                              : std::clamp(p.spec->get(plan.scenarios.front().params), p.from, p.to);
+    start[j] = to_unit(p, v0);
+  }
+
+  TuneResult result;
+  Status failure;  // a database error: stops the optimiser (forced_stop) and is returned
+  const auto evaluate = [&](const std::vector<double>& u) -> double {
+    if (!failure) throw nlopt::forced_stop();
+    TuneEvaluation e;
+    e.index = static_cast<int>(result.evaluations.size());
+    for (std::size_t j = 0; j < n; ++j) e.values.push_back(from_unit(spec.params[j], u[j]));
+    std::vector<std::size_t> indices;
+    for (std::size_t s = 0; s < plan.scenarios.size(); ++s) {
+      SweepRun run;
+      run.index = static_cast<std::size_t>(e.index) * plan.scenarios.size() + s;
+      run.scenario = s;
+      run.variant = spec.variant;
+      run.sampling = spec.sampling;
+      run.seed = spec.seed ? *spec.seed : plan.scenarios[s].params.simulation.seed;
+      run.values = e.values;
+      run.id = run_id(plan.scenarios[s].sha256, run.variant, run.sampling, run.seed, plan.params,
+                      run.values);
+      e.run_ids.push_back(run.id);
+      indices.push_back(plan.runs.size());
+      plan.runs.push_back(std::move(run));
+    }
+    RunnerOptions options;
+    options.jobs = jobs;
+    const RunnerResult ran = run_plan(plan, indices, db, options);
+    if (!ran.written) {
+      failure = ran.written;
+      throw nlopt::forced_stop();
+    }
+    e.ran = ran.progress.done - ran.progress.skipped;
+    double sum = 0.0;
+    for (const std::string& id : e.run_ids) {
+      auto metrics = db.metrics_of(id);
+      if (!metrics) {
+        failure = metrics.error();
+        throw nlopt::forced_stop();
+      }
+      // A run without metrics failed; collision_steps > 0 means it touched an obstacle.
+      const auto c = metrics->find("collision_steps");
+      const bool bad = metrics->empty() || (c != metrics->end() && c->second > 0.0);
+      sum += scenario_objective(*metrics, bad, spec.weights);
+    }
+    e.objective = sum / static_cast<double>(e.run_ids.size());
+    nlohmann::json values = nlohmann::json::object();
+    for (std::size_t j = 0; j < n; ++j) values[std::string(spec.params[j].spec->name)] = e.values[j];
+    if (Status st = record_evaluation(db, e.index, e.objective, values.dump(),
+                                      nlohmann::json(e.run_ids).dump());
+        !st) {
+      failure = st;
+      throw nlopt::forced_stop();
+    }
+    if (on_evaluation) on_evaluation(e);
+    result.evaluations.push_back(std::move(e));
+    return result.evaluations.back().objective;
+  };
+
+  auto optimum = maximize(spec.algorithm, evaluate, lower, upper, start, spec.max_evaluations,
+                          std::vector<double>(n, spec.initial_step), kUnitTolerance);
+  if (!failure) return failure.error();
+  if (!optimum) return optimum.error();
+  result.stop_reason = optimum->stop_reason;
+  for (std::size_t i = 1; i < result.evaluations.size(); ++i) {
+    if (result.evaluations[i].objective > result.evaluations[result.best].objective) {
+      result.best = i;
+    }
+  }
+  nlohmann::json planner = nlohmann::json::object();
+  const TuneEvaluation& best = result.evaluations.at(result.best);
+  for (std::size_t j = 0; j < n; ++j) {
+    const ParamSpec& p = *spec.params[j].spec;
+    nlohmann::json value = best.values[j];
+    if (p.type == ParamType::kInteger) value = std::llround(best.values[j]);
+    planner[std::string(p.group())][std::string(p.field())] = value;
+  }
+  result.planner_block = {{"planner", planner}};
+  return result;
+}
+
+}  // namespace apfplan::sweep
