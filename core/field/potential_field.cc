@@ -46,6 +46,10 @@ PotentialField::PotentialField(const ApfParams& params, double l_lb, double l_ub
   sources_.reserve(obstacles_.size());
   for (const auto& ob : obstacles_) {
     Source src{};
+    src.cos_h = std::cos(ob.heading);
+    src.sin_h = std::sin(ob.heading);
+    src.half_len = 0.5 * ob.length + half_width_;
+    src.half_wid = 0.5 * ob.width + half_width_;
     src.rel_vs = ego.speed - ob.s_dot;
     src.rel_vl = -ob.l_dot;
     src.rel_speed = std::hypot(src.rel_vs, src.rel_vl);
@@ -84,9 +88,22 @@ double PotentialField::distance_term_slope(double k, double d) const {
 }
 
 double PotentialField::k_mi(const Source& src, double so, double lo, double s, double l) const {
-  // alpha between the direction of travel (+s) and the line from the point to the centroid.
-  const double alpha = std::atan2(std::abs(lo - l), so - s);
-  return src.mass_ratio * distance_factor(alpha);
+  // alpha between the direction of travel (+s) and the line from the point to the centroid;
+  // k_d = sin(alpha) + m_d on (0, pi/2), i.e. when the centroid is ahead and off the line,
+  // without computing alpha itself (the hot path of every field evaluation).
+  const double ahead = so - s, across = std::abs(lo - l);
+  const double k_d = ahead > 0.0 && across > 0.0
+                         ? across / std::sqrt(ahead * ahead + across * across) + params_.m_d
+                         : 1.0 + params_.m_d;
+  return src.mass_ratio * k_d;
+}
+
+double PotentialField::grown_distance(const Source& src, double so, double lo, double s, double l) {
+  const double ds = s - so, dl = l - lo;
+  const double u = std::abs(ds * src.cos_h + dl * src.sin_h) - src.half_len;
+  const double v = std::abs(-ds * src.sin_h + dl * src.cos_h) - src.half_wid;
+  const double eu = std::max(u, 0.0), ev = std::max(v, 0.0);
+  return std::sqrt(eu * eu + ev * ev);
 }
 
 double PotentialField::u_rep(double s, double l) const {
@@ -94,7 +111,7 @@ double PotentialField::u_rep(double s, double l) const {
   for (std::size_t i = 0; i < obstacles_.size(); ++i) {
     const auto& ob = obstacles_[i];
     if (ob.dynamic || std::abs(s - ob.s) > sources_[i].reach_s) continue;
-    const double d = point_box_distance(ob.sl_box(0.0, half_width_), s, l);
+    const double d = grown_distance(sources_[i], ob.s, ob.l, s, l);
     u += distance_term(k_mi(sources_[i], ob.s, ob.l, s, l), d);
   }
   return u;
@@ -145,7 +162,7 @@ double PotentialField::u_dyn(double s, double l, double t) const {
     const auto& src = sources_[i];
     const double so = ob.s_at(t), lo = ob.l_at(t);
     if (std::abs(s - so) > src.reach_s) continue;
-    const double d = point_box_distance(ob.sl_box(t, half_width_), s, l);
+    const double d = grown_distance(src, so, lo, s, l);
     if (d > params_.d0) continue;
     u += distance_term(k_mi(src, so, lo, s, l), d);
     if (d > 0.0) u += risk_terms(src, so, lo, s, l);
@@ -197,11 +214,13 @@ Vec2 PotentialField::force(double s, double l, double t) const {
 }
 
 bool PotentialField::in_obstacle(double s, double l, double t, double extra) const {
-  for (const auto& ob : obstacles_) {
+  for (std::size_t i = 0; i < obstacles_.size(); ++i) {
+    const auto& ob = obstacles_[i];
     if (ob.crossing) continue;
     const double tt = ob.dynamic ? t : 0.0;
-    if (std::abs(s - ob.s_at(tt)) > 0.5 * (ob.length + ob.width) + half_width_ + extra) continue;
-    if (point_box_distance(ob.sl_box(tt, half_width_ + extra), s, l) <= 0.0) return true;
+    const double so = ob.s_at(tt);
+    if (std::abs(s - so) > 0.5 * (ob.length + ob.width) + half_width_ + extra) continue;
+    if (grown_distance(sources_[i], so, ob.l_at(tt), s, l) <= extra) return true;
   }
   return false;
 }

@@ -81,6 +81,8 @@ class PotentialField {
 
  private:
   struct Source {        // per-obstacle constants of one cycle
+    double cos_h, sin_h; // heading of the footprint in the SL plane
+    double half_len, half_wid;  // of the footprint grown by half the ego width [m]
     double mass_ratio;   // M_i / M_ref
     double rel_vs, rel_vl, rel_speed;  // v_ego - v_obs in SL [m/s]
     double rel_as, rel_al, rel_accel;  // a_ego - a_obs in SL [m/s^2]
@@ -90,6 +92,8 @@ class PotentialField {
   double distance_term(double k, double d) const;
   double distance_term_slope(double k, double d) const;
   double k_mi(const Source& src, double so, double lo, double s, double l) const;
+  /// Distance from (s, l) to the obstacle's grown footprint centred at (so, lo); 0 inside.
+  static double grown_distance(const Source& src, double so, double lo, double s, double l);
   /// U_dyn's velocity and acceleration terms for an obstacle centred at (so, lo).
   double risk_terms(const Source& src, double so, double lo, double s, double l) const;
 

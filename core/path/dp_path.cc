@@ -10,34 +10,58 @@ namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-// An obstacle footprint (grown by half the ego width) near one evaluation station.
+// An obstacle footprint grown by half the ego width near one evaluation station, with its
+// rotation precomputed (the exact distance test runs for every edge through the station).
 struct NearBox {
-  OrientedBox box;
+  double cx, cy, c, sn, half_len, half_wid;
+  double distance(double s, double l) const {
+    const double ds = s - cx, dl = l - cy;
+    const double eu = std::max(std::abs(ds * c + dl * sn) - half_len, 0.0);
+    const double ev = std::max(std::abs(-ds * sn + dl * c) - half_wid, 0.0);
+    return std::sqrt(eu * eu + ev * ev);
+  }
 };
 
-// The evaluation points between two consecutive columns: their stations and the obstacles
-// that can come within d_safe there (a cheap longitudinal filter before any exact distance).
+// The evaluation points between two consecutive columns: their stations, the obstacles that
+// can come within d_safe there (a cheap longitudinal filter before any exact distance), and
+// the quintic basis of an edge between grid points (zero slope and curvature at both ends):
+// l(u) = l_a + (l_b - l_a) h(u / T), h = 10x^3 - 15x^4 + 6x^5, so every such edge of the
+// interval shares h and its derivatives, and its smoothness cost is (l_b - l_a)^2 times one
+// constant (Eq. 15).
 struct Interval {
   std::vector<double> s;                   // absolute station of each point
   std::vector<std::vector<NearBox>> near;  // per point
+  std::vector<double> h;                   // h(u_k / T)
+  double smooth = 0.0;                     // sum over k of w1 h1^2 + w2 h2^2 + w3 h3^2
 };
 
 Interval make_interval(const PotentialField& field, const TimeMapping& time, double s_from,
-                       double length, double eval_ds, double d_safe) {
+                       double length, const DpPathParams& p) {
   Interval iv;
-  const int m = std::max(1, static_cast<int>(std::lround(length / eval_ds)));
+  const int m = std::max(1, static_cast<int>(std::lround(length / p.eval_ds)));
   iv.s.resize(static_cast<std::size_t>(m));
   iv.near.resize(static_cast<std::size_t>(m));
+  iv.h.resize(static_cast<std::size_t>(m));
+  const double T = length;
   for (int k = 0; k < m; ++k) {
+    const auto kk = static_cast<std::size_t>(k);
     const double s = s_from + length * (k + 1) / m;
     const double t = time.at(s);
-    iv.s[static_cast<std::size_t>(k)] = s;
+    iv.s[kk] = s;
+    const double x = static_cast<double>(k + 1) / m;
+    iv.h[kk] = x * x * x * (10.0 + x * (-15.0 + 6.0 * x));
+    const double h1 = 30.0 * x * x * (1.0 - x) * (1.0 - x) / T;            // dh/du
+    const double h2 = 60.0 * x * (1.0 + x * (-3.0 + 2.0 * x)) / (T * T);   // d2h/du2
+    const double h3 = 60.0 * (1.0 + x * (-6.0 + 6.0 * x)) / (T * T * T);   // d3h/du3
+    iv.smooth += p.w1 * h1 * h1 + p.w2 * h2 * h2 + p.w3 * h3 * h3;
     for (const auto& ob : field.obstacles()) {
       if (ob.crossing) continue;  // left to the speed planner
       const double tt = ob.dynamic ? t : 0.0;
-      const double reach = 0.5 * (ob.length + ob.width) + field.ego_half_width() + d_safe;
+      const double reach = 0.5 * (ob.length + ob.width) + field.ego_half_width() + p.d_safe;
       if (std::abs(s - ob.s_at(tt)) > reach) continue;
-      iv.near[static_cast<std::size_t>(k)].push_back({ob.sl_box(tt, field.ego_half_width())});
+      iv.near[kk].push_back({ob.s_at(tt), ob.l_at(tt), std::cos(ob.heading), std::sin(ob.heading),
+                             0.5 * ob.length + field.ego_half_width(),
+                             0.5 * ob.width + field.ego_half_width()});
     }
   }
   return iv;
@@ -62,22 +86,35 @@ DpPathResult DpPathSearch::search(const PotentialField& field, const SamplingGri
   const auto& p = params_;
   const TimeMapping& time = grid.spec().time;
 
-  // Cost of one quintic edge from (s_from, poly) over `iv`; +inf when infeasible.
-  auto edge_cost = [&](const QuinticPolynomial& poly, double s_from, const Interval& iv) {
+  // J_safe + J_ref of the point (s, l) of an edge, or +inf when it leaves the band or
+  // touches an obstacle (Eqs. 16, 17).
+  auto point_cost = [&](const std::vector<NearBox>& near, double s, double l) {
+    if (!field.in_band(l)) return kInf;
+    double d_min = kInf;
+    for (const NearBox& nb : near) d_min = std::min(d_min, nb.distance(s, l));
+    if (d_min <= 0.0) return kInf;
+    return (d_min <= p.d_safe ? p.w4 / d_min : 0.0) + p.w5 * l * l;
+  };
+  // The first edge, from the start state: a general quintic.
+  auto start_edge_cost = [&](const QuinticPolynomial& poly, double s_from, const Interval& iv) {
     double cost = 0.0;
     for (std::size_t k = 0; k < iv.s.size(); ++k) {
       const double u = iv.s[k] - s_from;
-      const double l = poly.eval(u, 0);
-      if (!field.in_band(l)) return kInf;
-      double d_min = kInf;
-      for (const NearBox& nb : iv.near[k]) {
-        d_min = std::min(d_min, point_box_distance(nb.box, iv.s[k], l));
-      }
-      if (d_min <= 0.0) return kInf;
+      const double c = point_cost(iv.near[k], iv.s[k], poly.eval(u, 0));
+      if (!(c < kInf)) return kInf;
       const double d1 = poly.eval(u, 1), d2 = poly.eval(u, 2), d3 = poly.eval(u, 3);
-      cost += p.w1 * d1 * d1 + p.w2 * d2 * d2 + p.w3 * d3 * d3;  // Eq. 15
-      if (d_min <= p.d_safe) cost += p.w4 / d_min;                 // Eq. 16
-      cost += p.w5 * l * l;                                        // Eq. 17
+      cost += c + p.w1 * d1 * d1 + p.w2 * d2 * d2 + p.w3 * d3 * d3;  // Eq. 15
+    }
+    return cost;
+  };
+  // An edge between grid points, on the interval's shared basis.
+  auto grid_edge_cost = [&](double l_a, double l_b, const Interval& iv) {
+    const double delta = l_b - l_a;
+    double cost = delta * delta * iv.smooth;  // Eq. 15
+    for (std::size_t k = 0; k < iv.s.size(); ++k) {
+      const double c = point_cost(iv.near[k], iv.s[k], l_a + delta * iv.h[k]);
+      if (!(c < kInf)) return kInf;
+      cost += c;
     }
     return cost;
   };
@@ -92,12 +129,12 @@ DpPathResult DpPathSearch::search(const PotentialField& field, const SamplingGri
   // Column 0: from the start state.
   {
     const double s1 = grid.stations()[0];
-    const Interval iv = make_interval(field, time, start.s, s1 - start.s, p.eval_ds, p.d_safe);
+    const Interval iv = make_interval(field, time, start.s, s1 - start.s, p);
     for (const int j : grid.kept(0)) {
       const QuinticPolynomial poly(start.l, start.dl, start.ddl, laterals[static_cast<std::size_t>(j)],
                                    0.0, 0.0, s1 - start.s);
       ++result.edges_evaluated;
-      const double c = edge_cost(poly, start.s, iv);
+      const double c = start_edge_cost(poly, start.s, iv);
       if (c < kInf) ++result.edges_feasible;
       cost[0][static_cast<std::size_t>(j)] = c;
     }
@@ -109,7 +146,7 @@ DpPathResult DpPathSearch::search(const PotentialField& field, const SamplingGri
   for (int col = 1; col < columns && last_reached == col - 1; ++col) {
     const double s_from = grid.stations()[static_cast<std::size_t>(col - 1)];
     const double s_to = grid.stations()[static_cast<std::size_t>(col)];
-    const Interval iv = make_interval(field, time, s_from, s_to - s_from, p.eval_ds, p.d_safe);
+    const Interval iv = make_interval(field, time, s_from, s_to - s_from, p);
     auto& col_cost = cost[static_cast<std::size_t>(col)];
     auto& col_parent = parent[static_cast<std::size_t>(col)];
     const auto& prev_cost = cost[static_cast<std::size_t>(col - 1)];
@@ -117,11 +154,9 @@ DpPathResult DpPathSearch::search(const PotentialField& field, const SamplingGri
       const double base = prev_cost[static_cast<std::size_t>(i)];
       if (!(base < kInf)) continue;
       for (const int j : grid.kept(col)) {
-        const QuinticPolynomial poly(laterals[static_cast<std::size_t>(i)], 0.0, 0.0,
-                                     laterals[static_cast<std::size_t>(j)], 0.0, 0.0,
-                                     s_to - s_from);
         ++result.edges_evaluated;
-        const double c = edge_cost(poly, s_from, iv);
+        const double c = grid_edge_cost(laterals[static_cast<std::size_t>(i)],
+                                        laterals[static_cast<std::size_t>(j)], iv);
         if (!(c < kInf)) continue;
         ++result.edges_feasible;
         if (base + c < col_cost[static_cast<std::size_t>(j)]) {

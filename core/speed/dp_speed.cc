@@ -191,6 +191,11 @@ DpSpeedResult DpSpeedSearch::search(const StSamplingGrid& grid, const StGraph& g
   const double v0 = std::max(start.v, 0.0);
   const double a0 = start.a;
 
+  // The speed limit at every row, looked up once (transitions test it millions of times).
+  std::vector<double> row_limit(static_cast<std::size_t>(num_rows));
+  for (int r = 0; r < num_rows; ++r) row_limit[static_cast<std::size_t>(r)] = limits.limit_at(rows[static_cast<std::size_t>(r)]);
+  const double start_limit = limits.limit_at(start.s);
+
   // Eq. 25 per node: the sum over the regions at the column's time; +inf for an unusable node.
   std::vector<double> node_obstacle(static_cast<std::size_t>(num_columns * num_rows), kInf);
   std::vector<StInterval> regions;
@@ -245,9 +250,10 @@ DpSpeedResult DpSpeedSearch::search(const StSamplingGrid& grid, const StGraph& g
       // Above the limit only when already above it (a start faster than the limit), and then
       // braking as hard as the rows allow (one row short of a_min at most): a chain below the
       // limit may not speed past it and brake later.
-      if (v > limits.limit_at(s) + kSpeedTolerance) {
+      if (v > row_limit[static_cast<std::size_t>(r)] + kSpeedTolerance) {
         const double v_brake = v_p + limits.a_min * dt + row_step / dt;
-        const bool was_above = v_p > limits.limit_at(s_p) + kSpeedTolerance;
+        const double limit_p = prev_row < 0 ? start_limit : row_limit[static_cast<std::size_t>(prev_row)];
+        const bool was_above = v_p > limit_p + kSpeedTolerance;
         if (!was_above || v > v_brake + kSpeedTolerance) continue;
       }
       const double jerk = (a - a_p) / dt;

@@ -187,3 +187,22 @@ TEST(PotentialField, LaneBoundaryFieldHasAWellInEachLaneAndAWallOnLaneLines) {
 
 }  // namespace
 }  // namespace apfplan
+
+namespace apfplan {
+namespace {
+
+TEST(PotentialField, RepulsionAheadAndOffTheAxisUsesSinAlphaPlusMd) {
+  // A point behind the obstacle and off its line: alpha = atan2(2.5, 20) in (0, pi/2), so
+  // k_d = sin(alpha) + m_d (Eq. 7), with the distance to the footprint grown by half the width.
+  const Params p = default_params();
+  PredictedObstacle ob = car(100.0, 0.0);
+  const PotentialField f(p.apf, -1.75, 5.25, FieldEgo{0.0, 0.0, 1.9}, {ob});
+  const double s = 80.0, l = 2.5;
+  const double k = PotentialField::equivalent_mass(1500.0, 0.0) / p.apf.m_ref *
+                   f.distance_factor(std::atan2(2.5, 20.0));
+  const double d = point_box_distance(ob.sl_box(0.0, 0.95), s, l);
+  EXPECT_NEAR(f.u_rep(s, l), 0.5 * p.apf.k_rep * std::pow(k / d - 1.0 / p.apf.d0, 2), 1e-12);
+}
+
+}  // namespace
+}  // namespace apfplan

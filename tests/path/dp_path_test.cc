@@ -102,3 +102,34 @@ TEST(DpPathSearch, NoPathWhenTheFirstStationIsUnreachable) {
 
 }  // namespace
 }  // namespace apfplan
+
+namespace apfplan {
+namespace {
+
+TEST(DpPathSearch, ReportedCostIsEqs14To17AlongTheReturnedPath) {
+  // Recompute J_dp of the returned path from its quintic edges, point by point, with the
+  // obstacle distance from point_box_distance: independent of the search's shared basis.
+  testing::World w;
+  w.obstacles = {testing::parked_car(40.0, 0.3), testing::parked_car(70.0, 3.4)};
+  const auto f = w.field();
+  const auto result = DpPathSearch(w.params.dp_path).search(f, w.grid(f), PathStart{0.0, 0.2, 0.01, 0.0});
+  ASSERT_EQ(result.status, DpPathStatus::kOk);
+  const DpPathParams& p = w.params.dp_path;
+  double cost = 0.0;
+  for (std::size_t e = 0; e < result.path.edges.size(); ++e) {
+    const QuinticPolynomial& q = result.path.edges[e];
+    const double s0 = result.path.knot_s[e], T = q.length();
+    const int m = static_cast<int>(std::lround(T / p.eval_ds));
+    for (int k = 1; k <= m; ++k) {
+      const double u = T * k / m, s = s0 + u, l = q.eval(u, 0);
+      double d = 1e9;
+      for (const auto& ob : w.obstacles) d = std::min(d, point_box_distance(ob.sl_box(0.0, 0.95), s, l));
+      cost += p.w1 * std::pow(q.eval(u, 1), 2) + p.w2 * std::pow(q.eval(u, 2), 2) +
+              p.w3 * std::pow(q.eval(u, 3), 2) + (d <= p.d_safe ? p.w4 / d : 0.0) + p.w5 * l * l;
+    }
+  }
+  EXPECT_NEAR(result.path.cost, cost, 1e-9 * std::max(1.0, cost));
+}
+
+}  // namespace
+}  // namespace apfplan
