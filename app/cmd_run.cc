@@ -12,12 +12,13 @@
 #include "core/eval/batch.h"
 #include "core/eval/manifest.h"
 #include "core/eval/tables.h"
+#include "core/render/paper_figures.h"
 
 namespace apfplan::cli {
 
 const char* const kRunHelp =
     "usage: apfplan run SCENARIO... --out DIR [--variants LIST] [--sampling LIST]\n"
-    "                   [--set KEY=VALUE]... [--jobs N]\n\n"
+    "                   [--set KEY=VALUE]... [--jobs N] [--render]\n\n"
     "Simulates each scenario closed-loop (simulation.duration at simulation.dt) with each\n"
     "guide-line variant and sampling mode, and writes:\n"
     "  DIR/<scenario>/scenario.json  a copy of the scenario file\n"
@@ -33,11 +34,12 @@ const char* const kRunHelp =
     "  --set KEY=VALUE   override a registered parameter for every scenario (repeatable;\n"
     "                    apfplan params lists them)\n"
     "  --jobs N          parallel runs (default: the number of hardware threads)\n"
+    "  --render          then draw the figures into DIR/figures/ (as apfplan render DIR)\n"
     "  --out DIR         output folder\n\n"
     "Exit codes: 0 all runs written, 1 a file could not be written, 2 bad arguments or input.\n";
 
 int run_run(const std::vector<std::string>& argv) {
-  Args args({"out", "variants", "sampling", "set", "jobs"}, {});
+  Args args({"out", "variants", "sampling", "set", "jobs"}, {"render"});
   if (!args.parse(argv)) {
     std::cerr << "apfplan run: " << args.error() << "\n";
     return kExitUsage;
@@ -133,6 +135,15 @@ int run_run(const std::vector<std::string>& argv) {
               << fixed(m.progress, 1) << " m, collisions " << m.collision_steps << ", ok/fallback/stop "
               << m.status_ok << "/" << m.status_fallback << "/" << m.status_stop
               << ", plan median " << fixed(m.timing.plan_median, 2) << " ms\n";
+  }
+  if (args.flag("render")) {
+    auto figures = render::render_run(out, {});
+    if (!figures) {
+      std::cerr << "apfplan run: " << figures.error().message << "\n";
+      return kExitFailure;
+    }
+    for (const std::string& path : figures->written) std::cout << path << "\n";
+    for (const std::string& skipped : figures->skipped) std::cerr << "skipped " << skipped << "\n";
   }
   return rc;
 }

@@ -19,6 +19,8 @@ const std::vector<Command>& commands() {
        kSweepReportHelp, run_sweep_report},
       {"tune", "NLopt tuning of planner parameters over scenarios; a planner override block",
        kTuneHelp, run_tune},
+      {"render", "draw the paper's figures (PNG) from the files of a run folder", kRenderHelp,
+       run_render},
       {"params", "list every parameter: name, unit, default, range, doc", kParamsHelp, run_params},
   };
   return table;

@@ -384,6 +384,8 @@ AxesLayout Axes::layout(const cv::Rect& outer, double s) const {
   AxisMap x = x0, y = y0;
   const double tick_h = kTickFont * s, label_h = kLabelFont * s, gap = kGap * s, pad = kPad * s;
   double left = 0.0, right = 0.0;
+  const double legend_w = legend_ == LegendLoc::OutsideRight ? legend_size(s).width : 0.0;
+  const double legend_room = legend_w > 0.0 ? legend_w + pad : 0.0;
   // Margins depend on the tick labels, which under equal aspect depend on the plot size:
   // three rounds settle it, the margins only ever growing.
   for (int round = 0; round < 3; ++round) {
@@ -402,7 +404,7 @@ AxesLayout Axes::layout(const cv::Rect& outer, double s) const {
         (kTickLen + kGap) * s + tick_h + (x_label_.empty() ? 0.0 : 2 * gap + label_h) + pad;
     const double top = title_.empty() ? pad + tick_h / 2 : pad + kTitleFont * s + 2 * gap;
     l.plot = cv::Rect(outer.x + px(left), outer.y + px(top),
-                      std::max(10, outer.width - px(left + right)),
+                      std::max(10, outer.width - px(left + right + legend_room)),
                       std::max(10, outer.height - px(top + bottom)));
     if (equal_aspect_ && x.scale == Scale::Linear && y.scale == Scale::Linear) {
       // Widen the axis with more pixels per unit until both have the fewer.
@@ -571,6 +573,36 @@ void Axes::draw_item(cv::Mat& image, const AxesLayout& l, double s, const Item& 
   }
 }
 
+namespace {
+
+const std::string* legend_label(const auto& item) {
+  return std::visit(
+      [](const auto& v) -> const std::string* {
+        if constexpr (requires { v.label; }) {
+          return &v.label;
+        } else {
+          return nullptr;
+        }
+      },
+      item);
+}
+
+}  // namespace
+
+cv::Size2d Axes::legend_size(double s) const {
+  const double font = kLegendFont * s, row_h = 1.75 * font, pad = kPad * s, swatch = 48.0 * s;
+  double text_w = 0.0;
+  int rows = 0;
+  for (const Item& item : items_) {
+    const std::string* label = legend_label(item);
+    if (label == nullptr || label->empty()) continue;
+    ++rows;
+    text_w = std::max(text_w, text_size(*label, font).width);
+  }
+  if (rows == 0) return {0.0, 0.0};
+  return {2 * pad + swatch + kGap * s + text_w, 2 * pad + row_h * rows};
+}
+
 void Axes::draw_legend(cv::Mat& image, const AxesLayout& l, double s) const {
   std::vector<const Item*> entries;
   const auto label_of = [](const Item& item) -> const std::string* {
@@ -600,7 +632,11 @@ void Axes::draw_legend(cv::Mat& image, const AxesLayout& l, double s) const {
   const std::array<cv::Point2d, 4> corner = {
       cv::Point2d{right, top}, {left, top}, {left, bottom}, {right, bottom}};
   std::size_t pick = 0;
-  if (legend_ == LegendLoc::Best) {
+  cv::Point2d outside;
+  if (legend_ == LegendLoc::OutsideRight) {
+    // layout() reserved w + pad at the right of the cell (beyond any colour bar).
+    outside = {l.outer.x + l.outer.width - kPad * s - w, double(l.plot.y)};
+  } else if (legend_ == LegendLoc::Best) {
     // Least covered data: count drawn points (and points every ~8 px along lines) under each
     // candidate box; ties go to the upper right.
     std::array<double, 4> cover{};
@@ -636,7 +672,7 @@ void Axes::draw_legend(cv::Mat& image, const AxesLayout& l, double s) const {
   } else {
     pick = static_cast<std::size_t>(legend_) - static_cast<std::size_t>(LegendLoc::UpperRight);
   }
-  const cv::Point2d o = corner[pick];
+  const cv::Point2d o = legend_ == LegendLoc::OutsideRight ? outside : corner[pick];
   const cv::Rect whole(0, 0, image.cols, image.rows);
   fill_polygon(image, {o, o + cv::Point2d(w, 0), o + cv::Point2d(w, h), o + cv::Point2d(0, h)},
                colors::kWhite, 0.88, whole);

@@ -14,7 +14,9 @@
 namespace apfplan::render {
 
 enum class Scale { Linear, Log };
-enum class LegendLoc { Best, UpperRight, UpperLeft, LowerLeft, LowerRight, Hidden };
+/// OutsideRight: right of the plot (and of its colour bar), top-aligned with it; the plot
+/// narrows to make room.
+enum class LegendLoc { Best, UpperRight, UpperLeft, LowerLeft, LowerRight, Hidden, OutsideRight };
 
 // All sizes below are pixels at figure scale 1; the figure multiplies them by its scale.
 
@@ -196,6 +198,8 @@ class Axes {
   AxisMap resolve_axis(bool x_axis) const;
   std::pair<double, double> value_range() const;
   void draw_item(cv::Mat& image, const AxesLayout& l, double scale, const Item& item) const;
+  /// Width and height [px] of the legend box, 0 x 0 when it has no entry.
+  cv::Size2d legend_size(double scale) const;
   void draw_legend(cv::Mat& image, const AxesLayout& l, double scale) const;
   void draw_color_bar(cv::Mat& image, const AxesLayout& l, double scale) const;
 

@@ -98,7 +98,12 @@ Status Figure::status() const {
 Status Figure::save_png(const std::filesystem::path& path) const {
   if (const Status s = status(); !s.ok()) return Error{path.string() + ": " + s.error().message};
   std::vector<std::uint8_t> png;
-  if (!cv::imencode(".png", render(), png)) return Error{path.string() + ": PNG encoding failed"};
+  // zlib level 6 packs the flat colours and anti-aliased edges of a figure to about half the
+  // size of OpenCV's default level 1; level 9 saves another 2 % at twice the time.
+  const std::vector<int> params = {cv::IMWRITE_PNG_COMPRESSION, 6};
+  if (!cv::imencode(".png", render(), png, params)) {
+    return Error{path.string() + ": PNG encoding failed"};
+  }
   return write_file_atomic(path,
                            std::string_view(reinterpret_cast<const char*>(png.data()), png.size()));
 }

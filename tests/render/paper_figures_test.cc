@@ -308,6 +308,30 @@ TEST(PaperFigures, GapFigureFromSyntheticSeriesIsNotBlank) {
   EXPECT_LT(stats.top_color_share, 0.98);
 }
 
+TEST(PaperFigures, OutsideLegendNarrowsThePlotAndSitsRightOfIt) {
+  // LegendLoc::OutsideRight (added for these figures): the plot gives up the legend's width
+  // and the legend is drawn in the freed strip, top-aligned with the plot.
+  const auto make = [](LegendLoc loc) {
+    Figure fig({.width_px = 800, .height_px = 400, .scale = 1.0, .title = ""});
+    fig.add_subplot(1, 1, 0, 0)
+        .plot({0.0, 1.0}, {0.0, 1.0}, "a fairly long legend label")
+        .x_label("t [s]")
+        .legend(loc);
+    return fig;
+  };
+  const Figure inside = make(LegendLoc::Hidden), outside = make(LegendLoc::OutsideRight);
+  const cv::Rect a = inside.layout().front().plot, b = outside.layout().front().plot;
+  EXPECT_EQ(a.x, b.x);
+  EXPECT_EQ(a.height, b.height);
+  EXPECT_LT(b.width, a.width - 200);
+  const cv::Mat image = outside.render();
+  const cv::Mat strip =
+      image(cv::Rect(b.x + b.width + 5, 0, image.cols - b.x - b.width - 5, b.y + 60));
+  EXPECT_GT(image_stats(strip).distinct_colors, 5u);
+  const cv::Mat below = image(cv::Rect(b.x + b.width + 5, b.y + 120, 50, b.height - 130));
+  EXPECT_EQ(image_stats(below).distinct_colors, 1u);  // white: the legend keeps to the top
+}
+
 // ---- render_run
 
 TEST(RenderRun, WritesEveryFigureAtTheConfiguredSize) {
