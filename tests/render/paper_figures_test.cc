@@ -6,6 +6,7 @@
 #include "core/render/paper_figures.h"
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <cmath>
@@ -52,8 +53,25 @@ constexpr const char* kScenario = R"({
 
 const RenderOptions kSmall{640, 360, 0.5};
 
+std::string dir_prefix() { return "apfplan_paper_figures_" + std::to_string(::getpid()) + "_"; }
+
+// Removes this process's folders after the last test.
+class RemoveFolders : public ::testing::Environment {
+ public:
+  void TearDown() override {
+    std::error_code ec;
+    for (const auto& entry : fs::directory_iterator(fs::temp_directory_path(), ec)) {
+      if (entry.path().filename().string().starts_with(dir_prefix()))
+        fs::remove_all(entry.path(), ec);
+    }
+  }
+};
+[[maybe_unused]] const ::testing::Environment* const kRemoveFolders =
+    ::testing::AddGlobalTestEnvironment(new RemoveFolders);
+
+// Per process: ctest runs each test in a process of its own, several at a time.
 fs::path fresh_dir(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("apfplan_paper_figures_" + name);
+  const fs::path dir = fs::temp_directory_path() / (dir_prefix() + name);
   fs::remove_all(dir);
   fs::create_directories(dir);
   return dir;
