@@ -483,14 +483,14 @@ struct Workspace {
   std::vector<double> x, y, s, z, inv_s;
   std::vector<double> dx, dy, ds, dz, ds_aff, dz_aff;
   std::vector<double> g, dg, d_row, h_row, w_row, dw_row;
-  std::vector<double> stationarity;  // P dx + E' dy + C' u
+  std::vector<double> rhs_x;  // the x part of a right-hand side
   std::vector<double> rd, rp, rs, rc, px;
   std::vector<double> rhs, sol, pb, px_perm, pr, pk;
 
   void resize(const StandardForm& sf, Index dim) {
     const auto n = static_cast<size_t>(sf.n), me = static_cast<size_t>(sf.me());
     const auto mg = static_cast<size_t>(sf.mg()), mk = static_cast<size_t>(sf.mk());
-    for (auto* v : {&x, &dx, &rd, &px, &stationarity}) v->assign(n, 0.0);
+    for (auto* v : {&x, &dx, &rd, &px, &rhs_x}) v->assign(n, 0.0);
     for (auto* v : {&y, &dy, &rp}) v->assign(me, 0.0);
     for (auto* v : {&s, &z, &inv_s, &ds, &dz, &ds_aff, &dz_aff, &rs, &rc}) v->assign(mk, 0.0);
     for (auto* v : {&g, &dg, &d_row, &h_row, &w_row, &dw_row}) v->assign(mg, 0.0);
@@ -559,17 +559,6 @@ void add_g_transpose(const StandardForm& sf, const std::vector<double>& w, doubl
   }
 }
 
-// out += C' u over the A_in inequality rows only (u has at least mc entries)
-void add_g_transpose_rows(const StandardForm& sf, const std::vector<double>& u,
-                          std::vector<double>& out) {
-  for (Index r = 0; r < sf.mc(); ++r) {
-    const double ur = u[r];
-    for (Index a = sf.c_ptr[r]; a < sf.c_ptr[r + 1]; ++a) {
-      out[sf.c_idx[a]] += sf.c_val[a] * ur;
-    }
-  }
-}
-
 // y = K0 x for the permuted upper triangle, K0 = K without the static regularisation.
 void multiply_kkt(const Kkt& kkt, const std::vector<double>& x, std::vector<double>& y) {
   const auto dim = static_cast<size_t>(kkt.dim);
@@ -607,6 +596,7 @@ struct IpmCore {
   double q_norm = 0.0, scale_eq = 1.0, scale_in = 1.0;  // constants of the loaded problem
   double tolerance = 1e-8;                              // of the current solve
   double scale_dual = 1.0;                              // of the current iterate
+  double dual_residual = 0.0, slack_residual = 0.0, equality_residual = 0.0;  // inf-norms
 
   // Loads the problem, re-running the symbolic analysis only on a new pattern (of the
   // presolved problem: which variables are fixed, which bounds finite, the sparsity).
@@ -653,24 +643,31 @@ struct IpmCore {
     Workspace& w = ws;
     const auto dim = static_cast<size_t>(kkt.dim);
     const Index* const new_of_old = kkt.new_of_old.data();
-    std::array<double, 3> target{0.0, 0.0, 0.0};
-    for (size_t i = 0; i < dim; ++i) {
-      const auto k = static_cast<size_t>(new_of_old[i]);
-      w.pb[k] = w.px_perm[k] = w.rhs[i];
-      double& t = target[static_cast<size_t>(kkt.block[k])];
-      t = std::max(t, std::abs(w.rhs[i]));
+    // The blocks are contiguous in the original order: [x | u | y].
+    const std::array<size_t, 4> edge{0, static_cast<size_t>(sf.n),
+                                     static_cast<size_t>(sf.n + sf.mc()), dim};
+    const auto block_max = [&edge](const std::vector<double>& v, size_t b) {
+      double m = 0.0;
+      for (size_t i = edge[b]; i < edge[b + 1]; ++i) m = std::max(m, std::abs(v[i]));
+      return m;
+    };
+    std::array<double, 3> target{};
+    for (size_t b = 0; b < 3; ++b) {
+      target[b] = kRefinementRelative * block_max(w.rhs, b) + aim[b] + kRefinementFloor;
     }
-    for (size_t b = 0; b < 3; ++b)
-      target[b] = kRefinementRelative * target[b] + aim[b] + kRefinementFloor;
+    for (size_t i = 0; i < dim; ++i) w.px_perm[new_of_old[i]] = w.rhs[i];
     kkt.ldlt.solve(w.px_perm.data());
+    for (size_t i = 0; i < dim; ++i) w.sol[i] = w.px_perm[new_of_old[i]];
     // The regularised factor solves K0 + diag(reg) to near machine precision, so the residual
-    // against K0 is about reg .* x: when that is well inside the targets, no check is needed.
-    bool refine = false;
-    for (size_t k = 0; k < dim && !refine; ++k) {
-      refine = std::abs(kkt.reg[k] * w.px_perm[k]) > 0.1 * target[kkt.block[k]];
-    }
+    // against K0 is about reg .* x (reg constant per block): when that is inside the targets,
+    // no check is needed.
+    const bool refine = kRegPrimal * block_max(w.sol, 0) > target[0] ||
+                        kRegDual * block_max(w.sol, 1) > target[1] ||
+                        kRegDual * block_max(w.sol, 2) > target[2];
+    if (!refine) return;
+    for (size_t i = 0; i < dim; ++i) w.pb[new_of_old[i]] = w.rhs[i];
     double last = HUGE_VAL;
-    for (int step = 0; refine && step < kMaxRefinementSteps; ++step) {
+    for (int step = 0; step < kMaxRefinementSteps; ++step) {
       multiply_kkt(kkt, w.px_perm, w.pk);
       double excess = 0.0;  // largest residual relative to its block's target
       for (size_t i = 0; i < dim; ++i) {
@@ -713,25 +710,22 @@ struct IpmCore {
     for (size_t k = 0; k < w.s.size(); ++k) {
       w.h_row[sf.k_row[k]] += sf.k_sigma[k] * (-w.rc[k] - w.z[k] * w.rs[k]) * w.inv_s[k];
     }
-    for (size_t i = 0; i < n; ++i) w.stationarity[i] = -w.rd[i];  // scratch rhs
+    for (size_t i = 0; i < n; ++i) w.rhs_x[i] = -w.rd[i];  // scratch rhs
     for (size_t e = 0; e < w.rp.size(); ++e) w.dy[e] = -w.rp[e];
-    // Accuracy a step needs: to shrink the residual it corrects, but not below a tenth of
-    // the tolerance (refining further would cost solves and buy nothing).
+    // Accuracy a step needs: to shrink the residual it corrects (dual for the x rows, slack
+    // definition for the A_in rows, equality for the E rows), but not below a tenth of the
+    // tolerance (refining further would cost solves and buy nothing).
     solve_reduced(
-        w.stationarity.data(), w.dy.data(),
-        {std::max(kRefinementContraction * inf_norm(w.rd), 0.1 * tolerance * scale_dual), 0.0,
-         std::max(kRefinementContraction * inf_norm(w.rp), 0.1 * tolerance * scale_eq)});
+        w.rhs_x.data(), w.dy.data(),
+        {std::max(kRefinementContraction * dual_residual, 0.1 * tolerance * scale_dual),
+         std::max(kRefinementContraction * slack_residual, 0.1 * tolerance * scale_in),
+         std::max(kRefinementContraction * equality_residual, 0.1 * tolerance * scale_eq)});
 
-    // Multiplier steps: of the A_in rows from the system, of the bounds from the linearised
-    // stationarity row itself, so that the dual residual shrinks exactly with the step.
+    // Multiplier steps: of the A_in rows from the system, of the bounds from their
+    // elimination, dw = h - D dx (the x row of the system is P dx + C'u + E'dy + D dx = rhs).
     for (size_t r = 0; r < mc; ++r) w.dw_row[r] = -w.sol[n + r];
-    multiply_p(sf, w.dx, w.stationarity);
-    add_e_transpose(sf, w.dy, 1.0, w.stationarity);
-    for (size_t r = 0; r < mc; ++r) w.h_row[r] = w.sol[n + r];  // u, as scratch
-    add_g_transpose_rows(sf, w.h_row, w.stationarity);
     for (size_t t = 0; t < sf.bvar.size(); ++t) {
-      const auto j = static_cast<size_t>(sf.bvar[t]);
-      w.dw_row[mc + t] = w.stationarity[j] + w.rd[j];
+      w.dw_row[mc + t] = w.h_row[mc + t] - w.d_row[mc + t] * w.dx[sf.bvar[t]];
     }
     // Slack steps from the linearised slack definitions; dual steps from dw (one side) or,
     // on two-sided rows, the less active side from its complementarity row, the other from dw.
@@ -827,6 +821,9 @@ struct IpmCore {
     }
     r.primal_in = primal_in;
     r.scale_in = scale_in;
+    dual_residual = r.dual;
+    slack_residual = r.primal_in;
+    equality_residual = r.primal_eq;
     return r;
   }
 
@@ -840,8 +837,8 @@ struct IpmCore {
     if (!factorize()) return false;
     std::fill(w.h_row.begin(), w.h_row.end(), 0.0);
     for (size_t k = 0; k < w.s.size(); ++k) w.h_row[sf.k_row[k]] += sf.k_beta[k];
-    for (size_t i = 0; i < n; ++i) w.stationarity[i] = -sf.q[i];
-    solve_reduced(w.stationarity.data(), sf.e_rhs.data(), {0.0, 0.0, 0.0});
+    for (size_t i = 0; i < n; ++i) w.rhs_x[i] = -sf.q[i];
+    solve_reduced(w.rhs_x.data(), sf.e_rhs.data(), {0.0, 0.0, 0.0});
     std::copy(w.dx.begin(), w.dx.end(), w.x.begin());
     std::copy(w.dy.begin(), w.dy.end(), w.y.begin());
     multiply_g(sf, w.x.data(), w.g);

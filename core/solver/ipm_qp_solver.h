@@ -22,8 +22,10 @@ namespace apfplan {
 /// D_b on the diagonal of the bounded variables. SparseLdlt factorises it in an approximate-
 /// minimum-degree order (banded fill for the piecewise-jerk problems) with dynamic pivot
 /// regularisation; iterative refinement against the unregularised matrix runs when the
-/// regularisation could matter. Bound multipliers are recovered from the linearised
-/// stationarity rows, so the dual residual shrinks exactly with the step. The ordering, the
+/// regularisation could matter, to per-block targets (an inexact Newton step: each residual it
+/// corrects must shrink a thousandfold, down to a tenth of the tolerance). Variables fixed by
+/// equal bounds or by a singleton row of A_eq (the start state) are substituted out first;
+/// their multipliers come from the original stationarity rows. The ordering, the
 /// elimination tree, the pattern of L and all workspace are computed once per sparsity pattern
 /// (including which bounds are finite or fixed) and reused across iterations and solves; the
 /// iteration loop allocates nothing (the feasibility check below aside).

@@ -40,7 +40,9 @@ std::string_view to_string(QpStatus status);
 
 struct QpSolution {
   QpStatus status = QpStatus::kNumericalError;
-  Eigen::VectorXd x;       ///< primal solution (meaningful when kOptimal)
+  /// Primal solution, meaningful when kOptimal; finite and of the problem's size (empty for
+  /// kInvalidInput; for kInfeasible the IPM gives a point of least l1 constraint violation).
+  Eigen::VectorXd x;
   Eigen::VectorXd y_eq;    ///< multipliers of A_eq x = b_eq
   Eigen::VectorXd y_in;    ///< multipliers of the A_in rows (positive: upper side active)
   Eigen::VectorXd z_box;   ///< multipliers of the variable bounds (positive: upper active)
@@ -63,6 +65,8 @@ class QpSolver {
   virtual std::string_view name() const = 0;
 };
 
+/// kIpm: IpmQpSolver (core/solver/ipm_qp_solver.h), the fast default; kIpopt: IpoptQpSolver
+/// (core/solver/ipopt_qp_solver.h), the reference. Both take max_iterations and tolerance.
 std::unique_ptr<QpSolver> make_qp_solver(QpBackend backend, const SolverParams& params);
 
 }  // namespace apfplan

@@ -6,6 +6,8 @@
 #include <gtest/gtest.h>
 
 #include <random>
+#include <thread>
+#include <vector>
 
 #include "core/solver/piecewise_jerk.h"
 #include "tests/solver/qp_test_util.h"
@@ -210,12 +212,35 @@ TEST_P(QpBackendTest, WarmStartGivesTheSameSolutionAndLeavesNoState) {
   EXPECT_EQ(solver_->solve(qp_next, &wrong).status, QpStatus::kOptimal);
 }
 
+TEST_P(QpBackendTest, SolversOnSeveralThreadsGiveTheSerialResults) {
+  // Sweeps run planners on many threads; each thread owns its solver (Ipopt serialises MUMPS).
+  std::mt19937_64 rng(31);
+  std::vector<QpProblem> problems;
+  for (int k = 0; k < 6; ++k)
+    problems.push_back(build_piecewise_jerk_qp(testing::random_spec(rng, {30, 60}, false)));
+  std::vector<Eigen::VectorXd> serial;
+  for (const QpProblem& qp : problems) serial.push_back(solver_->solve(qp, nullptr).x);
+  std::vector<std::vector<Eigen::VectorXd>> parallel(3);
+  std::vector<std::thread> threads;
+  for (size_t t = 0; t < parallel.size(); ++t) {
+    threads.emplace_back([&, t] {
+      auto own = make_qp_solver(GetParam(), test_params());
+      for (const QpProblem& qp : problems) parallel[t].push_back(own->solve(qp, nullptr).x);
+    });
+  }
+  for (auto& thread : threads) thread.join();
+  for (const auto& results : parallel) {
+    ASSERT_EQ(results.size(), serial.size());
+    for (size_t k = 0; k < serial.size(); ++k) EXPECT_LT(inf_norm(results[k] - serial[k]), 1e-12);
+  }
+}
+
 std::string backend_name(const ::testing::TestParamInfo<QpBackend>& info) {
   return info.param == QpBackend::kIpopt ? "Ipopt" : "Ipm";
 }
 
-INSTANTIATE_TEST_SUITE_P(Backends, QpBackendTest, ::testing::Values(QpBackend::kIpopt, QpBackend::kIpm),
-                         backend_name);
+INSTANTIATE_TEST_SUITE_P(Backends, QpBackendTest,
+                         ::testing::Values(QpBackend::kIpopt, QpBackend::kIpm), backend_name);
 
 }  // namespace
 }  // namespace apfplan
