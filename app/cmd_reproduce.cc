@@ -16,6 +16,7 @@
 #include "core/eval/paper_tables.h"
 #include "core/eval/run_files.h"
 #include "core/eval/tables.h"
+#include "core/render/paper_figures.h"
 #include "core/sim/simulator.h"
 
 namespace apfplan::cli {
@@ -31,6 +32,7 @@ const char* const kReproduceHelp =
     "      which obs_1, resp. obs_3, is 20 m ahead of the ego) for figures\n"
     "  tables/  clearance, smoothness, timing, gains and paper_vs_ours (.md and .csv), and the\n"
     "      runs and clearance tables of `apfplan run`\n"
+    "  figures/  the paper's figures (see apfplan render --help)\n"
     "  manifest.json  what ran, with what parameters, on what machine\n\n"
     "  --out DIR        output folder (default results/paper)\n"
     "  --scenarios DIR  folder holding paper_static.json and paper_dynamic.json (default scenarios)\n"
@@ -188,7 +190,14 @@ int run_reproduce(const std::vector<std::string>& argv) {
     std::cerr << "apfplan reproduce: " << st.error().message << "\n";
     rc = kExitFailure;
   }
-  std::cout << tables[4].second.markdown() << "\nwritten to " << out.string() << "\n";
+  // ---- figures, from the files just written (as `apfplan render` draws them)
+  auto figures = render::render_run(out, render::RenderOptions{});
+  if (!figures) {
+    std::cerr << "apfplan reproduce: " << figures.error().message << "\n";
+    rc = kExitFailure;
+  }
+  std::cout << tables[4].second.markdown() << "\nwritten to " << out.string() << " ("
+            << (figures ? figures->written.size() : 0) << " figures)\n";
   return rc;
 }
 
