@@ -19,11 +19,9 @@ std::string format_number(double value) {
 }
 
 CsvTable::CsvTable(std::vector<std::string> columns) : columns_(columns.size()) {
-  for (std::size_t i = 0; i < columns.size(); ++i) {
-    if (i) text_ += ',';
-    text_ += columns[i];
-  }
+  for (const std::string& name : columns) add(std::string_view(name));
   text_ += '\n';
+  cells_in_row_ = 0;
 }
 
 void CsvTable::separator() {
