@@ -2,7 +2,8 @@
 # Runs the benchmark harness (bench/, Google Benchmark) and the whole-run figure
 # (`apfplan reproduce` wall time and peak RSS via /usr/bin/time -v), and writes
 # results/bench/bench.json (raw Google Benchmark output), results/bench/reproduce_time.txt and
-# results/bench/bench.md (the table the README shows).
+# results/bench/sweep_rates.txt (runs/s of the smoke sweep with --jobs 1 and 2, three times each)
+# and results/bench/bench.md (the table the README shows).
 #   tools/bench.sh [--quick]     --quick: fewer repetitions (for a smoke check)
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -18,7 +19,16 @@ mv "$out/bench.json.tmp" "$out/bench.json"
 tmp=$(mktemp -d)
 /usr/bin/time -v build/release/apfplan reproduce --out "$tmp/paper" >/dev/null 2>"$out/reproduce_time.txt.tmp"
 mv "$out/reproduce_time.txt.tmp" "$out/reproduce_time.txt"
+for rep in 1 2 3; do
+  for jobs in 1 2; do
+    rm -rf "$tmp/sweep"
+    line=$(build/release/apfplan sweep scenarios/sweeps/smoke.json --out "$tmp/sweep" --jobs "$jobs" 2>/dev/null)
+    rate=$(sed -n 's/.* \([0-9.]*\) runs\/s .*/\1/p' <<<"$line")
+    echo "jobs $jobs: $rate runs/s"
+  done
+done >"$out/sweep_rates.txt.tmp"
+mv "$out/sweep_rates.txt.tmp" "$out/sweep_rates.txt"
 rm -rf "$tmp"
-python3 tools/bench_table.py "$out/bench.json" "$out/reproduce_time.txt" > "$out/bench.md.tmp"
+python3 tools/bench_table.py "$out/bench.json" "$out/reproduce_time.txt" "$out/sweep_rates.txt" > "$out/bench.md.tmp"
 mv "$out/bench.md.tmp" "$out/bench.md"
 cat "$out/bench.md"

@@ -1,13 +1,33 @@
 #!/usr/bin/env python3
-"""Turns Google Benchmark JSON (with repetitions) and `/usr/bin/time -v` output into the
-Markdown table of the README: median over repetitions of each benchmark, its counters, and
-the whole-run wall time and peak RSS of `apfplan reproduce`."""
+"""Turns the outputs of tools/bench.sh into the Markdown the README shows: the Google
+Benchmark JSON (median over repetitions of each benchmark and its counters), the targets of
+the performance issue with the measured value beside each, the `/usr/bin/time -v` output of
+`apfplan reproduce` and the sweep rates (runs/s of the smoke sweep with --jobs 1 and 2).
+Every number is read from those files; only the targets are typed in.
+  bench_table.py BENCH_JSON REPRODUCE_TIME_TXT SWEEP_RATES_TXT"""
 import json
 import re
+import statistics
 import sys
 
 
-def main(bench_json, time_txt):
+def cpu_model():
+    try:
+        for line in open("/proc/cpuinfo"):
+            if line.startswith("model name"):
+                return line.split(":", 1)[1].strip()
+    except OSError:
+        pass
+    return "unknown CPU"
+
+
+def ms(b):
+    """A benchmark's median time in milliseconds."""
+    scale = {"ns": 1e-6, "us": 1e-3, "ms": 1.0, "s": 1e3}[b.get("time_unit", "ns")]
+    return b["real_time"] * scale
+
+
+def main(bench_json, time_txt, sweep_txt):
     data = json.load(open(bench_json))
     ctx = data.get("context", {})
     rows = {}
@@ -16,29 +36,85 @@ def main(bench_json, time_txt):
             continue
         name = b.get("run_name", b["name"]).split("/repeats")[0]
         rows[name] = b
-    print(f"Machine: {ctx.get('num_cpus', '?')} CPUs at {ctx.get('mhz_per_cpu', '?')} MHz, "
-          f"build {ctx.get('library_build_type', '?')} Google Benchmark, {ctx.get('date', '')}.")
+    reps = max((b.get("repetitions", 1) for b in data["benchmarks"]), default=1)
+    print(f"Machine: {cpu_model()}, {ctx.get('num_cpus', '?')} CPUs; Release build (-O2); "
+          f"{ctx.get('date', '')}; medians over {reps} repetitions.")
     print()
+
+    # ---- targets
+    def get(name):
+        return rows.get(name)
+
+    targets = []
+
+    def target(what, value, limit, unit, less=True):
+        if value is None:
+            targets.append((what, "not measured", f"{'<=' if less else '>='} {limit} {unit}", "-"))
+            return
+        ok = value <= limit if less else value >= limit
+        targets.append((what, f"{value:.3g} {unit}", f"{'<=' if less else '>='} {limit} {unit}",
+                        "met" if ok else "NOT met"))
+
+    b = get("BM_PathQp/ipm_warm_n200")
+    target("path QP, N = 200 (IPM, warm start from the previous cycle)", b and ms(b), 1.0, "ms")
+    b = get("BM_PathQp/ipm_cold_n200")
+    target("path QP, N = 200 (IPM, cold)", b and ms(b), 1.0, "ms")
+    b = get("BM_SpeedQp/ipm_warm_n80")
+    target("speed QP, N = 80 (IPM, warm start)", b and ms(b), 0.5, "ms")
+    b = get("BM_SpeedQp/ipm_cold_n80")
+    target("speed QP, N = 80 (IPM, cold)", b and ms(b), 0.5, "ms")
+    for sc in ("paper_static", "paper_dynamic"):
+        b = get(f"cycle/{sc}/apf/adaptive/iterations:402")
+        target(f"whole cycle, apf adaptive, {sc}: per-cycle median", b and b["median_ms"], 3.0, "ms")
+        target(f"whole cycle, apf adaptive, {sc}: per-cycle p99", b and b["p99_ms"], 10.0, "ms")
+    for sc in ("paper_static", "paper_dynamic"):
+        a, u = get(f"sl_sampling/{sc}/adaptive"), get(f"sl_sampling/{sc}/uniform")
+        red = a and u and 100.0 * (1.0 - a["kept"] / u["kept"])
+        target(f"adaptive vs uniform kept SL samples, {sc} (fixed cycle)", red, 40, "% fewer", less=False)
+        a, u = get(f"dp_path/{sc}/adaptive"), get(f"dp_path/{sc}/uniform")
+        red = a and u and 100.0 * (1.0 - ms(a) / ms(u))
+        target(f"adaptive vs uniform DP path time, {sc} (fixed cycle)", red, 30, "% less", less=False)
+    text = open(time_txt).read()
+    wall = re.search(r"Elapsed \(wall clock\) time \(h:mm:ss or m:ss\): (\S+)", text)
+    rss = re.search(r"Maximum resident set size \(kbytes\): (\d+)", text)
+    wall_s = None
+    if wall:
+        parts = [float(x) for x in wall.group(1).split(":")]
+        wall_s = sum(p * 60 ** i for i, p in enumerate(reversed(parts)))
+    target("`apfplan reproduce` wall (16 runs of 20 s, cycles, tables, figures)", wall_s, 20, "s")
+    target("`apfplan reproduce` peak RSS", rss and int(rss.group(1)) / 1024, 200, "MB")
+
+    rates = {}
+    for line in open(sweep_txt):
+        m = re.match(r"jobs (\d+): ([\d.]+) runs/s", line)
+        if m:
+            rates.setdefault(int(m.group(1)), []).append(float(m.group(2)))
+    med = {j: statistics.median(v) for j, v in rates.items()}
+
+    print("| target | measured | required | |")
+    print("|---|---:|---:|---|")
+    for t in targets:
+        print(f"| {t[0]} | {t[1]} | {t[2]} | {t[3]} |")
+    print()
+    if 1 in med and 2 in med:
+        n = len(rates[1])
+        print(f"Sweep rate (`apfplan sweep scenarios/sweeps/smoke.json`, 12 runs, median of {n}): "
+              f"{med[1]:.2f} runs/s with `--jobs 1`, {med[2]:.2f} runs/s with `--jobs 2`, "
+              f"speed-up {med[2] / med[1]:.2f}.")
+        print()
+
     print("| benchmark | median time | per-cycle median | per-cycle p99 | counters |")
     print("|---|---:|---:|---:|---|")
     for name, b in rows.items():
         unit = b.get("time_unit", "ns")
-        t = b["real_time"]
         extra = []
-        for k, v in b.items():
-            if k in ("kept", "edges", "n", "points"):
-                extra.append(f"{k} {v:.0f}")
-        med = f"{b['median_ms']:.3f} ms" if "median_ms" in b else ""
+        for k in ("kept", "edges", "n", "points", "qp_iterations"):
+            if k in b:
+                extra.append(f"{k} {b[k]:.0f}")
+        med_c = f"{b['median_ms']:.3f} ms" if "median_ms" in b else ""
         p99 = f"{b['p99_ms']:.3f} ms" if "p99_ms" in b else ""
-        print(f"| {name} | {t:.3f} {unit} | {med} | {p99} | {', '.join(extra)} |")
-    text = open(time_txt).read()
-    wall = re.search(r"Elapsed \(wall clock\) time \(h:mm:ss or m:ss\): (\S+)", text)
-    rss = re.search(r"Maximum resident set size \(kbytes\): (\d+)", text)
-    print()
-    if wall and rss:
-        print(f"`apfplan reproduce` (16 runs of 20 s, cycles, tables, figures): wall {wall.group(1)} "
-              f"(m:ss), peak RSS {int(rss.group(1)) / 1024:.1f} MB.")
+        print(f"| {name} | {b['real_time']:.3f} {unit} | {med_c} | {p99} | {', '.join(extra)} |")
 
 
 if __name__ == "__main__":
-    main(sys.argv[1], sys.argv[2])
+    main(sys.argv[1], sys.argv[2], sys.argv[3])

@@ -1,6 +1,7 @@
 // Sweep files: parsing, strict one-line errors with JSON pointers, the expansion (its size and
 // order), run ids and shards.
 #include "core/sweep/sweep_spec.h"
+#include "core/sweep/tuner.h"
 
 #include <gtest/gtest.h>
 
@@ -270,6 +271,32 @@ TEST(Shard, PartitionsTheRunsEvenly) {
     ASSERT_FALSE(s) << bad;
     EXPECT_TRUE(s.error().message.starts_with("--shard: expected I/N")) << s.error().message;
   }
+}
+
+}  // namespace
+}  // namespace apfplan::sweep
+
+namespace apfplan::sweep {
+namespace {
+
+// The sweep and tune files shipped in scenarios/sweeps/ load, and expand to the run counts
+// their descriptions promise.
+TEST(ShippedSweeps, LoadAndExpandToTheDescribedRuns) {
+  const std::filesystem::path dir = testing::kSourceDir / "scenarios" / "sweeps";
+  const std::vector<std::pair<std::string, std::size_t>> sweeps = {{"smoke.json", 12},
+                                                                   {"nightly.json", 320}};
+  for (const auto& [file, runs] : sweeps) {
+    auto spec = load_sweep(dir / file);
+    ASSERT_TRUE(spec) << spec.error().message;
+    auto plan = expand_sweep(*spec);
+    ASSERT_TRUE(plan) << plan.error().message;
+    EXPECT_EQ(plan->runs.size(), runs) << file;
+  }
+  auto tune = load_tune(dir / "tune_apf.json");
+  ASSERT_TRUE(tune) << tune.error().message;
+  EXPECT_EQ(tune->scenarios.size(), 2u);
+  EXPECT_EQ(tune->params.size(), 3u);
+  EXPECT_EQ(tune->max_evaluations, 40);
 }
 
 }  // namespace
