@@ -353,7 +353,8 @@ Table paper_vs_ours_table(const std::vector<RunMetrics>& runs, double gap_min, d
     const RunMetrics* trad = run(st, "traditional");
     const double progress_gain = a && trad ? (a->progress - trad->progress) / trad->progress : kNaN;
     rows.push_back({"computation time reduction claimed", "23.89 % (derived in the text from 249.15 m vs 201.42 m of progress)",
-                    "plan time (static, APF): " + percent(red) + " less with adaptive sampling; progress APF vs traditional: " +
+                    "plan time (static, APF): " + (std::isfinite(red) && red < 0.0 ? percent(-red) + " more" : percent(red) + " less") +
+                        " with adaptive sampling; progress APF vs traditional: " +
                         signed_percent(progress_gain),
                     std::isfinite(red) && red > 0.0,
                     "we measure the time itself; the paper derives it from distances, which measure progress, not time"});

@@ -66,6 +66,20 @@ SamplingGrid SamplingGrid::build(const PotentialField& field, const SlGridSpec& 
       }
       grid.samples_.push_back(p);
     }
+    // Reading (ours): the threshold thins a station but never closes it. Where every free
+    // point of a station is above u_max (the passage beside an obstacle, which the paper's
+    // field scores high exactly because it is near the obstacle), the station keeps its free
+    // points, as uniform sampling would; otherwise the DP could not pass it at all.
+    if (spec.mode == SamplingMode::kAdaptive && grid.kept_[i].empty()) {
+      const std::size_t first = i * grid.laterals_.size();
+      for (std::size_t j = 0; j < grid.laterals_.size(); ++j) {
+        SlSample& p = grid.samples_[first + j];
+        if (p.state != SampleState::kHighPotential) continue;
+        p.state = SampleState::kKept;
+        grid.kept_[i].push_back(static_cast<int>(j));
+        ++grid.kept_count_;
+      }
+    }
   }
   return grid;
 }

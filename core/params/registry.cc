@@ -49,11 +49,11 @@ std::vector<ParamSpec> make_registry() {
     APFPLAN_REAL(sampling.dl, "m", 0.25, 0.05, 2.0, "SL grid lateral spacing"),
     APFPLAN_REAL(sampling.u_max, "1", 2.5, 0.0, 1e9, "adaptive sampling drops SL points with U_APF above this"),
     // ---- DP path, Eqs. 14-17
-    APFPLAN_REAL(dp_path.w1, "1", 100.0, 0.0, 1e9, "DP path weight w1 on l'^2"),
+    APFPLAN_REAL(dp_path.w1, "1", 200.0, 0.0, 1e9, "DP path weight w1 on l'^2"),
     APFPLAN_REAL(dp_path.w2, "m^2", 100.0, 0.0, 1e9, "DP path weight w2 on l''^2"),
     APFPLAN_REAL(dp_path.w3, "m^4", 100.0, 0.0, 1e9, "DP path weight w3 on l'''^2"),
     APFPLAN_REAL(dp_path.w4, "m", 1.0, 0.0, 1e9, "DP path safety weight w4 in g = w4 / d_sl (reading)"),
-    APFPLAN_REAL(dp_path.w5, "1/m^2", 0.5, 0.0, 1e9, "DP path weight w5 on l^2 (lane centre)"),
+    APFPLAN_REAL(dp_path.w5, "1/m^2", 0.25, 0.0, 1e9, "DP path weight w5 on l^2 (lane centre)"),
     APFPLAN_REAL(dp_path.d_safe, "m", 2.0, 0.0, 50.0, "DP path safety cost acts below this distance to an obstacle"),
     APFPLAN_REAL(dp_path.eval_ds, "m", 1.0, 0.1, 10.0, "spacing of the cost points along each quintic DP edge"),
     // ---- corridor

@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "core/field/sampling_grid.h"
@@ -68,13 +69,52 @@ TEST(SamplingGrid, AdaptiveKeepsASubsetWithPotentialBelowTheThreshold) {
     const auto& u = uniform.samples()[i];
     if (a.state == SampleState::kKept) {
       EXPECT_EQ(u.state, SampleState::kKept);  // a subset
-      EXPECT_LE(a.u, adaptive.spec().u_max);
+      // Below the threshold, unless the threshold would have closed the whole station.
+      bool station_open = false;
+      const int station = static_cast<int>(i) / adaptive.num_laterals();
+      for (int j = 0; j < adaptive.num_laterals(); ++j) {
+        station_open = station_open || adaptive.at(station, j).u <= adaptive.spec().u_max;
+      }
+      if (station_open) {
+        EXPECT_LE(a.u, adaptive.spec().u_max);
+      }
     }
     if (u.state == SampleState::kKept && a.state != SampleState::kKept) {
       EXPECT_EQ(a.state, SampleState::kHighPotential);
       EXPECT_GT(a.u, adaptive.spec().u_max);
     }
   }
+}
+
+TEST(SamplingGrid, AThresholdThinsAStationButNeverClosesIt) {
+  // With a threshold below every potential, each station would lose all its points; instead
+  // each keeps exactly the points uniform sampling keeps.
+  Params lanes = default_params();
+  lanes.apf.boundary = BoundaryField::kLanes;
+  const PotentialField field(lanes.apf, -1.75, 5.25, FieldEgo{9.72, 0.0, 1.9},
+                             {parked(40.0, 0.3)}, {-1.75, 1.75, 5.25});
+  SlGridSpec spec = spec_for(SamplingMode::kAdaptive);
+  spec.u_max = 0.0;
+  const auto closed = SamplingGrid::build(field, spec);
+  const auto uniform = SamplingGrid::build(field, spec_for(SamplingMode::kUniform));
+  EXPECT_EQ(closed.kept_count(), uniform.kept_count());
+  for (int i = 0; i < closed.num_stations(); ++i) EXPECT_EQ(closed.kept(i), uniform.kept(i));
+
+  // With the default threshold and the lane-referenced U_b (apf.boundary = lanes), the stations away from the
+  // obstacle keep only the points near the lane centres (the field's wells), and the station
+  // beside the obstacle keeps the passage in the left lane.
+  const auto adaptive = SamplingGrid::build(field, spec_for(SamplingMode::kAdaptive));
+  for (int i = 0; i < adaptive.num_stations(); ++i) {
+    EXPECT_FALSE(adaptive.kept(i).empty()) << adaptive.stations()[i];
+    for (const int j : adaptive.kept(i)) {
+      const double l = adaptive.laterals()[static_cast<std::size_t>(j)];
+      const double to_centre = std::min(std::abs(l), std::abs(l - 3.5));
+      if (std::abs(adaptive.stations()[i] - 40.0) > 20.0) {
+        EXPECT_LE(to_centre, 0.75) << l;
+      }
+    }
+  }
+  EXPECT_LT(adaptive.kept_count(), uniform.kept_count() * 6 / 10);  // at least 40 % fewer
 }
 
 TEST(TimeMapping, UsesTheCurrentSpeedWithAFloorAndACap) {
