@@ -32,12 +32,12 @@ struct FieldEgo {
 /// - k_Mi = k_d(alpha) M_i / M_ref with M_i from Eq. 6 with v in km/h; alpha is measured in
 ///   the SL frame between +s (the ego's direction of travel) and the line from the point to
 ///   the obstacle centroid.
-/// - U_b (Eq. 9) is infinite outside the road band shrunk by half the ego width, and its finite
-///   part is measured to the road edges (apf.boundary = road, default: the formula as
-///   written). apf.boundary = lanes measures it to the boundaries of the lane that holds the
-///   point, which thins the grid "around lane lines" as the paper's Fig. 5 describes (each lane
-///   centre a well of U_b); it keeps a third fewer samples but forbids DP knots near lane lines,
-///   so lane changes come later and sharper (README, "Readings").
+/// - U_b (Eq. 9) is infinite outside the road band shrunk by half the ego width. Its finite
+///   part is measured to the boundaries of the lane that holds the point (apf.boundary =
+///   lanes, default; reading: the paper's Fig. 5 says adaptive sampling "reduces the samples
+///   around lane lines and obstacles", and so each lane centre becomes a well of U_b) or, as
+///   the formula is written, to the road edges (apf.boundary = road), which drops only the
+///   samples beside the road edges and obstacles (README, "Readings").
 /// - U_dyn's velocity term uses v_e0 = |v_ego - v_obs| and beta between that relative velocity
 ///   and the line from the point to the obstacle; it acts only for cos(beta) > 0 (closing in),
 ///   as Eq. 10 says; the acceleration term likewise only for cos(gamma) > 0.

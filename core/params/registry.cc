@@ -41,13 +41,13 @@ std::vector<ParamSpec> make_registry() {
     APFPLAN_REAL(apf.k_v, "s^2/m^2", 0.01, 0.0, 1e6, "relative-velocity gain k_v of U_dyn (Eq. 10)"),
     APFPLAN_REAL(apf.k_a, "s^4/m^2", 0.01, 0.0, 1e6, "relative-acceleration gain k_a of U_dyn (Eq. 10)"),
     APFPLAN_REAL(apf.k_att, "1/m^2", 10.0, 0.0, 1e6, "attraction to the lane centre, U_att = k_att l^2 / 2, of the APF guide line (reading)"),
-    APFPLAN_CHOICE(apf.boundary, 1, "U_b (Eq. 9) measured to the road edges l_lb, l_ub (road: the formula as written) or to the boundaries of the sample's own lane (lanes: thins samples around lane lines, as the paper's Fig. 5 describes); +inf outside the road band either way", "lanes", "road"),
+    APFPLAN_CHOICE(apf.boundary, 0, "U_b (Eq. 9) measured to the boundaries of the sample's own lane (lanes, default; reading: thins samples around lane lines, as the paper's Fig. 5 describes) or to the road edges l_lb, l_ub (road: the formula as written); +inf outside the road band either way", "lanes", "road"),
     APFPLAN_REAL(apf.moving_speed, "m/s", 0.1, 0.0, 10.0, "obstacles faster than this are dynamic (U_dyn), the others static (U_rep)"),
     // ---- SL sampling
     APFPLAN_REAL(sampling.horizon, "m", 80.0, 10.0, 300.0, "path planning horizon ahead of the start station"),
-    APFPLAN_REAL(sampling.ds, "m", 8.0, 1.0, 50.0, "SL grid station spacing"),
+    APFPLAN_REAL(sampling.ds, "m", 20.0, 1.0, 50.0, "SL grid station spacing"),
     APFPLAN_REAL(sampling.dl, "m", 0.25, 0.05, 2.0, "SL grid lateral spacing"),
-    APFPLAN_REAL(sampling.u_max, "1", 2.5, 0.0, 1e9, "adaptive sampling drops SL points with U_APF above this"),
+    APFPLAN_REAL(sampling.u_max, "1", 2.8, 0.0, 1e9, "adaptive sampling drops SL points with U_APF above this"),
     // ---- DP path, Eqs. 14-17
     APFPLAN_REAL(dp_path.w1, "1", 200.0, 0.0, 1e9, "DP path weight w1 on l'^2"),
     APFPLAN_REAL(dp_path.w2, "m^2", 100.0, 0.0, 1e9, "DP path weight w2 on l''^2"),

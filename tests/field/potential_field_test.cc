@@ -160,10 +160,10 @@ namespace apfplan {
 namespace {
 
 TEST(PotentialField, LaneBoundaryFieldHasAWellInEachLaneAndAWallOnLaneLines) {
-  // apf.boundary = lanes: Eq. 9 measured to the edges of the point's lane.
+  // apf.boundary = lanes (default): Eq. 9 measured to the edges of the point's lane.
   const std::vector<double> edges = {-1.75, 1.75, 5.25};
-  Params lanes = default_params();
-  lanes.apf.boundary = BoundaryField::kLanes;
+  const Params lanes = default_params();
+  EXPECT_EQ(lanes.apf.boundary, BoundaryField::kLanes);
   const PotentialField f(lanes.apf, -1.75, 5.25, FieldEgo{9.72, 0.0, 1.9}, {}, edges);
   EXPECT_EQ(f.u_b(1.75), std::numeric_limits<double>::infinity());
   for (const double centre : {0.0, 3.5}) {
@@ -177,9 +177,9 @@ TEST(PotentialField, LaneBoundaryFieldHasAWellInEachLaneAndAWallOnLaneLines) {
   }
   // The road edges still make it infinite outside the band shrunk by half the ego width.
   EXPECT_EQ(f.u_b(-1.75 + 0.9), std::numeric_limits<double>::infinity());
-  // apf.boundary = road (default): the formula with the road edges, whatever the lanes.
+  // apf.boundary = road: the formula with the road edges, whatever the lanes.
   Params road = default_params();
-  EXPECT_EQ(road.apf.boundary, BoundaryField::kRoad);
+  road.apf.boundary = BoundaryField::kRoad;
   const PotentialField g(road.apf, -1.75, 5.25, FieldEgo{9.72, 0.0, 1.9}, {}, edges);
   EXPECT_NEAR(g.u_b(0.0), 0.5 * (5.0 / (5.25 * 5.25) + 5.0 / (1.75 * 1.75)), 1e-12);
   EXPECT_TRUE(std::isfinite(g.u_b(1.75)));

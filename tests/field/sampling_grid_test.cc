@@ -35,7 +35,9 @@ SlGridSpec spec_for(SamplingMode mode) {
 
 TEST(SamplingGrid, LateralsIncludeTheLaneCentreAndSpanTheBand) {
   const PotentialField field(default_params().apf, -1.75, 5.25, FieldEgo{9.72, 0.0, 1.9}, {});
-  const auto grid = SamplingGrid::build(field, spec_for(SamplingMode::kUniform));
+  SlGridSpec spec = spec_for(SamplingMode::kUniform);
+  spec.ds = 8.0;
+  const auto grid = SamplingGrid::build(field, spec);
   EXPECT_EQ(grid.num_stations(), 10);
   EXPECT_DOUBLE_EQ(grid.stations().front(), 8.0);
   EXPECT_DOUBLE_EQ(grid.stations().back(), 80.0);
@@ -90,20 +92,24 @@ TEST(SamplingGrid, AThresholdThinsAStationButNeverClosesIt) {
   // With a threshold below every potential, each station would lose all its points; instead
   // each keeps exactly the points uniform sampling keeps.
   Params lanes = default_params();
-  lanes.apf.boundary = BoundaryField::kLanes;
+  lanes.apf.boundary = BoundaryField::kLanes;  // the default; set so the test says what it needs
   const PotentialField field(lanes.apf, -1.75, 5.25, FieldEgo{9.72, 0.0, 1.9},
                              {parked(40.0, 0.3)}, {-1.75, 1.75, 5.25});
   SlGridSpec spec = spec_for(SamplingMode::kAdaptive);
+  spec.ds = 8.0;  // ten stations, so that several are far from the obstacle
   spec.u_max = 0.0;
   const auto closed = SamplingGrid::build(field, spec);
-  const auto uniform = SamplingGrid::build(field, spec_for(SamplingMode::kUniform));
+  SlGridSpec uniform_spec = spec;
+  uniform_spec.mode = SamplingMode::kUniform;
+  const auto uniform = SamplingGrid::build(field, uniform_spec);
   EXPECT_EQ(closed.kept_count(), uniform.kept_count());
   for (int i = 0; i < closed.num_stations(); ++i) EXPECT_EQ(closed.kept(i), uniform.kept(i));
 
   // With the default threshold and the lane-referenced U_b (apf.boundary = lanes), the stations away from the
   // obstacle keep only the points near the lane centres (the field's wells), and the station
   // beside the obstacle keeps the passage in the left lane.
-  const auto adaptive = SamplingGrid::build(field, spec_for(SamplingMode::kAdaptive));
+  spec.u_max = default_params().sampling.u_max;
+  const auto adaptive = SamplingGrid::build(field, spec);
   for (int i = 0; i < adaptive.num_stations(); ++i) {
     EXPECT_FALSE(adaptive.kept(i).empty()) << adaptive.stations()[i];
     for (const int j : adaptive.kept(i)) {
