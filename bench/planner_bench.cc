@@ -206,7 +206,7 @@ void BM_DpSpeed(benchmark::State& state, std::string name, SamplingMode mode) {
   const FixedCycle& c = fixed_cycle(name, mode);
   const PlanningDebug& d = *c.result.debug;
   const SpeedStart start{c.result.start.s, std::max(c.result.start.s_dot, 0.0), c.result.start.s_ddot};
-  const DpSpeedSearch search(c.scenario->params.dp_speed);
+  DpSpeedSearch search(c.scenario->params.dp_speed);
   for (auto _ : state) benchmark::DoNotOptimize(search.search(*d.st_grid, d.st_graph, start, limits_of(c)).cost);
 }
 

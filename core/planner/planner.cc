@@ -94,7 +94,8 @@ Planner::Planner(const Scenario& scenario, const Params& params, const PlannerCo
       params_(params),
       config_(config),
       path_solver_(make_qp_solver(params.solver.backend, params.solver)),
-      speed_solver_(make_qp_solver(params.solver.backend, params.solver)) {
+      speed_solver_(make_qp_solver(params.solver.backend, params.solver)),
+      dp_speed_search_(params.dp_speed) {
   lane_edges_.push_back(road_.l_lb());
   for (const double l : road_.lane_lines()) lane_edges_.push_back(l);
   lane_edges_.push_back(road_.l_ub());
@@ -293,7 +294,8 @@ PlanningResult Planner::plan(const PlanningInput& input) {
     if (rows_per_column >= 1.0) {
       st_sampling.ds = ego_.target_speed * st_sampling.dt / std::round(rows_per_column);
     }
-    st_grid = StSamplingGrid::build(graph, field, speed_path, st_sampling, config_.sampling);
+    st_grid = StSamplingGrid::build(graph, field, speed_path, st_sampling, config_.sampling,
+                                    std::move(st_grid_spare_));
     out.st_samples_total = st_grid->total_count();
     out.st_samples_kept = st_grid->kept_count();
     out.ms.st_graph = ms_since(t0);
@@ -313,7 +315,7 @@ PlanningResult Planner::plan(const PlanningInput& input) {
     }
 
     t0 = Clock::now();
-    dp_speed = DpSpeedSearch(p.dp_speed).search(*st_grid, graph, speed_start, limits);
+    dp_speed = dp_speed_search_.search(*st_grid, graph, speed_start, limits);
     out.ms.dp_speed = ms_since(t0);
 
     t0 = Clock::now();
@@ -367,6 +369,8 @@ PlanningResult Planner::plan(const PlanningInput& input) {
     if (out.speed_source == SpeedSource::kQp) debug->qp_speed = profile;
     debug->field.emplace(field);
     out.debug = std::move(debug);
+  } else if (st_grid) {
+    st_grid_spare_ = std::move(*st_grid);
   }
   return out;
 }

@@ -128,6 +128,8 @@ class Planner {
   PlannerConfig config_;
   std::unique_ptr<QpSolver> path_solver_, speed_solver_;
   std::optional<QpWarmStart> path_warm_, speed_warm_;
+  DpSpeedSearch dp_speed_search_;  ///< keeps its tables from cycle to cycle
+  StSamplingGrid st_grid_spare_;   ///< the last cycle's ST grid, whose storage the next one takes
   Trajectory last_;
   std::uint64_t cycle_ = 0;
 };

@@ -28,13 +28,6 @@ double distance_to(const StInterval& iv, double s) {
 }
 
 // One DP node: the cheapest chain reaching it.
-struct Node {
-  double cost = kInf;
-  int prev = -1;       // row in the previous column; -1 for the start
-  double ds = 0.0;     // s - s_prev [m]
-  double accel = 0.0;  // a of Eq. 22 at this node [m/s^2]
-};
-
 // The regions of every boundary at every ST-graph step, with the steps' times.
 class RegionTable {
  public:
@@ -173,7 +166,7 @@ SpeedLimits make_speed_limits(const SpeedQpParams& params, double v_ref,
 }
 
 DpSpeedResult DpSpeedSearch::search(const StSamplingGrid& grid, const StGraph& graph,
-                                    const SpeedStart& start, const SpeedLimits& limits) const {
+                                    const SpeedStart& start, const SpeedLimits& limits) {
   DpSpeedResult result;
   result.decisions.assign(graph.boundaries.size(), StDecision::kYield);
   const auto& times = grid.times();
@@ -192,12 +185,14 @@ DpSpeedResult DpSpeedSearch::search(const StSamplingGrid& grid, const StGraph& g
   const double a0 = start.a;
 
   // The speed limit at every row, looked up once (transitions test it millions of times).
-  std::vector<double> row_limit(static_cast<std::size_t>(num_rows));
+  std::vector<double>& row_limit = row_limit_;
+  row_limit.resize(static_cast<std::size_t>(num_rows));
   for (int r = 0; r < num_rows; ++r) row_limit[static_cast<std::size_t>(r)] = limits.limit_at(rows[static_cast<std::size_t>(r)]);
   const double start_limit = limits.limit_at(start.s);
 
   // Eq. 25 per node: the sum over the regions at the column's time; +inf for an unusable node.
-  std::vector<double> node_obstacle(static_cast<std::size_t>(num_columns * num_rows), kInf);
+  std::vector<double>& node_obstacle = node_obstacle_;
+  node_obstacle.assign(static_cast<std::size_t>(num_columns * num_rows), kInf);
   std::vector<StInterval> regions;
   for (int c = 0; c < num_columns; ++c) {
     regions.clear();
@@ -213,7 +208,8 @@ DpSpeedResult DpSpeedSearch::search(const StSamplingGrid& grid, const StGraph& g
   }
 
   const RegionTable table(graph);
-  std::vector<Node> nodes(static_cast<std::size_t>(num_columns * num_rows));
+  std::vector<Node>& nodes = nodes_;
+  nodes.assign(static_cast<std::size_t>(num_columns * num_rows), Node{});
   const auto node_at = [&](int c, int r) -> Node& {
     return nodes[static_cast<std::size_t>(c * num_rows + r)];
   };

@@ -1,5 +1,6 @@
 #pragma once
 
+#include <limits>
 #include <vector>
 
 #include "core/params/params.h"
@@ -82,14 +83,27 @@ SpeedLimits make_speed_limits(const SpeedQpParams& params, double v_ref,
 /// - Decision for a region: kOvertake when the profile is above it (s > s_hi) at every
 ///   ST-graph step where the region exists and the profile is outside it, and above at least
 ///   once; kYield otherwise (also for a region the profile never comes near).
+///
+/// The search keeps its node tables between calls, so a planner that reuses one object every
+/// cycle allocates them once (a fresh table per cycle cost a fifth of the run time in page
+/// faults). One object per thread.
 class DpSpeedSearch {
  public:
   explicit DpSpeedSearch(const DpSpeedParams& params) : params_(params) {}
   DpSpeedResult search(const StSamplingGrid& grid, const StGraph& graph, const SpeedStart& start,
-                       const SpeedLimits& limits) const;
+                       const SpeedLimits& limits);
 
  private:
+  struct Node {
+    double cost = std::numeric_limits<double>::infinity();
+    int prev = -1;       // row in the previous column; -1 for the start
+    double ds = 0.0;     // s - s_prev [m]
+    double accel = 0.0;  // a of Eq. 22 at this node [m/s^2]
+  };
   DpSpeedParams params_;
+  std::vector<Node> nodes_;              // column-major: [column * rows + row]
+  std::vector<double> node_obstacle_;    // Eq. 25 per node, +inf for an unusable one
+  std::vector<double> row_limit_;        // the speed limit at every row
 };
 
 }  // namespace apfplan

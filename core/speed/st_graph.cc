@@ -129,7 +129,17 @@ StGraph build_st_graph(const std::vector<PredictedObstacle>& obstacles, const La
 StSamplingGrid StSamplingGrid::build(const StGraph& graph, const PotentialField& field,
                                      const LateralPath& path, const StSamplingParams& params,
                                      SamplingMode mode) {
-  StSamplingGrid grid;
+  return build(graph, field, path, params, mode, StSamplingGrid{});
+}
+
+StSamplingGrid StSamplingGrid::build(const StGraph& graph, const PotentialField& field,
+                                     const LateralPath& path, const StSamplingParams& params,
+                                     SamplingMode mode, StSamplingGrid reuse) {
+  StSamplingGrid grid = std::move(reuse);
+  grid.times_.clear();
+  grid.stations_.clear();
+  grid.samples_.clear();
+  grid.kept_count_ = 0;
   if (params.dt > 0.0 && graph.horizon > 0.0 && std::isfinite(graph.horizon)) {
     const int columns = static_cast<int>(std::floor(graph.horizon / params.dt + 1e-9));
     for (int c = 1; c <= columns; ++c) grid.times_.push_back(params.dt * c);
@@ -142,6 +152,10 @@ StSamplingGrid StSamplingGrid::build(const StGraph& graph, const PotentialField&
   for (std::size_t r = 0; r < row_l.size(); ++r) row_l[r] = path.eval(grid.stations_[r]);
   grid.samples_.reserve(grid.times_.size() * grid.stations_.size());
   grid.kept_.resize(grid.times_.size());
+  for (auto& kept : grid.kept_) {
+    kept.clear();
+    kept.reserve(grid.stations_.size());
+  }
   std::vector<StInterval> regions;
   for (std::size_t c = 0; c < grid.times_.size(); ++c) {
     const double t = grid.times_[c];

@@ -79,6 +79,11 @@ class StSamplingGrid {
   static StSamplingGrid build(const StGraph& graph, const PotentialField& field,
                               const LateralPath& path, const StSamplingParams& params,
                               SamplingMode mode);
+  /// As above, in the storage of `reuse` (a grid of an earlier cycle, whose contents are
+  /// discarded), so that a planner does not allocate the grid anew every cycle.
+  static StSamplingGrid build(const StGraph& graph, const PotentialField& field,
+                              const LateralPath& path, const StSamplingParams& params,
+                              SamplingMode mode, StSamplingGrid reuse);
   const std::vector<double>& times() const { return times_; }
   const std::vector<double>& stations() const { return stations_; }
   const StSample& at(int column, int row) const {

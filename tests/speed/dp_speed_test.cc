@@ -250,3 +250,46 @@ TEST(DpSpeed, DegenerateInputsGiveNoNaN) {
 
 }  // namespace
 }  // namespace apfplan
+
+namespace apfplan {
+namespace {
+
+using testing::car;
+using testing::kEgoWidth;
+using testing::pedestrian;
+using testing::SpeedCase;
+using testing::straight_path;
+
+// A planner reuses one DpSpeedSearch and hands each cycle's ST grid storage to the next: the
+// results must be those of a fresh object and a fresh grid, whatever ran before (here a case
+// with a larger grid and obstacles, then a smaller free-road one, then the first again).
+TEST(DpSpeed, AReusedSearchAndGridGiveTheResultsOfFreshOnes) {
+  SpeedCase lead, free_road, ped;
+  lead.obstacles = {car("slow", 25.0, 0.0, 5.0)};
+  free_road.path = straight_path(0.0, 60.0);
+  ped.obstacles = {pedestrian("ped", 50.0, -6.0, 1.2)};
+  const Params p = default_params();
+  DpSpeedSearch reused(p.dp_speed);
+  StSamplingGrid spare;
+  for (SpeedCase* c : {&lead, &free_road, &ped, &lead}) {
+    c->run();  // fresh grid and fresh search
+    const PotentialField field(p.apf, -1.75, 5.25, FieldEgo{c->start.v, c->start.a, kEgoWidth},
+                               c->obstacles);
+    const StSamplingGrid grid =
+        StSamplingGrid::build(c->graph, field, c->path, p.st_sampling, c->mode, std::move(spare));
+    EXPECT_EQ(grid.kept_count(), c->grid.kept_count());
+    EXPECT_EQ(grid.total_count(), c->grid.total_count());
+    for (std::size_t col = 0; col < grid.times().size(); ++col) {
+      EXPECT_EQ(grid.kept(static_cast<int>(col)), c->grid.kept(static_cast<int>(col)));
+    }
+    const DpSpeedResult dp = reused.search(grid, c->graph, c->start, c->limits);
+    EXPECT_EQ(dp.ok, c->dp.ok);
+    EXPECT_EQ(dp.profile.s, c->dp.profile.s);
+    EXPECT_EQ(dp.decisions, c->dp.decisions);
+    EXPECT_EQ(dp.cost, c->dp.cost);
+    spare = grid;
+  }
+}
+
+}  // namespace
+}  // namespace apfplan
