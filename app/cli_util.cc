@@ -1,9 +1,12 @@
 #include "app/cli_util.h"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <iostream>
 
 #include "app/args.h"
+#include "core/common/interrupt.h"
 #include "core/params/registry.h"
 
 namespace apfplan::cli {
@@ -63,6 +66,17 @@ Result<double> parse_number(const std::string& option, const std::string& text) 
     return Error{"--" + option + ": expected a non-negative number, got '" + text + "'"};
   }
   return v;
+}
+
+int report_interrupt(const std::string& command, const std::vector<RunOutcome>& outcomes) {
+  const int sig = interrupt_signal();
+  if (sig == 0) return 0;
+  const auto done = std::count_if(outcomes.begin(), outcomes.end(),
+                                  [](const RunOutcome& o) { return o.completed; });
+  std::cerr << "apfplan " << command << ": interrupted by " << signal_name(sig) << " after " << done
+            << " of " << outcomes.size()
+            << " runs; the finished runs' folders are complete, no tables or manifest written\n";
+  return interrupted_exit_code(sig);
 }
 
 }  // namespace apfplan::cli

@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "core/common/result.h"
+#include "core/eval/batch.h"
 #include "core/field/sampling_grid.h"
 #include "core/path/guide_line.h"
 #include "core/scenario/scenario.h"
@@ -24,5 +25,10 @@ Result<std::vector<SamplingMode>> parse_sampling(const std::string& text);
 
 /// A non-negative number from an option value, or an error naming the option.
 Result<double> parse_number(const std::string& option, const std::string& text);
+
+/// After run_jobs: when SIGINT or SIGTERM stopped it, prints one line on stderr ("apfplan
+/// COMMAND: interrupted by SIGINT after K of N runs; ...") and returns the exit code 128 +
+/// signal, so the caller writes nothing more; 0 when the batch ran to the end.
+int report_interrupt(const std::string& command, const std::vector<RunOutcome>& outcomes);
 
 }  // namespace apfplan::cli

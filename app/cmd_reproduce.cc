@@ -10,6 +10,7 @@
 #include "app/commands.h"
 #include "core/common/csv.h"
 #include "core/common/file_io.h"
+#include "core/common/interrupt.h"
 #include "core/eval/batch.h"
 #include "core/eval/cycle_files.h"
 #include "core/eval/manifest.h"
@@ -40,7 +41,11 @@ const char* const kReproduceHelp =
     "  --set KEY=VALUE  override a registered parameter for both scenarios (repeatable)\n\n"
     "Every number in the tables is computed from the runs; only the paper's own values in\n"
     "paper_vs_ours are typed in, beside ours. Results do not depend on --jobs.\n\n"
-    "Exit codes: 0 written, 1 a file could not be written, 2 bad arguments or scenarios.\n";
+    "SIGINT or SIGTERM: the runs in flight finish and are written, no further run starts, no\n"
+    "tables, figures or manifest are written; exit 128 + signal (130, 143) with a one-line\n"
+    "message. A second signal ends the process at once.\n\n"
+    "Exit codes: 0 written, 1 a file could not be written, 2 bad arguments or scenarios,\n"
+    "130 / 143 interrupted.\n";
 
 namespace {
 
@@ -122,6 +127,7 @@ int run_reproduce(const std::vector<std::string>& argv) {
       for (const GuideKind v : kAllGuideKinds) list.push_back({&s, v, m});
     }
   }
+  install_interrupt_handlers();
   const bool tty = ::isatty(STDERR_FILENO) != 0;
   const auto outcomes = run_jobs(list, jobs, out, [&](const RunOutcome& o, int done) {
     if (tty) {
@@ -131,6 +137,10 @@ int run_reproduce(const std::vector<std::string>& argv) {
       if (static_cast<std::size_t>(done) == list.size()) std::fprintf(stderr, "\n");
     }
   });
+  if (const int rc = report_interrupt("reproduce", outcomes)) {
+    if (tty) std::fprintf(stderr, "\n");
+    return rc;
+  }
   int rc = kExitOk;
   std::vector<RunMetrics> metrics;
   for (const RunOutcome& o : outcomes) {

@@ -9,6 +9,7 @@
 #include "app/cli_util.h"
 #include "app/commands.h"
 #include "core/common/file_io.h"
+#include "core/common/interrupt.h"
 #include "core/eval/batch.h"
 #include "core/eval/manifest.h"
 #include "core/eval/tables.h"
@@ -36,7 +37,11 @@ const char* const kRunHelp =
     "  --jobs N          parallel runs (default: the number of hardware threads)\n"
     "  --render          then draw the figures into DIR/figures/ (as apfplan render DIR)\n"
     "  --out DIR         output folder\n\n"
-    "Exit codes: 0 all runs written, 1 a file could not be written, 2 bad arguments or input.\n";
+    "SIGINT or SIGTERM: the runs in flight finish and are written, no further run starts, no\n"
+    "tables or manifest are written; exit 128 + signal (130, 143) with a one-line message. A\n"
+    "second signal ends the process at once.\n\n"
+    "Exit codes: 0 all runs written, 1 a file could not be written, 2 bad arguments or input,\n"
+    "130 / 143 interrupted.\n";
 
 int run_run(const std::vector<std::string>& argv) {
   Args args({"out", "variants", "sampling", "set", "jobs"}, {"render"});
@@ -97,6 +102,7 @@ int run_run(const std::vector<std::string>& argv) {
       return kExitFailure;
     }
   }
+  install_interrupt_handlers();
   const bool tty = ::isatty(STDERR_FILENO) != 0;
   const auto outcomes = run_jobs(list, jobs, out, [&](const RunOutcome& o, int done) {
     if (!tty) return;
@@ -105,6 +111,10 @@ int run_run(const std::vector<std::string>& argv) {
                  std::string(to_string(o.job.sampling)).c_str(), o.wall_s);
     if (static_cast<std::size_t>(done) == list.size()) std::fprintf(stderr, "\n");
   });
+  if (const int rc = report_interrupt("run", outcomes)) {
+    if (tty) std::fprintf(stderr, "\n");
+    return rc;
+  }
   int rc = kExitOk;
   std::vector<RunMetrics> metrics;
   for (const RunOutcome& o : outcomes) {

@@ -12,6 +12,7 @@
 #include "app/cli_util.h"
 #include "app/commands.h"
 #include "core/common/file_io.h"
+#include "core/common/interrupt.h"
 #include "core/eval/batch.h"
 #include "core/sweep/sweep_db.h"
 #include "core/sweep/sweep_report.h"
@@ -56,9 +57,13 @@ const char* const kSweepHelp =
     "                 sampling, seed, parameter values) and exit without running\n\n"
     "When stderr is a terminal, a progress line shows done / total, failures (collisions and\n"
     "errors), runs/s and the ETA. At the end a summary line goes to stdout.\n\n"
+    "SIGINT or SIGTERM: the runs in flight finish and are committed, no further run starts;\n"
+    "exit 128 + signal (130, 143) with a one-line message; the same command continues. A\n"
+    "second signal ends the process at once (still resumable, as after kill -9).\n\n"
     "Exit codes: 0 every run of the shard is recorded and none has status error, 1 a run\n"
     "failed with an error or the database could not be written, 2 bad arguments, a bad\n"
-    "sweep file (one line: FILE: JSON_POINTER: error) or a database of another sweep.\n";
+    "sweep file (one line: FILE: JSON_POINTER: error) or a database of another sweep,\n"
+    "130 / 143 interrupted.\n";
 
 const char* const kMergeHelp =
     "usage: apfplan merge OUT.sqlite SHARD.sqlite...\n\n"
@@ -113,8 +118,11 @@ const char* const kTuneHelp =
     "reason). Prints the block on stdout and a line per evaluation on stderr.\n\n"
     "  --out DIR   results folder\n"
     "  --jobs N    threads per evaluation (default: the number of hardware threads)\n\n"
+    "SIGINT or SIGTERM: the runs in flight finish and are recorded, the optimiser\n"
+    "stops, nothing else is written; exit 128 + signal (130, 143); the same command replays\n"
+    "the recorded evaluations and continues.\n\n"
     "Exit codes: 0 done, 1 a run failed with an error or a file could not be written, 2 bad\n"
-    "arguments, a bad tune file or a database of another tune.\n";
+    "arguments, a bad tune file or a database of another tune, 130 / 143 interrupted.\n";
 
 namespace {
 
@@ -256,8 +264,16 @@ int run_sweep(const std::vector<std::string>& argv) {
     p0.total = indices.size();
     print_progress(spec->name, p0);
   }
+  install_interrupt_handlers();
   const RunnerResult result = run_plan(*plan, indices, *db, options);
   if (tty) std::fprintf(stderr, "\n");
+  if (const int sig = interrupt_signal()) {
+    const SweepProgress& q = result.progress;
+    std::cerr << "apfplan sweep: interrupted by " << signal_name(sig) << " after " << q.done - q.skipped
+              << " of " << q.total - q.skipped
+              << " runs; each finished run is committed, rerun the same command to continue\n";
+    return interrupted_exit_code(sig);
+  }
   const SweepProgress& p = result.progress;
   // Errors recorded by an earlier invocation count too: the sweep is not clean until they
   // are removed from the database and rerun.
@@ -417,6 +433,7 @@ int run_tune(const std::vector<std::string>& argv) {
     return db.error().message.find("holds the results of") != std::string::npos ? kExitUsage
                                                                                  : kExitFailure;
   }
+  install_interrupt_handlers();
   auto result = sweep::run_tune(*spec, *db, *jobs, [&](const TuneEvaluation& e) {
     std::fprintf(stderr, "tune %s: evaluation %d: objective %.6f (", spec->name.c_str(),
                  e.index + 1, e.objective);
@@ -429,7 +446,7 @@ int run_tune(const std::vector<std::string>& argv) {
   });
   if (!result) {
     std::cerr << "apfplan tune: " << result.error().message << "\n";
-    return kExitFailure;
+    return interrupted() ? interrupted_exit_code(interrupt_signal()) : kExitFailure;
   }
   const TuneEvaluation& best = result->evaluations.at(result->best);
   nlohmann::json summary = {

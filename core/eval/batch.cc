@@ -8,6 +8,7 @@
 #include <thread>
 
 #include "core/common/file_io.h"
+#include "core/common/interrupt.h"
 #include "core/eval/run_files.h"
 #include "core/sim/simulator.h"
 
@@ -36,6 +37,7 @@ RunOutcome run_one(const RunJob& job, const std::filesystem::path& out_dir) {
           write_file_atomic(dir / "summary.json", metrics_to_json(out.metrics).dump(2) + "\n");
     }
   }
+  out.completed = true;
   return out;
 }
 
@@ -43,11 +45,12 @@ std::vector<RunOutcome> run_jobs(const std::vector<RunJob>& jobs, int threads,
                                  const std::filesystem::path& out_dir,
                                  const std::function<void(const RunOutcome&, int done)>& progress) {
   std::vector<RunOutcome> outcomes(jobs.size());
+  for (std::size_t i = 0; i < jobs.size(); ++i) outcomes[i].job = jobs[i];
   std::atomic<std::size_t> next{0};
   std::mutex progress_mutex;
   int done = 0;
   auto worker = [&] {
-    for (std::size_t i = next++; i < jobs.size(); i = next++) {
+    for (std::size_t i = next++; i < jobs.size() && !interrupted(); i = next++) {
       outcomes[i] = run_one(jobs[i], out_dir);
       if (progress) {
         std::lock_guard<std::mutex> lock(progress_mutex);

@@ -26,6 +26,7 @@ struct RunOutcome {
   RunMetrics metrics;
   double wall_s = 0.0;  ///< wall time of the simulation [s]
   Status written;       ///< writing its files (ok when nothing was to be written)
+  bool completed = false;  ///< false for a job run_jobs did not start (interrupted)
 };
 
 /// Runs one job on the calling thread and, when out_dir is not empty, writes its files (as
@@ -36,6 +37,8 @@ RunOutcome run_one(const RunJob& job, const std::filesystem::path& out_dir);
 /// not depend on the thread count) and, when out_dir is not empty, writes each run's ego.csv,
 /// obstacles.csv and summary.json into out_dir/<scenario>/<variant folder>/. Outcomes are in
 /// job order. `progress` (optional) is called from the workers, serialised, after each job.
+/// After a SIGINT or SIGTERM (core/common/interrupt.h) the workers start no further job: the
+/// jobs in flight finish and are written, the others come back with completed = false.
 std::vector<RunOutcome> run_jobs(const std::vector<RunJob>& jobs, int threads,
                                  const std::filesystem::path& out_dir,
                                  const std::function<void(const RunOutcome&, int done)>& progress = {});

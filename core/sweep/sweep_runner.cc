@@ -8,6 +8,8 @@
 #include <mutex>
 #include <thread>
 
+#include "core/common/interrupt.h"
+
 namespace apfplan::sweep {
 
 RunnerResult run_plan(const SweepPlan& plan, const std::vector<std::size_t>& indices,
@@ -40,7 +42,7 @@ RunnerResult run_plan(const SweepPlan& plan, const std::vector<std::size_t>& ind
   const auto start = std::chrono::steady_clock::now();
 
   auto worker = [&] {
-    for (std::size_t k = next++; k < todo.size() && !stop; k = next++) {
+    for (std::size_t k = next++; k < todo.size() && !stop && !interrupted(); k = next++) {
       RunRecord record = execute_run(plan, plan.runs[todo[k]]);
       {
         std::lock_guard<std::mutex> lock(mutex);

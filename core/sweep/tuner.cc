@@ -7,6 +7,7 @@
 #include <sqlite3.h>
 
 #include "core/common/file_io.h"
+#include "core/common/interrupt.h"
 #include "core/scenario/json_reader.h"
 #include "core/sweep/spec_json.h"
 #include "core/sweep/sweep_runner.h"
@@ -324,6 +325,12 @@ Result<TuneResult> run_tune(const TuneSpec& spec, SweepDb& db, int jobs,
     const RunnerResult ran = run_plan(plan, indices, db, options);
     if (!ran.written) {
       failure = ran.written;
+      throw nlopt::forced_stop();
+    }
+    if (const int sig = interrupt_signal()) {
+      // The runs that finished are recorded; the same command replays them and continues.
+      failure = Error{std::string("interrupted by ") + signal_name(sig) +
+                      "; the finished runs are recorded, rerun the same command to continue"};
       throw nlopt::forced_stop();
     }
     e.ran = ran.progress.done - ran.progress.skipped;

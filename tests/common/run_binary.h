@@ -56,10 +56,10 @@ struct RunResult {
   std::string out, err;
 };
 
-// posix_spawn with stdout and stderr sent to files, so that nothing is lost or interleaved.
-inline RunResult run_apfplan(const std::vector<std::string>& args) {
-  const TempDir dir;
-  const fs::path out_path = dir.path() / "stdout", err_path = dir.path() / "stderr";
+// Starts the binary with stdout and stderr sent to files (so that nothing is lost or
+// interleaved) and stdin from /dev/null; returns its pid, or -1 after a test failure.
+inline pid_t spawn_apfplan(const std::vector<std::string>& args, const fs::path& out_path,
+                           const fs::path& err_path) {
   posix_spawn_file_actions_t actions;
   posix_spawn_file_actions_init(&actions);
   posix_spawn_file_actions_addopen(&actions, STDIN_FILENO, "/dev/null", O_RDONLY, 0);
@@ -73,13 +73,19 @@ inline RunResult run_apfplan(const std::vector<std::string>& args) {
   for (auto& a : argv_storage) argv.push_back(a.data());
   argv.push_back(nullptr);
   pid_t pid = 0;
-  RunResult run;
   const int rc = posix_spawn(&pid, kBinary.c_str(), &actions, nullptr, argv.data(), environ);
   posix_spawn_file_actions_destroy(&actions);
   if (rc != 0) {
     ADD_FAILURE() << "cannot start " << kBinary << ": " << std::strerror(rc);
-    return run;
+    return -1;
   }
+  return pid;
+}
+
+// Waits for a spawned process and collects its exit status and output.
+inline RunResult wait_apfplan(pid_t pid, const fs::path& out_path, const fs::path& err_path) {
+  RunResult run;
+  if (pid < 0) return run;
   int status = 0;
   while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {
   }
@@ -89,6 +95,12 @@ inline RunResult run_apfplan(const std::vector<std::string>& args) {
   run.out = slurp(out_path);
   run.err = slurp(err_path);
   return run;
+}
+
+inline RunResult run_apfplan(const std::vector<std::string>& args) {
+  const TempDir dir;
+  const fs::path out_path = dir.path() / "stdout", err_path = dir.path() / "stderr";
+  return wait_apfplan(spawn_apfplan(args, out_path, err_path), out_path, err_path);
 }
 
 }  // namespace apfplan::testing
