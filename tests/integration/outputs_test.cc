@@ -4,6 +4,7 @@
 
 #include <array>
 #include <cmath>
+#include <functional>
 #include <map>
 #include <nlohmann/json.hpp>
 
@@ -130,22 +131,55 @@ std::string without_timing(const std::string& text) {
   return out;
 }
 
-TEST(RunOutputs, ResultsDoNotDependOnTheNumberOfJobs) {
-  const TempDir one, two;
+// summary.json without its timing fields (every key with the unit _ms: plan_ms_p95,
+// stage_mean/dp_path_ms, ...), dumped again.
+std::string summary_without_timing(const std::string& text) {
+  std::function<void(nlohmann::json&)> strip = [&](nlohmann::json& j) {
+    if (!j.is_object()) return;
+    for (auto it = j.begin(); it != j.end();) {
+      const std::string& key = it.key();
+      const bool timing = key.ends_with("_ms") || key.find("_ms_") != std::string::npos;
+      if (timing) {
+        it = j.erase(it);
+      } else {
+        strip(*it);
+        ++it;
+      }
+    }
+  };
+  nlohmann::json j = nlohmann::json::parse(text);
+  strip(j);
+  return j.dump(1);
+}
+
+// Issue "Reliability", determinism: the same command twice, and --jobs 1 against --jobs 2,
+// give byte-identical ego.csv, obstacles.csv and summary.json apart from the timing fields.
+TEST(RunOutputs, ResultsAreByteIdenticalAcrossRepeatsAndJobCounts) {
+  const TempDir one, two, again;
   const std::vector<std::string> common = {"run", (kSourceDir / "scenarios/paper_dynamic.json").string(),
                                            (kSourceDir / "scenarios/s_curve.json").string(),
                                            "--variants", "rrt,apf", "--sampling", "adaptive,uniform"};
   auto a = common, b = common;
   a.insert(a.end(), {"--jobs", "1", "--out", one.path().string()});
   b.insert(b.end(), {"--jobs", "2", "--out", two.path().string()});
+  auto c = b;
+  c.back() = again.path().string();
   ASSERT_EQ(run_apfplan(a).exit_code, 0);
   ASSERT_EQ(run_apfplan(b).exit_code, 0);
+  ASSERT_EQ(run_apfplan(c).exit_code, 0);
   for (const char* sc : {"paper_dynamic", "s_curve"}) {
     for (const char* v : {"rrt", "apf", "rrt-uniform", "apf-uniform"}) {
       for (const char* f : {"ego.csv", "obstacles.csv"}) {
         const auto p = std::filesystem::path(sc) / v / f;
-        EXPECT_EQ(without_timing(slurp(one.path() / p)), without_timing(slurp(two.path() / p))) << p;
+        const std::string reference = without_timing(slurp(one.path() / p));
+        EXPECT_EQ(without_timing(slurp(two.path() / p)), reference) << p;
+        EXPECT_EQ(without_timing(slurp(again.path() / p)), reference) << p;
       }
+      const auto p = std::filesystem::path(sc) / v / "summary.json";
+      const std::string reference = summary_without_timing(slurp(one.path() / p));
+      EXPECT_NE(reference.find("gap_min_m"), std::string::npos);  // not stripped to nothing
+      EXPECT_EQ(summary_without_timing(slurp(two.path() / p)), reference) << p;
+      EXPECT_EQ(summary_without_timing(slurp(again.path() / p)), reference) << p;
     }
   }
   // The manifest names what ran.

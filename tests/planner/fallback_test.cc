@@ -1,0 +1,150 @@
+// The planner's fallbacks (issue "Reliability"), each forced on purpose: a blocked road, QPs
+// that cannot converge, a speed DP with no way forward, an obstacle that appears inside the
+// safety margin. Whatever happens, the cycle returns a finite, kinematically bounded
+// trajectory, and the status and sources (the ego.csv columns status, path_source,
+// speed_source) say which fallback ran.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+
+#include "core/planner/planner.h"
+#include "core/scenario/scenario.h"
+
+namespace apfplan {
+namespace {
+
+Scenario shipped(const std::string& name) {
+  auto s = load_scenario(std::string(APFPLAN_SOURCE_DIR) + "/scenarios/" + name + ".json");
+  EXPECT_TRUE(s.ok()) << (s.ok() ? "" : s.error().message);
+  return std::move(s).value();
+}
+
+ObstacleState obstacle_at(const Scenario& sc, const std::string& id, double s, double l,
+                          double length, double width) {
+  ObstacleState st;
+  st.id = id;
+  st.kind = ObstacleKind::kVehicle;
+  frenet_to_xy(sc.reference_line, s, l, st.x, st.y);
+  st.heading = sc.reference_line.at(s).heading;
+  st.length = length;
+  st.width = width;
+  st.mass = 1500.0;
+  return st;
+}
+
+// The ego at station s on its lane centre at speed v; the scenario's obstacles where they
+// stand at t = 0 (all static in the scenarios used here).
+PlanningInput input_at(const Scenario& sc, double s, double v) {
+  PlanningInput in;
+  FrenetState f;
+  f.s = s;
+  f.s_dot = v;
+  in.ego = to_cartesian(sc.reference_line, f);
+  for (const auto& o : sc.obstacles) {
+    in.obstacles.push_back(obstacle_at(sc, o.id, o.s, o.l, o.length, o.width));
+  }
+  return in;
+}
+
+// Finite everywhere, time increasing, 0 <= v, positions that move by no more than v dt, and
+// the acceleration within the speed planner's limits: exactly on a path along the reference
+// line (stretch = 1), within `stretch` times them on an offset path (the speed planner limits
+// s'' along the reference line; along a path with slope l' the Cartesian speed is
+// s' sqrt(1 + l'^2), so its derivative differs by a few per cent).
+void expect_kinematically_bounded(const Trajectory& traj, const Params& p, double stretch = 1.0) {
+  ASSERT_GE(traj.points.size(), 2u);
+  for (std::size_t i = 0; i < traj.points.size(); ++i) {
+    const TrajectoryPoint& q = traj.points[i];
+    ASSERT_TRUE(std::isfinite(q.t) && std::isfinite(q.x) && std::isfinite(q.y) &&
+                std::isfinite(q.heading) && std::isfinite(q.kappa) && std::isfinite(q.v) &&
+                std::isfinite(q.a) && std::isfinite(q.s) && std::isfinite(q.l))
+        << "point " << i;
+    EXPECT_GE(q.v, -1e-6) << "point " << i;
+    EXPECT_GE(q.a, stretch * p.speed_qp.a_min - 1e-3) << "point " << i;
+    EXPECT_LE(q.a, stretch * p.speed_qp.a_max + 1e-3) << "point " << i;
+    if (i > 0) {
+      const TrajectoryPoint& r = traj.points[i - 1];
+      const double dt = q.t - r.t;
+      ASSERT_GT(dt, 0.0) << "point " << i;
+      EXPECT_LE(std::hypot(q.x - r.x, q.y - r.y), std::max(q.v, r.v) * dt + 1e-3) << "point " << i;
+    }
+  }
+}
+
+double stop_station(const Trajectory& traj) {
+  for (const TrajectoryPoint& q : traj.points) {
+    if (q.v < 1e-3) return q.s;
+  }
+  return std::numeric_limits<double>::infinity();
+}
+
+TEST(Fallback, BlockedRoadWithNoPathGivesAStopWithinTheDecelerationLimit) {
+  // Barriers across both lanes at s = 80 m (1 m long); the ego at s = 65 m at 5 m/s, its
+  // front 12 m short of them. Every DP edge to the first station (20 m on) runs through the
+  // barriers, so no path exists: the cycle brakes at the deceleration limit (after the
+  // jerk-limited ramp, 5.5 m in all), along the reference line, and stops short of them.
+  const Scenario sc = shipped("blocked_road");
+  Planner planner(sc, sc.params, PlannerConfig{GuideKind::kApf, SamplingMode::kAdaptive, false});
+  const PlanningResult r = planner.plan(input_at(sc, 65.0, 5.0));
+  EXPECT_EQ(r.status, PlanStatus::kStop);
+  EXPECT_EQ(r.path_source, PathSource::kNone);
+  EXPECT_EQ(r.speed_source, SpeedSource::kStop);
+  expect_kinematically_bounded(r.trajectory, sc.params);
+  EXPECT_LT(r.trajectory.points.back().v, 1e-3);
+  EXPECT_LT(stop_station(r.trajectory) + 0.5 * sc.ego.length, 80.0 - 0.5);
+  for (const TrajectoryPoint& q : r.trajectory.points) EXPECT_NEAR(q.l, 0.0, 1e-9);
+}
+
+TEST(Fallback, QpsThatCannotConvergeFallBackToTheDpPathAndTheDpSpeed) {
+  // One interior-point iteration cannot solve either QP: on the free road behind obs_2 the
+  // cycle keeps the DP's path and speed profile and reports a fallback.
+  const Scenario sc = shipped("paper_static");
+  Params p = sc.params;
+  p.solver.max_iterations = 1;
+  Planner planner(sc, p, PlannerConfig{GuideKind::kApf, SamplingMode::kAdaptive, false});
+  const PlanningResult r = planner.plan(input_at(sc, 150.0, sc.ego.target_speed));
+  EXPECT_EQ(r.status, PlanStatus::kFallback);
+  EXPECT_EQ(r.path_source, PathSource::kDp);
+  EXPECT_EQ(r.speed_source, SpeedSource::kDp);
+  EXPECT_EQ(r.path_qp_status, QpStatus::kMaxIterations);
+  EXPECT_EQ(r.speed_qp_status, QpStatus::kMaxIterations);
+  expect_kinematically_bounded(r.trajectory, p);
+  // The DP speed holds the target speed on the free road.
+  EXPECT_NEAR(r.trajectory.points.back().v, sc.ego.target_speed, 0.5);
+}
+
+TEST(Fallback, NoSpeedProfileThroughAWallJustAheadGivesAStop) {
+  // A wall across the road 4 m ahead of the ego's front at 9.72 m/s: no speed profile of the
+  // DP keeps clear of it (stopping takes 11.8 m at a_min), so the cycle brakes at the
+  // deceleration limit and says stop.
+  const Scenario sc = shipped("paper_static");
+  Planner planner(sc, sc.params, PlannerConfig{GuideKind::kApf, SamplingMode::kAdaptive, false});
+  PlanningInput in = input_at(sc, 40.0, sc.ego.target_speed);
+  in.obstacles.push_back(obstacle_at(sc, "wall_r", 40.0 + 0.5 * sc.ego.length + 4.5, 0.0, 1.0, 3.5));
+  in.obstacles.push_back(obstacle_at(sc, "wall_l", 40.0 + 0.5 * sc.ego.length + 4.5, 3.5, 1.0, 3.5));
+  const PlanningResult r = planner.plan(in);
+  EXPECT_EQ(r.status, PlanStatus::kStop);
+  EXPECT_EQ(r.speed_source, SpeedSource::kStop);
+  expect_kinematically_bounded(r.trajectory, sc.params);
+  // Braking from the first point on, down to a stop.
+  EXPECT_LT(r.trajectory.points.back().v, 1e-3);
+  EXPECT_LT(r.trajectory.points[5].v, r.trajectory.points.front().v);
+}
+
+TEST(Fallback, AnObstacleAppearingInsideTheSafetyMarginStillGivesABoundedTrajectory) {
+  // A car appears beside the ego's front corner, 0.2 m off its side (inside every buffer):
+  // whatever the stages make of it, the trajectory is finite and kinematically bounded.
+  const Scenario sc = shipped("paper_static");
+  for (const GuideKind guide : kAllGuideKinds) {
+    Planner planner(sc, sc.params, PlannerConfig{guide, SamplingMode::kAdaptive, false});
+    PlanningInput in = input_at(sc, 40.0, sc.ego.target_speed);
+    in.obstacles.push_back(obstacle_at(sc, "cut_in", 42.0, 0.5 * sc.ego.width + 0.2 + 0.95, 4.8, 1.9));
+    const PlanningResult r = planner.plan(in);
+    SCOPED_TRACE(std::string(to_string(guide)) + ": status " + std::string(to_string(r.status)));
+    expect_kinematically_bounded(r.trajectory, sc.params, 1.05);
+  }
+}
+
+}  // namespace
+}  // namespace apfplan
