@@ -1,8 +1,14 @@
 #!/usr/bin/env bash
 # Sets up (tools/setup.sh) and runs the whole test suite with ctest; fails when a test fails.
-#   tools/test.sh [PRESET]      PRESET: release (default), debug or asan
+#   tools/test.sh            the release suite, then the same suite built with AddressSanitizer
+#                            and UndefinedBehaviorSanitizer (the asan preset; halt on error)
+#   tools/test.sh PRESET     only that preset: release, debug or asan
 set -euo pipefail
 cd "$(dirname "$0")/.."
-preset=${1:-release}
-tools/setup.sh "$preset"
-ctest --preset "$preset"
+presets=("$@")
+((${#presets[@]})) || presets=(release asan)
+for preset in "${presets[@]}"; do
+  echo "test.sh: $preset" >&2
+  tools/setup.sh "$preset"
+  ctest --preset "$preset"
+done
