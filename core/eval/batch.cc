@@ -15,7 +15,8 @@ namespace apfplan {
 
 int default_jobs() { return std::max(1, static_cast<int>(std::thread::hardware_concurrency())); }
 
-RunOutcome run_one(const RunJob& job, const std::filesystem::path& out_dir) {
+RunOutcome run_one(const RunJob& job, const std::filesystem::path& out_dir,
+                   SimulationResult* records) {
   RunOutcome out;
   out.job = job;
   const Scenario& scenario = *job.scenario;
@@ -24,7 +25,7 @@ RunOutcome run_one(const RunJob& job, const std::filesystem::path& out_dir) {
   config.sampling = job.sampling;
   const auto start = std::chrono::steady_clock::now();
   Simulator sim(scenario, scenario.params, config);
-  const SimulationResult result = sim.run();
+  SimulationResult result = sim.run();
   out.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   const std::string variant(to_string(job.variant)), sampling(to_string(job.sampling));
   out.metrics = compute_metrics(scenario, scenario.params, result, variant, sampling);
@@ -36,30 +37,35 @@ RunOutcome run_one(const RunJob& job, const std::filesystem::path& out_dir) {
           write_file_atomic(dir / "summary.json", metrics_to_json(out.metrics).dump(2) + "\n");
     }
   }
+  if (records) *records = std::move(result);
   return out;
+}
+
+void parallel_for(std::size_t count, int threads, const std::function<void(std::size_t)>& body) {
+  std::atomic<std::size_t> next{0};
+  auto worker = [&] {
+    for (std::size_t i = next++; i < count; i = next++) body(i);
+  };
+  const int n = std::clamp(threads, 1, std::max(1, static_cast<int>(count)));
+  std::vector<std::thread> pool;
+  for (int t = 1; t < n; ++t) pool.emplace_back(worker);
+  worker();
+  for (auto& th : pool) th.join();
 }
 
 std::vector<RunOutcome> run_jobs(const std::vector<RunJob>& jobs, int threads,
                                  const std::filesystem::path& out_dir,
                                  const std::function<void(const RunOutcome&, int done)>& progress) {
   std::vector<RunOutcome> outcomes(jobs.size());
-  std::atomic<std::size_t> next{0};
   std::mutex progress_mutex;
   int done = 0;
-  auto worker = [&] {
-    for (std::size_t i = next++; i < jobs.size(); i = next++) {
-      outcomes[i] = run_one(jobs[i], out_dir);
-      if (progress) {
-        std::lock_guard<std::mutex> lock(progress_mutex);
-        progress(outcomes[i], ++done);
-      }
+  parallel_for(jobs.size(), threads, [&](std::size_t i) {
+    outcomes[i] = run_one(jobs[i], out_dir);
+    if (progress) {
+      std::lock_guard<std::mutex> lock(progress_mutex);
+      progress(outcomes[i], ++done);
     }
-  };
-  const int n = std::clamp(threads, 1, std::max(1, static_cast<int>(jobs.size())));
-  std::vector<std::thread> pool;
-  for (int t = 1; t < n; ++t) pool.emplace_back(worker);
-  worker();
-  for (auto& th : pool) th.join();
+  });
   return outcomes;
 }
 

@@ -10,6 +10,7 @@
 #include "core/field/sampling_grid.h"
 #include "core/path/guide_line.h"
 #include "core/scenario/scenario.h"
+#include "core/sim/simulator.h"
 
 namespace apfplan {
 
@@ -29,8 +30,10 @@ struct RunOutcome {
 };
 
 /// Runs one job on the calling thread and, when out_dir is not empty, writes its files (as
-/// run_jobs does).
-RunOutcome run_one(const RunJob& job, const std::filesystem::path& out_dir);
+/// run_jobs does). `records` (optional) receives the simulator's records, for checks that need
+/// more than the metrics.
+RunOutcome run_one(const RunJob& job, const std::filesystem::path& out_dir,
+                   SimulationResult* records = nullptr);
 
 /// Runs the jobs on `threads` worker threads (each job alone on one thread, so the results do
 /// not depend on the thread count) and, when out_dir is not empty, writes each run's ego.csv,
@@ -39,6 +42,10 @@ RunOutcome run_one(const RunJob& job, const std::filesystem::path& out_dir);
 std::vector<RunOutcome> run_jobs(const std::vector<RunJob>& jobs, int threads,
                                  const std::filesystem::path& out_dir,
                                  const std::function<void(const RunOutcome&, int done)>& progress = {});
+
+/// Calls body(i) for every i in [0, count) on `threads` worker threads (the calling thread is
+/// one of them), each index once, and returns when all are done. body must not throw.
+void parallel_for(std::size_t count, int threads, const std::function<void(std::size_t)>& body);
 
 /// The number of hardware threads (at least 1).
 int default_jobs();
