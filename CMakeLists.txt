@@ -91,11 +91,13 @@ apfplan_module(sim DEPS apfplan_planner)
 apfplan_module(eval DEPS apfplan_sim)
 apfplan_module(render DEPS apfplan_eval OpenCVParts::OpenCVParts)
 apfplan_module(sweep DEPS apfplan_eval apfplan_render NLopt::nlopt SQLite::SQLite3)
+apfplan_module(stress DEPS apfplan_eval)
 
 add_library(apfplan_core INTERFACE)
 target_link_libraries(apfplan_core INTERFACE apfplan_common apfplan_params apfplan_geometry
                       apfplan_scenario apfplan_solver apfplan_field apfplan_path apfplan_speed
-                      apfplan_planner apfplan_sim apfplan_eval apfplan_render apfplan_sweep)
+                      apfplan_planner apfplan_sim apfplan_eval apfplan_render apfplan_sweep
+                      apfplan_stress)
 
 # ---- the command ----
 file(GLOB APFPLAN_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/app/*.cc)

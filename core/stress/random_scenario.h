@@ -1,0 +1,73 @@
+#pragma once
+
+// Random apfplan.scenario/1 documents for `apfplan stress`: straight and curved roads (arcs and
+// clothoids), 1-7 lanes of 2.8-4.0 m, ego and obstacle speeds 0-25 m/s, 0-8 obstacles of every
+// kind and motion the loader accepts, and about one scenario in ten blocked (obstacles across
+// every lane ahead). Each document is a pure function of (seed, index, attempt): the draws come
+// from std::mt19937_64, whose output the standard fixes, through our own mapping to numbers
+// (std::uniform_*_distribution differ between standard libraries).
+
+#include <cstdint>
+#include <nlohmann/json.hpp>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "core/common/result.h"
+#include "core/scenario/scenario.h"
+
+namespace apfplan::stress {
+
+/// Uniform draws from std::mt19937_64 with a mapping that is the same everywhere.
+class StressRng {
+ public:
+  explicit StressRng(std::uint64_t seed) : engine_(seed) {}
+
+  /// [0, 1) from the top 53 bits of one engine output.
+  double uniform01();
+  /// [lo, hi).
+  double uniform(double lo, double hi);
+  /// An integer in [lo, hi], both included.
+  int integer(int lo, int hi);
+  /// true with probability p.
+  bool chance(double p);
+
+ private:
+  std::mt19937_64 engine_;
+};
+
+/// The engine seed of scenario `index` of the set `seed`, attempt `attempt` (splitmix64 over
+/// the three, so neighbouring indices and seeds give unrelated streams).
+std::uint64_t derived_seed(std::uint64_t seed, int index, int attempt);
+
+/// "stress_<seed>_<index, 4 digits or more>": the scenario's name and failure file name.
+std::string scenario_name(std::uint64_t seed, int index);
+
+/// The document of scenario `index` of the set `seed`, drawn with derived_seed(seed, index,
+/// attempt). The road is long enough for `duration_s` at the ego's higher of start and target
+/// speed plus the planning horizon; simulation.duration is duration_s.
+nlohmann::ordered_json random_scenario_json(std::uint64_t seed, int index, int attempt,
+                                            double duration_s);
+
+/// A generated scenario the loader accepted.
+struct GeneratedScenario {
+  std::string name;
+  std::string document;  ///< the JSON text, as parse_scenario read it
+  Scenario scenario;
+  int attempt = 0;                      ///< the accepted attempt (0: the first)
+  std::vector<std::string> rejections;  ///< the loader's error line for each earlier attempt
+};
+
+/// Static obstacles standing across the whole band at one station, leaving no lateral gap as
+/// wide as the ego: the road is closed. Footprints count with their heading (a car standing
+/// across its lane spans its length).
+bool is_blocked(const Scenario& scenario);
+
+/// Attempts per scenario before the generator gives up (a generator bug).
+inline constexpr int kMaxAttempts = 20;
+
+/// Draws attempts 0, 1, ... of scenario `index` until parse_scenario accepts one; an Error (with
+/// the last rejection) when none of kMaxAttempts is accepted.
+Result<GeneratedScenario> generate_scenario(std::uint64_t seed, int index, double duration_s);
+
+}  // namespace apfplan::stress
