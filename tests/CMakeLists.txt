@@ -25,7 +25,8 @@ foreach(_dir ${_test_dirs})
   target_compile_definitions(${_target} PRIVATE
     APFPLAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     APFPLAN_BINARY="$<TARGET_FILE:apfplan>")
-  if(_module STREQUAL "integration" OR _module STREQUAL "cli" OR _module STREQUAL "sweep")
+  if(_module STREQUAL "integration" OR _module STREQUAL "cli" OR _module STREQUAL "sweep"
+     OR _module STREQUAL "stress")
     add_dependencies(${_target} apfplan)  # these drive the binary
   endif()
   gtest_discover_tests(${_target} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}

@@ -3,8 +3,14 @@
 // Random apfplan.scenario/1 documents for `apfplan stress`: straight and curved roads (arcs and
 // clothoids), 1-7 lanes of 2.8-4.0 m, ego and obstacle speeds 0-25 m/s, 0-8 obstacles of every
 // kind and motion the loader accepts, and about one scenario in ten blocked (obstacles across
-// every lane ahead). Each document is a pure function of (seed, index, attempt): the draws come
-// from std::mt19937_64, whose output the standard fixes, through our own mapping to numbers
+// every lane ahead, beyond the ego's braking distance). Obstacles do not touch the ego at t = 0,
+// and one ahead in the ego's lane and slower than the ego starts beyond the distance the ego
+// needs to brake down to its speed at 3 m/s^2; nothing else keeps them out of its way (they do
+// not react to it). 15 % of the scenarios use kinematic-bicycle tracking; one whose ego starts
+// or aims faster than the registry's road speed limit (speed_qp.v_max, 16.7 m/s) raises the
+// limit. Each
+// document is a pure function of (seed, index, attempt, duration): the draws come from
+// std::mt19937_64, whose output the standard fixes, through our own mapping to numbers
 // (std::uniform_*_distribution differ between standard libraries).
 
 #include <cstdint>

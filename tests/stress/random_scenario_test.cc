@@ -154,7 +154,7 @@ Scenario shipped(const std::string& name) {
   return std::move(s).value();
 }
 
-TEST(IsBlocked, ClosedRoadsAreBlockedAndOpenOnesAreNot) {
+TEST(StressIsBlocked, ClosedRoadsAreBlockedAndOpenOnesAreNot) {
   EXPECT_TRUE(is_blocked(shipped("blocked_road")));
   for (const char* name :
        {"paper_static", "paper_dynamic", "curved_static", "dense_traffic", "s_curve"}) {

@@ -1,0 +1,134 @@
+#include "core/stress/finite_check.h"
+
+#include <cmath>
+#include <cstdio>
+#include <initializer_list>
+#include <set>
+#include <string_view>
+#include <utility>
+
+namespace apfplan::stress {
+
+namespace {
+
+using Field = std::pair<std::string_view, double>;
+
+std::string number_text(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%g", v);
+  return buf;
+}
+
+std::optional<std::string> first_bad(std::string_view file, double t, std::string_view id,
+                                     std::initializer_list<Field> fields) {
+  for (const auto& [name, value] : fields) {
+    if (std::isfinite(value)) continue;
+    std::string where = std::string(file) + " t = " + number_text(t) + " s";
+    if (!id.empty()) where += " id " + std::string(id);
+    return where + ": " + std::string(name) + " = " + number_text(value);
+  }
+  return std::nullopt;
+}
+
+// The passing-window metrics of an obstacle: undefined (null) when it was never passed.
+const std::set<std::string, std::less<>> kPassingFields = {
+    "passing_start_s", "passing_end_s", "gap_min_m",           "gap_max_m",
+    "gap_mean_m",      "in_band_share", "max_lateral_offset_m"};
+
+std::optional<std::string> walk(const nlohmann::json& value, const std::string& pointer) {
+  if (value.is_number_float()) {
+    const double v = value.get<double>();
+    if (!std::isfinite(v)) return "summary.json " + pointer + " = " + number_text(v);
+    return std::nullopt;
+  }
+  if (value.is_null()) return "summary.json " + pointer + " = null (an undefined metric)";
+  if (value.is_object()) {
+    for (const auto& [key, item] : value.items()) {
+      if (auto bad = walk(item, pointer + "/" + key)) return bad;
+    }
+  } else if (value.is_array()) {
+    for (std::size_t i = 0; i < value.size(); ++i) {
+      if (auto bad = walk(value[i], pointer + "/" + std::to_string(i))) return bad;
+    }
+  }
+  return std::nullopt;
+}
+
+bool null_allowed(std::string_view key, const nlohmann::json& obstacle, int steps) {
+  if (kPassingFields.count(key) > 0) return obstacle.value("passing_steps", -1) == 0;
+  if (key == "ego_speed_min_near_mps") return true;
+  if (key == "min_distance_m") return steps == 0;
+  return false;
+}
+
+}  // namespace
+
+std::optional<std::string> find_non_finite(const SimulationResult& result) {
+  for (const EgoRecord& e : result.ego) {
+    const StageTimings& ms = e.ms;
+    if (auto bad = first_bad("ego.csv", e.t, "",
+                             {{"t", e.t},
+                              {"x", e.x},
+                              {"y", e.y},
+                              {"heading", e.heading},
+                              {"speed", e.speed},
+                              {"accel", e.accel},
+                              {"curvature", e.curvature},
+                              {"s", e.s},
+                              {"l", e.l},
+                              {"steer", e.steer},
+                              {"plan_ms", ms.total},
+                              {"sampling_ms", ms.sampling},
+                              {"dp_path_ms", ms.dp_path},
+                              {"corridor_ms", ms.corridor},
+                              {"guide_ms", ms.guide},
+                              {"qp_path_ms", ms.qp_path},
+                              {"st_graph_ms", ms.st_graph},
+                              {"dp_speed_ms", ms.dp_speed},
+                              {"qp_speed_ms", ms.qp_speed}})) {
+      return bad;
+    }
+  }
+  for (const ObstacleRecord& o : result.obstacles) {
+    if (auto bad = first_bad("obstacles.csv", o.t, o.id,
+                             {{"t", o.t},
+                              {"x", o.x},
+                              {"y", o.y},
+                              {"heading", o.heading},
+                              {"speed", o.speed},
+                              {"length", o.length},
+                              {"width", o.width},
+                              {"s", o.s},
+                              {"l", o.l},
+                              {"lateral_gap", o.overlap ? o.lateral_gap : 0.0},
+                              {"distance", o.distance}})) {
+      return bad;
+    }
+  }
+  return std::nullopt;
+}
+
+std::optional<std::string> find_non_finite(const nlohmann::json& summary) {
+  const int steps = summary.value("steps", 0);
+  for (const auto& [key, item] : summary.items()) {
+    if (key != "obstacles" || !item.is_array()) {
+      if (auto bad = walk(item, "/" + key)) return bad;
+      continue;
+    }
+    for (std::size_t i = 0; i < item.size(); ++i) {
+      const nlohmann::json& obstacle = item[i];
+      const std::string at = "/obstacles/" + std::to_string(i);
+      if (!obstacle.is_object()) {
+        if (auto bad = walk(obstacle, at)) return bad;
+        continue;
+      }
+      for (const auto& [field, value] : obstacle.items()) {
+        if (value.is_null() && null_allowed(field, obstacle, steps)) continue;
+        if (auto bad = walk(value, at + "/" + field)) return bad;
+      }
+    }
+  }
+  return std::nullopt;
+}
+
+}  // namespace apfplan::stress

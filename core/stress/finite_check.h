@@ -1,0 +1,26 @@
+#pragma once
+
+// The NaN / infinity checks of `apfplan stress`: every number a closed-loop run produces, in
+// the simulator's records (what ego.csv and obstacles.csv are written from) and in its summary
+// (metrics_to_json, what summary.json is written from).
+
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+
+#include "core/sim/simulator.h"
+
+namespace apfplan::stress {
+
+/// The first non-finite number of the records, as "ego.csv t = 3.2 s: heading = nan", or
+/// nullopt. obstacles.csv leaves lateral_gap empty without overlap, so it is not checked there.
+std::optional<std::string> find_non_finite(const SimulationResult& result);
+
+/// The first non-finite number of a summary (metrics_to_json), as "summary.json
+/// /smoothness/yaw_rate_rms_radps = nan", or nullopt. metrics_to_json writes a NaN as null
+/// where the metric is undefined; those nulls are no failure: the passing-window fields of an
+/// obstacle never passed (passing_steps 0), ego_speed_min_near of an obstacle never 0-30 m
+/// ahead, min_distance of a run without steps. A null anywhere else is one.
+std::optional<std::string> find_non_finite(const nlohmann::json& summary);
+
+}  // namespace apfplan::stress

@@ -1,0 +1,118 @@
+// The NaN / infinity checks of the stress test: they find a bad number in the records and in a
+// summary, and let the nulls of undefined metrics pass.
+#include "core/stress/finite_check.h"
+
+#include <gtest/gtest.h>
+
+#include <limits>
+
+#include "core/eval/batch.h"
+#include "core/eval/metrics.h"
+#include "core/stress/random_scenario.h"
+#include "core/stress/stress_runner.h"
+
+namespace apfplan::stress {
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+SimulationResult two_steps() {
+  SimulationResult r;
+  for (int k = 0; k < 2; ++k) {
+    EgoRecord e;
+    e.t = 0.1 * k;
+    r.ego.push_back(e);
+    ObstacleRecord o;
+    o.t = e.t;
+    o.id = "obs";
+    o.length = 4.8;
+    o.width = 1.9;
+    r.obstacles.push_back(o);
+  }
+  return r;
+}
+
+TEST(StressFiniteCheck, FindsANonFiniteNumberInTheRecords) {
+  EXPECT_FALSE(find_non_finite(two_steps()));
+  SimulationResult r = two_steps();
+  r.ego[1].heading = kNaN;
+  EXPECT_EQ(find_non_finite(r).value_or(""), "ego.csv t = 0.1 s: heading = nan");
+  r = two_steps();
+  r.ego[0].ms.qp_path = kInf;
+  EXPECT_EQ(find_non_finite(r).value_or(""), "ego.csv t = 0 s: qp_path_ms = inf");
+  r = two_steps();
+  r.obstacles[1].distance = -kInf;
+  EXPECT_EQ(find_non_finite(r).value_or(""), "obstacles.csv t = 0.1 s id obs: distance = -inf");
+}
+
+TEST(StressFiniteCheck, TheGapOfAStepWithoutOverlapIsNotAnOutput) {
+  SimulationResult r = two_steps();
+  r.obstacles[0].lateral_gap = kNaN;
+  EXPECT_FALSE(find_non_finite(r));
+  r.obstacles[0].overlap = true;
+  EXPECT_TRUE(find_non_finite(r));
+}
+
+nlohmann::json summary_of_a_run() {
+  RunMetrics m;
+  m.steps = 2;
+  ClearanceMetrics never_passed;
+  never_passed.id = "far";
+  never_passed.min_distance = 30.0;
+  m.obstacles.push_back(never_passed);
+  ClearanceMetrics passed;
+  passed.id = "near";
+  passed.passing_steps = 3;
+  passed.passing_start = 1.0;
+  passed.passing_end = 1.2;
+  passed.gap_min = passed.gap_max = passed.gap_mean = 1.0;
+  passed.in_band_share = 1.0;
+  passed.max_lateral_offset = 3.5;
+  passed.min_distance = 1.0;
+  passed.ego_speed_min_near = 8.0;
+  m.obstacles.push_back(passed);
+  m.timing.plan_median = m.timing.plan_p95 = m.timing.plan_max = m.timing.plan_mean = 1.0;
+  m.timing.stage_median["qp_path"] = m.timing.stage_mean["qp_path"] = 0.5;
+  return metrics_to_json(m);
+}
+
+TEST(StressFiniteCheck, UndefinedMetricsOfAnObstacleNeverPassedAreNoFailure) {
+  const nlohmann::json summary = summary_of_a_run();
+  ASSERT_TRUE(summary["obstacles"][0]["gap_min_m"].is_null());
+  ASSERT_TRUE(summary["obstacles"][0]["ego_speed_min_near_mps"].is_null());
+  EXPECT_FALSE(find_non_finite(summary)) << find_non_finite(summary).value_or("");
+}
+
+TEST(StressFiniteCheck, FindsANonFiniteOrMissingMetric) {
+  nlohmann::json summary = summary_of_a_run();
+  summary["smoothness"]["yaw_rate_rms_radps"] = kNaN;  // as metrics_to_json would hold it
+  EXPECT_EQ(find_non_finite(summary).value_or(""),
+            "summary.json /smoothness/yaw_rate_rms_radps = nan");
+  summary = summary_of_a_run();
+  summary["obstacles"][1]["gap_min_m"] = nullptr;  // passed, so its gap is defined
+  EXPECT_EQ(find_non_finite(summary).value_or(""),
+            "summary.json /obstacles/1/gap_min_m = null (an undefined metric)");
+  summary = summary_of_a_run();
+  summary["obstacles"][0]["min_distance_m"] = nullptr;  // a run with steps has distances
+  EXPECT_TRUE(find_non_finite(summary));
+  summary = summary_of_a_run();
+  summary["timing"]["stage_median"]["qp_path_ms"] = kInf;
+  EXPECT_TRUE(find_non_finite(summary));
+}
+
+TEST(StressFiniteCheck, AGeneratedScenarioRunsCleanWithEveryGuideLine) {
+  auto generated = generate_scenario(1, 3, 3.0);
+  ASSERT_TRUE(generated.ok()) << generated.error().message;
+  for (const GuideKind variant : kAllGuideKinds) {
+    SimulationResult records;
+    const RunOutcome outcome =
+        run_one({&generated->scenario, variant, SamplingMode::kAdaptive}, {}, &records);
+    EXPECT_EQ(records.ego.size(), 31u);
+    EXPECT_EQ(records.obstacles.size(), 31u * generated->scenario.obstacles.size());
+    EXPECT_FALSE(find_non_finite(records)) << find_non_finite(records).value_or("");
+    EXPECT_FALSE(find_non_finite(metrics_to_json(outcome.metrics)));
+  }
+}
+
+}  // namespace
+}  // namespace apfplan::stress
