@@ -13,6 +13,7 @@ option(APFPLAN_WERROR "Treat warnings as errors" OFF)
 option(APFPLAN_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(APFPLAN_BUILD_BENCH "Build the Google Benchmark harness" ON)
 option(APFPLAN_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(APFPLAN_FUZZ "Build only the libFuzzer targets of fuzz/ (clang; tools/fuzz.sh)" OFF)
 
 list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
 
@@ -46,6 +47,16 @@ if(APFPLAN_WERROR)
 endif()
 if(APFPLAN_SANITIZE)
   target_compile_options(apfplan_warnings INTERFACE -fsanitize=address,undefined
+                         -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  target_link_options(apfplan_warnings INTERFACE -fsanitize=address,undefined)
+endif()
+if(APFPLAN_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "APFPLAN_FUZZ needs clang (libFuzzer): configure with CXX=clang++ "
+                        "in its own build folder, as tools/fuzz.sh does")
+  endif()
+  # Coverage for libFuzzer in every library the targets link; the targets add the fuzzer's main.
+  target_compile_options(apfplan_warnings INTERFACE -fsanitize=fuzzer-no-link,address,undefined
                          -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   target_link_options(apfplan_warnings INTERFACE -fsanitize=address,undefined)
 endif()
@@ -85,6 +96,12 @@ apfplan_module(scenario DEPS apfplan_params apfplan_geometry)
 apfplan_module(solver DEPS apfplan_common PkgConfig::IPOPT)
 apfplan_module(field DEPS apfplan_scenario)
 apfplan_module(path DEPS apfplan_field apfplan_solver apfplan_ompl)
+if(APFPLAN_FUZZ)
+  # The loaders' fuzz targets need the modules up to path (the guide-line names) and four
+  # sources of core/sweep; none of the rest, nor the command, tests or benchmarks.
+  add_subdirectory(fuzz)
+  return()
+endif()
 apfplan_module(speed DEPS apfplan_path)
 apfplan_module(planner DEPS apfplan_speed)
 apfplan_module(sim DEPS apfplan_planner)

@@ -15,6 +15,7 @@ packages=(
   libompl-dev libboost-serialization-dev libboost-filesystem-dev libboost-system-dev
   libsqlite3-dev libssl-dev
   parallel time python3
+  clang libclang-rt-14-dev   # tools/fuzz.sh: libFuzzer (clang only recommends its runtime)
 )
 missing=()
 for p in "${packages[@]}"; do
