@@ -74,7 +74,8 @@ std::vector<int> read_seeds(const JsonReader& r) {
       to_r.fail("at most " + std::to_string(kMaxListValues) + " seeds (got " +
                 std::to_string(static_cast<long long>(to) - from + 1) + ")");
     }
-    for (int s = from; s <= to; ++s) out.push_back(s);
+    // long long: an int counter would overflow after to = kMaxSeed, the largest seed.
+    for (long long s = from; s <= to; ++s) out.push_back(static_cast<int>(s));
     return out;
   }
   if (!r.json().is_array()) {

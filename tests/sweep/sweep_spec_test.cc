@@ -95,6 +95,15 @@ TEST_F(SweepSpecTest, RunScenarioAppliesSeedAndValues) {
   EXPECT_EQ(plan->scenarios[0].params.apf.d0, 40.0);  // the plan's copy is untouched
 }
 
+TEST_F(SweepSpecTest, ASeedRangeMayEndAtTheLargestSeed) {
+  // The loop over the range overflowed its int counter past 2147483647: UBSan aborts
+  // fuzz/sweep_fuzz.cc on fuzz/seeds/sweep_seed_range_to_max.json, a release build looped
+  // until it ran out of memory.
+  auto spec = parse(header() + R"(, "seeds": {"from": 2147483646, "to": 2147483647}})");
+  ASSERT_TRUE(spec) << spec.error().message;
+  EXPECT_EQ(spec->seeds, (std::vector<int>{2147483646, 2147483647}));
+}
+
 TEST_F(SweepSpecTest, DrawsAreInsideTheirRangesAndReproducible) {
   const std::string text = header() + R"(,
     "parameters": {"apf.d0": {"from": 30, "to": 60}, "dp_path.w5": {"from": 0.01, "to": 10, "scale": "log"},
