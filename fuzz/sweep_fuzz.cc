@@ -90,9 +90,15 @@ void check_value(const apfplan::ParamSpec& spec, double v) {
   }
 }
 
+// Non-empty, and a file matched twice (by a glob and a path, say) is used once.
 void check_entries(const std::vector<sweep::ScenarioEntry>& entries) {
   require(!entries.empty(), "no scenario entries");
-  for (const auto& e : entries) require(!e.path.empty(), "empty scenario path");
+  std::set<fs::path> files;
+  for (const auto& e : entries) {
+    require(!e.path.empty(), "empty scenario path");
+    require(files.insert(fs::absolute(e.path).lexically_normal()).second,
+            "a scenario file listed twice", e.path.string());
+  }
 }
 
 double check_sweep(const sweep::SweepSpec& spec) {
