@@ -1,8 +1,10 @@
 #!/usr/bin/env bash
-# Sets up (tools/setup.sh) and runs the whole test suite with ctest; fails when a test fails.
+# Sets up (tools/setup.sh) and runs the whole test suite with ctest, then fuzzes the loaders
+# for 60 s (tools/fuzz.sh); fails when a test fails or the fuzzer finds something.
 #   tools/test.sh            the release suite, then the same suite built with AddressSanitizer
-#                            and UndefinedBehaviorSanitizer (the asan preset; halt on error)
-#   tools/test.sh PRESET     only that preset: release, debug or asan
+#                            and UndefinedBehaviorSanitizer (the asan preset; halt on error),
+#                            then 60 s of fuzzing
+#   tools/test.sh PRESET     only that preset's suite: release, debug or asan
 set -euo pipefail
 cd "$(dirname "$0")/.."
 presets=("$@")
@@ -12,3 +14,4 @@ for preset in "${presets[@]}"; do
   tools/setup.sh "$preset"
   ctest --preset "$preset"
 done
+(($#)) || tools/fuzz.sh 60
