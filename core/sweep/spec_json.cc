@@ -35,6 +35,16 @@ bool is_name(const std::string& s) {
   });
 }
 
+std::string read_name(const scenario_json::JsonReader& root) {
+  const scenario_json::JsonReader name = root.required("name");
+  std::string text = name.string();
+  if (!is_name(text)) {
+    name.fail("must be 1-64 characters of A-Z a-z 0-9 _ - (got " +
+              scenario_json::describe(name.json()) + ")");
+  }
+  return text;
+}
+
 void check_schema(const JsonReader& root, std::string_view schema) {
   root.expect_object();
   const JsonReader r = root.required("schema");

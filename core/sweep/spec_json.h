@@ -8,6 +8,7 @@
 #include <string_view>
 #include <vector>
 
+#include "core/common/file_io.h"
 #include "core/common/result.h"
 #include "core/params/registry.h"
 #include "core/scenario/json_reader.h"
@@ -20,6 +21,9 @@ Error make_error(std::string_view source, std::string_view pointer, std::string_
 
 /// 1-64 characters of [A-Za-z0-9_-] (it names files and appears in reports).
 bool is_name(const std::string& text);
+
+/// The required "name" of a sweep or tune file, checked with is_name.
+std::string read_name(const scenario_json::JsonReader& root);
 
 /// The "schema" key must be exactly `schema`.
 void check_schema(const scenario_json::JsonReader& root, std::string_view schema);
@@ -50,6 +54,35 @@ Result<T> guarded(std::string_view source, std::string_view what, Parse parse) {
   } catch (const std::exception& e) {
     return make_error(source, "/", std::string("internal error while loading: ") + e.what());
   }
+}
+
+/// The shared body of parse_sweep and parse_tune: strict JSON, read(root) -> Spec, which
+/// also records its source, sha256 and text; errors are one line (guarded).
+template <class Spec, class Read>
+Result<Spec> parse_spec(std::string_view text, std::string_view source, std::string_view what,
+                        Read read) {
+  return guarded<Spec>(source, what, [&] {
+    const nlohmann::json document = scenario_json::parse_strict(text);
+    Spec spec = read(scenario_json::JsonReader(document, "/"));
+    spec.source_path = std::string(source);
+    spec.sha256 = sha256_hex(text);
+    spec.text = std::string(text);
+    return spec;
+  });
+}
+
+/// The shared body of load_sweep and load_tune: reads the file (at most kMaxSpecBytes) and
+/// parses it with parse(text, source, its folder); an unreadable file is a one-line error.
+template <class Spec, class Parse>
+Result<Spec> load_spec(const std::filesystem::path& path, Parse parse) {
+  const std::string source = path.string();
+  auto text = read_file(path, kMaxSpecBytes);
+  if (!text) {
+    std::string reason = text.error().message;
+    if (reason.starts_with(source + ": ")) reason.erase(0, source.size() + 2);
+    return make_error(source, "/", reason);
+  }
+  return parse(*text, source, path.parent_path());
 }
 
 }  // namespace apfplan::sweep::spec_json

@@ -183,12 +183,7 @@ SweepSpec read_sweep(const JsonReader& root, const std::filesystem::path& base_d
   root.check_keys({"schema", "name", "description", "scenarios", "variants", "sampling", "seeds",
                    "parameters", "draw"});
   SweepSpec spec;
-  const JsonReader name = root.required("name");
-  spec.name = name.string();
-  if (!spec_json::is_name(spec.name)) {
-    name.fail("must be 1-64 characters of A-Z a-z 0-9 _ - (got " + sj::describe(name.json()) +
-              ")");
-  }
+  spec.name = spec_json::read_name(root);
   spec.description = root.optional_string("description", "");
   spec.scenarios = spec_json::read_scenario_entries(root.required("scenarios"), base_dir);
   const auto variants = root.optional("variants");
@@ -234,25 +229,12 @@ SweepSpec read_sweep(const JsonReader& root, const std::filesystem::path& base_d
 
 Result<SweepSpec> parse_sweep(std::string_view text, std::string_view source,
                               const std::filesystem::path& base_dir) {
-  return spec_json::guarded<SweepSpec>(source, "sweep", [&] {
-    const nlohmann::json document = sj::parse_strict(text);
-    SweepSpec spec = read_sweep(JsonReader(document, "/"), base_dir);
-    spec.source_path = std::string(source);
-    spec.sha256 = sha256_hex(text);
-    spec.text = std::string(text);
-    return spec;
-  });
+  return spec_json::parse_spec<SweepSpec>(
+      text, source, "sweep", [&](const JsonReader& root) { return read_sweep(root, base_dir); });
 }
 
 Result<SweepSpec> load_sweep(const std::filesystem::path& path) {
-  const std::string source = path.string();
-  auto text = read_file(path, kMaxSpecBytes);
-  if (!text) {
-    std::string reason = text.error().message;
-    if (reason.starts_with(source + ": ")) reason.erase(0, source.size() + 2);
-    return make_error(source, "/", reason);
-  }
-  return parse_sweep(*text, source, path.parent_path());
+  return spec_json::load_spec<SweepSpec>(path, parse_sweep);
 }
 
 std::string canonical_value(const ParamSpec& spec, double value) {

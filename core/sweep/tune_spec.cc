@@ -52,12 +52,7 @@ TuneSpec read_tune(const JsonReader& root, const std::filesystem::path& base_dir
   root.check_keys({"schema", "name", "description", "scenarios", "variant", "sampling", "seed",
                    "algorithm", "max_evaluations", "initial_step", "parameters", "weights"});
   TuneSpec spec;
-  const JsonReader name = root.required("name");
-  spec.name = name.string();
-  if (!spec_json::is_name(spec.name)) {
-    name.fail("must be 1-64 characters of A-Z a-z 0-9 _ - (got " + sj::describe(name.json()) +
-              ")");
-  }
+  spec.name = spec_json::read_name(root);
   spec.description = root.optional_string("description", "");
   spec.scenarios = spec_json::read_scenario_entries(root.required("scenarios"), base_dir);
   {
@@ -125,25 +120,12 @@ std::string_view to_string(TuneAlgorithm algorithm) {
 
 Result<TuneSpec> parse_tune(std::string_view text, std::string_view source,
                             const std::filesystem::path& base_dir) {
-  return spec_json::guarded<TuneSpec>(source, "tune file", [&] {
-    const nlohmann::json document = sj::parse_strict(text);
-    TuneSpec spec = read_tune(JsonReader(document, "/"), base_dir);
-    spec.source_path = std::string(source);
-    spec.sha256 = sha256_hex(text);
-    spec.text = std::string(text);
-    return spec;
-  });
+  return spec_json::parse_spec<TuneSpec>(
+      text, source, "tune file", [&](const JsonReader& root) { return read_tune(root, base_dir); });
 }
 
 Result<TuneSpec> load_tune(const std::filesystem::path& path) {
-  const std::string source = path.string();
-  auto text = read_file(path, kMaxSpecBytes);
-  if (!text) {
-    std::string reason = text.error().message;
-    if (reason.starts_with(source + ": ")) reason.erase(0, source.size() + 2);
-    return spec_json::make_error(source, "/", reason);
-  }
-  return parse_tune(*text, source, path.parent_path());
+  return spec_json::load_spec<TuneSpec>(path, parse_tune);
 }
 
 }  // namespace apfplan::sweep
