@@ -10,15 +10,12 @@
 
 #include "core/planner/planner.h"
 #include "core/scenario/scenario.h"
+#include "tests/planner/planner_test_util.h"
 
 namespace apfplan {
 namespace {
 
-Scenario shipped(const std::string& name) {
-  auto s = load_scenario(std::string(APFPLAN_SOURCE_DIR) + "/scenarios/" + name + ".json");
-  EXPECT_TRUE(s.ok()) << (s.ok() ? "" : s.error().message);
-  return std::move(s).value();
-}
+using testing::shipped;
 
 ObstacleState obstacle_at(const Scenario& sc, const std::string& id, double s, double l,
                           double length, double width) {

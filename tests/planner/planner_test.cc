@@ -5,15 +5,12 @@
 
 #include "core/planner/planner.h"
 #include "core/scenario/scenario.h"
+#include "tests/planner/planner_test_util.h"
 
 namespace apfplan {
 namespace {
 
-Scenario shipped(const std::string& name) {
-  auto s = load_scenario(std::string(APFPLAN_SOURCE_DIR) + "/scenarios/" + name + ".json");
-  EXPECT_TRUE(s.ok()) << (s.ok() ? "" : s.error().message);
-  return std::move(s).value();
-}
+using testing::shipped;
 
 // The planner's input with the ego at station s (lane centre, target speed) and every
 // obstacle of the scenario at its t = 0 state.
