@@ -1,6 +1,6 @@
 #pragma once
 
-// Helpers for the integration tests: load a shipped scenario, run it closed-loop.
+// Helpers for the integration tests: run a shipped scenario (tests/common) closed-loop.
 #include <gtest/gtest.h>
 
 #include <string>
@@ -8,14 +8,9 @@
 #include "core/eval/metrics.h"
 #include "core/scenario/scenario.h"
 #include "core/sim/simulator.h"
+#include "tests/common/shipped_scenario.h"
 
 namespace apfplan::testing {
-
-inline Scenario shipped(const std::string& name) {
-  auto s = load_scenario(std::string(APFPLAN_SOURCE_DIR) + "/scenarios/" + name + ".json");
-  EXPECT_TRUE(s.ok()) << (s.ok() ? "" : s.error().message);
-  return std::move(s).value();
-}
 
 inline SimulationResult simulate(const Scenario& s, GuideKind guide,
                                  SamplingMode sampling = SamplingMode::kAdaptive) {

@@ -5,7 +5,7 @@
 
 #include "core/planner/planner.h"
 #include "core/scenario/scenario.h"
-#include "tests/planner/planner_test_util.h"
+#include "tests/common/shipped_scenario.h"
 
 namespace apfplan {
 namespace {

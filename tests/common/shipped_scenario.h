@@ -1,6 +1,6 @@
 #pragma once
 
-// Shared by the planner tests: a shipped scenario by name.
+// A scenario of scenarios/ by name, for the tests of any stage that can load scenarios.
 #include <gtest/gtest.h>
 
 #include <string>
