@@ -7,6 +7,8 @@
 #include <algorithm>
 #include <set>
 
+#include "tests/common/shipped_scenario.h"
+
 namespace apfplan::stress {
 namespace {
 
@@ -148,11 +150,7 @@ TEST(StressGenerator, TheDurationGoesIntoTheDocument) {
   EXPECT_DOUBLE_EQ(generated->scenario.params.simulation.duration, 6.0);
 }
 
-Scenario shipped(const std::string& name) {
-  auto s = load_scenario(std::string(APFPLAN_SOURCE_DIR) + "/scenarios/" + name + ".json");
-  EXPECT_TRUE(s.ok()) << (s.ok() ? "" : s.error().message);
-  return std::move(s).value();
-}
+using testing::shipped;
 
 TEST(StressIsBlocked, ClosedRoadsAreBlockedAndOpenOnesAreNot) {
   EXPECT_TRUE(is_blocked(shipped("blocked_road")));
