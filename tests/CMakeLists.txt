@@ -24,7 +24,8 @@ foreach(_dir ${_test_dirs})
   target_link_libraries(${_target} PRIVATE GTest::gtest_main GTest::gmock apfplan_warnings)
   target_compile_definitions(${_target} PRIVATE
     APFPLAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-    APFPLAN_BINARY="$<TARGET_FILE:apfplan>")
+    APFPLAN_BINARY="$<TARGET_FILE:apfplan>"
+    APFPLAN_INSTRUMENTED=$<BOOL:${APFPLAN_SANITIZE}>)  # tests/common/workload.h
   if(_module STREQUAL "integration" OR _module STREQUAL "cli" OR _module STREQUAL "sweep"
      OR _module STREQUAL "stress")
     add_dependencies(${_target} apfplan)  # these drive the binary

@@ -1,4 +1,5 @@
-// The two back ends against each other on 1,000 random piecewise-jerk problems (seeded):
+// The two back ends against each other on 1,000 random piecewise-jerk problems (seeded; 200
+// under the sanitizers, tests/common/workload.h):
 // sizes n = 20..400 (log-uniform, so that the Ipopt half of the run stays near a minute in a
 // Release build), random spacing, start state, references, weights, corridors feasible by
 // construction with active stretches, and about one in ten made infeasible on purpose.
@@ -12,6 +13,7 @@
 #include "core/solver/ipm_qp_solver.h"
 #include "core/solver/ipopt_qp_solver.h"
 #include "core/solver/piecewise_jerk.h"
+#include "tests/common/workload.h"
 #include "tests/solver/qp_test_util.h"
 
 namespace apfplan {
@@ -26,7 +28,8 @@ TEST(SolverCrossCheck, IpmAgreesWithIpoptOnAThousandRandomProblems) {
   std::mt19937_64 rng(20240611);
   std::uniform_real_distribution<double> u01(0.0, 1.0);
   int optimal = 0, infeasible = 0;
-  for (int trial = 0; trial < 1000; ++trial) {
+  const int trials = testing::workload(1000, 200);
+  for (int trial = 0; trial < trials; ++trial) {
     const bool make_infeasible = u01(rng) < 0.1;
     const int n = static_cast<int>(std::exp(std::log(20.0) + u01(rng) * std::log(400.0 / 20.0)));
     const PiecewiseJerkSpec spec = testing::random_spec(rng, {n, n}, make_infeasible);
@@ -53,8 +56,8 @@ TEST(SolverCrossCheck, IpmAgreesWithIpoptOnAThousandRandomProblems) {
       EXPECT_LE(piecewise_jerk_violation(spec, unpack_piecewise_jerk(spec, a.x)), 1e-6);
     }
   }
-  EXPECT_GT(optimal, 850);
-  EXPECT_GT(infeasible, 70);
+  EXPECT_GT(optimal, trials * 85 / 100);
+  EXPECT_GT(infeasible, trials * 7 / 100);
 }
 
 }  // namespace

@@ -1,7 +1,8 @@
 // Drives `apfplan stress` as a user would: 100 scenarios x 4 guide lines (6 s each) exit 0
 // with no crash and no non-finite value, write stress.md and stress.csv, and every failure
 // file validates and replays; --jobs 1 and --jobs 2 give the same files (on 25 scenarios);
-// bad arguments exit 2 with one line.
+// bad arguments exit 2 with one line. Under the sanitizers the two batch tests run 25 and 8
+// scenarios (tests/common/workload.h).
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -9,6 +10,7 @@
 
 #include "core/common/csv.h"
 #include "tests/common/run_binary.h"
+#include "tests/common/workload.h"
 
 namespace apfplan {
 namespace {
@@ -41,8 +43,9 @@ std::vector<std::string> failure_files(const fs::path& out, const std::string& k
 TEST(StressCli, HundredScenariosRunWithoutCrashOrNonFiniteValueAndTheirFailuresReplay) {
   const TempDir dir;
   const fs::path out = dir.path() / "stress100";
-  const RunResult run = run_apfplan({"stress", "--count", "100", "--seed", "1", "--duration", "6",
-                                     "--jobs", "2", "--out", out.string()});
+  const int count = testing::workload(100, 25);
+  const RunResult run = run_apfplan({"stress", "--count", std::to_string(count), "--seed", "1",
+                                     "--duration", "6", "--jobs", "2", "--out", out.string()});
   ASSERT_TRUE(run.exited) << "killed by signal " << run.signal << "\n" << run.err;
   EXPECT_EQ(run.exit_code, 0) << run.out << run.err;
 
@@ -63,7 +66,8 @@ TEST(StressCli, HundredScenariosRunWithoutCrashOrNonFiniteValueAndTheirFailuresR
   for (std::size_t i = 0; i < table.rows.size(); ++i) {
     const auto& row = table.rows[i];
     EXPECT_EQ(row[static_cast<std::size_t>(variant)], names[i]);
-    EXPECT_EQ(row[static_cast<std::size_t>(runs)], i + 1 < table.rows.size() ? "100" : "400");
+    EXPECT_EQ(row[static_cast<std::size_t>(runs)],
+              std::to_string(i + 1 < table.rows.size() ? count : 4 * count));
     EXPECT_EQ(row[static_cast<std::size_t>(crashes)], "0") << names[i];
     EXPECT_EQ(row[static_cast<std::size_t>(non_finite)], "0") << names[i];
   }
@@ -108,8 +112,8 @@ TEST(StressCli, HundredScenariosRunWithoutCrashOrNonFiniteValueAndTheirFailuresR
 TEST(StressCli, OneJobGivesTheSameFilesAsTwo) {
   const TempDir one, two;
   auto stress = [](const fs::path& out, const char* jobs) {
-    return run_apfplan({"stress", "--count", "25", "--seed", "5", "--duration", "6", "--jobs", jobs,
-                        "--out", out.string()});
+    return run_apfplan({"stress", "--count", std::to_string(testing::workload(25, 8)), "--seed",
+                        "5", "--duration", "6", "--jobs", jobs, "--out", out.string()});
   };
   const RunResult r1 = stress(one.path(), "1"), r2 = stress(two.path(), "2");
   ASSERT_EQ(r1.exit_code, 0) << r1.err;
