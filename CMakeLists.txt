@@ -110,6 +110,15 @@ apfplan_module(render DEPS apfplan_eval OpenCVParts::OpenCVParts)
 apfplan_module(sweep DEPS apfplan_eval apfplan_render NLopt::nlopt SQLite::SQLite3)
 apfplan_module(stress DEPS apfplan_eval)
 
+# The asan preset builds in unity mode (CMAKE_UNITY_BUILD: one translation unit per target,
+# which saves about a third of the instrumented build's compile time). These files define
+# file-local helpers under the same names as a sibling's (kNan, px, kInf, ...) and compile on
+# their own; a new clash shows as a redefinition error in the asan build.
+set_source_files_properties(
+  core/render/figure.cc core/render/paper_figures.cc core/render/run_data.cc
+  core/speed/st_graph.cc
+  DIRECTORY ${PROJECT_SOURCE_DIR} PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
+
 add_library(apfplan_core INTERFACE)
 target_link_libraries(apfplan_core INTERFACE apfplan_common apfplan_params apfplan_geometry
                       apfplan_scenario apfplan_solver apfplan_field apfplan_path apfplan_speed

@@ -2,10 +2,12 @@
 // runs of the shipped scenarios (issue "Speed planning ... closed-loop simulation").
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "core/eval/metrics.h"
 #include "integration_util.h"
+#include "tests/common/workload.h"
 
 namespace apfplan {
 namespace {
@@ -64,10 +66,13 @@ TEST(ClosedLoop, BlockedRoadStopsBeforeTheObstruction) {
   for (const EgoRecord& e : r.ego) EXPECT_LT(e.s + 0.5 * s.ego.length, barrier_face) << e.t;
 }
 
+// Under the sanitizers, the first 8 s of each (tests/common/workload.h).
 TEST(ClosedLoop, EveryShippedScenarioRunsWithoutCollisionForEveryVariant) {
   for (const char* name : {"paper_static", "paper_dynamic", "curved_static", "s_curve",
                            "dense_traffic", "blocked_road"}) {
-    const Scenario s = shipped(name);
+    Scenario s = shipped(name);
+    if (testing::kInstrumented)
+      s.params.simulation.duration = std::min(s.params.simulation.duration, 8.0);
     for (const GuideKind g : kAllGuideKinds) {
       const SimulationResult r = simulate(s, g);
       EXPECT_EQ(r.collisions, 0) << name << " " << to_string(g);

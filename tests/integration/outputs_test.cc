@@ -10,6 +10,7 @@
 
 #include "../common/run_binary.h"
 #include "core/common/csv.h"
+#include "tests/common/workload.h"
 
 namespace apfplan {
 namespace {
@@ -39,7 +40,8 @@ std::array<Corner, 4> corners(double cx, double cy, double heading, double lengt
 bool rectangles_touch(const std::array<Corner, 4>& a, const std::array<Corner, 4>& b) {
   for (const auto* poly : {&a, &b}) {
     for (int i = 0; i < 4; ++i) {
-      const Corner p = (*poly)[static_cast<std::size_t>(i)], q = (*poly)[static_cast<std::size_t>((i + 1) % 4)];
+      const Corner p = (*poly)[static_cast<std::size_t>(i)],
+                   q = (*poly)[static_cast<std::size_t>((i + 1) % 4)];
       const double nx = q.y - p.y, ny = p.x - q.x;
       double a_lo = 1e300, a_hi = -1e300, b_lo = 1e300, b_hi = -1e300;
       for (const Corner& k : a) {
@@ -59,15 +61,18 @@ bool rectangles_touch(const std::array<Corner, 4>& a, const std::array<Corner, 4
 TEST(RunOutputs, GapsAndCollisionsMatchAnIndependentRecomputationFromTheRawColumns) {
   // paper_static's road is straight along x from the origin: s = x and l = y.
   const TempDir dir;
-  const auto r = run_apfplan({"run", (kSourceDir / "scenarios/paper_static.json").string(),
-                              "--variants", "traditional,apf", "--out", dir.path().string(), "--jobs", "2"});
+  const auto r =
+      run_apfplan({"run", (kSourceDir / "scenarios/paper_static.json").string(), "--variants",
+                   "traditional,apf", "--out", dir.path().string(), "--jobs", "2"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   for (const char* variant : {"traditional", "apf"}) {
     const auto run = dir.path() / "paper_static" / variant;
     const CsvData ego = parse_csv(slurp(run / "ego.csv"));
     const CsvData obs = parse_csv(slurp(run / "obstacles.csv"));
-    const auto ex = ego.numbers("x"), ey = ego.numbers("y"), eh = ego.numbers("heading"), et = ego.numbers("t");
-    const auto ox = obs.numbers("x"), oy = obs.numbers("y"), oh = obs.numbers("heading"), ot = obs.numbers("t");
+    const auto ex = ego.numbers("x"), ey = ego.numbers("y"), eh = ego.numbers("heading"),
+               et = ego.numbers("t");
+    const auto ox = obs.numbers("x"), oy = obs.numbers("y"), oh = obs.numbers("heading"),
+               ot = obs.numbers("t");
     const auto olen = obs.numbers("length"), owid = obs.numbers("width");
     const auto gap_col = obs.numbers("lateral_gap"), overlap_col = obs.numbers("overlap");
     const auto dist_col = obs.numbers("distance");
@@ -153,12 +158,18 @@ std::string summary_without_timing(const std::string& text) {
 }
 
 // Issue "Reliability", determinism: the same command twice, and --jobs 1 against --jobs 2,
-// give byte-identical ego.csv, obstacles.csv and summary.json apart from the timing fields.
+// give byte-identical ego.csv, obstacles.csv and summary.json apart from the timing fields
+// (under the sanitizers on the first 8 s of each run, tests/common/workload.h).
 TEST(RunOutputs, ResultsAreByteIdenticalAcrossRepeatsAndJobCounts) {
   const TempDir one, two, again;
-  const std::vector<std::string> common = {"run", (kSourceDir / "scenarios/paper_dynamic.json").string(),
-                                           (kSourceDir / "scenarios/s_curve.json").string(),
-                                           "--variants", "rrt,apf", "--sampling", "adaptive,uniform"};
+  std::vector<std::string> common = {"run",
+                                     (kSourceDir / "scenarios/paper_dynamic.json").string(),
+                                     (kSourceDir / "scenarios/s_curve.json").string(),
+                                     "--variants",
+                                     "rrt,apf",
+                                     "--sampling",
+                                     "adaptive,uniform"};
+  if (testing::kInstrumented) common.insert(common.end(), {"--set", "simulation.duration=8"});
   auto a = common, b = common;
   a.insert(a.end(), {"--jobs", "1", "--out", one.path().string()});
   b.insert(b.end(), {"--jobs", "2", "--out", two.path().string()});

@@ -32,7 +32,7 @@ ObstacleState obstacle_at(const Scenario& sc, const std::string& id, double s, d
 
 // The ego at station s on its lane centre at speed v; the scenario's obstacles where they
 // stand at t = 0 (all static in the scenarios used here).
-PlanningInput input_at(const Scenario& sc, double s, double v) {
+PlanningInput cruising_at(const Scenario& sc, double s, double v) {
   PlanningInput in;
   FrenetState f;
   f.s = s;
@@ -83,7 +83,7 @@ TEST(Fallback, BlockedRoadWithNoPathGivesAStopWithinTheDecelerationLimit) {
   // jerk-limited ramp, 5.5 m in all), along the reference line, and stops short of them.
   const Scenario sc = shipped("blocked_road");
   Planner planner(sc, sc.params, PlannerConfig{GuideKind::kApf, SamplingMode::kAdaptive, false});
-  const PlanningResult r = planner.plan(input_at(sc, 65.0, 5.0));
+  const PlanningResult r = planner.plan(cruising_at(sc, 65.0, 5.0));
   EXPECT_EQ(r.status, PlanStatus::kStop);
   EXPECT_EQ(r.path_source, PathSource::kNone);
   EXPECT_EQ(r.speed_source, SpeedSource::kStop);
@@ -100,7 +100,7 @@ TEST(Fallback, QpsThatCannotConvergeFallBackToTheDpPathAndTheDpSpeed) {
   Params p = sc.params;
   p.solver.max_iterations = 1;
   Planner planner(sc, p, PlannerConfig{GuideKind::kApf, SamplingMode::kAdaptive, false});
-  const PlanningResult r = planner.plan(input_at(sc, 150.0, sc.ego.target_speed));
+  const PlanningResult r = planner.plan(cruising_at(sc, 150.0, sc.ego.target_speed));
   EXPECT_EQ(r.status, PlanStatus::kFallback);
   EXPECT_EQ(r.path_source, PathSource::kDp);
   EXPECT_EQ(r.speed_source, SpeedSource::kDp);
@@ -117,7 +117,7 @@ TEST(Fallback, NoSpeedProfileThroughAWallJustAheadGivesAStop) {
   // deceleration limit and says stop.
   const Scenario sc = shipped("paper_static");
   Planner planner(sc, sc.params, PlannerConfig{GuideKind::kApf, SamplingMode::kAdaptive, false});
-  PlanningInput in = input_at(sc, 40.0, sc.ego.target_speed);
+  PlanningInput in = cruising_at(sc, 40.0, sc.ego.target_speed);
   in.obstacles.push_back(obstacle_at(sc, "wall_r", 40.0 + 0.5 * sc.ego.length + 4.5, 0.0, 1.0, 3.5));
   in.obstacles.push_back(obstacle_at(sc, "wall_l", 40.0 + 0.5 * sc.ego.length + 4.5, 3.5, 1.0, 3.5));
   const PlanningResult r = planner.plan(in);
@@ -135,7 +135,7 @@ TEST(Fallback, AnObstacleAppearingInsideTheSafetyMarginStillGivesABoundedTraject
   const Scenario sc = shipped("paper_static");
   for (const GuideKind guide : kAllGuideKinds) {
     Planner planner(sc, sc.params, PlannerConfig{guide, SamplingMode::kAdaptive, false});
-    PlanningInput in = input_at(sc, 40.0, sc.ego.target_speed);
+    PlanningInput in = cruising_at(sc, 40.0, sc.ego.target_speed);
     in.obstacles.push_back(obstacle_at(sc, "cut_in", 42.0, 0.5 * sc.ego.width + 0.2 + 0.95, 4.8, 1.9));
     const PlanningResult r = planner.plan(in);
     SCOPED_TRACE(std::string(to_string(guide)) + ": status " + std::string(to_string(r.status)));

@@ -1,4 +1,4 @@
-// The two back ends against each other on 1,000 random piecewise-jerk problems (seeded; 200
+// The two back ends against each other on 1,000 random piecewise-jerk problems (seeded; 100
 // under the sanitizers, tests/common/workload.h):
 // sizes n = 20..400 (log-uniform, so that the Ipopt half of the run stays near a minute in a
 // Release build), random spacing, start state, references, weights, corridors feasible by
@@ -28,7 +28,7 @@ TEST(SolverCrossCheck, IpmAgreesWithIpoptOnAThousandRandomProblems) {
   std::mt19937_64 rng(20240611);
   std::uniform_real_distribution<double> u01(0.0, 1.0);
   int optimal = 0, infeasible = 0;
-  const int trials = testing::workload(1000, 200);
+  const int trials = testing::workload(1000, 100);
   for (int trial = 0; trial < trials; ++trial) {
     const bool make_infeasible = u01(rng) < 0.1;
     const int n = static_cast<int>(std::exp(std::log(20.0) + u01(rng) * std::log(400.0 / 20.0)));

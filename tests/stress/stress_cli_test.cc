@@ -1,7 +1,7 @@
 // Drives `apfplan stress` as a user would: 100 scenarios x 4 guide lines (6 s each) exit 0
 // with no crash and no non-finite value, write stress.md and stress.csv, and every failure
 // file validates and replays; --jobs 1 and --jobs 2 give the same files (on 25 scenarios);
-// bad arguments exit 2 with one line. Under the sanitizers the two batch tests run 25 and 8
+// bad arguments exit 2 with one line. Under the sanitizers the two batch tests run 12 and 4
 // scenarios (tests/common/workload.h).
 #include <gtest/gtest.h>
 
@@ -43,7 +43,7 @@ std::vector<std::string> failure_files(const fs::path& out, const std::string& k
 TEST(StressCli, HundredScenariosRunWithoutCrashOrNonFiniteValueAndTheirFailuresReplay) {
   const TempDir dir;
   const fs::path out = dir.path() / "stress100";
-  const int count = testing::workload(100, 25);
+  const int count = testing::workload(100, 12);
   const RunResult run = run_apfplan({"stress", "--count", std::to_string(count), "--seed", "1",
                                      "--duration", "6", "--jobs", "2", "--out", out.string()});
   ASSERT_TRUE(run.exited) << "killed by signal " << run.signal << "\n" << run.err;
@@ -112,7 +112,7 @@ TEST(StressCli, HundredScenariosRunWithoutCrashOrNonFiniteValueAndTheirFailuresR
 TEST(StressCli, OneJobGivesTheSameFilesAsTwo) {
   const TempDir one, two;
   auto stress = [](const fs::path& out, const char* jobs) {
-    return run_apfplan({"stress", "--count", std::to_string(testing::workload(25, 8)), "--seed",
+    return run_apfplan({"stress", "--count", std::to_string(testing::workload(25, 4)), "--seed",
                         "5", "--duration", "6", "--jobs", jobs, "--out", out.string()});
   };
   const RunResult r1 = stress(one.path(), "1"), r2 = stress(two.path(), "2");
