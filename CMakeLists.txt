@@ -111,12 +111,14 @@ apfplan_module(sweep DEPS apfplan_eval apfplan_render NLopt::nlopt SQLite::SQLit
 apfplan_module(stress DEPS apfplan_eval)
 
 # The asan preset builds in unity mode (CMAKE_UNITY_BUILD: one translation unit per target,
-# which saves about a third of the instrumented build's compile time). These files define
-# file-local helpers under the same names as a sibling's (kNan, px, kInf, ...) and compile on
-# their own; a new clash shows as a redefinition error in the asan build.
+# which almost halves the instrumented build's time). These files compile on their own: the
+# first four define file-local helpers under the same names as a sibling's (kNan, px, kInf,
+# ...), the last two give a named struct members of file-local types, which g++ flags
+# (-Wsubobject-linkage) once the file is included into another. A new clash shows as a
+# redefinition error or that warning in the asan build.
 set_source_files_properties(
   core/render/figure.cc core/render/paper_figures.cc core/render/run_data.cc
-  core/speed/st_graph.cc
+  core/speed/st_graph.cc core/solver/ipm_qp_solver.cc core/sweep/sweep_db.cc
   DIRECTORY ${PROJECT_SOURCE_DIR} PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
 
 add_library(apfplan_core INTERFACE)
