@@ -24,6 +24,31 @@ LateralPath hold_lane(double s0, double l, double length) {
   return p;
 }
 
+// The rest of `last` from the start (s0, l0, dl0, ddl0) on, when the start lies on it (within
+// `tolerance` laterally) and it goes on beyond: what a stop follows when this cycle finds no
+// path, so that braking keeps to the way the last cycles found around an obstacle instead of
+// straightening into it. Empty otherwise.
+LateralPath rest_of(const LateralPath& last, double s0, double l0, double dl0, double ddl0,
+                    double tolerance) {
+  LateralPath p;
+  if (last.empty() || s0 < last.s.front() || s0 >= last.s.back() ||
+      !(std::abs(last.eval(s0) - l0) <= tolerance)) {
+    return p;
+  }
+  p.s = {s0};
+  p.l = {l0};
+  p.dl = {dl0};
+  p.ddl = {ddl0};
+  for (std::size_t i = 0; i < last.s.size(); ++i) {
+    if (last.s[i] <= s0 + 1e-6) continue;
+    p.s.push_back(last.s[i]);
+    p.l.push_back(last.l[i]);
+    p.dl.push_back(last.dl[i]);
+    p.ddl.push_back(last.ddl[i]);
+  }
+  return p;
+}
+
 // The path continued straight beyond its last station up to `s_end`, so that the speed
 // planner is not held back by the end of the path horizon when nothing blocks the road.
 LateralPath extend_path(LateralPath path, double s_end, double ds) {
@@ -263,7 +288,12 @@ PlanningResult Planner::plan(const PlanningInput& input) {
     }
   }
   const bool have_path = !path.empty();
-  if (!have_path) path = hold_lane(start.s, start.l, 1.0);
+  if (!have_path) {
+    // No path this cycle: the stop follows the rest of the last path when the ego is on it,
+    // else holds the lateral position.
+    path = rest_of(last_path_, start.s, start.l, start.dl, start.ddl, p.planner.stitch_lateral);
+    if (path.empty()) path = hold_lane(start.s, start.l, 1.0);
+  }
 
   // ---- ST graph, ST sampling, DP speed, speed QP
   const double reach = std::max(p.sampling.horizon, p.speed_qp.v_max * p.st.horizon);
@@ -345,6 +375,7 @@ PlanningResult Planner::plan(const PlanningInput& input) {
 
   out.trajectory = combine_trajectory(line_, speed_path, profile, input.time);
   last_ = out.trajectory;
+  last_path_ = speed_path;
   if (out.path_source == PathSource::kNone || out.speed_source == SpeedSource::kStop) {
     out.status = PlanStatus::kStop;
   } else if (out.path_source == PathSource::kQp && out.speed_source == SpeedSource::kQp &&

@@ -131,6 +131,7 @@ class Planner {
   DpSpeedSearch dp_speed_search_;  ///< keeps its tables from cycle to cycle
   StSamplingGrid st_grid_spare_;   ///< the last cycle's ST grid, whose storage the next one takes
   Trajectory last_;
+  LateralPath last_path_;  ///< the path the last trajectory followed (empty before the first)
   std::uint64_t cycle_ = 0;
 };
 

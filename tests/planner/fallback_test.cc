@@ -118,8 +118,10 @@ TEST(Fallback, NoSpeedProfileThroughAWallJustAheadGivesAStop) {
   const Scenario sc = shipped("paper_static");
   Planner planner(sc, sc.params, PlannerConfig{GuideKind::kApf, SamplingMode::kAdaptive, false});
   PlanningInput in = cruising_at(sc, 40.0, sc.ego.target_speed);
-  in.obstacles.push_back(obstacle_at(sc, "wall_r", 40.0 + 0.5 * sc.ego.length + 4.5, 0.0, 1.0, 3.5));
-  in.obstacles.push_back(obstacle_at(sc, "wall_l", 40.0 + 0.5 * sc.ego.length + 4.5, 3.5, 1.0, 3.5));
+  in.obstacles.push_back(
+      obstacle_at(sc, "wall_r", 40.0 + 0.5 * sc.ego.length + 4.5, 0.0, 1.0, 3.5));
+  in.obstacles.push_back(
+      obstacle_at(sc, "wall_l", 40.0 + 0.5 * sc.ego.length + 4.5, 3.5, 1.0, 3.5));
   const PlanningResult r = planner.plan(in);
   EXPECT_EQ(r.status, PlanStatus::kStop);
   EXPECT_EQ(r.speed_source, SpeedSource::kStop);
@@ -136,11 +138,55 @@ TEST(Fallback, AnObstacleAppearingInsideTheSafetyMarginStillGivesABoundedTraject
   for (const GuideKind guide : kAllGuideKinds) {
     Planner planner(sc, sc.params, PlannerConfig{guide, SamplingMode::kAdaptive, false});
     PlanningInput in = cruising_at(sc, 40.0, sc.ego.target_speed);
-    in.obstacles.push_back(obstacle_at(sc, "cut_in", 42.0, 0.5 * sc.ego.width + 0.2 + 0.95, 4.8, 1.9));
+    in.obstacles.push_back(
+        obstacle_at(sc, "cut_in", 42.0, 0.5 * sc.ego.width + 0.2 + 0.95, 4.8, 1.9));
     const PlanningResult r = planner.plan(in);
     SCOPED_TRACE(std::string(to_string(guide)) + ": status " + std::string(to_string(r.status)));
     expect_kinematically_bounded(r.trajectory, sc.params, 1.05);
   }
+}
+
+// l of a trajectory at station s (linear between its points; it must cover s).
+double lateral_at(const Trajectory& traj, double s) {
+  const auto& pts = traj.points;
+  for (std::size_t i = 1; i < pts.size(); ++i) {
+    if (pts[i].s >= s) {
+      const double f =
+          pts[i].s > pts[i - 1].s ? (s - pts[i - 1].s) / (pts[i].s - pts[i - 1].s) : 1.0;
+      return pts[i - 1].l + f * (pts[i].l - pts[i - 1].l);
+    }
+  }
+  ADD_FAILURE() << "station " << s << " beyond the trajectory's end " << pts.back().s;
+  return std::numeric_limits<double>::quiet_NaN();
+}
+
+TEST(Fallback, NoPathAfterAPathStopsAlongTheLastPath) {
+  // Cycle 1 at s = 50 m swerves left to pass obs_1 (s = 70 m). Cycle 2, 0.1 s later on that
+  // trajectory, finds walls across the band 16.5 m ahead of the ego's front: no path. Its stop
+  // keeps to the lateral path of cycle 1 (straightening out instead would drive into what
+  // the last path went around) and still brakes within the limits.
+  const Scenario sc = shipped("paper_static");
+  Planner planner(sc, sc.params, PlannerConfig{GuideKind::kApf, SamplingMode::kAdaptive, false});
+  const PlanningResult first = planner.plan(cruising_at(sc, 50.0, sc.ego.target_speed));
+  ASSERT_EQ(first.path_source, PathSource::kQp);
+  PlanningInput in = cruising_at(sc, 50.0, sc.ego.target_speed);
+  in.time = 0.1;
+  in.ego = to_cartesian(sc.reference_line, first.trajectory.at(0.1).frenet());
+  const double wall_s = first.trajectory.at(0.1).s + 0.5 * sc.ego.length + 17.0;
+  in.obstacles.push_back(obstacle_at(sc, "wall_r", wall_s, 0.0, 1.0, 3.5));
+  in.obstacles.push_back(obstacle_at(sc, "wall_l", wall_s, 3.5, 1.0, 3.5));
+  const PlanningResult r = planner.plan(in);
+  EXPECT_EQ(r.status, PlanStatus::kStop);
+  EXPECT_EQ(r.path_source, PathSource::kNone);
+  EXPECT_EQ(r.speed_source, SpeedSource::kStop);
+  expect_kinematically_bounded(r.trajectory, sc.params, 1.1);  // a swerving path: see above
+  EXPECT_LT(r.trajectory.points.back().v, 1e-3);
+  for (const TrajectoryPoint& q : r.trajectory.points) {
+    EXPECT_NEAR(q.l, lateral_at(first.trajectory, q.s), 0.02) << "s = " << q.s;
+  }
+  // The last path does swerve over the stopping distance (a held lateral offset would not).
+  EXPECT_GT(r.trajectory.points.back().l - r.trajectory.points.front().l, 0.1);
+  EXPECT_LT(stop_station(r.trajectory) + 0.5 * sc.ego.length, wall_s - 0.5);
 }
 
 }  // namespace
