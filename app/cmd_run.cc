@@ -25,7 +25,9 @@ const char* const kRunHelp =
     "  DIR/<scenario>/scenario.json  a copy of the scenario file\n"
     "  DIR/<scenario>/<variant>/ego.csv, obstacles.csv, summary.json  (uniform sampling:\n"
     "      folder <variant>-uniform)\n"
-    "  DIR/tables/runs.{csv,md}, clearance.{csv,md}   all runs side by side\n"
+    "  DIR/tables/runs, clearance, safety, collisions (.csv and .md)   all runs side by\n"
+    "      side; safety: at-fault collisions, least time to collision, drivable-area and\n"
+    "      speed-limit compliance; collisions: every collision event and its class\n"
     "  DIR/manifest.json   version, git revision, build, CPU, command line, start time,\n"
     "      scenario paths and sha256, the full resolved parameters and seeds\n"
     "Every file is written to a temporary name and renamed, so an interrupted run leaves no\n"
@@ -127,7 +129,9 @@ int run_run(const std::vector<std::string>& argv) {
   const Params& p0 = scenarios.front().params;
   for (const auto& [name, table] :
        {std::pair{std::string("runs"), runs_table(metrics)},
-        std::pair{std::string("clearance"), clearance_table(metrics, p0.safety.gap_min, p0.safety.gap_max)}}) {
+        std::pair{std::string("clearance"), clearance_table(metrics, p0.safety.gap_min, p0.safety.gap_max)},
+        std::pair{std::string("safety"), safety_table(metrics)},
+        std::pair{std::string("collisions"), collisions_table(metrics)}}) {
     if (Status st = write_table(out / "tables", name, table); !st) {
       std::cerr << "apfplan run: " << st.error().message << "\n";
       rc = kExitFailure;
@@ -142,7 +146,9 @@ int run_run(const std::vector<std::string>& argv) {
   }
   for (const RunMetrics& m : metrics) {
     std::cout << m.scenario << " " << m.variant << " " << m.sampling << ": progress "
-              << fixed(m.progress, 1) << " m, collisions " << m.collision_steps << ", ok/fallback/stop "
+              << fixed(m.progress, 1) << " m, collisions " << m.collision_steps << " steps ("
+              << m.safety.at_fault_collisions << " of " << m.safety.collision_events
+              << " events at fault), ok/fallback/stop "
               << m.status_ok << "/" << m.status_fallback << "/" << m.status_stop
               << ", plan median " << fixed(m.timing.plan_median, 2) << " ms\n";
   }

@@ -243,6 +243,7 @@ RunMetrics compute_metrics(const Scenario& scenario, const Params& params,
   tm.samples_kept_mean = mean(kept);
   tm.st_samples_total_mean = mean(st_total);
   tm.st_samples_kept_mean = mean(st_kept);
+  m.safety = compute_safety_metrics(scenario, params, result);
   return m;
 }
 
@@ -293,6 +294,7 @@ nlohmann::json metrics_to_json(const RunMetrics& m) {
         {"st_samples_kept_mean", tm.st_samples_kept_mean}}},
       {"status", {{"ok", m.status_ok}, {"fallback", m.status_fallback}, {"stop", m.status_stop}}},
       {"collision_steps", m.collision_steps},
+      {"safety", safety_to_json(m.safety)},
   };
 }
 
@@ -361,6 +363,7 @@ RunMetrics metrics_from_json(const nlohmann::json& j) {
   m.status_fallback = st.value("fallback", 0);
   m.status_stop = st.value("stop", 0);
   m.collision_steps = j.value("collision_steps", 0);
+  m.safety = safety_from_json(j.value("safety", nlohmann::json::object()));
   return m;
 }
 

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "core/eval/safety_metrics.h"
 #include "core/params/params.h"
 #include "core/scenario/scenario.h"
 #include "core/sim/simulator.h"
@@ -77,6 +78,7 @@ struct RunMetrics {
   int status_ok = 0, status_fallback = 0, status_stop = 0;
   int collision_steps = 0;
   int steps = 0;
+  SafetyMetrics safety;  ///< nuPlan-style safety metrics (safety_metrics.h)
 };
 
 /// Every metric of one run (one scenario, variant and sampling mode), from its records.

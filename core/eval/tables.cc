@@ -93,6 +93,60 @@ Table clearance_table(const std::vector<RunMetrics>& runs, double gap_min, doubl
   return t;
 }
 
+Table safety_table(const std::vector<RunMetrics>& runs) {
+  Table t;
+  t.title = "Safety";
+  t.note =
+      "nuPlan-style. Collision event: consecutive steps with the footprints touching one "
+      "obstacle, classified at its first contact: at fault when the obstacle stands, when the "
+      "ego's front hits it, or when it meets the ego's side while the ego is not inside one "
+      "lane; never at fault when the ego stands or is hit from behind. TTC: least time at "
+      "which ego and an obstacle ahead, projected at constant velocity, would touch (- : "
+      "never within eval.ttc_horizon; 0 at an at-fault contact). Drivable area: steps with "
+      "the ego's footprint inside the road. Speed limit: steps at or below speed_qp.v_max.";
+  t.columns = {"scenario",         "variant",
+               "sampling",         "collision events",
+               "at-fault collisions", "at-fault static",
+               "at-fault obstacles", "TTC min [s]",
+               "TTC min at [s]",   "drivable area [%]",
+               "max excursion [m]", "speed limit [m/s]",
+               "within limit [%]", "max excess [m/s]"};
+  for (const RunMetrics& m : runs) {
+    const SafetyMetrics& s = m.safety;
+    std::string ids;
+    for (const std::string& id : s.at_fault_obstacles) ids += (ids.empty() ? "" : " ") + id;
+    t.rows.push_back({m.scenario, m.variant, m.sampling, std::to_string(s.collision_events),
+                      std::to_string(s.at_fault_collisions),
+                      std::to_string(s.at_fault_static_collisions), ids.empty() ? "-" : ids,
+                      fixed(s.ttc_min, 1), fixed(s.ttc_min_t, 1), percent(s.drivable_area_share),
+                      fixed(s.drivable_excursion_max, 3), fixed(s.speed_limit, 2),
+                      percent(s.speed_limit_share), fixed(s.speed_excess_max, 3)});
+  }
+  return t;
+}
+
+Table collisions_table(const std::vector<RunMetrics>& runs) {
+  Table t;
+  t.title = "Collision events";
+  t.note =
+      "Class: static (the obstacle stands), or the ego's side it came in through (front, "
+      "side, rear). In lane: the ego's footprint inside one lane at the first contact.";
+  t.columns = {"scenario",    "variant",         "sampling",   "obstacle",
+               "kind",        "first contact [s]", "last contact [s]", "steps",
+               "class",       "at fault",        "ego stopped", "ego in lane",
+               "ego speed [m/s]", "obstacle speed [m/s]"};
+  for (const RunMetrics& m : runs) {
+    for (const CollisionEvent& c : m.safety.collisions) {
+      t.rows.push_back({m.scenario, m.variant, m.sampling, c.obstacle, std::string(to_string(c.kind)),
+                        fixed(c.t_start, 1), fixed(c.t_end, 1), std::to_string(c.steps),
+                        std::string(to_string(c.contact)), c.at_fault ? "yes" : "no",
+                        c.ego_stopped ? "yes" : "no", c.ego_in_lane ? "yes" : "no",
+                        fixed(c.ego_speed, 2), fixed(c.obstacle_speed, 2)});
+    }
+  }
+  return t;
+}
+
 Status write_table(const std::filesystem::path& dir, const std::string& name, const Table& table) {
   if (Status st = write_file_atomic(dir / (name + ".csv"), table.csv()); !st) return st;
   return write_file_atomic(dir / (name + ".md"), table.markdown());

@@ -30,6 +30,12 @@ Table runs_table(const std::vector<RunMetrics>& runs);
 /// One row per run and obstacle: the passing-window clearance.
 Table clearance_table(const std::vector<RunMetrics>& runs, double gap_min, double gap_max);
 
+/// One row per run: collision events, at-fault collisions and obstacles, least time to
+/// collision, drivable-area and speed-limit compliance (safety_metrics.h).
+Table safety_table(const std::vector<RunMetrics>& runs);
+/// One row per collision event of any run: obstacle, kind, contact steps, class, at fault.
+Table collisions_table(const std::vector<RunMetrics>& runs);
+
 /// Writes NAME.csv and NAME.md into dir.
 Status write_table(const std::filesystem::path& dir, const std::string& name, const Table& table);
 

@@ -130,6 +130,11 @@ struct SimulationParams {
 
 struct EvalParams {
   double yaw_rate_deadband{};  // yaw-rate sign changes count only beyond this [rad/s]
+  double stopped_speed{};      // ego or obstacle at or below this speed stands (safety metrics) [m/s]
+  double ttc_horizon{};        // time-to-collision projection horizon [s]
+  double ttc_step{};           // time-to-collision projection step [s]
+  double ttc_ahead_angle{};    // obstacles within this bearing of the ego's heading are ahead [rad]
+  double ttc_behind_angle{};   // obstacles beyond this bearing are behind [rad]
 };
 
 struct Params {

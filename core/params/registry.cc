@@ -125,6 +125,11 @@ std::vector<ParamSpec> make_registry() {
     APFPLAN_CHOICE(simulation.tracking, 0, "ego tracking: ideal (trajectory at t + dt) or kinematic_bicycle", "ideal", "kinematic_bicycle"),
     // ---- evaluation
     APFPLAN_REAL(eval.yaw_rate_deadband, "rad/s", 0.02, 0.0, 10.0, "yaw-rate sign changes count only beyond this dead band"),
+    APFPLAN_REAL(eval.stopped_speed, "m/s", 0.05, 0.0, 5.0, "safety metrics: the ego or an obstacle at or below this speed stands (nuPlan: 0.05 m/s)"),
+    APFPLAN_REAL(eval.ttc_horizon, "s", 3.0, 0.1, 20.0, "time to collision: ego and obstacles projected at constant velocity up to this horizon (nuPlan: 3 s)"),
+    APFPLAN_REAL(eval.ttc_step, "s", 0.1, 0.01, 1.0, "time to collision: projection step (nuPlan: 0.1 s)"),
+    APFPLAN_REAL(eval.ttc_ahead_angle, "rad", 0.3490658503988659, 0.0, 3.141592653589793, "time to collision: an obstacle whose bearing from the ego's rear axle is within this of its heading is ahead (nuPlan: 20 deg)"),
+    APFPLAN_REAL(eval.ttc_behind_angle, "rad", 2.6179938779914944, 0.0, 3.141592653589793, "time to collision: beyond this bearing an obstacle is behind and never counts (nuPlan: 150 deg)"),
   };
   // clang-format on
 }
@@ -229,6 +234,11 @@ Status check_params(const Params& params) {
   if (!(params.speed_qp.a_max > 0.0)) {
     return Error{"speed_qp.a_max: must be > 0 m/s^2 (got " + format_number(params.speed_qp.a_max) +
                  ")"};
+  }
+  if (!(params.eval.ttc_step <= params.eval.ttc_horizon)) {
+    return Error{"eval.ttc_step: must be <= eval.ttc_horizon = " +
+                 format_number(params.eval.ttc_horizon) + " s (got " +
+                 format_number(params.eval.ttc_step) + ")"};
   }
   if (!(params.simulation.dt <= params.simulation.duration)) {
     return Error{"simulation.duration: must be >= simulation.dt = " +

@@ -61,6 +61,19 @@ bool null_allowed(std::string_view key, const nlohmann::json& obstacle, int step
   return false;
 }
 
+// The safety metrics' undefined values: the least time to collision (and when and with whom)
+// when no projection ever touched, all three null together; the shares of a run without steps.
+bool safety_null_allowed(std::string_view key, const nlohmann::json& safety, int steps) {
+  if (key == "ttc_min_s" || key == "ttc_min_at_s" || key == "ttc_min_obstacle") {
+    for (const char* k : {"ttc_min_s", "ttc_min_at_s", "ttc_min_obstacle"}) {
+      if (!safety.contains(k) || !safety[k].is_null()) return false;
+    }
+    return true;
+  }
+  if (key == "drivable_area_share" || key == "speed_limit_share") return steps == 0;
+  return false;
+}
+
 }  // namespace
 
 std::optional<std::string> find_non_finite(const SimulationResult& result) {
@@ -111,6 +124,13 @@ std::optional<std::string> find_non_finite(const SimulationResult& result) {
 std::optional<std::string> find_non_finite(const nlohmann::json& summary) {
   const int steps = summary.value("steps", 0);
   for (const auto& [key, item] : summary.items()) {
+    if (key == "safety" && item.is_object()) {
+      for (const auto& [field, value] : item.items()) {
+        if (value.is_null() && safety_null_allowed(field, item, steps)) continue;
+        if (auto bad = walk(value, "/safety/" + field)) return bad;
+      }
+      continue;
+    }
     if (key != "obstacles" || !item.is_array()) {
       if (auto bad = walk(item, "/" + key)) return bad;
       continue;

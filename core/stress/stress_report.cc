@@ -33,6 +33,8 @@ std::pair<std::string, std::string> failing_runs(const ScenarioCheck& s, Failure
     if (kind == FailureKind::kCollision) {
       detail += (detail.empty() ? "" : ", ") + name + " " + std::to_string(run.collision_steps) +
                 " steps";
+    } else if (kind == FailureKind::kAtFault) {
+      detail += (detail.empty() ? "" : "; ") + name + ": " + run.at_fault;
     } else if (detail.empty()) {
       detail = name + ": " + (kind == FailureKind::kCrash ? run.crash : run.non_finite);
     }
@@ -55,6 +57,8 @@ std::vector<VariantTally> tally(const StressResult& result) {
         t->non_finite += has_failure(run, FailureKind::kNonFinite);
         t->collision_runs += has_failure(run, FailureKind::kCollision);
         t->collision_steps += run.collision_steps;
+        t->at_fault_runs += has_failure(run, FailureKind::kAtFault);
+        t->at_fault_static_runs += run.crash.empty() && run.at_fault_static_collisions > 0;
         t->cycles_ok += run.status_ok;
         t->cycles_fallback += run.status_fallback;
         t->cycles_stop += run.status_stop;
@@ -80,10 +84,15 @@ Table stress_table(const StressResult& result) {
       "Crash: the run threw or returned malformed records. Non-finite: a NaN or infinity in "
       "its records (ego.csv, obstacles.csv) or summary (summary.json), undefined metrics "
       "(null) excepted. Collisions: runs with at least one collision step (reported, not a "
-      "failure). Cycles: planning cycles by status, over all runs.";
+      "failure). At fault: runs with at least one collision that is the ego's fault, "
+      "classified at its first contact as nuPlan's no_ego_at_fault_collisions does (the "
+      "obstacle stands; or the ego's front hits it; or it meets the ego's side while the ego "
+      "is not inside one lane), of which static: with a standing obstacle. Cycles: planning "
+      "cycles by status, over all runs.";
   t.columns = {"variant",           "runs",
                "crashes [runs]",    "non-finite [runs]",
                "collisions [runs]", "collision steps [steps]",
+               "at fault [runs]",   "at fault, static [runs]",
                "ok [cycles]",       "fallback [cycles]",
                "stop [cycles]",     "ok share [%]",
                "progress mean [m]"};
@@ -92,6 +101,7 @@ Table stress_table(const StressResult& result) {
     t.rows.push_back(
         {v.variant, std::to_string(v.runs), std::to_string(v.crashes), std::to_string(v.non_finite),
          std::to_string(v.collision_runs), std::to_string(v.collision_steps),
+         std::to_string(v.at_fault_runs), std::to_string(v.at_fault_static_runs),
          std::to_string(v.cycles_ok), std::to_string(v.cycles_fallback),
          std::to_string(v.cycles_stop),
          fixed(cycles > 0 ? 100.0 * static_cast<double>(v.cycles_ok) / static_cast<double>(cycles)
@@ -184,7 +194,9 @@ std::string stress_markdown(const StressResult& result) {
         count_of(all.crashes, "crash", "crashes") + ", " + count_of(all.non_finite, "run", "runs") +
         " with non-finite values, " +
         count_of(generator, "generator failure", "generator failures") +
-        "; collisions are reported, not failures).\n\n";
+        "; collisions are reported, not failures). At-fault collisions: " +
+        count_of(all.at_fault_runs, "run", "runs") + ", " + std::to_string(all.at_fault_static_runs) +
+        " of them with a standing obstacle.\n\n";
   md += stress_table(result).markdown() + "\n";
   const Table failures = failures_table(result);
   if (failures.rows.empty()) {

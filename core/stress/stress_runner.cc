@@ -9,6 +9,7 @@
 
 #include "core/eval/batch.h"
 #include "core/eval/metrics.h"
+#include "core/eval/tables.h"
 #include "core/stress/finite_check.h"
 #include "core/stress/random_scenario.h"
 
@@ -48,6 +49,14 @@ RunCheck check_run(const Scenario& scenario, GuideKind variant) {
     check.status_fallback = m.status_fallback;
     check.status_stop = m.status_stop;
     check.progress_m = m.progress;
+    check.collision_events = m.safety.collision_events;
+    check.at_fault_collisions = m.safety.at_fault_collisions;
+    check.at_fault_static_collisions = m.safety.at_fault_static_collisions;
+    for (const CollisionEvent& c : m.safety.collisions) {
+      if (!c.at_fault) continue;
+      check.at_fault += (check.at_fault.empty() ? "" : ", ") + c.obstacle + " " +
+                        std::string(to_string(c.contact)) + " " + fixed(c.t_start, 1) + " s";
+    }
     auto bad = find_non_finite(records);
     if (!bad) bad = find_non_finite(metrics_to_json(m));
     if (bad) check.non_finite = *bad;
@@ -108,6 +117,8 @@ std::string_view to_string(FailureKind kind) {
       return "non_finite";
     case FailureKind::kCollision:
       return "collision";
+    case FailureKind::kAtFault:
+      return "at_fault";
   }
   return "unknown";
 }
@@ -120,6 +131,8 @@ bool has_failure(const RunCheck& run, FailureKind kind) {
       return run.crash.empty() && !run.non_finite.empty();
     case FailureKind::kCollision:
       return run.crash.empty() && run.collision_steps > 0;
+    case FailureKind::kAtFault:
+      return run.crash.empty() && run.at_fault_collisions > 0;
   }
   return false;
 }
