@@ -56,6 +56,9 @@ TEST(StressFiniteCheck, TheGapOfAStepWithoutOverlapIsNotAnOutput) {
 nlohmann::json summary_of_a_run() {
   RunMetrics m;
   m.steps = 2;
+  m.safety.drivable_area_share = m.safety.speed_limit_share = 1.0;  // defined with steps
+  m.safety.ttc_min = m.safety.ttc_min_t = 1.5;
+  m.safety.ttc_min_obstacle = "near";
   ClearanceMetrics never_passed;
   never_passed.id = "far";
   never_passed.min_distance = 30.0;
@@ -81,6 +84,23 @@ TEST(StressFiniteCheck, UndefinedMetricsOfAnObstacleNeverPassedAreNoFailure) {
   ASSERT_TRUE(summary["obstacles"][0]["gap_min_m"].is_null());
   ASSERT_TRUE(summary["obstacles"][0]["ego_speed_min_near_mps"].is_null());
   EXPECT_FALSE(find_non_finite(summary)) << find_non_finite(summary).value_or("");
+}
+
+TEST(StressFiniteCheck, AnUndefinedTimeToCollisionIsNoFailureButOtherSafetyNullsAre) {
+  nlohmann::json summary = summary_of_a_run();
+  for (const char* key : {"ttc_min_s", "ttc_min_at_s", "ttc_min_obstacle"}) {
+    summary["safety"][key] = nullptr;  // no projection touched
+  }
+  EXPECT_FALSE(find_non_finite(summary)) << find_non_finite(summary).value_or("");
+  summary["safety"]["ttc_min_obstacle"] = "obs";  // a TTC with an obstacle has a value
+  EXPECT_EQ(find_non_finite(summary).value_or(""),
+            "summary.json /safety/ttc_min_at_s = null (an undefined metric)");
+  summary = summary_of_a_run();
+  summary["safety"]["drivable_area_share"] = nullptr;  // a run with steps has a share
+  EXPECT_TRUE(find_non_finite(summary));
+  summary = summary_of_a_run();
+  summary["safety"]["speed_excess_max_mps"] = kNaN;
+  EXPECT_TRUE(find_non_finite(summary));
 }
 
 TEST(StressFiniteCheck, FindsANonFiniteOrMissingMetric) {

@@ -58,7 +58,8 @@ TEST(StressCli, HundredScenariosRunWithoutCrashOrNonFiniteValueAndTheirFailuresR
   ASSERT_GE(runs, 0);
   ASSERT_GE(crashes, 0);
   ASSERT_GE(non_finite, 0);
-  for (const char* column : {"collisions [runs]", "collision steps [steps]", "ok [cycles]",
+  for (const char* column : {"collisions [runs]", "collision steps [steps]", "at fault [runs]",
+                             "at fault, static [runs]", "ok [cycles]",
                              "fallback [cycles]", "stop [cycles]", "progress mean [m]"}) {
     EXPECT_GE(table.column(column), 0) << column;
   }
@@ -78,6 +79,12 @@ TEST(StressCli, HundredScenariosRunWithoutCrashOrNonFiniteValueAndTheirFailuresR
   EXPECT_TRUE(failure_files(out, "crash").empty());
   EXPECT_TRUE(failure_files(out, "non_finite").empty());
 
+  // Every at-fault file is also a collision file, and both are listed in stress.md.
+  for (const std::string& file : failure_files(out, "at_fault")) {
+    const std::string name = fs::path(file).filename().string();
+    EXPECT_TRUE(fs::exists(out / "failures" / "collision" / name)) << name;
+    EXPECT_NE(md.find("failures/at_fault/" + name), std::string::npos) << name;
+  }
   // Every collision file is listed in stress.md and validates.
   const std::vector<std::string> files = failure_files(out, "collision");
   for (const std::string& file : files) {
@@ -107,6 +114,24 @@ TEST(StressCli, HundredScenariosRunWithoutCrashOrNonFiniteValueAndTheirFailuresR
   const auto summary =
       nlohmann::json::parse(slurp(replay.path() / name / replayed / "summary.json"));
   EXPECT_GT(summary["collision_steps"].get<int>(), 0) << name << " " << replayed;
+
+  // The first at-fault file, replayed with its first at-fault variant, has an at-fault
+  // collision again.
+  const std::vector<std::string> at_fault = failure_files(out, "at_fault");
+  if (at_fault.empty()) return;
+  const std::string af_name = fs::path(at_fault.front()).stem().string();
+  const auto af_start = md.find("| " + af_name + " | at_fault | ");
+  ASSERT_NE(af_start, std::string::npos);
+  const auto af_variants = af_start + ("| " + af_name + " | at_fault | ").size();
+  const std::string af_variant =
+      md.substr(af_variants, md.find_first_of(", |", af_variants) - af_variants);
+  const TempDir af_replay;
+  const RunResult af_rerun = run_apfplan(
+      {"run", at_fault.front(), "--variants", af_variant, "--out", af_replay.path().string()});
+  ASSERT_EQ(af_rerun.exit_code, 0) << af_rerun.err;
+  const auto af_summary =
+      nlohmann::json::parse(slurp(af_replay.path() / af_name / af_variant / "summary.json"));
+  EXPECT_GT(af_summary["safety"]["at_fault_collisions"].get<int>(), 0) << af_name << " " << af_variant;
 }
 
 TEST(StressCli, OneJobGivesTheSameFilesAsTwo) {
@@ -124,7 +149,7 @@ TEST(StressCli, OneJobGivesTheSameFilesAsTwo) {
             with_placeholder(r2.out, two.path().string()));
   const auto failures = [](const fs::path& out) {
     std::vector<std::string> all;
-    for (const char* kind : {"crash", "non_finite", "collision"}) {
+    for (const char* kind : {"crash", "non_finite", "collision", "at_fault"}) {
       for (const std::string& f : failure_files(out, kind)) {
         all.push_back(std::string(kind) + "/" + fs::path(f).filename().string() + ":" + slurp(f));
       }
