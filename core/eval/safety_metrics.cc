@@ -348,8 +348,7 @@ nlohmann::json safety_to_json(const SafetyMetrics& s) {
           {"collisions", events},
           {"ttc_min_s", number_or_null(s.ttc_min)},
           {"ttc_min_at_s", number_or_null(s.ttc_min_t)},
-          {"ttc_min_obstacle", s.ttc_min_obstacle.empty() ? nlohmann::json(nullptr)
-                                                          : nlohmann::json(s.ttc_min_obstacle)},
+          {"ttc_min_obstacle", s.ttc_min_obstacle},  // "" when ttc_min_s is null
           {"drivable_area_share", number_or_null(s.drivable_area_share)},
           {"drivable_excursion_max_m", s.drivable_excursion_max},
           {"speed_limit_mps", s.speed_limit},

@@ -61,14 +61,13 @@ bool null_allowed(std::string_view key, const nlohmann::json& obstacle, int step
   return false;
 }
 
-// The safety metrics' undefined values: the least time to collision (and when and with whom)
-// when no projection ever touched, all three null together; the shares of a run without steps.
+// The safety metrics' undefined values: the least time to collision and when, both null and
+// with no obstacle named, when no projection ever touched; the shares of a run without steps.
 bool safety_null_allowed(std::string_view key, const nlohmann::json& safety, int steps) {
-  if (key == "ttc_min_s" || key == "ttc_min_at_s" || key == "ttc_min_obstacle") {
-    for (const char* k : {"ttc_min_s", "ttc_min_at_s", "ttc_min_obstacle"}) {
-      if (!safety.contains(k) || !safety[k].is_null()) return false;
-    }
-    return true;
+  if (key == "ttc_min_s" || key == "ttc_min_at_s") {
+    return safety.value("ttc_min_s", nlohmann::json(0.0)).is_null() &&
+           safety.value("ttc_min_at_s", nlohmann::json(0.0)).is_null() &&
+           safety.value("ttc_min_obstacle", std::string("?")).empty();
   }
   if (key == "drivable_area_share" || key == "speed_limit_share") return steps == 0;
   return false;

@@ -20,8 +20,8 @@ std::optional<std::string> find_non_finite(const SimulationResult& result);
 /// /smoothness/yaw_rate_rms_radps = nan", or nullopt. metrics_to_json writes a NaN as null
 /// where the metric is undefined; those nulls are no failure: the passing-window fields of an
 /// obstacle never passed (passing_steps 0), ego_speed_min_near of an obstacle never 0-30 m
-/// ahead, min_distance of a run without steps; in "safety", the least time to collision with
-/// its time and obstacle when no projection touched (all three null), the shares of a run
+/// ahead, min_distance of a run without steps; in "safety", the least time to collision and
+/// its time when no projection touched (both null, no obstacle named), the shares of a run
 /// without steps. A null anywhere else is one.
 std::optional<std::string> find_non_finite(const nlohmann::json& summary);
 

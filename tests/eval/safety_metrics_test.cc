@@ -387,6 +387,7 @@ TEST(SafetySummary, RoundTripsThroughSummaryJsonWithUnitsInTheKeys) {
   const auto quiet = make_records(empty, 5, [](double t) { return Pose{t, 0.0, 0.0, 1.0}; }, {});
   const nlohmann::json jq = metrics_to_json(compute_metrics(empty, empty.params, quiet, "apf", "adaptive"));
   EXPECT_TRUE(jq["safety"]["ttc_min_s"].is_null());
+  EXPECT_EQ(jq["safety"]["ttc_min_obstacle"], "");
   EXPECT_EQ(jq["safety"]["collision_events"], 0);
 }
 

@@ -88,9 +88,8 @@ TEST(StressFiniteCheck, UndefinedMetricsOfAnObstacleNeverPassedAreNoFailure) {
 
 TEST(StressFiniteCheck, AnUndefinedTimeToCollisionIsNoFailureButOtherSafetyNullsAre) {
   nlohmann::json summary = summary_of_a_run();
-  for (const char* key : {"ttc_min_s", "ttc_min_at_s", "ttc_min_obstacle"}) {
-    summary["safety"][key] = nullptr;  // no projection touched
-  }
+  summary["safety"]["ttc_min_s"] = summary["safety"]["ttc_min_at_s"] = nullptr;  // none touched
+  summary["safety"]["ttc_min_obstacle"] = "";
   EXPECT_FALSE(find_non_finite(summary)) << find_non_finite(summary).value_or("");
   summary["safety"]["ttc_min_obstacle"] = "obs";  // a TTC with an obstacle has a value
   EXPECT_EQ(find_non_finite(summary).value_or(""),
