@@ -49,7 +49,11 @@ void flatten(const nlohmann::json& value, const std::string& name, std::vector<M
 
 std::vector<MetricValue> flatten_metrics(const RunMetrics& metrics) {
   std::vector<MetricValue> out;
-  flatten(metrics_to_json(metrics), "", out);
+  nlohmann::json summary = metrics_to_json(metrics);
+  // The collision events are a list of what happened, not metrics: every run of a scenario
+  // keeps the same set of metric names (their counts are safety.collision_events, ...).
+  if (summary.contains("safety")) summary["safety"].erase("collisions");
+  flatten(summary, "", out);
   int passed = 0;
   double gap_min = kNaN, share_sum = 0.0;
   for (const ClearanceMetrics& c : metrics.obstacles) {

@@ -23,7 +23,10 @@ struct MetricValue {
 /// Every number of metrics_to_json (summary.json), keys joined with "." and obstacles named
 /// by id: "obstacles.obs_1.gap_min_m", "smoothness.yaw_rate_rms_radps",
 /// "timing.stage_median.dp_path_ms"; booleans as 0/1; the scenario/variant/sampling strings
-/// are left out (they are columns of the runs table). Then three aggregates over the
+/// are left out (they are columns of the runs table), and so is the list of collision events
+/// (safety.collisions: what happened, not a metric; every run keeps the same metric names,
+/// safety.collision_events and safety.at_fault_collisions count them). Then three aggregates
+/// over the
 /// obstacles that were passed (passing_steps > 0), NaN when none was:
 ///   summary.obstacles_passed   how many were passed
 ///   summary.gap_min_m          the least lateral gap to any of them [m]
