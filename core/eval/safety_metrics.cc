@@ -27,7 +27,9 @@ Vec2 to_world(const OrientedBox& box, Vec2 p) {
   return {box.cx + p.x * c - p.y * s, box.cy + p.x * s + p.y * c};
 }
 
-double cross(Vec2 o, Vec2 a, Vec2 b) { return (a.x - o.x) * (b.y - o.y) - (a.y - o.y) * (b.x - o.x); }
+double cross(Vec2 o, Vec2 a, Vec2 b) {
+  return (a.x - o.x) * (b.y - o.y) - (a.y - o.y) * (b.x - o.x);
+}
 
 // Sutherland-Hodgman: the part of the convex polygon left of the directed line p0 -> p1.
 std::vector<Vec2> clip(const std::vector<Vec2>& poly, Vec2 p0, Vec2 p1) {
@@ -63,9 +65,12 @@ OrientedBox obstacle_box(const ObstacleRecord& o) {
 // long sides bulge towards the inner edge between the corners).
 void footprint_l_range(const ReferenceLine& line, const OrientedBox& box, double& lo, double& hi) {
   const auto c = box.corners();  // front-left, rear-left, rear-right, front-right
-  const std::array<Vec2, 6> points = {
-      c[0], c[1], c[2], c[3], Vec2{0.5 * (c[0].x + c[1].x), 0.5 * (c[0].y + c[1].y)},
-      Vec2{0.5 * (c[2].x + c[3].x), 0.5 * (c[2].y + c[3].y)}};
+  const std::array<Vec2, 6> points = {c[0],
+                                      c[1],
+                                      c[2],
+                                      c[3],
+                                      Vec2{0.5 * (c[0].x + c[1].x), 0.5 * (c[0].y + c[1].y)},
+                                      Vec2{0.5 * (c[2].x + c[3].x), 0.5 * (c[2].y + c[3].y)}};
   lo = std::numeric_limits<double>::infinity();
   hi = -lo;
   for (const Vec2& p : points) {
@@ -186,8 +191,8 @@ ContactClass contact_side(const OrientedBox& ego, Vec2 point, Vec2 relative_disp
   return ContactClass::kSide;
 }
 
-double time_to_collision(const OrientedBox& a, double speed_a, const OrientedBox& b,
-                         double speed_b, double horizon, double step) {
+double time_to_collision(const OrientedBox& a, double speed_a, const OrientedBox& b, double speed_b,
+                         double horizon, double step) {
   const double reach = (std::abs(speed_a) + std::abs(speed_b)) * horizon +
                        0.5 * (std::hypot(a.length, a.width) + std::hypot(b.length, b.width));
   if (std::hypot(a.cx - b.cx, a.cy - b.cy) > reach) return kNaN;
@@ -231,7 +236,8 @@ SafetyMetrics compute_safety_metrics(const Scenario& scenario, const Params& par
     const double excess = e.speed - out.speed_limit;
     out.speed_excess_max = std::max(out.speed_excess_max, excess);
     within_limit += excess <= kRoundOff;
-    stopped[k] = e.speed <= ev.stopped_speed && (k == 0 || result.ego[k - 1].speed <= ev.stopped_speed);
+    stopped[k] =
+        e.speed <= ev.stopped_speed && (k == 0 || result.ego[k - 1].speed <= ev.stopped_speed);
   }
   out.drivable_area_share = static_cast<double>(on_road) / static_cast<double>(n);
   out.speed_limit_share = static_cast<double>(within_limit) / static_cast<double>(n);
@@ -270,9 +276,9 @@ SafetyMetrics compute_safety_metrics(const Scenario& scenario, const Params& par
           moved = {now.x - before.x, now.y - before.y};
         }
         ev_out.contact = contact_side(boxes[k], contact_point(boxes[k], ob), moved);
-        ev_out.at_fault = !ev_out.ego_stopped &&
-                          (ev_out.contact == ContactClass::kFront ||
-                           (ev_out.contact == ContactClass::kSide && !ev_out.ego_in_lane));
+        ev_out.at_fault =
+            !ev_out.ego_stopped && (ev_out.contact == ContactClass::kFront ||
+                                    (ev_out.contact == ContactClass::kSide && !ev_out.ego_in_lane));
       }
       at_fault_start[k][j] = ev_out.at_fault;
       std::size_t last = k;
@@ -283,8 +289,9 @@ SafetyMetrics compute_safety_metrics(const Scenario& scenario, const Params& par
       k = last;
     }
   }
-  std::stable_sort(out.collisions.begin(), out.collisions.end(),
-                   [](const CollisionEvent& a, const CollisionEvent& b) { return a.t_start < b.t_start; });
+  std::stable_sort(
+      out.collisions.begin(), out.collisions.end(),
+      [](const CollisionEvent& a, const CollisionEvent& b) { return a.t_start < b.t_start; });
   for (const CollisionEvent& c : out.collisions) {
     ++out.collision_events;
     if (!c.at_fault) continue;

@@ -77,17 +77,17 @@ struct SafetyMetrics {
   static constexpr double kUndefined = std::numeric_limits<double>::quiet_NaN();
   std::vector<CollisionEvent> collisions;  ///< in order of first contact
   int collision_events = 0;
-  int at_fault_collisions = 0;         ///< at-fault events
-  int at_fault_static_collisions = 0;  ///< at-fault events of class static
+  int at_fault_collisions = 0;                  ///< at-fault events
+  int at_fault_static_collisions = 0;           ///< at-fault events of class static
   std::vector<std::string> at_fault_obstacles;  ///< ids, each once, in order of first contact
-  double ttc_min = kUndefined;       ///< least time to collision [s]; NaN: never within the horizon
-  double ttc_min_t = kUndefined;     ///< the step at which it occurs [s]
+  double ttc_min = kUndefined;    ///< least time to collision [s]; NaN: never within the horizon
+  double ttc_min_t = kUndefined;  ///< the step at which it occurs [s]
   std::string ttc_min_obstacle;
   double drivable_area_share = kUndefined;  ///< share of steps with the footprint inside the road
-  double drivable_excursion_max = 0.0;  ///< largest distance of the footprint beyond the road [m]
-  double speed_limit = 0.0;             ///< the limit used, speed_qp.v_max [m/s]
-  double speed_limit_share = kUndefined;      ///< share of steps at or below the limit
-  double speed_excess_max = 0.0;        ///< largest speed above the limit [m/s]
+  double drivable_excursion_max = 0.0;    ///< largest distance of the footprint beyond the road [m]
+  double speed_limit = 0.0;               ///< the limit used, speed_qp.v_max [m/s]
+  double speed_limit_share = kUndefined;  ///< share of steps at or below the limit
+  double speed_excess_max = 0.0;          ///< largest speed above the limit [m/s]
 };
 
 /// Every safety metric of a run from its records (one EgoRecord per step; one ObstacleRecord
@@ -107,8 +107,8 @@ Vec2 contact_point(const OrientedBox& a, const OrientedBox& b);
 
 /// The first time t = step, 2 step, ... <= horizon at which the two rectangles, moving at
 /// constant speed along their headings, intersect; NaN if none [s].
-double time_to_collision(const OrientedBox& a, double speed_a, const OrientedBox& b,
-                         double speed_b, double horizon, double step);
+double time_to_collision(const OrientedBox& a, double speed_a, const OrientedBox& b, double speed_b,
+                         double horizon, double step);
 
 /// summary.json's "safety" object (units in the keys) and back.
 nlohmann::json safety_to_json(const SafetyMetrics& safety);

@@ -104,13 +104,20 @@ Table safety_table(const std::vector<RunMetrics>& runs) {
       "which ego and an obstacle ahead, projected at constant velocity, would touch (- : "
       "never within eval.ttc_horizon; 0 at an at-fault contact). Drivable area: steps with "
       "the ego's footprint inside the road. Speed limit: steps at or below speed_qp.v_max.";
-  t.columns = {"scenario",         "variant",
-               "sampling",         "collision events",
-               "at-fault collisions", "at-fault static",
-               "at-fault obstacles", "TTC min [s]",
-               "TTC min at [s]",   "drivable area [%]",
-               "max excursion [m]", "speed limit [m/s]",
-               "within limit [%]", "max excess [m/s]"};
+  t.columns = {"scenario",
+               "variant",
+               "sampling",
+               "collision events",
+               "at-fault collisions",
+               "at-fault static",
+               "at-fault obstacles",
+               "TTC min [s]",
+               "TTC min at [s]",
+               "drivable area [%]",
+               "max excursion [m]",
+               "speed limit [m/s]",
+               "within limit [%]",
+               "max excess [m/s]"};
   for (const RunMetrics& m : runs) {
     const SafetyMetrics& s = m.safety;
     std::string ids;
@@ -131,17 +138,28 @@ Table collisions_table(const std::vector<RunMetrics>& runs) {
   t.note =
       "Class: static (the obstacle stands), or the ego's side it came in through (front, "
       "side, rear). In lane: the ego's footprint inside one lane at the first contact.";
-  t.columns = {"scenario",    "variant",         "sampling",   "obstacle",
-               "kind",        "first contact [s]", "last contact [s]", "steps",
-               "class",       "at fault",        "ego stopped", "ego in lane",
-               "ego speed [m/s]", "obstacle speed [m/s]"};
+  t.columns = {"scenario",
+               "variant",
+               "sampling",
+               "obstacle",
+               "kind",
+               "first contact [s]",
+               "last contact [s]",
+               "steps",
+               "class",
+               "at fault",
+               "ego stopped",
+               "ego in lane",
+               "ego speed [m/s]",
+               "obstacle speed [m/s]"};
   for (const RunMetrics& m : runs) {
     for (const CollisionEvent& c : m.safety.collisions) {
-      t.rows.push_back({m.scenario, m.variant, m.sampling, c.obstacle, std::string(to_string(c.kind)),
-                        fixed(c.t_start, 1), fixed(c.t_end, 1), std::to_string(c.steps),
-                        std::string(to_string(c.contact)), c.at_fault ? "yes" : "no",
-                        c.ego_stopped ? "yes" : "no", c.ego_in_lane ? "yes" : "no",
-                        fixed(c.ego_speed, 2), fixed(c.obstacle_speed, 2)});
+      t.rows.push_back({m.scenario, m.variant, m.sampling, c.obstacle,
+                        std::string(to_string(c.kind)), fixed(c.t_start, 1), fixed(c.t_end, 1),
+                        std::to_string(c.steps), std::string(to_string(c.contact)),
+                        c.at_fault ? "yes" : "no", c.ego_stopped ? "yes" : "no",
+                        c.ego_in_lane ? "yes" : "no", fixed(c.ego_speed, 2),
+                        fixed(c.obstacle_speed, 2)});
     }
   }
   return t;

@@ -195,8 +195,8 @@ std::string stress_markdown(const StressResult& result) {
         " with non-finite values, " +
         count_of(generator, "generator failure", "generator failures") +
         "; collisions are reported, not failures). At-fault collisions: " +
-        count_of(all.at_fault_runs, "run", "runs") + ", " + std::to_string(all.at_fault_static_runs) +
-        " of them with a standing obstacle.\n\n";
+        count_of(all.at_fault_runs, "run", "runs") + ", " +
+        std::to_string(all.at_fault_static_runs) + " of them with a standing obstacle.\n\n";
   md += stress_table(result).markdown() + "\n";
   const Table failures = failures_table(result);
   if (failures.rows.empty()) {

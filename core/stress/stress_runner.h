@@ -32,10 +32,10 @@ struct RunCheck {
   int collision_steps = 0;
   int status_ok = 0, status_fallback = 0, status_stop = 0;  ///< planning cycles
   double progress_m = 0.0;
-  int collision_events = 0;             ///< safety_metrics.h
-  int at_fault_collisions = 0;          ///< at-fault collision events
-  int at_fault_static_collisions = 0;   ///< ... of which with a standing obstacle
-  std::string at_fault;                 ///< the at-fault events: "obs_2 front 3.4 s, ..."
+  int collision_events = 0;            ///< safety_metrics.h
+  int at_fault_collisions = 0;         ///< at-fault collision events
+  int at_fault_static_collisions = 0;  ///< ... of which with a standing obstacle
+  std::string at_fault;                ///< the at-fault events: "obs_2 front 3.4 s, ..."
 };
 
 /// What can go wrong in a run. A crashed run has no records to check, so it counts as a crash

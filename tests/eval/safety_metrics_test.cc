@@ -5,15 +5,16 @@
 // one line (analytic) and on parallel lanes (never), an ego leaving the road by a known amount
 // (also on a curve, where the long side's midpoint leaves first), a known speed profile, and
 // the summary.json round trip.
+#include "core/eval/safety_metrics.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <functional>
-#include <numbers>
 #include <nlohmann/json.hpp>
+#include <numbers>
 
 #include "core/eval/metrics.h"
-#include "core/eval/safety_metrics.h"
 #include "core/geometry/frenet.h"
 #include "core/params/registry.h"
 
@@ -114,8 +115,13 @@ int event_steps(const SafetyMetrics& m) {
 TEST(AtFault, StoppedEgoRearEndedIsNotAtFault) {
   const Scenario s = make_scenario({car("behind")});
   // The ego stands at x = 50; a car 20 m behind drives into its rear at 8 m/s and keeps pushing.
-  const auto r = make_records(s, 40, [](double) { return Pose{50.0, 0.0, 0.0, 0.0}; },
-                              {[](double t) { return Pose{30.05 + 8.0 * t, 0.0, 0.0, 8.0}; }});
+  const auto r = make_records(s, 40,
+                              [](double) {
+                                return Pose{50.0, 0.0, 0.0, 0.0};
+                              },
+                              {[](double t) {
+                                return Pose{30.05 + 8.0 * t, 0.0, 0.0, 8.0};
+                              }});
   const SafetyMetrics m = compute_safety_metrics(s, s.params, r);
   ASSERT_EQ(m.collisions.size(), 1u);
   const CollisionEvent& c = m.collisions[0];
@@ -133,11 +139,10 @@ TEST(AtFault, StoppedEgoRearEndedIsNotAtFault) {
 TEST(AtFault, BrakingEgoRearEndedIsNotAtFault) {
   const Scenario s = make_scenario({car("behind")});
   // The ego brakes from 6 m/s at 2 m/s^2; a car behind comes on at 12 m/s.
-  auto ego = [](double t) {
-    return Pose{40.0 + 6.0 * t - t * t, 0.0, 0.0, 6.0 - 2.0 * t, -2.0};
-  };
-  const auto r = make_records(s, 25, ego,
-                              {[](double t) { return Pose{25.0 + 12.0 * t, 0.0, 0.0, 12.0}; }});
+  auto ego = [](double t) { return Pose{40.0 + 6.0 * t - t * t, 0.0, 0.0, 6.0 - 2.0 * t, -2.0}; };
+  const auto r = make_records(s, 25, ego, {[](double t) {
+                                return Pose{25.0 + 12.0 * t, 0.0, 0.0, 12.0};
+                              }});
   const SafetyMetrics m = compute_safety_metrics(s, s.params, r);
   ASSERT_EQ(m.collisions.size(), 1u);
   EXPECT_EQ(m.collisions[0].contact, ContactClass::kRear);
@@ -151,8 +156,9 @@ TEST(AtFault, EgoDriftingIntoACarBesideItIsAtFault) {
   // Both at 10 m/s; the ego drifts left at 0.5 m/s towards a car in the left lane (l = 3.75).
   const double drift = std::atan2(0.5, 10.0);
   auto ego = [&](double t) { return Pose{20.0 + 10.0 * t, 0.5 * t, drift, std::hypot(10.0, 0.5)}; };
-  const auto r =
-      make_records(s, 60, ego, {[](double t) { return Pose{20.0 + 10.0 * t, 3.75, 0.0, 10.0}; }});
+  const auto r = make_records(s, 60, ego, {[](double t) {
+                                return Pose{20.0 + 10.0 * t, 3.75, 0.0, 10.0};
+                              }});
   const SafetyMetrics m = compute_safety_metrics(s, s.params, r);
   ASSERT_EQ(m.collisions.size(), 1u);
   const CollisionEvent& c = m.collisions[0];
@@ -172,7 +178,10 @@ TEST(AtFault, ACarDriftingIntoTheSideOfAnEgoKeepingItsLaneIsNotTheEgosFault) {
   auto other = [&](double t) {
     return Pose{20.0 + 10.0 * t, 3.75 - 0.5 * t, drift, std::hypot(10.0, 0.5)};
   };
-  const auto r = make_records(s, 60, [](double t) { return Pose{20.0 + 10.0 * t, 0.0, 0.0, 10.0}; },
+  const auto r = make_records(s, 60,
+                              [](double t) {
+                                return Pose{20.0 + 10.0 * t, 0.0, 0.0, 10.0};
+                              },
                               {other});
   const SafetyMetrics m = compute_safety_metrics(s, s.params, r);
   ASSERT_EQ(m.collisions.size(), 1u);
@@ -189,7 +198,10 @@ TEST(AtFault, EgoDrivingIntoASlowerCarAheadIsAFrontContactEvenWithLittleLateralO
   // is the side; the obstacle came in through the front.
   const double l_obs = kW - 0.2;
   auto other = [&](double t) { return Pose{20.0 + kL + 15.5 + 2.0 * t, l_obs, 0.0, 2.0}; };
-  const auto r = make_records(s, 30, [](double t) { return Pose{20.0 + 10.0 * t, 0.0, 0.0, 10.0}; },
+  const auto r = make_records(s, 30,
+                              [](double t) {
+                                return Pose{20.0 + 10.0 * t, 0.0, 0.0, 10.0};
+                              },
                               {other});
   const SafetyMetrics m = compute_safety_metrics(s, s.params, r);
   ASSERT_EQ(m.collisions.size(), 1u);
@@ -213,7 +225,10 @@ TEST(AtFault, StaticBarrierAndStandingCarAreAtFaultAndStatic) {
   auto ego = [](double t) { return Pose{30.0 + 10.0 * t, 0.0, 0.0, 10.0}; };
   auto far_away = [](double) { return Pose{300.0, 3.75, 0.0, 0.0}; };
   const auto r = make_records(s, 40, ego,
-                              {[](double) { return Pose{60.0, 0.0, 0.0, 0.0}; }, far_away});
+                              {[](double) {
+                                 return Pose{60.0, 0.0, 0.0, 0.0};
+                               },
+                               far_away});
   const SafetyMetrics m = compute_safety_metrics(s, s.params, r);
   ASSERT_EQ(m.collisions.size(), 1u);
   EXPECT_EQ(m.collisions[0].obstacle, "barrier");
@@ -222,8 +237,12 @@ TEST(AtFault, StaticBarrierAndStandingCarAreAtFaultAndStatic) {
   EXPECT_EQ(m.at_fault_static_collisions, 1);
 
   const auto r2 = make_records(s, 40, ego,
-                               {[](double) { return Pose{300.0, 3.75, 0.0, 0.0}; },
-                                [](double) { return Pose{60.0, 0.0, 0.0, 0.0}; }});
+                               {[](double) {
+                                  return Pose{300.0, 3.75, 0.0, 0.0};
+                                },
+                                [](double) {
+                                  return Pose{60.0, 0.0, 0.0, 0.0};
+                                }});
   const SafetyMetrics m2 = compute_safety_metrics(s, s.params, r2);
   ASSERT_EQ(m2.collisions.size(), 1u);
   EXPECT_EQ(m2.collisions[0].obstacle, "parked");
@@ -282,11 +301,16 @@ TEST(TimeToCollision, RunMinimumFollowsTheClosingCarAndIgnoresTheParallelLaneAnd
   // obstacles (the one behind would touch in 1.9 s: nuPlan's "ahead" rule while the ego keeps
   // its lane).
   auto ego = [](double t) { return Pose{10.0 * t, 0.0, 0.0, 10.0}; };
-  const auto r = make_records(
-      s, 16, ego,
-      {[](double t) { return Pose{4.8 + 12.05 + 5.0 * t, 0.0, 0.0, 5.0}; },
-       [](double t) { return Pose{-2.0 + 14.0 * t, 3.75, 0.0, 14.0}; },
-       [](double t) { return Pose{-15.0 + 13.0 * t, 0.0, 0.0, 13.0}; }});
+  const auto r = make_records(s, 16, ego,
+                              {[](double t) {
+                                 return Pose{4.8 + 12.05 + 5.0 * t, 0.0, 0.0, 5.0};
+                               },
+                               [](double t) {
+                                 return Pose{-2.0 + 14.0 * t, 3.75, 0.0, 14.0};
+                               },
+                               [](double t) {
+                                 return Pose{-15.0 + 13.0 * t, 0.0, 0.0, 13.0};
+                               }});
   const SafetyMetrics m = compute_safety_metrics(s, s.params, r);
   EXPECT_EQ(m.collision_events, 0);
   EXPECT_NEAR(m.ttc_min, 1.0, 1e-9);
@@ -294,10 +318,13 @@ TEST(TimeToCollision, RunMinimumFollowsTheClosingCarAndIgnoresTheParallelLaneAnd
   EXPECT_EQ(m.ttc_min_obstacle, "ahead");
 
   const Scenario only_others = make_scenario({car("beside"), car("behind")});
-  const auto r2 = make_records(
-      only_others, 16, ego,
-      {[](double t) { return Pose{-2.0 + 14.0 * t, 3.75, 0.0, 14.0}; },
-       [](double t) { return Pose{-15.0 + 13.0 * t, 0.0, 0.0, 13.0}; }});
+  const auto r2 = make_records(only_others, 16, ego,
+                               {[](double t) {
+                                  return Pose{-2.0 + 14.0 * t, 3.75, 0.0, 14.0};
+                                },
+                                [](double t) {
+                                  return Pose{-15.0 + 13.0 * t, 0.0, 0.0, 13.0};
+                                }});
   EXPECT_TRUE(std::isnan(compute_safety_metrics(only_others, only_others.params, r2).ttc_min));
 }
 
@@ -345,7 +372,11 @@ TEST(SpeedLimit, KnownProfile) {
   ASSERT_TRUE(set_param(s.params, "speed_qp.v_max", 16.75).ok());
   // v = 10 + t over 0..10 s: at or below 16.75 for k = 0..67 (68 of 101 steps), 3.25 above at
   // the end.
-  const auto r = make_records(s, 101, [](double t) { return Pose{10.0 * t, 0.0, 0.0, 10.0 + t}; }, {});
+  const auto r = make_records(s, 101,
+                              [](double t) {
+                                return Pose{10.0 * t, 0.0, 0.0, 10.0 + t};
+                              },
+                              {});
   const SafetyMetrics m = compute_safety_metrics(s, s.params, r);
   EXPECT_EQ(m.speed_limit, 16.75);
   EXPECT_NEAR(m.speed_limit_share, 68.0 / 101.0, 1e-12);
@@ -360,8 +391,9 @@ TEST(SafetySummary, RoundTripsThroughSummaryJsonWithUnitsInTheKeys) {
   const Scenario s = make_scenario({car("beside")});
   const double drift = std::atan2(0.5, 10.0);
   auto ego = [&](double t) { return Pose{20.0 + 10.0 * t, 0.5 * t, drift, 10.0}; };
-  const auto r =
-      make_records(s, 60, ego, {[](double t) { return Pose{20.0 + 10.0 * t, 3.75, 0.0, 10.0}; }});
+  const auto r = make_records(s, 60, ego, {[](double t) {
+                                return Pose{20.0 + 10.0 * t, 3.75, 0.0, 10.0};
+                              }});
   const RunMetrics m = compute_metrics(s, s.params, r, "apf", "adaptive");
   const nlohmann::json j = metrics_to_json(m);
   const auto& safety = j.at("safety");
@@ -385,7 +417,8 @@ TEST(SafetySummary, RoundTripsThroughSummaryJsonWithUnitsInTheKeys) {
   // No collision: TTC null when nothing is ever close.
   const Scenario empty = make_scenario({});
   const auto quiet = make_records(empty, 5, [](double t) { return Pose{t, 0.0, 0.0, 1.0}; }, {});
-  const nlohmann::json jq = metrics_to_json(compute_metrics(empty, empty.params, quiet, "apf", "adaptive"));
+  const nlohmann::json jq =
+      metrics_to_json(compute_metrics(empty, empty.params, quiet, "apf", "adaptive"));
   EXPECT_TRUE(jq["safety"]["ttc_min_s"].is_null());
   EXPECT_EQ(jq["safety"]["ttc_min_obstacle"], "");
   EXPECT_EQ(jq["safety"]["collision_events"], 0);

@@ -59,8 +59,8 @@ TEST(StressCli, HundredScenariosRunWithoutCrashOrNonFiniteValueAndTheirFailuresR
   ASSERT_GE(crashes, 0);
   ASSERT_GE(non_finite, 0);
   for (const char* column : {"collisions [runs]", "collision steps [steps]", "at fault [runs]",
-                             "at fault, static [runs]", "ok [cycles]",
-                             "fallback [cycles]", "stop [cycles]", "progress mean [m]"}) {
+                             "at fault, static [runs]", "ok [cycles]", "fallback [cycles]",
+                             "stop [cycles]", "progress mean [m]"}) {
     EXPECT_GE(table.column(column), 0) << column;
   }
   const std::vector<std::string> names = {"traditional", "dp", "rrt", "apf", "all"};
@@ -131,7 +131,8 @@ TEST(StressCli, HundredScenariosRunWithoutCrashOrNonFiniteValueAndTheirFailuresR
   ASSERT_EQ(af_rerun.exit_code, 0) << af_rerun.err;
   const auto af_summary =
       nlohmann::json::parse(slurp(af_replay.path() / af_name / af_variant / "summary.json"));
-  EXPECT_GT(af_summary["safety"]["at_fault_collisions"].get<int>(), 0) << af_name << " " << af_variant;
+  EXPECT_GT(af_summary["safety"]["at_fault_collisions"].get<int>(), 0)
+      << af_name << " " << af_variant;
 }
 
 TEST(StressCli, OneJobGivesTheSameFilesAsTwo) {

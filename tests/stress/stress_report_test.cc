@@ -1,12 +1,13 @@
 // The stress report's at-fault counts on a constructed result: which runs count per guide line
 // (a crashed run never does), the table cells, the failures table, and the replay files under
 // failures/at_fault/ (only for scenarios with an at-fault run).
+#include "core/stress/stress_report.h"
+
 #include <gtest/gtest.h>
 
 #include <filesystem>
 
 #include "core/common/csv.h"
-#include "core/stress/stress_report.h"
 #include "tests/common/run_binary.h"
 
 namespace apfplan::stress {
@@ -38,16 +39,19 @@ StressResult constructed() {
   StressResult r;
   r.options.count = 3;
   // a: traditional and apf at fault (apf with a standing obstacle), dp rear-ended only.
-  r.scenarios.push_back(scenario("stress_9_0000", {run(G::kTraditional, 4, 1, 0), run(G::kDp, 3, 0, 0),
-                                                   run(G::kRrt, 0, 0, 0), run(G::kApf, 5, 2, 1)}));
+  r.scenarios.push_back(
+      scenario("stress_9_0000", {run(G::kTraditional, 4, 1, 0), run(G::kDp, 3, 0, 0),
+                                 run(G::kRrt, 0, 0, 0), run(G::kApf, 5, 2, 1)}));
   // b: no collision; c: rrt at fault twice with standing obstacles, apf crashed (its counts
   // must not count).
-  r.scenarios.push_back(scenario("stress_9_0001", {run(G::kTraditional, 0, 0, 0), run(G::kDp, 0, 0, 0),
-                                                   run(G::kRrt, 0, 0, 0), run(G::kApf, 0, 0, 0)}));
+  r.scenarios.push_back(
+      scenario("stress_9_0001", {run(G::kTraditional, 0, 0, 0), run(G::kDp, 0, 0, 0),
+                                 run(G::kRrt, 0, 0, 0), run(G::kApf, 0, 0, 0)}));
   RunCheck crashed = run(G::kApf, 2, 1, 1);
   crashed.crash = "exception: constructed";
-  r.scenarios.push_back(scenario("stress_9_0002", {run(G::kTraditional, 0, 0, 0), run(G::kDp, 0, 0, 0),
-                                                   run(G::kRrt, 7, 2, 2), crashed}));
+  r.scenarios.push_back(scenario(
+      "stress_9_0002",
+      {run(G::kTraditional, 0, 0, 0), run(G::kDp, 0, 0, 0), run(G::kRrt, 7, 2, 2), crashed}));
   return r;
 }
 
