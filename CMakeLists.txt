@@ -92,7 +92,7 @@ apfplan_module(common DEPS Eigen3::Eigen nlohmann_json::nlohmann_json OpenSSL::C
 add_dependencies(apfplan_common apfplan_build_info)
 apfplan_module(params DEPS apfplan_common)
 apfplan_module(geometry DEPS apfplan_common)
-apfplan_module(scenario DEPS apfplan_params apfplan_geometry)
+apfplan_module(scenario DEPS apfplan_params apfplan_geometry apfplan_solver)
 apfplan_module(solver DEPS apfplan_common PkgConfig::IPOPT)
 apfplan_module(field DEPS apfplan_scenario)
 apfplan_module(path DEPS apfplan_field apfplan_solver apfplan_ompl)

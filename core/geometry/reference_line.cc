@@ -4,6 +4,7 @@
 #include <array>
 #include <cmath>
 #include <limits>
+#include <numbers>
 #include <string>
 
 namespace apfplan {
@@ -75,15 +76,137 @@ Result<ReferenceLine> ReferenceLine::build(const Pose2& origin,
     line.segments_.push_back(std::move(seg));
   }
   line.length_ = s;
-  const auto samples = static_cast<std::size_t>(std::ceil(s / kCoarseSpacing)) + 1;
-  line.coarse_x_.resize(samples);
-  line.coarse_y_.resize(samples);
-  for (std::size_t k = 0; k < samples; ++k) {
-    const RefPoint p = line.at(std::min(static_cast<double>(k) * kCoarseSpacing, s));
-    line.coarse_x_[k] = p.x;
-    line.coarse_y_[k] = p.y;
-  }
+  line.sample_coarse();
   return line;
+}
+
+void ReferenceLine::sample_coarse() {
+  const auto samples = static_cast<std::size_t>(std::ceil(length_ / kCoarseSpacing)) + 1;
+  coarse_x_.resize(samples);
+  coarse_y_.resize(samples);
+  for (std::size_t k = 0; k < samples; ++k) {
+    const RefPoint p = at(std::min(static_cast<double>(k) * kCoarseSpacing, length_));
+    coarse_x_[k] = p.x;
+    coarse_y_[k] = p.y;
+  }
+}
+
+namespace {
+
+// Speed |r'(t)| of a knot interval's cubic at t from its knot.
+template <class Knot>
+double curve_speed(const Knot& k, double t) {
+  const double dx = k.dx + k.ddx * t + 0.5 * k.jx * t * t;
+  const double dy = k.dy + k.ddy * t + 0.5 * k.jy * t * t;
+  return std::hypot(dx, dy);
+}
+
+// Arc length of a knot interval's cubic over [0, t] (8-point Gauss-Legendre; the speed is
+// a smooth function varying by well under 1 % over an interval of a smoothed road).
+template <class Knot>
+double curve_arc(const Knot& k, double t) {
+  const double mid = 0.5 * t, half = 0.5 * t;
+  double sum = 0.0;
+  for (std::size_t q = 0; q < kGlNode.size(); ++q) {
+    sum += kGlWeight[q] * (curve_speed(k, mid - half * kGlNode[q]) +
+                           curve_speed(k, mid + half * kGlNode[q]));
+  }
+  return half * sum;
+}
+
+}  // namespace
+
+Result<ReferenceLine> ReferenceLine::from_curve(const CubicCurve& curve) {
+  const std::size_t n = curve.ddx.size();
+  if (n < 2 || curve.ddy.size() != n) {
+    return Error{"the curve needs at least two knots, with as many ddx as ddy values"};
+  }
+  if (!(curve.du > 0.0) || !std::isfinite(curve.du)) return Error{"the knot spacing must be > 0"};
+  for (const double v : {curve.x0, curve.dx0, curve.y0, curve.dy0}) {
+    if (!std::isfinite(v)) return Error{"the curve's start is not finite"};
+  }
+  ReferenceLine line;
+  line.du_ = curve.du;
+  line.knots_.resize(n);
+  const double h = curve.du;
+  double x = curve.x0, dx = curve.dx0, y = curve.y0, dy = curve.dy0, s = 0.0, heading = 0.0;
+  for (std::size_t k = 0; k < n; ++k) {
+    CurveKnot& knot = line.knots_[k];
+    if (!std::isfinite(curve.ddx[k]) || !std::isfinite(curve.ddy[k])) {
+      return Error{"knot " + std::to_string(k) + ": second derivative not finite"};
+    }
+    if (!(std::hypot(dx, dy) > 1e-6) || !std::isfinite(x) || !std::isfinite(y)) {
+      return Error{"knot " + std::to_string(k) + ": the curve's tangent vanishes"};
+    }
+    knot.x = x;
+    knot.dx = dx;
+    knot.ddx = curve.ddx[k];
+    knot.y = y;
+    knot.dy = dy;
+    knot.ddy = curve.ddy[k];
+    const double direction = std::atan2(dy, dx);
+    heading = k == 0 ? direction
+                     : heading + std::remainder(direction - heading, 2.0 * std::numbers::pi);
+    knot.heading = heading;
+    knot.s = s;
+    if (k + 1 == n) break;
+    // Constant third derivative up to the next knot; position and slope by exact integration.
+    knot.jx = (curve.ddx[k + 1] - curve.ddx[k]) / h;
+    knot.jy = (curve.ddy[k + 1] - curve.ddy[k]) / h;
+    s += curve_arc(knot, h);
+    x += h * dx + h * h * (curve.ddx[k] / 3.0 + curve.ddx[k + 1] / 6.0);
+    y += h * dy + h * h * (curve.ddy[k] / 3.0 + curve.ddy[k + 1] / 6.0);
+    dx += 0.5 * h * (curve.ddx[k] + curve.ddx[k + 1]);
+    dy += 0.5 * h * (curve.ddy[k] + curve.ddy[k + 1]);
+  }
+  line.length_ = s;
+  // Curvature is smooth within an interval: its largest |value| from 8 points per interval.
+  for (std::size_t k = 0; k + 1 < n; ++k) {
+    for (int q = 0; q < 8; ++q) {
+      const double sq = line.knots_[k].s + (line.knots_[k + 1].s - line.knots_[k].s) * q / 8.0;
+      line.max_abs_kappa_ = std::max(line.max_abs_kappa_, std::abs(line.curve_at(sq).kappa));
+    }
+  }
+  line.max_abs_kappa_ = std::max(line.max_abs_kappa_, std::abs(line.curve_at(s).kappa));
+  if (!std::isfinite(line.max_abs_kappa_)) return Error{"the curve's curvature is not finite"};
+  line.sample_coarse();
+  return line;
+}
+
+RefPoint ReferenceLine::curve_at(double s) const {
+  // Knot interval holding s, then u(s) by Newton on the interval's arc length.
+  auto it = std::upper_bound(knots_.begin(), knots_.end() - 1, s,
+                             [](double value, const CurveKnot& k) { return value < k.s; });
+  const CurveKnot& k = it == knots_.begin() ? knots_.front() : *std::prev(it);
+  const bool last = &k == &knots_.back();
+  const double target = s - k.s;
+  double t = last ? 0.0 : std::clamp(target / curve_speed(k, 0.0), 0.0, du_);
+  if (!last) {
+    for (int iter = 0; iter < 20; ++iter) {
+      const double g = curve_arc(k, t) - target;
+      const double next = std::clamp(t - g / curve_speed(k, t), 0.0, du_);
+      const bool done = std::abs(next - t) < 1e-13;
+      t = next;
+      if (done) break;
+    }
+  }
+  const double dx = k.dx + k.ddx * t + 0.5 * k.jx * t * t;
+  const double dy = k.dy + k.ddy * t + 0.5 * k.jy * t * t;
+  const double ddx = k.ddx + k.jx * t, ddy = k.ddy + k.jy * t;
+  const double speed2 = dx * dx + dy * dy, speed = std::sqrt(speed2);
+  const double cross = dx * ddy - dy * ddx;
+  RefPoint p;
+  p.s = s;
+  p.x = k.x + t * (k.dx + t * (0.5 * k.ddx + t * k.jx / 6.0));
+  p.y = k.y + t * (k.dy + t * (0.5 * k.ddy + t * k.jy / 6.0));
+  p.heading = k.heading + std::remainder(std::atan2(dy, dx) - k.heading, 2.0 * std::numbers::pi);
+  p.kappa = cross / (speed2 * speed);
+  // d kappa / du by the quotient rule, then / (ds/du).
+  const double dcross = dx * k.jy - dy * k.jx;
+  const double dspeed2 = 2.0 * (dx * ddx + dy * ddy);
+  const double dkappa_du = dcross / (speed2 * speed) - 1.5 * cross * dspeed2 / (speed2 * speed2 * speed);
+  p.dkappa = dkappa_du / speed;
+  return p;
 }
 
 void ReferenceLine::position_on(const Segment& seg, double u, double& x, double& y) {
@@ -132,6 +255,7 @@ RefPoint ReferenceLine::at(double s) const {
     p.heading = end.heading;
     return p;
   }
+  if (!knots_.empty()) return curve_at(s);
   const Segment& seg = segment_at(s);
   const double u = std::clamp(s - seg.s0, 0.0, seg.length);
   position_on(seg, u, p.x, p.y);

@@ -1,0 +1,141 @@
+// A road given by points (core/scenario/point_road.h): the smoothed reference line against
+// geometry known in closed form (a straight line, a circle of known curvature, an S-curve of
+// two arcs), Frenet round trips on it, and the line's own consistency (heading = direction of
+// motion, curvature = d heading / ds, dkappa = d kappa / ds).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+
+#include "core/geometry/frenet.h"
+#include "core/scenario/point_road.h"
+
+namespace apfplan {
+namespace {
+
+constexpr double kPi = std::numbers::pi;
+using Points = std::vector<std::array<double, 2>>;
+
+ReferenceLine smooth(const Points& points) {
+  auto line = smooth_reference_points(points);
+  EXPECT_TRUE(line.ok()) << (line ? "" : line.error().message);
+  return std::move(line).value();
+}
+
+Points circle_points(double radius, double angle, double spacing) {
+  Points p;
+  const int n = static_cast<int>(std::ceil(radius * angle / spacing));
+  for (int i = 0; i <= n; ++i) {
+    const double a = angle * i / n;
+    p.push_back({radius * std::sin(a), radius - radius * std::cos(a)});  // centre (0, R), turning left
+  }
+  return p;
+}
+
+// Two arcs of radius R, the first turning left, the second right, joined with one tangent.
+Points s_curve_points(double radius, double angle, double spacing) {
+  Points p = circle_points(radius, angle, spacing);
+  const double jx = radius * std::sin(angle), jy = radius - radius * std::cos(angle);
+  const int n = static_cast<int>(std::ceil(radius * angle / spacing));
+  for (int i = 1; i <= n; ++i) {
+    const double a = angle * i / n;
+    // Mirror image of the first arc, continued from the joint with the same tangent.
+    p.push_back({2 * jx - radius * std::sin(angle - a), 2 * jy - (radius - radius * std::cos(angle - a))});
+  }
+  return p;
+}
+
+void expect_round_trips(const ReferenceLine& line, double reach) {
+  for (double s = 1.0; s < line.length() - 1.0; s += 3.7) {
+    for (double l : {-reach, -0.5 * reach, 0.0, 0.3 * reach, reach}) {
+      double x = 0, y = 0, s2 = 0, l2 = 0;
+      frenet_to_xy(line, s, l, x, y);
+      xy_to_frenet(line, x, y, s2, l2);
+      ASSERT_NEAR(s2, s, 1e-6) << "s=" << s << " l=" << l;
+      ASSERT_NEAR(l2, l, 1e-6) << "s=" << s << " l=" << l;
+      const RefPoint r = line.at(s);
+      CartesianState c{x, y, r.heading + 0.1, 12.0, 0.5, 0.01};
+      const CartesianState back = to_cartesian(line, to_frenet(line, c));
+      ASSERT_NEAR(back.x, c.x, 1e-6);
+      ASSERT_NEAR(back.y, c.y, 1e-6);
+      ASSERT_NEAR(normalize_angle(back.heading - c.heading), 0.0, 1e-9);
+      ASSERT_NEAR(back.v, c.v, 1e-9);
+    }
+  }
+}
+
+// Heading is the direction of motion, kappa its derivative, dkappa kappa's (finite
+// differences of the line's own positions and values).
+void expect_consistent(const ReferenceLine& line) {
+  const double h = 1e-3;
+  for (double s = 0.7; s < line.length() - 0.7; s += 1.3) {
+    const RefPoint a = line.at(s - h), b = line.at(s + h), p = line.at(s);
+    EXPECT_NEAR(std::hypot(b.x - a.x, b.y - a.y), 2 * h, 1e-8) << "arc length at s=" << s;
+    EXPECT_NEAR(normalize_angle(std::atan2(b.y - a.y, b.x - a.x) - p.heading), 0.0, 1e-6);
+    EXPECT_NEAR((b.heading - a.heading) / (2 * h), p.kappa, 1e-5) << "s=" << s;
+  }
+}
+
+TEST(PointRoad, StraightLineIsStraight) {
+  Points p;
+  for (int i = 0; i <= 20; ++i) p.push_back({3.0 + 7.0 * i * std::cos(0.4), -2.0 + 7.0 * i * std::sin(0.4)});
+  const ReferenceLine line = smooth(p);
+  EXPECT_NEAR(line.length(), 140.0, 1e-6);
+  EXPECT_LT(line.max_abs_curvature(), 1e-6);
+  for (double s = 0.0; s <= line.length(); s += 5.0) {
+    const RefPoint r = line.at(s);
+    EXPECT_NEAR(r.x, 3.0 + s * std::cos(0.4), 1e-6);
+    EXPECT_NEAR(r.y, -2.0 + s * std::sin(0.4), 1e-6);
+    EXPECT_NEAR(r.heading, 0.4, 1e-8);
+  }
+  expect_round_trips(line, 7.0);
+  expect_consistent(line);
+}
+
+TEST(PointRoad, CircleHasItsCurvature) {
+  const double R = 80.0;
+  const Points p = circle_points(R, 0.5 * kPi, 4.0);  // points 4 m apart, 126 m of arc
+  const ReferenceLine line = smooth(p);
+  EXPECT_LT(max_distance_to_polyline(line, p), 0.05);
+  // The polyline's chords cut inside the circle by R (1 - cos(theta / 2)) = 0.025 m.
+  EXPECT_NEAR(line.length(), R * 0.5 * kPi, 0.05);
+  for (double s = 5.0; s < line.length() - 5.0; s += 2.5) {
+    const RefPoint r = line.at(s);
+    EXPECT_NEAR(std::hypot(r.x, r.y - R), R, 0.05) << "s=" << s;
+    EXPECT_NEAR(r.kappa, 1.0 / R, 0.1 / R) << "s=" << s;
+    EXPECT_NEAR(r.heading, s / R, 2e-3) << "s=" << s;
+  }
+  expect_round_trips(line, 7.0);
+  expect_consistent(line);
+}
+
+TEST(PointRoad, SCurveChangesSign) {
+  const double R = 60.0;
+  const Points p = s_curve_points(R, 0.6, 2.0);
+  const ReferenceLine line = smooth(p);
+  EXPECT_LT(max_distance_to_polyline(line, p), 0.05);
+  const double half = R * 0.6;
+  EXPECT_NEAR(line.length(), 2.0 * half, 0.05);
+  EXPECT_NEAR(line.at(0.5 * half).kappa, 1.0 / R, 0.1 / R);
+  EXPECT_NEAR(line.at(1.5 * half).kappa, -1.0 / R, 0.1 / R);
+  // The points' curvature jumps from 1/R to -1/R at the joint; the C2 line turns it over a
+  // few metres, so its heading there falls a little short of the arcs' 0.6 rad.
+  EXPECT_NEAR(line.at(half).heading, 0.6, 0.03);
+  // The curvature passes through zero near the joint, continuously.
+  double last = line.at(0.0).kappa;
+  for (double s = 0.05; s <= line.length(); s += 0.05) {
+    const double k = line.at(s).kappa;
+    EXPECT_LT(std::abs(k - last), 2e-3) << "curvature jumps at s=" << s;
+    last = k;
+  }
+  expect_round_trips(line, 7.0);
+  expect_consistent(line);
+}
+
+TEST(PointRoad, RejectsTooFewAndRepeatedPoints) {
+  EXPECT_FALSE(smooth_reference_points({{0.0, 0.0}}).ok());
+  EXPECT_FALSE(smooth_reference_points({{0.0, 0.0}, {1.0, 0.0}, {1.0, 0.0}}).ok());
+}
+
+}  // namespace
+}  // namespace apfplan
