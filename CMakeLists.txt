@@ -25,6 +25,7 @@ find_package(NLopt REQUIRED)
 find_package(OpenSSL REQUIRED)
 find_package(SQLite3 REQUIRED)
 find_package(ompl REQUIRED)
+find_package(pugixml 1.11 REQUIRED)
 find_package(PkgConfig REQUIRED)
 # Ipopt 3.11 ships only a pkg-config file; its headers live under coin/ and want -DHAVE_CSTDDEF.
 pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
@@ -109,6 +110,7 @@ apfplan_module(eval DEPS apfplan_sim)
 apfplan_module(render DEPS apfplan_eval OpenCVParts::OpenCVParts)
 apfplan_module(sweep DEPS apfplan_eval apfplan_render NLopt::nlopt SQLite::SQLite3)
 apfplan_module(stress DEPS apfplan_eval)
+apfplan_module(commonroad DEPS apfplan_eval pugixml::pugixml)
 
 # The asan preset builds in unity mode (CMAKE_UNITY_BUILD: one translation unit per target,
 # which almost halves the instrumented build's time). These files compile on their own: the
@@ -125,7 +127,7 @@ add_library(apfplan_core INTERFACE)
 target_link_libraries(apfplan_core INTERFACE apfplan_common apfplan_params apfplan_geometry
                       apfplan_scenario apfplan_solver apfplan_field apfplan_path apfplan_speed
                       apfplan_planner apfplan_sim apfplan_eval apfplan_render apfplan_sweep
-                      apfplan_stress)
+                      apfplan_stress apfplan_commonroad)
 
 # ---- the command ----
 file(GLOB APFPLAN_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/app/*.cc)

@@ -6,15 +6,27 @@
 #include <iostream>
 
 #include "app/args.h"
+#include "core/common/file_io.h"
 #include "core/common/interrupt.h"
+#include "core/commonroad/importer.h"
 #include "core/params/registry.h"
 
 namespace apfplan::cli {
 
 Result<Scenario> load_with_overrides(const std::string& path,
-                                     const std::vector<std::string>& overrides) {
-  auto scenario = load_scenario(path);
+                                     const std::vector<std::string>& overrides,
+                                     const std::string& planning_problem, std::string* json_text) {
+  std::vector<std::string> warnings;
+  auto scenario = is_commonroad_path(path)
+                      ? load_commonroad(path, planning_problem, &warnings, json_text)
+                      : load_scenario(path);
   if (!scenario) return scenario.error();
+  for (const std::string& w : warnings) std::cerr << "warning: " << w << "\n";
+  if (json_text && !is_commonroad_path(path)) {
+    auto text = read_file(path, kMaxScenarioBytes);
+    if (!text) return text.error();
+    *json_text = std::move(text).value();
+  }
   for (const std::string& o : overrides) {
     if (Status st = apply_override(scenario->params, o); !st) {
       return Error{"--set " + o + ": " + st.error().message};

@@ -14,8 +14,13 @@ namespace apfplan::cli {
 
 /// Loads a scenario and applies --set KEY=VALUE overrides on top of its own parameters, then
 /// re-checks the cross-parameter rules. Errors are one line naming the file or the override.
+/// A path ending in .xml is CommonRoad input: imported in memory (core/commonroad/importer.h)
+/// with its planning problem `planning_problem` (empty: the first); its warnings go to
+/// stderr, and json_text (optional) receives the imported document (else the file's text).
 Result<Scenario> load_with_overrides(const std::string& path,
-                                     const std::vector<std::string>& overrides);
+                                     const std::vector<std::string>& overrides,
+                                     const std::string& planning_problem = "",
+                                     std::string* json_text = nullptr);
 
 /// "traditional,dp" -> kinds; "all" or empty -> all four. Error names the bad entry.
 Result<std::vector<GuideKind>> parse_variants(const std::string& text);

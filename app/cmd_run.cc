@@ -10,6 +10,8 @@
 #include "app/commands.h"
 #include "core/common/file_io.h"
 #include "core/common/interrupt.h"
+#include "core/commonroad/solution.h"
+#include "core/eval/run_files.h"
 #include "core/eval/batch.h"
 #include "core/eval/manifest.h"
 #include "core/eval/tables.h"
@@ -19,15 +21,20 @@ namespace apfplan::cli {
 
 const char* const kRunHelp =
     "usage: apfplan run SCENARIO... --out DIR [--variants LIST] [--sampling LIST]\n"
-    "                   [--set KEY=VALUE]... [--jobs N] [--render]\n\n"
+    "                   [--set KEY=VALUE]... [--jobs N] [--render]\n"
+    "                   [--planning-problem ID] [--commonroad-solution]\n\n"
     "Simulates each scenario closed-loop (simulation.duration at simulation.dt) with each\n"
     "guide-line variant and sampling mode, and writes:\n"
-    "  DIR/<scenario>/scenario.json  a copy of the scenario file\n"
+    "  DIR/<scenario>/scenario.json  a copy of the scenario file (for a CommonRoad file, the\n"
+    "      imported scenario)\n"
     "  DIR/<scenario>/<variant>/ego.csv, obstacles.csv, summary.json  (uniform sampling:\n"
     "      folder <variant>-uniform)\n"
     "  DIR/tables/runs.{csv,md}, clearance.{csv,md}   all runs side by side\n"
     "  DIR/manifest.json   version, git revision, build, CPU, command line, start time,\n"
     "      scenario paths and sha256, the full resolved parameters and seeds\n"
+    "A SCENARIO ending in .xml is a CommonRoad file (2018b or 2020a), imported in memory as\n"
+    "`apfplan import` does; its summary.json says whether the planning problem's goal was\n"
+    "reached (goal_reached, goal_reached_time_s).\n"
     "Every file is written to a temporary name and renamed, so an interrupted run leaves no\n"
     "half-written file. Results do not depend on --jobs.\n\n"
     "  --variants LIST   comma-separated: traditional,dp,rrt,apf (default: all four)\n"
@@ -36,6 +43,11 @@ const char* const kRunHelp =
     "                    apfplan params lists them)\n"
     "  --jobs N          parallel runs (default: the number of hardware threads)\n"
     "  --render          then draw the figures into DIR/figures/ (as apfplan render DIR)\n"
+    "  --planning-problem ID  for CommonRoad files: the planning problem (default: the first)\n"
+    "  --commonroad-solution  also write DIR/<scenario>/<variant>/solution.xml for each run of\n"
+    "                    a scenario from CommonRoad: the ego's states as a CommonRoad solution\n"
+    "                    (KS states x, y, steering angle, velocity, orientation, time step;\n"
+    "                    benchmark id KS2:SM1:<scenario id>:<version>)\n"
     "  --out DIR         output folder\n\n"
     "SIGINT or SIGTERM: the runs in flight finish and are written, no further run starts, no\n"
     "tables or manifest are written; exit 128 + signal (130, 143) with a one-line message. A\n"
@@ -44,7 +56,8 @@ const char* const kRunHelp =
     "130 / 143 interrupted.\n";
 
 int run_run(const std::vector<std::string>& argv) {
-  Args args({"out", "variants", "sampling", "set", "jobs"}, {"render"});
+  Args args({"out", "variants", "sampling", "set", "jobs", "planning-problem"},
+            {"render", "commonroad-solution"});
   if (!args.parse(argv)) {
     std::cerr << "apfplan run: " << args.error() << "\n";
     return kExitUsage;
@@ -69,9 +82,12 @@ int run_run(const std::vector<std::string>& argv) {
     jobs = static_cast<int>(*n);
   }
   std::vector<Scenario> scenarios;
+  std::vector<std::string> texts;  // what scenario.json of each scenario folder holds
   std::set<std::string> names;
   for (const std::string& path : args.positional()) {
-    auto s = load_with_overrides(path, args.values("set"));
+    std::string text;
+    auto s = load_with_overrides(path, args.values("set"), args.value("planning-problem").value_or(""),
+                                 &text);
     if (!s) {
       std::cerr << s.error().message << "\n";
       return kExitUsage;
@@ -82,6 +98,17 @@ int run_run(const std::vector<std::string>& argv) {
       return kExitUsage;
     }
     scenarios.push_back(std::move(s).value());
+    texts.push_back(std::move(text));
+  }
+  const bool solutions = args.flag("commonroad-solution");
+  if (solutions) {
+    for (const Scenario& s : scenarios) {
+      if (!s.commonroad) {
+        std::cerr << s.source_path << ": /: --commonroad-solution needs CommonRoad input (an .xml "
+                     "file, or a scenario from apfplan import, with a /commonroad block)\n";
+        return kExitUsage;
+      }
+    }
   }
   const std::string start = utc_now_iso8601();
   std::vector<RunJob> list;
@@ -94,9 +121,8 @@ int run_run(const std::vector<std::string>& argv) {
   }
   const std::filesystem::path out = *args.value("out");
   // Each scenario file is copied next to its runs, so figures and re-runs need nothing else.
-  for (const Scenario& s : scenarios) {
-    auto bytes = read_file(s.source_path, kMaxScenarioBytes);
-    Status st = bytes ? write_file_atomic(out / s.name / "scenario.json", *bytes) : Status(bytes.error());
+  for (std::size_t i = 0; i < scenarios.size(); ++i) {
+    Status st = write_file_atomic(out / scenarios[i].name / "scenario.json", texts[i]);
     if (!st) {
       std::cerr << "apfplan run: " << st.error().message << "\n";
       return kExitFailure;
@@ -123,6 +149,14 @@ int run_run(const std::vector<std::string>& argv) {
       rc = kExitFailure;
     }
     metrics.push_back(o.metrics);
+    if (solutions && o.written) {
+      const auto dir = out / o.job.scenario->name /
+                       variant_folder(to_string(o.job.variant), to_string(o.job.sampling));
+      if (Status st = write_solution(dir, *o.job.scenario); !st) {
+        std::cerr << "apfplan run: " << st.error().message << "\n";
+        rc = kExitFailure;
+      }
+    }
   }
   const Params& p0 = scenarios.front().params;
   for (const auto& [name, table] :
@@ -144,7 +178,8 @@ int run_run(const std::vector<std::string>& argv) {
     std::cout << m.scenario << " " << m.variant << " " << m.sampling << ": progress "
               << fixed(m.progress, 1) << " m, collisions " << m.collision_steps << ", ok/fallback/stop "
               << m.status_ok << "/" << m.status_fallback << "/" << m.status_stop
-              << ", plan median " << fixed(m.timing.plan_median, 2) << " ms\n";
+              << ", plan median " << fixed(m.timing.plan_median, 2) << " ms"
+              << (m.goal_reached < 0 ? "" : m.goal_reached ? ", goal reached" : ", goal not reached") << "\n";
   }
   if (args.flag("render")) {
     auto figures = render::render_run(out, {});

@@ -5,6 +5,8 @@ namespace apfplan::cli {
 const std::vector<Command>& commands() {
   static const std::vector<Command> table = {
       {"validate", "check scenario files against apfplan.scenario/1", kValidateHelp, run_validate},
+      {"import", "convert a CommonRoad scenario (XML 2018b / 2020a) into a scenario file",
+       kImportHelp, run_import},
       {"reproduce", "run the paper's comparison: 2 scenarios x 4 variants x 2 samplings, tables",
        kReproduceHelp, run_reproduce},
       {"run", "simulate scenarios x variants closed-loop; CSV, summaries, tables, manifest",

@@ -19,6 +19,7 @@ struct Command {
 const std::vector<Command>& commands();
 
 int run_validate(const std::vector<std::string>& args);
+int run_import(const std::vector<std::string>& args);
 int run_params(const std::vector<std::string>& args);
 int run_plan(const std::vector<std::string>& args);
 int run_run(const std::vector<std::string>& args);
@@ -38,6 +39,7 @@ extern const char* const kSweepReportHelp;
 extern const char* const kTuneHelp;
 
 extern const char* const kValidateHelp;
+extern const char* const kImportHelp;
 extern const char* const kParamsHelp;
 extern const char* const kPlanHelp;
 extern const char* const kRunHelp;

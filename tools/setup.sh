@@ -14,6 +14,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   libompl-dev libboost-serialization-dev libboost-filesystem-dev libboost-system-dev
   libsqlite3-dev libssl-dev
+  libpugixml-dev libxml2-utils   # CommonRoad XML import; xmllint checks solution files in tests
   parallel time python3
   clang libclang-rt-14-dev   # tools/fuzz.sh: libFuzzer (clang only recommends its runtime)
 )

@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 #include <numeric>
 
+#include "core/eval/goal.h"
 #include "core/geometry/frenet.h"
 
 namespace apfplan {
@@ -136,6 +137,11 @@ RunMetrics compute_metrics(const Scenario& scenario, const Params& params,
     }
   }
   m.collision_steps = result.collisions;
+  if (scenario.goal) {
+    const GoalOutcome goal = evaluate_goal(*scenario.goal, result.ego);
+    m.goal_reached = goal.reached ? 1 : 0;
+    if (goal.reached) m.goal_reached_time = goal.time;
+  }
 
   // ---- heading smoothness and comfort
   const std::size_t n = result.ego.size();
@@ -269,7 +275,7 @@ nlohmann::json metrics_to_json(const RunMetrics& m) {
   nlohmann::json stage_median, stage_mean;
   for (const auto& [k, v] : tm.stage_median) stage_median[k + "_ms"] = v;
   for (const auto& [k, v] : tm.stage_mean) stage_mean[k + "_ms"] = v;
-  return {
+  nlohmann::json out = {
       {"scenario", m.scenario},
       {"variant", m.variant},
       {"sampling", m.sampling},
@@ -294,6 +300,11 @@ nlohmann::json metrics_to_json(const RunMetrics& m) {
       {"status", {{"ok", m.status_ok}, {"fallback", m.status_fallback}, {"stop", m.status_stop}}},
       {"collision_steps", m.collision_steps},
   };
+  if (m.goal_reached >= 0) {
+    out["goal"] = {{"reached", m.goal_reached == 1},
+                   {"reached_time_s", m.goal_reached == 1 ? nlohmann::json(m.goal_reached_time) : nlohmann::json()}};
+  }
+  return out;
 }
 
 RunMetrics metrics_from_json(const nlohmann::json& j) {
@@ -361,6 +372,10 @@ RunMetrics metrics_from_json(const nlohmann::json& j) {
   m.status_fallback = st.value("fallback", 0);
   m.status_stop = st.value("stop", 0);
   m.collision_steps = j.value("collision_steps", 0);
+  if (const auto goal = j.find("goal"); goal != j.end() && goal->is_object()) {
+    m.goal_reached = goal->value("reached", false) ? 1 : 0;
+    m.goal_reached_time = number_or_nan(*goal, "reached_time_s");
+  }
   return m;
 }
 

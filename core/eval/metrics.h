@@ -77,6 +77,10 @@ struct RunMetrics {
   int status_ok = 0, status_fallback = 0, status_stop = 0;
   int collision_steps = 0;
   int steps = 0;
+  /// The scenario's goal (CommonRoad input, core/eval/goal.h): -1 none, 0 not reached, 1
+  /// reached (first at goal_reached_time [s]).
+  int goal_reached = -1;
+  double goal_reached_time = kNaN;
 };
 
 /// Every metric of one run (one scenario, variant and sampling mode), from its records.

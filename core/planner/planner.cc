@@ -192,9 +192,12 @@ PlanningResult Planner::plan(const PlanningInput& input) {
 
   // ---- field and SL sampling
   auto t0 = Clock::now();
-  const PotentialField field(p.apf, road_.l_lb(), road_.l_ub(),
+  // A road whose lanes vary in width: this cycle's edges over its horizon (RoadSpec::edges_over).
+  const std::vector<double> lane_edges =
+      road_.varying_width() ? road_.edges_over(start.s, start.s + p.sampling.horizon) : lane_edges_;
+  const PotentialField field(p.apf, lane_edges.front(), lane_edges.back(),
                              FieldEgo{v0, start.s_ddot, ego_.width},
-                             predict(input.obstacles, start.s), lane_edges_);
+                             predict(input.obstacles, start.s), lane_edges);
   const TimeMapping time{start.s, v0, p.st.horizon};
   SlGridSpec grid_spec;
   grid_spec.s0 = start.s;
@@ -248,7 +251,7 @@ PlanningResult Planner::plan(const PlanningInput& input) {
     cspec.ego_length = ego_.length;
     cspec.ego_width = ego_.width;
     cspec.buffer = p.corridor.buffer;
-    cspec.lane_edges = lane_edges_;
+    cspec.lane_edges = lane_edges;
     cspec.lane_window = std::max(ego_.length, 2.0 * p.sampling.ds);
     cspec.time = time;
     corridor = build_corridor(field, dp.path, cspec);
@@ -260,7 +263,7 @@ PlanningResult Planner::plan(const PlanningInput& input) {
       t0 = Clock::now();
       const GuideLineInput gin{corridor, dp.path, field, path_start, time, p,
                                cycle_seed(static_cast<std::uint64_t>(p.simulation.seed), cycle),
-                               lane_edges_, cspec.lane_window};
+                               lane_edges, cspec.lane_window};
       guide = make_guide_line(config_.guide)->build(gin);
       out.ms.guide = ms_since(t0);
 

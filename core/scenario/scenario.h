@@ -1,6 +1,8 @@
 #pragma once
 
+#include <array>
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -11,20 +13,47 @@
 
 namespace apfplan {
 
+/// The lane edges at one station of a road whose lanes vary in width (`road.lane_edges`):
+/// the road's right edge, the lane lines and its left edge, increasing in l [m]
+/// (lanes_right + lanes_left + 2 values; the reference line lies inside the ego lane).
+struct LaneEdgeSample {
+  double s = 0.0;         ///< [m]
+  std::vector<double> l;  ///< [m]
+};
+
 /// The road of a scenario (DESIGN.md "Scenario format"): the ego-lane centre line as arcs and
-/// clothoids, and the lanes beside it. SI units throughout.
+/// clothoids from an origin, or as points smoothed into a line (`reference_points`,
+/// core/scenario/point_road.h), and the lanes beside it, of one width or with edges given
+/// along s. SI units throughout.
 struct RoadSpec {
   Pose2 origin;
-  std::vector<RoadSegmentSpec> segments;
+  std::vector<RoadSegmentSpec> segments;                ///< empty for a point road
+  std::vector<std::array<double, 2>> reference_points;  ///< empty for a segment road
+  /// The one lane width; with lane_edges, the narrowest lane anywhere on the road.
   double lane_width = 3.75;  ///< [m]
   int lanes_left = 1;        ///< lanes left of the ego lane
   int lanes_right = 0;       ///< lanes right of the ego lane
+  /// Empty: every lane lane_width wide. Else the edges at increasing s, linear in between and
+  /// held beyond the first and last sample.
+  std::vector<LaneEdgeSample> lane_edges;
 
-  /// Drivable band in l: [-lane_width (0.5 + lanes_right), lane_width (0.5 + lanes_left)].
-  double l_lb() const { return -lane_width * (0.5 + lanes_right); }
-  double l_ub() const { return lane_width * (0.5 + lanes_left); }
-  /// Lane lines (not the edges) in l, right to left.
+  bool varying_width() const { return !lane_edges.empty(); }
+  /// Drivable band in l: [-lane_width (0.5 + lanes_right), lane_width (0.5 + lanes_left)];
+  /// with lane_edges, the outermost edges anywhere on the road.
+  double l_lb() const;
+  double l_ub() const;
+  /// Lane lines (not the edges) in l, right to left; with lane_edges, those at s = 0.
   std::vector<double> lane_lines() const;
+  /// Road edges and lane lines at station s, increasing (l_lb, lane_lines, l_ub without
+  /// lane_edges).
+  std::vector<double> edges_at(double s) const;
+  /// What the planner uses over its horizon [s0, s1] (one set per cycle): without lane_edges
+  /// exactly edges_at(s); with them, the road edges at their narrowest over [s0, s1] and each
+  /// lane line at its mean there (sampled every metre or finer), every lane kept >= 0.5 m.
+  /// Design note: the narrowest band keeps the cycle's path inside the road wherever the
+  /// horizon reaches; a lane line's mean keeps the lane centres (U_b's wells) where the lane
+  /// mostly is, instead of on one end of a widening lane.
+  std::vector<double> edges_over(double s0, double s1) const;
 };
 
 /// The ego vehicle at t = 0: footprint centre in the Frenet frame, heading relative to the road.
@@ -40,7 +69,7 @@ struct EgoSpec {
 };
 
 enum class ObstacleKind { kVehicle, kTruck, kBicycle, kPedestrian, kBarrier };
-enum class MotionKind { kStatic, kLaneFollow, kConstantVelocity, kWaypoints };
+enum class MotionKind { kStatic, kLaneFollow, kConstantVelocity, kWaypoints, kTrajectory };
 
 std::string_view to_string(ObstacleKind kind);
 std::string_view to_string(MotionKind motion);
@@ -50,10 +79,24 @@ struct Waypoint {
   double t = 0.0, s = 0.0, l = 0.0;
 };
 
+/// A recorded state of `trajectory` motion, in the plane.
+struct TrajectoryState {
+  double t = 0.0;        ///< [s]
+  double x = 0.0, y = 0.0;  ///< footprint centre [m]
+  double heading = 0.0;  ///< [rad]
+  double speed = 0.0;    ///< [m/s]
+};
+
 /// An obstacle at t = 0 and how it moves (DESIGN.md): `static`; `lane_follow` keeps l and
 /// moves along s with speed and accel, never backwards; `constant_velocity` moves on a
 /// straight Cartesian line along its initial heading (speed + accel t, stopping at 0);
 /// `waypoints` goes linearly from (s, l) through the waypoints. Until start_time it stands.
+/// `trajectory` replays recorded Cartesian states (a CommonRoad or NGSIM track, as nuPlan's
+/// open-loop agents): linear in position and speed between states, the heading along the
+/// shorter turn, standing at the first state before it and at the last after it; s, l and
+/// heading are then those of the first state (for the loader's checks and the tables), and
+/// the file gives `trajectory` instead of s, l, heading, speed, accel and start_time. The
+/// planner still sees only the current state and predicts it (constant velocity).
 /// In the file: id, kind, length, width, mass, s, l and motion are required; speed is required
 /// for lane_follow and constant_velocity (it is what moves them) and defaults to 0 otherwise;
 /// heading, accel and start_time default to 0; a static obstacle must have speed and accel 0;
@@ -71,6 +114,42 @@ struct ObstacleSpec {
   MotionKind motion = MotionKind::kStatic;
   double start_time = 0.0;           ///< [s]
   std::vector<Waypoint> waypoints;   ///< kWaypoints only; times strictly increasing, > 0
+  std::vector<TrajectoryState> trajectory;  ///< kTrajectory only; times >= 0, increasing
+};
+
+/// One region of a goal: a polygon (>= 3 points) or a circle (radius > 0).
+struct GoalArea {
+  std::string name;  ///< e.g. "lanelet 31"
+  std::vector<std::array<double, 2>> polygon;
+  double cx = 0.0, cy = 0.0, radius = 0.0;
+  bool contains(double x, double y) const;
+};
+
+/// CommonRoad's goal of a planning problem (`goal`): reached at a step whose time lies in
+/// [t_from, t_to] with the ego centre in one of the areas (any position when there is none)
+/// and, where given, the speed and heading in their intervals.
+struct GoalSpec {
+  double t_from = 0.0, t_to = 0.0;  ///< [s]
+  std::vector<GoalArea> areas;
+  std::optional<std::array<double, 2>> speed;    ///< [m/s]
+  std::optional<std::array<double, 2>> heading;  ///< [rad]
+};
+
+/// A lanelet of the CommonRoad map the scenario came from (drawn by the XY figure).
+struct LaneletShape {
+  std::string id;
+  std::vector<std::array<double, 2>> left, right;
+  bool route = false;  ///< on the ego's route
+};
+
+/// Where a scenario imported from CommonRoad came from (`commonroad`): what its solution file
+/// names, and the map for the figures.
+struct CommonRoadSource {
+  std::string benchmark_id;      ///< the scenario id, e.g. USA_US101-3_3_T-1
+  std::string version;           ///< commonRoadVersion, e.g. 2018b
+  std::string planning_problem;  ///< the planning problem's id
+  int initial_time_step = 0;     ///< time step of the ego's initial state
+  std::vector<LaneletShape> lanelets;
 };
 
 /// A validated scenario: everything a run needs, with the parameters resolved (registry
@@ -83,6 +162,8 @@ struct Scenario {
   EgoSpec ego;
   std::vector<ObstacleSpec> obstacles;
   Params params;
+  std::optional<GoalSpec> goal;
+  std::optional<CommonRoadSource> commonroad;
 
   std::string source_path;  ///< as given to the loader
   std::string sha256;       ///< of the file's bytes

@@ -42,6 +42,34 @@ FrenetPose waypoint_pose(const ObstacleSpec& spec, double tau) {
   return {s_prev, l_prev, spec.heading, 0.0, 0.0};
 }
 
+// A recorded track at time t: linear in position and speed between states, the heading along
+// the shorter turn, the acceleration of the interval; standing (speed 0) at the first state
+// before it and at the last after it.
+void trajectory_pose(const std::vector<TrajectoryState>& states, double t, ObstacleState& o) {
+  const TrajectoryState& first = states.front();
+  const TrajectoryState& last = states.back();
+  if (t <= first.t || t >= last.t) {
+    const TrajectoryState& p = t <= first.t ? first : last;
+    const bool on_time = states.size() == 1 || t == p.t;
+    o.x = p.x;
+    o.y = p.y;
+    o.heading = normalize_angle(p.heading);
+    o.speed = on_time ? p.speed : 0.0;
+    o.accel = 0.0;
+    return;
+  }
+  const auto it = std::upper_bound(states.begin(), states.end(), t,
+                                   [](double value, const TrajectoryState& p) { return value < p.t; });
+  const TrajectoryState& b = *it;
+  const TrajectoryState& a = *std::prev(it);
+  const double f = (t - a.t) / (b.t - a.t);
+  o.x = a.x + f * (b.x - a.x);
+  o.y = a.y + f * (b.y - a.y);
+  o.heading = normalize_angle(a.heading + f * normalize_angle(b.heading - a.heading));
+  o.speed = a.speed + f * (b.speed - a.speed);
+  o.accel = (b.speed - a.speed) / (b.t - a.t);
+}
+
 }  // namespace
 
 ObstacleState obstacle_state_at(const ObstacleSpec& spec, const ReferenceLine& line, double t) {
@@ -94,6 +122,9 @@ ObstacleState obstacle_state_at(const ObstacleSpec& spec, const ReferenceLine& l
       o.accel = 0.0;
       break;
     }
+    case MotionKind::kTrajectory:
+      trajectory_pose(spec.trajectory, t, o);
+      break;
   }
   return o;
 }

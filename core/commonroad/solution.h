@@ -1,0 +1,41 @@
+#pragma once
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "core/common/result.h"
+#include "core/scenario/scenario.h"
+
+namespace apfplan {
+
+/// One state of a CommonRoad kinematic single-track (KS) trajectory.
+struct KsState {
+  double x = 0.0, y = 0.0;      ///< vehicle centre [m]
+  double steering_angle = 0.0;  ///< [rad]
+  double velocity = 0.0;        ///< [m/s]
+  double orientation = 0.0;     ///< [rad]
+  long long time_step = 0;
+};
+
+/// The ego's states of a run as KS states, from the columns of ego.csv (t [s], x, y [m],
+/// heading [rad], speed [m/s], curvature [1/m], steer [rad]; steer empty with ideal tracking). The steering angle is the recorded one (kinematic_bicycle tracking) or, with ideal
+/// tracking, the KS model's atan(wheelbase * curvature) for CommonRoad's vehicle 2, clipped to
+/// its steering limit. time_step = initial_time_step + round(t / dt).
+std::vector<KsState> ks_states(const std::vector<double>& t, const std::vector<double>& x,
+                               const std::vector<double>& y, const std::vector<double>& heading,
+                               const std::vector<double>& speed,
+                               const std::vector<double>& curvature,
+                               const std::vector<double>& steer, double dt,
+                               int initial_time_step);
+
+/// CommonRoadSolution XML (CommonRoadSolution_schema.xsd) with one ksTrajectory for the
+/// planning problem, benchmark id "KS2:SM1:<benchmark_id>:<version>". Numbers print with 17
+/// significant digits; no date or computation time (the file is a function of the run).
+std::string solution_xml(const CommonRoadSource& source, const std::vector<KsState>& states);
+
+/// Reads RUN_DIR/<scenario>/<variant folder>/ego.csv and writes solution.xml beside it (to a
+/// temporary name, then renamed).
+Status write_solution(const std::filesystem::path& run_folder, const Scenario& scenario);
+
+}  // namespace apfplan
