@@ -60,6 +60,15 @@ void marker_in_plot(cv::Mat& image, const cv::Rect& plot, cv::Point2d c, Marker 
   draw_marker(roi, c - cv::Point2d(roi_rect.tl()), m, size, color, filled, edge);
 }
 
+std::array<cv::Point2d, 4> corners(const OrientedBox& b);
+
+template <class B>
+std::vector<cv::Point2d> outline_of(const B& b) {
+  if (!b.polygon.empty()) return b.polygon;
+  const auto c = corners(b.box);
+  return {c.begin(), c.end()};
+}
+
 std::array<cv::Point2d, 4> corners(const OrientedBox& b) {
   const cv::Point2d u(std::cos(b.heading_rad), std::sin(b.heading_rad));
   const cv::Point2d n(-u.y, u.x);
@@ -226,8 +235,20 @@ Axes& Axes::fill_between(std::vector<double> xs, std::vector<double> y_lo, std::
   return *this;
 }
 
+Axes& Axes::polygon(std::vector<double> xs, std::vector<double> ys, FillStyle style,
+                    std::string label) {
+  if (xs.size() != ys.size() || xs.size() < 3) {
+    fail("polygon: needs at least 3 points and as many x as y values");
+    return *this;
+  }
+  std::vector<cv::Point2d> points;
+  for (std::size_t i = 0; i < xs.size(); ++i) points.emplace_back(xs[i], ys[i]);
+  items_.emplace_back(Box{OrientedBox{}, style, std::move(label), std::move(points)});
+  return *this;
+}
+
 Axes& Axes::box(const OrientedBox& b, FillStyle style, std::string label) {
-  items_.emplace_back(Box{b, style, std::move(label)});
+  items_.emplace_back(Box{b, style, std::move(label), {}});
   return *this;
 }
 
@@ -310,7 +331,7 @@ std::optional<Axes::Extent> Axes::data_extent(bool x_axis, bool tight) const {
       }
     }
     if (const auto* b = std::get_if<Box>(&item)) {
-      for (const auto& c : corners(b->box)) add(x_axis ? c.x : c.y);
+      for (const auto& c : outline_of(*b)) add(x_axis ? c.x : c.y);
     }
     if (const auto* r = std::get_if<RefLine>(&item); r && r->horizontal != x_axis) add(r->value);
     if (const auto* t = std::get_if<Text>(&item)) add(x_axis ? t->x : t->y);
@@ -525,7 +546,7 @@ void Axes::draw_item(cv::Mat& image, const AxesLayout& l, double s, const Item& 
     }
   } else if (const auto* b = std::get_if<Box>(&item)) {
     std::vector<cv::Point2d> poly;
-    for (const auto& c : corners(b->box)) poly.push_back(l.to_px(c.x, c.y));
+    for (const auto& c : outline_of(*b)) poly.push_back(l.to_px(c.x, c.y));
     fill_polygon(image, poly, b->style.color, b->style.alpha, clip);
     if (b->style.edge) {
       poly.push_back(poly.front());
@@ -666,7 +687,7 @@ void Axes::draw_legend(cv::Mat& image, const AxesLayout& l, double s) const {
         count_path(d->xs, d->hi);
       }
       if (const auto* e = std::get_if<Box>(&item))
-        for (const auto& c : corners(e->box)) count(l.to_px(c.x, c.y));
+        for (const auto& c : outline_of(*e)) count(l.to_px(c.x, c.y));
     }
     pick = static_cast<std::size_t>(std::min_element(cover.begin(), cover.end()) - cover.begin());
   } else {

@@ -136,6 +136,9 @@ class Axes {
   Axes& fill_between(std::vector<double> xs, std::vector<double> y_lo, std::vector<double> y_hi,
                      FillStyle style, std::string label = "");
   Axes& box(const OrientedBox& box, FillStyle style, std::string label = "");
+  /// A closed polygon in data units (at least 3 points), filled and outlined like a box.
+  Axes& polygon(std::vector<double> xs, std::vector<double> ys, FillStyle style,
+                std::string label = "");
   Axes& hline(double y, LineStyle style, std::string label = "");
   Axes& vline(double x, LineStyle style, std::string label = "");
   Axes& text(double x, double y, std::string text, TextStyle style = {});
@@ -176,6 +179,7 @@ class Axes {
     OrientedBox box;
     FillStyle style;
     std::string label;
+    std::vector<cv::Point2d> polygon;  ///< drawn instead of the box when not empty
   };
   struct RefLine {
     bool horizontal;

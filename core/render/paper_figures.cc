@@ -7,6 +7,8 @@
 #include <numbers>
 #include <system_error>
 
+#include "core/render/commonroad_figure.h"
+
 namespace apfplan::render {
 namespace {
 
@@ -1011,6 +1013,7 @@ Status render_scenario(const ScenarioRuns& sr, const fs::path& run_dir,
                                          [](const RunSeries& r) { return !r.obstacles.empty(); });
 
   Status st = out.add("xy_" + name + ".png", need_both, [&] {
+    if (sr.scenario->commonroad) return commonroad_xy_figure(name, *sr.scenario, adaptive, options);
     double s_lo = std::numeric_limits<double>::infinity(), s_hi = -s_lo;
     for (const RunSeries& r : adaptive) add_range(s_lo, s_hi, r.ego.s);
     const RoadLines road = road_lines(*sr.scenario, s_lo - 10.0, s_hi + 10.0);

@@ -1,0 +1,254 @@
+// The CommonRoad import against the files themselves, read here with pugixml apart from the
+// importer: the smoothed reference line follows the route's lanelet centre polyline, Frenet
+// round trips hold on it, the imported obstacles are where the file's states put them at
+// their time steps, and the lane widths are those between the lanelets' bounds.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <pugixml.hpp>
+#include <string>
+
+#include "core/commonroad/importer.h"
+#include "core/eval/goal.h"
+#include "core/geometry/frenet.h"
+#include "core/scenario/point_road.h"
+#include "core/sim/obstacle_motion.h"
+
+namespace apfplan {
+namespace {
+
+using Polyline = std::vector<std::array<double, 2>>;
+
+const std::string kData = std::string(APFPLAN_SOURCE_DIR) + "/tests/data/commonroad/";
+const char* const kFiles[] = {"USA_US101-3_3_T-1.xml", "ZAM_Tutorial-1_2_T-1.xml", "DEU_Test-1_1_T-1.xml"};
+
+Scenario load(const std::string& file) {
+  auto s = load_commonroad(kData + file);
+  EXPECT_TRUE(s.ok()) << (s ? "" : s.error().message);
+  return std::move(s).value();
+}
+
+pugi::xml_document parse(const std::string& file) {
+  pugi::xml_document doc;
+  EXPECT_TRUE(doc.load_file((kData + file).c_str()));
+  return doc;
+}
+
+double num(pugi::xml_node n) { return std::stod(n.child_value()); }
+
+Polyline bound(pugi::xml_node lanelet, const char* side) {
+  Polyline out;
+  for (auto p : lanelet.child(side).children("point")) out.push_back({num(p.child("x")), num(p.child("y"))});
+  return out;
+}
+
+pugi::xml_node lanelet(const pugi::xml_document& doc, const std::string& id) {
+  return doc.child("commonRoad").find_child_by_attribute("lanelet", "id", id.c_str());
+}
+
+double distance_to(const Polyline& line, double x, double y) {
+  double best = 1e300;
+  for (std::size_t i = 0; i + 1 < line.size(); ++i) {
+    const double ex = line[i + 1][0] - line[i][0], ey = line[i + 1][1] - line[i][1];
+    const double f = std::clamp(((x - line[i][0]) * ex + (y - line[i][1]) * ey) / (ex * ex + ey * ey), 0.0, 1.0);
+    best = std::min(best, std::hypot(x - line[i][0] - f * ex, y - line[i][1] - f * ey));
+  }
+  return best;
+}
+
+// The route's centre polyline straight from the file: midpoints of the bounds' vertex pairs.
+Polyline route_centre(const Scenario& sc, const pugi::xml_document& doc) {
+  Polyline centre;
+  // Route order: from the ego's lanelet along the successors (the file's references).
+  std::string id;
+  for (const LaneletShape& l : sc.commonroad->lanelets) {
+    if (!l.route) continue;
+    const pugi::xml_node n = lanelet(doc, l.id);
+    bool has_route_predecessor = false;
+    for (auto p : n.children("predecessor")) {
+      for (const LaneletShape& m : sc.commonroad->lanelets) has_route_predecessor |= m.route && m.id == p.attribute("ref").value();
+    }
+    if (!has_route_predecessor) id = l.id;
+  }
+  while (!id.empty()) {
+    const pugi::xml_node n = lanelet(doc, id);
+    const Polyline left = bound(n, "leftBound"), right = bound(n, "rightBound");
+    for (std::size_t i = 0; i < left.size(); ++i) {
+      centre.push_back({0.5 * (left[i][0] + right[i][0]), 0.5 * (left[i][1] + right[i][1])});
+    }
+    id = n.child("successor") ? n.child("successor").attribute("ref").value() : "";
+  }
+  return centre;
+}
+
+TEST(CommonRoadImport, ReferenceLineFollowsTheRouteCentre) {
+  for (const char* file : kFiles) {
+    const Scenario sc = load(file);
+    const auto doc = parse(file);
+    const Polyline centre = route_centre(sc, doc);
+    ASSERT_GE(centre.size(), 2u) << file;
+    const double worst = max_distance_to_polyline(sc.reference_line, centre, 0.1);
+    EXPECT_LT(worst, 0.05) << file;
+    // And the other way: every centre vertex the line spans lies near it.
+    for (const auto& p : centre) {
+      double s = 0.0, l = 0.0;
+      xy_to_frenet(sc.reference_line, p[0], p[1], s, l);
+      if (s > 0.0 && s < sc.reference_line.length()) {
+        EXPECT_LT(std::abs(l), 0.05) << file;
+      }
+    }
+  }
+}
+
+TEST(CommonRoadImport, FrenetRoundTripsOnTheImportedLine) {
+  for (const char* file : kFiles) {
+    const Scenario sc = load(file);
+    const ReferenceLine& line = sc.reference_line;
+    for (double s = 0.5; s < line.length() - 0.5; s += 1.7) {
+      const std::vector<double> edges = sc.road.edges_at(s);
+      for (double l = edges.front(); l <= edges.back(); l += 0.5) {
+        double x = 0, y = 0, s2 = 0, l2 = 0;
+        frenet_to_xy(line, s, l, x, y);
+        xy_to_frenet(line, x, y, s2, l2);
+        ASSERT_NEAR(s2, s, 1e-6) << file << " s=" << s << " l=" << l;
+        ASSERT_NEAR(l2, l, 1e-6) << file << " s=" << s << " l=" << l;
+      }
+    }
+  }
+}
+
+TEST(CommonRoadImport, ObstaclesAreWhereTheFileSays) {
+  for (const char* file : kFiles) {
+    const Scenario sc = load(file);
+    const auto doc = parse(file);
+    const double dt = sc.params.simulation.dt;
+    int checked = 0;
+    for (const ObstacleSpec& obs : sc.obstacles) {
+      pugi::xml_node node;
+      for (auto o : doc.child("commonRoad").children()) {
+        if (std::string(o.attribute("id").value()) == obs.id && std::string(o.name()).find("bstacle") != std::string::npos) node = o;
+      }
+      ASSERT_TRUE(node) << file << " " << obs.id;
+      std::vector<pugi::xml_node> states = {node.child("initialState")};
+      for (auto st : node.child("trajectory").children("state")) states.push_back(st);
+      const auto rect = node.child("shape").child("rectangle");
+      EXPECT_DOUBLE_EQ(obs.length, num(rect.child("length")));
+      EXPECT_DOUBLE_EQ(obs.width, num(rect.child("width")));
+      for (auto st : states) {
+        const double t = num(st.child("time").child("exact")) * dt;
+        const ObstacleState o = obstacle_state_at(obs, sc.reference_line, t);
+        double x = num(st.child("position").child("point").child("x"));
+        double y = num(st.child("position").child("point").child("y"));
+        const double heading = num(st.child("orientation").child("exact"));
+        if (const auto c = rect.child("center")) {  // the shape's offset, in the obstacle's frame
+          x += std::cos(heading) * num(c.child("x")) - std::sin(heading) * num(c.child("y"));
+          y += std::sin(heading) * num(c.child("x")) + std::cos(heading) * num(c.child("y"));
+        }
+        EXPECT_NEAR(o.x, x, 1e-6) << file << " " << obs.id << " t=" << t;
+        EXPECT_NEAR(o.y, y, 1e-6) << file << " " << obs.id << " t=" << t;
+        EXPECT_NEAR(normalize_angle(o.heading - heading), 0.0, 1e-6) << file << " " << obs.id;
+        if (obs.motion == MotionKind::kTrajectory) {
+          EXPECT_NEAR(o.speed, num(st.child("velocity").child("exact")), 1e-9);
+        }
+        ++checked;
+      }
+    }
+    EXPECT_GT(checked, 0) << file;
+  }
+}
+
+TEST(CommonRoadImport, LaneWidthsAreThoseBetweenTheBounds) {
+  for (const char* file : kFiles) {
+    const Scenario sc = load(file);
+    const auto doc = parse(file);
+    int checked = 0;
+    // Every lanelet beside the route: its width at each centre vertex (the distances to its
+    // two bounds) against the lane of the imported road it falls in.
+    for (const LaneletShape& shape : sc.commonroad->lanelets) {
+      const pugi::xml_node n = lanelet(doc, shape.id);
+      const Polyline left = bound(n, "leftBound"), right = bound(n, "rightBound");
+      for (std::size_t i = 0; i < left.size(); ++i) {
+        const double cx = 0.5 * (left[i][0] + right[i][0]), cy = 0.5 * (left[i][1] + right[i][1]);
+        const double width = distance_to(left, cx, cy) + distance_to(right, cx, cy);
+        double s = 0.0, l = 0.0;
+        xy_to_frenet(sc.reference_line, cx, cy, s, l);
+        if (s < 1.0 || s > sc.reference_line.length() - 1.0) continue;
+        const std::vector<double> e = sc.road.edges_at(s);
+        for (std::size_t k = 0; k + 1 < e.size(); ++k) {
+          if (l > e[k] && l < e[k + 1] && std::abs(l - 0.5 * (e[k] + e[k + 1])) < 0.5) {
+            EXPECT_NEAR(e[k + 1] - e[k], width, 0.05) << file << " lanelet " << shape.id << " vertex " << i;
+            ++checked;
+          }
+        }
+      }
+    }
+    EXPECT_GT(checked, 10) << file;
+  }
+}
+
+TEST(CommonRoadImport, KeepsTheGoalAndTheSource) {
+  const Scenario sc = load("USA_US101-3_3_T-1.xml");
+  ASSERT_TRUE(sc.goal && sc.commonroad);
+  EXPECT_DOUBLE_EQ(sc.goal->t_from, 3.0);
+  EXPECT_DOUBLE_EQ(sc.goal->t_to, 3.1);
+  ASSERT_TRUE(sc.goal->speed);
+  EXPECT_DOUBLE_EQ((*sc.goal->speed)[1], 8.6007);
+  ASSERT_EQ(sc.goal->areas.size(), 1u);
+  EXPECT_EQ(sc.goal->areas[0].name, "lanelet 31");
+  EXPECT_EQ(sc.commonroad->benchmark_id, "USA_US101-3_3_T-1");
+  EXPECT_EQ(sc.commonroad->version, "2018b");
+  EXPECT_EQ(sc.commonroad->planning_problem, "396");
+  EXPECT_EQ(sc.obstacles.size(), 12u);
+  EXPECT_EQ(sc.road.lanes_left, 0);
+  EXPECT_EQ(sc.road.lanes_right, 4);
+  EXPECT_NEAR(sc.params.simulation.duration, 3.1, 1e-12);
+  // The ego starts on the reference line's lanelet, at the file's position.
+  double x = 0, y = 0;
+  frenet_to_xy(sc.reference_line, sc.ego.s, sc.ego.l, x, y);
+  EXPECT_NEAR(x, 0.0, 1e-6);
+  EXPECT_NEAR(y, 0.0, 1e-6);
+  EXPECT_TRUE(sc.goal->areas[0].contains(x, y));
+
+  const Scenario zam = load("ZAM_Tutorial-1_2_T-1.xml");
+  EXPECT_EQ(zam.commonroad->version, "2020a");
+  ASSERT_EQ(zam.obstacles.size(), 3u);
+  int statics = 0;
+  for (const ObstacleSpec& o : zam.obstacles) statics += o.motion == MotionKind::kStatic;
+  EXPECT_EQ(statics, 1);  // the parked vehicle
+}
+
+TEST(Goal, ReachedOnlyInsideTimeAreaAndIntervals) {
+  GoalSpec goal;
+  goal.t_from = 1.0;
+  goal.t_to = 2.0;
+  GoalArea box;
+  box.polygon = {{10, -2}, {20, -2}, {20, 2}, {10, 2}};
+  goal.areas = {box};
+  goal.speed = std::array<double, 2>{5.0, 8.0};
+  goal.heading = std::array<double, 2>{5.9, 6.7};  // around 2 pi: heading 0.1 is inside
+  std::vector<EgoRecord> ego(4);
+  for (std::size_t i = 0; i < ego.size(); ++i) {
+    ego[i].t = 0.5 * static_cast<double>(i);
+    ego[i].x = 6.0 * ego[i].t + 5.0;
+    ego[i].speed = 6.0;
+    ego[i].heading = 0.1;
+  }
+  // x: 5, 8, 11, 14 at t 0, 0.5, 1, 1.5: first inside the box at t = 1.
+  GoalOutcome out = evaluate_goal(goal, ego);
+  EXPECT_TRUE(out.reached);
+  EXPECT_DOUBLE_EQ(out.time, 1.0);
+  for (auto& e : ego) e.speed = 9.0;
+  EXPECT_FALSE(evaluate_goal(goal, ego).reached);
+  for (auto& e : ego) {
+    e.speed = 6.0;
+    e.heading = -0.5;
+  }
+  EXPECT_FALSE(evaluate_goal(goal, ego).reached);
+  for (auto& e : ego) e.heading = 0.1;
+  goal.t_to = 0.9;
+  goal.t_from = 0.0;
+  EXPECT_FALSE(evaluate_goal(goal, ego).reached);  // in time only before the box
+}
+
+}  // namespace
+}  // namespace apfplan
