@@ -2,6 +2,7 @@
 
 #include "app/args.h"
 #include "app/commands.h"
+#include "core/commonroad/importer.h"
 #include "core/scenario/scenario.h"
 
 namespace apfplan::cli {
@@ -13,7 +14,9 @@ const char* const kValidateHelp =
     "frame across the drivable band), unique obstacle ids, no obstacle overlapping the ego at\n"
     "t = 0, waypoints, and planner overrides against the parameter registry.\n\n"
     "Prints 'ok NAME' on stdout for each valid file and one line 'FILE: JSON_POINTER: error'\n"
-    "on stderr for each invalid one.\n\n"
+    "on stderr for each invalid one. A FILE ending in .xml is a CommonRoad scenario: it is\n"
+    "imported as `apfplan import` does (its first planning problem) and checked the same way;\n"
+    "its errors name the XML element ('FILE: ELEMENT_PATH: error').\n\n"
     "Exit codes: 0 all files valid, 2 any file invalid or no file given.\n";
 
 int run_validate(const std::vector<std::string>& argv) {
@@ -28,7 +31,7 @@ int run_validate(const std::vector<std::string>& argv) {
   }
   int rc = kExitOk;
   for (const auto& file : args.positional()) {
-    auto scenario = load_scenario(file);
+    auto scenario = is_commonroad_path(file) ? load_commonroad(file) : load_scenario(file);
     if (scenario) {
       std::cout << "ok " << scenario->name << "\n";
     } else {

@@ -724,14 +724,65 @@ nlohmann::json Importer::run(const pugi::xml_node root, const std::string& wante
   return doc;
 }
 
-// The last element pugixml built before a parse error: where the document broke.
-pugi::xml_node last_element(pugi::xml_node n) {
-  pugi::xml_node last;
-  for (pugi::xml_node c = n.first_child(); c; c = c.next_sibling()) {
-    if (c.type() == pugi::node_element) last = c;
+// The element still open where a parse error struck (the innermost one whose end tag had
+// not come), as an element path: a small scan of the tags before the error's offset, with
+// the sibling counts and ids path_of uses. "/" when no element was open.
+std::string open_element_path(std::string_view text, std::size_t end) {
+  struct Open {
+    std::string name, id;
+    std::map<std::string, int> child_count;
+    int index = 0, same_named = 0;
+  };
+  std::vector<Open> stack(1);  // a virtual root
+  std::size_t i = 0;
+  end = std::min(end, text.size());
+  const auto skip_to = [&](std::string_view closing) {
+    const auto at = text.find(closing, i);
+    i = at == std::string_view::npos ? end : at + closing.size();
+  };
+  while (i < end) {
+    const auto lt = text.find('<', i);
+    if (lt == std::string_view::npos || lt >= end) break;
+    i = lt + 1;
+    if (text.compare(lt, 4, "<!--") == 0) {
+      skip_to("-->");
+    } else if (text.compare(lt, 9, "<![CDATA[") == 0) {
+      skip_to("]]>");
+    } else if (i < end && (text[i] == '?' || text[i] == '!')) {
+      skip_to(">");
+    } else if (i < end && text[i] == '/') {
+      const auto gt = text.find('>', i);
+      if (gt == std::string_view::npos || gt >= end) break;  // the broken end tag itself
+      i = gt + 1;
+      if (stack.size() > 1) stack.pop_back();
+    } else {
+      const auto gt = text.find('>', i);
+      const std::size_t tag_end = gt == std::string_view::npos ? end : gt;
+      const std::string_view tag = text.substr(i, tag_end - i);
+      const auto name_end = tag.find_first_of(" \t\r\n/");
+      Open e;
+      e.name = std::string(tag.substr(0, name_end));
+      if (const auto at = tag.find(" id=\""); at != std::string_view::npos) {
+        const auto close = tag.find('"', at + 5);
+        e.id = std::string(tag.substr(at + 5, close == std::string_view::npos ? 0 : close - at - 5));
+      }
+      e.index = ++stack.back().child_count[e.name];
+      i = tag_end + 1;
+      if (!tag.empty() && tag.back() == '/') continue;  // self-closing
+      stack.push_back(std::move(e));
+    }
   }
-  if (!last) return n;
-  return last_element(last);
+  if (stack.size() == 1) return "/";
+  std::string out;
+  for (std::size_t k = 1; k < stack.size(); ++k) {
+    out += "/" + stack[k].name;
+    if (!stack[k].id.empty()) {
+      out += "[@id='" + stack[k].id + "']";
+    } else if (stack[k - 1].child_count[stack[k].name] > 1 || stack[k].index > 1) {
+      out += "[" + std::to_string(stack[k].index) + "]";
+    }
+  }
+  return out;
 }
 
 std::size_t line_of(std::string_view text, std::ptrdiff_t offset) {
@@ -755,8 +806,7 @@ Result<CommonRoadImport> import_commonroad(std::string_view xml, std::string_vie
   const pugi::xml_parse_result parsed =
       doc.load_buffer(xml.data(), xml.size(), pugi::parse_default, pugi::encoding_utf8);
   if (!parsed) {
-    const pugi::xml_node at = last_element(doc);
-    return make_error(source, at == doc ? "/" : path_of(at),
+    return make_error(source, open_element_path(xml, static_cast<std::size_t>(std::max<std::ptrdiff_t>(parsed.offset, 0))),
                       std::string("XML syntax error at line ") + std::to_string(line_of(xml, parsed.offset)) +
                           ": " + parsed.description());
   }

@@ -1,0 +1,174 @@
+// CommonRoad input and output through the apfplan binary: the bad-input corpus
+// (tests/data/commonroad/bad/expected.txt), the three shipped scenarios run with the four
+// guide lines and --commonroad-solution (no crash, finite records, every solution.xml valid
+// against CommonRoadSolution_schema.xsd by xmllint), and apfplan import.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "../common/run_binary.h"
+
+namespace {
+
+namespace fs = std::filesystem;
+
+using apfplan::testing::kSourceDir;
+using apfplan::testing::run_apfplan;
+using apfplan::testing::RunResult;
+using apfplan::testing::slurp;
+using apfplan::testing::TempDir;
+
+const fs::path kData = kSourceDir / "tests" / "data" / "commonroad";
+const char* const kShipped[] = {"USA_US101-3_3_T-1.xml", "ZAM_Tutorial-1_2_T-1.xml", "DEU_Test-1_1_T-1.xml"};
+
+std::vector<std::string> lines_of(const std::string& text) {
+  std::vector<std::string> lines;
+  std::istringstream in(text);
+  std::string line;
+  while (std::getline(in, line)) lines.push_back(line);
+  return lines;
+}
+
+struct Expectation {
+  std::string file, path, substring;
+};
+
+std::vector<Expectation> read_manifest() {
+  std::ifstream in(kData / "bad" / "expected.txt");
+  std::vector<Expectation> out;
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.empty() || line[0] == '#') continue;
+    std::istringstream fields(line);
+    Expectation e;
+    std::getline(fields, e.file, '\t');
+    std::getline(fields, e.path, '\t');
+    std::getline(fields, e.substring);
+    out.push_back(e);
+  }
+  return out;
+}
+
+bool have_xmllint() { return std::system("xmllint --version >/dev/null 2>&1") == 0; }
+
+TEST(CommonRoadCli, EveryBadFileGivesOneLineWithItsElementPath) {
+  const auto manifest = read_manifest();
+  ASSERT_GE(manifest.size(), 15u);
+  std::vector<std::string> args = {"validate"};
+  for (const auto& e : manifest) args.push_back((kData / "bad" / e.file).string());
+  const RunResult r = run_apfplan(args);
+  ASSERT_TRUE(r.exited);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_EQ(r.out, "");
+  const auto lines = lines_of(r.err);
+  ASSERT_EQ(lines.size(), manifest.size()) << r.err;
+  for (std::size_t i = 0; i < manifest.size(); ++i) {
+    const std::string head = (kData / "bad" / manifest[i].file).string() + ": " + manifest[i].path + ": ";
+    EXPECT_EQ(lines[i].rfind(head, 0), 0u) << "expected " << head << "\ngot " << lines[i];
+    EXPECT_NE(lines[i].find(manifest[i].substring), std::string::npos) << lines[i];
+  }
+  // Every file of the folder is in the manifest.
+  std::size_t xml_files = 0;
+  for (const auto& entry : fs::directory_iterator(kData / "bad")) xml_files += entry.path().extension() == ".xml";
+  EXPECT_EQ(xml_files, manifest.size());
+}
+
+TEST(CommonRoadCli, ImportRefusesWithTheSameLineAndWritesNothing) {
+  TempDir tmp;
+  for (const char* file : {"junction.xml", "point_count_mismatch.xml", "unclosed_tag.xml"}) {
+    const fs::path out = tmp.path() / "out.json";
+    const RunResult r = run_apfplan({"import", (kData / "bad" / file).string(), "--out", out.string()});
+    ASSERT_TRUE(r.exited);
+    EXPECT_EQ(r.exit_code, 2) << file;
+    EXPECT_EQ(lines_of(r.err).size(), 1u) << r.err;
+    EXPECT_FALSE(fs::exists(out)) << file;
+  }
+}
+
+TEST(CommonRoadCli, ImportWritesAScenarioThatValidatesAndRuns) {
+  TempDir tmp;
+  const fs::path out = tmp.path() / "us101.json";
+  RunResult r = run_apfplan({"import", (kData / "USA_US101-3_3_T-1.xml").string(), "--out", out.string()});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.err.find("warning: "), std::string::npos);  // the lane the route does not keep
+  const auto doc = nlohmann::json::parse(slurp(out));
+  EXPECT_EQ(doc["road"]["lanes_right"], 4);
+  EXPECT_EQ(doc["obstacles"].size(), 12u);
+  r = run_apfplan({"validate", out.string()});
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(r.out, "ok USA_US101-3_3_T-1\n");
+}
+
+TEST(CommonRoadCli, ShippedScenariosRunWithFourVariantsAndValidSolutions) {
+  TempDir tmp;
+  std::vector<std::string> args = {"run"};
+  for (const char* f : kShipped) args.push_back((kData / f).string());
+  args.insert(args.end(), {"--out", tmp.path().string(), "--commonroad-solution", "--jobs", "2"});
+  const RunResult r = run_apfplan(args);
+  ASSERT_TRUE(r.exited) << "signal " << r.signal;
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const bool lint = have_xmllint();
+  int solutions = 0;
+  for (const std::string scenario : {"USA_US101-3_3_T-1", "ZAM_Tutorial-1_1_T-1", "DEU_Test-1_1_T-1"}) {
+    // The imported scenario is kept beside the runs, and loads.
+    EXPECT_EQ(run_apfplan({"validate", (tmp.path() / scenario / "scenario.json").string()}).exit_code, 0);
+    for (const std::string variant : {"traditional", "dp", "rrt", "apf"}) {
+      const fs::path dir = tmp.path() / scenario / variant;
+      const auto summary = nlohmann::json::parse(slurp(dir / "summary.json"));
+      ASSERT_TRUE(summary.contains("goal")) << dir;
+      EXPECT_TRUE(summary["goal"]["reached"].is_boolean());
+      // Every number of ego.csv is finite.
+      const auto rows = lines_of(slurp(dir / "ego.csv"));
+      ASSERT_GT(rows.size(), 30u) << dir;
+      for (std::size_t i = 1; i < rows.size(); ++i) {
+        for (const char* bad : {"nan", "inf"}) EXPECT_EQ(rows[i].find(bad), std::string::npos) << dir << ": " << rows[i];
+      }
+      const std::string xml = slurp(dir / "solution.xml");
+      EXPECT_NE(xml.find("benchmark_id=\"KS2:SM1:" + scenario + ":"), std::string::npos);
+      EXPECT_EQ(xml.find("nan"), std::string::npos);
+      // One KS state per simulation step.
+      std::size_t states = 0;
+      for (std::size_t at = xml.find("<ksState>"); at != std::string::npos; at = xml.find("<ksState>", at + 1)) ++states;
+      EXPECT_EQ(states, rows.size() - 1) << dir;
+      if (lint) {
+        const std::string cmd = "xmllint --noout --schema '" + (kData / "CommonRoadSolution_schema.xsd").string() +
+                                "' '" + (dir / "solution.xml").string() + "' 2>/dev/null";
+        EXPECT_EQ(std::system(cmd.c_str()), 0) << "solution does not validate: " << dir / "solution.xml";
+      }
+      ++solutions;
+    }
+  }
+  EXPECT_EQ(solutions, 12);
+  if (!lint) GTEST_SKIP() << "xmllint is not installed (Debian libxml2-utils, which tools/setup.sh installs): "
+                             "the solutions were checked but not validated against the schema";
+}
+
+TEST(CommonRoadCli, XmllintRejectsABrokenSolution) {
+  // The schema check can fail: a solution without its benchmark id does not validate.
+  if (!have_xmllint()) GTEST_SKIP() << "xmllint is not installed (Debian libxml2-utils; tools/setup.sh installs it)";
+  TempDir tmp;
+  const fs::path bad = tmp.path() / "solution.xml";
+  std::ofstream(bad) << "<?xml version=\"1.0\" ?>\n<CommonRoadSolution><ksTrajectory planningProblem=\"1\">"
+                        "<ksState><x>1</x><y>2</y><velocity>3</velocity><orientation>0</orientation>"
+                        "<time>0</time></ksState></ksTrajectory></CommonRoadSolution>\n";
+  const std::string cmd = "xmllint --noout --schema '" + (kData / "CommonRoadSolution_schema.xsd").string() +
+                          "' '" + bad.string() + "' 2>/dev/null";
+  EXPECT_NE(std::system(cmd.c_str()), 0);
+}
+
+TEST(CommonRoadCli, SolutionNeedsCommonRoadInput) {
+  TempDir tmp;
+  const RunResult r = run_apfplan({"run", (kSourceDir / "scenarios" / "paper_static.json").string(), "--out",
+                                   tmp.path().string(), "--commonroad-solution"});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_EQ(lines_of(r.err).size(), 1u) << r.err;
+}
+
+}  // namespace
