@@ -2,7 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
+#include <charconv>
 
 #include "core/common/csv.h"
 #include "core/common/file_io.h"
@@ -13,10 +13,11 @@ namespace apfplan {
 
 namespace {
 
+// The shortest text that reads back as the same double.
 std::string number17(double v) {
   char buf[40];
-  std::snprintf(buf, sizeof buf, "%.17g", v);
-  return buf;
+  const auto result = std::to_chars(buf, buf + sizeof buf, v);
+  return std::string(buf, result.ptr);
 }
 
 }  // namespace

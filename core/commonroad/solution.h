@@ -30,8 +30,8 @@ std::vector<KsState> ks_states(const std::vector<double>& t, const std::vector<d
                                int initial_time_step);
 
 /// CommonRoadSolution XML (CommonRoadSolution_schema.xsd) with one ksTrajectory for the
-/// planning problem, benchmark id "KS2:SM1:<benchmark_id>:<version>". Numbers print with 17
-/// significant digits; no date or computation time (the file is a function of the run).
+/// planning problem, benchmark id "KS2:SM1:<benchmark_id>:<version>". Numbers print as the
+/// shortest text that reads back exactly; no date or computation time (the file is a function of the run).
 std::string solution_xml(const CommonRoadSource& source, const std::vector<KsState>& states);
 
 /// Reads RUN_DIR/<scenario>/<variant folder>/ego.csv and writes solution.xml beside it (to a

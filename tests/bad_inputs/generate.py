@@ -239,6 +239,80 @@ mutated("seed_not_integer.json", "/simulation/seed", "must be an integer (got 1.
 mutated("duration_shorter_than_dt.json", "/simulation/duration", "must be >= simulation.dt",
         "duration 0.5 s with dt 1 s", setter(["simulation"], {"duration": 0.5, "dt": 1.0}))
 
+# ---- a road given by points, lanes of varying width, recorded trajectories, goals
+
+def point_road(points, **extra):
+    def change(doc):
+        road = {"reference_points": points, "lanes_left": 1, "lanes_right": 0}
+        road.update(extra)
+        if "lane_edges" not in road:
+            road["lane_width"] = 3.5
+        doc["road"] = road
+    return change
+
+
+STRAIGHT = [[0.0, 0.0], [50.0, 0.0], [100.0, 0.0], [200.0, 0.0]]
+mutated("point_road_too_few_points.json", "/road/reference_points", "must have at least 2 [x, y] points (got 1)",
+        "one reference point", point_road([[0.0, 0.0]]))
+mutated("point_road_repeated_point.json", "/road/reference_points/2", "repeats point 1",
+        "a reference point twice", point_road([[0.0, 0.0], [50.0, 0.0], [50.0, 0.0], [200.0, 0.0]]))
+mutated("point_road_backward_point.json", "/road/reference_points/2", "turns back",
+        "a reference point behind the one before", point_road([[0.0, 0.0], [100.0, 0.0], [60.0, 0.5], [200.0, 0.0]]))
+mutated("point_road_not_a_pair.json", "/road/reference_points/1", "must be an array [x, y] of two numbers",
+        "a reference point of three numbers", point_road([[0.0, 0.0], [50.0, 0.0, 1.0], [200.0, 0.0]]))
+write("point_road_overflow.json",
+      text_of({**BASE, "road": {"reference_points": [[0.0, 0.0], [12345.678, 0.0], [200.0, 0.0]],
+                                "lane_width": 3.5, "lanes_left": 1, "lanes_right": 0}}).replace("12345.678", "1e400"),
+      "/road/reference_points/1", "number out of range", "a reference point's x is 1e400 (no double)")
+mutated("point_road_and_segments.json", "/road/segments", "give either segments (with origin) or reference_points",
+        "both segments and reference_points",
+        lambda doc: doc["road"].update({"reference_points": STRAIGHT}))
+mutated("point_road_with_origin.json", "/road/origin", "only with segments",
+        "reference_points with an origin",
+        point_road(STRAIGHT, origin={"x": 0.0, "y": 0.0, "heading": 0.0}))
+# A quarter circle of radius 8 m under a band reaching 8.75 m (two lanes left): the first
+# station where 1 - |kappa| reach < 0.2 lies where the smoothed line starts to bend, nearest
+# to the third point.
+CORNER = [[0.0, 0.0], [30.0, 0.0]] + [[30.0 + 8.0 * __import__("math").sin(a / 10 * 1.5708),
+                                       8.0 - 8.0 * __import__("math").cos(a / 10 * 1.5708)] for a in range(1, 11)] + [[38.0, 40.0]]
+mutated("point_road_curvature_too_high.json", "/road/reference_points/2", "curvature too high for the band",
+        "a bend of radius 8 m under a band reaching 8.75 m", point_road(CORNER, lanes_left=2, lane_width=3.5))
+mutated("lane_edges_wrong_count.json", "/road/lane_edges/0/l", "must be an array of 3 edges",
+        "lane edges of one lane for a road of two", point_road(STRAIGHT, lane_edges=[{"s": 0.0, "l": [-1.75, 1.75]}]))
+mutated("lane_edges_and_lane_width.json", "/road/lane_width", "give either lane_width or lane_edges",
+        "both lane_width and lane_edges",
+        lambda doc: doc["road"].update({"lane_edges": [{"s": 0.0, "l": [-1.75, 1.75, 5.25]}]}))
+mutated("lane_edges_off_the_line.json", "/road/lane_edges/1/l", "the reference line must lie inside the ego lane",
+        "an ego lane that leaves the reference line",
+        point_road(STRAIGHT, lane_edges=[{"s": 0.0, "l": [-1.75, 1.75, 5.25]}, {"s": 100.0, "l": [0.5, 3.5, 7.0]}]))
+mutated("lane_edges_not_increasing.json", "/road/lane_edges/1/s", "stations must increase strictly",
+        "two lane-edge samples at one station",
+        point_road(STRAIGHT, lane_edges=[{"s": 50.0, "l": [-1.75, 1.75, 5.25]}, {"s": 50.0, "l": [-1.75, 1.75, 5.25]}]))
+
+
+def trajectory_obstacle(states, **extra):
+    obs = {"id": "rec_1", "kind": "vehicle", "length": 4.5, "width": 1.8, "mass": 1500.0,
+           "motion": "trajectory", "trajectory": states}
+    obs.update(extra)
+    return add_obstacle(obs)
+
+
+mutated("trajectory_empty.json", "/obstacles/1/trajectory", "at least one [t, x, y, heading, speed] state",
+        "a recorded trajectory without states", trajectory_obstacle([]))
+mutated("trajectory_time_out_of_order.json", "/obstacles/1/trajectory/2/0", "state times must increase strictly",
+        "states at t = 0, 1, 0.5 s",
+        trajectory_obstacle([[0.0, 100.0, 3.5, 0.0, 5.0], [1.0, 105.0, 3.5, 0.0, 5.0], [0.5, 110.0, 3.5, 0.0, 5.0]]))
+mutated("trajectory_with_s.json", "/obstacles/1/s", "not allowed with motion 'trajectory'",
+        "a recorded obstacle that also gives s",
+        trajectory_obstacle([[0.0, 100.0, 3.5, 0.0, 5.0]], s=100.0))
+mutated("trajectory_on_static.json", "/obstacles/0/trajectory", "only allowed with motion 'trajectory'",
+        "states on a static obstacle",
+        lambda doc: doc["obstacles"][0].update({"trajectory": [[0.0, 60.0, 0.0, 0.0, 0.0]]}))
+mutated("goal_interval_backwards.json", "/goal/time/1", "the interval's end must be >= its start",
+        "a goal time interval from 5 to 3 s", setter(["goal"], {"time": [5.0, 3.0]}))
+mutated("goal_unknown_key.json", "/goal/position", "unknown key", "goal.position for goal.areas",
+        setter(["goal"], {"time": [1.0, 3.0], "position": []}))
+
 with open(os.path.join(HERE, "expected.txt"), "w") as f:
     f.write("# file<TAB>JSON pointer<TAB>substring of the message (written by generate.py)\n")
     for name, pointer, substring, _ in entries:

@@ -296,7 +296,7 @@ TEST(ScenarioLoader, EachClassOfErrorNamesThePointerAndTheExpectation) {
       {"root not an object", json::array({1, 2}), "t.json: /: must be an object (got array)"},
       {"pointer escaping", with(base, "/a~1b~0c", 1),
        "t.json: /a~1b~0c: unknown key (expected one of schema, name, description, road, ego, "
-       "obstacles, simulation, planner)"},
+       "obstacles, goal, commonroad, simulation, planner)"},
   };
   for (const auto& c : cases) {
     EXPECT_EQ(error_of(c.doc), c.expected) << c.what;
