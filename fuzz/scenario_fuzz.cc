@@ -31,11 +31,11 @@ bool is_name(std::string_view text, bool allow_dot) {
   return true;
 }
 
-void check_lane_edges(const apfplan::RoadSpec& road, double length) {
+void check_lane_edges(const apfplan::RoadSpec& road) {
   const std::size_t count = static_cast<std::size_t>(road.lanes_left + road.lanes_right) + 2;
   double previous_s = -1.0;
   for (const apfplan::LaneEdgeSample& e : road.lane_edges) {
-    require(within(e.s, 0.0, length) && e.s > previous_s, "lane-edge stations not increasing on the road");
+    require(within(e.s, 0.0, 1e5) && e.s > previous_s, "lane-edge stations not increasing in [0, 1e5]");
     previous_s = e.s;
     require(e.l.size() == count, "lane-edge sample with the wrong number of edges");
     for (std::size_t k = 0; k + 1 < e.l.size(); ++k) {
@@ -77,7 +77,7 @@ void check_road(const apfplan::Scenario& sc) {
   require(road.lanes_left >= 0 && road.lanes_left <= 10 && road.lanes_right >= 0 &&
               road.lanes_right <= 10,
           "lane count not in [0, 10]");
-  check_lane_edges(road, line.length());
+  check_lane_edges(road);
   if (road.segments.empty() || road.varying_width()) {
     // The sampled check of the loader (1 - |kappa| reach >= 0.2), at a few stations.
     for (const double s : {0.0, 0.25 * line.length(), 0.5 * line.length(), line.length()}) {

@@ -151,8 +151,7 @@ std::vector<std::array<double, 2>> read_reference_points(const JsonReader& r) {
   return points;
 }
 
-std::vector<LaneEdgeSample> read_lane_edges(const JsonReader& r, const RoadSpec& road,
-                                            const ReferenceLine& line) {
+std::vector<LaneEdgeSample> read_lane_edges(const JsonReader& r, const RoadSpec& road) {
   const std::size_t n = r.size();
   if (n == 0) r.fail("must have at least one {s, l} sample (got an empty array)");
   if (n > kMaxPoints) r.fail("must have at most " + std::to_string(kMaxPoints) + " samples");
@@ -163,7 +162,9 @@ std::vector<LaneEdgeSample> read_lane_edges(const JsonReader& r, const RoadSpec&
     e.check_keys({"s", "l"});
     LaneEdgeSample sample;
     const JsonReader s_value = e.required("s");
-    sample.s = s_value.number(Bound::closed(0.0, line.length(), "m"));
+    // Stations past the line's end are allowed (a point road's length is known only after
+    // smoothing); the edges are linear between samples and held beyond the last.
+    sample.s = s_value.number(Bound::closed(0.0, kMaxRoadLength, "m"));
     if (!samples.empty() && !(sample.s > samples.back().s)) {
       s_value.fail("stations must increase strictly: must be > " + format_number(samples.back().s) +
                    " m, the previous sample's (got " + format_number(sample.s) + ")");
@@ -283,7 +284,7 @@ RoadSpec read_road(const JsonReader& r, ReferenceLine& line) {
     if (r.has("lane_width")) {
       r.fail_at("lane_width", "give either lane_width or lane_edges, not both");
     }
-    road.lane_edges = read_lane_edges(r.required("lane_edges"), road, line);
+    road.lane_edges = read_lane_edges(r.required("lane_edges"), road);
     road.lane_width = std::numeric_limits<double>::infinity();
     for (const LaneEdgeSample& e : road.lane_edges) {
       for (std::size_t k = 0; k + 1 < e.l.size(); ++k) {

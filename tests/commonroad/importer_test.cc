@@ -252,3 +252,40 @@ TEST(Goal, ReachedOnlyInsideTimeAreaAndIntervals) {
 
 }  // namespace
 }  // namespace apfplan
+
+namespace apfplan {
+namespace {
+
+TEST(TrajectoryMotion, InterpolatesBetweenStatesAndHoldsTheLast) {
+  auto line = ReferenceLine::build({}, {{200.0, 0.0, 0.0}});
+  ASSERT_TRUE(line.ok());
+  ObstacleSpec obs;
+  obs.motion = MotionKind::kTrajectory;
+  obs.trajectory = {{0.5, 10.0, 1.0, 3.0, 4.0}, {1.5, 14.0, 3.0, -3.0, 6.0}};
+  // Before the first state: standing there.
+  ObstacleState o = obstacle_state_at(obs, *line, 0.0);
+  EXPECT_DOUBLE_EQ(o.x, 10.0);
+  EXPECT_DOUBLE_EQ(o.speed, 0.0);
+  o = obstacle_state_at(obs, *line, 0.5);
+  EXPECT_DOUBLE_EQ(o.speed, 4.0);
+  // Halfway: linear in position and speed, the heading along the shorter turn (3 -> -3 rad
+  // passes pi), the acceleration of the interval.
+  o = obstacle_state_at(obs, *line, 1.0);
+  EXPECT_NEAR(o.x, 12.0, 1e-12);
+  EXPECT_NEAR(o.y, 2.0, 1e-12);
+  EXPECT_NEAR(o.speed, 5.0, 1e-12);
+  EXPECT_NEAR(o.accel, 2.0, 1e-12);
+  EXPECT_NEAR(std::abs(o.heading), 3.14159265358979, 1e-9);
+  // At and after the last state: there, standing after it.
+  o = obstacle_state_at(obs, *line, 1.5);
+  EXPECT_DOUBLE_EQ(o.x, 14.0);
+  EXPECT_DOUBLE_EQ(o.speed, 6.0);
+  o = obstacle_state_at(obs, *line, 9.0);
+  EXPECT_DOUBLE_EQ(o.x, 14.0);
+  EXPECT_DOUBLE_EQ(o.y, 3.0);
+  EXPECT_DOUBLE_EQ(o.speed, 0.0);
+  EXPECT_NEAR(o.heading, -3.0, 1e-12);
+}
+
+}  // namespace
+}  // namespace apfplan

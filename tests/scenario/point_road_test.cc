@@ -9,6 +9,9 @@
 
 #include "core/geometry/frenet.h"
 #include "core/scenario/point_road.h"
+#include "core/scenario/scenario.h"
+
+#include <nlohmann/json.hpp>
 
 namespace apfplan {
 namespace {
@@ -135,6 +138,87 @@ TEST(PointRoad, SCurveChangesSign) {
 TEST(PointRoad, RejectsTooFewAndRepeatedPoints) {
   EXPECT_FALSE(smooth_reference_points({{0.0, 0.0}}).ok());
   EXPECT_FALSE(smooth_reference_points({{0.0, 0.0}, {1.0, 0.0}, {1.0, 0.0}}).ok());
+}
+
+}  // namespace
+}  // namespace apfplan
+
+namespace apfplan {
+namespace {
+
+nlohmann::json point_doc(const Points& points, nlohmann::json road_extra = nlohmann::json::object()) {
+  nlohmann::json pts = nlohmann::json::array();
+  for (const auto& p : points) pts.push_back({p[0], p[1]});
+  nlohmann::json road = {{"reference_points", pts}, {"lanes_left", 1}, {"lanes_right", 0}};
+  if (!road_extra.contains("lane_edges")) road["lane_width"] = 3.5;
+  road.update(road_extra);
+  return {{"schema", "apfplan.scenario/1"},
+          {"name", "points"},
+          {"road", road},
+          {"ego", {{"s", 5.0}, {"l", 0.0}, {"speed", 8.0}, {"length", 4.5}, {"width", 1.8},
+                   {"mass", 1500.0}, {"target_speed", 8.0}}}};
+}
+
+Scenario load_doc(const nlohmann::json& doc) {
+  auto s = parse_scenario(doc.dump(), "t.json");
+  EXPECT_TRUE(s.ok()) << (s ? "" : s.error().message);
+  return std::move(s).value();
+}
+
+TEST(PointRoadLoader, StraightCircleAndSCurveLoadAsTheirLines) {
+  Points straight;
+  for (int i = 0; i <= 10; ++i) straight.push_back({10.0 * i, 5.0});
+  const Scenario a = load_doc(point_doc(straight));
+  EXPECT_NEAR(a.reference_line.length(), 100.0, 1e-6);
+  EXPECT_LT(a.reference_line.max_abs_curvature(), 1e-6);
+  EXPECT_EQ(a.road.lane_lines(), std::vector<double>({1.75}));
+  double x = 0, y = 0;
+  frenet_to_xy(a.reference_line, a.ego.s, a.ego.l, x, y);
+  EXPECT_NEAR(x, 5.0, 1e-6);
+  EXPECT_NEAR(y, 5.0, 1e-6);
+
+  const double R = 60.0;
+  const Scenario b = load_doc(point_doc(circle_points(R, 1.0, 3.0)));
+  EXPECT_NEAR(b.reference_line.at(30.0).kappa, 1.0 / R, 0.1 / R);
+  EXPECT_NEAR(b.reference_line.length(), R, 0.05);
+  expect_round_trips(b.reference_line, 5.25);
+
+  const Scenario c = load_doc(point_doc(s_curve_points(R, 0.6, 2.0)));
+  EXPECT_GT(c.reference_line.at(0.25 * R * 0.6).kappa, 0.0);
+  EXPECT_LT(c.reference_line.at(1.75 * R * 0.6).kappa, 0.0);
+  expect_round_trips(c.reference_line, 5.25);
+}
+
+TEST(PointRoadLoader, LaneEdgesVaryAlongTheRoad) {
+  Points straight;
+  for (int i = 0; i <= 10; ++i) straight.push_back({10.0 * i, 0.0});
+  nlohmann::json edges = nlohmann::json::array();
+  edges.push_back({{"s", 0.0}, {"l", {-1.5, 1.5, 4.5}}});
+  edges.push_back({{"s", 100.0}, {"l", {-2.0, 2.0, 6.0}}});
+  const Scenario sc = load_doc(point_doc(straight, {{"lane_edges", edges}}));
+  ASSERT_TRUE(sc.road.varying_width());
+  EXPECT_DOUBLE_EQ(sc.road.lane_width, 3.0);  // the narrowest lane anywhere
+  EXPECT_DOUBLE_EQ(sc.road.l_lb(), -2.0);
+  EXPECT_DOUBLE_EQ(sc.road.l_ub(), 6.0);
+  const std::vector<double> mid = sc.road.edges_at(50.0);
+  EXPECT_NEAR(mid[0], -1.75, 1e-12);
+  EXPECT_NEAR(mid[1], 1.75, 1e-12);
+  EXPECT_NEAR(mid[2], 5.25, 1e-12);
+  // The planner's band over [20, 60]: road edges at their narrowest, the lane line at its mean.
+  const std::vector<double> band = sc.road.edges_over(20.0, 60.0);
+  EXPECT_NEAR(band[0], -1.5 - 0.5 * 0.2, 1e-9);   // the right edge at s = 20
+  EXPECT_NEAR(band[2], 4.5 + 1.5 * 0.2, 1e-9);    // the left edge at s = 20
+  EXPECT_NEAR(band[1], 1.5 + 0.5 * 0.4, 1e-9);    // the lane line's mean, at s = 40
+  // A constant-width road gives the one band everywhere, exactly the formula's.
+  const Scenario plain = load_doc(point_doc(straight));
+  EXPECT_EQ(plain.road.edges_over(0.0, 80.0), std::vector<double>({-1.75, 1.75, 5.25}));
+}
+
+TEST(PointRoadLoader, BandTooWideForTheCurvatureIsRefused) {
+  const auto s = parse_scenario(point_doc(circle_points(6.0, 1.0, 1.0)).dump(), "t.json");
+  ASSERT_FALSE(s.ok());
+  EXPECT_NE(s.error().message.find("curvature too high for the band"), std::string::npos) << s.error().message;
+  EXPECT_EQ(s.error().message.rfind("t.json: /road/reference_points/", 0), 0u) << s.error().message;
 }
 
 }  // namespace
