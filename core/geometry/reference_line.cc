@@ -98,7 +98,7 @@ template <class Knot>
 double curve_speed(const Knot& k, double t) {
   const double dx = k.dx + k.ddx * t + 0.5 * k.jx * t * t;
   const double dy = k.dy + k.ddy * t + 0.5 * k.jy * t * t;
-  return std::hypot(dx, dy);
+  return std::sqrt(dx * dx + dy * dy);  // |r'| is near 1: no overflow for hypot to guard
 }
 
 // Arc length of a knot interval's cubic over [0, t] (8-point Gauss-Legendre; the speed is

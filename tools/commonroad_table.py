@@ -1,0 +1,45 @@
+#!/usr/bin/env python3
+"""The README's "Real traffic" table from a run folder of the CommonRoad scenarios
+(apfplan run tests/data/commonroad/*.xml --out DIR --commonroad-solution):
+  tools/commonroad_table.py DIR
+prints one Markdown row per scenario and variant, every number read from the runs'
+summary.json (nothing typed in)."""
+
+import json
+import math
+import os
+import sys
+
+VARIANTS = [("traditional", "traditional"), ("dp", "DP"), ("rrt", "RRT"), ("apf", "improved APF")]
+
+
+def finite(values):
+    return [v for v in values if isinstance(v, (int, float)) and math.isfinite(v)]
+
+
+def main(run_dir):
+    print("| scenario | variant | goal reached | least lateral gap [m] | least distance [m] "
+          "| collision steps | ok / fallback / stop [cycles] | plan median [ms] | plan max [ms] |")
+    print("|---|---|---|---:|---:|---:|---:|---:|---:|")
+    for scenario in sorted(os.listdir(run_dir)):
+        for folder, label in VARIANTS:
+            path = os.path.join(run_dir, scenario, folder, "summary.json")
+            if not os.path.exists(path):
+                continue
+            with open(path) as f:
+                s = json.load(f)
+            goal = s.get("goal")
+            reached = "-" if goal is None else (
+                f"yes, at {goal['reached_time_s']:.1f} s" if goal["reached"] else "no")
+            gaps = finite(o.get("gap_min_m") for o in s["obstacles"])
+            dists = finite(o.get("min_distance_m") for o in s["obstacles"])
+            st = s["status"]
+            print(f"| {scenario} | {label} | {reached} | "
+                  f"{min(gaps):.2f} | " if gaps else f"| {scenario} | {label} | {reached} | - | ", end="")
+            print(f"{min(dists):.2f} | " if dists else "- | ", end="")
+            print(f"{s['collision_steps']} | {st['ok']} / {st['fallback']} / {st['stop']} | "
+                  f"{s['timing']['plan_ms_median']:.2f} | {s['timing']['plan_ms_max']:.2f} |")
+
+
+if __name__ == "__main__":
+    main(sys.argv[1] if len(sys.argv) > 1 else "results/commonroad")
