@@ -81,7 +81,7 @@ Figure commonroad_xy_figure(const std::string& scenario, const Scenario& sc,
   Figure fig({.width_px = options.width, .height_px = options.height, .scale = options.scale,
               .title = "XY on the map: " + scenario + " (CommonRoad " + src.version + ")"});
   Axes& ax = fig.add_subplot(1, 1, 0, 0);
-  ax.x_label("x [m]").y_label("y [m]").legend(LegendLoc::UpperRight).equal_aspect();
+  ax.x_label("x [m]").y_label("y [m]").legend(LegendLoc::Best).equal_aspect();
 
   // The view: the ego trajectories and the obstacles' tracks, with a margin.
   double x_lo = std::numeric_limits<double>::infinity(), x_hi = -x_lo, y_lo = x_lo, y_hi = x_hi;
