@@ -5,7 +5,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <fstream>
 #include <pugixml.hpp>
+#include <sstream>
 #include <string>
 
 #include "core/commonroad/importer.h"
@@ -285,6 +287,83 @@ TEST(TrajectoryMotion, InterpolatesBetweenStatesAndHoldsTheLast) {
   EXPECT_DOUBLE_EQ(o.y, 3.0);
   EXPECT_DOUBLE_EQ(o.speed, 0.0);
   EXPECT_NEAR(o.heading, -3.0, 1e-12);
+}
+
+}  // namespace
+}  // namespace apfplan
+
+namespace apfplan {
+namespace {
+
+std::string read_text(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+std::string replaced(std::string text, const std::string& from, const std::string& to) {
+  const auto at = text.find(from);
+  EXPECT_NE(at, std::string::npos) << from;
+  if (at != std::string::npos) text.replace(at, from.size(), to);
+  return text;
+}
+
+// The corpus's broken file with its one fault undone: the small scenario of generate.py.
+std::string small_scenario() {
+  return replaced(read_text(kData + "bad/negative_size.xml"), "<length>-4.5</length>", "<length>4.5</length>");
+}
+
+TEST(CommonRoadImport, TypesShapesAndBothFormats) {
+  auto base = import_commonroad(small_scenario(), "s.xml");
+  ASSERT_TRUE(base.ok()) << base.error().message;
+  const auto& obs = base->scenario["obstacles"];
+  ASSERT_EQ(obs.size(), 2u);
+  EXPECT_EQ(obs[0]["motion"], "trajectory");
+  EXPECT_EQ(obs[1]["motion"], "static");  // parkedVehicle
+  EXPECT_EQ(obs[1]["kind"], "vehicle");
+  // Lanelet 1 has a neighbour on the left, its successor 2 none: the route keeps none (a warning).
+  EXPECT_EQ(base->scenario["road"]["lanes_left"], 0);
+  ASSERT_EQ(base->warnings.size(), 1u);
+  EXPECT_NE(base->warnings[0].find("s.xml: /commonRoad/lanelet[@id='1']: 1 lanes left"), std::string::npos)
+      << base->warnings[0];
+
+  // A circle becomes its bounding square, with a warning; a bus a truck.
+  std::string text = replaced(small_scenario(), "<rectangle><length>4.5</length><width>2.0</width></rectangle>",
+                              "<circle><radius>1.5</radius></circle>");
+  text = replaced(text, "<type>car</type>", "<type>bus</type>");
+  auto circle = import_commonroad(text, "s.xml");
+  ASSERT_TRUE(circle.ok()) << circle.error().message;
+  EXPECT_DOUBLE_EQ(circle->scenario["obstacles"][0]["length"].get<double>(), 3.0);
+  EXPECT_DOUBLE_EQ(circle->scenario["obstacles"][0]["width"].get<double>(), 3.0);
+  EXPECT_EQ(circle->scenario["obstacles"][0]["kind"], "truck");
+  ASSERT_EQ(circle->warnings.size(), 2u);
+  EXPECT_NE(circle->warnings[1].find("shape/circle: circle taken as its bounding square"), std::string::npos)
+      << circle->warnings[1];
+
+  // The same scenario in format 2018b: <obstacle> with <role>.
+  std::string old = replaced(small_scenario(), "commonRoadVersion=\"2020a\"", "commonRoadVersion=\"2018b\"");
+  old = replaced(old, "<dynamicObstacle id=\"10\">", "<obstacle id=\"10\"><role>dynamic</role>");
+  old = replaced(old, "</dynamicObstacle>", "</obstacle>");
+  old = replaced(old, "<staticObstacle id=\"11\">", "<obstacle id=\"11\"><role>static</role>");
+  old = replaced(old, "</staticObstacle>", "</obstacle>");
+  old = replaced(old, "<type>car</type>", "<type>motorcycle</type>");
+  auto v2018 = import_commonroad(old, "s.xml");
+  ASSERT_TRUE(v2018.ok()) << v2018.error().message;
+  EXPECT_EQ(v2018->scenario["obstacles"][0]["kind"], "vehicle");
+  EXPECT_EQ(v2018->scenario["obstacles"][0]["mass"], 250.0);
+  EXPECT_EQ(v2018->scenario["obstacles"][1]["motion"], "static");
+  EXPECT_EQ(v2018->scenario["commonroad"]["version"], "2018b");
+  // A 2020a element in a 2018b file is refused.
+  const auto mixed = import_commonroad(replaced(old, "<obstacle id=\"11\"><role>static</role>", "<staticObstacle id=\"11\">"), "s.xml");
+  EXPECT_FALSE(mixed.ok());
+}
+
+TEST(CommonRoadImport, PlanningProblemById) {
+  EXPECT_TRUE(import_commonroad(small_scenario(), "s.xml", "100").ok());
+  const auto missing = import_commonroad(small_scenario(), "s.xml", "7");
+  ASSERT_FALSE(missing.ok());
+  EXPECT_EQ(missing.error().message, "s.xml: /commonRoad: no <planningProblem> with id '7'");
 }
 
 }  // namespace
