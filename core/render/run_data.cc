@@ -398,6 +398,23 @@ RoadLines road_lines(const Scenario& scenario, double s_from, double s_to) {
       ys.push_back(p.y + l * std::cos(p.heading));
     }
   };
+  if (scenario.road.varying_width()) {
+    // Lanes of varying width: each edge and lane line where it is at every station.
+    const std::size_t edges = scenario.road.lane_edges.front().l.size();
+    for (std::size_t e = 0; e < edges; ++e) {
+      const bool road_edge = e == 0 || e + 1 == edges;
+      auto& xs = road_edge ? out.edge_x.emplace_back() : out.lane_x.emplace_back();
+      auto& ys = road_edge ? out.edge_y.emplace_back() : out.lane_y.emplace_back();
+      for (int i = 0; i <= n; ++i) {
+        const double s = s_from + (s_to - s_from) * i / n;
+        const RefPoint p = line.at(s);
+        const double l = scenario.road.edges_at(s)[e];
+        xs.push_back(p.x - l * std::sin(p.heading));
+        ys.push_back(p.y + l * std::cos(p.heading));
+      }
+    }
+    return out;
+  }
   for (double l : {scenario.road.l_lb(), scenario.road.l_ub()}) {
     out.edge_x.emplace_back();
     out.edge_y.emplace_back();
