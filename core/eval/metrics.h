@@ -79,6 +79,10 @@ struct RunMetrics {
   int collision_steps = 0;
   int steps = 0;
   SafetyMetrics safety;  ///< nuPlan-style safety metrics (safety_metrics.h)
+  /// The scenario's goal (CommonRoad input, core/eval/goal.h): -1 none, 0 not reached, 1
+  /// reached (first at goal_reached_time [s]).
+  int goal_reached = -1;
+  double goal_reached_time = kNaN;
 };
 
 /// Every metric of one run (one scenario, variant and sampling mode), from its records.
