@@ -17,30 +17,43 @@
 #include "core/eval/paper_tables.h"
 #include "core/eval/run_files.h"
 #include "core/eval/tables.h"
+#include "core/eval/timing_study.h"
 #include "core/render/paper_figures.h"
 #include "core/sim/simulator.h"
 
 namespace apfplan::cli {
 
 const char* const kReproduceHelp =
-    "usage: apfplan reproduce [--out DIR] [--scenarios DIR] [--jobs N] [--set KEY=VALUE]...\n\n"
+    "usage: apfplan reproduce [--out DIR] [--scenarios DIR] [--jobs N] [--timing-repeats N]\n"
+    "                         [--set KEY=VALUE]...\n\n"
     "Reproduces the paper's comparison (Gao et al. 2026, Section 4): paper_static and\n"
     "paper_dynamic from the scenarios folder, each with the four guide lines (traditional, dp,\n"
     "rrt, apf) with adaptive sampling, and again with uniform sampling (the paper's\n"
-    "computation-time comparison): 16 closed-loop runs. Writes into DIR (default results/paper):\n"
+    "computation-time comparison): 16 closed-loop runs. Then the timing, on one thread whatever\n"
+    "--jobs says: every run's planning inputs replayed through a fresh planner N times\n"
+    "(--timing-repeats, interleaved), and the sampling-density experiment: the improved-APF\n"
+    "run's inputs re-planned on a dense SL and ST grid (eval.density_*) with adaptive and with\n"
+    "uniform sampling, N times. Writes into DIR (default results/paper):\n"
     "  <scenario>/<variant>[-uniform]/  ego.csv, obstacles.csv, summary.json of each run\n"
     "  cycles/<scenario>/<variant>[-uniform]/  the layers of one planning cycle (the first at\n"
     "      which obs_1, resp. obs_3, is 20 m ahead of the ego) for figures\n"
-    "  tables/  clearance, smoothness, timing, gains and paper_vs_ours (.md and .csv), and the\n"
-    "      runs and clearance tables of `apfplan run`\n"
+    "  tables/  clearance, smoothness, timing, sampling_density, gains and paper_vs_ours (.md\n"
+    "      and .csv), and the runs and clearance tables of `apfplan run`\n"
     "  figures/  the paper's figures (see apfplan render --help)\n"
     "  manifest.json  what ran, with what parameters, on what machine\n\n"
     "  --out DIR        output folder (default results/paper)\n"
     "  --scenarios DIR  folder holding paper_static.json and paper_dynamic.json (default scenarios)\n"
-    "  --jobs N         parallel runs (default: the number of hardware threads)\n"
+    "  --jobs N         parallel closed-loop runs (default: the number of hardware threads);\n"
+    "                   the timing always runs on one thread\n"
+    "  --timing-repeats N  timed replays per configuration (default 5; a timing verdict needs\n"
+    "                   at least 5); 0 skips the timing and the density experiment (their\n"
+    "                   cells read '-' and their verdicts 'no data')\n"
     "  --set KEY=VALUE  override a registered parameter for both scenarios (repeatable)\n\n"
     "Every number in the tables is computed from the runs; only the paper's own values in\n"
-    "paper_vs_ours are typed in, beside ours. Results do not depend on --jobs.\n\n"
+    "paper_vs_ours are typed in, beside ours. Each paper_vs_ours verdict is yes, no, 'no\n"
+    "difference measured' (a time difference inside the margin of the repeats: their spread,\n"
+    "at least eval.time_margin_min) or 'no data'. Results other than times do not depend on\n"
+    "--jobs.\n\n"
     "SIGINT or SIGTERM: the runs in flight finish and are written, no further run starts, no\n"
     "tables, figures or manifest are written; exit 128 + signal (130, 143) with a one-line\n"
     "message. A second signal ends the process at once.\n\n"
@@ -79,10 +92,54 @@ double time_obstacle_ahead(const std::filesystem::path& run_dir, const std::stri
   return 0.0;
 }
 
+// What the timing replays: every closed-loop run's own inputs through a planner like its own.
+std::vector<ReplayJob> timing_jobs(const std::vector<RunOutcome>& outcomes) {
+  std::vector<ReplayJob> jobs;
+  for (const RunOutcome& o : outcomes) {
+    PlannerConfig config;
+    config.guide = o.job.variant;
+    config.sampling = o.job.sampling;
+    jobs.push_back({o.job.scenario, o.job.scenario->params, config, &o.inputs});
+  }
+  return jobs;
+}
+
+// The dense grid of the sampling-density experiment (eval.density_*): only the SL and ST
+// sampling grids change; every other parameter is the scenario's.
+Params dense_params(Params p) {
+  p.sampling.ds = p.eval.density_sl_ds;
+  p.sampling.dl = p.eval.density_sl_dl;
+  p.st_sampling.dt = p.eval.density_st_dt;
+  p.st_sampling.ds = p.eval.density_st_ds;
+  return p;
+}
+
+std::string density_grid_text(const Params& p) {
+  return "SL " + fixed(p.eval.density_sl_ds, 2) + " m x " + fixed(p.eval.density_sl_dl, 2) +
+         " m, ST " + fixed(p.eval.density_st_dt, 2) + " s x " + fixed(p.eval.density_st_ds, 2) + " m";
+}
+
+// The density experiment: the inputs of each scenario's improved-APF run with adaptive
+// sampling (the calibrated grid), re-planned on the dense grid with both sampling modes, so
+// that both plan exactly the same inputs.
+std::vector<ReplayJob> density_jobs(const std::vector<RunOutcome>& outcomes) {
+  std::vector<ReplayJob> jobs;
+  for (const RunOutcome& o : outcomes) {
+    if (o.job.variant != GuideKind::kApf || o.job.sampling != SamplingMode::kAdaptive) continue;
+    for (const SamplingMode m : {SamplingMode::kAdaptive, SamplingMode::kUniform}) {
+      PlannerConfig config;
+      config.guide = GuideKind::kApf;
+      config.sampling = m;
+      jobs.push_back({o.job.scenario, dense_params(o.job.scenario->params), config, &o.inputs});
+    }
+  }
+  return jobs;
+}
+
 }  // namespace
 
 int run_reproduce(const std::vector<std::string>& argv) {
-  Args args({"out", "scenarios", "jobs", "set"}, {});
+  Args args({"out", "scenarios", "jobs", "timing-repeats", "set"}, {});
   if (!args.parse(argv) || !args.positional().empty()) {
     std::cerr << "apfplan reproduce: "
               << (args.error().empty() ? "takes no positional arguments" : args.error()) << "\n";
@@ -96,6 +153,16 @@ int run_reproduce(const std::vector<std::string>& argv) {
       return kExitUsage;
     }
     jobs = static_cast<int>(*n);
+  }
+  int repeats = kMinTimingRepeats;
+  if (auto r = args.value("timing-repeats")) {
+    auto n = parse_number("timing-repeats", *r);
+    if (!n || *n != static_cast<int>(*n) || (*n > 0 && *n < kMinTimingRepeats) || *n > 1000) {
+      std::cerr << "apfplan reproduce: --timing-repeats: expected 0 (no timing) or an integer in ["
+                << kMinTimingRepeats << ", 1000], got '" << *r << "'\n";
+      return kExitUsage;
+    }
+    repeats = static_cast<int>(*n);
   }
   const std::filesystem::path out = args.value("out").value_or("results/paper");
   const std::filesystem::path dir = args.value("scenarios").value_or("scenarios");
@@ -124,7 +191,7 @@ int run_reproduce(const std::vector<std::string>& argv) {
   for (const Scenario& s : scenarios) {
     ptrs.push_back(&s);
     for (const SamplingMode m : {SamplingMode::kAdaptive, SamplingMode::kUniform}) {
-      for (const GuideKind v : kAllGuideKinds) list.push_back({&s, v, m});
+      for (const GuideKind v : kAllGuideKinds) list.push_back({&s, v, m, repeats > 0});
     }
   }
   install_interrupt_handlers();
@@ -174,15 +241,40 @@ int run_reproduce(const std::vector<std::string>& argv) {
     }
   }
 
-  // ---- tables
+  // ---- timing, on this thread alone: the runs' inputs replayed, and the density experiment
   const Params& p0 = scenarios.front().params;
-  const double lo = p0.safety.gap_min, hi = p0.safety.gap_max;
+  PaperEvidence evidence;
+  evidence.runs = metrics;
+  evidence.gap_min = p0.safety.gap_min;
+  evidence.gap_max = p0.safety.gap_max;
+  evidence.time_margin_min = p0.eval.time_margin_min;
+  evidence.density_grid = density_grid_text(p0);
+  if (repeats > 0) {
+    if (tty) std::fprintf(stderr, "reproduce: timing (%d repeats, one job)...\n", repeats);
+    evidence.timing = time_replays(timing_jobs(outcomes), repeats);
+    if (!interrupted()) {
+      if (tty) std::fprintf(stderr, "reproduce: sampling-density experiment (%s)...\n",
+                            evidence.density_grid.c_str());
+      evidence.density = time_replays(density_jobs(outcomes), repeats);
+    }
+    if (const int sig = interrupt_signal()) {
+      std::cerr << "apfplan reproduce: interrupted by " << signal_name(sig)
+                << " during the timing; the runs' folders are complete, no tables or manifest "
+                   "written\n";
+      return interrupted_exit_code(sig);
+    }
+  }
+
+  // ---- tables
+  const double lo = evidence.gap_min, hi = evidence.gap_max;
   const std::vector<std::pair<std::string, Table>> tables = {
       {"clearance", paper_clearance_table(metrics, lo, hi)},
       {"smoothness", paper_smoothness_table(metrics)},
-      {"timing", paper_timing_table(metrics)},
+      {"timing", paper_timing_table(metrics, evidence.timing, evidence.time_margin_min)},
+      {"sampling_density", paper_sampling_density_table(evidence.density, evidence.density_grid,
+                                                        evidence.time_margin_min)},
       {"gains", paper_gains_table(metrics)},
-      {"paper_vs_ours", paper_vs_ours_table(metrics, lo, hi)},
+      {"paper_vs_ours", paper_vs_ours_table(evidence)},
       {"runs", runs_table(metrics)},
       {"clearance_all", clearance_table(metrics, lo, hi)},
   };
@@ -194,9 +286,12 @@ int run_reproduce(const std::vector<std::string>& argv) {
   }
   std::vector<std::string> command = {"apfplan", "reproduce"};
   command.insert(command.end(), argv.begin(), argv.end());
-  if (Status st = write_file_atomic(out / "manifest.json",
-                                    make_manifest(ptrs, outcomes, command, start, jobs).dump(2) + "\n");
-      !st) {
+  nlohmann::json manifest = make_manifest(ptrs, outcomes, command, start, jobs);
+  manifest["timing"] = {{"jobs", 1},
+                        {"repeats", repeats},
+                        {"density_grid", evidence.density_grid},
+                        {"margin_min", evidence.time_margin_min}};
+  if (Status st = write_file_atomic(out / "manifest.json", manifest.dump(2) + "\n"); !st) {
     std::cerr << "apfplan reproduce: " << st.error().message << "\n";
     rc = kExitFailure;
   }
@@ -206,7 +301,7 @@ int run_reproduce(const std::vector<std::string>& argv) {
     std::cerr << "apfplan reproduce: " << figures.error().message << "\n";
     rc = kExitFailure;
   }
-  std::cout << tables[4].second.markdown() << "\nwritten to " << out.string() << " ("
+  std::cout << tables[5].second.markdown() << "\nwritten to " << out.string() << " ("
             << (figures ? figures->written.size() : 0) << " figures)\n";
   return rc;
 }

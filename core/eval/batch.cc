@@ -26,7 +26,7 @@ RunOutcome run_one(const RunJob& job, const std::filesystem::path& out_dir,
   config.sampling = job.sampling;
   const auto start = std::chrono::steady_clock::now();
   Simulator sim(scenario, scenario.params, config);
-  SimulationResult result = sim.run();
+  SimulationResult result = sim.run(job.keep_inputs ? &out.inputs : nullptr);
   out.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   const std::string variant(to_string(job.variant)), sampling(to_string(job.sampling));
   out.metrics = compute_metrics(scenario, scenario.params, result, variant, sampling);

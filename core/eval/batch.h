@@ -20,6 +20,7 @@ struct RunJob {
   const Scenario* scenario = nullptr;
   GuideKind variant = GuideKind::kApf;
   SamplingMode sampling = SamplingMode::kAdaptive;
+  bool keep_inputs = false;  ///< keep the planner's input of every step (for timed replays)
 };
 
 struct RunOutcome {
@@ -28,6 +29,7 @@ struct RunOutcome {
   double wall_s = 0.0;  ///< wall time of the simulation [s]
   Status written;       ///< writing its files (ok when nothing was to be written)
   bool completed = false;  ///< false for a job run_jobs did not start (interrupted)
+  std::vector<PlanningInput> inputs;  ///< every step's planning input, when job.keep_inputs
 };
 
 /// Runs one job on the calling thread and, when out_dir is not empty, writes its files (as

@@ -118,31 +118,185 @@ Table paper_smoothness_table(const std::vector<RunMetrics>& runs) {
   return t;
 }
 
-Table paper_timing_table(const std::vector<RunMetrics>& runs) {
+namespace {
+
+const RepeatedTiming* find_timing(const std::vector<RepeatedTiming>& timing,
+                                  const std::string& scenario, const std::string& variant,
+                                  const std::string& sampling) {
+  for (const RepeatedTiming& t : timing) {
+    if (t.scenario == scenario && t.variant == variant && t.sampling == sampling) return &t;
+  }
+  return nullptr;
+}
+
+// Uniform / adaptive ratio of one statistic of two timed configurations (no repeats: NaN).
+TimeRatio pair_ratio(const RepeatedTiming* adaptive, const RepeatedTiming* uniform,
+                     double TimingRepeat::*field, double margin_floor) {
+  if (!adaptive || !uniform) return {};
+  return time_ratio(uniform->values(field), adaptive->values(field), margin_floor);
+}
+
+double median_or_nan(const RepeatedTiming* t, double TimingRepeat::*field) {
+  return t ? t->median(field) : kNaN;
+}
+
+std::string measured_text(const TimeRatio& r) {
+  if (!r.enough()) return r.repeats == 0 ? "-" : "too few repeats";
+  if (!r.measured()) return "no difference measured";
+  return r.median > 1.0 ? "adaptive faster" : "adaptive slower";
+}
+
+std::string kept_text(double kept, double total) { return fixed(kept, 1) + " / " + fixed(total, 0); }
+
+}  // namespace
+
+Table paper_timing_table(const std::vector<RunMetrics>& runs,
+                         const std::vector<RepeatedTiming>& timing, double margin_floor) {
+  int repeats = 0;
+  for (const RepeatedTiming& t : timing) repeats = std::max(repeats, static_cast<int>(t.repeats.size()));
   Table t;
   t.title = "Adaptive vs uniform sampling (the paper's computation-time comparison)";
-  t.note = "Per planning cycle, over the 201 cycles of a run. Samples: SL grid points kept "
-           "(mean per cycle) of the grid's total. Reduction = (uniform - adaptive) / uniform.";
+  t.note = "Samples: SL grid points kept (mean per cycle) of the grid's total, from the runs. "
+           "Times: every run's planning inputs replayed through a fresh planner on one thread, " +
+           std::to_string(repeats) +
+           " times, interleaved; per replay the median, mean and max over its cycles, then the "
+           "median over the replays. Ratio = uniform / adaptive of the cycles' medians: the "
+           "median of the replays' ratios +/- the larger of their spread (the largest distance "
+           "of a replay's ratio from that median) and eval.time_margin_min = " +
+           fixed(margin_floor, 2) + "; a ratio within its margin of 1 is 'no difference measured'.";
   t.columns = {"scenario", "variant", "SL kept adaptive", "SL kept uniform", "kept reduction [%]",
-               "plan median adaptive [ms]", "plan median uniform [ms]", "plan mean reduction [%]",
-               "DP path mean adaptive [ms]", "DP path mean uniform [ms]", "DP path reduction [%]",
-               "plan max adaptive [ms]", "plan max uniform [ms]"};
+               "plan median adaptive [ms]", "plan median uniform [ms]", "plan uniform/adaptive [x]",
+               "plan mean adaptive [ms]", "plan mean uniform [ms]", "DP path median adaptive [ms]",
+               "DP path median uniform [ms]", "DP path uniform/adaptive [x]",
+               "plan max adaptive [ms]", "plan max uniform [ms]", "plan time (timed)"};
   for (const std::string& scenario : scenarios_of(runs)) {
     for (const std::string& v : kVariants) {
       const RunMetrics* a = find_run(runs, scenario, v, "adaptive");
       const RunMetrics* u = find_run(runs, scenario, v, "uniform");
       if (!a || !u) continue;
-      const double dp_a = a->timing.stage_mean.count("dp_path") ? a->timing.stage_mean.at("dp_path") : kNaN;
-      const double dp_u = u->timing.stage_mean.count("dp_path") ? u->timing.stage_mean.at("dp_path") : kNaN;
+      const RepeatedTiming* ta = find_timing(timing, scenario, v, "adaptive");
+      const RepeatedTiming* tu = find_timing(timing, scenario, v, "uniform");
+      const TimeRatio plan = pair_ratio(ta, tu, &TimingRepeat::plan_median, margin_floor);
+      const TimeRatio dp = pair_ratio(ta, tu, &TimingRepeat::dp_path_median, margin_floor);
+      auto ms = [&](const RepeatedTiming* r, double TimingRepeat::*field, int decimals) {
+        return fixed(median_or_nan(r, field), decimals);
+      };
       t.rows.push_back(
-          {scenario, variant_title(v),
-           fixed(a->timing.samples_kept_mean, 1) + " / " + fixed(a->timing.samples_total_mean, 0),
-           fixed(u->timing.samples_kept_mean, 1) + " / " + fixed(u->timing.samples_total_mean, 0),
+          {scenario, variant_title(v), kept_text(a->timing.samples_kept_mean, a->timing.samples_total_mean),
+           kept_text(u->timing.samples_kept_mean, u->timing.samples_total_mean),
            percent(reduction(a->timing.samples_kept_mean, u->timing.samples_kept_mean)),
-           fixed(a->timing.plan_median, 3), fixed(u->timing.plan_median, 3),
-           percent(reduction(a->timing.plan_mean, u->timing.plan_mean)), fixed(dp_a, 3), fixed(dp_u, 3),
-           percent(reduction(dp_a, dp_u)), fixed(a->timing.plan_max, 2), fixed(u->timing.plan_max, 2)});
+           ms(ta, &TimingRepeat::plan_median, 3), ms(tu, &TimingRepeat::plan_median, 3), format_ratio(plan),
+           ms(ta, &TimingRepeat::plan_mean, 3), ms(tu, &TimingRepeat::plan_mean, 3),
+           ms(ta, &TimingRepeat::dp_path_median, 3), ms(tu, &TimingRepeat::dp_path_median, 3),
+           format_ratio(dp), ms(ta, &TimingRepeat::plan_max, 2), ms(tu, &TimingRepeat::plan_max, 2),
+           measured_text(plan)});
     }
+  }
+  return t;
+}
+
+namespace {
+
+// The paper's computation-time numbers (Section 4): conventional sampling's mean cycle
+// against every adaptive cycle below 100 ms, so uniform / adaptive >= 3.66.
+constexpr double kPaperUniformMeanMs = 365.7;
+constexpr double kPaperAdaptiveBoundMs = 100.0;
+constexpr double kPaperTimeRatio = kPaperUniformMeanMs / kPaperAdaptiveBoundMs;
+
+std::vector<std::string> density_scenarios(const std::vector<RepeatedTiming>& density) {
+  std::vector<std::string> out;
+  for (const RepeatedTiming& t : density) {
+    if (std::find(out.begin(), out.end(), t.scenario) == out.end()) out.push_back(t.scenario);
+  }
+  return out;
+}
+
+// The dense-grid timings of both modes, summed over `scenarios` repeat by repeat.
+struct DensityPair {
+  std::vector<double> dp_path_a, dp_path_u, dp_speed_a, dp_speed_u, dp_a, dp_u, plan_a, plan_u;
+  bool complete = false;
+};
+
+DensityPair density_pair(const std::vector<RepeatedTiming>& density,
+                         const std::vector<std::string>& scenarios) {
+  DensityPair p;
+  const std::pair<std::vector<double> DensityPair::*, double TimingRepeat::*> adaptive[] = {
+      {&DensityPair::dp_path_a, &TimingRepeat::dp_path_median},
+      {&DensityPair::dp_speed_a, &TimingRepeat::dp_speed_median},
+      {&DensityPair::dp_a, &TimingRepeat::dp_stages_median},
+      {&DensityPair::plan_a, &TimingRepeat::plan_median}};
+  const std::pair<std::vector<double> DensityPair::*, double TimingRepeat::*> uniform[] = {
+      {&DensityPair::dp_path_u, &TimingRepeat::dp_path_median},
+      {&DensityPair::dp_speed_u, &TimingRepeat::dp_speed_median},
+      {&DensityPair::dp_u, &TimingRepeat::dp_stages_median},
+      {&DensityPair::plan_u, &TimingRepeat::plan_median}};
+  for (const auto& [mode, fields] : {std::pair{"adaptive", &adaptive}, std::pair{"uniform", &uniform}}) {
+    for (const auto& [member, field] : *fields) {
+      std::vector<std::vector<double>> parts;
+      for (const std::string& s : scenarios) {
+        const RepeatedTiming* t = find_timing(density, s, "apf", mode);
+        if (!t) return p;
+        parts.push_back(t->values(field));
+      }
+      p.*member = sum_by_repeat(parts);
+    }
+  }
+  p.complete = !scenarios.empty();
+  return p;
+}
+
+double median_of(std::vector<double> v) { return quantile(std::move(v), 0.5); }
+
+}  // namespace
+
+Table paper_sampling_density_table(const std::vector<RepeatedTiming>& density,
+                                   const std::string& grid, double margin_floor) {
+  int repeats = 0;
+  for (const RepeatedTiming& t : density) repeats = std::max(repeats, static_cast<int>(t.repeats.size()));
+  Table t;
+  t.title = "Sampling density: the paper's time claim on a grid where sampling matters";
+  t.note = "The planning inputs of the closed-loop improved-APF run (adaptive sampling, "
+           "calibrated grid) re-planned on a dense grid (" + grid +
+           ") with adaptive and with uniform sampling, in one process on one thread, " +
+           std::to_string(repeats) +
+           " times, interleaved. Times per cycle: the median over a replay's cycles, then the "
+           "median over the replays; DP stages = DP path + DP speed. Ratio = uniform / adaptive, "
+           "the median of the replays' ratios +/- the larger of their spread and "
+           "eval.time_margin_min = " +
+           fixed(margin_floor, 2) + ". Paper: conventional sampling 365.7 ms mean, adaptive "
+           "every cycle < 100 ms, a ratio of at least " + fixed(kPaperTimeRatio, 2) + "x. "
+           "The behaviour runs keep their calibrated grid; this experiment is about time only.";
+  t.columns = {"scenario", "cycles", "SL kept adaptive", "SL kept uniform", "ST kept adaptive",
+               "ST kept uniform", "DP path adaptive [ms]", "DP path uniform [ms]",
+               "DP path uniform/adaptive [x]", "DP speed uniform/adaptive [x]",
+               "DP stages uniform/adaptive [x]", "cycle adaptive [ms]", "cycle uniform [ms]",
+               "cycle uniform/adaptive [x]", "paper uniform/adaptive [x]"};
+  std::vector<std::string> scenarios = density_scenarios(density);
+  std::vector<std::vector<std::string>> groups;
+  for (const std::string& s : scenarios) groups.push_back({s});
+  if (scenarios.size() > 1) groups.push_back(scenarios);
+  for (const auto& group : groups) {
+    const DensityPair p = density_pair(density, group);
+    if (!p.complete) continue;
+    std::string kept_a = "-", kept_u = "-", st_a = "-", st_u = "-", cycles = "-";
+    if (group.size() == 1) {
+      const RepeatedTiming* a = find_timing(density, group[0], "apf", "adaptive");
+      const RepeatedTiming* u = find_timing(density, group[0], "apf", "uniform");
+      kept_a = kept_text(a->samples_kept_mean, a->samples_total_mean);
+      kept_u = kept_text(u->samples_kept_mean, u->samples_total_mean);
+      st_a = kept_text(a->st_samples_kept_mean, a->st_samples_total_mean);
+      st_u = kept_text(u->st_samples_kept_mean, u->st_samples_total_mean);
+      cycles = std::to_string(a->cycles);
+    }
+    auto ratio = [&](const std::vector<double>& slow, const std::vector<double>& fast) {
+      return format_ratio(time_ratio(slow, fast, margin_floor));
+    };
+    t.rows.push_back({group.size() == 1 ? group[0] : "both (sum)", cycles, kept_a, kept_u, st_a, st_u,
+                      fixed(median_of(p.dp_path_a), 3), fixed(median_of(p.dp_path_u), 3),
+                      ratio(p.dp_path_u, p.dp_path_a), ratio(p.dp_speed_u, p.dp_speed_a),
+                      ratio(p.dp_u, p.dp_a), fixed(median_of(p.plan_a), 3),
+                      fixed(median_of(p.plan_u), 3), ratio(p.plan_u, p.plan_a),
+                      ">= " + fixed(kPaperTimeRatio, 2)});
   }
   return t;
 }
@@ -180,193 +334,381 @@ Table paper_gains_table(const std::vector<RunMetrics>& runs) {
   return t;
 }
 
+std::string_view to_string(Verdict verdict) {
+  switch (verdict) {
+    case Verdict::kYes:
+      return "yes";
+    case Verdict::kNo:
+      return "no";
+    case Verdict::kNoDifference:
+      return "no difference measured";
+    case Verdict::kNoData:
+      return "no data";
+  }
+  return "?";
+}
+
 namespace {
 
-struct Comparison {
-  std::string result, paper, ours;
-  bool agrees;
-  std::string reason;  // shown when !agrees
-};
+// ---- paper_vs_ours: one function per statement of PAPER.md "Experiments". Each takes the
+// evidence and decides from it alone: "no data" when a run, an obstacle's passing window or
+// the timed repeats it needs are missing; "yes" only from numbers it printed in `ours`.
 
-double max_over(const std::vector<RunMetrics>& runs, const std::string& scenario,
-                const std::vector<std::string>& variants, const std::string& id,
-                double ClearanceMetrics::*field) {
+const std::string kStatic = "paper_static", kDynamic = "paper_dynamic";
+const std::vector<std::string> kBaselines = {"traditional", "dp", "rrt"};
+const std::string kLost =
+    "the paper's Tables 1 and 3 (sizes, positions, speeds) are lost; ours are in the scenario files";
+
+const RunMetrics* run_of(const PaperEvidence& e, const std::string& scenario,
+                         const std::string& variant, const std::string& sampling = "adaptive") {
+  return find_run(e.runs, scenario, variant, sampling);
+}
+
+// The obstacle's clearance in the adaptive run, when the ego passed it.
+const ClearanceMetrics* passed(const PaperEvidence& e, const std::string& scenario,
+                               const std::string& variant, const std::string& id) {
+  const ClearanceMetrics* c = find_obstacle(run_of(e, scenario, variant), id);
+  return c && c->passing_steps > 0 ? c : nullptr;
+}
+
+bool in_band(const PaperEvidence& e, const ClearanceMetrics& c) {
+  return c.gap_min >= e.gap_min && c.gap_max <= e.gap_max;
+}
+
+PaperComparison no_data(PaperComparison c, const std::string& missing) {
+  c.verdict = Verdict::kNoData;
+  c.ours = "no data: " + missing;
+  return c;
+}
+
+Verdict verdict_of(bool holds) { return holds ? Verdict::kYes : Verdict::kNo; }
+
+// The baselines' clearance to `id`: those that passed it; false when a baseline run is missing.
+bool baselines_passing(const PaperEvidence& e, const std::string& scenario, const std::string& id,
+                       std::vector<const ClearanceMetrics*>& out) {
+  for (const std::string& v : kBaselines) {
+    if (!run_of(e, scenario, v)) return false;
+    if (const ClearanceMetrics* c = passed(e, scenario, v, id)) out.push_back(c);
+  }
+  return true;
+}
+
+double max_of(const std::vector<const ClearanceMetrics*>& cs, double ClearanceMetrics::*field) {
   double out = -std::numeric_limits<double>::infinity();
-  for (const auto& v : variants) {
-    const ClearanceMetrics* c = find_obstacle(find_run(runs, scenario, v, "adaptive"), id);
-    if (c && c->passing_steps > 0) out = std::max(out, c->*field);
-  }
+  for (const ClearanceMetrics* c : cs) out = std::max(out, c->*field);
   return out;
 }
 
-double min_over(const std::vector<RunMetrics>& runs, const std::string& scenario,
-                const std::vector<std::string>& variants, const std::string& id,
-                double ClearanceMetrics::*field) {
+double min_of(const std::vector<const ClearanceMetrics*>& cs, double ClearanceMetrics::*field) {
   double out = std::numeric_limits<double>::infinity();
-  for (const auto& v : variants) {
-    const ClearanceMetrics* c = find_obstacle(find_run(runs, scenario, v, "adaptive"), id);
-    if (c && c->passing_steps > 0) out = std::min(out, c->*field);
-  }
+  for (const ClearanceMetrics* c : cs) out = std::min(out, c->*field);
   return out;
 }
+
+PaperComparison static_offset(const PaperEvidence& e, const std::string& id, double paper_apf,
+                              double paper_other) {
+  PaperComparison c;
+  c.id = "static_offset_" + id;
+  c.result = "static: max lateral offset passing " + id + ", improved APF (others)";
+  c.paper = fixed(paper_apf, 2) + " m (others < " + fixed(paper_other, 2) + " m)";
+  c.reason = "the offset follows from our lane width (3.5 m) and obstacle positions; " + kLost;
+  const ClearanceMetrics* a = passed(e, kStatic, "apf", id);
+  std::vector<const ClearanceMetrics*> others;
+  if (!a || !baselines_passing(e, kStatic, id, others) || others.empty()) {
+    return no_data(c, "improved APF and a baseline passing " + id);
+  }
+  const double others_max = max_of(others, &ClearanceMetrics::max_lateral_offset);
+  c.ours = fixed(a->max_lateral_offset, 2) + " m (others <= " + fixed(others_max, 2) + " m)";
+  c.verdict = verdict_of(a->max_lateral_offset > others_max);
+  return c;
+}
+
+PaperComparison static_offset_obs_1(const PaperEvidence& e) { return static_offset(e, "obs_1", 3.48, 3.40); }
+PaperComparison static_offset_obs_2(const PaperEvidence& e) { return static_offset(e, "obs_2", 3.62, 3.50); }
+
+PaperComparison static_gap_obs_1_apf(const PaperEvidence& e) {
+  PaperComparison c;
+  c.id = "static_gap_obs_1_apf";
+  c.result = "static: lateral gap to obs_1, improved APF";
+  c.paper = "0.89-1.06 m (inside 0.87-1.25)";
+  c.reason = "the gap is set by the field constants (apf.k_rep, apf.k_att) and our obstacle positions";
+  const ClearanceMetrics* a = passed(e, kStatic, "apf", "obs_1");
+  if (!a) return no_data(c, "improved APF passing obs_1");
+  const bool inside = in_band(e, *a);
+  c.ours = range(a) + " m" + (inside ? " (inside the band)" : " (not entirely inside)");
+  c.verdict = verdict_of(inside);
+  return c;
+}
+
+PaperComparison static_gap_obs_1_traditional_dp(const PaperEvidence& e) {
+  PaperComparison c;
+  c.id = "static_gap_obs_1_traditional_dp";
+  c.result = "static: lateral gap to obs_1, traditional / DP";
+  c.paper = "entirely below 0.87 m";
+  c.reason = "the corridor midline and the DP path keep what our corridor buffer and DP weights allow";
+  const ClearanceMetrics* t = passed(e, kStatic, "traditional", "obs_1");
+  const ClearanceMetrics* d = passed(e, kStatic, "dp", "obs_1");
+  if (!t || !d) return no_data(c, "traditional and DP passing obs_1");
+  const bool below = t->gap_max < e.gap_min && d->gap_max < e.gap_min;
+  c.ours = "max " + fixed(t->gap_max, 2) + " m / " + fixed(d->gap_max, 2) + " m" +
+           (below ? " (entirely below)" : "");
+  c.verdict = verdict_of(below);
+  return c;
+}
+
+PaperComparison static_gap_obs_1_rrt(const PaperEvidence& e) {
+  PaperComparison c;
+  c.id = "static_gap_obs_1_rrt";
+  c.result = "static: lateral gap to obs_1, RRT";
+  c.paper = "0.75-0.93 m";
+  c.reason = "RRT is random; ours is seeded (simulation.seed) and its tree path is clamped into the corridor";
+  const ClearanceMetrics* r = passed(e, kStatic, "rrt", "obs_1");
+  if (!r) return no_data(c, "RRT passing obs_1");
+  c.ours = range(r) + " m";
+  // The paper's RRT range dips below the band (0.75 < 0.87): the statement is that RRT does.
+  c.verdict = verdict_of(r->gap_min < e.gap_min);
+  return c;
+}
+
+PaperComparison static_gap_obs_2(const PaperEvidence& e) {
+  PaperComparison c;
+  c.id = "static_gap_obs_2";
+  c.result = "static: lateral gap to obs_2, improved APF / others";
+  c.paper = "0.88-0.91 m / 0.45-0.74 m";
+  c.reason = kLost;
+  const ClearanceMetrics* a = passed(e, kStatic, "apf", "obs_2");
+  std::vector<const ClearanceMetrics*> others;
+  if (!a || !baselines_passing(e, kStatic, "obs_2", others) || others.empty()) {
+    return no_data(c, "improved APF and a baseline passing obs_2");
+  }
+  const double lo = min_of(others, &ClearanceMetrics::gap_min);
+  const double hi = max_of(others, &ClearanceMetrics::gap_max);
+  c.ours = range(a) + " m / " + fixed(lo, 2) + "-" + fixed(hi, 2) + " m";
+  c.verdict = verdict_of(in_band(e, *a) && hi < e.gap_min);
+  return c;
+}
+
+PaperComparison static_heading(const PaperEvidence& e) {
+  PaperComparison c;
+  c.id = "static_heading";
+  c.result = "static: heading";
+  c.paper = "improved APF smooth; traditional largest swings; DP and RRT oscillate";
+  c.reason = "the yaw-rate RMS also grows with how far a variant moves out: a wider berth costs heading change";
+  for (const std::string& v : kVariants) {
+    if (!run_of(e, kStatic, v)) return no_data(c, "the " + variant_title(v) + " run");
+  }
+  int fewest_changes = std::numeric_limits<int>::max();
+  std::string smoothest;
+  double trad_rms = 0.0, max_other = 0.0;
+  for (const std::string& v : kVariants) {
+    const SmoothnessMetrics& s = run_of(e, kStatic, v)->smoothness;
+    c.ours += (c.ours.empty() ? "" : "; ") + variant_title(v) + " RMS " + fixed(s.yaw_rate_rms, 3) +
+              " rad/s, " + std::to_string(s.yaw_rate_sign_changes) + " sign changes";
+    if (s.yaw_rate_sign_changes < fewest_changes) {
+      fewest_changes = s.yaw_rate_sign_changes;
+      smoothest = v;
+    }
+    if (v == "traditional") {
+      trad_rms = s.yaw_rate_rms;
+    } else {
+      max_other = std::max(max_other, s.yaw_rate_rms);
+    }
+  }
+  // Smooth: the fewest yaw-rate sign changes (a tie goes to the variant listed first, so the
+  // APF must have strictly fewer than traditional, DP and RRT); largest swings: the largest RMS.
+  c.verdict = verdict_of(smoothest == "apf" && trad_rms >= max_other);
+  return c;
+}
+
+PaperComparison dynamic_behaviour(const PaperEvidence& e) {
+  PaperComparison c;
+  c.id = "dynamic_behaviour";
+  c.result = "dynamic: behaviour (improved APF)";
+  c.paper = "slows for obs_3, slows for obs_4/obs_5, overtakes obs_6";
+  c.reason = "our obs_4 comes from behind in the left lane and passes the ego, which keeps its lane; " + kLost;
+  const RunMetrics* a = run_of(e, kDynamic, "apf");
+  const ClearanceMetrics* p3 = find_obstacle(a, "obs_3");
+  const ClearanceMetrics* p5 = find_obstacle(a, "obs_5");
+  const ClearanceMetrics* p6 = find_obstacle(a, "obs_6");
+  if (!a || !p3 || !p5 || !p6) return no_data(c, "the improved-APF run with obs_3, obs_5, obs_6");
+  // Slowed: the least speed while it is 0-30 m ahead below 90 % of the target speed.
+  auto slowed = [&](const ClearanceMetrics* o) {
+    return std::isfinite(o->ego_speed_min_near) && o->ego_speed_min_near < 0.9 * a->target_speed;
+  };
+  c.ours = "min speed near obs_3 " + fixed(p3->ego_speed_min_near, 2) + " m/s, near obs_5 " +
+           fixed(p5->ego_speed_min_near, 2) + " m/s; obs_6 " +
+           (p6->overtaken ? "overtaken" : "not overtaken") + "; collisions " +
+           std::to_string(a->collision_steps);
+  c.verdict = verdict_of(slowed(p3) && slowed(p5) && p6->overtaken && a->collision_steps == 0);
+  return c;
+}
+
+PaperComparison dynamic_gap_obs_6(const PaperEvidence& e) {
+  PaperComparison c;
+  c.id = "dynamic_gap_obs_6";
+  c.result = "dynamic: lateral gap to obs_6, improved APF / others";
+  c.paper = "0.88-0.95 m / 0.52-0.92 m";
+  c.reason = kLost;
+  const ClearanceMetrics* a = passed(e, kDynamic, "apf", "obs_6");
+  std::vector<const ClearanceMetrics*> others;
+  if (!a || !baselines_passing(e, kDynamic, "obs_6", others)) {
+    return no_data(c, "improved APF passing obs_6 and the baseline runs");
+  }
+  const std::string others_text =
+      others.empty() ? "none passed"
+                     : fixed(min_of(others, &ClearanceMetrics::gap_min), 2) + "-" +
+                           fixed(max_of(others, &ClearanceMetrics::gap_max), 2) + " m";
+  c.ours = range(a) + " m / " + others_text;
+  c.verdict = verdict_of(in_band(e, *a));
+  return c;
+}
+
+PaperComparison dynamic_gains(const PaperEvidence& e) {
+  PaperComparison c;
+  c.id = "dynamic_gains";
+  c.result = "dynamic: mean lateral gap gain of improved APF over traditional, DP, RRT";
+  c.paper = "+53.78 %, +41.86 %, +18.06 % (conclusion: +58.69 % over traditional)";
+  c.reason = "the gains depend on the baselines' gaps, i.e. on our corridor buffer and weights; " + kLost;
+  const RunMetrics* a = run_of(e, kDynamic, "apf");
+  if (!a) return no_data(c, "the improved-APF run");
+  bool all_positive = true;
+  for (const std::string& base : kBaselines) {
+    const RunMetrics* b = run_of(e, kDynamic, base);
+    if (!b) return no_data(c, "the " + variant_title(base) + " run");
+    const double ma = pooled_mean_gap(*a, *b, true), mb = pooled_mean_gap(*a, *b, false);
+    const double g = (ma - mb) / mb;
+    if (!std::isfinite(g)) return no_data(c, "an obstacle passed by both improved APF and " + variant_title(base));
+    all_positive = all_positive && g > 0.0;
+    c.ours += (c.ours.empty() ? "" : ", ") + signed_percent(g);
+  }
+  c.verdict = verdict_of(all_positive);
+  return c;
+}
+
+// A timing statement that the uniform / adaptive ratio is at least the paper's: "no data"
+// without enough repeats, "no difference measured" inside the margin of 1, "yes" when the
+// paper's ratio lies within reach of ours (median + margin) and adaptive is measurably faster.
+Verdict ratio_verdict(const TimeRatio& r) {
+  if (!r.enough()) return Verdict::kNoData;
+  if (!r.measured()) return Verdict::kNoDifference;
+  return verdict_of(r.median > 1.0 && r.high() >= kPaperTimeRatio);
+}
+
+std::string repeats_text(const TimeRatio& r) {
+  return std::to_string(r.repeats) + " repeats, one job";
+}
+
+PaperComparison planning_time(const PaperEvidence& e) {
+  PaperComparison c;
+  c.id = "planning_time";
+  c.timed = true;
+  c.result = "planning time per cycle, APF adaptive / conventional sampling";
+  c.paper = "every cycle < 100 ms / mean 365.7 ms (uniform/adaptive >= " + fixed(kPaperTimeRatio, 2) + "x)";
+  c.reason = "on the calibrated grid (sampling.ds = 20 m, 4 stations) the DP path is a few per cent of a "
+             "cycle, so sampling cannot move the cycle time; the sampling-density row measures it on a "
+             "dense grid. Ours is C++ on a sparse interior-point QP; the paper ran MATLAB/Simulink";
+  std::vector<std::vector<double>> adaptive, uniform;
+  double adaptive_max = 0.0, uniform_mean = 0.0;
+  for (const std::string& s : {kStatic, kDynamic}) {
+    const RepeatedTiming* a = find_timing(e.timing, s, "apf", "adaptive");
+    const RepeatedTiming* u = find_timing(e.timing, s, "apf", "uniform");
+    if (!a || !u || a->repeats.size() < static_cast<std::size_t>(kMinTimingRepeats)) {
+      return no_data(c, "timed repeats of the improved-APF runs (reproduce --timing-repeats)");
+    }
+    adaptive.push_back(a->values(&TimingRepeat::plan_median));
+    uniform.push_back(u->values(&TimingRepeat::plan_median));
+    adaptive_max = std::max(adaptive_max, a->median(&TimingRepeat::plan_max));
+    uniform_mean += 0.5 * u->median(&TimingRepeat::plan_mean);
+  }
+  const TimeRatio r = time_ratio(sum_by_repeat(uniform), sum_by_repeat(adaptive), e.time_margin_min);
+  c.ours = "max " + fixed(adaptive_max, 2) + " ms / mean " + fixed(uniform_mean, 2) +
+           " ms; uniform/adaptive " + format_ratio(r) + " (cycle medians, " + repeats_text(r) + ")";
+  c.verdict = ratio_verdict(r);
+  return c;
+}
+
+PaperComparison time_reduction(const PaperEvidence& e) {
+  PaperComparison c;
+  c.id = "time_reduction";
+  c.timed = true;
+  c.result = "computation time reduction claimed";
+  c.paper = "23.89 % (derived in the text from 249.15 m vs 201.42 m of progress)";
+  c.reason = "we measure the time itself; the paper derives it from distances, which measure progress, "
+             "not time; on the calibrated grid the DP path is a few per cent of a cycle";
+  const RepeatedTiming* a = find_timing(e.timing, kStatic, "apf", "adaptive");
+  const RepeatedTiming* u = find_timing(e.timing, kStatic, "apf", "uniform");
+  const TimeRatio r = a && u ? time_ratio(u->values(&TimingRepeat::plan_median),
+                                          a->values(&TimingRepeat::plan_median), e.time_margin_min)
+                             : TimeRatio{};
+  if (!r.enough()) return no_data(c, "timed repeats of the static improved-APF runs (reproduce --timing-repeats)");
+  const double red = 1.0 - 1.0 / r.median;  // (uniform - adaptive) / uniform
+  const RunMetrics* ra = run_of(e, kStatic, "apf");
+  const RunMetrics* rt = run_of(e, kStatic, "traditional");
+  const double progress_gain = ra && rt ? (ra->progress - rt->progress) / rt->progress : kNaN;
+  c.ours = "plan time (static, APF): " + (red < 0.0 ? percent(-red) + " more" : percent(red) + " less") +
+           " with adaptive sampling (uniform/adaptive " + format_ratio(r) + ", " + repeats_text(r) +
+           "); progress APF vs traditional: " + signed_percent(progress_gain);
+  // The statement: adaptive sampling reduces the computation time.
+  c.verdict = !r.measured() ? Verdict::kNoDifference : verdict_of(r.median > 1.0);
+  return c;
+}
+
+PaperComparison dense_planning_time(const PaperEvidence& e) {
+  PaperComparison c;
+  c.id = "dense_planning_time";
+  c.timed = true;
+  c.result = "planning time per cycle on a dense grid (" + e.density_grid + "), uniform / adaptive sampling";
+  c.paper = "365.7 ms / < 100 ms (>= " + fixed(kPaperTimeRatio, 2) + "x)";
+  c.reason = "adaptive sampling thins the DP path's grid, but the field, the ST graph, the guide line "
+             "and both QPs cost the same with either sampling; see the sampling-density table";
+  const DensityPair p = density_pair(e.density, {kStatic, kDynamic});
+  const TimeRatio cycle = p.complete ? time_ratio(p.plan_u, p.plan_a, e.time_margin_min) : TimeRatio{};
+  if (!cycle.enough()) return no_data(c, "the sampling-density experiment (reproduce --timing-repeats)");
+  const TimeRatio dp = time_ratio(p.dp_u, p.dp_a, e.time_margin_min);
+  const TimeRatio dp_path = time_ratio(p.dp_path_u, p.dp_path_a, e.time_margin_min);
+  c.ours = "cycle " + fixed(median_of(p.plan_u), 2) + " ms / " + fixed(median_of(p.plan_a), 2) +
+           " ms: " + format_ratio(cycle) + "; DP path " + format_ratio(dp_path) + ", DP stages " +
+           format_ratio(dp) + " (cycle medians, " + repeats_text(cycle) + ")";
+  c.verdict = ratio_verdict(cycle);
+  return c;
+}
+
+using ComparisonRow = PaperComparison (*)(const PaperEvidence&);
+
+// The table's rows, in order. A new statement is one function above and one line here.
+constexpr ComparisonRow kComparisonRows[] = {
+    static_offset_obs_1,  static_offset_obs_2, static_gap_obs_1_apf, static_gap_obs_1_traditional_dp,
+    static_gap_obs_1_rrt, static_gap_obs_2,    static_heading,       dynamic_behaviour,
+    dynamic_gap_obs_6,    dynamic_gains,       planning_time,        time_reduction,
+    dense_planning_time,
+};
 
 }  // namespace
 
-Table paper_vs_ours_table(const std::vector<RunMetrics>& runs, double gap_min, double gap_max) {
-  const std::string st = "paper_static", dy = "paper_dynamic";
-  const std::vector<std::string> others = {"traditional", "dp", "rrt"};
-  auto run = [&](const std::string& s, const std::string& v, const std::string& m = "adaptive") {
-    return find_run(runs, s, v, m);
-  };
-  auto obs = [&](const std::string& s, const std::string& v, const std::string& id) {
-    return find_obstacle(run(s, v), id);
-  };
-  auto in_band = [&](const ClearanceMetrics* c) {
-    return c && c->passing_steps > 0 && c->gap_min >= gap_min && c->gap_max <= gap_max;
-  };
-  const std::string lost =
-      "the paper's Tables 1 and 3 (sizes, positions, speeds) are lost; ours are in the scenario files";
-  std::vector<Comparison> rows;
+std::vector<PaperComparison> paper_comparisons(const PaperEvidence& evidence) {
+  std::vector<PaperComparison> out;
+  for (const ComparisonRow row : kComparisonRows) out.push_back(row(evidence));
+  return out;
+}
 
-  // ---- static scenario
-  for (const auto& [id, paper_apf, paper_other] :
-       {std::tuple{std::string("obs_1"), 3.48, 3.40}, std::tuple{std::string("obs_2"), 3.62, 3.50}}) {
-    const ClearanceMetrics* a = obs(st, "apf", id);
-    const double others_max = max_over(runs, st, others, id, &ClearanceMetrics::max_lateral_offset);
-    const bool larger = a && a->passing_steps > 0 && a->max_lateral_offset > others_max;
-    rows.push_back({"static: max lateral offset passing " + id + ", improved APF (others)",
-                    fixed(paper_apf, 2) + " m (others < " + fixed(paper_other, 2) + " m)",
-                    (a ? fixed(a->max_lateral_offset, 2) : "-") + " m (others <= " + fixed(others_max, 2) + " m)",
-                    larger, "the offset follows from our lane width (3.5 m) and obstacle positions; " + lost});
-  }
-  {
-    const ClearanceMetrics* a = obs(st, "apf", "obs_1");
-    rows.push_back({"static: lateral gap to obs_1, improved APF", "0.89-1.06 m (inside 0.87-1.25)",
-                    range(a) + " m" + (in_band(a) ? " (inside the band)" : " (not entirely inside)"),
-                    in_band(a), "the gap is set by the field constants (apf.k_rep, apf.k_att) and our obstacle positions"});
-  }
-  {
-    const double trad_max = max_over(runs, st, {"traditional"}, "obs_1", &ClearanceMetrics::gap_max);
-    const double dp_max = max_over(runs, st, {"dp"}, "obs_1", &ClearanceMetrics::gap_max);
-    const bool below = trad_max < gap_min && dp_max < gap_min;
-    rows.push_back({"static: lateral gap to obs_1, traditional / DP", "entirely below 0.87 m",
-                    "max " + fixed(trad_max, 2) + " m / " + fixed(dp_max, 2) + " m" +
-                        (below ? " (entirely below)" : ""),
-                    below, "the corridor midline and the DP path keep what our corridor buffer and DP weights allow"});
-  }
-  {
-    const ClearanceMetrics* r = obs(st, "rrt", "obs_1");
-    rows.push_back({"static: lateral gap to obs_1, RRT", "0.75-0.93 m", range(r) + " m",
-                    r && r->passing_steps > 0 && r->gap_min < gap_min,
-                    "RRT is random; ours is seeded (simulation.seed) and its tree path is clamped into the corridor"});
-  }
-  {
-    const ClearanceMetrics* a = obs(st, "apf", "obs_2");
-    const double lo = min_over(runs, st, others, "obs_2", &ClearanceMetrics::gap_min);
-    const double hi = max_over(runs, st, others, "obs_2", &ClearanceMetrics::gap_max);
-    rows.push_back({"static: lateral gap to obs_2, improved APF / others", "0.88-0.91 m / 0.45-0.74 m",
-                    range(a) + " m / " + fixed(lo, 2) + "-" + fixed(hi, 2) + " m",
-                    in_band(a) && hi < gap_min, lost});
-  }
-  {
-    std::string ours;
-    int best_changes = 1 << 30;
-    std::string smoothest;
-    double trad_rms = 0.0, max_other = 0.0;
-    for (const auto& v : kVariants) {
-      const RunMetrics* m = run(st, v);
-      if (!m) continue;
-      ours += (ours.empty() ? "" : "; ") + variant_title(v) + " RMS " + fixed(m->smoothness.yaw_rate_rms, 3) +
-              " rad/s, " + std::to_string(m->smoothness.yaw_rate_sign_changes) + " sign changes";
-      if (m->smoothness.yaw_rate_sign_changes < best_changes) {
-        best_changes = m->smoothness.yaw_rate_sign_changes;
-        smoothest = v;
-      }
-      if (v == "traditional") trad_rms = m->smoothness.yaw_rate_rms;
-      else max_other = std::max(max_other, m->smoothness.yaw_rate_rms);
-    }
-    rows.push_back({"static: heading", "improved APF smooth; traditional largest swings; DP and RRT oscillate",
-                    ours, smoothest == "apf" && trad_rms >= max_other,
-                    "the yaw-rate RMS also grows with how far a variant moves out: a wider berth costs heading change"});
-  }
-  // ---- dynamic scenario
-  {
-    const ClearanceMetrics* p3 = obs(dy, "apf", "obs_3");
-    const ClearanceMetrics* p5 = obs(dy, "apf", "obs_5");
-    const ClearanceMetrics* p6 = obs(dy, "apf", "obs_6");
-    const RunMetrics* a = run(dy, "apf");
-    const double target = a ? a->target_speed : kNaN;
-    auto slowed = [&](const ClearanceMetrics* c) {
-      return c && std::isfinite(c->ego_speed_min_near) && c->ego_speed_min_near < 0.9 * target;
-    };
-    const std::string ours = std::string("min speed near obs_3 ") + (p3 ? fixed(p3->ego_speed_min_near, 2) : "-") +
-                             " m/s, near obs_5 " + (p5 ? fixed(p5->ego_speed_min_near, 2) : "-") +
-                             " m/s; obs_6 " + (p6 && p6->overtaken ? "overtaken" : "not overtaken") +
-                             "; collisions " + (a ? std::to_string(a->collision_steps) : "-");
-    rows.push_back({"dynamic: behaviour (improved APF)", "slows for obs_3, slows for obs_4/obs_5, overtakes obs_6",
-                    ours, slowed(p3) && slowed(p5) && p6 && p6->overtaken && a && a->collision_steps == 0,
-                    "our obs_4 comes from behind in the left lane and passes the ego, which keeps its lane; " + lost});
-  }
-  {
-    const ClearanceMetrics* a = obs(dy, "apf", "obs_6");
-    const double lo = min_over(runs, dy, others, "obs_6", &ClearanceMetrics::gap_min);
-    const double hi = max_over(runs, dy, others, "obs_6", &ClearanceMetrics::gap_max);
-    rows.push_back({"dynamic: lateral gap to obs_6, improved APF / others", "0.88-0.95 m / 0.52-0.92 m",
-                    range(a) + " m / " + fixed(lo, 2) + "-" + fixed(hi, 2) + " m", in_band(a), lost});
-  }
-  {
-    std::string ours;
-    bool all_positive = true;
-    const RunMetrics* a = run(dy, "apf");
-    for (const auto& base : others) {
-      const RunMetrics* b = run(dy, base);
-      if (!a || !b) continue;
-      const double ma = pooled_mean_gap(*a, *b, true), mb = pooled_mean_gap(*a, *b, false);
-      const double g = (ma - mb) / mb;
-      all_positive = all_positive && g > 0.0;
-      ours += (ours.empty() ? "" : ", ") + signed_percent(g);
-    }
-    rows.push_back({"dynamic: mean lateral gap gain of improved APF over traditional, DP, RRT",
-                    "+53.78 %, +41.86 %, +18.06 % (conclusion: +58.69 % over traditional)", ours,
-                    all_positive, "the gains depend on the baselines' gaps, i.e. on our corridor buffer and weights; " + lost});
-  }
-  {
-    double adaptive_max = 0.0, uniform_mean = 0.0;
-    int n = 0;
-    for (const auto& s : {st, dy}) {
-      if (const RunMetrics* a = run(s, "apf")) adaptive_max = std::max(adaptive_max, a->timing.plan_max);
-      if (const RunMetrics* u = run(s, "apf", "uniform")) {
-        uniform_mean += u->timing.plan_mean;
-        ++n;
-      }
-    }
-    rows.push_back({"planning time per cycle, APF adaptive / conventional sampling", "every cycle < 100 ms / mean 365.7 ms",
-                    "max " + fixed(adaptive_max, 2) + " ms / mean " + fixed(n ? uniform_mean / n : kNaN, 2) + " ms",
-                    adaptive_max < 100.0,
-                    "ours is C++ on a sparse interior-point QP; the paper ran MATLAB/Simulink co-simulation"});
-  }
-  {
-    double red = kNaN;
-    const RunMetrics* a = run(st, "apf");
-    const RunMetrics* u = run(st, "apf", "uniform");
-    if (a && u) red = reduction(a->timing.plan_mean, u->timing.plan_mean);
-    const RunMetrics* trad = run(st, "traditional");
-    const double progress_gain = a && trad ? (a->progress - trad->progress) / trad->progress : kNaN;
-    rows.push_back({"computation time reduction claimed", "23.89 % (derived in the text from 249.15 m vs 201.42 m of progress)",
-                    "plan time (static, APF): " + (std::isfinite(red) && red < 0.0 ? percent(-red) + " more" : percent(red) + " less") +
-                        " with adaptive sampling; progress APF vs traditional: " +
-                        signed_percent(progress_gain),
-                    std::isfinite(red) && red > 0.0,
-                    "we measure the time itself; the paper derives it from distances, which measure progress, not time"});
-  }
-
+Table paper_vs_ours_table(const PaperEvidence& evidence) {
+  const std::vector<PaperComparison> rows = paper_comparisons(evidence);
+  int counts[4] = {0, 0, 0, 0};
+  for (const PaperComparison& c : rows) ++counts[static_cast<int>(c.verdict)];
   Table t;
   t.title = "The paper's numbers beside ours";
   t.note = "Paper: PAPER.md \"Experiments\" (Gao et al. 2026, Section 4). Ours: this reproduction. "
-           "'agrees' means the paper's statement holds for our numbers.";
-  t.columns = {"result", "paper", "ours", "agrees", "why they differ"};
-  for (const Comparison& c : rows) {
-    t.rows.push_back({c.result, c.paper, c.ours, c.agrees ? "yes" : "no", c.agrees ? "" : c.reason});
+           "'agrees': yes when the paper's statement holds for our numbers, no when it does not, "
+           "'no difference measured' for a time difference inside the margin of the repeats, "
+           "'no data' when the runs or repeats it needs are missing. 'decided from': the "
+           "closed-loop runs, or the timed replays. Of " + std::to_string(rows.size()) +
+           " statements: " + std::to_string(counts[0]) + " yes, " + std::to_string(counts[1]) +
+           " no, " + std::to_string(counts[2]) + " no difference measured, " +
+           std::to_string(counts[3]) + " no data.";
+  t.columns = {"result", "paper", "ours", "agrees", "decided from", "why they differ"};
+  for (const PaperComparison& c : rows) {
+    t.rows.push_back({c.result, c.paper, c.ours, std::string(to_string(c.verdict)),
+                      c.timed ? "timing" : "runs", c.verdict == Verdict::kYes ? "" : c.reason});
   }
   return t;
 }

@@ -130,6 +130,11 @@ struct SimulationParams {
 
 struct EvalParams {
   double yaw_rate_deadband{};  // yaw-rate sign changes count only beyond this [rad/s]
+  double time_margin_min{};    // smallest relative time difference `reproduce` calls measured
+  double density_sl_ds{};      // sampling-density experiment: SL station spacing [m]
+  double density_sl_dl{};      // ... SL lateral spacing [m]
+  double density_st_dt{};      // ... ST column spacing [s]
+  double density_st_ds{};      // ... ST row spacing [m]
 };
 
 struct Params {

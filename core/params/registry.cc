@@ -125,6 +125,11 @@ std::vector<ParamSpec> make_registry() {
     APFPLAN_CHOICE(simulation.tracking, 0, "ego tracking: ideal (trajectory at t + dt) or kinematic_bicycle", "ideal", "kinematic_bicycle"),
     // ---- evaluation
     APFPLAN_REAL(eval.yaw_rate_deadband, "rad/s", 0.02, 0.0, 10.0, "yaw-rate sign changes count only beyond this dead band"),
+    APFPLAN_REAL(eval.time_margin_min, "1", 0.05, 0.0, 1.0, "reproduce: a uniform/adaptive time ratio within this share of 1 (or within the spread of the repeats, if larger) reads 'no difference measured'"),
+    APFPLAN_REAL(eval.density_sl_ds, "m", 4.0, 1.0, 50.0, "reproduce, sampling-density experiment: SL station spacing of the dense grid (the behaviour runs keep sampling.ds)"),
+    APFPLAN_REAL(eval.density_sl_dl, "m", 0.25, 0.05, 2.0, "reproduce, sampling-density experiment: SL lateral spacing of the dense grid"),
+    APFPLAN_REAL(eval.density_st_dt, "s", 0.25, 0.05, 4.0, "reproduce, sampling-density experiment: ST column spacing of the dense grid (the behaviour runs keep st_sampling.dt)"),
+    APFPLAN_REAL(eval.density_st_ds, "m", 0.1, 0.05, 10.0, "reproduce, sampling-density experiment: ST row spacing of the dense grid"),
   };
   // clang-format on
 }

@@ -1,0 +1,312 @@
+// paper_vs_ours decides every verdict from the evidence: synthetic run metrics and timed
+// repeats for which every statement holds, then, row by row, numbers that break it (the
+// verdict must turn to "no", or "no difference measured" for a time inside its margin) and
+// evidence that lacks what the row needs (the verdict must turn to "no data").
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <functional>
+#include <string>
+
+#include "core/eval/paper_tables.h"
+#include "core/eval/timing_study.h"
+
+namespace apfplan {
+namespace {
+
+const std::vector<std::string> kVariants = {"traditional", "dp", "rrt", "apf"};
+
+ClearanceMetrics passing(const std::string& id, double gap_min, double gap_max, double offset) {
+  ClearanceMetrics c;
+  c.id = id;
+  c.passing_steps = 10;
+  c.gap_min = gap_min;
+  c.gap_max = gap_max;
+  c.gap_mean = 0.5 * (gap_min + gap_max);
+  c.max_lateral_offset = offset;
+  c.min_distance = gap_min;
+  return c;
+}
+
+RunMetrics run(const std::string& scenario, const std::string& variant) {
+  RunMetrics m;
+  m.scenario = scenario;
+  m.variant = variant;
+  m.sampling = "adaptive";
+  m.target_speed = 9.72;
+  m.progress = 190.0;
+  return m;
+}
+
+// Repeats whose uniform / adaptive ratio of every statistic is `ratio` (times `wobble[k]`).
+RepeatedTiming timed(const std::string& scenario, const std::string& sampling, double median_ms,
+                     const std::vector<double>& wobble = {1.0, 1.0, 1.0, 1.0, 1.0}) {
+  RepeatedTiming t;
+  t.scenario = scenario;
+  t.variant = "apf";
+  t.sampling = sampling;
+  t.cycles = 201;
+  for (const double w : wobble) {
+    TimingRepeat r;
+    r.plan_median = median_ms * w;
+    r.plan_mean = 1.1 * median_ms * w;
+    r.plan_max = 3.0 * median_ms * w;
+    r.dp_path_median = 0.5 * median_ms * w;
+    r.dp_speed_median = 0.2 * median_ms * w;
+    r.dp_stages_median = 0.7 * median_ms * w;
+    t.repeats.push_back(r);
+  }
+  return t;
+}
+
+void set_timing(std::vector<RepeatedTiming>& timing, double adaptive_ms, double uniform_ms) {
+  timing.clear();
+  for (const char* s : {"paper_static", "paper_dynamic"}) {
+    timing.push_back(timed(s, "adaptive", adaptive_ms));
+    timing.push_back(timed(s, "uniform", uniform_ms));
+  }
+}
+
+// Every statement of the paper holds.
+PaperEvidence agreeing() {
+  PaperEvidence e;
+  for (const std::string& v : kVariants) {
+    RunMetrics m = run("paper_static", v);
+    const bool apf = v == "apf";
+    m.obstacles.push_back(apf ? passing("obs_1", 1.0, 1.2, 3.7)
+                              : passing("obs_1", v == "dp" ? 0.6 : 0.35, v == "dp" ? 0.77 : 0.5, 3.2));
+    m.obstacles.push_back(apf ? passing("obs_2", 0.95, 1.05, 3.7) : passing("obs_2", 0.45, 0.8, 3.5));
+    m.smoothness.yaw_rate_sign_changes = apf ? 2 : (v == "rrt" ? 3 : 6);
+    m.smoothness.yaw_rate_rms = v == "traditional" ? 0.09 : (apf ? 0.05 : 0.04);
+    e.runs.push_back(m);
+  }
+  for (const std::string& v : kVariants) {
+    RunMetrics m = run("paper_dynamic", v);
+    const bool apf = v == "apf";
+    for (const char* id : {"obs_3", "obs_4", "obs_5", "obs_6"}) {
+      m.obstacles.push_back(apf ? passing(id, 1.0, 1.2, 3.6) : passing(id, 0.6, 0.9, 3.4));
+    }
+    m.obstacles[0].ego_speed_min_near = 4.5;
+    m.obstacles[2].ego_speed_min_near = 7.0;
+    m.obstacles[3].overtaken = true;
+    e.runs.push_back(m);
+  }
+  set_timing(e.timing, 10.0, 40.0);
+  set_timing(e.density, 10.0, 40.0);
+  e.density_grid = "SL 2 m x 0.25 m, ST 0.25 s x 0.1 m";
+  return e;
+}
+
+RunMetrics& run_of(PaperEvidence& e, const std::string& scenario, const std::string& variant) {
+  for (RunMetrics& m : e.runs) {
+    if (m.scenario == scenario && m.variant == variant) return m;
+  }
+  throw std::runtime_error("no run " + scenario + " " + variant);
+}
+
+ClearanceMetrics& obstacle(PaperEvidence& e, const std::string& scenario, const std::string& variant,
+                           const std::string& id) {
+  for (ClearanceMetrics& c : run_of(e, scenario, variant).obstacles) {
+    if (c.id == id) return c;
+  }
+  throw std::runtime_error("no obstacle " + id);
+}
+
+void remove_run(PaperEvidence& e, const std::string& scenario, const std::string& variant) {
+  std::erase_if(e.runs, [&](const RunMetrics& m) { return m.scenario == scenario && m.variant == variant; });
+}
+
+const PaperComparison& row(const std::vector<PaperComparison>& rows, const std::string& id) {
+  for (const PaperComparison& c : rows) {
+    if (c.id == id) return c;
+  }
+  throw std::runtime_error("no row " + id);
+}
+
+Verdict verdict(const PaperEvidence& e, const std::string& id) {
+  return row(paper_comparisons(e), id).verdict;
+}
+
+// For one row: the agreeing evidence says yes; `breaks` makes it say `broken`; `starves`
+// makes it say "no data". A row that says yes has printed its numbers.
+void expect_row(const std::string& id, const std::function<void(PaperEvidence&)>& breaks,
+                Verdict broken, const std::function<void(PaperEvidence&)>& starves) {
+  SCOPED_TRACE(id);
+  const PaperEvidence base = agreeing();
+  EXPECT_EQ(verdict(base, id), Verdict::kYes);
+  PaperEvidence b = base;
+  breaks(b);
+  EXPECT_EQ(verdict(b, id), broken);
+  PaperEvidence s = base;
+  starves(s);
+  EXPECT_EQ(verdict(s, id), Verdict::kNoData);
+  EXPECT_NE(row(paper_comparisons(s), id).ours.find("no data"), std::string::npos);
+}
+
+TEST(PaperVsOurs, EveryRowAgreesOnAgreeingEvidenceAndShowsItsNumbers) {
+  const auto rows = paper_comparisons(agreeing());
+  ASSERT_EQ(rows.size(), 13u);
+  for (const PaperComparison& c : rows) {
+    SCOPED_TRACE(c.id);
+    EXPECT_EQ(c.verdict, Verdict::kYes);
+    EXPECT_FALSE(c.ours.empty());
+    EXPECT_EQ(c.ours.find("no data"), std::string::npos);
+    EXPECT_NE(c.ours.find_first_of("0123456789"), std::string::npos);
+  }
+}
+
+TEST(PaperVsOurs, EveryRowSaysNoDataWithoutEvidence) {
+  for (const PaperComparison& c : paper_comparisons(PaperEvidence{})) {
+    SCOPED_TRACE(c.id);
+    EXPECT_EQ(c.verdict, Verdict::kNoData);
+    EXPECT_FALSE(c.ours.empty());
+  }
+  const Table t = paper_vs_ours_table(PaperEvidence{});
+  for (const auto& r : t.rows) EXPECT_EQ(r[3], "no data");
+}
+
+TEST(PaperVsOurs, StaticOffsetRowsFlip) {
+  expect_row(
+      "static_offset_obs_1", [](PaperEvidence& e) { obstacle(e, "paper_static", "apf", "obs_1").max_lateral_offset = 3.1; },
+      Verdict::kNo, [](PaperEvidence& e) { remove_run(e, "paper_static", "apf"); });
+  expect_row(
+      "static_offset_obs_2", [](PaperEvidence& e) { obstacle(e, "paper_static", "rrt", "obs_2").max_lateral_offset = 3.9; },
+      Verdict::kNo, [](PaperEvidence& e) { remove_run(e, "paper_static", "dp"); });
+}
+
+TEST(PaperVsOurs, StaticGapRowsFlip) {
+  expect_row(
+      "static_gap_obs_1_apf", [](PaperEvidence& e) { obstacle(e, "paper_static", "apf", "obs_1").gap_max = 1.3; },
+      Verdict::kNo, [](PaperEvidence& e) { obstacle(e, "paper_static", "apf", "obs_1").passing_steps = 0; });
+  expect_row(
+      "static_gap_obs_1_apf", [](PaperEvidence& e) { obstacle(e, "paper_static", "apf", "obs_1").gap_min = 0.8; },
+      Verdict::kNo, [](PaperEvidence& e) { remove_run(e, "paper_static", "apf"); });
+  expect_row(
+      "static_gap_obs_1_traditional_dp",
+      [](PaperEvidence& e) { obstacle(e, "paper_static", "dp", "obs_1").gap_max = 0.9; }, Verdict::kNo,
+      [](PaperEvidence& e) { remove_run(e, "paper_static", "traditional"); });
+  expect_row(
+      "static_gap_obs_1_rrt", [](PaperEvidence& e) { obstacle(e, "paper_static", "rrt", "obs_1").gap_min = 0.9; },
+      Verdict::kNo, [](PaperEvidence& e) { remove_run(e, "paper_static", "rrt"); });
+  expect_row(
+      "static_gap_obs_2",
+      [](PaperEvidence& e) { obstacle(e, "paper_static", "traditional", "obs_2").gap_max = 0.9; },
+      Verdict::kNo, [](PaperEvidence& e) { remove_run(e, "paper_static", "rrt"); });
+  expect_row(
+      "static_gap_obs_2", [](PaperEvidence& e) { obstacle(e, "paper_static", "apf", "obs_2").gap_max = 1.3; },
+      Verdict::kNo, [](PaperEvidence& e) { obstacle(e, "paper_static", "apf", "obs_2").passing_steps = 0; });
+}
+
+TEST(PaperVsOurs, HeadingRowFlips) {
+  expect_row(
+      "static_heading", [](PaperEvidence& e) { run_of(e, "paper_static", "apf").smoothness.yaw_rate_sign_changes = 3; },
+      Verdict::kNo, [](PaperEvidence& e) { remove_run(e, "paper_static", "traditional"); });
+  expect_row(
+      "static_heading", [](PaperEvidence& e) { run_of(e, "paper_static", "dp").smoothness.yaw_rate_rms = 0.1; },
+      Verdict::kNo, [](PaperEvidence& e) { remove_run(e, "paper_static", "dp"); });
+}
+
+TEST(PaperVsOurs, DynamicRowsFlip) {
+  expect_row(
+      "dynamic_behaviour", [](PaperEvidence& e) { run_of(e, "paper_dynamic", "apf").collision_steps = 1; },
+      Verdict::kNo, [](PaperEvidence& e) { remove_run(e, "paper_dynamic", "apf"); });
+  expect_row(
+      "dynamic_behaviour",
+      [](PaperEvidence& e) { obstacle(e, "paper_dynamic", "apf", "obs_3").ego_speed_min_near = 9.5; },
+      Verdict::kNo, [](PaperEvidence& e) {
+        std::erase_if(run_of(e, "paper_dynamic", "apf").obstacles,
+                      [](const ClearanceMetrics& c) { return c.id == "obs_5"; });
+      });
+  expect_row(
+      "dynamic_behaviour", [](PaperEvidence& e) { obstacle(e, "paper_dynamic", "apf", "obs_6").overtaken = false; },
+      Verdict::kNo, [](PaperEvidence& e) { remove_run(e, "paper_dynamic", "apf"); });
+  expect_row(
+      "dynamic_gap_obs_6", [](PaperEvidence& e) { obstacle(e, "paper_dynamic", "apf", "obs_6").gap_min = 0.5; },
+      Verdict::kNo, [](PaperEvidence& e) { obstacle(e, "paper_dynamic", "apf", "obs_6").passing_steps = 0; });
+  expect_row(
+      "dynamic_gains", [](PaperEvidence& e) { obstacle(e, "paper_dynamic", "rrt", "obs_4").gap_mean = 5.0; },
+      Verdict::kNo, [](PaperEvidence& e) { remove_run(e, "paper_dynamic", "dp"); });
+  expect_row(
+      "dynamic_gains", [](PaperEvidence& e) { obstacle(e, "paper_dynamic", "traditional", "obs_3").gap_mean = 5.0; },
+      Verdict::kNo, [](PaperEvidence& e) {
+        for (ClearanceMetrics& c : run_of(e, "paper_dynamic", "rrt").obstacles) c.passing_steps = 0;
+      });
+}
+
+TEST(PaperVsOurs, TimingRowsFlipWithTheMeasuredRatio) {
+  // Calibrated grid, both scenarios: 4x >= 3.66x is yes, 2x is measured but short of the
+  // paper's ratio, 1.02x lies inside the 5 % margin.
+  expect_row("planning_time", [](PaperEvidence& e) { set_timing(e.timing, 10.0, 20.0); }, Verdict::kNo,
+             [](PaperEvidence& e) { e.timing.clear(); });
+  expect_row("planning_time", [](PaperEvidence& e) { set_timing(e.timing, 10.0, 10.2); },
+             Verdict::kNoDifference, [](PaperEvidence& e) { e.timing.pop_back(); });
+  expect_row("planning_time", [](PaperEvidence& e) { set_timing(e.timing, 20.0, 10.0); }, Verdict::kNo,
+             [](PaperEvidence& e) {
+               for (RepeatedTiming& t : e.timing) t.repeats.resize(kMinTimingRepeats - 1);
+             });
+  // Static only: a reduction is yes, adaptive measurably slower is no.
+  expect_row("time_reduction", [](PaperEvidence& e) { set_timing(e.timing, 20.0, 10.0); }, Verdict::kNo,
+             [](PaperEvidence& e) { e.timing.erase(e.timing.begin()); });
+  expect_row("time_reduction", [](PaperEvidence& e) { set_timing(e.timing, 10.0, 10.4); },
+             Verdict::kNoDifference, [](PaperEvidence& e) { e.timing.clear(); });
+  expect_row("dense_planning_time", [](PaperEvidence& e) { set_timing(e.density, 10.0, 30.0); }, Verdict::kNo,
+             [](PaperEvidence& e) { e.density.clear(); });
+  expect_row("dense_planning_time", [](PaperEvidence& e) { set_timing(e.density, 10.0, 9.7); },
+             Verdict::kNoDifference, [](PaperEvidence& e) { e.density.resize(3); });
+}
+
+TEST(PaperVsOurs, ATimeDifferenceInsideTheSpreadOfTheRepeatsIsNotMeasured) {
+  PaperEvidence e = agreeing();
+  // Uniform 4x slower in the median, but one repeat says 0.8x: the spread covers 1.
+  const std::vector<double> wobble = {1.0, 1.0, 1.0, 1.0, 0.2};
+  for (RepeatedTiming& t : e.density) {
+    if (t.sampling == "uniform") t = timed(t.scenario, "uniform", 40.0, wobble);
+  }
+  EXPECT_EQ(verdict(e, "dense_planning_time"), Verdict::kNoDifference);
+  for (RepeatedTiming& t : e.density) {
+    if (t.sampling == "uniform") t = timed(t.scenario, "uniform", 40.0, {1.0, 1.0, 1.0, 1.0, 0.9});
+  }
+  EXPECT_EQ(verdict(e, "dense_planning_time"), Verdict::kYes);
+}
+
+TEST(PaperVsOurs, TableSaysWhatEachVerdictWasDecidedFrom) {
+  const Table t = paper_vs_ours_table(agreeing());
+  ASSERT_EQ(t.columns[3], "agrees");
+  ASSERT_EQ(t.columns[4], "decided from");
+  int timed = 0;
+  for (const auto& r : t.rows) timed += r[4] == "timing";
+  EXPECT_EQ(timed, 3);
+  EXPECT_NE(t.note.find("13 yes, 0 no, 0 no difference measured, 0 no data"), std::string::npos);
+}
+
+TEST(TimeRatio, MedianOfPairedRatiosWithTheSpreadOrTheFloorAsMargin) {
+  const TimeRatio r = time_ratio({40, 44, 36, 40, 42}, {10, 10, 10, 10, 10}, 0.05);
+  EXPECT_EQ(r.repeats, 5);
+  EXPECT_DOUBLE_EQ(r.median, 4.0);
+  EXPECT_NEAR(r.margin, 0.4, 1e-12);  // |3.6 - 4| and |4.4 - 4|
+  EXPECT_TRUE(r.measured());
+  const TimeRatio tight = time_ratio({10.2, 10.2, 10.2, 10.2, 10.2}, {10, 10, 10, 10, 10}, 0.05);
+  EXPECT_DOUBLE_EQ(tight.margin, 0.05);
+  EXPECT_FALSE(tight.measured());
+  const TimeRatio few = time_ratio({40, 40, 40, 40}, {10, 10, 10, 10}, 0.05);
+  EXPECT_FALSE(few.enough());
+  EXPECT_FALSE(few.measured());
+  EXPECT_EQ(time_ratio({1, 2}, {1}, 0.05).repeats, 0);
+  EXPECT_EQ(time_ratio({1, 2}, {1, 0}, 0.05).repeats, 0);
+  EXPECT_EQ(sum_by_repeat({{1, 2}, {3, 4}}), (std::vector<double>{4, 6}));
+  EXPECT_TRUE(sum_by_repeat({{1, 2}, {3}}).empty());
+}
+
+TEST(PaperTables, DensityTableShowsTheRatiosBesideThePapers) {
+  PaperEvidence e = agreeing();
+  const Table t = paper_sampling_density_table(e.density, e.density_grid, 0.05);
+  ASSERT_EQ(t.rows.size(), 3u);  // both scenarios and their sum
+  EXPECT_EQ(t.rows[2][0], "both (sum)");
+  const auto col = std::find(t.columns.begin(), t.columns.end(), "cycle uniform/adaptive [x]") - t.columns.begin();
+  EXPECT_EQ(t.rows[2][static_cast<std::size_t>(col)], "4.00x +/- 0.05");
+  EXPECT_EQ(t.rows[0].back(), ">= 3.66");
+  EXPECT_TRUE(paper_sampling_density_table({}, "", 0.05).rows.empty());
+}
+
+}  // namespace
+}  // namespace apfplan
