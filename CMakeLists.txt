@@ -17,6 +17,21 @@ option(APFPLAN_FUZZ "Build only the libFuzzer targets of fuzz/ (clang; tools/fuz
 
 list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
 
+# ---- repeatable numbers, in every preset and the fuzz build ----
+# No floating-point contraction: a fused multiply-add rounds once where a*b + c rounds twice,
+# and GCC fuses by default wherever the target has FMA (aarch64, x86-64 with -march=haswell
+# and later), clang within an expression, so the closed-loop trajectories would differ by
+# target. No fast-math: it lets the compiler reorder sums and assume no NaN or infinity.
+# What this does and does not make identical across machines: README "Reliability".
+foreach(_flags CMAKE_CXX_FLAGS CMAKE_CXX_FLAGS_RELEASE CMAKE_CXX_FLAGS_DEBUG
+               CMAKE_CXX_FLAGS_RELWITHDEBINFO CMAKE_CXX_FLAGS_MINSIZEREL)
+  if(${_flags} MATCHES "fast-math|-Ofast|-ffp-contract=(fast|on)")
+    message(FATAL_ERROR "${_flags} = '${${_flags}}': apfplan builds without fast-math and with "
+                        "-ffp-contract=off so that its numbers repeat across compilers and CPUs")
+  endif()
+endforeach()
+add_compile_options(-ffp-contract=off -fno-fast-math)
+
 # ---- dependencies, all from Debian 12 packages (tools/setup.sh installs them) ----
 find_package(Threads REQUIRED)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)

@@ -19,7 +19,7 @@ if [[ ! -f $build/CMakeCache.txt ]]; then
   CC=clang CXX=clang++ cmake -S . -B "$build" -DAPFPLAN_FUZZ=ON \
     -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O2 -g" >/dev/null
 fi
-if ! cmake --build "$build" -j2 --target scenario_fuzz sweep_fuzz >"$build/build.log" 2>&1; then
+if ! cmake --build "$build" -j"$(nproc)" --target scenario_fuzz sweep_fuzz >"$build/build.log" 2>&1; then
   cat "$build/build.log" >&2
   exit 1
 fi

@@ -7,6 +7,9 @@
 #   tools/test.sh PRESET     only that preset's suite: release, debug or asan
 set -euo pipefail
 cd "$(dirname "$0")/.."
+# The test presets name no job count (CMake 3.25 runs the tests one at a time then, unless
+# CTEST_PARALLEL_LEVEL says otherwise): every core runs tests.
+export CTEST_PARALLEL_LEVEL=${CTEST_PARALLEL_LEVEL:-$(nproc)}
 presets=("$@")
 ((${#presets[@]})) || presets=(release asan)
 for preset in "${presets[@]}"; do

@@ -10,7 +10,7 @@
 namespace apfplan {
 
 /// manifest.json of an output folder: what ran, with what, where and when, so that anyone can
-/// repeat it: tool version and git revision, build type, compiler, CPU model, command line,
+/// repeat it: tool version, git revision and whether the tree was clean at build time, build type, compiler, CPU model, command line,
 /// start time (UTC), each scenario's path, sha256 and full resolved parameters (and so its
 /// seeds), the variants and sampling modes, the job count, and each run's wall time.
 nlohmann::json make_manifest(const std::vector<const Scenario*>& scenarios,
