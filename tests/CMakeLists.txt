@@ -4,6 +4,14 @@ include(GoogleTest)
 # tests/<module>/*_test.cc becomes apfplan_<module>_tests, linked against apfplan_<module>
 # only (so that one stage's tests build while another stage is being worked on); the tests
 # under tests/integration/ link the whole library and drive the apfplan binary.
+# Reproduce.CommittedTablesEqualAFreshReproduction reads the committed tables from git; in a
+# tree without git (a source tarball) it reads this copy, taken at the first configure (so
+# before tools/reproduce.sh overwrites results/paper) and never refreshed.
+set(APFPLAN_COMMITTED_TABLES ${CMAKE_BINARY_DIR}/committed_tables)
+if(NOT EXISTS ${APFPLAN_COMMITTED_TABLES} AND EXISTS ${PROJECT_SOURCE_DIR}/results/paper/tables)
+  file(COPY ${PROJECT_SOURCE_DIR}/results/paper/tables/ DESTINATION ${APFPLAN_COMMITTED_TABLES})
+endif()
+
 file(GLOB _test_dirs LIST_DIRECTORIES true CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*)
 foreach(_dir ${_test_dirs})
   if(NOT IS_DIRECTORY ${_dir})
@@ -25,6 +33,7 @@ foreach(_dir ${_test_dirs})
   target_compile_definitions(${_target} PRIVATE
     APFPLAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     APFPLAN_BINARY="$<TARGET_FILE:apfplan>"
+    APFPLAN_COMMITTED_TABLES="${APFPLAN_COMMITTED_TABLES}"
     APFPLAN_INSTRUMENTED=$<BOOL:${APFPLAN_SANITIZE}>)  # tests/common/workload.h
   if(_module STREQUAL "integration" OR _module STREQUAL "cli" OR _module STREQUAL "sweep"
      OR _module STREQUAL "stress")
@@ -33,3 +42,5 @@ foreach(_dir ${_test_dirs})
   gtest_discover_tests(${_target} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
                        DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
 endforeach()
+# The solver cross-check runs at the registry's defaults (solver.tolerance, max_iterations).
+target_link_libraries(apfplan_solver_tests PRIVATE apfplan_params)
