@@ -37,9 +37,20 @@ constexpr int kPhaseOneIteration = 30;
 // Proximal weight on x in the elastic LP: keeps x bounded (the LP's x is otherwise free in
 // the directions no constraint sees) and is far below the exact-penalty threshold.
 constexpr double kPhaseOneProximal = 1e-8;
-// The elastic LP only has to tell a violation above the feasibility threshold (>= 1e-6 of
-// the data scale) from zero; a tighter tolerance only meets its degeneracy.
+// A least l1 violation above this share of the data scale (or 10 tol, if larger) is
+// infeasible: an order of magnitude below a violation of 1e-6 of the scale, which must be
+// called infeasible, and above what the elastic LP leaves on a feasible problem.
+constexpr double kInfeasibleShare = 1e-7;
+// The elastic LP only has to tell a violation above the feasibility threshold from zero; a
+// tighter tolerance only meets its degeneracy.
 constexpr double kPhaseOneTolerance = 1e-7;
+// The proximal term pulls x towards its centre and so adds violation wherever the feasible
+// points lie far from it (|x| in the thousands against bounds of order ten: the violation
+// it adds can exceed the threshold on a problem feasible with a sliver of 1e-6). A verdict
+// "infeasible" is therefore confirmed by re-solving with the term centred at the last answer
+// (a proximal-point step), until the violation stops halving (then it is the problem's own),
+// at most this many times.
+constexpr int kPhaseOneRecentring = 12;
 // |x| beyond this (relative to the data) means the iterates diverge.
 constexpr double kDivergence = 1e14;
 
@@ -1028,17 +1039,28 @@ IpmQpSolver::Impl::Feasibility IpmQpSolver::Impl::check_feasibility(
     const IpmCore& core, Eigen::VectorXd& least_violation_x) {
   phase_one_ran = true;
   if (!phase_one) phase_one = std::make_unique<IpmCore>();
-  const QpProblem lp = elastic_problem(core.sf);
-  const QpSolution sol =
-      run(*phase_one, lp, nullptr, std::max(params.tolerance, kPhaseOneTolerance), false);
-  if (sol.x.size() != lp.num_variables() || !sol.x.allFinite()) return Feasibility::kUnknown;
-  least_violation_x = sol.x.head(core.sf.n);
+  QpProblem lp = elastic_problem(core.sf);
+  const double tolerance = std::max(params.tolerance, kPhaseOneTolerance);
+  const double threshold = std::max(kInfeasibleShare, 10.0 * params.tolerance) * data_scale(core.sf);
+  const Index n = core.sf.n;
   std::vector<double> g(static_cast<size_t>(core.sf.mg()));
-  const double violation = l1_violation(core.sf, least_violation_x.data(), g);
-  const double threshold = std::max(1e-6, 100.0 * params.tolerance) * data_scale(core.sf);
-  if (violation <= threshold) return Feasibility::kFeasible;
-  // The LP minimises exactly this violation, so at its optimum it is the least there is.
-  return sol.status == QpStatus::kOptimal ? Feasibility::kInfeasible : Feasibility::kUnknown;
+  QpSolution sol = run(*phase_one, lp, nullptr, tolerance, false);
+  double last_violation = HUGE_VAL;
+  for (int pass = 0;; ++pass) {
+    if (sol.x.size() != lp.num_variables() || !sol.x.allFinite()) return Feasibility::kUnknown;
+    least_violation_x = sol.x.head(n);
+    const double violation = l1_violation(core.sf, least_violation_x.data(), g);
+    if (violation <= threshold) return Feasibility::kFeasible;
+    if (sol.status != QpStatus::kOptimal) return Feasibility::kUnknown;
+    if (pass == kPhaseOneRecentring || violation > 0.5 * last_violation) break;
+    last_violation = violation;
+    // Re-centre the proximal term, (kPhaseOneProximal / 2) |x - c|^2 with c the last x.
+    lp.q.head(n) = -kPhaseOneProximal * least_violation_x;
+    sol = run(*phase_one, lp, nullptr, tolerance, false);
+  }
+  // The LP minimises this violation (up to the proximal term, centred at its own answer), so
+  // at its optimum it is the least there is.
+  return Feasibility::kInfeasible;
 }
 
 QpSolution IpmQpSolver::Impl::run(IpmCore& core, const QpProblem& problem, const QpWarmStart* warm,
@@ -1104,7 +1126,7 @@ QpSolution IpmQpSolver::Impl::run(IpmCore& core, const QpProblem& problem, const
       w.d_row[sf.k_row[k]] += w.z[k] * w.inv_s[k];
     }
     if (!core.factorize()) {
-      status = QpStatus::kNumericalError;
+        status = QpStatus::kNumericalError;
       break;
     }
     // Predictor (affine scaling) direction.

@@ -38,7 +38,9 @@ namespace apfplan {
 /// Farkas-type test on the growing dual iterates), after kPhaseOneIteration iterations, or at
 /// the iteration cap, an elastic LP (solved by this same method, its pattern cached apart)
 /// computes the least l1 constraint violation, and the problem is kInfeasible when that exceeds
-/// max(1e-6, 100 tol) times the data scale; x is then the least-violation point. Non-finite
+/// max(1e-7, 10 tol) times the data scale (confirmed with the LP's small proximal term
+/// re-centred at its own answer, so that the term cannot add violation where the feasible
+/// points are far from the origin); x is then the least-violation point. Non-finite
 /// iterates give kNumericalError and a zero x, never NaN.
 ///
 /// Warm start: a QpWarmStart of the right shape supplies the initial x and multipliers; slacks
