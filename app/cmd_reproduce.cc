@@ -104,21 +104,6 @@ std::vector<ReplayJob> timing_jobs(const std::vector<RunOutcome>& outcomes) {
   return jobs;
 }
 
-// The dense grid of the sampling-density experiment (eval.density_*): only the SL and ST
-// sampling grids change; every other parameter is the scenario's.
-Params dense_params(Params p) {
-  p.sampling.ds = p.eval.density_sl_ds;
-  p.sampling.dl = p.eval.density_sl_dl;
-  p.st_sampling.dt = p.eval.density_st_dt;
-  p.st_sampling.ds = p.eval.density_st_ds;
-  return p;
-}
-
-std::string density_grid_text(const Params& p) {
-  return "SL " + fixed(p.eval.density_sl_ds, 2) + " m x " + fixed(p.eval.density_sl_dl, 2) +
-         " m, ST " + fixed(p.eval.density_st_dt, 2) + " s x " + fixed(p.eval.density_st_ds, 2) + " m";
-}
-
 // The density experiment: the inputs of each scenario's improved-APF run with adaptive
 // sampling (the calibrated grid), re-planned on the dense grid with both sampling modes, so
 // that both plan exactly the same inputs.
@@ -130,7 +115,7 @@ std::vector<ReplayJob> density_jobs(const std::vector<RunOutcome>& outcomes) {
       PlannerConfig config;
       config.guide = GuideKind::kApf;
       config.sampling = m;
-      jobs.push_back({o.job.scenario, dense_params(o.job.scenario->params), config, &o.inputs});
+      jobs.push_back({o.job.scenario, density_params(o.job.scenario->params), config, &o.inputs});
     }
   }
   return jobs;

@@ -5,6 +5,9 @@
 // the pedestrian obs_3 20 m ahead): every stage is timed on the same input each iteration.
 // The whole-cycle benchmarks replay all 201 inputs of a run in order through one planner (so
 // stitching and warm starts work as in a run) and report the per-cycle median and p99.
+// dense_cycle/* is the sampling-density experiment of `apfplan reproduce`: the inputs of the
+// closed-loop apf run with adaptive sampling (calibrated grid) replayed on the dense grid of
+// eval.density_* with adaptive and with uniform sampling, the same inputs for both.
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
@@ -14,6 +17,7 @@
 #include <string>
 
 #include "core/eval/metrics.h"
+#include "core/eval/timing_study.h"
 #include "core/path/corridor.h"
 #include "core/path/dp_path.h"
 #include "core/path/guide_line.h"
@@ -261,6 +265,38 @@ void BM_Cycle(benchmark::State& state, std::string name, GuideKind kind, Samplin
   state.counters["max_ms"] = quantile(ms, 1.0);
 }
 
+// The sampling-density experiment: the calibrated closed loop's inputs on the dense grid.
+void BM_DenseCycle(benchmark::State& state, std::string name, SamplingMode mode) {
+  const Scenario& sc = scenario(name);
+  const auto& inputs = run_inputs(name, GuideKind::kApf, SamplingMode::kAdaptive);
+  const Params dense = density_params(sc.params);
+  PlannerConfig config;
+  config.guide = GuideKind::kApf;
+  config.sampling = mode;
+  auto planner = std::make_unique<Planner>(sc, dense, config);
+  std::size_t k = 0;
+  std::vector<double> ms, dp_path, dp_speed;
+  for (auto _ : state) {
+    if (k == inputs.size()) {
+      state.PauseTiming();
+      planner = std::make_unique<Planner>(sc, dense, config);
+      k = 0;
+      state.ResumeTiming();
+    }
+    const PlanningResult r = planner->plan(inputs[k++]);
+    ms.push_back(r.ms.total);
+    dp_path.push_back(r.ms.dp_path);
+    dp_speed.push_back(r.ms.dp_speed);
+    benchmark::DoNotOptimize(r.trajectory.points.data());
+  }
+  state.counters["median_ms"] = quantile(ms, 0.5);
+  state.counters["p99_ms"] = quantile(ms, 0.99);
+  state.counters["max_ms"] = quantile(ms, 1.0);
+  state.counters["dp_path_median_ms"] = quantile(dp_path, 0.5);
+  state.counters["dp_speed_median_ms"] = quantile(dp_speed, 0.5);
+  state.SetLabel(density_grid_text(sc.params));
+}
+
 void register_all() {
   for (const std::string name : {"paper_static", "paper_dynamic"}) {
     const std::string n = name + "/";
@@ -290,6 +326,12 @@ void register_all() {
             ->Unit(benchmark::kMillisecond)
             ->Iterations(402);
       }
+    }
+    for (const SamplingMode m : {SamplingMode::kAdaptive, SamplingMode::kUniform}) {
+      benchmark::RegisterBenchmark(("dense_cycle/" + n + "apf/" + std::string(to_string(m))).c_str(),
+                                   BM_DenseCycle, name, m)
+          ->Unit(benchmark::kMillisecond)
+          ->Iterations(402);
     }
   }
 }

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Runs the benchmark harness (bench/, Google Benchmark) and the whole-run figure
 # (`apfplan reproduce` wall time and peak RSS via /usr/bin/time -v), and writes
-# results/bench/bench.json (raw Google Benchmark output), results/bench/reproduce_time.txt and
+# results/bench/bench.json (raw Google Benchmark output), results/bench/reproduce_time.txt
+# (--timing-repeats 0), results/bench/reproduce_timed_time.txt (the default, with timing) and
 # results/bench/sweep_rates.txt (runs/s of the smoke sweep with --jobs 1 and 2, three times each)
 # and results/bench/bench.md (the table the README shows).
 #   tools/bench.sh [--quick]     --quick: fewer repetitions (for a smoke check)
@@ -17,8 +18,14 @@ build/release/bench/apfplan_bench --benchmark_repetitions="$reps" \
   --benchmark_out_format=json >/dev/null
 mv "$out/bench.json.tmp" "$out/bench.json"
 tmp=$(mktemp -d)
-/usr/bin/time -v build/release/apfplan reproduce --out "$tmp/paper" >/dev/null 2>"$out/reproduce_time.txt.tmp"
+# The target's reproduction: the 16 runs, cycles, tables and figures, without the timing
+# replays and the density experiment; then the whole default reproduction, for the record.
+/usr/bin/time -v build/release/apfplan reproduce --out "$tmp/paper" --timing-repeats 0 >/dev/null \
+  2>"$out/reproduce_time.txt.tmp"
 mv "$out/reproduce_time.txt.tmp" "$out/reproduce_time.txt"
+/usr/bin/time -v build/release/apfplan reproduce --out "$tmp/paper_timed" >/dev/null \
+  2>"$out/reproduce_timed_time.txt.tmp"
+mv "$out/reproduce_timed_time.txt.tmp" "$out/reproduce_timed_time.txt"
 for rep in 1 2 3; do
   for jobs in 1 2; do
     rm -rf "$tmp/sweep"

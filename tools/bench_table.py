@@ -6,6 +6,7 @@ the performance issue with the measured value beside each, the `/usr/bin/time -v
 Every number is read from those files; only the targets are typed in.
   bench_table.py BENCH_JSON REPRODUCE_TIME_TXT SWEEP_RATES_TXT"""
 import json
+import os
 import re
 import statistics
 import sys
@@ -25,6 +26,18 @@ def ms(b):
     """A benchmark's median time in milliseconds."""
     scale = {"ns": 1e-6, "us": 1e-3, "ms": 1.0, "s": 1e3}[b.get("time_unit", "ns")]
     return b["real_time"] * scale
+
+
+def wall_and_rss(path):
+    """Wall time [s] and peak RSS [MB] from a `/usr/bin/time -v` output (None when absent)."""
+    text = open(path).read()
+    wall = re.search(r"Elapsed \(wall clock\) time \(h:mm:ss or m:ss\): (\S+)", text)
+    rss = re.search(r"Maximum resident set size \(kbytes\): (\d+)", text)
+    wall_s = None
+    if wall:
+        parts = [float(x) for x in wall.group(1).split(":")]
+        wall_s = sum(p * 60 ** i for i, p in enumerate(reversed(parts)))
+    return wall_s, rss and int(rss.group(1)) / 1024
 
 
 def main(bench_json, time_txt, sweep_txt):
@@ -74,15 +87,10 @@ def main(bench_json, time_txt, sweep_txt):
         a, u = get(f"dp_path/{sc}/adaptive"), get(f"dp_path/{sc}/uniform")
         red = a and u and 100.0 * (1.0 - ms(a) / ms(u))
         target(f"adaptive vs uniform DP path time, {sc} (fixed cycle)", red, 30, "% less", less=False)
-    text = open(time_txt).read()
-    wall = re.search(r"Elapsed \(wall clock\) time \(h:mm:ss or m:ss\): (\S+)", text)
-    rss = re.search(r"Maximum resident set size \(kbytes\): (\d+)", text)
-    wall_s = None
-    if wall:
-        parts = [float(x) for x in wall.group(1).split(":")]
-        wall_s = sum(p * 60 ** i for i, p in enumerate(reversed(parts)))
-    target("`apfplan reproduce` wall (16 runs of 20 s, cycles, tables, figures)", wall_s, 20, "s")
-    target("`apfplan reproduce` peak RSS", rss and int(rss.group(1)) / 1024, 200, "MB")
+    wall_s, rss = wall_and_rss(time_txt)
+    target("`apfplan reproduce --timing-repeats 0` wall (16 runs of 20 s, cycles, tables, figures)",
+           wall_s, 20, "s")
+    target("`apfplan reproduce` peak RSS", rss, 200, "MB")
 
     rates = {}
     for line in open(sweep_txt):
@@ -101,6 +109,25 @@ def main(bench_json, time_txt, sweep_txt):
         print(f"Sweep rate (`apfplan sweep scenarios/sweeps/smoke.json`, 12 runs, median of {n}): "
               f"{med[1]:.2f} runs/s with `--jobs 1`, {med[2]:.2f} runs/s with `--jobs 2`, "
               f"speed-up {med[2] / med[1]:.2f}.")
+        print()
+
+    timed = time_txt.replace("reproduce_time.txt", "reproduce_timed_time.txt")
+    if timed != time_txt and os.path.exists(timed):
+        timed_s, _ = wall_and_rss(timed)
+        if timed_s is not None:
+            print(f"`apfplan reproduce` with its default timing (5 timed replays of every run and the "
+                  f"sampling-density experiment, on one thread): {timed_s:.1f} s wall.")
+            print()
+    dense = []
+    for sc in ("paper_static", "paper_dynamic"):
+        a, u = get(f"dense_cycle/{sc}/apf/adaptive/iterations:402"), get(f"dense_cycle/{sc}/apf/uniform/iterations:402")
+        if a and u:
+            dense.append(f"{sc} {u['median_ms'] / a['median_ms']:.2f}x (DP path "
+                         f"{u['dp_path_median_ms'] / a['dp_path_median_ms']:.2f}x)")
+    if dense:
+        print("Sampling density (`dense_cycle/*`, the closed loop's inputs on the dense grid of "
+              "eval.density_*), uniform / adaptive per-cycle median: " + "; ".join(dense) +
+              "; the paper's 365.7 ms / 100 ms = 3.66x.")
         print()
 
     print("| benchmark | median time | per-cycle median | per-cycle p99 | counters |")

@@ -112,6 +112,19 @@ std::vector<double> sum_by_repeat(const std::vector<std::vector<double>>& parts)
   return out;
 }
 
+Params density_params(Params p) {
+  p.sampling.ds = p.eval.density_sl_ds;
+  p.sampling.dl = p.eval.density_sl_dl;
+  p.st_sampling.dt = p.eval.density_st_dt;
+  p.st_sampling.ds = p.eval.density_st_ds;
+  return p;
+}
+
+std::string density_grid_text(const Params& p) {
+  return "SL " + fixed(p.eval.density_sl_ds, 2) + " m x " + fixed(p.eval.density_sl_dl, 2) +
+         " m, ST " + fixed(p.eval.density_st_dt, 2) + " s x " + fixed(p.eval.density_st_ds, 2) + " m";
+}
+
 std::string format_ratio(const TimeRatio& ratio) {
   if (!std::isfinite(ratio.median)) return "-";
   return fixed(ratio.median, 2) + "x +/- " + fixed(ratio.margin, 2);
