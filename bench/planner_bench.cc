@@ -79,7 +79,8 @@ SlGridSpec grid_spec(const FixedCycle& c, SamplingMode mode) {
   spec.dl = p.sampling.dl;
   spec.u_max = p.sampling.u_max;
   spec.mode = mode;
-  spec.time = TimeMapping{c.result.start.s, std::max(c.result.start.s_dot, 0.0), p.st.horizon};
+  spec.time = TimeMapping{c.result.start.s, std::max(c.result.start.s_dot, 0.0), p.st.horizon,
+                          p.planner.time_speed_min};
   return spec;
 }
 
@@ -141,8 +142,8 @@ void BM_Corridor(benchmark::State& state, std::string name) {
   spec.lane_edges = {c.scenario->road.l_lb()};
   for (const double l : c.scenario->road.lane_lines()) spec.lane_edges.push_back(l);
   spec.lane_edges.push_back(c.scenario->road.l_ub());
-  spec.lane_window = 2.0 * p.sampling.ds;
-  spec.time = TimeMapping{c.result.start.s, c.result.start.s_dot, p.st.horizon};
+  spec.lane_window = p.corridor.lane_window_stations * p.sampling.ds;
+  spec.time = TimeMapping{c.result.start.s, c.result.start.s_dot, p.st.horizon, p.planner.time_speed_min};
   for (auto _ : state) benchmark::DoNotOptimize(build_corridor(*d.field, d.dp_path, spec).l_min.data());
 }
 
@@ -154,8 +155,9 @@ void BM_GuideLine(benchmark::State& state, std::string name, GuideKind kind) {
   for (const double l : c.scenario->road.lane_lines()) edges.push_back(l);
   edges.push_back(c.scenario->road.l_ub());
   const GuideLineInput in{d.corridor, d.dp_path, *d.field, path_start(c),
-                          TimeMapping{c.result.start.s, c.result.start.s_dot, p.st.horizon}, p,
-                          cycle_seed(1, 40), edges, 2.0 * p.sampling.ds};
+                          TimeMapping{c.result.start.s, c.result.start.s_dot, p.st.horizon,
+                                      p.planner.time_speed_min},
+                          p, cycle_seed(1, 40), edges, p.corridor.lane_window_stations * p.sampling.ds};
   const auto guide = make_guide_line(kind);
   for (auto _ : state) benchmark::DoNotOptimize(guide->build(in).ref.data());
 }
@@ -182,6 +184,7 @@ void BM_StGraph(benchmark::State& state, std::string name) {
   spec.buffer = p.st.buffer;
   spec.ego_length = c.scenario->ego.length;
   spec.ego_width = c.scenario->ego.width;
+  spec.path_step = p.st.path_step;
   for (auto _ : state) benchmark::DoNotOptimize(build_st_graph(d.obstacles, d.path, spec).boundaries.size());
 }
 

@@ -130,7 +130,8 @@ Status write_cycle_files(const std::filesystem::path& dir, const Scenario& scena
     CsvTable csv({"s", "l", "u"});
     const double s0 = result.start.s;
     const double horizon = scenario.params.sampling.horizon;
-    const TimeMapping time{s0, std::max(result.start.s_dot, 0.0), scenario.params.st.horizon};
+    const TimeMapping time{s0, std::max(result.start.s_dot, 0.0), scenario.params.st.horizon,
+                           scenario.params.planner.time_speed_min};
     for (double s = s0 - 10.0; s <= s0 + horizon + 1e-9; s += 0.5) {
       for (double l = scenario.road.l_lb(); l <= scenario.road.l_ub() + 1e-9; l += 0.1) {
         csv.add(s).add(l).add(d.field->u_apf(s, l, time.at(s)));

@@ -63,9 +63,14 @@ PotentialField::PotentialField(const ApfParams& params, double l_lb, double l_ub
   }
 }
 
+// Eq. 6, M_i = m_i (a v^b + c) with v in km/h: the paper's constants.
+constexpr double kEq6Coefficient = 1.566e-14;  // a
+constexpr double kEq6Exponent = 6.687;         // b
+constexpr double kEq6Offset = 0.3345;          // c, the ratio at rest
+
 double PotentialField::equivalent_mass(double mass_kg, double relative_speed_mps) {
   const double v_kmh = 3.6 * relative_speed_mps;
-  return mass_kg * (1.566e-14 * std::pow(v_kmh, 6.687) + 0.3345);
+  return mass_kg * (kEq6Coefficient * std::pow(v_kmh, kEq6Exponent) + kEq6Offset);
 }
 
 double PotentialField::distance_factor(double alpha) const {

@@ -25,7 +25,7 @@ std::string_view to_string(SampleState state) {
 }
 
 double TimeMapping::at(double s) const {
-  return std::clamp((s - s0) / std::max(speed, kMinSpeed), 0.0, t_max);
+  return std::clamp((s - s0) / std::max(speed, min_speed), 0.0, t_max);
 }
 
 SamplingGrid SamplingGrid::build(const PotentialField& field, const SlGridSpec& spec) {

@@ -13,13 +13,13 @@ enum class SamplingMode { kUniform, kAdaptive };
 std::string_view to_string(SamplingMode mode);
 
 /// When the ego centre reaches station s if it keeps its current speed: where a path stage
-/// places the moving obstacles. Speeds below kMinSpeed count as kMinSpeed, and times are capped
+/// places the moving obstacles. Speeds below min_speed count as min_speed, and times are capped
 /// at t_max (the prediction horizon), so a stopped ego still sees obstacles where they will be.
 struct TimeMapping {
-  static constexpr double kMinSpeed = 1.0;  // [m/s]
   double s0 = 0.0;
   double speed = 0.0;
   double t_max = 8.0;
+  double min_speed = 1.0;  ///< [m/s] planner.time_speed_min (the planner sets it)
   double at(double s) const;
 };
 

@@ -41,6 +41,7 @@ struct DpPathParams {        // DP path cost, Eqs. 14-17
 
 struct CorridorParams {
   double buffer{};           // extra lateral clearance beyond half the ego width [m]
+  double lane_window_stations{};  // lanes the DP path uses within this many SL stations
 };
 
 struct PathQpParams {        // piecewise-jerk path QP, Eqs. 18-21
@@ -69,6 +70,7 @@ struct StParams {            // ST graph
   double horizon{};          // speed planning horizon [s]
   double dt{};               // time step of the ST graph and of the speed QP [s]
   double buffer{};           // extra clearance around obstacle footprints [m]
+  double path_step{};        // spacing of the path points tested against the obstacles [m]
 };
 
 struct StSamplingParams {    // ST sampling grid (uniform | adaptive), paper Fig. 5 e/f
@@ -105,6 +107,8 @@ struct PlannerParams {
   double stitch_lateral{};       // replan from the measured state beyond this lateral error [m]
   double stitch_longitudinal{};  // ... or beyond this longitudinal error [m]
   double crossing_speed{};       // obstacles crossing faster than this are left to the speed planner [m/s]
+  double time_speed_min{};       // speed floor when placing moving obstacles along the path [m/s]
+  double hold_length{};          // length of the lateral-hold path of a stop without a path [m]
 };
 
 struct TrackingParams {      // kinematic bicycle ego and its controllers
@@ -114,6 +118,7 @@ struct TrackingParams {      // kinematic bicycle ego and its controllers
   double lookahead_base{};   // pure-pursuit lookahead at standstill [m]
   double lookahead_gain{};   // pure-pursuit lookahead per speed [s]
   double speed_kp{};         // speed controller gain [1/s]
+  int substeps{};            // integration sub-steps per simulation step
 };
 
 struct SafetyParams {        // the safe lateral gap band, Eq. 4 and Section 2.2

@@ -58,6 +58,7 @@ std::vector<ParamSpec> make_registry() {
     APFPLAN_REAL(dp_path.eval_ds, "m", 1.0, 0.1, 10.0, "spacing of the cost points along each quintic DP edge"),
     // ---- corridor
     APFPLAN_REAL(corridor.buffer, "m", 0.2, 0.0, 5.0, "extra lateral clearance of the corridor beyond the ego footprint"),
+    APFPLAN_REAL(corridor.lane_window_stations, "1", 2.0, 0.0, 20.0, "the corridor (and the APF guide line's attraction) takes the lanes the DP path's footprint uses within this many SL stations ahead, at least the ego length (reading)"),
     // ---- path QP, Eqs. 18-21
     APFPLAN_REAL(path_qp.ds, "m", 0.4, 0.05, 5.0, "path QP station spacing"),
     APFPLAN_REAL(path_qp.w6, "1", 1.0, 0.0, 1e9, "path QP weight w6 on l'^2"),
@@ -81,6 +82,7 @@ std::vector<ParamSpec> make_registry() {
     // ---- ST graph
     APFPLAN_REAL(st.horizon, "s", 8.0, 1.0, 30.0, "speed planning horizon"),
     APFPLAN_REAL(st.dt, "s", 0.1, 0.01, 1.0, "ST graph and speed QP time step"),
+    APFPLAN_REAL(st.path_step, "m", 0.1, 0.01, 5.0, "the ST graph tests the path against the obstacles every this (each first and last hit then refined by bisection)"),
     APFPLAN_REAL(st.buffer, "m", 0.1, 0.0, 10.0, "extra clearance of ST regions beyond half the ego width (keep it below corridor.buffer, or a path the corridor allows counts as a collision)"),
     // ---- ST sampling
     APFPLAN_REAL(st_sampling.dt, "s", 0.5, 0.05, 4.0, "DP speed grid column spacing"),
@@ -108,6 +110,8 @@ std::vector<ParamSpec> make_registry() {
     APFPLAN_REAL(planner.stitch_lateral, "m", 0.5, 0.0, 10.0, "replan from the measured state beyond this lateral error to the last trajectory"),
     APFPLAN_REAL(planner.crossing_speed, "m/s", 0.5, 0.0, 100.0, "obstacles moving across the road faster than this are not path obstacles; the speed planner yields to them"),
     APFPLAN_REAL(planner.stitch_longitudinal, "m", 2.5, 0.0, 50.0, "replan from the measured state beyond this longitudinal error"),
+    APFPLAN_REAL(planner.time_speed_min, "m/s", 1.0, 0.01, 20.0, "the path stages place moving obstacles where they are when the ego gets there at its current speed, but at least this speed (a stopped ego still sees them move)"),
+    APFPLAN_REAL(planner.hold_length, "m", 1.0, 0.1, 100.0, "length of the path that holds the lateral offset when a cycle finds no path and the ego is not on the last one"),
     // ---- ego tracking (kinematic_bicycle)
     APFPLAN_REAL(tracking.wheelbase, "m", 2.8, 0.5, 10.0, "ego wheelbase of the kinematic bicycle"),
     APFPLAN_REAL(tracking.max_steer, "rad", 0.6, 0.01, 1.5, "steering angle limit"),
@@ -115,6 +119,7 @@ std::vector<ParamSpec> make_registry() {
     APFPLAN_REAL(tracking.lookahead_base, "m", 4.0, 0.1, 50.0, "pure-pursuit lookahead at standstill"),
     APFPLAN_REAL(tracking.lookahead_gain, "s", 0.5, 0.0, 10.0, "pure-pursuit lookahead growth with speed"),
     APFPLAN_REAL(tracking.speed_kp, "1/s", 1.5, 0.0, 100.0, "speed controller gain"),
+    APFPLAN_INT(tracking.substeps, "1", 10, 1, 1000, "integration sub-steps of the kinematic bicycle per simulation step"),
     // ---- safety band, Eq. 4
     APFPLAN_REAL(safety.gap_min, "m", 0.87, 0.0, 10.0, "lower end of the safe lateral gap band (paper: 0.87 m)"),
     APFPLAN_REAL(safety.gap_max, "m", 1.25, 0.0, 10.0, "upper end of the safe lateral gap band (paper: 1.25 m)"),
@@ -125,11 +130,11 @@ std::vector<ParamSpec> make_registry() {
     APFPLAN_CHOICE(simulation.tracking, 0, "ego tracking: ideal (trajectory at t + dt) or kinematic_bicycle", "ideal", "kinematic_bicycle"),
     // ---- evaluation
     APFPLAN_REAL(eval.yaw_rate_deadband, "rad/s", 0.02, 0.0, 10.0, "yaw-rate sign changes count only beyond this dead band"),
-    APFPLAN_REAL(eval.time_margin_min, "1", 0.05, 0.0, 1.0, "reproduce: a uniform/adaptive time ratio within this share of 1 (or within the spread of the repeats, if larger) reads 'no difference measured'"),
-    APFPLAN_REAL(eval.density_sl_ds, "m", 4.0, 1.0, 50.0, "reproduce, sampling-density experiment: SL station spacing of the dense grid (the behaviour runs keep sampling.ds)"),
-    APFPLAN_REAL(eval.density_sl_dl, "m", 0.25, 0.05, 2.0, "reproduce, sampling-density experiment: SL lateral spacing of the dense grid"),
-    APFPLAN_REAL(eval.density_st_dt, "s", 0.25, 0.05, 4.0, "reproduce, sampling-density experiment: ST column spacing of the dense grid (the behaviour runs keep st_sampling.dt)"),
-    APFPLAN_REAL(eval.density_st_ds, "m", 0.1, 0.05, 10.0, "reproduce, sampling-density experiment: ST row spacing of the dense grid"),
+    APFPLAN_REAL(eval.time_margin_min, "1", 0.1, 0.0, 1.0, "reproduce: a uniform/adaptive time ratio within this share of 1 (or within the spread of the repeats, if larger) reads 'no difference measured' (default: above the 1.01-1.05 the apf ratio moved between invocations on a loaded 2-core machine, far below the paper's 3.66)"),
+    APFPLAN_REAL(eval.density_sl_ds, "m", 2.0, 1.0, 50.0, "reproduce, sampling-density experiment: SL station spacing of the dense grid (reading: ten times the calibrated density; the behaviour runs keep sampling.ds)"),
+    APFPLAN_REAL(eval.density_sl_dl, "m", 0.25, 0.05, 2.0, "reproduce, sampling-density experiment: SL lateral spacing of the dense grid (the calibrated quarter metre)"),
+    APFPLAN_REAL(eval.density_st_dt, "s", 0.25, 0.05, 4.0, "reproduce, sampling-density experiment: ST column spacing of the dense grid (twice the calibrated columns; the behaviour runs keep st_sampling.dt)"),
+    APFPLAN_REAL(eval.density_st_ds, "m", 0.0625, 0.01, 10.0, "reproduce, sampling-density experiment: ST row spacing of the dense grid (four times the calibrated rows: ds / dt^2 stays at the calibrated 1 m/s^2)"),
   };
   // clang-format on
 }

@@ -195,7 +195,7 @@ PlanningResult Planner::plan(const PlanningInput& input) {
   const PotentialField field(p.apf, road_.l_lb(), road_.l_ub(),
                              FieldEgo{v0, start.s_ddot, ego_.width},
                              predict(input.obstacles, start.s), lane_edges_);
-  const TimeMapping time{start.s, v0, p.st.horizon};
+  const TimeMapping time{start.s, v0, p.st.horizon, p.planner.time_speed_min};
   SlGridSpec grid_spec;
   grid_spec.s0 = start.s;
   grid_spec.horizon = p.sampling.horizon;
@@ -249,7 +249,7 @@ PlanningResult Planner::plan(const PlanningInput& input) {
     cspec.ego_width = ego_.width;
     cspec.buffer = p.corridor.buffer;
     cspec.lane_edges = lane_edges_;
-    cspec.lane_window = std::max(ego_.length, 2.0 * p.sampling.ds);
+    cspec.lane_window = std::max(ego_.length, p.corridor.lane_window_stations * p.sampling.ds);
     cspec.time = time;
     corridor = build_corridor(field, dp.path, cspec);
     blocked = corridor.blocked_at >= 0 ||
@@ -292,7 +292,7 @@ PlanningResult Planner::plan(const PlanningInput& input) {
     // No path this cycle: the stop follows the rest of the last path when the ego is on it,
     // else holds the lateral position.
     path = rest_of(last_path_, start.s, start.l, start.dl, start.ddl, p.planner.stitch_lateral);
-    if (path.empty()) path = hold_lane(start.s, start.l, 1.0);
+    if (path.empty()) path = hold_lane(start.s, start.l, p.planner.hold_length);
   }
 
   // ---- ST graph, ST sampling, DP speed, speed QP
@@ -312,6 +312,7 @@ PlanningResult Planner::plan(const PlanningInput& input) {
     gspec.buffer = p.st.buffer;
     gspec.ego_length = ego_.length;
     gspec.ego_width = ego_.width;
+    gspec.path_step = p.st.path_step;
     // Regions come from the planned path only: beyond its end the straight continuation would
     // run into obstacles that the next cycles' paths go around. Unless the road is blocked, the
     // speed planner may still go past the end (the continuation sets the rows and the bound).

@@ -39,9 +39,9 @@ Simulator::EgoState Simulator::advance(const EgoState& ego, const Trajectory& tr
   }
   // Kinematic bicycle about the centre (lf = lr = wheelbase / 2): pure pursuit on the
   // trajectory's positions for the steering, a feed-forward + proportional speed controller,
-  // integrated in 10 sub-steps with the steering and acceleration limits.
+  // integrated in tracking.substeps sub-steps with the steering and acceleration limits.
   const TrackingParams& k = params_.tracking;
-  const int substeps = 10;
+  const int substeps = k.substeps;
   const double h = dt / substeps;
   for (int i = 0; i < substeps; ++i) {
     const double now = t + i * h;

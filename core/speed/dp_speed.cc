@@ -14,10 +14,12 @@ constexpr double kSpeedTolerance = 1e-6;  // [m/s]
 constexpr double kStationEps = 1e-9;      // [m]
 constexpr double kTimeEps = 1e-9;         // [s]
 
-// Eq. 25.
+// Eq. 25: +inf below the hard gap, exp(soft - d_min) up to the soft gap, 0 beyond [m].
+constexpr double kEq25HardGap = 0.5;
+constexpr double kEq25SoftGap = 1.5;
 double collision_cost(double d_min) {
-  if (d_min < 0.5) return kInf;
-  if (d_min <= 1.5) return std::exp(1.5 - d_min);
+  if (d_min < kEq25HardGap) return kInf;
+  if (d_min <= kEq25SoftGap) return std::exp(kEq25SoftGap - d_min);
   return 0.0;
 }
 
@@ -72,7 +74,7 @@ class RegionTable {
 // Whether the ego at (t, s) with speed v, braking at a_min, stays at least kTerminalGap below
 // every region above it, each region's lower edge moving on at its last slope (never
 // backwards: a region coming down towards the ego cannot be escaped by braking anyway).
-constexpr double kTerminalGap = 0.5;  // [m] Eq. 25's hard d_min
+constexpr double kTerminalGap = kEq25HardGap;  // [m] Eq. 25's hard d_min
 bool can_stop_clear(const StGraph& graph, double t, double s, double v, double a_min) {
   for (const StBoundary& b : graph.boundaries) {
     const auto now = b.interval_at(t);

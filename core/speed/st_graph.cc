@@ -9,7 +9,7 @@ namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr double kTimeEps = 1e-9;  // [s] a time within this of a graph step is that step
-constexpr int kBisections = 30;    // kStPathStep / 2^30 ~ 1e-10 m
+constexpr int kBisections = 30;    // st.path_step (0.1 m) / 2^30 ~ 1e-10 m
 
 bool inside(const OrientedBox& box, double s, double l) {
   return point_box_distance(box, s, l) <= 0.0;
@@ -69,7 +69,7 @@ StGraph build_st_graph(const std::vector<PredictedObstacle>& obstacles, const La
 
   const int steps = static_cast<int>(std::lround(spec.horizon / spec.dt));
   const double length = graph.s_end - graph.s_start;
-  const int segments = std::max(1, static_cast<int>(std::ceil(length / kStPathStep)));
+  const int segments = std::max(1, static_cast<int>(std::ceil(length / spec.path_step)));
   const double step = length / segments;
   std::vector<double> ps(static_cast<std::size_t>(segments) + 1), pl(ps.size());
   for (std::size_t i = 0; i < ps.size(); ++i) {

@@ -40,6 +40,7 @@ struct StGraphSpec {
   double dt = 0.1;                           ///< [s]
   double buffer = 0.3;                       ///< [m]
   double ego_length = 4.8, ego_width = 1.9;  ///< [m]
+  double path_step = 0.1;  ///< [m] spacing of the path points tested against the obstacles (st.path_step)
 };
 
 struct StGraph {
@@ -49,13 +50,10 @@ struct StGraph {
   double horizon = 0.0, dt = 0.0;
 };
 
-/// Spacing of the path points build_st_graph tests against the obstacles [m].
-inline constexpr double kStPathStep = 0.1;
-
 /// Projects each obstacle's constant-velocity prediction onto the path l(s). A path point
 /// (s', l(s')) is hit at time t when it lies inside the obstacle's SL box grown by ego_width/2 +
 /// buffer; the region is [min hit s' - L/2, max hit s' + L/2] (L the ego length; the hull per
-/// obstacle and step). The path is sampled every kStPathStep and the first and last hit
+/// obstacle and step). The path is sampled every spec.path_step and the first and last hit
 /// refined by bisection to about 1e-9 m, so on a path that is linear between its stations the
 /// interval edges are exact to rounding. Only hits within [path start, path end] count.
 StGraph build_st_graph(const std::vector<PredictedObstacle>& obstacles, const LateralPath& path,

@@ -129,7 +129,7 @@ TEST(TimeMapping, UsesTheCurrentSpeedWithAFloorAndACap) {
   EXPECT_DOUBLE_EQ(t.at(35.0), 5.0);
   EXPECT_DOUBLE_EQ(t.at(200.0), 8.0);
   const TimeMapping stopped{0.0, 0.0, 8.0};
-  EXPECT_DOUBLE_EQ(stopped.at(3.0), 3.0 / TimeMapping::kMinSpeed);
+  EXPECT_DOUBLE_EQ(stopped.at(3.0), 3.0 / stopped.min_speed);
 }
 
 }  // namespace

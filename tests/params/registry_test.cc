@@ -31,6 +31,36 @@ TEST(Registry, DefaultsFollowThePaper) {
   EXPECT_DOUBLE_EQ(p.simulation.duration, 20.0);
 }
 
+// The model numbers that were constants in the stages (issue 17) are registered, with the
+// values they had as constants, so no result changed when they moved.
+TEST(Registry, ListsTheModelNumbersOfTheStagesWithTheirFormerValues) {
+  const struct {
+    const char* name;
+    const char* unit;
+    double value;
+  } moved[] = {
+      {"corridor.lane_window_stations", "1", 2.0},  // planner.cc: 2.0 * sampling.ds
+      {"st.path_step", "m", 0.1},                   // st_graph.h: kStPathStep
+      {"planner.time_speed_min", "m/s", 1.0},       // sampling_grid.h: TimeMapping::kMinSpeed
+      {"planner.hold_length", "m", 1.0},            // planner.cc: the 1 m lateral hold
+      {"tracking.substeps", "1", 10},               // simulator.cc: 10 sub-steps
+      {"eval.time_margin_min", "1", 0.1},            // reproduce: the timing verdicts' margin floor
+      {"eval.density_sl_ds", "m", 2.0},             // reproduce: the density experiment's grid
+      {"eval.density_sl_dl", "m", 0.25},
+      {"eval.density_st_dt", "s", 0.25},
+      {"eval.density_st_ds", "m", 0.0625},
+  };
+  for (const auto& m : moved) {
+    const ParamSpec* spec = find_param(m.name);
+    ASSERT_NE(spec, nullptr) << m.name;
+    EXPECT_EQ(spec->unit, m.unit) << m.name;
+    EXPECT_DOUBLE_EQ(spec->default_value, m.value) << m.name;
+    EXPECT_FALSE(spec->doc.empty()) << m.name;
+    EXPECT_LT(spec->min_value, spec->max_value) << m.name;
+  }
+  EXPECT_EQ(default_params().tracking.substeps, 10);
+}
+
 TEST(Registry, RejectsOutOfRangeOverrides) {
   Params p = default_params();
   const Status st = set_param(p, "apf.d0", 70.0);
