@@ -20,7 +20,7 @@ def replace(text, name, body):
 
 tables = root / "results" / "paper" / "tables"
 parts = []
-for name in ["paper_vs_ours", "clearance", "gains", "smoothness", "timing"]:
+for name in ["paper_vs_ours", "clearance", "gains", "smoothness", "timing", "sampling_density"]:
     md = (tables / f"{name}.md").read_text().replace("## ", "### ", 1)
     parts.append(md)
 text = replace(text, "results", "\n".join(parts))

@@ -41,9 +41,9 @@ struct PaperEvidence {
   std::vector<RunMetrics> runs;         ///< the closed-loop runs (variants x sampling x scenarios)
   std::vector<RepeatedTiming> timing;   ///< timed replays of the runs' inputs, one job
   std::vector<RepeatedTiming> density;  ///< the sampling-density experiment
-  std::string density_grid;             ///< its grid, e.g. "SL 4 m x 0.25 m, ST 0.25 s x 0.1 m"
+  std::string density_grid;             ///< its grid, e.g. "SL 2 m x 0.25 m, ST 0.25 s x 0.0625 m"
   double gap_min = 0.87, gap_max = 1.25;  ///< the safe band [m] (safety.gap_min, gap_max)
-  double time_margin_min = 0.05;          ///< eval.time_margin_min
+  double time_margin_min = 0.1;           ///< eval.time_margin_min
 };
 
 /// A row's verdict. kNoDifference: a timing statement whose difference lies inside the

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <sstream>
 
 #include "core/common/interrupt.h"
 #include "core/eval/tables.h"
@@ -121,8 +122,13 @@ Params density_params(Params p) {
 }
 
 std::string density_grid_text(const Params& p) {
-  return "SL " + fixed(p.eval.density_sl_ds, 2) + " m x " + fixed(p.eval.density_sl_dl, 2) +
-         " m, ST " + fixed(p.eval.density_st_dt, 2) + " s x " + fixed(p.eval.density_st_ds, 2) + " m";
+  const auto num = [](double v) {
+    std::ostringstream os;
+    os << v;
+    return os.str();
+  };
+  return "SL " + num(p.eval.density_sl_ds) + " m x " + num(p.eval.density_sl_dl) + " m, ST " +
+         num(p.eval.density_st_dt) + " s x " + num(p.eval.density_st_ds) + " m";
 }
 
 std::string format_ratio(const TimeRatio& ratio) {

@@ -90,7 +90,7 @@ std::vector<double> sum_by_repeat(const std::vector<std::vector<double>>& parts)
 /// The sampling-density experiment's grid (eval.density_*): the parameters with the SL and
 /// ST sampling grids made dense, everything else unchanged.
 Params density_params(Params params);
-/// "SL 2.00 m x 0.25 m, ST 0.25 s x 0.10 m".
+/// "SL 2 m x 0.25 m, ST 0.25 s x 0.0625 m".
 std::string density_grid_text(const Params& params);
 
 /// "1.02x +/- 0.03", "-" without data.

@@ -84,6 +84,11 @@ TEST(ClosedLoop, EveryShippedScenarioRunsWithoutCollisionForEveryVariant) {
   }
 }
 
+// What this guarantees: one binary on one machine gives bit-identical trajectories run after
+// run. Across compilers and CPUs the build's -ffp-contract=off and no fast-math
+// (CMakeLists.txt) keep our own arithmetic the same IEEE-754 operations in the same order;
+// the C library's exp/pow/atan2/sin/cos and Eigen's SIMD kernels may still differ in the last
+// bit on another machine, and this test does not claim otherwise (README "Reliability").
 TEST(ClosedLoop, IsDeterministic) {
   const Scenario s = shipped("paper_dynamic");
   for (const GuideKind g : {GuideKind::kRrt, GuideKind::kApf}) {
