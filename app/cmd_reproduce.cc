@@ -54,9 +54,10 @@ const char* const kReproduceHelp =
     "difference measured' (a time difference inside the margin of the repeats: their spread,\n"
     "at least eval.time_margin_min) or 'no data'. Results other than times do not depend on\n"
     "--jobs.\n\n"
-    "SIGINT or SIGTERM: the runs in flight finish and are written, no further run starts, no\n"
-    "tables, figures or manifest are written; exit 128 + signal (130, 143) with a one-line\n"
-    "message. A second signal ends the process at once.\n\n"
+    "SIGINT or SIGTERM: the runs in flight finish and are written, no further run starts (during\n"
+    "the timing: the replay in flight finishes), no tables, figures or manifest are written;\n"
+    "exit 128 + signal (130, 143) with a one-line message. A second signal ends the process at\n"
+    "once.\n\n"
     "Exit codes: 0 written, 1 a file could not be written, 2 bad arguments or scenarios,\n"
     "130 / 143 interrupted.\n";
 
