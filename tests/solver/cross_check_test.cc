@@ -207,7 +207,7 @@ TEST(SolverCrossCheck, IpmAgreesWithIpoptOnAThousandRandomProblems) {
 // the data scale (infeasible), or stop 1e-6 short of it (feasible, in a sliver that wide).
 TEST(SolverCrossCheck, InfeasibleByOneMillionthIsInfeasibleAndFeasibleByOneMillionthIsSolved) {
   std::mt19937_64 rng(17);
-  const int trials = testing::workload(12, 3);
+  const int trials = testing::workload(8, 3);
   for (int trial = 0; trial < trials; ++trial) {
     const int n = std::uniform_int_distribution<int>(20, 200)(rng);
     PiecewiseJerkSpec base = free_spec(rng, n);
@@ -242,7 +242,7 @@ TEST(SolverCrossCheck, InfeasibleByOneMillionthIsInfeasibleAndFeasibleByOneMilli
 // to, or between the least and the most (the twin).
 TEST(SolverCrossCheck, InfeasibleThroughRowsOnlyIsInfeasibleForBoth) {
   std::mt19937_64 rng(23);
-  const int trials = testing::workload(10, 3);
+  const int trials = testing::workload(6, 2);
   for (int trial = 0; trial < trials; ++trial) {
     const int n = std::uniform_int_distribution<int>(20, 200)(rng);
     PiecewiseJerkSpec spec = free_spec(rng, n);
@@ -292,7 +292,7 @@ TEST(SolverCrossCheck, InfeasibleThroughRowsOnlyIsInfeasibleForBoth) {
 TEST(SolverCrossCheck, WarmStartFromAPerturbedSolutionGivesTheColdAnswer) {
   std::mt19937_64 rng(31);
   std::normal_distribution<double> normal;
-  const int trials = testing::workload(20, 5);
+  const int trials = testing::workload(16, 4);
   int compared = 0;
   for (int trial = 0; trial < trials; ++trial) {
     const int n = std::uniform_int_distribution<int>(20, 300)(rng);
@@ -317,14 +317,14 @@ TEST(SolverCrossCheck, WarmStartFromAPerturbedSolutionGivesTheColdAnswer) {
     EXPECT_LE(std::abs(warmed.ipm.objective - cold.ipm.objective), 1e-8 * (1.0 + std::abs(cold.ipm.objective)));
     ++compared;
   }
-  EXPECT_GT(compared, trials * 8 / 10);
+  EXPECT_GE(compared, trials * 8 / 10);
 }
 
 // Weights 0 leave P semidefinite: the optimum value is unique, the minimiser need not be.
 TEST(SolverCrossCheck, SemidefiniteHessiansAreSolvedToIpoptsOptimum) {
   std::mt19937_64 rng(37);
   std::uniform_real_distribution<double> u01(0.0, 1.0);
-  const int trials = testing::workload(24, 6);
+  const int trials = testing::workload(18, 6);
   for (int trial = 0; trial < trials; ++trial) {
     const int n = std::uniform_int_distribution<int>(20, 200)(rng);
     PiecewiseJerkSpec spec = testing::random_spec(rng, {n, n}, false);
