@@ -245,7 +245,7 @@ DensityPair density_pair(const std::vector<RepeatedTiming>& density,
   return p;
 }
 
-double median_of(std::vector<double> v) { return quantile(std::move(v), 0.5); }
+double median_value(std::vector<double> v) { return quantile(std::move(v), 0.5); }
 
 }  // namespace
 
@@ -292,10 +292,10 @@ Table paper_sampling_density_table(const std::vector<RepeatedTiming>& density,
       return format_ratio(time_ratio(slow, fast, margin_floor));
     };
     t.rows.push_back({group.size() == 1 ? group[0] : "both (sum)", cycles, kept_a, kept_u, st_a, st_u,
-                      fixed(median_of(p.dp_path_a), 3), fixed(median_of(p.dp_path_u), 3),
+                      fixed(median_value(p.dp_path_a), 3), fixed(median_value(p.dp_path_u), 3),
                       ratio(p.dp_path_u, p.dp_path_a), ratio(p.dp_speed_u, p.dp_speed_a),
-                      ratio(p.dp_u, p.dp_a), fixed(median_of(p.plan_a), 3),
-                      fixed(median_of(p.plan_u), 3), ratio(p.plan_u, p.plan_a),
+                      ratio(p.dp_u, p.dp_a), fixed(median_value(p.plan_a), 3),
+                      fixed(median_value(p.plan_u), 3), ratio(p.plan_u, p.plan_a),
                       ">= " + fixed(kPaperTimeRatio, 2)});
   }
   return t;
@@ -666,7 +666,7 @@ PaperComparison dense_planning_time(const PaperEvidence& e) {
   if (!cycle.enough()) return no_data(c, "the sampling-density experiment (reproduce --timing-repeats)");
   const TimeRatio dp = time_ratio(p.dp_u, p.dp_a, e.time_margin_min);
   const TimeRatio dp_path = time_ratio(p.dp_path_u, p.dp_path_a, e.time_margin_min);
-  c.ours = "cycle " + fixed(median_of(p.plan_u), 2) + " ms / " + fixed(median_of(p.plan_a), 2) +
+  c.ours = "cycle " + fixed(median_value(p.plan_u), 2) + " ms / " + fixed(median_value(p.plan_a), 2) +
            " ms: " + format_ratio(cycle) + "; DP path " + format_ratio(dp_path) + ", DP stages " +
            format_ratio(dp) + " (cycle medians, " + repeats_text(cycle) + ")";
   c.verdict = ratio_verdict(cycle);
