@@ -25,7 +25,7 @@ list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
 # What this does and does not make identical across machines: README "Reliability".
 foreach(_flags CMAKE_CXX_FLAGS CMAKE_CXX_FLAGS_RELEASE CMAKE_CXX_FLAGS_DEBUG
                CMAKE_CXX_FLAGS_RELWITHDEBINFO CMAKE_CXX_FLAGS_MINSIZEREL)
-  if(${_flags} MATCHES "fast-math|-Ofast|-ffp-contract=(fast|on)")
+  if(${_flags} MATCHES "(^| )(-ffast-math|-Ofast|-ffp-contract=(fast|on))")
     message(FATAL_ERROR "${_flags} = '${${_flags}}': apfplan builds without fast-math and with "
                         "-ffp-contract=off so that its numbers repeat across compilers and CPUs")
   endif()
