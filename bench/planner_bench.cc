@@ -5,6 +5,9 @@
 // the pedestrian obs_3 20 m ahead): every stage is timed on the same input each iteration.
 // The whole-cycle benchmarks replay all 201 inputs of a run in order through one planner (so
 // stitching and warm starts work as in a run) and report the per-cycle median and p99.
+// dense_cycle/* is the sampling-density experiment of `apfplan reproduce`: the inputs of the
+// closed-loop apf run with adaptive sampling (calibrated grid) replayed on the dense grid of
+// eval.density_* with adaptive and with uniform sampling, the same inputs for both.
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
@@ -14,6 +17,7 @@
 #include <string>
 
 #include "core/eval/metrics.h"
+#include "core/eval/timing_study.h"
 #include "core/path/corridor.h"
 #include "core/path/dp_path.h"
 #include "core/path/guide_line.h"
@@ -75,7 +79,8 @@ SlGridSpec grid_spec(const FixedCycle& c, SamplingMode mode) {
   spec.dl = p.sampling.dl;
   spec.u_max = p.sampling.u_max;
   spec.mode = mode;
-  spec.time = TimeMapping{c.result.start.s, std::max(c.result.start.s_dot, 0.0), p.st.horizon};
+  spec.time = TimeMapping{c.result.start.s, std::max(c.result.start.s_dot, 0.0), p.st.horizon,
+                          p.planner.time_speed_min};
   return spec;
 }
 
@@ -137,8 +142,8 @@ void BM_Corridor(benchmark::State& state, std::string name) {
   spec.lane_edges = {c.scenario->road.l_lb()};
   for (const double l : c.scenario->road.lane_lines()) spec.lane_edges.push_back(l);
   spec.lane_edges.push_back(c.scenario->road.l_ub());
-  spec.lane_window = 2.0 * p.sampling.ds;
-  spec.time = TimeMapping{c.result.start.s, c.result.start.s_dot, p.st.horizon};
+  spec.lane_window = p.corridor.lane_window_stations * p.sampling.ds;
+  spec.time = TimeMapping{c.result.start.s, c.result.start.s_dot, p.st.horizon, p.planner.time_speed_min};
   for (auto _ : state) benchmark::DoNotOptimize(build_corridor(*d.field, d.dp_path, spec).l_min.data());
 }
 
@@ -150,8 +155,9 @@ void BM_GuideLine(benchmark::State& state, std::string name, GuideKind kind) {
   for (const double l : c.scenario->road.lane_lines()) edges.push_back(l);
   edges.push_back(c.scenario->road.l_ub());
   const GuideLineInput in{d.corridor, d.dp_path, *d.field, path_start(c),
-                          TimeMapping{c.result.start.s, c.result.start.s_dot, p.st.horizon}, p,
-                          cycle_seed(1, 40), edges, 2.0 * p.sampling.ds};
+                          TimeMapping{c.result.start.s, c.result.start.s_dot, p.st.horizon,
+                                      p.planner.time_speed_min},
+                          p, cycle_seed(1, 40), edges, p.corridor.lane_window_stations * p.sampling.ds};
   const auto guide = make_guide_line(kind);
   for (auto _ : state) benchmark::DoNotOptimize(guide->build(in).ref.data());
 }
@@ -178,6 +184,7 @@ void BM_StGraph(benchmark::State& state, std::string name) {
   spec.buffer = p.st.buffer;
   spec.ego_length = c.scenario->ego.length;
   spec.ego_width = c.scenario->ego.width;
+  spec.path_step = p.st.path_step;
   for (auto _ : state) benchmark::DoNotOptimize(build_st_graph(d.obstacles, d.path, spec).boundaries.size());
 }
 
@@ -261,6 +268,38 @@ void BM_Cycle(benchmark::State& state, std::string name, GuideKind kind, Samplin
   state.counters["max_ms"] = quantile(ms, 1.0);
 }
 
+// The sampling-density experiment: the calibrated closed loop's inputs on the dense grid.
+void BM_DenseCycle(benchmark::State& state, std::string name, SamplingMode mode) {
+  const Scenario& sc = scenario(name);
+  const auto& inputs = run_inputs(name, GuideKind::kApf, SamplingMode::kAdaptive);
+  const Params dense = density_params(sc.params);
+  PlannerConfig config;
+  config.guide = GuideKind::kApf;
+  config.sampling = mode;
+  auto planner = std::make_unique<Planner>(sc, dense, config);
+  std::size_t k = 0;
+  std::vector<double> ms, dp_path, dp_speed;
+  for (auto _ : state) {
+    if (k == inputs.size()) {
+      state.PauseTiming();
+      planner = std::make_unique<Planner>(sc, dense, config);
+      k = 0;
+      state.ResumeTiming();
+    }
+    const PlanningResult r = planner->plan(inputs[k++]);
+    ms.push_back(r.ms.total);
+    dp_path.push_back(r.ms.dp_path);
+    dp_speed.push_back(r.ms.dp_speed);
+    benchmark::DoNotOptimize(r.trajectory.points.data());
+  }
+  state.counters["median_ms"] = quantile(ms, 0.5);
+  state.counters["p99_ms"] = quantile(ms, 0.99);
+  state.counters["max_ms"] = quantile(ms, 1.0);
+  state.counters["dp_path_median_ms"] = quantile(dp_path, 0.5);
+  state.counters["dp_speed_median_ms"] = quantile(dp_speed, 0.5);
+  state.SetLabel(density_grid_text(sc.params));
+}
+
 void register_all() {
   for (const std::string name : {"paper_static", "paper_dynamic"}) {
     const std::string n = name + "/";
@@ -290,6 +329,12 @@ void register_all() {
             ->Unit(benchmark::kMillisecond)
             ->Iterations(402);
       }
+    }
+    for (const SamplingMode m : {SamplingMode::kAdaptive, SamplingMode::kUniform}) {
+      benchmark::RegisterBenchmark(("dense_cycle/" + n + "apf/" + std::string(to_string(m))).c_str(),
+                                   BM_DenseCycle, name, m)
+          ->Unit(benchmark::kMillisecond)
+          ->Iterations(402);
     }
   }
 }
