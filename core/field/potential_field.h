@@ -53,6 +53,9 @@ class PotentialField {
   static double equivalent_mass(double mass_kg, double relative_speed_mps);
   /// Eq. 7: k_d = sin(alpha) + m_d for alpha in (0, pi/2), 1 + m_d otherwise.
   double distance_factor(double alpha) const;
+  /// k_Mi = k_d M_i / M_ref of obstacle i (field order) for a point beside it (alpha = pi/2,
+  /// k_d = 1 + m_d): what sets where the APF guide line settles inside the safe band.
+  double k_mi_beside(std::size_t i) const { return sources_[i].mass_ratio * (1.0 + params_.m_d); }
 
   double u_rep(double s, double l) const;             ///< Eq. 7, static obstacles
   double u_b(double l) const;                         ///< Eq. 9 (+inf on a lane line for lanes)

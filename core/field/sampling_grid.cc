@@ -20,6 +20,8 @@ std::string_view to_string(SampleState state) {
       return "in_obstacle";
     case SampleState::kHighPotential:
       return "high_potential";
+    case SampleState::kInsideMargin:
+      return "inside_margin";
   }
   return "?";
 }
@@ -58,6 +60,9 @@ SamplingGrid SamplingGrid::build(const PotentialField& field, const SlGridSpec& 
         p.u = field.u_apf(s, p.l, t);
         if (spec.mode == SamplingMode::kAdaptive && !(p.u <= spec.u_max)) {
           p.state = SampleState::kHighPotential;
+        } else if (spec.mode == SamplingMode::kAdaptive && spec.margin > 0.0 &&
+                   field.in_obstacle(s, p.l, t, spec.margin)) {
+          p.state = SampleState::kInsideMargin;
         }
       }
       if (p.state == SampleState::kKept) {
@@ -66,15 +71,15 @@ SamplingGrid SamplingGrid::build(const PotentialField& field, const SlGridSpec& 
       }
       grid.samples_.push_back(p);
     }
-    // Reading (ours): the threshold thins a station but never closes it. Where every free
-    // point of a station is above u_max (the passage beside an obstacle, which the paper's
+    // Reading (ours): the threshold (and the margin) thin a station but never close it. Where
+    // every free point of a station is above u_max or inside the margin (the passage beside an obstacle, which the paper's
     // field scores high exactly because it is near the obstacle), the station keeps its free
     // points, as uniform sampling would; otherwise the DP could not pass it at all.
     if (spec.mode == SamplingMode::kAdaptive && grid.kept_[i].empty()) {
       const std::size_t first = i * grid.laterals_.size();
       for (std::size_t j = 0; j < grid.laterals_.size(); ++j) {
         SlSample& p = grid.samples_[first + j];
-        if (p.state != SampleState::kHighPotential) continue;
+        if (p.state != SampleState::kHighPotential && p.state != SampleState::kInsideMargin) continue;
         p.state = SampleState::kKept;
         grid.kept_[i].push_back(static_cast<int>(j));
         ++grid.kept_count_;

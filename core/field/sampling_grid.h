@@ -28,6 +28,7 @@ enum class SampleState : std::uint8_t {
   kOutsideBand,    ///< the ego footprint would leave the drivable band (U_b = inf)
   kInObstacle,     ///< inside an obstacle footprint grown by half the ego width
   kHighPotential,  ///< adaptive only: U_APF > sampling.u_max
+  kInsideMargin,   ///< adaptive only: closer to an obstacle than Eq. 4's margin e(v)
 };
 std::string_view to_string(SampleState state);
 
@@ -44,6 +45,10 @@ struct SlGridSpec {
   double ds = 8.0;       ///< station spacing [m]
   double dl = 0.25;      ///< lateral spacing [m]; the laterals are k dl, so l = 0 is one
   double u_max = 4.0;    ///< adaptive threshold
+  /// Adaptive only: points whose footprint comes closer than this to an obstacle (Eq. 4's
+  /// margin e(v) at the ego's speed) are dropped, so the DP borrows the next lane where the
+  /// ego's own cannot hold the safe band [m]; 0: none.
+  double margin = 0.0;
   SamplingMode mode = SamplingMode::kAdaptive;
   TimeMapping time;
 };

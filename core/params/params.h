@@ -10,6 +10,9 @@ namespace apfplan {
 enum class Tracking : int { kIdeal = 0, kKinematicBicycle = 1 };
 enum class QpBackend : int { kIpm = 0, kIpopt = 1 };
 enum class BoundaryField : int { kLanes = 0, kRoad = 1 };
+/// The APF guide line beside a passed obstacle: the band potential of issue 14 (walls at the
+/// band's edges) or the field's own minimum (U_att + U_rep + U_dyn, the earlier reading).
+enum class ApfGuideForm : int { kBand = 0, kField = 1 };
 
 struct ApfParams {           // the improved artificial potential field, Eqs. 5-13
   double k_rep{};            // repulsive gain k_rep (Eqs. 7, 10)
@@ -22,6 +25,10 @@ struct ApfParams {           // the improved artificial potential field, Eqs. 5-
   double k_att{};            // attraction to the lane centre for the APF guide line
   double moving_speed{};     // obstacles faster than this get U_dyn instead of U_rep [m/s]
   BoundaryField boundary{};  // Eq. 9 measured to the edges of the point's lane, or of the road
+  ApfGuideForm guide{};      // the guide line beside a passed obstacle: band walls or field minimum
+  double k_band{};           // lower band wall gain (Eq. 7's form, distance from Eq. 4's margin) [m^2]
+  double eta_band{};         // upper band wall gain (Eq. 9's form, at safety.gap_max) [m^2]
+  double band_lead{};        // the band's walls act this far before and after an obstacle [m]
 };
 
 struct SamplingParams {      // SL sampling grid (uniform | adaptive)
@@ -52,6 +59,7 @@ struct PathQpParams {        // piecewise-jerk path QP, Eqs. 18-21
   double w10_base{};         // APF guide line base weight
   double w10_gain{};         // c in w10 = w10_base (1 + c U_rep / U_ref)
   double w10_max{};          // clip of w10
+  double w10_wall{};         // w10 where a band wall is active (Eq. 20: large where the field is strong)
   double u_ref{};            // U_ref in the adaptive weight
   double dl_max{};           // |l'| bound
   double kappa_max{};        // vehicle curvature limit [1/m]
@@ -119,6 +127,7 @@ struct TrackingParams {      // kinematic bicycle ego and its controllers
 struct SafetyParams {        // the safe lateral gap band, Eq. 4 and Section 2.2
   double gap_min{};          // [m]
   double gap_max{};          // [m]
+  double band_min_width{};   // the band [e(v), gap_max] keeps at least this width [m]
 };
 
 struct SimulationParams {

@@ -42,6 +42,10 @@ std::vector<ParamSpec> make_registry() {
     APFPLAN_REAL(apf.k_a, "s^4/m^2", 0.01, 0.0, 1e6, "relative-acceleration gain k_a of U_dyn (Eq. 10)"),
     APFPLAN_REAL(apf.k_att, "1/m^2", 10.0, 0.0, 1e6, "attraction to the lane centre, U_att = k_att l^2 / 2, of the APF guide line (reading)"),
     APFPLAN_CHOICE(apf.boundary, 0, "U_b (Eq. 9) measured to the boundaries of the sample's own lane (lanes, default; reading: thins samples around lane lines, as the paper's Fig. 5 describes) or to the road edges l_lb, l_ub (road: the formula as written); +inf outside the road band either way", "lanes", "road"),
+    APFPLAN_CHOICE(apf.guide, 0, "APF guide line beside a passed obstacle: band (default; reading, issue 14: the minimum of U_att plus walls at Eq. 4's margin e(v) and at safety.gap_max, placed by the obstacle's equivalent mass) or field (the minimum of U_att + U_rep + U_dyn in the corridor, the earlier reading)", "band", "field"),
+    APFPLAN_REAL(apf.k_band, "m^2", 10.0, 1e-6, 1e6, "gain of the band's lower wall, 1/2 k_band (k_Mi/delta - 1/d0)^2 with delta the gap above Eq. 4's margin e(v) (Eq. 7's strip-leaf form; reading)"),
+    APFPLAN_REAL(apf.eta_band, "m^2", 10.0, 1e-6, 1e6, "gain of the band's upper wall, 1/2 eta_band / (gap_max - gap)^2 (Eq. 9's form; reading)"),
+    APFPLAN_REAL(apf.band_lead, "m", 5.0, 0.0, 50.0, "the band's walls and the corridor room for them act this far before and after the footprints overlap along s"),
     APFPLAN_REAL(apf.moving_speed, "m/s", 0.1, 0.0, 10.0, "obstacles faster than this are dynamic (U_dyn), the others static (U_rep)"),
     // ---- SL sampling
     APFPLAN_REAL(sampling.horizon, "m", 80.0, 10.0, 300.0, "path planning horizon ahead of the start station"),
@@ -69,6 +73,7 @@ std::vector<ParamSpec> make_registry() {
     APFPLAN_REAL(path_qp.w10_base, "1/m^2", 0.5, 0.0, 1e9, "APF guide line base weight w10 (Eq. 19)"),
     APFPLAN_REAL(path_qp.w10_gain, "1", 20.0, 0.0, 1e9, "c in w10 = w10_base (1 + c U_rep / U_ref) (reading)"),
     APFPLAN_REAL(path_qp.w10_max, "1/m^2", 20.0, 0.0, 1e9, "upper clip of the adaptive weight w10"),
+    APFPLAN_REAL(path_qp.w10_wall, "1/m^2", 50.0, 0.0, 1e9, "APF guide line weight w10 at stations where a band wall is active (Eq. 20: large where the field is strong)"),
     APFPLAN_REAL(path_qp.u_ref, "1", 2.0, 1e-9, 1e9, "U_ref in the adaptive weight w10"),
     APFPLAN_REAL(path_qp.dl_max, "1", 0.5, 0.01, 2.0, "bound on |l'| (heading relative to the road)"),
     APFPLAN_REAL(path_qp.kappa_max, "1/m", 0.2, 0.001, 1.0, "vehicle curvature limit; bounds l'' with the reference curvature"),
@@ -118,6 +123,7 @@ std::vector<ParamSpec> make_registry() {
     // ---- safety band, Eq. 4
     APFPLAN_REAL(safety.gap_min, "m", 0.87, 0.0, 10.0, "lower end of the safe lateral gap band (paper: 0.87 m)"),
     APFPLAN_REAL(safety.gap_max, "m", 1.25, 0.0, 10.0, "upper end of the safe lateral gap band (paper: 1.25 m)"),
+    APFPLAN_REAL(safety.band_min_width, "m", 0.1, 0.01, 1.0, "the safe band [e(v), gap_max] keeps at least this width: above about 100 km/h, where Eq. 4's e(v) reaches gap_max, its upper end moves up (reading)"),
     // ---- closed-loop simulation
     APFPLAN_REAL(simulation.duration, "s", 20.0, 0.1, 3600.0, "simulated time"),
     APFPLAN_REAL(simulation.dt, "s", 0.1, 0.001, 1.0, "planning and simulation step (10 Hz)"),

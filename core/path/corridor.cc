@@ -38,16 +38,24 @@ ObstacleSlice slice(const PredictedObstacle& ob, double s, const TimeMapping& ti
   return out;
 }
 
+// The centre of the lane holding l = 0 (the reference line's lane).
+double ego_lane_centre(const std::vector<double>& edges) {
+  for (std::size_t k = 0; k + 1 < edges.size(); ++k) {
+    if (edges[k] <= 0.0 && edges[k + 1] >= 0.0) return 0.5 * (edges[k] + edges[k + 1]);
+  }
+  return 0.0;
+}
+
 }  // namespace
 
 Corridor build_corridor(const PotentialField& field, const DpPath& dp, const CorridorSpec& spec) {
   Corridor cor;
   const auto& obstacles = field.obstacles();
   const std::size_t n = spec.stations.size();
-  std::vector<Footprint> ego(n);
-  for (std::size_t i = 0; i < n; ++i) {
-    ego[i] = footprint_at(std::atan(dp.eval(spec.stations[i], 1)), spec.ego_length, spec.ego_width);
-  }
+  // The ego straight along the road (issue 14): the coarse DP path's heading is steeper than
+  // the QP's path will be, and the footprint at that heading shut the band out beside
+  // obstacles.
+  const std::vector<Footprint> ego(n, footprint_at(0.0, spec.ego_length, spec.ego_width));
 
   // One side per obstacle: where the DP path passes it, weighted by how deep the footprints
   // overlap, so the stations beside the obstacle decide rather than those barely touching.
@@ -63,6 +71,33 @@ Corridor build_corridor(const PotentialField& field, const DpPath& dp, const Cor
       vote += (dp.eval(spec.stations[i]) >= 0.5 * (sl.lo + sl.hi) ? 1.0 : -1.0) * sl.depth;
     }
     if (any) cor.side[k] = vote >= 0.0 ? 1 : -1;
+  }
+
+  // The obstacles being passed at each station, within band_lead along s, that are in the way
+  // of an ego at the ego-lane centre: the nearest on each side.
+  cor.passed_right.assign(n, {});
+  cor.passed_left.assign(n, {});
+  const double l_ref = spec.lane_edges.size() >= 2 ? ego_lane_centre(spec.lane_edges) : 0.0;
+  if (spec.band.hi > 0.0) {
+    for (std::size_t i = 0; i < n; ++i) {
+      const Footprint lead{ego[i].half_s + spec.band_lead, ego[i].half_l};
+      for (std::size_t k = 0; k < obstacles.size(); ++k) {
+        if (cor.side[k] == 0) continue;
+        const ObstacleSlice sl = slice(obstacles[k], spec.stations[i], spec.time, lead);
+        if (!sl.overlaps) continue;
+        const double gap_ref = l_ref >= sl.hi   ? l_ref - ego[i].half_l - sl.hi
+                               : l_ref <= sl.lo ? sl.lo - l_ref - ego[i].half_l
+                                                : -ego[i].half_l;
+        if (!(gap_ref < spec.band.hi)) continue;
+        auto& right = cor.passed_right[i];
+        auto& left = cor.passed_left[i];
+        if (cor.side[k] > 0 && (right.obstacle < 0 || sl.hi > right.edge)) {
+          right = {static_cast<int>(k), sl.hi};
+        } else if (cor.side[k] < 0 && (left.obstacle < 0 || sl.lo < left.edge)) {
+          left = {static_cast<int>(k), sl.lo};
+        }
+      }
+    }
   }
 
   // The lanes each station's DP footprint touches (the ego lane always), then widened to
@@ -104,6 +139,15 @@ Corridor build_corridor(const PotentialField& field, const DpPath& dp, const Cor
       band_lo[i] = std::min(band_lo[i], lane_lo[j]);
       band_hi[i] = std::max(band_hi[i], lane_hi[j]);
     }
+    // Beside an obstacle being passed, room for every gap of the band on the side the DP
+    // chose, as far as the road goes (the obstacles' cuts below still apply).
+    const double reach = 2.0 * ego[i].half_l + spec.band.hi;
+    if (cor.passed_right[i].obstacle >= 0) {
+      band_hi[i] = std::max(band_hi[i], cor.passed_right[i].edge + reach);
+    }
+    if (cor.passed_left[i].obstacle >= 0) {
+      band_lo[i] = std::min(band_lo[i], cor.passed_left[i].edge - reach);
+    }
     band_lo[i] = std::max(band_lo[i], field.l_lb());
     band_hi[i] = std::min(band_hi[i], field.l_ub());
   }
@@ -137,14 +181,7 @@ Corridor build_corridor(const PotentialField& field, const DpPath& dp, const Cor
   cor.s = spec.stations;
   cor.l_min.resize(n);
   cor.l_max.resize(n);
-  for (std::size_t i = 0; i < n; ++i) {
-    interval(i, ego[i], cor.l_min[i], cor.l_max[i]);
-    if (cor.l_min[i] > cor.l_max[i]) {
-      // The coarse DP path's heading is steeper than the QP's path will be; where that alone
-      // closes the corridor, the ego straight along the road decides.
-      interval(i, footprint_at(0.0, spec.ego_length, spec.ego_width), cor.l_min[i], cor.l_max[i]);
-    }
-  }
+  for (std::size_t i = 0; i < n; ++i) interval(i, ego[i], cor.l_min[i], cor.l_max[i]);
   // Station 0 is the start state, fixed by the QP whatever its bounds; beyond it, stop at the
   // first station with no room.
   for (std::size_t i = 1; i < n; ++i) {
@@ -153,6 +190,8 @@ Corridor build_corridor(const PotentialField& field, const DpPath& dp, const Cor
       cor.s.resize(i);
       cor.l_min.resize(i);
       cor.l_max.resize(i);
+      cor.passed_right.resize(i);
+      cor.passed_left.resize(i);
       break;
     }
   }

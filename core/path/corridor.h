@@ -3,6 +3,7 @@
 #include <vector>
 
 #include "core/field/potential_field.h"
+#include "core/field/safety_margin.h"
 #include "core/field/sampling_grid.h"
 #include "core/path/dp_path.h"
 #include "core/params/params.h"
@@ -18,6 +19,14 @@ struct Corridor {
   int blocked_at = -1;
   /// Per obstacle (in field order): +1 passed on its left, -1 on its right, 0 not in the way.
   std::vector<int> side;
+  /// Per station: the obstacle being passed on the ego's right (its footprint's l_max is the
+  /// `edge`) and on its left (l_min), or obstacle -1: the nearest on each side among those in
+  /// the way (CorridorSpec::band), within band_lead of overlapping the ego along s.
+  struct Passed {
+    int obstacle = -1;
+    double edge = 0.0;  ///< [m]
+  };
+  std::vector<Passed> passed_right, passed_left;
 
   int size() const { return static_cast<int>(s.size()); }
 };
@@ -35,13 +44,17 @@ struct CorridorSpec {
   /// the coarse DP edge that makes it.
   double lane_window = 4.8;
   TimeMapping time;
+  /// The safe band of lateral gaps (Eq. 4's margin to safety.gap_max). An obstacle is in the
+  /// way when an ego at the ego-lane centre would pass it closer than band.hi; beside one (and
+  /// band_lead before and after), the corridor's lane band widens, as far as the road goes,
+  /// to admit every gap of the band on the side the DP chose. band.hi <= 0: no widening.
+  SafeBand band;
+  double band_lead = 5.0;  ///< [m]
 };
 
-/// Builds the corridor around the DP path. The ego footprint at station s is the rectangle of
-/// its length and width at the DP path's heading atan(l'): it reaches
-///   half_s = L/2 cos + W/2 |sin| along the road and half_l = L/2 |sin| + W/2 cos across,
-/// so a steep path narrows the corridor and an obstacle counts wherever it overlaps that
-/// longer footprint, not just the centre point. The lateral room at a station is the lanes the
+/// Builds the corridor around the DP path. The ego footprint is its rectangle at the road's
+/// heading (issue 14: the coarse DP path's heading, steeper than the QP's path will be,
+/// shut the band out beside obstacles). The lateral room at a station is the lanes the
 /// ego lane plus the lanes the DP path's footprint occupies within lane_window of it
 /// (reading: the DP path "opens" the corridor: it is the ego lane where the DP path keeps to
 /// it, the ego lane and the borrowed one where it borrows, as Apollo's lane-borrow path bounds

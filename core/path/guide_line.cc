@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 
+#include "core/path/band_guide.h"
 #include "core/path/rrt.h"
 
 namespace apfplan {
@@ -170,6 +171,77 @@ class ApfGuide final : public GuideLine {
  public:
   GuideKind kind() const override { return GuideKind::kApf; }
   GuideReference build(const GuideLineInput& in) const override {
+    return in.params.apf.guide == ApfGuideForm::kBand ? build_band(in) : build_field(in);
+  }
+
+ private:
+  // Issue 14's guide line (reading, PAPER.md "QP path"): beside each obstacle being passed
+  // (Corridor::passed_*), the minimum of the band potential (band_guide.h), with w10 =
+  // path_qp.w10_wall; elsewhere the centre of the lane the DP path is in at that station
+  // (the nearest lane centre the corridor leaves open where it shuts that one out), with the
+  // field-adaptive w10 of Eq. 20. The gap beside an obstacle then comes from the band and the
+  // obstacle's equivalent mass, not from where the lane centres lie.
+  static GuideReference build_band(const GuideLineInput& in) {
+    const Corridor& c = in.corridor;
+    const auto& q = in.params.path_qp;
+    const Params& params = in.params;
+    GuideReference g;
+    g.ref.resize(c.s.size());
+    g.weight.resize(c.s.size());
+    BandPotential potential;
+    potential.k_att = params.apf.k_att;
+    potential.k_band = params.apf.k_band;
+    potential.eta_band = params.apf.eta_band;
+    potential.d0 = params.apf.d0;
+    potential.band = safe_band(in.ego_speed, params.safety.gap_max, params.safety.band_min_width);
+    potential.ego_half_width = in.field.ego_half_width();
+    const bool have_passes = c.passed_right.size() == c.s.size() && c.passed_left.size() == c.s.size();
+    for (std::size_t i = 0; i < c.s.size(); ++i) {
+      const double t = in.time.at(c.s[i]);
+      double l_att = in.lane_edges.empty() ? 0.0 : lane_centre_at(in.lane_edges, in.dp.eval(c.s[i]));
+      if (l_att < c.l_min[i] || l_att > c.l_max[i]) l_att = open_lane_centre(in.lane_edges, c, i, l_att);
+      if (i == 0) {
+        g.ref[i] = in.start.l;
+      } else if (have_passes && (c.passed_right[i].obstacle >= 0 || c.passed_left[i].obstacle >= 0)) {
+        BandWall right, left;
+        const BandWall* r = wall(in.field, c.passed_right[i], +1, right);
+        const BandWall* lw = wall(in.field, c.passed_left[i], -1, left);
+        g.ref[i] = band_guide_point(potential, r, lw, l_att, c.l_min[i], c.l_max[i]).l;
+        g.weight[i] = q.w10_wall;
+        continue;
+      } else {
+        g.ref[i] = std::clamp(l_att, c.l_min[i], std::max(c.l_min[i], c.l_max[i]));
+      }
+      const double u = in.field.u_obstacles(c.s[i], g.ref[i], t);
+      g.weight[i] = std::min(q.w10_max, q.w10_base * (1.0 + q.w10_gain * u / q.u_ref));
+    }
+    return g;
+  }
+
+  static const BandWall* wall(const PotentialField& field, const Corridor::Passed& passed,
+                              int side, BandWall& out) {
+    if (passed.obstacle < 0) return nullptr;
+    out = {side, passed.edge, field.k_mi_beside(static_cast<std::size_t>(passed.obstacle))};
+    return &out;
+  }
+
+  // The lane centre the corridor leaves open at station i nearest to `l` (l itself if none).
+  static double open_lane_centre(const std::vector<double>& lane_edges, const Corridor& c,
+                                 std::size_t i, double l) {
+    double best = l, best_d = std::numeric_limits<double>::infinity();
+    for (std::size_t k = 0; k + 1 < lane_edges.size(); ++k) {
+      const double centre = 0.5 * (lane_edges[k] + lane_edges[k + 1]);
+      if (centre < c.l_min[i] || centre > c.l_max[i]) continue;
+      if (std::abs(centre - l) < best_d) {
+        best_d = std::abs(centre - l);
+        best = centre;
+      }
+    }
+    return best;
+  }
+
+  // The earlier reading (apf.guide = field).
+  static GuideReference build_field(const GuideLineInput& in) {
     // Eqs. 19-20 with the reading of PAPER.md: F_APF(s_i) minimises U_att + U_rep + U_dyn in
     // the corridor; w10(s_i) = w10_base (1 + c U(s_i, F_APF) / U_ref), clipped to w10_max.
     const Corridor& c = in.corridor;
@@ -196,16 +268,7 @@ class ApfGuide final : public GuideLine {
       // Where the corridor shuts that lane's centre out (beside an obstacle), the nearest lane
       // centre it leaves open attracts instead.
       if (l_att[i] < c.l_min[i] || l_att[i] > c.l_max[i]) {
-        double best = l_att[i], best_d = std::numeric_limits<double>::infinity();
-        for (std::size_t k = 0; k + 1 < in.lane_edges.size(); ++k) {
-          const double centre = 0.5 * (in.lane_edges[k] + in.lane_edges[k + 1]);
-          if (centre < c.l_min[i] || centre > c.l_max[i]) continue;
-          if (std::abs(centre - l_att[i]) < best_d) {
-            best_d = std::abs(centre - l_att[i]);
-            best = centre;
-          }
-        }
-        l_att[i] = best;
+        l_att[i] = open_lane_centre(in.lane_edges, c, i, l_att[i]);
       }
     }
     for (std::size_t i = 0; i < c.s.size(); ++i) {

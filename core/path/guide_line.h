@@ -35,6 +35,7 @@ struct GuideLineInput {
   /// whose centre attracts the line).
   std::vector<double> lane_edges;
   double lane_window = 4.8;  ///< [m] as CorridorSpec::lane_window
+  double ego_speed = 0.0;    ///< [m/s] at the start: Eq. 4's margin of the APF band
 };
 
 /// The guide-line term of the path QP: sum_i weight[i] (l_i - ref[i])^2 at the corridor's

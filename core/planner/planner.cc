@@ -204,6 +204,7 @@ PlanningResult Planner::plan(const PlanningInput& input) {
   grid_spec.u_max = p.sampling.u_max;
   grid_spec.mode = config_.sampling;
   grid_spec.time = time;
+  grid_spec.margin = eq4_margin(v0);
   SamplingGrid grid = SamplingGrid::build(field, grid_spec);
   out.samples_total = grid.total_count();
   out.samples_kept = grid.kept_count();
@@ -251,6 +252,8 @@ PlanningResult Planner::plan(const PlanningInput& input) {
     cspec.lane_edges = lane_edges_;
     cspec.lane_window = std::max(ego_.length, 2.0 * p.sampling.ds);
     cspec.time = time;
+    cspec.band = safe_band(v0, p.safety.gap_max, p.safety.band_min_width);
+    cspec.band_lead = p.apf.band_lead;
     corridor = build_corridor(field, dp.path, cspec);
     blocked = corridor.blocked_at >= 0 ||
               dp.path.end_s() < start.s + p.sampling.horizon - 0.5 * p.sampling.ds;
@@ -260,7 +263,7 @@ PlanningResult Planner::plan(const PlanningInput& input) {
       t0 = Clock::now();
       const GuideLineInput gin{corridor, dp.path, field, path_start, time, p,
                                cycle_seed(static_cast<std::uint64_t>(p.simulation.seed), cycle),
-                               lane_edges_, cspec.lane_window};
+                               lane_edges_, cspec.lane_window, v0};
       guide = make_guide_line(config_.guide)->build(gin);
       out.ms.guide = ms_since(t0);
 
