@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/field/safety_margin.h"
 #include "core/field/sampling_grid.h"
 #include "core/params/registry.h"
 
@@ -130,6 +131,47 @@ TEST(TimeMapping, UsesTheCurrentSpeedWithAFloorAndACap) {
   EXPECT_DOUBLE_EQ(t.at(200.0), 8.0);
   const TimeMapping stopped{0.0, 0.0, 8.0};
   EXPECT_DOUBLE_EQ(stopped.at(3.0), 3.0 / TimeMapping::kMinSpeed);
+}
+
+}  // namespace
+}  // namespace apfplan
+
+namespace apfplan {
+namespace {
+
+// Issue 14: adaptive sampling drops the points whose footprint comes closer than Eq. 4's
+// margin to an obstacle; uniform sampling does not.
+TEST(SamplingGrid, AdaptiveDropsPointsInsideTheMargin) {
+  const Params params = default_params();
+  const PotentialField field(params.apf, -1.75, 5.25, FieldEgo{9.72, 0.0, 1.9},
+                             {parked(40.0, 0.3)});
+  const double margin = eq4_margin(9.72);
+  SlGridSpec adaptive_spec = spec_for(SamplingMode::kAdaptive);
+  adaptive_spec.ds = 8.0;  // a station at s = 40, beside the car
+  adaptive_spec.u_max = 1e9;  // the threshold alone would keep everything
+  adaptive_spec.margin = margin;
+  SlGridSpec uniform_spec = adaptive_spec;
+  uniform_spec.mode = SamplingMode::kUniform;
+  const auto adaptive = SamplingGrid::build(field, adaptive_spec);
+  const auto uniform = SamplingGrid::build(field, uniform_spec);
+  int inside = 0;
+  for (std::size_t i = 0; i < adaptive.samples().size(); ++i) {
+    const SlSample& a = adaptive.samples()[i];
+    const SlSample& u = uniform.samples()[i];
+    EXPECT_NE(u.state, SampleState::kInsideMargin);
+    if (a.state == SampleState::kInObstacle || a.state == SampleState::kOutsideBand) continue;
+    const bool close = field.in_obstacle(a.s, a.l, a.t, margin);
+    EXPECT_EQ(a.state == SampleState::kInsideMargin, close) << a.s << "," << a.l;
+    if (close) ++inside;
+  }
+  EXPECT_GT(inside, 0);
+  // Beside the car (left edge at 1.25 m) nothing between 1.25 + 0.95 and 1.25 + 0.95 + e.
+  const int station = 4;  // s = 40
+  ASSERT_DOUBLE_EQ(adaptive.stations()[station], 40.0);
+  for (const int j : adaptive.kept(station)) {
+    const double l = adaptive.laterals()[static_cast<std::size_t>(j)];
+    EXPECT_TRUE(l >= 1.25 + 0.95 + margin || l <= 0.3 - 0.95 - 0.95 - margin) << l;
+  }
 }
 
 }  // namespace

@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "core/path/corridor.h"
@@ -65,9 +66,8 @@ TEST(Corridor, ObstacleCutsTheBandWhereTheEgoFootprintOverlapsIt) {
   const double obstacle_left_edge = 0.3 + 0.95;
   for (int i = 0; i < p.corridor.size(); ++i) {
     const double s = p.corridor.s[i];
-    const double heading = std::atan(p.dp.eval(s, 1));
-    const double half_s = 2.4 * std::cos(heading) + 0.95 * std::abs(std::sin(heading));
-    const double half_l = 2.4 * std::abs(std::sin(heading)) + 0.95 * std::cos(heading);
+    // The ego straight along the road.
+    const double half_s = 2.4, half_l = 0.95;
     const bool overlaps = std::abs(s - 40.0) <= 2.4 + half_s;
     if (overlaps) {
       EXPECT_NEAR(p.corridor.l_min[i], obstacle_left_edge + half_l + w.params.corridor.buffer, 1e-9)
@@ -84,6 +84,98 @@ TEST(Corridor, ObstacleCutsTheBandWhereTheEgoFootprintOverlapsIt) {
   ASSERT_NE(it, p.corridor.s.end());
   const auto i = static_cast<std::size_t>(std::distance(p.corridor.s.begin(), it));
   EXPECT_GT(p.corridor.l_min[i], obstacle_left_edge);
+}
+
+// Issue 14: beside an obstacle in the way, the corridor admits every gap of the safe band on
+// the side the DP chose, within band_lead of the overlap, as far as the road goes.
+Planned plan_with_band(const World& w, const PotentialField& f, std::vector<double> edges,
+                       double lead) {
+  const auto dp = DpPathSearch(w.params.dp_path).search(f, w.grid(f), PathStart{});
+  EXPECT_EQ(dp.status, DpPathStatus::kOk);
+  CorridorSpec spec;
+  spec.stations = w.qp_stations();
+  spec.buffer = w.params.corridor.buffer;
+  spec.time = w.time();
+  spec.lane_edges = std::move(edges);
+  spec.band = safe_band(w.speed, w.params.safety.gap_max, w.params.safety.band_min_width);
+  spec.band_lead = lead;
+  return {dp.path, build_corridor(f, dp.path, spec)};
+}
+
+TEST(Corridor, AdmitsTheSafeBandBesideAnObstacleInTheWay) {
+  World w;
+  // A cyclist 0.6 m inside the right lane edge: the DP stays in its lane, passing at 0.15 m.
+  PredictedObstacle bike = parked_car(40.0, -1.75 + 0.6, 1.8, 0.6);
+  bike.mass = 90.0;
+  w.obstacles = {bike};
+  const auto f = w.field();
+  const double lead = 5.0;
+  const auto p = plan_with_band(w, f, {w.l_lb, 1.75, w.l_ub}, lead);
+  ASSERT_EQ(p.corridor.side[0], 1);
+  const SafeBand band = safe_band(w.speed, 1.25, 0.1);
+  const double edge = bike.l + 0.3;
+  int beside = 0;
+  for (int i = 0; i < p.corridor.size(); ++i) {
+    const double s = p.corridor.s[i];
+    const bool near = std::abs(s - 40.0) <= 0.9 + 2.4 + lead + 1e-9;
+    EXPECT_EQ(p.corridor.passed_right[i].obstacle >= 0, near) << s;
+    EXPECT_LT(p.corridor.passed_left[i].obstacle, 0) << s;
+    if (!near) {
+      EXPECT_NEAR(p.corridor.l_max[i], 1.75 - 0.95, 1e-9) << s;  // the ego lane
+      continue;
+    }
+    ++beside;
+    EXPECT_DOUBLE_EQ(p.corridor.passed_right[i].edge, edge);
+    // Every gap of the band fits: from the obstacle's cut up to gap_max.
+    EXPECT_LE(p.corridor.l_min[i], edge + 0.95 + band.lo) << s;
+    EXPECT_NEAR(p.corridor.l_max[i], edge + 0.95 + band.hi, 1e-9) << s;
+  }
+  EXPECT_GT(beside, 0);
+  // On a one-lane road the road edge bounds the room: the band does not fit.
+  World one = w;
+  one.l_ub = 1.75;
+  const auto f1 = one.field();
+  const auto p1 = plan_with_band(one, f1, {one.l_lb, one.l_ub}, lead);
+  for (int i = 0; i < p1.corridor.size(); ++i) EXPECT_LE(p1.corridor.l_max[i], 1.75 - 0.95 + 1e-9);
+}
+
+TEST(Corridor, AnObstacleOutOfTheWayIsNotPassedAtTheBand) {
+  World w;
+  // A car in the middle of the left lane: 1.6 m from an ego at the ego-lane centre.
+  w.obstacles = {parked_car(40.0, 3.5)};
+  const auto f = w.field();
+  const auto p = plan_with_band(w, f, {w.l_lb, 1.75, w.l_ub}, 5.0);
+  for (int i = 0; i < p.corridor.size(); ++i) {
+    EXPECT_LT(p.corridor.passed_right[i].obstacle, 0);
+    EXPECT_LT(p.corridor.passed_left[i].obstacle, 0);
+    EXPECT_LE(p.corridor.l_max[i], 1.75 - 0.95 + 1e-9);
+  }
+}
+
+TEST(GuideLine, ApfBandLineSitsInsideTheBandBesideTheObstacleAndOnTheLaneCentreElsewhere) {
+  World w;
+  w.obstacles = {parked_car(40.0, 0.3)};
+  const auto f = w.field();
+  const auto p = plan_with_band(w, f, {w.l_lb, 1.75, w.l_ub}, 5.0);
+  const GuideLineInput in{p.corridor, p.dp, f, PathStart{}, w.time(), w.params, 1,
+                          {w.l_lb, 1.75, w.l_ub}, 4.8, w.speed};
+  const auto apf = make_guide_line(GuideKind::kApf)->build(in);
+  const SafeBand band = safe_band(w.speed, 1.25, 0.1);
+  int beside = 0;
+  for (int i = 1; i < p.corridor.size(); ++i) {
+    if (p.corridor.passed_right[i].obstacle >= 0) {
+      ++beside;
+      const double gap = apf.ref[i] - (0.3 + 0.95) - 0.95;
+      EXPECT_GT(gap, band.lo) << p.corridor.s[i];
+      EXPECT_LT(gap, band.hi) << p.corridor.s[i];
+      EXPECT_DOUBLE_EQ(apf.weight[i], w.params.path_qp.w10_wall);
+    } else {
+      const double centre = lane_centre_at({w.l_lb, 1.75, w.l_ub}, p.dp.eval(p.corridor.s[i]));
+      EXPECT_DOUBLE_EQ(apf.ref[i], std::clamp(centre, p.corridor.l_min[i], p.corridor.l_max[i]));
+      EXPECT_LE(apf.weight[i], w.params.path_qp.w10_max);
+    }
+  }
+  EXPECT_GT(beside, 10);
 }
 
 TEST(Corridor, StopsBeforeAFullBlock) {
@@ -124,8 +216,9 @@ TEST(GuideLine, ApfLineIsTheLaneCentreWhereNoObstacleActs) {
   }
 }
 
-TEST(GuideLine, ApfLineBesideAnObstacleBalancesAttractionAndRepulsion) {
+TEST(GuideLine, ApfFieldLineBesideAnObstacleBalancesAttractionAndRepulsion) {
   World w;
+  w.params.apf.guide = ApfGuideForm::kField;  // the earlier reading
   w.obstacles = {parked_car(40.0, 0.3)};
   const auto f = w.field();
   const auto p = plan(w, f);

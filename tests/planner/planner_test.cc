@@ -1,6 +1,8 @@
 // One planning cycle end to end, and the stitching between cycles.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include <cmath>
 
 #include "core/planner/planner.h"
@@ -74,14 +76,25 @@ TEST(Planner, AdaptiveSamplingKeepsFewerPointsThanUniformOnBothPaperScenarios) {
   for (const char* name : {"paper_static", "paper_dynamic"}) {
     const Scenario sc = shipped(name);
     const PlanningInput in = input_at(sc, 50.0);
-    Planner adaptive(sc, sc.params, PlannerConfig{GuideKind::kApf, SamplingMode::kAdaptive, false});
-    Planner uniform(sc, sc.params, PlannerConfig{GuideKind::kApf, SamplingMode::kUniform, false});
+    Planner adaptive(sc, sc.params, PlannerConfig{GuideKind::kApf, SamplingMode::kAdaptive, true});
+    Planner uniform(sc, sc.params, PlannerConfig{GuideKind::kApf, SamplingMode::kUniform, true});
     const PlanningResult a = adaptive.plan(in), u = uniform.plan(in);
     EXPECT_EQ(a.samples_total, u.samples_total) << name;
     EXPECT_LT(a.samples_kept, u.samples_kept) << name;
-    // U_dyn thins the ST grid only where something moves.
+    // U_dyn thins the ST grid only where something moves (the two grids lie along different
+    // paths, so their counts are not compared).
+    auto high_potential = [](const PlanningResult& r) {
+      const auto& samples = r.debug->st_grid->samples();
+      return std::count_if(samples.begin(), samples.end(), [](const StSample& p) {
+        return p.state == SampleState::kHighPotential;
+      });
+    };
+    ASSERT_TRUE(a.debug && a.debug->st_grid && u.debug && u.debug->st_grid);
+    EXPECT_EQ(high_potential(u), 0) << name;
     if (std::string(name) == "paper_dynamic") {
-      EXPECT_LT(a.st_samples_kept, u.st_samples_kept);
+      EXPECT_GT(high_potential(a), 0);
+    } else {
+      EXPECT_EQ(high_potential(a), 0);
     }
   }
 }
