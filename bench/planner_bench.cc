@@ -76,6 +76,7 @@ SlGridSpec grid_spec(const FixedCycle& c, SamplingMode mode) {
   spec.u_max = p.sampling.u_max;
   spec.mode = mode;
   spec.time = TimeMapping{c.result.start.s, std::max(c.result.start.s_dot, 0.0), p.st.horizon};
+  spec.margin = eq4_margin(std::max(c.result.start.s_dot, 0.0));
   return spec;
 }
 
@@ -139,19 +140,23 @@ void BM_Corridor(benchmark::State& state, std::string name) {
   spec.lane_edges.push_back(c.scenario->road.l_ub());
   spec.lane_window = 2.0 * p.sampling.ds;
   spec.time = TimeMapping{c.result.start.s, c.result.start.s_dot, p.st.horizon};
+  spec.band = safe_band(c.result.start.s_dot, p.safety.gap_max, p.safety.band_min_width);
+  spec.band_lead = p.apf.band_lead;
   for (auto _ : state) benchmark::DoNotOptimize(build_corridor(*d.field, d.dp_path, spec).l_min.data());
 }
 
-void BM_GuideLine(benchmark::State& state, std::string name, GuideKind kind) {
+// form: the APF guide line's (apf.guide), for kind apf.
+void BM_GuideLine(benchmark::State& state, std::string name, GuideKind kind, ApfGuideForm form) {
   const FixedCycle& c = fixed_cycle(name, SamplingMode::kAdaptive);
   const PlanningDebug& d = *c.result.debug;
-  const Params& p = c.scenario->params;
+  Params p = c.scenario->params;
+  p.apf.guide = form;
   std::vector<double> edges = {c.scenario->road.l_lb()};
   for (const double l : c.scenario->road.lane_lines()) edges.push_back(l);
   edges.push_back(c.scenario->road.l_ub());
   const GuideLineInput in{d.corridor, d.dp_path, *d.field, path_start(c),
                           TimeMapping{c.result.start.s, c.result.start.s_dot, p.st.horizon}, p,
-                          cycle_seed(1, 40), edges, 2.0 * p.sampling.ds};
+                          cycle_seed(1, 40), edges, 2.0 * p.sampling.ds, c.result.start.s_dot};
   const auto guide = make_guide_line(kind);
   for (auto _ : state) benchmark::DoNotOptimize(guide->build(in).ref.data());
 }
@@ -274,8 +279,11 @@ void register_all() {
     }
     benchmark::RegisterBenchmark(("corridor/" + n).c_str(), BM_Corridor, name)->Unit(benchmark::kMicrosecond);
     for (const GuideKind g : kAllGuideKinds) {
-      benchmark::RegisterBenchmark(("guide/" + n + std::string(to_string(g))).c_str(), BM_GuideLine, name, g)->Unit(benchmark::kMicrosecond);
+      benchmark::RegisterBenchmark(("guide/" + n + std::string(to_string(g))).c_str(), BM_GuideLine, name, g,
+                                   ApfGuideForm::kBand)->Unit(benchmark::kMicrosecond);
     }
+    benchmark::RegisterBenchmark(("guide/" + n + "apf_field").c_str(), BM_GuideLine, name, GuideKind::kApf,
+                                 ApfGuideForm::kField)->Unit(benchmark::kMicrosecond);
     for (const QpBackend b : {QpBackend::kIpm, QpBackend::kIpopt}) {
       const std::string back = b == QpBackend::kIpm ? "ipm" : "ipopt";
       benchmark::RegisterBenchmark(("path_qp/" + n + back).c_str(), BM_PathQpCycle, name, b)->Unit(benchmark::kMicrosecond);
