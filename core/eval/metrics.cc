@@ -50,6 +50,10 @@ std::vector<double> derivative(const std::vector<double>& v, double dt) {
   return d;
 }
 
+double share(int part, int whole) {
+  return whole > 0 ? static_cast<double>(part) / whole : kNaN;
+}
+
 nlohmann::json number_or_null(double v) {
   return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
 }
@@ -136,6 +140,20 @@ RunMetrics compute_metrics(const Scenario& scenario, const Params& params,
     }
   }
   m.collision_steps = result.collisions;
+  std::vector<PassMetrics> passes = compute_passes(scenario, params, result);
+  for (std::size_t i = 0; i < m.obstacles.size(); ++i) {
+    ClearanceMetrics& c = m.obstacles[i];
+    c.group = obstacle_group(scenario.obstacles[i]);
+    c.pass = std::move(passes[i]);
+    if (!c.pass.counted()) continue;
+    BandEq4Summary& b = m.band_eq4;
+    ++b.counted_passes;
+    b.steps += c.pass.steps;
+    b.in_band += c.pass.in_band;
+    b.below += c.pass.below;
+    b.above += c.pass.above;
+    b.below_5cm += c.pass.below_5cm;
+  }
 
   // ---- heading smoothness and comfort
   const std::size_t n = result.ego.size();
@@ -249,6 +267,7 @@ RunMetrics compute_metrics(const Scenario& scenario, const Params& params,
 nlohmann::json metrics_to_json(const RunMetrics& m) {
   nlohmann::json obstacles = nlohmann::json::array();
   for (const auto& c : m.obstacles) {
+    const PassMetrics& p = c.pass;
     obstacles.push_back({{"id", c.id},
                          {"passing_steps", c.passing_steps},
                          {"passing_start_s", number_or_null(c.passing_start)},
@@ -261,8 +280,37 @@ nlohmann::json metrics_to_json(const RunMetrics& m) {
                          {"min_distance_m", number_or_null(c.min_distance)},
                          {"collision_steps", c.collision_steps},
                          {"ego_speed_min_near_mps", number_or_null(c.ego_speed_min_near)},
-                         {"overtaken", c.overtaken}});
+                         {"overtaken", c.overtaken},
+                         {"group", to_string(c.group)},
+                         {"pass", to_string(p.kind)},
+                         {"band_filter", to_string(p.filter)},
+                         {"band_counted", p.counted()},
+                         {"band_eq4_steps", p.steps},
+                         {"band_eq4_in_steps", p.in_band},
+                         {"band_eq4_below_steps", p.below},
+                         {"band_eq4_above_steps", p.above},
+                         {"band_eq4_below_5cm_steps", p.below_5cm},
+                         {"band_eq4_in_share", number_or_null(share(p.in_band, p.steps))},
+                         {"band_eq4_below_share", number_or_null(share(p.below, p.steps))},
+                         {"band_eq4_above_share", number_or_null(share(p.above, p.steps))},
+                         {"margin_eq4_min_m", number_or_null(p.margin_min_m)},
+                         {"margin_eq4_max_m", number_or_null(p.margin_max_m)},
+                         {"pass_side", p.side},
+                         {"centre_gap_m", number_or_null(p.centre_gap_m)},
+                         {"room_min_m", number_or_null(p.room_min_m)},
+                         {"room_excess_min_m", number_or_null(p.room_excess_min_m)},
+                         {"lane_centre_gap_m", number_or_null(p.lane_centre_gap_m)}});
   }
+  const BandEq4Summary& b = m.band_eq4;
+  const nlohmann::json band_eq4 = {{"counted_passes", b.counted_passes},
+                                   {"steps", b.steps},
+                                   {"in_steps", b.in_band},
+                                   {"below_steps", b.below},
+                                   {"above_steps", b.above},
+                                   {"below_5cm_steps", b.below_5cm},
+                                   {"in_share", number_or_null(b.in_share())},
+                                   {"below_share", number_or_null(b.below_share())},
+                                   {"above_share", number_or_null(b.above_share())}};
   const auto& sm = m.smoothness;
   const auto& cm = m.comfort;
   const auto& tm = m.timing;
@@ -275,6 +323,7 @@ nlohmann::json metrics_to_json(const RunMetrics& m) {
       {"sampling", m.sampling},
       {"steps", m.steps},
       {"obstacles", obstacles},
+      {"band_eq4", band_eq4},
       {"smoothness",
        {{"yaw_rate_rms_radps", sm.yaw_rate_rms}, {"yaw_rate_max_radps", sm.yaw_rate_max},
         {"yaw_rate_sign_changes", sm.yaw_rate_sign_changes}, {"lat_acc_peak_mps2", sm.lat_acc_peak},
@@ -317,8 +366,41 @@ RunMetrics metrics_from_json(const nlohmann::json& j) {
     c.collision_steps = o.value("collision_steps", 0);
     c.ego_speed_min_near = number_or_nan(o, "ego_speed_min_near_mps");
     c.overtaken = o.value("overtaken", false);
+    const std::string group = o.value("group", "other");
+    for (const ObstacleGroup g : kAllObstacleGroups) {
+      if (to_string(g) == group) c.group = g;
+    }
+    PassMetrics& p = c.pass;
+    const std::string kind = o.value("pass", "not_passed");
+    for (const PassKind k : {PassKind::kNotPassed, PassKind::kCrossing, PassKind::kPass}) {
+      if (to_string(k) == kind) p.kind = k;
+    }
+    const std::string filter = o.value("band_filter", "not_a_pass");
+    for (const PassFilter f : {PassFilter::kNotAPass, PassFilter::kCounted, PassFilter::kNotInWay,
+                               PassFilter::kNoRoom}) {
+      if (to_string(f) == filter) p.filter = f;
+    }
+    p.steps = o.value("band_eq4_steps", 0);
+    p.in_band = o.value("band_eq4_in_steps", 0);
+    p.below = o.value("band_eq4_below_steps", 0);
+    p.above = o.value("band_eq4_above_steps", 0);
+    p.below_5cm = o.value("band_eq4_below_5cm_steps", 0);
+    p.margin_min_m = number_or_nan(o, "margin_eq4_min_m");
+    p.margin_max_m = number_or_nan(o, "margin_eq4_max_m");
+    p.side = o.value("pass_side", 0);
+    p.centre_gap_m = number_or_nan(o, "centre_gap_m");
+    p.room_min_m = number_or_nan(o, "room_min_m");
+    p.room_excess_min_m = number_or_nan(o, "room_excess_min_m");
+    p.lane_centre_gap_m = number_or_nan(o, "lane_centre_gap_m");
     m.obstacles.push_back(c);
   }
+  const auto band = j.value("band_eq4", nlohmann::json::object());
+  m.band_eq4.counted_passes = band.value("counted_passes", 0);
+  m.band_eq4.steps = band.value("steps", 0);
+  m.band_eq4.in_band = band.value("in_steps", 0);
+  m.band_eq4.below = band.value("below_steps", 0);
+  m.band_eq4.above = band.value("above_steps", 0);
+  m.band_eq4.below_5cm = band.value("below_5cm_steps", 0);
   const auto sm = j.value("smoothness", nlohmann::json::object());
   m.smoothness.yaw_rate_rms = number_or_nan(sm, "yaw_rate_rms_radps");
   m.smoothness.yaw_rate_max = number_or_nan(sm, "yaw_rate_max_radps");
@@ -348,7 +430,10 @@ RunMetrics metrics_from_json(const nlohmann::json& j) {
   m.timing.plan_mean = number_or_nan(tm, "plan_ms_mean");
   for (const char* key : {"stage_median", "stage_mean"}) {
     auto& target = std::string(key) == "stage_median" ? m.timing.stage_median : m.timing.stage_mean;
-    for (const auto& [k, v] : tm.value(key, nlohmann::json::object()).items()) {
+    // Bound to a name: a range-for over value(...).items() would iterate a destroyed
+    // temporary (only the outermost temporary of the range expression lives on).
+    const nlohmann::json stages = tm.value(key, nlohmann::json::object());
+    for (const auto& [k, v] : stages.items()) {
       target[k.substr(0, k.size() - 3)] = v.get<double>();
     }
   }

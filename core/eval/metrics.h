@@ -7,13 +7,12 @@
 #include <string>
 #include <vector>
 
+#include "core/eval/passes.h"
 #include "core/params/params.h"
 #include "core/scenario/scenario.h"
 #include "core/sim/simulator.h"
 
 namespace apfplan {
-
-inline constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 /// Clearance to one obstacle over its passing window (DESIGN.md "Metrics"): the steps where
 /// the longitudinal extents of ego and obstacle overlap.
@@ -31,6 +30,19 @@ struct ClearanceMetrics {
   double ego_speed_min_near = kNaN;
   /// The ego passed it and ended ahead of it (its rear beyond the obstacle's front).
   bool overtaken = false;
+  ObstacleGroup group = ObstacleGroup::kOther;
+  /// The pass against the band of Eq. 4 (passes.h); step_gap_m / step_margin_m are not
+  /// written to summary.json.
+  PassMetrics pass;
+};
+
+/// The counted passes of a run pooled (passes.h): what `tune`'s band_eq4 objective reads.
+struct BandEq4Summary {
+  int counted_passes = 0;
+  int steps = 0, in_band = 0, below = 0, above = 0, below_5cm = 0;  ///< counted passing steps
+  double in_share() const { return steps > 0 ? static_cast<double>(in_band) / steps : kNaN; }
+  double below_share() const { return steps > 0 ? static_cast<double>(below) / steps : kNaN; }
+  double above_share() const { return steps > 0 ? static_cast<double>(above) / steps : kNaN; }
 };
 
 /// Heading smoothness of the ego over the run.
@@ -66,6 +78,7 @@ struct TimingMetrics {
 struct RunMetrics {
   std::string scenario, variant, sampling;
   std::vector<ClearanceMetrics> obstacles;  ///< in scenario order
+  BandEq4Summary band_eq4;
   SmoothnessMetrics smoothness;
   ComfortMetrics comfort;
   TimingMetrics timing;

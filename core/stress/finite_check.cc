@@ -54,8 +54,16 @@ std::optional<std::string> walk(const nlohmann::json& value, const std::string& 
   return std::nullopt;
 }
 
+// The Eq. 4 band fields of an obstacle (core/eval/passes.h): undefined (null) unless it is a
+// pass; the lane-centre gap is null whenever no lane centre on the passing side clears it.
+const std::set<std::string, std::less<>> kBandFields = {
+    "band_eq4_in_share", "band_eq4_below_share", "band_eq4_above_share", "margin_eq4_min_m",
+    "margin_eq4_max_m",  "centre_gap_m",         "room_min_m",           "room_excess_min_m"};
+
 bool null_allowed(std::string_view key, const nlohmann::json& obstacle, int steps) {
   if (kPassingFields.count(key) > 0) return obstacle.value("passing_steps", -1) == 0;
+  if (kBandFields.count(key) > 0) return obstacle.value("band_eq4_steps", -1) == 0;
+  if (key == "lane_centre_gap_m") return true;
   if (key == "ego_speed_min_near_mps") return true;
   if (key == "min_distance_m") return steps == 0;
   return false;
@@ -111,6 +119,15 @@ std::optional<std::string> find_non_finite(const SimulationResult& result) {
 std::optional<std::string> find_non_finite(const nlohmann::json& summary) {
   const int steps = summary.value("steps", 0);
   for (const auto& [key, item] : summary.items()) {
+    if (key == "band_eq4" && item.is_object()) {
+      // The pooled shares are undefined (null) for a run without a counted pass.
+      const bool none = item.value("steps", -1) == 0;
+      for (const auto& [field, value] : item.items()) {
+        if (value.is_null() && none && field.ends_with("_share")) continue;
+        if (auto bad = walk(value, "/band_eq4/" + field)) return bad;
+      }
+      continue;
+    }
     if (key != "obstacles" || !item.is_array()) {
       if (auto bad = walk(item, "/" + key)) return bad;
       continue;

@@ -1,0 +1,235 @@
+#include "core/eval/passes.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "core/geometry/frenet.h"
+
+namespace apfplan {
+
+double eq4_margin_m(double speed_mps) {
+  return kEq4Intercept_m + (kKmhPerMps * speed_mps - kEq4SpeedRef_kmh) / kEq4KmhPerMetre;
+}
+
+std::string_view to_string(PassKind kind) {
+  switch (kind) {
+    case PassKind::kNotPassed:
+      return "not_passed";
+    case PassKind::kCrossing:
+      return "crossing";
+    case PassKind::kPass:
+      return "pass";
+  }
+  return "not_passed";
+}
+
+std::string_view to_string(PassFilter filter) {
+  switch (filter) {
+    case PassFilter::kNotAPass:
+      return "not_a_pass";
+    case PassFilter::kCounted:
+      return "counted";
+    case PassFilter::kNotInWay:
+      return "not_in_way";
+    case PassFilter::kNoRoom:
+      return "no_room";
+  }
+  return "not_a_pass";
+}
+
+std::string_view to_string(ObstacleGroup group) {
+  switch (group) {
+    case ObstacleGroup::kCar:
+      return "car";
+    case ObstacleGroup::kSlowCar:
+      return "slow_car";
+    case ObstacleGroup::kTruck:
+      return "truck";
+    case ObstacleGroup::kCyclist:
+      return "cyclist";
+    case ObstacleGroup::kPedestrian:
+      return "pedestrian";
+    case ObstacleGroup::kOther:
+      return "other";
+  }
+  return "other";
+}
+
+ObstacleGroup obstacle_group(const ObstacleSpec& spec) {
+  switch (spec.kind) {
+    case ObstacleKind::kVehicle:
+      return spec.motion == MotionKind::kStatic ? ObstacleGroup::kCar : ObstacleGroup::kSlowCar;
+    case ObstacleKind::kTruck:
+      return ObstacleGroup::kTruck;
+    case ObstacleKind::kBicycle:
+      return ObstacleGroup::kCyclist;
+    case ObstacleKind::kPedestrian:
+      return ObstacleGroup::kPedestrian;
+    case ObstacleKind::kBarrier:
+      return ObstacleGroup::kOther;
+  }
+  return ObstacleGroup::kOther;
+}
+
+double free_room_m(double band_lo, double band_hi, const LateralExtent& obstacle, int side,
+                   const std::vector<LateralExtent>& others) {
+  const double centre = 0.5 * (obstacle.lo + obstacle.hi);
+  if (side > 0) {
+    double bound = band_hi;
+    for (const LateralExtent& o : others) {
+      if (0.5 * (o.lo + o.hi) > centre) bound = std::min(bound, o.lo);
+    }
+    return bound - obstacle.hi;
+  }
+  double bound = band_lo;
+  for (const LateralExtent& o : others) {
+    if (0.5 * (o.lo + o.hi) < centre) bound = std::max(bound, o.hi);
+  }
+  return obstacle.lo - bound;
+}
+
+double lane_centre_gap_m(const RoadSpec& road, double ego_width, double obs_l, double obs_width,
+                         int side) {
+  double best = kNaN;
+  for (int lane = -road.lanes_right; lane <= road.lanes_left; ++lane) {
+    const double centre = lane * road.lane_width;
+    if (side * (centre - obs_l) <= 0.0) continue;  // not on the passing side
+    const double gap = std::abs(centre - obs_l) - 0.5 * (ego_width + obs_width);
+    if (gap >= 0.0 && !(gap >= best)) best = gap;
+  }
+  return best;
+}
+
+namespace {
+
+// |l_dot| > planner.crossing_speed, with l_dot as the planner predicts it (Planner::predict).
+bool crossing_at(const ObstacleRecord& o, const ReferenceLine& line, double crossing_speed) {
+  const double relative = normalize_angle(o.heading - line.at(o.s).heading);
+  return std::abs(o.speed * std::sin(relative)) > crossing_speed;
+}
+
+}  // namespace
+
+std::vector<PassMetrics> compute_passes(const Scenario& scenario, const Params& params,
+                                        const SimulationResult& result) {
+  const std::size_t n = scenario.obstacles.size();
+  std::vector<PassMetrics> out(n);
+  const std::size_t steps = result.ego.size();
+  if (n == 0 || steps == 0 || result.obstacles.size() != steps * n) return out;
+  const auto record = [&](std::size_t k, std::size_t i) -> const ObstacleRecord& {
+    return result.obstacles[k * n + i];
+  };
+  std::vector<char> crossing(result.obstacles.size());
+  for (std::size_t r = 0; r < result.obstacles.size(); ++r) {
+    crossing[r] = crossing_at(result.obstacles[r], scenario.reference_line,
+                              params.planner.crossing_speed);
+  }
+  const double w_ego = scenario.ego.width;
+  const double gap_max = params.safety.gap_max;
+  const double band_lo = scenario.road.l_lb(), band_hi = scenario.road.l_ub();
+
+  for (std::size_t i = 0; i < n; ++i) {
+    PassMetrics& p = out[i];
+    std::vector<std::size_t> window;
+    bool crosses = false;
+    for (std::size_t k = 0; k < steps; ++k) {
+      if (!record(k, i).overlap) continue;
+      window.push_back(k);
+      crosses = crosses || crossing[k * n + i] != 0;
+    }
+    if (window.empty()) continue;
+    if (crosses) {
+      p.kind = PassKind::kCrossing;
+      continue;
+    }
+    p.kind = PassKind::kPass;
+    p.steps = static_cast<int>(window.size());
+    std::size_t least = window.front();
+    for (const std::size_t k : window) {
+      const double gap = record(k, i).lateral_gap;
+      const double e = eq4_margin_m(result.ego[k].speed);
+      p.step_gap_m.push_back(gap);
+      p.step_margin_m.push_back(e);
+      p.margin_min_m = std::isnan(p.margin_min_m) ? e : std::min(p.margin_min_m, e);
+      p.margin_max_m = std::isnan(p.margin_max_m) ? e : std::max(p.margin_max_m, e);
+      if (gap < e) {
+        ++p.below;
+        if (gap < e - kDeepBelowMargin_m) ++p.below_5cm;
+      } else if (gap > gap_max) {
+        ++p.above;
+      } else {
+        ++p.in_band;
+      }
+      if (gap < record(least, i).lateral_gap) least = k;
+    }
+    const ObstacleRecord& at_least = record(least, i);
+    p.side = result.ego[least].l >= at_least.l ? 1 : -1;
+    p.lane_centre_gap_m =
+        lane_centre_gap_m(scenario.road, w_ego, at_least.l, at_least.width, p.side);
+
+    for (std::size_t w = 0; w < window.size(); ++w) {
+      const std::size_t k = window[w];
+      const ObstacleRecord& o = record(k, i);
+      const double centre_gap = std::abs(o.l) - 0.5 * (w_ego + o.width);
+      p.centre_gap_m = std::isnan(p.centre_gap_m) ? centre_gap : std::min(p.centre_gap_m, centre_gap);
+      std::vector<LateralExtent> others;
+      for (std::size_t j = 0; j < n; ++j) {
+        const ObstacleRecord& q = record(k, j);
+        if (j == i || !q.overlap || crossing[k * n + j] != 0) continue;
+        others.push_back({q.l - 0.5 * q.width, q.l + 0.5 * q.width});
+      }
+      const double room =
+          free_room_m(band_lo, band_hi, {o.l - 0.5 * o.width, o.l + 0.5 * o.width}, p.side, others);
+      const double excess = room - (w_ego + p.step_margin_m[w]);
+      p.room_min_m = std::isnan(p.room_min_m) ? room : std::min(p.room_min_m, room);
+      p.room_excess_min_m =
+          std::isnan(p.room_excess_min_m) ? excess : std::min(p.room_excess_min_m, excess);
+    }
+    if (!(p.centre_gap_m < gap_max)) {
+      p.filter = PassFilter::kNotInWay;
+    } else if (!(p.room_excess_min_m >= 0.0)) {
+      p.filter = PassFilter::kNoRoom;
+    } else {
+      p.filter = PassFilter::kCounted;
+    }
+  }
+  return out;
+}
+
+LineFit fit_line(const std::vector<double>& x, const std::vector<double>& y) {
+  LineFit fit;
+  std::vector<std::pair<double, double>> points;
+  for (std::size_t i = 0; i < std::min(x.size(), y.size()); ++i) {
+    if (std::isfinite(x[i]) && std::isfinite(y[i])) points.emplace_back(x[i], y[i]);
+  }
+  fit.n = static_cast<int>(points.size());
+  if (points.size() < 2) return fit;
+  double mx = 0.0, my = 0.0, sum_x2 = 0.0;
+  for (const auto& [px, py] : points) {
+    mx += px;
+    my += py;
+    sum_x2 += px * px;
+  }
+  mx /= static_cast<double>(points.size());
+  my /= static_cast<double>(points.size());
+  double sxx = 0.0, sxy = 0.0;
+  for (const auto& [px, py] : points) {
+    sxx += (px - mx) * (px - mx);
+    sxy += (px - mx) * (py - my);
+  }
+  // All x equal (up to rounding in the mean): no slope.
+  if (!(sxx > 1e-12 * sum_x2) || sxx <= 0.0) return fit;
+  fit.slope = sxy / sxx;
+  fit.intercept = my - fit.slope * mx;
+  if (points.size() >= 3) {
+    double ssr = 0.0;
+    for (const auto& [px, py] : points) {
+      const double r = py - (fit.intercept + fit.slope * px);
+      ssr += r * r;
+    }
+    fit.slope_se = std::sqrt(ssr / static_cast<double>(points.size() - 2) / sxx);
+  }
+  return fit;
+}
+
+}  // namespace apfplan
