@@ -19,13 +19,6 @@ constexpr double kBrakeDecel = 3.0;       // [m/s^2] obstacles ahead leave this 
 constexpr int kMaxObstacles = 8;
 constexpr double kHeadingMax = 3.1415;  // [rad] obstacle headings are in [-pi, pi], rounded
 
-// Rounded to `decimals` places; dividing by the exact power of ten gives the double nearest
-// the decimal, which the JSON writer prints in its short form (3.284, not 3.2840000000000003).
-double round_to(double value, int decimals) {
-  constexpr double kScale[] = {1.0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6};
-  const double scale = kScale[decimals];
-  return std::round(value * scale) / scale;
-}
 double mm(double value) { return round_to(value, 3); }
 
 // What the obstacle placement needs to know of the road and the ego.
@@ -286,6 +279,14 @@ std::string describe(std::uint64_t seed, int index, int attempt, bool curved, st
 
 }  // namespace
 
+// Dividing by the exact power of ten gives the double nearest the decimal, which the JSON
+// writer prints in its short form (3.284, not 3.2840000000000003).
+double round_to(double value, int decimals) {
+  constexpr double kScale[] = {1.0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6};
+  const double scale = kScale[std::clamp(decimals, 0, 6)];
+  return std::round(value * scale) / scale;
+}
+
 double StressRng::uniform01() { return static_cast<double>(engine_() >> 11) * 0x1.0p-53; }
 
 double StressRng::uniform(double lo, double hi) { return lo + (hi - lo) * uniform01(); }
@@ -424,10 +425,16 @@ bool is_blocked(const Scenario& scenario) {
 }
 
 Result<GeneratedScenario> generate_scenario(std::uint64_t seed, int index, double duration_s) {
+  return generate_scenario_with(random_scenario_json, scenario_name(seed, index), seed, index,
+                                duration_s);
+}
+
+Result<GeneratedScenario> generate_scenario_with(ScenarioDraw draw, std::string name,
+                                                 std::uint64_t seed, int index, double duration_s) {
   GeneratedScenario out;
-  out.name = scenario_name(seed, index);
+  out.name = std::move(name);
   for (int attempt = 0; attempt < kMaxAttempts; ++attempt) {
-    std::string text = random_scenario_json(seed, index, attempt, duration_s).dump(2) + "\n";
+    std::string text = draw(seed, index, attempt, duration_s).dump(2) + "\n";
     auto scenario = parse_scenario(text, out.name + ".json");
     if (scenario) {
       out.document = std::move(text);

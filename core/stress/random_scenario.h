@@ -42,6 +42,10 @@ class StressRng {
   std::mt19937_64 engine_;
 };
 
+/// `value` rounded to `decimals` (0-6) places, as the generators write numbers: the double
+/// nearest the decimal, which the JSON writer prints in its short form (3.284).
+double round_to(double value, int decimals);
+
 /// The engine seed of scenario `index` of the set `seed`, attempt `attempt` (splitmix64 over
 /// the three, so neighbouring indices and seeds give unrelated streams).
 std::uint64_t derived_seed(std::uint64_t seed, int index, int attempt);
@@ -75,5 +79,13 @@ inline constexpr int kMaxAttempts = 20;
 /// Draws attempts 0, 1, ... of scenario `index` until parse_scenario accepts one; an Error (with
 /// the last rejection) when none of kMaxAttempts is accepted.
 Result<GeneratedScenario> generate_scenario(std::uint64_t seed, int index, double duration_s);
+
+/// A profile of the generator: the document of (seed, index, attempt, duration).
+using ScenarioDraw = nlohmann::ordered_json (*)(std::uint64_t seed, int index, int attempt,
+                                                double duration_s);
+/// generate_scenario with another profile's draw, the scenario named `name` (its file name
+/// `name`.json in errors).
+Result<GeneratedScenario> generate_scenario_with(ScenarioDraw draw, std::string name,
+                                                 std::uint64_t seed, int index, double duration_s);
 
 }  // namespace apfplan::stress
