@@ -107,8 +107,9 @@ apfplan_module(planner DEPS apfplan_speed)
 apfplan_module(sim DEPS apfplan_planner)
 apfplan_module(eval DEPS apfplan_sim)
 apfplan_module(render DEPS apfplan_eval OpenCVParts::OpenCVParts)
-apfplan_module(sweep DEPS apfplan_eval apfplan_render NLopt::nlopt SQLite::SQLite3)
+apfplan_module(sweep DEPS apfplan_eval apfplan_render apfplan_stress NLopt::nlopt SQLite::SQLite3)
 apfplan_module(stress DEPS apfplan_eval)
+apfplan_module(suite DEPS apfplan_sweep apfplan_render)
 
 # The asan preset builds in unity mode (CMAKE_UNITY_BUILD: one translation unit per target,
 # which almost halves the instrumented build's time). These files compile on their own: the
@@ -125,7 +126,7 @@ add_library(apfplan_core INTERFACE)
 target_link_libraries(apfplan_core INTERFACE apfplan_common apfplan_params apfplan_geometry
                       apfplan_scenario apfplan_solver apfplan_field apfplan_path apfplan_speed
                       apfplan_planner apfplan_sim apfplan_eval apfplan_render apfplan_sweep
-                      apfplan_stress)
+                      apfplan_stress apfplan_suite)
 
 # ---- the command ----
 file(GLOB APFPLAN_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/app/*.cc)

@@ -19,6 +19,8 @@ const std::vector<Command>& commands() {
        kSweepReportHelp, run_sweep_report},
       {"tune", "NLopt tuning of planner parameters over scenarios; a planner override block",
        kTuneHelp, run_tune},
+      {"evaluate", "run a suite of generated passing scenarios x variants; the lateral gap "
+       "against the band of Eq. 4, pass by pass", kEvaluateHelp, run_evaluate},
       {"stress", "random-scenario stress test: N generated scenarios x 4 variants; crashes, "
        "NaNs, collisions", kStressHelp, run_stress},
       {"render", "draw the paper's figures (PNG) from the files of a run folder", kRenderHelp,

@@ -25,6 +25,7 @@ int run_run(const std::vector<std::string>& args);
 int run_reproduce(const std::vector<std::string>& args);
 int run_render(const std::vector<std::string>& args);
 int run_stress(const std::vector<std::string>& args);
+int run_evaluate(const std::vector<std::string>& args);
 // Sweeps at scale (cmd_sweep.cc).
 int run_sweep(const std::vector<std::string>& args);
 int run_merge(const std::vector<std::string>& args);
@@ -44,5 +45,6 @@ extern const char* const kRunHelp;
 extern const char* const kReproduceHelp;
 extern const char* const kRenderHelp;
 extern const char* const kStressHelp;
+extern const char* const kEvaluateHelp;
 
 }  // namespace apfplan::cli

@@ -22,7 +22,8 @@ void print_usage(std::ostream& out) {
     out << "  " << name << command.summary << "\n";
   }
   out << "\nExit codes: 0 success, 1 a run or check failed, 2 bad arguments or input, 130 / 143\n"
-         "run, reproduce, sweep or tune stopped by SIGINT / SIGTERM after the runs in flight.\n";
+         "run, reproduce, evaluate, sweep or tune stopped by SIGINT / SIGTERM after the runs in\n"
+         "flight.\n";
 }
 
 }  // namespace
