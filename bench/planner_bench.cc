@@ -141,7 +141,7 @@ void BM_Corridor(benchmark::State& state, std::string name) {
   spec.lane_window = 2.0 * p.sampling.ds;
   spec.time = TimeMapping{c.result.start.s, c.result.start.s_dot, p.st.horizon};
   spec.band = safe_band(c.result.start.s_dot, p.safety.gap_max, p.safety.band_min_width);
-  spec.band_lead = p.apf.band_lead;
+  spec.band_lead = p.apf.band_lead + p.apf.band_ramp;
   for (auto _ : state) benchmark::DoNotOptimize(build_corridor(*d.field, d.dp_path, spec).l_min.data());
 }
 

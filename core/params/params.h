@@ -28,7 +28,8 @@ struct ApfParams {           // the improved artificial potential field, Eqs. 5-
   ApfGuideForm guide{};      // the guide line beside a passed obstacle: band walls or field minimum
   double k_band{};           // lower band wall gain (Eq. 7's form, distance from Eq. 4's margin) [m^2]
   double eta_band{};         // upper band wall gain (Eq. 9's form, at safety.gap_max) [m^2]
-  double band_lead{};        // the band's walls act this far before and after an obstacle [m]
+  double band_lead{};        // the band's walls act at full weight this far before and after an obstacle [m]
+  double band_ramp{};        // ... and ease off over this distance beyond [m]
 };
 
 struct SamplingParams {      // SL sampling grid (uniform | adaptive)

@@ -89,13 +89,19 @@ Corridor build_corridor(const PotentialField& field, const DpPath& dp, const Cor
                                : l_ref <= sl.lo ? sl.lo - l_ref - ego[i].half_l
                                                 : -ego[i].half_l;
         if (!(gap_ref < spec.band.hi)) continue;
-        auto& right = cor.passed_right[i];
-        auto& left = cor.passed_left[i];
-        if (cor.side[k] > 0 && (right.obstacle < 0 || sl.hi > right.edge)) {
-          right = {static_cast<int>(k), sl.hi};
-        } else if (cor.side[k] < 0 && (left.obstacle < 0 || sl.lo < left.edge)) {
-          left = {static_cast<int>(k), sl.lo};
+        // The nearest edge on each side binds; the distance is the least of the side's.
+        const double distance = std::max(0.0, spec.band_lead - sl.depth);
+        auto& passed = cor.side[k] > 0 ? cor.passed_right[i] : cor.passed_left[i];
+        const double edge = cor.side[k] > 0 ? sl.hi : sl.lo;
+        if (passed.obstacle < 0) {
+          passed = {static_cast<int>(k), edge, distance};
+          continue;
         }
+        if (cor.side[k] * (edge - passed.edge) > 0.0) {
+          passed.obstacle = static_cast<int>(k);
+          passed.edge = edge;
+        }
+        passed.distance = std::min(passed.distance, distance);
       }
     }
   }

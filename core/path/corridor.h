@@ -24,7 +24,8 @@ struct Corridor {
   /// the way (CorridorSpec::band), within band_lead of overlapping the ego along s.
   struct Passed {
     int obstacle = -1;
-    double edge = 0.0;  ///< [m]
+    double edge = 0.0;      ///< [m]
+    double distance = 0.0;  ///< along s between the footprints, 0 where they overlap [m]
   };
   std::vector<Passed> passed_right, passed_left;
 

@@ -207,7 +207,16 @@ class ApfGuide final : public GuideLine {
         const BandWall* r = wall(in.field, c.passed_right[i], +1, right);
         const BandWall* lw = wall(in.field, c.passed_left[i], -1, left);
         g.ref[i] = band_guide_point(potential, r, lw, l_att, c.l_min[i], c.l_max[i]).l;
-        g.weight[i] = q.w10_wall;
+        // Full weight beside the obstacle and band_lead before and after; over band_ramp
+        // beyond, it eases down to the base weight, so the QP is drawn into the band
+        // gradually instead of at a step.
+        const double distance = std::min(r != nullptr ? c.passed_right[i].distance : 1e300,
+                                         lw != nullptr ? c.passed_left[i].distance : 1e300);
+        const double beyond = distance - params.apf.band_lead;
+        const double ramp = params.apf.band_ramp;
+        const double x = beyond <= 0.0 ? 1.0 : ramp > 0.0 ? std::max(0.0, 1.0 - beyond / ramp) : 0.0;
+        const double blend = x * x * (3.0 - 2.0 * x);  // smoothstep
+        g.weight[i] = q.w10_base + blend * (q.w10_wall - q.w10_base);
         continue;
       } else {
         g.ref[i] = std::clamp(l_att, c.l_min[i], std::max(c.l_min[i], c.l_max[i]));

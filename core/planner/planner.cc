@@ -253,7 +253,7 @@ PlanningResult Planner::plan(const PlanningInput& input) {
     cspec.lane_window = std::max(ego_.length, 2.0 * p.sampling.ds);
     cspec.time = time;
     cspec.band = safe_band(v0, p.safety.gap_max, p.safety.band_min_width);
-    cspec.band_lead = p.apf.band_lead;
+    cspec.band_lead = p.apf.band_lead + p.apf.band_ramp;
     corridor = build_corridor(field, dp.path, cspec);
     blocked = corridor.blocked_at >= 0 ||
               dp.path.end_s() < start.s + p.sampling.horizon - 0.5 * p.sampling.ds;

@@ -156,19 +156,35 @@ TEST(GuideLine, ApfBandLineSitsInsideTheBandBesideTheObstacleAndOnTheLaneCentreE
   World w;
   w.obstacles = {parked_car(40.0, 0.3)};
   const auto f = w.field();
-  const auto p = plan_with_band(w, f, {w.l_lb, 1.75, w.l_ub}, 5.0);
+  const double lead = w.params.apf.band_lead, ramp = w.params.apf.band_ramp;
+  const auto p = plan_with_band(w, f, {w.l_lb, 1.75, w.l_ub}, lead + ramp);
   const GuideLineInput in{p.corridor, p.dp, f, PathStart{}, w.time(), w.params, 1,
                           {w.l_lb, 1.75, w.l_ub}, 4.8, w.speed};
   const auto apf = make_guide_line(GuideKind::kApf)->build(in);
   const SafeBand band = safe_band(w.speed, 1.25, 0.1);
-  int beside = 0;
+  const auto& q = w.params.path_qp;
+  int beside = 0, easing = 0;
   for (int i = 1; i < p.corridor.size(); ++i) {
-    if (p.corridor.passed_right[i].obstacle >= 0) {
+    const Corridor::Passed& passed = p.corridor.passed_right[i];
+    if (passed.obstacle >= 0) {
       ++beside;
       const double gap = apf.ref[i] - (0.3 + 0.95) - 0.95;
       EXPECT_GT(gap, band.lo) << p.corridor.s[i];
       EXPECT_LT(gap, band.hi) << p.corridor.s[i];
-      EXPECT_DOUBLE_EQ(apf.weight[i], w.params.path_qp.w10_wall);
+      // Full weight up to band_lead from the overlap, easing to the base over band_ramp.
+      EXPECT_NEAR(passed.distance, std::max(0.0, std::abs(p.corridor.s[i] - 40.0) - 4.8), 1e-9);
+      if (passed.distance <= lead) {
+        EXPECT_DOUBLE_EQ(apf.weight[i], q.w10_wall) << p.corridor.s[i];
+      } else {
+        ++easing;
+        EXPECT_LT(apf.weight[i], q.w10_wall) << p.corridor.s[i];
+        EXPECT_GE(apf.weight[i], q.w10_base) << p.corridor.s[i];
+        const Corridor::Passed& nearer = p.corridor.s[i] < 40.0 ? p.corridor.passed_right[i + 1]
+                                                                : p.corridor.passed_right[i - 1];
+        if (nearer.distance < passed.distance) {
+          EXPECT_GE(apf.weight[p.corridor.s[i] < 40.0 ? i + 1 : i - 1], apf.weight[i]);
+        }
+      }
     } else {
       const double centre = lane_centre_at({w.l_lb, 1.75, w.l_ub}, p.dp.eval(p.corridor.s[i]));
       EXPECT_DOUBLE_EQ(apf.ref[i], std::clamp(centre, p.corridor.l_min[i], p.corridor.l_max[i]));
@@ -176,6 +192,7 @@ TEST(GuideLine, ApfBandLineSitsInsideTheBandBesideTheObstacleAndOnTheLaneCentreE
     }
   }
   EXPECT_GT(beside, 10);
+  EXPECT_GT(easing, 10);
 }
 
 TEST(Corridor, StopsBeforeAFullBlock) {
