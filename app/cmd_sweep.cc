@@ -104,12 +104,16 @@ const char* const kSweepReportHelp =
 const char* const kTuneHelp =
     "usage: apfplan tune TUNE.json --out DIR [--jobs N]\n\n"
     "Tunes planner parameters with NLopt's derivative-free local optimisers (apfplan.tune/1\n"
-    "file: scenarios, one variant, the parameters with optional bounds inside their registry\n"
-    "ranges, the algorithm bobyqa | cobyla | neldermead, max_evaluations and weights; see the\n"
+    "file: scenarios, or a suite file of role train whose generated scenarios are tuned, one\n"
+    "variant, the parameters with optional bounds inside their registry ranges, the algorithm\n"
+    "bobyqa | cobyla | neldermead, max_evaluations, the objective and weights; see the\n"
     "README). Maximises the mean over the scenarios of\n"
     "  w_in_band * in-band share - w_yaw_rate_rms * yaw-rate RMS [rad/s] - w_collision * C\n"
-    "(in-band share of the lateral gap averaged over the passed obstacles, 0 if none was\n"
-    "passed; C = 1 when the ego touched an obstacle). Every evaluation runs its scenarios on\n"
+    "(C = 1 when the ego touched an obstacle). The in-band share is, with \"objective\":\n"
+    "\"in_band\" (the default), that of the lateral gap in [safety.gap_min, gap_max] averaged\n"
+    "over the passed obstacles (0 if none was passed); with \"band_eq4\", that of the counted\n"
+    "passing steps against the band of Eq. 4 [e(v), gap_max], pooled (0 if no pass is\n"
+    "counted; see apfplan evaluate --help). Every evaluation runs its scenarios on\n"
     "N threads and records them in DIR/sweep.sqlite like sweep runs, plus a row in the\n"
     "evaluations table (objective, values, run ids). Deterministic: rerunning the command\n"
     "replays the same evaluations from the database and continues where it stopped.\n\n"
@@ -422,12 +426,14 @@ int run_tune(const std::vector<std::string>& argv) {
     return kExitUsage;
   }
   // Load the scenarios first, so that a bad one is a usage error before any database exists.
-  if (auto scenarios = load_scenarios(spec->scenarios, spec->source_path); !scenarios) {
+  auto scenarios = tune_scenarios(*spec, *jobs);
+  if (!scenarios) {
     std::cerr << scenarios.error().message << "\n";
     return kExitUsage;
   }
   const fs::path out = *args.value("out");
-  auto db = SweepDb::open_for_writing(out / kDbFileName, tune_db_info(*spec), tune_columns(*spec));
+  auto db = SweepDb::open_for_writing(out / kDbFileName, tune_db_info(*spec, scenarios->size()),
+                                      tune_columns(*spec));
   if (!db) {
     std::cerr << "apfplan tune: " << db.error().message << "\n";
     return db.error().message.find("holds the results of") != std::string::npos ? kExitUsage

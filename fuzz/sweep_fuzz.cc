@@ -170,7 +170,12 @@ void check_plan(const sweep::SweepSpec& spec, const sweep::SweepPlan& plan, doub
 void check_tune(const sweep::TuneSpec& spec) {
   require(is_name(spec.name), "tune name not 1-64 of [A-Za-z0-9_-]", spec.name);
   require(spec.source_path == kTuneSource, "source_path is not the source given");
-  check_entries(spec.scenarios);
+  if (spec.suite) {
+    require(spec.scenarios.empty(), "both a suite and scenario entries");
+    require(!spec.suite->empty(), "empty suite path");
+  } else {
+    check_entries(spec.scenarios);
+  }
   require(spec.max_evaluations >= 1 && spec.max_evaluations <= 100000,
           "max_evaluations not in [1, 100000]");
   require(within(spec.initial_step, 0.0, 1.0) && spec.initial_step > 0.0,

@@ -27,7 +27,7 @@ foreach(_dir ${_test_dirs})
     APFPLAN_BINARY="$<TARGET_FILE:apfplan>"
     APFPLAN_INSTRUMENTED=$<BOOL:${APFPLAN_SANITIZE}>)  # tests/common/workload.h
   if(_module STREQUAL "integration" OR _module STREQUAL "cli" OR _module STREQUAL "sweep"
-     OR _module STREQUAL "stress")
+     OR _module STREQUAL "stress" OR _module STREQUAL "suite")
     add_dependencies(${_target} apfplan)  # these drive the binary
   endif()
   gtest_discover_tests(${_target} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}

@@ -126,7 +126,7 @@ GroupAggregate aggregate(const std::string& variant, const std::string& group,
     a.yaw_rate_rms_mean_radps = yaw / static_cast<double>(runs.size());
     a.progress_mean_m = progress / static_cast<double>(runs.size());
   }
-  if (group == "all") a.fit = fit_line(x, y);
+  a.fit = fit_line(x, y);
   return a;
 }
 
@@ -297,7 +297,6 @@ Table generalisation_table(const std::vector<GroupAggregate>& aggregates) {
                "slope SE",
                "slope points"};
   for (const GroupAggregate& a : aggregates) {
-    const bool variant_row = a.group == "all";
     t.rows.push_back({a.variant,
                       a.group,
                       integer(a.runs),
@@ -319,9 +318,9 @@ Table generalisation_table(const std::vector<GroupAggregate>& aggregates) {
                       integer(a.runs_collided),
                       fixed(a.yaw_rate_rms_mean_radps, 4),
                       fixed(a.progress_mean_m, 1),
-                      variant_row ? fixed(a.fit.slope, 3) : "-",
-                      variant_row ? fixed(a.fit.slope_se, 3) : "-",
-                      variant_row ? integer(a.fit.n) : "-"});
+                      fixed(a.fit.slope, 3),
+                      fixed(a.fit.slope_se, 3),
+                      integer(a.fit.n)});
   }
   return t;
 }
@@ -355,7 +354,8 @@ std::string generalisation_definitions(double gap_max_m, double crossing_speed_m
          "with a collision step (group rows: with an obstacle of that group); yaw-rate RMS and "
          "progress are means over the runs (group rows: the runs holding such an obstacle); the "
          "slope is the OLS slope (with its standard error and number of points) of a counted "
-         "pass's mean gap against its lane-centre gap, over the counted passes that have one.\n"
+         "pass's mean gap against its lane-centre gap, over the counted passes (of the group) "
+         "that have one.\n"
          "- Groups: car = static vehicle, slow_car = moving vehicle, truck, cyclist (bicycle), "
          "pedestrian, other.\n";
 }
@@ -370,11 +370,6 @@ std::string generalisation_markdown(const std::string& heading,
   for (const auto& row : all.rows) (row[1] == "all" ? variants : groups).rows.push_back(row);
   variants.title = "Per variant (all counted passes)";
   groups.title = "Per variant and obstacle group";
-  // The slope is a per-variant figure.
-  for (auto* t : {&groups}) {
-    t->columns.resize(t->columns.size() - 3);
-    for (auto& row : t->rows) row.resize(row.size() - 3);
-  }
   return heading + "\n" + generalisation_definitions(gap_max_m, crossing_speed_mps) + "\n" +
          variants.markdown() + "\n" + groups.markdown();
 }

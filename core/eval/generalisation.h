@@ -22,8 +22,7 @@
 //   yaw-rate RMS and progress: means over the runs (group rows: over the runs holding an
 //       obstacle of that group)
 //   slope: OLS of a counted pass's mean gap against its lane-centre gap, over the counted
-//       passes that have one, with its standard error and the number of points (variant
-//       rows only)
+//       passes (of the group) that have one, with its standard error and the number of points
 
 #include <string>
 #include <string_view>
@@ -73,7 +72,7 @@ struct GroupAggregate {
   double least_gap_counted_m = kNaN, least_gap_passes_m = kNaN;
   int runs_collided = 0;
   double yaw_rate_rms_mean_radps = kNaN, progress_mean_m = kNaN;
-  LineFit fit;  ///< variant rows only (n = 0 on group rows)
+  LineFit fit;
 
   double in_band_share() const;
   double below_share() const;

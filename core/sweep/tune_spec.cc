@@ -49,12 +49,25 @@ TuneParam read_tune_param(const JsonReader& r, const ParamSpec& spec) {
 
 TuneSpec read_tune(const JsonReader& root, const std::filesystem::path& base_dir) {
   spec_json::check_schema(root, kTuneSchema);
-  root.check_keys({"schema", "name", "description", "scenarios", "variant", "sampling", "seed",
-                   "algorithm", "max_evaluations", "initial_step", "parameters", "weights"});
+  root.check_keys({"schema", "name", "description", "scenarios", "suite", "variant", "sampling",
+                   "seed", "algorithm", "max_evaluations", "initial_step", "parameters",
+                   "objective", "weights"});
   TuneSpec spec;
   spec.name = spec_json::read_name(root);
   spec.description = root.optional_string("description", "");
-  spec.scenarios = spec_json::read_scenario_entries(root.required("scenarios"), base_dir);
+  if (const auto suite = root.optional("suite")) {
+    if (root.has("scenarios")) {
+      suite->fail("name the tuned scenarios with /scenarios or /suite, not both");
+    }
+    const std::string text = suite->string();
+    if (text.empty()) suite->fail("must be a suite file path (got an empty string)");
+    spec.suite = base_dir / text;
+  } else {
+    if (!root.has("scenarios")) {
+      root.fail("missing required key 'scenarios' (or 'suite', a suite file)");
+    }
+    spec.scenarios = spec_json::read_scenario_entries(root.required("scenarios"), base_dir);
+  }
   {
     const JsonReader v = root.required("variant");
     const auto kind = v.is_string() ? parse_guide_kind(v.string()) : std::nullopt;
@@ -92,6 +105,11 @@ TuneSpec read_tune(const JsonReader& root, const std::filesystem::path& base_dir
   std::sort(spec.params.begin(), spec.params.end(), [](const TuneParam& a, const TuneParam& b) {
     return spec_json::registry_index(a.spec) < spec_json::registry_index(b.spec);
   });
+  if (root.has("objective")) {
+    spec.objective = root.required_choice("objective", {"in_band", "band_eq4"}) == 0
+                         ? TuneObjective::kInBand
+                         : TuneObjective::kBandEq4;
+  }
   if (const auto w = root.optional("weights")) {
     w->check_keys({"in_band", "yaw_rate_rms", "collision"});
     const auto nonneg = sj::Bound::closed(0.0, 1e9, "");
@@ -105,6 +123,10 @@ TuneSpec read_tune(const JsonReader& root, const std::filesystem::path& base_dir
 }
 
 }  // namespace
+
+std::string_view to_string(TuneObjective objective) {
+  return objective == TuneObjective::kBandEq4 ? "band_eq4" : "in_band";
+}
 
 std::string_view to_string(TuneAlgorithm algorithm) {
   switch (algorithm) {

@@ -7,6 +7,8 @@
 #include <sqlite3.h>
 
 #include "core/common/interrupt.h"
+#include "core/sweep/spec_json.h"
+#include "core/sweep/suite_spec.h"
 #include "core/sweep/sweep_runner.h"
 
 namespace apfplan::sweep {
@@ -80,12 +82,14 @@ Status record_evaluation(const SweepDb& db, int index, double objective, const s
 
 
 double scenario_objective(const std::map<std::string, double>& metrics, bool collided_or_failed,
-                          const TuneWeights& w) {
+                          const TuneWeights& w, TuneObjective objective) {
   const auto get = [&](const char* name) {
     const auto it = metrics.find(name);
     return it == metrics.end() || !std::isfinite(it->second) ? 0.0 : it->second;
   };
-  return w.in_band * get("summary.in_band_share") -
+  const char* const share =
+      objective == TuneObjective::kBandEq4 ? "band_eq4.in_share" : "summary.in_band_share";
+  return w.in_band * get(share) -
          w.yaw_rate_rms * get("smoothness.yaw_rate_rms_radps") -
          (collided_or_failed ? w.collision : 0.0);
 }
@@ -123,14 +127,30 @@ Result<OptimizeResult> maximize(TuneAlgorithm algorithm,
   return best;
 }
 
-DbInfo tune_db_info(const TuneSpec& spec) {
+Result<std::vector<Scenario>> tune_scenarios(const TuneSpec& spec, int jobs) {
+  if (!spec.suite) return load_scenarios(spec.scenarios, spec.source_path);
+  auto suite = load_suite(*spec.suite);
+  if (!suite) return spec_json::make_error(spec.source_path, "/suite", suite.error().message);
+  if (suite->role == SuiteRole::kTest) {
+    return spec_json::make_error(
+        spec.source_path, "/suite",
+        suite->source_path + " is a test suite (role test): tuning on it would fit the "
+                             "held-out scenarios; tune on a training suite");
+  }
+  auto scenarios = suite_scenarios(*suite, jobs);
+  if (!scenarios) return spec_json::make_error(spec.source_path, "/suite", scenarios.error().message);
+  return scenarios;
+}
+
+DbInfo tune_db_info(const TuneSpec& spec, std::optional<std::size_t> scenario_count) {
   DbInfo info;
   info.kind = "tune";
   info.name = spec.name;
   info.source = spec.source_path;
   info.sha256 = spec.sha256;
   info.spec_text = spec.text;
-  info.run_count = static_cast<std::size_t>(spec.max_evaluations) * spec.scenarios.size();
+  info.run_count = static_cast<std::size_t>(spec.max_evaluations) *
+                   scenario_count.value_or(spec.scenarios.size());
   info.parameters = parameters_json(tune_columns(spec));
   return info;
 }
@@ -144,7 +164,7 @@ std::vector<const ParamSpec*> tune_columns(const TuneSpec& spec) {
 Result<TuneResult> run_tune(const TuneSpec& spec, SweepDb& db, int jobs,
                             const std::function<void(const TuneEvaluation&)>& on_evaluation) {
   SweepPlan plan;
-  auto scenarios = load_scenarios(spec.scenarios, spec.source_path);
+  auto scenarios = tune_scenarios(spec, jobs);
   if (!scenarios) return scenarios.error();
   plan.scenarios = std::move(scenarios).value();
   plan.params = tune_columns(spec);
@@ -210,7 +230,7 @@ Result<TuneResult> run_tune(const TuneSpec& spec, SweepDb& db, int jobs,
       // A run without metrics failed; collision_steps > 0 means it touched an obstacle.
       const auto c = metrics->find("collision_steps");
       const bool bad = metrics->empty() || (c != metrics->end() && c->second > 0.0);
-      sum += scenario_objective(*metrics, bad, spec.weights);
+      sum += scenario_objective(*metrics, bad, spec.weights, spec.objective);
     }
     e.objective = sum / static_cast<double>(e.run_ids.size());
     nlohmann::json values = nlohmann::json::object();

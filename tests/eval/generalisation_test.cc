@@ -119,7 +119,8 @@ TEST(Generalisation, AggregatesPoolCountedStepsAndSayWhyPassesAreNotCounted) {
   EXPECT_EQ(car.passes, 3);
   EXPECT_EQ(car.counted, 1);
   EXPECT_EQ(car.runs_collided, 0);  // the ego touched the pedestrian, not a car
-  EXPECT_EQ(car.fit.n, 0);
+  EXPECT_EQ(car.fit.n, 1);  // one counted car pass with a lane-centre gap: no slope
+  EXPECT_TRUE(std::isnan(car.fit.slope));
   EXPECT_DOUBLE_EQ(car.in_band_share(), 0.8);
   const GroupAggregate& ped = find(agg, "apf", "pedestrian");
   EXPECT_EQ(ped.runs_collided, 1);

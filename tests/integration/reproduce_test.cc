@@ -5,7 +5,9 @@
 #include <filesystem>
 
 #include "../common/run_binary.h"
+#include "../common/workload.h"
 #include "core/common/csv.h"
+#include "core/suite/evaluate.h"
 
 namespace apfplan {
 namespace {
@@ -54,6 +56,27 @@ TEST(Reproduce, CommittedTablesEqualAFreshReproduction) {
   for (const char* f : {"xy_paper_static.png", "gap_paper_static_obs_1.png", "sl_sampling_paper_static.png"}) {
     EXPECT_TRUE(std::filesystem::exists(dir.path() / "paper" / "figures" / f)) << f;
   }
+}
+
+// The generalisation table of the test suite (issue 14), once the reproduction commits it
+// (tables/generalisation_test.{md,csv} and generalisation_test_passes.csv, written by
+// suite::write_suite_tables): the first K scenarios are re-run and their pass rows compared
+// with the committed ones cell by cell, and the whole aggregate is recomputed from the
+// committed passes file, without running all 300 scenarios.
+TEST(Reproduce, CommittedGeneralisationTableMatchesTheCodeOnItsFirstScenarios) {
+  const auto tables = kSourceDir / "results" / "paper" / "tables";
+  if (!std::filesystem::exists(tables / "generalisation_test_passes.csv")) {
+    GTEST_SKIP() << "results/paper/tables/generalisation_test_passes.csv is not committed yet "
+                    "(apfplan reproduce does not write it yet)";
+  }
+  auto suite = sweep::load_suite(kSourceDir / "scenarios" / "suites" / "test.json");
+  ASSERT_TRUE(suite) << suite.error().message;
+  const int k = testing::workload(8, 2);
+  auto check = suite::check_suite_tables(*suite, {}, tables, "generalisation_test", k, 2);
+  ASSERT_TRUE(check) << check.error().message;
+  EXPECT_GT(check->rows_rerun, 0);
+  EXPECT_GT(check->cells_compared, 100);
+  for (const std::string& m : check->mismatches) ADD_FAILURE() << m;
 }
 
 }  // namespace

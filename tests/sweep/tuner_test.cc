@@ -92,6 +92,19 @@ TEST(ScenarioObjective, IsTheDocumentedFormula) {
   EXPECT_DOUBLE_EQ(scenario_objective(none, false, w), -0.6);
 }
 
+TEST(ScenarioObjective, BandEq4ReadsThePooledCountedShareAndLeavesItOutWithoutACountedPass) {
+  const TuneWeights w{2.0, 3.0, 10.0};
+  const std::map<std::string, double> m = {{"summary.in_band_share", 0.5},
+                                           {"band_eq4.in_share", 0.25},
+                                           {"smoothness.yaw_rate_rms_radps", 0.1}};
+  EXPECT_DOUBLE_EQ(scenario_objective(m, false, w, TuneObjective::kBandEq4), 2.0 * 0.25 - 0.3);
+  EXPECT_DOUBLE_EQ(scenario_objective(m, false, w), 2.0 * 0.5 - 0.3);  // the default is unchanged
+  EXPECT_DOUBLE_EQ(scenario_objective(m, true, w, TuneObjective::kBandEq4), 0.5 - 0.3 - 10.0);
+  const std::map<std::string, double> none = {{"band_eq4.in_share", std::nan("")},
+                                              {"smoothness.yaw_rate_rms_radps", 0.2}};
+  EXPECT_DOUBLE_EQ(scenario_objective(none, false, w, TuneObjective::kBandEq4), -0.6);
+}
+
 class TuneFileTest : public ::testing::Test {
  protected:
   void SetUp() override { testing::write_scenario(dir_.path() / "a.json", "alpha", 1.0); }
@@ -149,6 +162,73 @@ TEST_F(TuneFileTest, MalformedFilesGiveOneLineWithTheirPointer) {
   EXPECT_TRUE(bad_algorithm.error().message.starts_with("tune.json: /algorithm: must be one of "
                                                         "bobyqa | cobyla | neldermead"))
       << bad_algorithm.error().message;
+}
+
+TEST_F(TuneFileTest, ASuiteReplacesTheScenariosButNeverATestSuite) {
+  testing::write_text(dir_.path() / "suites" / "train.json",
+                      R"({"schema": "apfplan.suite/1", "name": "tr", "generator": "passing",
+                          "seed": 5, "count": 2, "duration": 5})");
+  testing::write_text(dir_.path() / "suites" / "test.json",
+                      R"({"schema": "apfplan.suite/1", "name": "te", "generator": "passing",
+                          "seed": 6, "count": 2, "duration": 5, "role": "test"})");
+  const auto tune = [&](const std::string& body) {
+    return parse_tune(R"({"schema": "apfplan.tune/1", "name": "t", "variant": "apf",
+                          "algorithm": "bobyqa", "max_evaluations": 2,
+                          "parameters": {"apf.d0": {}})" + body + "}",
+                      "tune.json", dir_.path());
+  };
+  auto spec = tune(R"(, "suite": "suites/train.json", "objective": "band_eq4")");
+  ASSERT_TRUE(spec) << spec.error().message;
+  EXPECT_TRUE(spec->scenarios.empty());
+  EXPECT_EQ(*spec->suite, dir_.path() / "suites" / "train.json");
+  EXPECT_EQ(spec->objective, TuneObjective::kBandEq4);
+  auto scenarios = tune_scenarios(*spec, 2);
+  ASSERT_TRUE(scenarios) << scenarios.error().message;
+  ASSERT_EQ(scenarios->size(), 2u);
+  EXPECT_EQ((*scenarios)[1].name, "passing_5_0001");
+  EXPECT_EQ(tune_db_info(*spec, scenarios->size()).run_count, 4u);
+  EXPECT_EQ(tune(R"(, "scenarios": ["a.json"])")->objective, TuneObjective::kInBand);
+
+  // A real tune over the suite: two evaluations of two generated scenarios, recorded by name
+  // and document sha256.
+  auto db = SweepDb::open_for_writing(dir_.path() / "suite_out" / "sweep.sqlite",
+                                      tune_db_info(*spec, 2), tune_columns(*spec));
+  ASSERT_TRUE(db) << db.error().message;
+  auto result = run_tune(*spec, *db, 2);
+  ASSERT_TRUE(result) << result.error().message;
+  ASSERT_FALSE(result->evaluations.empty());
+  auto results = read_results(*db);
+  ASSERT_TRUE(results);
+  ASSERT_FALSE(results->runs.empty());
+  EXPECT_EQ(results->runs[0].scenario, "passing_5_0000");
+  EXPECT_EQ(results->runs[0].scenario_sha256, (*scenarios)[0].sha256);
+  EXPECT_TRUE(results->runs[0].metrics.count("band_eq4.counted_passes"));
+
+  const std::vector<std::pair<std::string, std::string>> bad = {
+      {R"(, "suite": "suites/train.json", "scenarios": ["a.json"])", "/suite"},
+      {R"(, "suite": "")", "/suite"},
+      {R"(, "suite": 3)", "/suite"},
+      {R"(, "scenarios": ["a.json"], "objective": "comfort")", "/objective"},
+      {"", "/"},
+  };
+  for (const auto& [body, pointer] : bad) {
+    auto r = tune(body);
+    ASSERT_FALSE(r) << body;
+    EXPECT_TRUE(r.error().message.starts_with("tune.json: " + pointer + ": "))
+        << body << "\n -> " << r.error().message;
+  }
+  // Parsed, but refused when the scenarios are loaded: a test suite, a missing or bad one.
+  for (const auto& [file, expected] :
+       std::vector<std::pair<std::string, std::string>>{
+           {"suites/test.json", "is a test suite (role test)"},
+           {"suites/missing.json", "cannot read"}}) {
+    auto s2 = tune(R"(, "suite": ")" + file + R"(")");
+    ASSERT_TRUE(s2) << s2.error().message;
+    auto loaded = tune_scenarios(*s2, 1);
+    ASSERT_FALSE(loaded) << file;
+    EXPECT_TRUE(loaded.error().message.starts_with("tune.json: /suite: ")) << loaded.error().message;
+    EXPECT_NE(loaded.error().message.find(expected), std::string::npos) << loaded.error().message;
+  }
 }
 
 TEST_F(TuneFileTest, ARealTuneIsRecordedAndReplayedFromItsDatabase) {
