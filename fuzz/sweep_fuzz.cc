@@ -1,5 +1,5 @@
-// libFuzzer target of the apfplan.sweep/1 and apfplan.tune/1 loaders (tools/fuzz.sh): the same
-// bytes go to parse_sweep and to parse_tune, with relative scenario entries taken from the
+// libFuzzer target of the apfplan.sweep/1, apfplan.tune/1 and apfplan.suite/1 loaders
+// (tools/fuzz.sh): the same bytes go to parse_sweep, parse_tune and parse_suite, with relative scenario entries taken from the
 // shipped sweeps' folder (scenarios/sweeps), so that the shipped sweep files and their
 // mutations resolve. Neither may crash or trip ASan/UBSan/LSan; an error is one line naming
 // the source and a JSON pointer (invariants.h); an accepted file keeps the promises of
@@ -17,6 +17,7 @@
 #include <string_view>
 
 #include "core/sweep/spec_json.h"
+#include "core/sweep/suite_spec.h"
 #include "core/sweep/sweep_spec.h"
 #include "core/sweep/tuner.h"
 #include "fuzz/invariants.h"
@@ -30,6 +31,7 @@ using apfplan::fuzz::within;
 
 constexpr std::string_view kSweepSource = "fuzz_sweep.json";
 constexpr std::string_view kTuneSource = "fuzz_tune.json";
+constexpr std::string_view kSuiteSource = "fuzz_suite.json";
 // Expanding loads every scenario and builds every run: kept to small sweeps for speed.
 constexpr double kMaxExpandedRuns = 256;
 
@@ -205,6 +207,17 @@ void check_tune(const sweep::TuneSpec& spec) {
           "weight not in [0, 1e9]");
 }
 
+// What suite_spec.h promises of an accepted suite file.
+void check_suite(const sweep::SuiteSpec& spec) {
+  require(is_name(spec.name), "suite name not 1-64 of [A-Za-z0-9_-]", spec.name);
+  require(spec.source_path == kSuiteSource, "source_path is not the source given");
+  require(apfplan::fuzz::is_hex(spec.sha256, 64), "sha256 not 64 hex digits");
+  require(spec.generator == "passing", "unknown generator accepted", spec.generator);
+  require(spec.seed >= 0, "negative suite seed");
+  require(spec.count >= 1 && spec.count <= 100000, "suite count outside 1..100000");
+  require(within(spec.duration_s, 5.0, 120.0), "suite duration outside 5..120 s");
+}
+
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
@@ -233,6 +246,13 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     check_tune(*tune);
   } else {
     apfplan::fuzz::check_error(tune.error(), kTuneSource);
+  }
+
+  const auto suite = sweep::parse_suite(text, kSuiteSource);
+  if (suite) {
+    check_suite(*suite);
+  } else {
+    apfplan::fuzz::check_error(suite.error(), kSuiteSource);
   }
   return 0;
 }

@@ -27,10 +27,11 @@ fi
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 mkdir -p "$work/seeds" "$build/artifacts"
-# The seeds: every shipped scenario and sweep, every bad input (the tests' generated 10 MB
+# The seeds: every shipped scenario, sweep and suite, every bad input (the tests' generated 10 MB
 # file lives in a temporary folder, never here; the size filter keeps such files out anyway)
 # and fuzz/seeds/ (forms of sweep, tune and scenario files the shipped ones do not use).
-find scenarios/*.json scenarios/sweeps/*.json tests/bad_inputs fuzz/seeds -maxdepth 1 -type f \
+find scenarios/*.json scenarios/sweeps/*.json scenarios/suites/*.json tests/bad_inputs fuzz/seeds \
+  -maxdepth 1 -type f \
   ! -name README.md ! -name expected.txt ! -name generate.py -size -"$max_len"c \
   -exec cp -t "$work/seeds" {} +
 

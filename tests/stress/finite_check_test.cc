@@ -83,6 +83,28 @@ TEST(StressFiniteCheck, UndefinedMetricsOfAnObstacleNeverPassedAreNoFailure) {
   EXPECT_FALSE(find_non_finite(summary)) << find_non_finite(summary).value_or("");
 }
 
+TEST(StressFiniteCheck, TheBandFieldsMayBeUndefinedOnlyWhereThereIsNoPass) {
+  // No obstacle is a counted pass here: the Eq. 4 shares of both, the lane-centre gaps and the
+  // pooled shares are null, and that is no failure.
+  nlohmann::json summary = summary_of_a_run();
+  ASSERT_TRUE(summary["obstacles"][0]["band_eq4_in_share"].is_null());
+  ASSERT_TRUE(summary["obstacles"][1]["lane_centre_gap_m"].is_null());
+  ASSERT_TRUE(summary["band_eq4"]["in_share"].is_null());
+  EXPECT_FALSE(find_non_finite(summary)) << find_non_finite(summary).value_or("");
+  // A pass (band_eq4_steps > 0) has its shares.
+  summary["obstacles"][1]["band_eq4_steps"] = 3;
+  EXPECT_EQ(find_non_finite(summary).value_or(""),
+            "summary.json /obstacles/1/band_eq4_above_share = null (an undefined metric)");
+  // The pooled shares of a run with counted steps are defined.
+  summary = summary_of_a_run();
+  summary["band_eq4"]["steps"] = 3;
+  EXPECT_EQ(find_non_finite(summary).value_or(""),
+            "summary.json /band_eq4/above_share = null (an undefined metric)");
+  summary = summary_of_a_run();
+  summary["band_eq4"]["counted_passes"] = nullptr;
+  EXPECT_TRUE(find_non_finite(summary));
+}
+
 TEST(StressFiniteCheck, FindsANonFiniteOrMissingMetric) {
   nlohmann::json summary = summary_of_a_run();
   summary["smoothness"]["yaw_rate_rms_radps"] = kNaN;  // as metrics_to_json would hold it
