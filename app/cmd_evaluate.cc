@@ -118,8 +118,8 @@ int run_evaluate(const std::vector<std::string>& argv) {
   }
   std::vector<std::string> command = {"apfplan", "evaluate"};
   command.insert(command.end(), argv.begin(), argv.end());
-  if (Status st = suite::write_evaluation(out, *spec, *scenarios, options, overrides, e, command,
-                                          start);
+  if (Status st =
+          suite::write_evaluation(out, *spec, *scenarios, options, overrides, e, command, start);
       !st) {
     std::cerr << "apfplan evaluate: " << st.error().message << "\n";
     return kExitFailure;
@@ -131,9 +131,9 @@ int run_evaluate(const std::vector<std::string>& argv) {
   std::cout << variants_only.markdown() << "\nwritten to " << out.string() << "\n";
   const double wall_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  std::fprintf(stderr, "%zu scenarios x %zu variant(s) x %zu sampling mode(s) in %.1f s with %d jobs\n",
-               scenarios->size(), options.variants.size(), options.sampling.size(), wall_s,
-               options.jobs);
+  std::fprintf(
+      stderr, "%zu scenarios x %zu variant(s) x %zu sampling mode(s) in %.1f s with %d jobs\n",
+      scenarios->size(), options.variants.size(), options.sampling.size(), wall_s, options.jobs);
   return rc;
 }
 

@@ -1,9 +1,9 @@
 // libFuzzer target of the apfplan.sweep/1, apfplan.tune/1 and apfplan.suite/1 loaders
-// (tools/fuzz.sh): the same bytes go to parse_sweep, parse_tune and parse_suite, with relative scenario entries taken from the
-// shipped sweeps' folder (scenarios/sweeps), so that the shipped sweep files and their
-// mutations resolve. Neither may crash or trip ASan/UBSan/LSan; an error is one line naming
-// the source and a JSON pointer (invariants.h); an accepted file keeps the promises of
-// sweep_spec.h and tuner.h (lists non-empty and without repeats, values finite and inside the
+// (tools/fuzz.sh): the same bytes go to parse_sweep, parse_tune and parse_suite, with relative
+// scenario entries taken from the shipped sweeps' folder (scenarios/sweeps), so that the shipped
+// sweep files and their mutations resolve. Neither may crash or trip ASan/UBSan/LSan; an error is
+// one line naming the source and a JSON pointer (invariants.h); an accepted file keeps the promises
+// of sweep_spec.h and tuner.h (lists non-empty and without repeats, values finite and inside the
 // registry's ranges, parameters in registry order); a small sweep is also expanded, which
 // loads its scenarios and must give the promised number of runs, each with valid parameters.
 #include <algorithm>

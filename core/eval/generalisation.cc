@@ -210,7 +210,8 @@ Result<std::vector<PassRow>> parse_pass_rows(std::string_view csv_text, std::str
   const std::string where(source);
   if (data.header != pass_row_columns()) {
     return Error{where + ": the header is not that of generalisation_passes.csv (expected " +
-                 std::to_string(pass_row_columns().size()) + " columns starting 'scenario,variant')"};
+                 std::to_string(pass_row_columns().size()) +
+                 " columns starting 'scenario,variant')"};
   }
   std::vector<PassRow> out;
   for (std::size_t i = 0; i < data.rows.size(); ++i) {
@@ -330,16 +331,24 @@ std::string generalisation_definitions(double gap_max_m, double crossing_speed_m
   return "Definitions (core/eval/passes.h):\n\n"
          "- A *pass* is an obstacle with passing steps (the ego's and its longitudinal extents "
          "overlap) that is not crossing: its lateral speed |l_dot| stays at or below "
-         "planner.crossing_speed = " + vc + " m/s at every passing step. Obstacles with passing "
+         "planner.crossing_speed = " +
+         vc +
+         " m/s at every passing step. Obstacles with passing "
          "steps that cross are listed as *crossing*, those without as *not passed*; neither "
          "enters the band shares.\n"
          "- Per passing step k: e_k = 0.94 + (3.6 v_k - 40)/200 m (Eq. 4, v_k the ego speed in "
-         "m/s); band [e_k, safety.gap_max = " + gmax + " m]; the step is *in band*, *below* "
-         "(gap < e_k) or *above* (gap > " + gmax + " m). *Steps below e - 0.05 m* are counted "
+         "m/s); band [e_k, safety.gap_max = " +
+         gmax +
+         " m]; the step is *in band*, *below* "
+         "(gap < e_k) or *above* (gap > " +
+         gmax +
+         " m). *Steps below e - 0.05 m* are counted "
          "apart.\n"
          "- A pass is *counted* (the road has room for the band) when (a) the obstacle is in "
          "the way: at some passing step its lateral gap to an ego at the ego-lane centre (l = 0) "
-         "is below " + gmax + " m, and (b) on the side the ego passes (the sign of l_ego - l_obs "
+         "is below " +
+         gmax +
+         " m, and (b) on the side the ego passes (the sign of l_ego - l_obs "
          "at the step of least gap), at every passing step the free lateral room between the "
          "obstacle's edge and the drivable band's edge, or the nearest other non-crossing "
          "obstacle overlapping the ego longitudinally on that side, is at least W_ego + e_k. "
@@ -361,8 +370,8 @@ std::string generalisation_definitions(double gap_max_m, double crossing_speed_m
 }
 
 std::string generalisation_markdown(const std::string& heading,
-                                    const std::vector<GroupAggregate>& aggregates,
-                                    double gap_max_m, double crossing_speed_mps) {
+                                    const std::vector<GroupAggregate>& aggregates, double gap_max_m,
+                                    double crossing_speed_mps) {
   const Table all = generalisation_table(aggregates);
   Table variants = all, groups = all;
   variants.rows.clear();

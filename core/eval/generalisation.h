@@ -94,7 +94,7 @@ std::string generalisation_definitions(double gap_max_m, double crossing_speed_m
 /// generalisation.md: `heading` (Markdown: what was run), the definitions, the table of the
 /// variant rows and the table of the variant x group rows.
 std::string generalisation_markdown(const std::string& heading,
-                                    const std::vector<GroupAggregate>& aggregates,
-                                    double gap_max_m, double crossing_speed_mps);
+                                    const std::vector<GroupAggregate>& aggregates, double gap_max_m,
+                                    double crossing_speed_mps);
 
 }  // namespace apfplan

@@ -121,8 +121,8 @@ std::vector<PassMetrics> compute_passes(const Scenario& scenario, const Params& 
   };
   std::vector<char> crossing(result.obstacles.size());
   for (std::size_t r = 0; r < result.obstacles.size(); ++r) {
-    crossing[r] = crossing_at(result.obstacles[r], scenario.reference_line,
-                              params.planner.crossing_speed);
+    crossing[r] =
+        crossing_at(result.obstacles[r], scenario.reference_line, params.planner.crossing_speed);
   }
   const double w_ego = scenario.ego.width;
   const double gap_max = params.safety.gap_max;
@@ -171,7 +171,8 @@ std::vector<PassMetrics> compute_passes(const Scenario& scenario, const Params& 
       const std::size_t k = window[w];
       const ObstacleRecord& o = record(k, i);
       const double centre_gap = std::abs(o.l) - 0.5 * (w_ego + o.width);
-      p.centre_gap_m = std::isnan(p.centre_gap_m) ? centre_gap : std::min(p.centre_gap_m, centre_gap);
+      p.centre_gap_m =
+          std::isnan(p.centre_gap_m) ? centre_gap : std::min(p.centre_gap_m, centre_gap);
       std::vector<LateralExtent> others;
       for (std::size_t j = 0; j < n; ++j) {
         const ObstacleRecord& q = record(k, j);

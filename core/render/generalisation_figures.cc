@@ -9,8 +9,8 @@ namespace apfplan::render {
 
 namespace {
 
-constexpr double kBin = 0.05;                    // [m] histogram bin
-constexpr double kGapLo = -0.5, kGapHi = 4.0;    // [m] histogram range; outside: end bins
+constexpr double kBin = 0.05;                  // [m] histogram bin
+constexpr double kGapLo = -0.5, kGapHi = 4.0;  // [m] histogram range; outside: end bins
 constexpr Color kBandColor = colors::kBluishGreen;
 
 std::string fixed2(double v, int decimals) {
@@ -21,8 +21,9 @@ std::string fixed2(double v, int decimals) {
 }
 
 std::string pct(long long part, long long whole) {
-  return whole > 0 ? fixed2(100.0 * static_cast<double>(part) / static_cast<double>(whole), 1) + " %"
-                   : "-";
+  return whole > 0
+             ? fixed2(100.0 * static_cast<double>(part) / static_cast<double>(whole), 1) + " %"
+             : "-";
 }
 
 FillStyle fill_style(Color color, double alpha, std::optional<Color> edge = std::nullopt) {
@@ -137,9 +138,8 @@ Figure gap_distribution_figure(const std::string& suite, const std::vector<Varia
 }
 
 Figure gap_vs_lane_centre_figure(const std::string& suite,
-                                 const std::vector<VariantGapPoints>& variants,
-                                 double margin_lo_m, double gap_max_m,
-                                 const RenderOptions& options) {
+                                 const std::vector<VariantGapPoints>& variants, double margin_lo_m,
+                                 double gap_max_m, const RenderOptions& options) {
   const int n = std::max<int>(1, static_cast<int>(variants.size()));
   const int cols = n >= 2 ? 2 : 1, rows = (n + cols - 1) / cols;
   FigureOptions fo{.width_px = options.width,
@@ -191,10 +191,10 @@ Figure gap_vs_lane_centre_figure(const std::string& suite,
               "OLS: slope " + fixed2(b, 3) + " +- " + fixed2(v.fit.slope_se, 3),
               line_style(colors::kBlack, Dash::Solid, 2.5));
     }
-    ax.title(look.label + (std::isfinite(v.fit.slope)
-                               ? ": slope " + fixed2(v.fit.slope, 2) + " (n = " +
-                                     std::to_string(v.fit.n) + ")"
-                               : ": no slope (n = " + std::to_string(v.fit.n) + ")"));
+    ax.title(look.label +
+             (std::isfinite(v.fit.slope)
+                  ? ": slope " + fixed2(v.fit.slope, 2) + " (n = " + std::to_string(v.fit.n) + ")"
+                  : ": no slope (n = " + std::to_string(v.fit.n) + ")"));
     ax.legend(LegendLoc::UpperLeft);
   }
   return fig;

@@ -19,7 +19,7 @@ namespace apfplan::render {
 
 /// The counted passing steps of one variant.
 struct VariantGapSteps {
-  std::string variant;  ///< folder name ("apf", "dp-uniform")
+  std::string variant;                  ///< folder name ("apf", "dp-uniform")
   std::vector<double> gap_m, margin_m;  ///< per step: the lateral gap and e_k
 };
 
@@ -36,8 +36,7 @@ struct VariantGapPoints {
 /// margin_lo_m .. gap_max_m is shaded as the band (the lowest e_k of the suite's steps; the
 /// band's lower edge moves with the ego speed).
 Figure gap_vs_lane_centre_figure(const std::string& suite,
-                                 const std::vector<VariantGapPoints>& variants,
-                                 double margin_lo_m, double gap_max_m,
-                                 const RenderOptions& options);
+                                 const std::vector<VariantGapPoints>& variants, double margin_lo_m,
+                                 double gap_max_m, const RenderOptions& options);
 
 }  // namespace apfplan::render

@@ -42,9 +42,7 @@ nlohmann::ordered_json arc(double length, double curvature) {
 }
 
 nlohmann::ordered_json clothoid(double length, double from, double to) {
-  return {{"length", length},
-          {"curvature", round_to(from, 6)},
-          {"curvature_end", round_to(to, 6)}};
+  return {{"length", length}, {"curvature", round_to(from, 6)}, {"curvature_end", round_to(to, 6)}};
 }
 
 // Straight: one or two straight segments. Curved: clothoids to new curvatures and arcs that
@@ -65,7 +63,8 @@ nlohmann::ordered_json draw_road(StressRng& rng, bool curved, double length_need
     const bool turn = rng.chance(0.55) || !bent;
     double target = kappa;
     if (turn) {
-      target = rng.chance(0.3) && bent ? 0.0 : round_to(rng.uniform(-kCurvatureMax, kCurvatureMax), 6);
+      target =
+          rng.chance(0.3) && bent ? 0.0 : round_to(rng.uniform(-kCurvatureMax, kCurvatureMax), 6);
     }
     // Keep the heading within the budget: turn the other way, or straighten.
     if (std::abs(heading + 0.5 * (kappa + target) * length) > kHeadingBudget) target = -target;
@@ -130,9 +129,7 @@ Pass draw_pass(StressRng& rng, const Layout& lay) {
 
 // The earliest start of a passing window at which the ego, closing at `closing`, can brake to
 // the obstacle's speed at kBrakeDecel with kBrakeSpare to spare.
-double brake_start(double closing) {
-  return closing / (2.0 * kBrakeDecel) + kBrakeSpare / closing;
-}
+double brake_start(double closing) { return closing / (2.0 * kBrakeDecel) + kBrakeSpare / closing; }
 
 // Places p so its window starts at t_start; fills s and t_end.
 void place_at(Pass& p, const Layout& lay, double t_start) {
@@ -248,14 +245,13 @@ double crossing_earliest(const std::vector<Pass>& passes, const Layout& lay) {
   return t;
 }
 
-std::string describe(std::uint64_t seed, int index, int attempt, bool curved,
-                     std::size_t segments, const Layout& lay, const std::vector<Pass>& passes,
-                     const Crossing* crossing) {
+std::string describe(std::uint64_t seed, int index, int attempt, bool curved, std::size_t segments,
+                     const Layout& lay, const std::vector<Pass>& passes, const Crossing* crossing) {
   std::string list;
   for (const Pass& p : passes) {
     char buf[160];
-    std::snprintf(buf, sizeof buf, "%s%s at l = %.3f m%s", list.empty() ? "" : ", ",
-                  p.stem.c_str(), p.l, p.speed > 0.0 ? " moving" : "");
+    std::snprintf(buf, sizeof buf, "%s%s at l = %.3f m%s", list.empty() ? "" : ", ", p.stem.c_str(),
+                  p.l, p.speed > 0.0 ? " moving" : "");
     list += buf;
   }
   char buf[640];
@@ -266,26 +262,25 @@ std::string describe(std::uint64_t seed, int index, int attempt, bool curved,
                 index, static_cast<unsigned long long>(seed), attempt,
                 curved ? "Curved" : "Straight", segments, segments == 1 ? "" : "s",
                 1 + lay.lanes_left, lay.lane_width, lay.ego_speed, list.c_str(),
-                crossing == nullptr ? ""
+                crossing == nullptr    ? ""
                 : crossing->pedestrian ? "; then a crossing pedestrian"
                                        : "; then a crossing cyclist");
   return buf;
 }
 
 nlohmann::ordered_json obstacle_json(const std::string& id, const char* kind, double length,
-                                     double width, double mass, double s, double l,
-                                     double heading, double speed, const char* motion) {
-  return {{"id", id},     {"kind", kind},       {"length", length}, {"width", width},
-          {"mass", mass}, {"s", s},             {"l", l},           {"heading", heading},
-          {"speed", speed}, {"accel", 0.0},     {"motion", motion}};
+                                     double width, double mass, double s, double l, double heading,
+                                     double speed, const char* motion) {
+  return {{"id", id},       {"kind", kind}, {"length", length}, {"width", width},
+          {"mass", mass},   {"s", s},       {"l", l},           {"heading", heading},
+          {"speed", speed}, {"accel", 0.0}, {"motion", motion}};
 }
 
 }  // namespace
 
 std::string passing_scenario_name(std::uint64_t seed, int index) {
   char buf[64];
-  std::snprintf(buf, sizeof buf, "passing_%llu_%04d", static_cast<unsigned long long>(seed),
-                index);
+  std::snprintf(buf, sizeof buf, "passing_%llu_%04d", static_cast<unsigned long long>(seed), index);
   return buf;
 }
 
@@ -350,9 +345,9 @@ nlohmann::ordered_json passing_scenario_json(std::uint64_t seed, int index, int 
                  {"lane_width", lay.lane_width},
                  {"lanes_left", lay.lanes_left},
                  {"lanes_right", 0}};
-  doc["ego"] = {{"s", lay.ego_s},          {"l", 0.0},          {"heading", 0.0},
-                {"speed", lay.ego_speed},  {"accel", 0.0},      {"length", lay.ego_length},
-                {"width", lay.ego_width},  {"mass", ego_mass},  {"target_speed", lay.ego_speed}};
+  doc["ego"] = {{"s", lay.ego_s},         {"l", 0.0},         {"heading", 0.0},
+                {"speed", lay.ego_speed}, {"accel", 0.0},     {"length", lay.ego_length},
+                {"width", lay.ego_width}, {"mass", ego_mass}, {"target_speed", lay.ego_speed}};
   doc["obstacles"] = obstacles;
   doc["simulation"] = {
       {"duration", duration_s}, {"dt", 0.1}, {"tracking", "ideal"}, {"seed", sim_seed}};

@@ -224,7 +224,8 @@ std::string evaluation_heading(const sweep::SuiteSpec& suite,
   for (const auto& g : scenarios) {
     const Scenario& s = g.scenario;
     bool bent = false;
-    for (const auto& seg : s.road.segments) bent = bent || seg.curvature != 0.0 || seg.curvature_end != 0.0;
+    for (const auto& seg : s.road.segments)
+      bent = bent || seg.curvature != 0.0 || seg.curvature_end != 0.0;
     curved += bent;
     const int lanes = 1 + s.road.lanes_left + s.road.lanes_right;
     lanes2 += lanes == 2;
@@ -244,14 +245,13 @@ std::string evaluation_heading(const sweep::SuiteSpec& suite,
     obstacles += (obstacles.empty() ? "" : ", ") + it->first + " " + std::to_string(it->second);
   }
   const int n = static_cast<int>(scenarios.size());
-  return "# Generalisation over the suite " + suite.name + "\n\n" + "Suite `" +
-         suite.source_path + "` (sha256 " + suite.sha256 + ", role " +
-         std::string(to_string(suite.role)) + "): generator `" + suite.generator + "`, seed " +
-         std::to_string(suite.seed) + ", " + std::to_string(n) + " scenarios of " +
-         fixed(suite.duration_s, 1) + " s. Variants " + join(variant_names(options), ", ") +
-         "; sampling " + join(sampling_names(options), ", ") + "; overrides: " +
-         (overrides.empty() ? "none" : "`" + join(overrides, "`, `") + "`") + ".\n\n" +
-         "The scenarios: " + std::to_string(n - curved) + " straight and " +
+  return "# Generalisation over the suite " + suite.name + "\n\n" + "Suite `" + suite.source_path +
+         "` (sha256 " + suite.sha256 + ", role " + std::string(to_string(suite.role)) +
+         "): generator `" + suite.generator + "`, seed " + std::to_string(suite.seed) + ", " +
+         std::to_string(n) + " scenarios of " + fixed(suite.duration_s, 1) + " s. Variants " +
+         join(variant_names(options), ", ") + "; sampling " + join(sampling_names(options), ", ") +
+         "; overrides: " + (overrides.empty() ? "none" : "`" + join(overrides, "`, `") + "`") +
+         ".\n\n" + "The scenarios: " + std::to_string(n - curved) + " straight and " +
          std::to_string(curved) + " curved roads, " + std::to_string(lanes2) + " of 2 lanes and " +
          std::to_string(lanes3) + " of 3; obstacles to pass: " + obstacles + "; crossing " +
          "pedestrians and cyclists: " + std::to_string(crossing) + ".\n";
@@ -264,12 +264,11 @@ Status write_evaluation(const fs::path& out, const sweep::SuiteSpec& suite,
                         const std::string& start_time_utc) {
   const Params params = scenarios.empty() ? default_params() : scenarios.front().scenario.params;
   const double gap_max = params.safety.gap_max, crossing = params.planner.crossing_speed;
-  const std::string md =
-      generalisation_markdown(evaluation_heading(suite, scenarios, options, overrides),
-                              e.aggregates, gap_max, crossing);
+  const std::string md = generalisation_markdown(
+      evaluation_heading(suite, scenarios, options, overrides), e.aggregates, gap_max, crossing);
   if (Status st = write_file_atomic(out / "generalisation.md", md); !st) return st;
-  if (Status st = write_file_atomic(out / "generalisation.csv",
-                                    generalisation_table(e.aggregates).csv());
+  if (Status st =
+          write_file_atomic(out / "generalisation.csv", generalisation_table(e.aggregates).csv());
       !st) {
     return st;
   }
@@ -283,8 +282,9 @@ Status write_evaluation(const fs::path& out, const sweep::SuiteSpec& suite,
       !st) {
     return st;
   }
-  if (Status st = render::gap_vs_lane_centre_figure(suite.name, d.points, d.margin_lo_m, gap_max, ro)
-                      .save_png(out / "figures" / "generalisation_gap_vs_lane_centre_gap.png");
+  if (Status st =
+          render::gap_vs_lane_centre_figure(suite.name, d.points, d.margin_lo_m, gap_max, ro)
+              .save_png(out / "figures" / "generalisation_gap_vs_lane_centre_gap.png");
       !st) {
     return st;
   }
@@ -309,12 +309,12 @@ Result<Evaluation> write_suite_tables(const sweep::SuiteSpec& suite,
                  " while evaluating " + suite.source_path};
   }
   const Params params = scenarios->empty() ? default_params() : scenarios->front().scenario.params;
-  const std::string md = generalisation_markdown(
-      evaluation_heading(suite, *scenarios, options, overrides), e.aggregates,
-      params.safety.gap_max, params.planner.crossing_speed);
+  const std::string md =
+      generalisation_markdown(evaluation_heading(suite, *scenarios, options, overrides),
+                              e.aggregates, params.safety.gap_max, params.planner.crossing_speed);
   if (Status st = write_file_atomic(tables_dir / (base + ".md"), md); !st) return st.error();
-  if (Status st = write_file_atomic(tables_dir / (base + ".csv"),
-                                    generalisation_table(e.aggregates).csv());
+  if (Status st =
+          write_file_atomic(tables_dir / (base + ".csv"), generalisation_table(e.aggregates).csv());
       !st) {
     return st.error();
   }

@@ -37,9 +37,9 @@ struct EvaluateOptions {
 };
 
 struct Evaluation {
-  std::vector<RunOutcome> outcomes;  ///< scenario-major, then variant, then sampling
-  std::string passes_csv;            ///< generalisation_passes.csv
-  std::vector<PassRow> rows;         ///< as read back from passes_csv
+  std::vector<RunOutcome> outcomes;        ///< scenario-major, then variant, then sampling
+  std::string passes_csv;                  ///< generalisation_passes.csv
+  std::vector<PassRow> rows;               ///< as read back from passes_csv
   std::vector<GroupAggregate> aggregates;  ///< aggregate_passes(rows)
   bool interrupted = false;  ///< SIGINT / SIGTERM: outcomes incomplete, nothing aggregated
   Status written;            ///< the first per-run file that could not be written
@@ -75,8 +75,8 @@ Result<Evaluation> write_suite_tables(const sweep::SuiteSpec& suite,
 
 /// What check_suite_tables found.
 struct SuiteTablesCheck {
-  int rows_rerun = 0;      ///< committed pass rows compared with a fresh run
-  int cells_compared = 0;  ///< aggregate cells recomputed from the committed passes
+  int rows_rerun = 0;                   ///< committed pass rows compared with a fresh run
+  int cells_compared = 0;               ///< aggregate cells recomputed from the committed passes
   std::vector<std::string> mismatches;  ///< one line each; empty when everything agrees
 };
 

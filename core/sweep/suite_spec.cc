@@ -18,8 +18,8 @@ constexpr double kMinDuration = 5.0, kMaxDuration = 120.0;  // [s]
 
 SuiteSpec read_suite(const JsonReader& root) {
   spec_json::check_schema(root, kSuiteSchema);
-  root.check_keys({"schema", "name", "description", "generator", "seed", "count", "duration",
-                   "role"});
+  root.check_keys(
+      {"schema", "name", "description", "generator", "seed", "count", "duration", "role"});
   SuiteSpec spec;
   spec.name = spec_json::read_name(root);
   spec.description = root.optional_string("description", "");
@@ -30,8 +30,8 @@ SuiteSpec read_suite(const JsonReader& root) {
   spec.duration_s =
       root.required_number("duration", sj::Bound::closed(kMinDuration, kMaxDuration, "s"));
   if (root.has("role")) {
-    spec.role = root.required_choice("role", {"train", "test"}) == 0 ? SuiteRole::kTrain
-                                                                      : SuiteRole::kTest;
+    spec.role =
+        root.required_choice("role", {"train", "test"}) == 0 ? SuiteRole::kTrain : SuiteRole::kTest;
   }
   return spec;
 }

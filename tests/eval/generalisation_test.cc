@@ -119,7 +119,7 @@ TEST(Generalisation, AggregatesPoolCountedStepsAndSayWhyPassesAreNotCounted) {
   EXPECT_EQ(car.passes, 3);
   EXPECT_EQ(car.counted, 1);
   EXPECT_EQ(car.runs_collided, 0);  // the ego touched the pedestrian, not a car
-  EXPECT_EQ(car.fit.n, 1);  // one counted car pass with a lane-centre gap: no slope
+  EXPECT_EQ(car.fit.n, 1);          // one counted car pass with a lane-centre gap: no slope
   EXPECT_TRUE(std::isnan(car.fit.slope));
   EXPECT_DOUBLE_EQ(car.in_band_share(), 0.8);
   const GroupAggregate& ped = find(agg, "apf", "pedestrian");
@@ -159,7 +159,8 @@ TEST(Generalisation, ParsingRejectsAnotherHeaderShortRowsAndNonNumbers) {
   std::string short_row = text + "s9,apf\n";
   auto r = parse_pass_rows(short_row, "x.csv");
   ASSERT_FALSE(r.ok());
-  EXPECT_NE(r.error().message.find("x.csv: row 9: 2 cells"), std::string::npos) << r.error().message;
+  EXPECT_NE(r.error().message.find("x.csv: row 9: 2 cells"), std::string::npos)
+      << r.error().message;
   std::string bad = text;
   bad.replace(bad.find(",10,8,1,1,"), 10, ",10,x,1,1,");
   r = parse_pass_rows(bad, "x.csv");

@@ -28,24 +28,28 @@ struct ObstacleAt {
 // A straight road of lanes `lane_width` wide, the ego at s = 10.
 Scenario make_scenario(double lane_width, int lanes_left, int lanes_right,
                        const std::vector<ObstacleAt>& obstacles) {
-  nlohmann::ordered_json doc = {
-      {"schema", "apfplan.scenario/1"},
-      {"name", "passes_test"},
-      {"road",
-       {{"origin", {{"x", 0.0}, {"y", 0.0}, {"heading", 0.0}}},
-        {"segments", {{{"length", 400.0}, {"curvature", 0.0}}}},
-        {"lane_width", lane_width},
-        {"lanes_left", lanes_left},
-        {"lanes_right", lanes_right}}},
-      {"ego",
-       {{"s", 10.0}, {"l", 0.0}, {"speed", 10.0}, {"length", kEgoLength}, {"width", kEgoWidth},
-        {"mass", 1500.0}, {"target_speed", 10.0}}},
-      {"obstacles", nlohmann::ordered_json::array()}};
+  nlohmann::ordered_json doc = {{"schema", "apfplan.scenario/1"},
+                                {"name", "passes_test"},
+                                {"road",
+                                 {{"origin", {{"x", 0.0}, {"y", 0.0}, {"heading", 0.0}}},
+                                  {"segments", {{{"length", 400.0}, {"curvature", 0.0}}}},
+                                  {"lane_width", lane_width},
+                                  {"lanes_left", lanes_left},
+                                  {"lanes_right", lanes_right}}},
+                                {"ego",
+                                 {{"s", 10.0},
+                                  {"l", 0.0},
+                                  {"speed", 10.0},
+                                  {"length", kEgoLength},
+                                  {"width", kEgoWidth},
+                                  {"mass", 1500.0},
+                                  {"target_speed", 10.0}}},
+                                {"obstacles", nlohmann::ordered_json::array()}};
   double s = 100.0;
   for (const ObstacleAt& o : obstacles) {
-    nlohmann::ordered_json j = {{"id", o.id},         {"kind", o.kind},   {"length", o.length},
-                                {"width", o.width},   {"mass", 1500.0},   {"s", s},
-                                {"l", o.l},           {"motion", o.motion}};
+    nlohmann::ordered_json j = {{"id", o.id},       {"kind", o.kind},    {"length", o.length},
+                                {"width", o.width}, {"mass", 1500.0},    {"s", s},
+                                {"l", o.l},         {"motion", o.motion}};
     if (o.motion != "static") j["speed"] = o.speed;
     j["heading"] = o.heading;
     doc["obstacles"].push_back(j);
@@ -99,9 +103,9 @@ TEST(Passes, StepsAreInBandBelowOrAboveTheSpeedDependentBand) {
   add_step(r, 10.0, 0.0, 10.0, {{100.0, 0.6}}, sc);  // no overlap: not in the window
   // Speeds 10 m/s (e = 0.87) and 12 m/s (e = 0.906); the obstacle at l = 0.6, W 1.9.
   const double e10 = eq4_margin_m(10.0), e12 = eq4_margin_m(12.0);
-  const double base = 0.6 + 1.9;  // ego l at which the gap is 0
-  add_step(r, 98.0, base + e10 + 0.01, 10.0, {{100.0, 0.6}}, sc);  // in band (just above e)
-  add_step(r, 99.0, base + e10 - 0.01, 10.0, {{100.0, 0.6}}, sc);  // below, by 1 cm
+  const double base = 0.6 + 1.9;                                    // ego l at which the gap is 0
+  add_step(r, 98.0, base + e10 + 0.01, 10.0, {{100.0, 0.6}}, sc);   // in band (just above e)
+  add_step(r, 99.0, base + e10 - 0.01, 10.0, {{100.0, 0.6}}, sc);   // below, by 1 cm
   add_step(r, 100.0, base + e12 - 0.01, 12.0, {{100.0, 0.6}}, sc);  // below at 12 m/s, in at 10
   add_step(r, 101.0, base + e12 - 0.06, 12.0, {{100.0, 0.6}}, sc);  // below by more than 5 cm
   add_step(r, 102.0, base + 1.24, 12.0, {{100.0, 0.6}}, sc);        // just inside gap_max

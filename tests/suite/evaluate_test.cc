@@ -59,7 +59,8 @@ class EvaluateCli : public ::testing::Test {
 
 TEST_F(EvaluateCli, WritesTheTablesPassesFiguresAndManifestTheSameForOneAndTwoJobs) {
   const fs::path a = dir_.path() / "a", b = dir_.path() / "b";
-  const RunResult ra = run_apfplan({"evaluate", suite().string(), "--out", a.string(), "--jobs", "1"});
+  const RunResult ra =
+      run_apfplan({"evaluate", suite().string(), "--out", a.string(), "--jobs", "1"});
   ASSERT_EQ(ra.exit_code, 0) << ra.err;
   const RunResult rb = run_apfplan({"evaluate", suite().string(), "--out", b.string(), "--jobs=2"});
   ASSERT_EQ(rb.exit_code, 0) << rb.err;
@@ -99,8 +100,8 @@ TEST_F(EvaluateCli, WritesTheTablesPassesFiguresAndManifestTheSameForOneAndTwoJo
 
 TEST_F(EvaluateCli, KeepRunsWritesReplayableScenariosAndTheRunsFiles) {
   const fs::path out = dir_.path() / "out";
-  const RunResult r = run_apfplan({"evaluate", suite().string(), "--out", out.string(), "--jobs", "2",
-                                   "--variants", "apf,dp", "--keep-runs"});
+  const RunResult r = run_apfplan({"evaluate", suite().string(), "--out", out.string(), "--jobs",
+                                   "2", "--variants", "apf,dp", "--keep-runs"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const fs::path run = out / "runs" / "passing_3_0000";
   EXPECT_TRUE(fs::exists(run / "apf" / "summary.json"));
@@ -163,10 +164,10 @@ TEST_F(EvaluateCli, SigintStopsAfterTheRunsInFlightAndWritesNoTable) {
         R"({"schema": "apfplan.suite/1", "name": "long", "generator": "passing", "seed": 4,
             "count": 40, "duration": 14})");
   const fs::path out = dir_.path() / "out", logs = dir_.path();
-  const pid_t pid = apfplan::testing::spawn_apfplan(
-      {"evaluate", (dir_.path() / "long.json").string(), "--out", out.string(), "--jobs", "2",
-       "--keep-runs"},
-      logs / "stdout", logs / "stderr");
+  const pid_t pid =
+      apfplan::testing::spawn_apfplan({"evaluate", (dir_.path() / "long.json").string(), "--out",
+                                       out.string(), "--jobs", "2", "--keep-runs"},
+                                      logs / "stdout", logs / "stderr");
   ASSERT_GT(pid, 0);
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::minutes(3);
   while (!fs::exists(out / "runs" / "passing_4_0000" / "traditional" / "summary.json") &&
@@ -176,7 +177,8 @@ TEST_F(EvaluateCli, SigintStopsAfterTheRunsInFlightAndWritesNoTable) {
   ::kill(pid, SIGINT);
   const RunResult r = apfplan::testing::wait_apfplan(pid, logs / "stdout", logs / "stderr");
   EXPECT_EQ(r.exit_code, 130) << r.err;
-  EXPECT_NE(r.err.find("apfplan evaluate: interrupted by SIGINT after"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("apfplan evaluate: interrupted by SIGINT after"), std::string::npos)
+      << r.err;
   EXPECT_FALSE(fs::exists(out / "generalisation.md"));
   EXPECT_FALSE(fs::exists(out / "generalisation_passes.csv"));
   EXPECT_FALSE(fs::exists(out / "manifest.json"));
@@ -205,8 +207,8 @@ TEST(ReproduceHooks, CheckSuiteTablesPassesOnFreshTablesAndCatchesTampering) {
   const fs::path tables = dir.path() / "tables";
   auto written = write_suite_tables(*suite, {}, tables, "generalisation_test", 2);
   ASSERT_TRUE(written) << written.error().message;
-  for (const char* f : {"generalisation_test.md", "generalisation_test.csv",
-                        "generalisation_test_passes.csv"}) {
+  for (const char* f :
+       {"generalisation_test.md", "generalisation_test.csv", "generalisation_test_passes.csv"}) {
     EXPECT_TRUE(fs::exists(tables / f)) << f;
   }
   const int k = apfplan::testing::workload(2, 1);
@@ -232,7 +234,8 @@ TEST(ReproduceHooks, CheckSuiteTablesPassesOnFreshTablesAndCatchesTampering) {
   bool rerun_caught = false, aggregate_caught = false;
   for (const std::string& m : check->mismatches) {
     rerun_caught = rerun_caught || m.find("a fresh run gives") != std::string::npos;
-    aggregate_caught = aggregate_caught || m.find("recomputed from the passes") != std::string::npos;
+    aggregate_caught =
+        aggregate_caught || m.find("recomputed from the passes") != std::string::npos;
   }
   EXPECT_TRUE(rerun_caught);
   EXPECT_TRUE(aggregate_caught);

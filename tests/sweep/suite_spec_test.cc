@@ -72,7 +72,8 @@ TEST(SuiteSpec, GenerationIsTheSameOnOneThreadOrManyAndSlicesAgree) {
 }
 
 TEST(SuiteSpec, MalformedFilesGiveOneLineWithTheFileAndThePointer) {
-  const std::string ok_head = R"({"schema": "apfplan.suite/1", "name": "s", "generator": "passing")";
+  const std::string ok_head =
+      R"({"schema": "apfplan.suite/1", "name": "s", "generator": "passing")";
   const std::vector<std::tuple<std::string, std::string, std::string>> cases = {
       {R"({"schema": "apfplan.sweep/1"})", "/schema", "apfplan.suite/1"},
       {R"([1, 2])", "/", "object"},
