@@ -126,7 +126,7 @@ GroupAggregate aggregate(const std::string& variant, const std::string& group,
     a.yaw_rate_rms_mean_radps = yaw / static_cast<double>(runs.size());
     a.progress_mean_m = progress / static_cast<double>(runs.size());
   }
-  if (group == "all") a.fit = fit_line(x, y);
+  a.fit = fit_line(x, y);
   return a;
 }
 
@@ -210,7 +210,8 @@ Result<std::vector<PassRow>> parse_pass_rows(std::string_view csv_text, std::str
   const std::string where(source);
   if (data.header != pass_row_columns()) {
     return Error{where + ": the header is not that of generalisation_passes.csv (expected " +
-                 std::to_string(pass_row_columns().size()) + " columns starting 'scenario,variant')"};
+                 std::to_string(pass_row_columns().size()) +
+                 " columns starting 'scenario,variant')"};
   }
   std::vector<PassRow> out;
   for (std::size_t i = 0; i < data.rows.size(); ++i) {
@@ -297,7 +298,6 @@ Table generalisation_table(const std::vector<GroupAggregate>& aggregates) {
                "slope SE",
                "slope points"};
   for (const GroupAggregate& a : aggregates) {
-    const bool variant_row = a.group == "all";
     t.rows.push_back({a.variant,
                       a.group,
                       integer(a.runs),
@@ -319,9 +319,9 @@ Table generalisation_table(const std::vector<GroupAggregate>& aggregates) {
                       integer(a.runs_collided),
                       fixed(a.yaw_rate_rms_mean_radps, 4),
                       fixed(a.progress_mean_m, 1),
-                      variant_row ? fixed(a.fit.slope, 3) : "-",
-                      variant_row ? fixed(a.fit.slope_se, 3) : "-",
-                      variant_row ? integer(a.fit.n) : "-"});
+                      fixed(a.fit.slope, 3),
+                      fixed(a.fit.slope_se, 3),
+                      integer(a.fit.n)});
   }
   return t;
 }
@@ -331,16 +331,24 @@ std::string generalisation_definitions(double gap_max_m, double crossing_speed_m
   return "Definitions (core/eval/passes.h):\n\n"
          "- A *pass* is an obstacle with passing steps (the ego's and its longitudinal extents "
          "overlap) that is not crossing: its lateral speed |l_dot| stays at or below "
-         "planner.crossing_speed = " + vc + " m/s at every passing step. Obstacles with passing "
+         "planner.crossing_speed = " +
+         vc +
+         " m/s at every passing step. Obstacles with passing "
          "steps that cross are listed as *crossing*, those without as *not passed*; neither "
          "enters the band shares.\n"
          "- Per passing step k: e_k = 0.94 + (3.6 v_k - 40)/200 m (Eq. 4, v_k the ego speed in "
-         "m/s); band [e_k, safety.gap_max = " + gmax + " m]; the step is *in band*, *below* "
-         "(gap < e_k) or *above* (gap > " + gmax + " m). *Steps below e - 0.05 m* are counted "
+         "m/s); band [e_k, safety.gap_max = " +
+         gmax +
+         " m]; the step is *in band*, *below* "
+         "(gap < e_k) or *above* (gap > " +
+         gmax +
+         " m). *Steps below e - 0.05 m* are counted "
          "apart.\n"
          "- A pass is *counted* (the road has room for the band) when (a) the obstacle is in "
          "the way: at some passing step its lateral gap to an ego at the ego-lane centre (l = 0) "
-         "is below " + gmax + " m, and (b) on the side the ego passes (the sign of l_ego - l_obs "
+         "is below " +
+         gmax +
+         " m, and (b) on the side the ego passes (the sign of l_ego - l_obs "
          "at the step of least gap), at every passing step the free lateral room between the "
          "obstacle's edge and the drivable band's edge, or the nearest other non-crossing "
          "obstacle overlapping the ego longitudinally on that side, is at least W_ego + e_k. "
@@ -355,14 +363,15 @@ std::string generalisation_definitions(double gap_max_m, double crossing_speed_m
          "with a collision step (group rows: with an obstacle of that group); yaw-rate RMS and "
          "progress are means over the runs (group rows: the runs holding such an obstacle); the "
          "slope is the OLS slope (with its standard error and number of points) of a counted "
-         "pass's mean gap against its lane-centre gap, over the counted passes that have one.\n"
+         "pass's mean gap against its lane-centre gap, over the counted passes (of the group) "
+         "that have one.\n"
          "- Groups: car = static vehicle, slow_car = moving vehicle, truck, cyclist (bicycle), "
          "pedestrian, other.\n";
 }
 
 std::string generalisation_markdown(const std::string& heading,
-                                    const std::vector<GroupAggregate>& aggregates,
-                                    double gap_max_m, double crossing_speed_mps) {
+                                    const std::vector<GroupAggregate>& aggregates, double gap_max_m,
+                                    double crossing_speed_mps) {
   const Table all = generalisation_table(aggregates);
   Table variants = all, groups = all;
   variants.rows.clear();
@@ -370,11 +379,6 @@ std::string generalisation_markdown(const std::string& heading,
   for (const auto& row : all.rows) (row[1] == "all" ? variants : groups).rows.push_back(row);
   variants.title = "Per variant (all counted passes)";
   groups.title = "Per variant and obstacle group";
-  // The slope is a per-variant figure.
-  for (auto* t : {&groups}) {
-    t->columns.resize(t->columns.size() - 3);
-    for (auto& row : t->rows) row.resize(row.size() - 3);
-  }
   return heading + "\n" + generalisation_definitions(gap_max_m, crossing_speed_mps) + "\n" +
          variants.markdown() + "\n" + groups.markdown();
 }
