@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "core/eval/passes.h"
+#include "core/eval/safety_metrics.h"
 #include "core/params/params.h"
 #include "core/scenario/scenario.h"
 #include "core/sim/simulator.h"
@@ -90,6 +91,11 @@ struct RunMetrics {
   int status_ok = 0, status_fallback = 0, status_stop = 0;
   int collision_steps = 0;
   int steps = 0;
+  SafetyMetrics safety;  ///< nuPlan-style safety metrics (safety_metrics.h)
+  /// The scenario's goal (CommonRoad input, core/eval/goal.h): -1 none, 0 not reached, 1
+  /// reached (first at goal_reached_time [s]).
+  int goal_reached = -1;
+  double goal_reached_time = kNaN;
 };
 
 /// Every metric of one run (one scenario, variant and sampling mode), from its records.

@@ -69,6 +69,18 @@ bool null_allowed(std::string_view key, const nlohmann::json& obstacle, int step
   return false;
 }
 
+// The safety metrics' undefined values: the least time to collision and when, both null and
+// with no obstacle named, when no projection ever touched; the shares of a run without steps.
+bool safety_null_allowed(std::string_view key, const nlohmann::json& safety, int steps) {
+  if (key == "ttc_min_s" || key == "ttc_min_at_s") {
+    return safety.value("ttc_min_s", nlohmann::json(0.0)).is_null() &&
+           safety.value("ttc_min_at_s", nlohmann::json(0.0)).is_null() &&
+           safety.value("ttc_min_obstacle", std::string("?")).empty();
+  }
+  if (key == "drivable_area_share" || key == "speed_limit_share") return steps == 0;
+  return false;
+}
+
 }  // namespace
 
 std::optional<std::string> find_non_finite(const SimulationResult& result) {
@@ -125,6 +137,13 @@ std::optional<std::string> find_non_finite(const nlohmann::json& summary) {
       for (const auto& [field, value] : item.items()) {
         if (value.is_null() && none && field.ends_with("_share")) continue;
         if (auto bad = walk(value, "/band_eq4/" + field)) return bad;
+      }
+      continue;
+    }
+    if (key == "safety" && item.is_object()) {
+      for (const auto& [field, value] : item.items()) {
+        if (value.is_null() && safety_null_allowed(field, item, steps)) continue;
+        if (auto bad = walk(value, "/safety/" + field)) return bad;
       }
       continue;
     }

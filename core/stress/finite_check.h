@@ -22,7 +22,9 @@ std::optional<std::string> find_non_finite(const SimulationResult& result);
 /// obstacle never passed (passing_steps 0), ego_speed_min_near of an obstacle never 0-30 m
 /// ahead, min_distance of a run without steps, the Eq. 4 band fields of an obstacle that is no
 /// pass (band_eq4_steps 0), lane_centre_gap_m (no lane centre clears), and the pooled shares
-/// of /band_eq4 for a run without a counted pass. A null anywhere else is one.
+/// of /band_eq4 for a run without a counted pass; in "safety", the least time to collision and
+/// its time when no projection touched (both null, no obstacle named), the shares of a run
+/// without steps. A null anywhere else is one.
 std::optional<std::string> find_non_finite(const nlohmann::json& summary);
 
 }  // namespace apfplan::stress

@@ -56,6 +56,9 @@ TEST(StressFiniteCheck, TheGapOfAStepWithoutOverlapIsNotAnOutput) {
 nlohmann::json summary_of_a_run() {
   RunMetrics m;
   m.steps = 2;
+  m.safety.drivable_area_share = m.safety.speed_limit_share = 1.0;  // defined with steps
+  m.safety.ttc_min = m.safety.ttc_min_t = 1.5;
+  m.safety.ttc_min_obstacle = "near";
   ClearanceMetrics never_passed;
   never_passed.id = "far";
   never_passed.min_distance = 30.0;
@@ -102,6 +105,22 @@ TEST(StressFiniteCheck, TheBandFieldsMayBeUndefinedOnlyWhereThereIsNoPass) {
             "summary.json /band_eq4/above_share = null (an undefined metric)");
   summary = summary_of_a_run();
   summary["band_eq4"]["counted_passes"] = nullptr;
+  EXPECT_TRUE(find_non_finite(summary));
+}
+
+TEST(StressFiniteCheck, AnUndefinedTimeToCollisionIsNoFailureButOtherSafetyNullsAre) {
+  nlohmann::json summary = summary_of_a_run();
+  summary["safety"]["ttc_min_s"] = summary["safety"]["ttc_min_at_s"] = nullptr;  // none touched
+  summary["safety"]["ttc_min_obstacle"] = "";
+  EXPECT_FALSE(find_non_finite(summary)) << find_non_finite(summary).value_or("");
+  summary["safety"]["ttc_min_obstacle"] = "obs";  // a TTC with an obstacle has a value
+  EXPECT_EQ(find_non_finite(summary).value_or(""),
+            "summary.json /safety/ttc_min_at_s = null (an undefined metric)");
+  summary = summary_of_a_run();
+  summary["safety"]["drivable_area_share"] = nullptr;  // a run with steps has a share
+  EXPECT_TRUE(find_non_finite(summary));
+  summary = summary_of_a_run();
+  summary["safety"]["speed_excess_max_mps"] = kNaN;
   EXPECT_TRUE(find_non_finite(summary));
 }
 
