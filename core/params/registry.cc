@@ -46,7 +46,7 @@ std::vector<ParamSpec> make_registry() {
     APFPLAN_REAL(apf.k_band, "m^2", 10.0, 1e-6, 1e6, "gain of the band's lower wall, 1/2 k_band (k_Mi/delta - 1/d0)^2 with delta the gap above Eq. 4's margin e(v) (Eq. 7's strip-leaf form; reading)"),
     APFPLAN_REAL(apf.eta_band, "m^2", 10.0, 1e-6, 1e6, "gain of the band's upper wall, 1/2 eta_band / (gap_max - gap)^2 (Eq. 9's form; reading)"),
     APFPLAN_REAL(apf.band_lead, "m", 5.0, 0.0, 50.0, "the band's walls act at full weight w10_wall this far before and after the footprints overlap along s"),
-    APFPLAN_REAL(apf.band_ramp, "m", 10.0, 0.0, 100.0, "beyond band_lead the band's weight eases from w10_wall to w10_base over this distance (smoothstep); the corridor leaves room for the band over band_lead + band_ramp"),
+    APFPLAN_REAL(apf.band_ramp, "m", 0.0, 0.0, 100.0, "beyond band_lead the band's weight eases from w10_wall to w10_base over this distance (smoothstep); the corridor leaves room for the band over band_lead + band_ramp"),
     APFPLAN_REAL(apf.moving_speed, "m/s", 0.1, 0.0, 10.0, "obstacles faster than this are dynamic (U_dyn), the others static (U_rep)"),
     // ---- SL sampling
     APFPLAN_REAL(sampling.horizon, "m", 80.0, 10.0, 300.0, "path planning horizon ahead of the start station"),

@@ -52,6 +52,10 @@ PathQpResult PathQp::solve(QpSolver& solver, const Corridor& corridor, const Gui
     result.status = QpStatus::kInvalidInput;
     return result;
   }
+  if (!corridor_traversable(corridor, start.l, params_.dl_max)) {
+    result.status = QpStatus::kInfeasible;
+    return result;
+  }
   const PiecewiseJerkSpec spec = make_spec(corridor, guide, start, kappa_ref);
   const QpProblem problem = build_piecewise_jerk_qp(spec);
   const QpSolution sol = solver.solve(problem, warm_start);
@@ -65,6 +69,17 @@ PathQpResult PathQp::solve(QpSolver& solver, const Corridor& corridor, const Gui
   result.path.dl = pj.dx;
   result.path.ddl = pj.ddx;
   return result;
+}
+
+bool corridor_traversable(const Corridor& corridor, double start_l, double dl_max) {
+  double lo = start_l, hi = start_l;
+  for (std::size_t i = 1; i < corridor.s.size(); ++i) {
+    const double reach = dl_max * (corridor.s[i] - corridor.s[i - 1]);
+    lo = std::max(lo - reach, corridor.l_min[i]);
+    hi = std::min(hi + reach, corridor.l_max[i]);
+    if (lo > hi) return false;
+  }
+  return true;
 }
 
 LateralPath sample_dp_path(const DpPath& dp, const std::vector<double>& stations) {

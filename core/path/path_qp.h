@@ -45,6 +45,13 @@ class PathQp {
   PathQpParams params_;
 };
 
+/// A necessary condition for the path QP to be feasible: some l(s) that starts at start.l and
+/// keeps |l'| <= dl_max can stay inside the corridor at every station (forward reachability,
+/// each interval grown by dl_max times the station spacing). Where it fails the QP is
+/// infeasible, and the solver need not find that out by iterating (an infeasible interior-
+/// point solve runs to its cap: tens of ms on a corridor that weaves between dense traffic).
+bool corridor_traversable(const Corridor& corridor, double start_l, double dl_max);
+
 /// The DP path sampled at the given stations: the fallback when the QP fails.
 LateralPath sample_dp_path(const DpPath& dp, const std::vector<double>& stations);
 

@@ -1,0 +1,89 @@
+// The path QP's feasibility pre-check (core/path/path_qp.h corridor_traversable) against the
+// solver itself: a corridor it rejects is one the QP cannot solve.
+#include "core/path/path_qp.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <random>
+
+#include "core/params/registry.h"
+#include "core/solver/piecewise_jerk.h"
+
+namespace apfplan {
+namespace {
+
+Corridor straight_corridor(int n, double ds, double lo, double hi) {
+  Corridor c;
+  for (int i = 0; i < n; ++i) {
+    c.s.push_back(i * ds);
+    c.l_min.push_back(lo);
+    c.l_max.push_back(hi);
+  }
+  return c;
+}
+
+GuideReference zero_guide(const Corridor& c) {
+  GuideReference g;
+  g.ref.assign(c.s.size(), 0.0);
+  g.weight.assign(c.s.size(), 1.0);
+  return g;
+}
+
+TEST(PathQp, ACorridorThatJumpsFasterThanTheHeadingBoundIsNotTraversable) {
+  const Params p = default_params();
+  Corridor c = straight_corridor(100, 0.4, -1.0, 1.0);
+  EXPECT_TRUE(corridor_traversable(c, 0.0, p.path_qp.dl_max));
+  // From [-1, 1] to [3, 5] within 2 m: |l'| would have to be 1 > 0.5.
+  for (int i = 50; i < 100; ++i) {
+    c.l_min[static_cast<std::size_t>(i)] = 3.0;
+    c.l_max[static_cast<std::size_t>(i)] = 5.0;
+  }
+  for (int i = 45; i < 50; ++i) {
+    c.l_min[static_cast<std::size_t>(i)] = -1.0;
+    c.l_max[static_cast<std::size_t>(i)] = 1.0;
+  }
+  EXPECT_FALSE(corridor_traversable(c, 0.0, p.path_qp.dl_max));
+  // The same step spread over 10 m is traversable as far as l' goes.
+  Corridor ramp = straight_corridor(100, 0.4, -1.0, 1.0);
+  for (int i = 0; i < 100; ++i) {
+    const double shift = std::clamp((i - 25) * 0.4 * 0.4, 0.0, 4.0);
+    ramp.l_min[static_cast<std::size_t>(i)] += shift;
+    ramp.l_max[static_cast<std::size_t>(i)] += shift;
+  }
+  EXPECT_TRUE(corridor_traversable(ramp, 0.0, p.path_qp.dl_max));
+}
+
+TEST(PathQp, EveryCorridorThePreCheckRejectsIsOneTheSolverFindsInfeasible) {
+  // Random corridors with a lateral step; the pre-check's verdict "not traversable" must agree
+  // with the solver run on the same QP without the pre-check.
+  Params p = default_params();
+  p.solver.max_iterations = 300;
+  std::mt19937_64 rng(14);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  const auto solver = make_qp_solver(QpBackend::kIpm, p.solver);
+  const PathQp qp(p.path_qp);
+  int rejected = 0;
+  for (int trial = 0; trial < 40; ++trial) {
+    Corridor c = straight_corridor(120, 0.4, -1.0, 1.0);
+    const int at = 20 + static_cast<int>(u(rng) * 80);
+    const double step = 1.0 + 4.0 * u(rng), ramp = 0.5 + 10.0 * u(rng);
+    for (int i = at; i < 120; ++i) {
+      const double shift = std::min(step, step * (i - at + 1) * 0.4 / ramp);
+      c.l_min[static_cast<std::size_t>(i)] += shift;
+      c.l_max[static_cast<std::size_t>(i)] += shift;
+    }
+    if (corridor_traversable(c, 0.0, p.path_qp.dl_max)) continue;
+    ++rejected;
+    const PiecewiseJerkSpec spec = qp.make_spec(c, zero_guide(c), PathStart{}, {});
+    const QpSolution sol = solver->solve(build_piecewise_jerk_qp(spec), nullptr);
+    EXPECT_NE(sol.status, QpStatus::kOptimal) << "trial " << trial << " step " << step << " over " << ramp;
+    const PathQpResult r = qp.solve(*solver, c, zero_guide(c), PathStart{}, {}, nullptr);
+    EXPECT_EQ(r.status, QpStatus::kInfeasible);
+    EXPECT_EQ(r.iterations, 0);
+  }
+  EXPECT_GT(rejected, 5);
+}
+
+}  // namespace
+}  // namespace apfplan
