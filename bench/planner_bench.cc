@@ -114,7 +114,7 @@ void BM_DpPath(benchmark::State& state, std::string name, SamplingMode mode) {
   const FixedCycle& c = fixed_cycle(name, mode);
   const PotentialField& f = *c.result.debug->field;
   const SamplingGrid g = SamplingGrid::build(f, grid_spec(c, mode));
-  const DpPathSearch search(c.scenario->params.dp_path);
+  const DpPathSearch search(c.scenario->params.dp_path, c.scenario->ego.length);
   int edges = 0;
   for (auto _ : state) {
     const DpPathResult r = search.search(f, g, path_start(c));

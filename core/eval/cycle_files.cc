@@ -47,6 +47,7 @@ Status write_cycle_files(const std::filesystem::path& dir, const Scenario& scena
   nlohmann::json cycle = {
       {"time_s", input.time},
       {"status", to_string(result.status)},
+      {"reason", to_string(result.reason)},
       {"path_source", to_string(result.path_source)},
       {"speed_source", to_string(result.speed_source)},
       {"path_qp_status", to_string(result.path_qp_status)},

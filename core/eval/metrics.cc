@@ -59,7 +59,76 @@ double number_or_nan(const nlohmann::json& j, const char* key) {
   return j[key].get<double>();
 }
 
+// The comfort signals of every step (nuPlan's ego_is_comfortable measures).
+struct ComfortSignals {
+  std::vector<double> lon_acc, lat_acc, yaw_rate, yaw_acc, lon_jerk, lat_jerk;
+};
+
+// Shares of the steps with include[k] within nuPlan's limits; steps_counted gets their number.
+ComfortMetrics comfort_shares(const ComfortSignals& sig, const std::vector<bool>& include,
+                              int& steps_counted) {
+  ComfortMetrics cm;
+  int all = 0, counted = 0;
+  for (std::size_t k = 0; k < sig.lon_acc.size(); ++k) {
+    if (!include[k]) continue;
+    ++counted;
+    const bool lon = sig.lon_acc[k] >= kLonAccMin && sig.lon_acc[k] <= kLonAccMax;
+    const bool lat = std::abs(sig.lat_acc[k]) <= kLatAccMax;
+    const bool yr = std::abs(sig.yaw_rate[k]) <= kYawRateMax;
+    const bool ya = std::abs(sig.yaw_acc[k]) <= kYawAccMax;
+    const bool lj = std::abs(sig.lon_jerk[k]) <= kLonJerkMax;
+    const bool j = std::hypot(sig.lon_jerk[k], sig.lat_jerk[k]) <= kJerkMax;
+    cm.lon_acc += lon;
+    cm.lat_acc += lat;
+    cm.yaw_rate += yr;
+    cm.yaw_acc += ya;
+    cm.lon_jerk += lj;
+    cm.jerk += j;
+    all += lon && lat && yr && ya && lj && j;
+  }
+  steps_counted = counted;
+  if (counted == 0) return {kNaN, kNaN, kNaN, kNaN, kNaN, kNaN, kNaN};
+  const double nn = static_cast<double>(counted);
+  cm.lon_acc /= nn;
+  cm.lat_acc /= nn;
+  cm.yaw_rate /= nn;
+  cm.yaw_acc /= nn;
+  cm.lon_jerk /= nn;
+  cm.jerk /= nn;
+  cm.all = all / nn;
+  return cm;
+}
+
+nlohmann::json comfort_json(const ComfortMetrics& cm) {
+  return {{"lon_acc", number_or_null(cm.lon_acc)},   {"lat_acc", number_or_null(cm.lat_acc)},
+          {"yaw_rate", number_or_null(cm.yaw_rate)}, {"yaw_acc", number_or_null(cm.yaw_acc)},
+          {"lon_jerk", number_or_null(cm.lon_jerk)}, {"jerk", number_or_null(cm.jerk)},
+          {"all", number_or_null(cm.all)}};
+}
+
+ComfortMetrics comfort_from_json(const nlohmann::json& cm) {
+  ComfortMetrics c;
+  c.lon_acc = number_or_nan(cm, "lon_acc");
+  c.lat_acc = number_or_nan(cm, "lat_acc");
+  c.yaw_rate = number_or_nan(cm, "yaw_rate");
+  c.yaw_acc = number_or_nan(cm, "yaw_acc");
+  c.lon_jerk = number_or_nan(cm, "lon_jerk");
+  c.jerk = number_or_nan(cm, "jerk");
+  c.all = number_or_nan(cm, "all");
+  return c;
+}
+
 }  // namespace
+
+std::vector<bool> emergency_motion_steps(const std::vector<EgoRecord>& ego) {
+  std::vector<bool> out(ego.size(), false);
+  for (std::size_t k = 0; k < ego.size(); ++k) {
+    for (std::size_t back = 0; back <= 2 && back <= k; ++back) {
+      if (ego[k - back].status == PlanStatus::kEmergency) out[k] = true;
+    }
+  }
+  return out;
+}
 
 double quantile(std::vector<double> values, double q) {
   if (values.empty()) return kNaN;
@@ -174,31 +243,12 @@ RunMetrics compute_metrics(const Scenario& scenario, const Params& params,
   const auto [hmin, hmax] = std::minmax_element(rel_heading.begin(), rel_heading.end());
   sm.heading_range = *hmax - *hmin;
 
-  ComfortMetrics& cm = m.comfort;
-  int all = 0;
-  for (std::size_t k = 0; k < n; ++k) {
-    const bool lon = accel[k] >= kLonAccMin && accel[k] <= kLonAccMax;
-    const bool lat = std::abs(lat_acc[k]) <= kLatAccMax;
-    const bool yr = std::abs(yaw_rate[k]) <= kYawRateMax;
-    const bool ya = std::abs(yaw_acc[k]) <= kYawAccMax;
-    const bool lj = std::abs(lon_jerk[k]) <= kLonJerkMax;
-    const bool j = std::hypot(lon_jerk[k], lat_jerk[k]) <= kJerkMax;
-    cm.lon_acc += lon;
-    cm.lat_acc += lat;
-    cm.yaw_rate += yr;
-    cm.yaw_acc += ya;
-    cm.lon_jerk += lj;
-    cm.jerk += j;
-    all += lon && lat && yr && ya && lj && j;
-  }
-  const double nn = static_cast<double>(n);
-  cm.lon_acc /= nn;
-  cm.lat_acc /= nn;
-  cm.yaw_rate /= nn;
-  cm.yaw_acc /= nn;
-  cm.lon_jerk /= nn;
-  cm.jerk /= nn;
-  cm.all = all / nn;
+  const ComfortSignals signals{accel, lat_acc, yaw_rate, yaw_acc, lon_jerk, lat_jerk};
+  int counted = 0;
+  m.comfort = comfort_shares(signals, std::vector<bool>(n, true), counted);
+  std::vector<bool> calm = emergency_motion_steps(result.ego);
+  calm.flip();
+  m.comfort_without_emergency = comfort_shares(signals, calm, m.comfort_steps_without_emergency);
 
   // ---- progress, status, timing
   m.s_end = result.ego.back().s;
@@ -208,10 +258,13 @@ RunMetrics compute_metrics(const Scenario& scenario, const Params& params,
   m.target_speed = scenario.ego.target_speed;
   std::vector<double> plan, sampling_ms, dp_path, corridor, guide, qp_path, st_graph, dp_speed,
       qp_speed, kept, total, st_kept, st_total;
+  for (const PlanReason r : kAllPlanReasons) m.reason_cycles[std::string(to_string(r))] = 0;
   for (const auto& e : result.ego) {
+    ++m.reason_cycles[std::string(to_string(e.reason))];
     m.status_ok += e.status == PlanStatus::kOk;
     m.status_fallback += e.status == PlanStatus::kFallback;
     m.status_stop += e.status == PlanStatus::kStop;
+    m.status_emergency += e.status == PlanStatus::kEmergency;
     plan.push_back(e.ms.total);
     sampling_ms.push_back(e.ms.sampling);
     dp_path.push_back(e.ms.dp_path);
@@ -280,9 +333,9 @@ nlohmann::json metrics_to_json(const RunMetrics& m) {
         {"yaw_rate_sign_changes", sm.yaw_rate_sign_changes}, {"lat_acc_peak_mps2", sm.lat_acc_peak},
         {"lat_jerk_rms_mps3", sm.lat_jerk_rms}, {"curvature_max_per_m", sm.curvature_max},
         {"heading_range_rad", sm.heading_range}}},
-      {"comfort_share",
-       {{"lon_acc", cm.lon_acc}, {"lat_acc", cm.lat_acc}, {"yaw_rate", cm.yaw_rate},
-        {"yaw_acc", cm.yaw_acc}, {"lon_jerk", cm.lon_jerk}, {"jerk", cm.jerk}, {"all", cm.all}}},
+      {"comfort_share", comfort_json(cm)},
+      {"comfort_share_without_emergency", comfort_json(m.comfort_without_emergency)},
+      {"comfort_steps_without_emergency", m.comfort_steps_without_emergency},
       {"progress", {{"s_end_m", m.s_end}, {"progress_m", m.progress}, {"l_end_m", m.l_end},
                     {"speed_min_mps", m.speed_min}, {"target_speed_mps", m.target_speed}}},
       {"timing",
@@ -291,7 +344,9 @@ nlohmann::json metrics_to_json(const RunMetrics& m) {
         {"samples_total_mean", tm.samples_total_mean}, {"samples_kept_mean", tm.samples_kept_mean},
         {"st_samples_total_mean", tm.st_samples_total_mean},
         {"st_samples_kept_mean", tm.st_samples_kept_mean}}},
-      {"status", {{"ok", m.status_ok}, {"fallback", m.status_fallback}, {"stop", m.status_stop}}},
+      {"status", {{"ok", m.status_ok}, {"fallback", m.status_fallback}, {"stop", m.status_stop},
+                  {"emergency", m.status_emergency}}},
+      {"reason_cycles", m.reason_cycles},
       {"collision_steps", m.collision_steps},
   };
 }
@@ -327,14 +382,10 @@ RunMetrics metrics_from_json(const nlohmann::json& j) {
   m.smoothness.lat_jerk_rms = number_or_nan(sm, "lat_jerk_rms_mps3");
   m.smoothness.curvature_max = number_or_nan(sm, "curvature_max_per_m");
   m.smoothness.heading_range = number_or_nan(sm, "heading_range_rad");
-  const auto cm = j.value("comfort_share", nlohmann::json::object());
-  m.comfort.lon_acc = number_or_nan(cm, "lon_acc");
-  m.comfort.lat_acc = number_or_nan(cm, "lat_acc");
-  m.comfort.yaw_rate = number_or_nan(cm, "yaw_rate");
-  m.comfort.yaw_acc = number_or_nan(cm, "yaw_acc");
-  m.comfort.lon_jerk = number_or_nan(cm, "lon_jerk");
-  m.comfort.jerk = number_or_nan(cm, "jerk");
-  m.comfort.all = number_or_nan(cm, "all");
+  m.comfort = comfort_from_json(j.value("comfort_share", nlohmann::json::object()));
+  m.comfort_without_emergency =
+      comfort_from_json(j.value("comfort_share_without_emergency", nlohmann::json::object()));
+  m.comfort_steps_without_emergency = j.value("comfort_steps_without_emergency", 0);
   const auto pr = j.value("progress", nlohmann::json::object());
   m.s_end = number_or_nan(pr, "s_end_m");
   m.progress = number_or_nan(pr, "progress_m");
@@ -360,6 +411,12 @@ RunMetrics metrics_from_json(const nlohmann::json& j) {
   m.status_ok = st.value("ok", 0);
   m.status_fallback = st.value("fallback", 0);
   m.status_stop = st.value("stop", 0);
+  m.status_emergency = st.value("emergency", 0);
+  if (const auto it = j.find("reason_cycles"); it != j.end() && it->is_object()) {
+    for (const auto& [k, v] : it->items()) {
+      if (v.is_number_integer()) m.reason_cycles[k] = v.get<int>();
+    }
+  }
   m.collision_steps = j.value("collision_steps", 0);
   return m;
 }

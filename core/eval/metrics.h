@@ -68,16 +68,28 @@ struct RunMetrics {
   std::vector<ClearanceMetrics> obstacles;  ///< in scenario order
   SmoothnessMetrics smoothness;
   ComfortMetrics comfort;
+  /// The same shares over the steps whose motion no emergency cycle made (see
+  /// emergency_motion_steps); NaN (null in summary.json) when every step is one.
+  ComfortMetrics comfort_without_emergency;
+  int comfort_steps_without_emergency = 0;  ///< the steps those shares count
   TimingMetrics timing;
   double s_end = 0.0;        ///< station at the end [m]
   double progress = 0.0;     ///< s_end - s_start [m]
   double l_end = 0.0;        ///< lateral position at the end [m]
   double speed_min = 0.0;    ///< [m/s]
   double target_speed = 0.0; ///< the ego's V_ref [m/s]
-  int status_ok = 0, status_fallback = 0, status_stop = 0;
+  int status_ok = 0, status_fallback = 0, status_stop = 0, status_emergency = 0;
+  /// Cycles per reason (to_string(PlanReason) -> count), every reason listed.
+  std::map<std::string, int> reason_cycles;
   int collision_steps = 0;
   int steps = 0;
 };
+
+/// Steps whose comfort measures involve the motion of an emergency cycle: step k's
+/// acceleration comes from cycle k - 1's trajectory and its jerks are central differences over
+/// steps k - 1 and k + 1, so step k counts as emergency motion when cycle k - 2, k - 1 or k
+/// was an emergency (true entries).
+std::vector<bool> emergency_motion_steps(const std::vector<EgoRecord>& ego);
 
 /// Every metric of one run (one scenario, variant and sampling mode), from its records.
 RunMetrics compute_metrics(const Scenario& scenario, const Params& params,

@@ -6,14 +6,14 @@ namespace apfplan {
 
 CsvTable ego_table(const SimulationResult& result) {
   CsvTable csv({"t", "x", "y", "heading", "speed", "accel", "curvature", "s", "l", "steer",
-                "status", "path_source", "speed_source", "replanned", "plan_ms", "sampling_ms",
+                "status", "reason", "path_source", "speed_source", "replanned", "plan_ms", "sampling_ms",
                 "dp_path_ms", "corridor_ms", "guide_ms", "qp_path_ms", "st_graph_ms",
                 "dp_speed_ms", "qp_speed_ms", "samples_total", "samples_kept",
                 "st_samples_total", "st_samples_kept"});
   for (const EgoRecord& r : result.ego) {
     csv.add(r.t).add(r.x).add(r.y).add(r.heading).add(r.speed).add(r.accel).add(r.curvature);
     csv.add(r.s).add(r.l).add(r.steer);
-    csv.add(to_string(r.status)).add(to_string(r.path_source)).add(to_string(r.speed_source));
+    csv.add(to_string(r.status)).add(to_string(r.reason)).add(to_string(r.path_source)).add(to_string(r.speed_source));
     csv.add(r.replanned ? 1 : 0);
     csv.add(r.ms.total).add(r.ms.sampling).add(r.ms.dp_path).add(r.ms.corridor).add(r.ms.guide);
     csv.add(r.ms.qp_path).add(r.ms.st_graph).add(r.ms.dp_speed).add(r.ms.qp_speed);

@@ -10,7 +10,8 @@
 namespace apfplan {
 
 /// ego.csv: one row per step. Units: t [s], x, y, s, l [m], heading [rad], speed [m/s],
-/// accel [m/s^2], curvature [1/m], steer [rad], *_ms [ms], counts [-].
+/// accel [m/s^2], curvature [1/m], steer [rad], *_ms [ms], counts [-]; status (PlanStatus) and
+/// reason (PlanReason, one word: `none` when ok) of the cycle planned at that step.
 CsvTable ego_table(const SimulationResult& result);
 
 /// obstacles.csv: one row per step and obstacle. Units as ego.csv; overlap 0/1;

@@ -10,15 +10,40 @@ namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-// An obstacle footprint grown by half the ego width near one evaluation station, with its
-// rotation precomputed (the exact distance test runs for every edge through the station).
+// The ego's footprint for the edge test: half extents, and the radius beyond which the
+// footprint grown by half the ego width cannot meet the ego's rectangle.
+struct EgoBox {
+  double half_len, half_wid;
+  double reach;  // circumradius - half width
+};
+
+// An obstacle footprint near one evaluation station, with its rotation precomputed (the exact
+// tests run for every edge through the station): its distance to a point grown by half the
+// ego width (the field's d, Eq. 16), and the separating-axis test against the ego's rectangle.
 struct NearBox {
-  double cx, cy, c, sn, half_len, half_wid;
+  double cx, cy, c, sn, half_len, half_wid;  // grown by half the ego width
+  double ob_half_len, ob_half_wid;           // the footprint itself
   double distance(double s, double l) const {
     const double ds = s - cx, dl = l - cy;
     const double eu = std::max(std::abs(ds * c + dl * sn) - half_len, 0.0);
     const double ev = std::max(std::abs(-ds * sn + dl * c) - half_wid, 0.0);
     return std::sqrt(eu * eu + ev * ev);
+  }
+  // Whether the ego's rectangle centred at (s, l) with slope dl = l' (heading atan l' relative
+  // to the road, in the SL plane) meets the footprint: separating axes (two rectangles are
+  // disjoint iff one of their four edge normals separates them); touching counts as meeting.
+  bool meets(const EgoBox& ego, double s, double l, double dl) const {
+    const double norm = 1.0 / std::sqrt(1.0 + dl * dl);
+    const double ce = norm, se = dl * norm;  // the ego's heading
+    const double ts = cx - s, tl = cy - l;
+    const double alpha = std::abs(ce * c + se * sn);  // |e1.f1| = |e2.f2|
+    const double beta = std::abs(se * c - ce * sn);   // |e1.f2| = |e2.f1|
+    const double a = ego.half_len, b = ego.half_wid, A = ob_half_len, B = ob_half_wid;
+    if (std::abs(ts * ce + tl * se) > a + A * alpha + B * beta) return false;
+    if (std::abs(-ts * se + tl * ce) > b + A * beta + B * alpha) return false;
+    if (std::abs(ts * c + tl * sn) > a * alpha + b * beta + A) return false;
+    if (std::abs(-ts * sn + tl * c) > a * beta + b * alpha + B) return false;
+    return true;
   }
 };
 
@@ -32,16 +57,21 @@ struct Interval {
   std::vector<double> s;                   // absolute station of each point
   std::vector<std::vector<NearBox>> near;  // per point
   std::vector<double> h;                   // h(u_k / T)
+  std::vector<double> h1;                  // dh/du at u_k (the edge's l' is (l_b - l_a) h1)
   double smooth = 0.0;                     // sum over k of w1 h1^2 + w2 h2^2 + w3 h3^2
 };
 
 Interval make_interval(const PotentialField& field, const TimeMapping& time, double s_from,
-                       double length, const DpPathParams& p) {
+                       double length, const DpPathParams& p, const EgoBox& ego) {
   Interval iv;
   const int m = std::max(1, static_cast<int>(std::lround(length / p.eval_ds)));
   iv.s.resize(static_cast<std::size_t>(m));
   iv.near.resize(static_cast<std::size_t>(m));
   iv.h.resize(static_cast<std::size_t>(m));
+  iv.h1.resize(static_cast<std::size_t>(m));
+  // Beyond this longitudinal distance an obstacle neither touches the ego's rectangle nor
+  // comes within d_safe of its centre (plus the obstacle's own half extents).
+  const double ego_reach = std::max(ego.half_wid + p.d_safe, std::hypot(ego.half_len, ego.half_wid));
   const double T = length;
   for (int k = 0; k < m; ++k) {
     const auto kk = static_cast<std::size_t>(k);
@@ -51,17 +81,19 @@ Interval make_interval(const PotentialField& field, const TimeMapping& time, dou
     const double x = static_cast<double>(k + 1) / m;
     iv.h[kk] = x * x * x * (10.0 + x * (-15.0 + 6.0 * x));
     const double h1 = 30.0 * x * x * (1.0 - x) * (1.0 - x) / T;            // dh/du
+    iv.h1[kk] = h1;
     const double h2 = 60.0 * x * (1.0 + x * (-3.0 + 2.0 * x)) / (T * T);   // d2h/du2
     const double h3 = 60.0 * (1.0 + x * (-6.0 + 6.0 * x)) / (T * T * T);   // d3h/du3
     iv.smooth += p.w1 * h1 * h1 + p.w2 * h2 * h2 + p.w3 * h3 * h3;
     for (const auto& ob : field.obstacles()) {
       if (ob.crossing) continue;  // left to the speed planner
       const double tt = ob.dynamic ? t : 0.0;
-      const double reach = 0.5 * (ob.length + ob.width) + field.ego_half_width() + p.d_safe;
+      const double reach = 0.5 * (ob.length + ob.width) + ego_reach;
       if (std::abs(s - ob.s_at(tt)) > reach) continue;
       iv.near[kk].push_back({ob.s_at(tt), ob.l_at(tt), std::cos(ob.heading), std::sin(ob.heading),
                              0.5 * ob.length + field.ego_half_width(),
-                             0.5 * ob.width + field.ego_half_width()});
+                             0.5 * ob.width + field.ego_half_width(), 0.5 * ob.length,
+                             0.5 * ob.width});
     }
   }
   return iv;
@@ -86,13 +118,21 @@ DpPathResult DpPathSearch::search(const PotentialField& field, const SamplingGri
   const auto& p = params_;
   const TimeMapping& time = grid.spec().time;
 
-  // J_safe + J_ref of the point (s, l) of an edge, or +inf when it leaves the band or
-  // touches an obstacle (Eqs. 16, 17).
-  auto point_cost = [&](const std::vector<NearBox>& near, double s, double l) {
+  const double half_wid = field.ego_half_width();
+  const EgoBox ego{0.5 * ego_length_, half_wid,
+                   std::hypot(0.5 * ego_length_, half_wid) - half_wid};
+  // J_safe + J_ref of the point (s, l) of an edge with slope dl, or +inf when it leaves the
+  // band or the ego's rectangle there touches an obstacle (Eqs. 16, 17). The rectangle
+  // contains the disc of half the ego width, so d <= 0 is a hit at once, and beyond d > reach
+  // the rectangle cannot touch.
+  auto point_cost = [&](const std::vector<NearBox>& near, double s, double l, double dl) {
     if (!field.in_band(l)) return kInf;
     double d_min = kInf;
-    for (const NearBox& nb : near) d_min = std::min(d_min, nb.distance(s, l));
-    if (d_min <= 0.0) return kInf;
+    for (const NearBox& nb : near) {
+      const double d = nb.distance(s, l);
+      if (d <= 0.0 || (d <= ego.reach && nb.meets(ego, s, l, dl))) return kInf;
+      d_min = std::min(d_min, d);
+    }
     return (d_min <= p.d_safe ? p.w4 / d_min : 0.0) + p.w5 * l * l;
   };
   // The first edge, from the start state: a general quintic.
@@ -100,9 +140,10 @@ DpPathResult DpPathSearch::search(const PotentialField& field, const SamplingGri
     double cost = 0.0;
     for (std::size_t k = 0; k < iv.s.size(); ++k) {
       const double u = iv.s[k] - s_from;
-      const double c = point_cost(iv.near[k], iv.s[k], poly.eval(u, 0));
+      const double d1 = poly.eval(u, 1);
+      const double c = point_cost(iv.near[k], iv.s[k], poly.eval(u, 0), d1);
       if (!(c < kInf)) return kInf;
-      const double d1 = poly.eval(u, 1), d2 = poly.eval(u, 2), d3 = poly.eval(u, 3);
+      const double d2 = poly.eval(u, 2), d3 = poly.eval(u, 3);
       cost += c + p.w1 * d1 * d1 + p.w2 * d2 * d2 + p.w3 * d3 * d3;  // Eq. 15
     }
     return cost;
@@ -112,7 +153,7 @@ DpPathResult DpPathSearch::search(const PotentialField& field, const SamplingGri
     const double delta = l_b - l_a;
     double cost = delta * delta * iv.smooth;  // Eq. 15
     for (std::size_t k = 0; k < iv.s.size(); ++k) {
-      const double c = point_cost(iv.near[k], iv.s[k], l_a + delta * iv.h[k]);
+      const double c = point_cost(iv.near[k], iv.s[k], l_a + delta * iv.h[k], delta * iv.h1[k]);
       if (!(c < kInf)) return kInf;
       cost += c;
     }
@@ -129,7 +170,7 @@ DpPathResult DpPathSearch::search(const PotentialField& field, const SamplingGri
   // Column 0: from the start state.
   {
     const double s1 = grid.stations()[0];
-    const Interval iv = make_interval(field, time, start.s, s1 - start.s, p);
+    const Interval iv = make_interval(field, time, start.s, s1 - start.s, p, ego);
     for (const int j : grid.kept(0)) {
       const QuinticPolynomial poly(start.l, start.dl, start.ddl, laterals[static_cast<std::size_t>(j)],
                                    0.0, 0.0, s1 - start.s);
@@ -146,7 +187,7 @@ DpPathResult DpPathSearch::search(const PotentialField& field, const SamplingGri
   for (int col = 1; col < columns && last_reached == col - 1; ++col) {
     const double s_from = grid.stations()[static_cast<std::size_t>(col - 1)];
     const double s_to = grid.stations()[static_cast<std::size_t>(col)];
-    const Interval iv = make_interval(field, time, s_from, s_to - s_from, p);
+    const Interval iv = make_interval(field, time, s_from, s_to - s_from, p, ego);
     auto& col_cost = cost[static_cast<std::size_t>(col)];
     auto& col_parent = parent[static_cast<std::size_t>(col)];
     const auto& prev_cost = cost[static_cast<std::size_t>(col - 1)];

@@ -48,16 +48,20 @@ struct DpPathResult {
 ///     + w5 sum f^2                                             (J_ref, Eq. 17)
 /// with d the distance to the nearest obstacle footprint grown by half the ego width (the
 /// field's d), moving obstacles placed at the time the ego reaches that s at its current
-/// speed. An edge with a point outside the band or inside an obstacle is infeasible and
-/// never taken. The cheapest path to the last station that has a reachable point wins.
+/// speed. An edge with a point outside the band, or at which the ego's rectangle (ego_length
+/// x the field's ego width, centred on the point, heading atan l' of the edge relative to the
+/// road, in the SL plane) touches an obstacle footprint, is infeasible and never taken. The
+/// cheapest path to the last station that has a reachable point wins.
 class DpPathSearch {
  public:
-  explicit DpPathSearch(const DpPathParams& params) : params_(params) {}
+  DpPathSearch(const DpPathParams& params, double ego_length)
+      : params_(params), ego_length_(ego_length) {}
   DpPathResult search(const PotentialField& field, const SamplingGrid& grid,
                       const PathStart& start) const;
 
  private:
   DpPathParams params_;
+  double ego_length_;  ///< [m]
 };
 
 }  // namespace apfplan

@@ -19,7 +19,7 @@ struct LateralPath {
 };
 
 struct PathQpResult {
-  QpStatus status = QpStatus::kNumericalError;
+  QpStatus status = QpStatus::kNotRun;
   LateralPath path;
   int iterations = 0;
   QpWarmStart warm_start;  ///< the solution, to start the next cycle's solve from

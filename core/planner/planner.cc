@@ -77,8 +77,61 @@ std::string_view to_string(PlanStatus status) {
       return "fallback";
     case PlanStatus::kStop:
       return "stop";
+    case PlanStatus::kEmergency:
+      return "emergency";
   }
   return "?";
+}
+
+std::string_view to_string(PlanReason reason) {
+  switch (reason) {
+    case PlanReason::kEmergency:
+      return "emergency";
+    case PlanReason::kNoPath:
+      return "no_path";
+    case PlanReason::kNoSpeedProfile:
+      return "no_speed_profile";
+    case PlanReason::kContactPredicted:
+      return "contact_predicted";
+    case PlanReason::kQpInfeasible:
+      return "qp_infeasible";
+    case PlanReason::kQpIterationCap:
+      return "qp_iteration_cap";
+    case PlanReason::kQpNumerical:
+      return "qp_numerical";
+    case PlanReason::kQpInvalidInput:
+      return "qp_invalid_input";
+    case PlanReason::kGuideFailed:
+      return "guide_failed";
+    case PlanReason::kRrtUnsolved:
+      return "rrt_unsolved";
+    case PlanReason::kYieldBoundsRelaxed:
+      return "yield_bounds_relaxed";
+    case PlanReason::kOvertakeBoundsRelaxed:
+      return "overtake_bounds_relaxed";
+    case PlanReason::kSamplingRetry:
+      return "sampling_retry";
+    case PlanReason::kNone:
+      return "none";
+  }
+  return "?";
+}
+
+PlanReason qp_reason(QpStatus status) {
+  switch (status) {
+    case QpStatus::kInfeasible:
+      return PlanReason::kQpInfeasible;
+    case QpStatus::kMaxIterations:
+      return PlanReason::kQpIterationCap;
+    case QpStatus::kNumericalError:
+      return PlanReason::kQpNumerical;
+    case QpStatus::kInvalidInput:
+      return PlanReason::kQpInvalidInput;
+    case QpStatus::kOptimal:
+    case QpStatus::kNotRun:
+      break;
+  }
+  return PlanReason::kNone;
 }
 
 std::string_view to_string(PathSource source) {
@@ -212,7 +265,7 @@ PlanningResult Planner::plan(const PlanningInput& input) {
   // ---- DP path
   t0 = Clock::now();
   const PathStart path_start{start.s, start.l, start.dl, start.ddl};
-  DpPathResult dp = DpPathSearch(p.dp_path).search(field, grid, path_start);
+  DpPathResult dp = DpPathSearch(p.dp_path, ego_.length).search(field, grid, path_start);
   out.dp_edges = dp.edges_evaluated;
   // Adaptive sampling may drop every point of a narrow passage (their potential is high
   // exactly because they are near obstacles); when its DP cannot reach the horizon, the cycle
@@ -224,7 +277,7 @@ PlanningResult Planner::plan(const PlanningInput& input) {
     SlGridSpec uniform_spec = grid_spec;
     uniform_spec.mode = SamplingMode::kUniform;
     SamplingGrid uniform = SamplingGrid::build(field, uniform_spec);
-    DpPathResult retry = DpPathSearch(p.dp_path).search(field, uniform, path_start);
+    DpPathResult retry = DpPathSearch(p.dp_path, ego_.length).search(field, uniform, path_start);
     out.dp_edges += retry.edges_evaluated;
     if (retry.status == DpPathStatus::kOk &&
         (dp.status != DpPathStatus::kOk || retry.path.end_s() > dp.path.end_s() + 1e-9)) {
@@ -300,6 +353,7 @@ PlanningResult Planner::plan(const PlanningInput& input) {
   const LateralPath speed_path =
       have_path && !blocked ? extend_path(path, start.s + reach, p.path_qp.ds) : path;
   const SpeedStart speed_start{start.s, v0, start.s_ddot};
+  RelaxedBounds relaxed;  // of the speed QP whose profile the cycle uses
   SpeedProfile profile;
   StGraph graph;
   std::optional<StSamplingGrid> st_grid;
@@ -360,6 +414,7 @@ PlanningResult Planner::plan(const PlanningInput& input) {
         profile = std::move(qp_result.profile);
         speed_warm_ = std::move(qp_result.warm_start);
         out.speed_source = SpeedSource::kQp;
+        relaxed = {qp_result.yield_bounds_relaxed, qp_result.overtake_bounds_relaxed};
       } else {
         profile = dp_speed.profile;
         speed_warm_.reset();
@@ -376,10 +431,22 @@ PlanningResult Planner::plan(const PlanningInput& input) {
   out.trajectory = combine_trajectory(line_, speed_path, profile, input.time);
   last_ = out.trajectory;
   last_path_ = speed_path;
+  // The reason (the most severe, PlanReason's order) and the status.
+  const auto note = [&out](PlanReason r) { out.reason = std::min(out.reason, r); };
+  if (out.path_source == PathSource::kNone) note(PlanReason::kNoPath);
+  if (have_path && !dp_speed.ok) note(PlanReason::kNoSpeedProfile);
+  note(qp_reason(out.path_qp_status));
+  note(qp_reason(out.speed_qp_status));
+  if (corridor.size() >= 2 && !guide.ok) note(PlanReason::kGuideFailed);
+  if (config_.guide == GuideKind::kRrt && guide.ok && !guide.rrt_solved && corridor.size() >= 2) {
+    note(PlanReason::kRrtUnsolved);
+  }
+  if (relaxed.yield) note(PlanReason::kYieldBoundsRelaxed);
+  if (relaxed.overtake) note(PlanReason::kOvertakeBoundsRelaxed);
+  if (sampling_fallback) note(PlanReason::kSamplingRetry);
   if (out.path_source == PathSource::kNone || out.speed_source == SpeedSource::kStop) {
     out.status = PlanStatus::kStop;
-  } else if (out.path_source == PathSource::kQp && out.speed_source == SpeedSource::kQp &&
-             !sampling_fallback) {
+  } else if (out.reason == PlanReason::kNone) {
     out.status = PlanStatus::kOk;
   } else {
     out.status = PlanStatus::kFallback;

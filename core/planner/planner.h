@@ -37,10 +37,62 @@ struct PlanningInput {
   std::vector<ObstacleState> obstacles;  ///< current states
 };
 
-/// ok: path QP and speed QP solved; fallback: a QP failed and the DP result (path or speed)
-/// was used; stop: no path or no speed profile: a stop within the deceleration limit.
-enum class PlanStatus { kOk, kFallback, kStop };
+/// ok: path QP and speed QP solved, nothing relaxed; fallback: the cycle used a second-best
+/// result (a QP failed and the DP result was used, a guide line did not reach its goal, the
+/// speed QP relaxed a region bound, the uniform-grid retry); stop: no path or no speed
+/// profile, or the planned profile would touch an obstacle that a comfortable stop avoids: a
+/// stop within the comfortable deceleration limit (speed_qp.a_min); emergency: no comfortable
+/// profile avoids a predicted contact: a stop at vehicle.a_emergency.
+enum class PlanStatus { kOk, kFallback, kStop, kEmergency };
 std::string_view to_string(PlanStatus status);
+
+/// Why a cycle is not ok: one word per cycle (ego.csv's `reason` column). A cycle with
+/// several reasons reports the first of this list, most severe first (the enum's order):
+///   emergency          no comfortable profile avoids a predicted contact (status emergency)
+///   no_path            the DP found no path, or the corridor is shorter than two stations
+///   no_speed_profile   the DP speed reached no node (status stop)
+///   contact_predicted  the planned profile touches an obstacle, a comfortable stop does not
+///   qp_infeasible      a QP (path or speed) is infeasible; the DP result was used
+///   qp_iteration_cap   a QP hit solver.max_iterations; the DP result was used
+///   qp_numerical       a QP failed numerically; the DP result was used
+///   qp_invalid_input   a QP was given non-finite or inconsistent data; the DP result was used
+///   guide_failed       the guide line could not be built; the path QP did not run (DP path)
+///   rrt_unsolved       the RRT did not reach its goal: its path to the tree node nearest the
+///                      goal, held at its last l, is the guide line
+///   yield_bounds_relaxed     the speed QP moved a yield bound up to the hardest comfortable
+///                            stop (or to the DP's own s): the profile may enter that region
+///   overtake_bounds_relaxed  likewise for an overtaken region's lower bound
+///   sampling_retry     adaptive sampling left no way through; the uniform grid's DP was used
+///   none               ok
+/// The path_source, speed_source and the QP statuses say which stages the fallback used.
+enum class PlanReason {
+  kEmergency,
+  kNoPath,
+  kNoSpeedProfile,
+  kContactPredicted,
+  kQpInfeasible,
+  kQpIterationCap,
+  kQpNumerical,
+  kQpInvalidInput,
+  kGuideFailed,
+  kRrtUnsolved,
+  kYieldBoundsRelaxed,
+  kOvertakeBoundsRelaxed,
+  kSamplingRetry,
+  kNone,
+};
+std::string_view to_string(PlanReason reason);
+/// The reason a failed QP gives (kNone for kOptimal and kNotRun).
+PlanReason qp_reason(QpStatus status);
+/// Every reason, in priority order (kNone last).
+inline constexpr PlanReason kAllPlanReasons[] = {
+    PlanReason::kEmergency,          PlanReason::kNoPath,
+    PlanReason::kNoSpeedProfile,     PlanReason::kContactPredicted,
+    PlanReason::kQpInfeasible,       PlanReason::kQpIterationCap,
+    PlanReason::kQpNumerical,        PlanReason::kQpInvalidInput,
+    PlanReason::kGuideFailed,        PlanReason::kRrtUnsolved,
+    PlanReason::kYieldBoundsRelaxed, PlanReason::kOvertakeBoundsRelaxed,
+    PlanReason::kSamplingRetry,      PlanReason::kNone};
 
 enum class PathSource { kQp, kDp, kNone };
 std::string_view to_string(PathSource source);
@@ -76,10 +128,11 @@ struct PlanningDebug {
 
 struct PlanningResult {
   PlanStatus status = PlanStatus::kStop;
+  PlanReason reason = PlanReason::kNone;
   PathSource path_source = PathSource::kNone;
   SpeedSource speed_source = SpeedSource::kStop;
-  QpStatus path_qp_status = QpStatus::kNumericalError;
-  QpStatus speed_qp_status = QpStatus::kNumericalError;
+  QpStatus path_qp_status = QpStatus::kNotRun;   ///< kNotRun: no corridor or no guide line
+  QpStatus speed_qp_status = QpStatus::kNotRun;  ///< kNotRun: no path or no DP speed profile
   bool replanned = false;   ///< started from the measured state, not the last trajectory
   FrenetState start;        ///< the (stitched) start state
   Trajectory trajectory;

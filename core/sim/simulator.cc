@@ -123,6 +123,7 @@ SimulationResult Simulator::run(std::vector<PlanningInput>* inputs_seen) {
     xy_to_frenet(line, rec.x, rec.y, rec.s, rec.l);
     rec.steer = ego.steer;
     rec.status = plan.status;
+    rec.reason = plan.reason;
     rec.path_source = plan.path_source;
     rec.speed_source = plan.speed_source;
     rec.replanned = plan.replanned;

@@ -16,6 +16,7 @@ struct EgoRecord {
   double s = 0.0, l = 0.0;
   double steer = 0.0;  ///< kinematic_bicycle only [rad]
   PlanStatus status = PlanStatus::kOk;
+  PlanReason reason = PlanReason::kNone;
   PathSource path_source = PathSource::kNone;
   SpeedSource speed_source = SpeedSource::kStop;
   bool replanned = false;

@@ -21,6 +21,8 @@ std::string_view to_string(QpStatus status) {
       return "numerical_error";
     case QpStatus::kInvalidInput:
       return "invalid_input";
+    case QpStatus::kNotRun:
+      return "not_run";
   }
   return "unknown";
 }

@@ -34,6 +34,7 @@ enum class QpStatus {
   kMaxIterations,   ///< iteration cap hit before convergence
   kNumericalError,  ///< factorisation failed or the iterates became non-finite
   kInvalidInput,    ///< sizes inconsistent or non-finite data
+  kNotRun,          ///< no solve was attempted (the stage before it gave nothing to solve)
 };
 
 std::string_view to_string(QpStatus status);

@@ -2,9 +2,13 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
+#include <vector>
 
 namespace apfplan {
 namespace {
+
+constexpr double kInfinity = std::numeric_limits<double>::infinity();
 
 // A stretch of constant jerk.
 struct JerkSegment {
@@ -80,7 +84,8 @@ SpeedProfile stop_profile(const SpeedStart& start, double a_min, double jerk_max
 }
 
 PiecewiseJerkSpec SpeedQp::make_spec(const DpSpeedResult& dp, const StGraph& graph,
-                                     const SpeedStart& start, const SpeedLimits& limits) const {
+                                     const SpeedStart& start, const SpeedLimits& limits,
+                                     RelaxedBounds* relaxed) const {
   PiecewiseJerkSpec spec;
   const double dt = st_.dt;
   const int n = std::max(2, static_cast<int>(std::lround(st_.horizon / dt)) + 1);
@@ -122,26 +127,43 @@ PiecewiseJerkSpec SpeedQp::make_spec(const DpSpeedResult& dp, const StGraph& gra
   }
   spec.dddx_max = jerk_needed;
 
-  // The DP's side of each region; a bound that would exclude the DP's own s (a start inside a
-  // region, the DP's stop extension) is moved to that s.
+  // The DP's side of each region at each step: below it (an upper bound) where the DP's s is
+  // at or below the region, above it (a lower bound) where the DP's s is at or above it. The
+  // DP keeps outside every region at every graph step, so this is its decision wherever the
+  // region is one piece in time, and stays right where a region comes and goes (a car the
+  // path passes beside, then meets again). Where the DP's own s is inside (a start inside a
+  // region, the DP's stop extension) the bound on the decision's side is moved to that s: a
+  // relaxation. yield_bound[i]: the lowest upper region bound at step i before relaxation.
+  constexpr double kRelaxEps = 1e-6;  // [m] below this a moved bound is rounding, not relaxing
+  RelaxedBounds moved;
+  std::vector<double> yield_bound(count, kInfinity);
   for (std::size_t b = 0; b < graph.boundaries.size(); ++b) {
     const StBoundary& boundary = graph.boundaries[b];
     const StDecision decision = b < dp.decisions.size() ? dp.decisions[b] : StDecision::kYield;
     for (std::size_t i = 0; i < count; ++i) {
       const auto iv = boundary.interval_at(dt * static_cast<double>(i));
       if (!iv) continue;
-      if (decision == StDecision::kYield) {
-        spec.x_upper[i] = std::min(spec.x_upper[i], std::max(iv->lo, spec.x_ref[i]));
+      const double ref = spec.x_ref[i];
+      const bool below = ref <= iv->lo + kRelaxEps, above = ref >= iv->hi - kRelaxEps;
+      // i = 0 is the fixed start: a start inside a region is where it is, not a relaxation.
+      if (below || (!above && decision == StDecision::kYield)) {
+        yield_bound[i] = std::min(yield_bound[i], iv->lo);
+        if (i > 0 && !below) moved.yield = true;
+        spec.x_upper[i] = std::min(spec.x_upper[i], std::max(iv->lo, ref));
       } else {
-        spec.x_lower[i] = std::max(spec.x_lower[i], std::min(iv->hi, spec.x_ref[i]));
+        if (i > 0 && !above) moved.overtake = true;
+        spec.x_lower[i] = std::max(spec.x_lower[i], std::min(iv->hi, ref));
       }
     }
   }
   for (std::size_t i = 0; i < count; ++i) {
     const double t = dt * static_cast<double>(i);
+    // The margin is the sampling slack above; only the stop itself beyond a bound relaxes it.
+    if (i > 0 && stop.s[i] > yield_bound[i] + kRelaxEps) moved.yield = true;
     spec.x_upper[i] = std::max(spec.x_upper[i], stop.s[i] + v_margin * (t + dt));
     spec.x_lower[i] = std::min(spec.x_lower[i], spec.x_upper[i]);
   }
+  if (relaxed) *relaxed = moved;
   return spec;
 }
 
@@ -149,7 +171,10 @@ SpeedQpResult SpeedQp::solve(QpSolver& solver, const DpSpeedResult& dp, const St
                              const SpeedStart& start, const SpeedLimits& limits,
                              const QpWarmStart* warm_start) const {
   SpeedQpResult result;
-  const PiecewiseJerkSpec spec = make_spec(dp, graph, start, limits);
+  RelaxedBounds relaxed;
+  const PiecewiseJerkSpec spec = make_spec(dp, graph, start, limits, &relaxed);
+  result.yield_bounds_relaxed = relaxed.yield;
+  result.overtake_bounds_relaxed = relaxed.overtake;
   const QpProblem problem = build_piecewise_jerk_qp(spec);
   if (problem.num_variables() == 0) {
     result.status = QpStatus::kInvalidInput;

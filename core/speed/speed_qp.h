@@ -9,21 +9,33 @@ namespace apfplan {
 enum class SpeedSource { kQp, kDp, kStop };
 
 struct SpeedQpResult {
-  QpStatus status = QpStatus::kNumericalError;
+  QpStatus status = QpStatus::kNotRun;
   SpeedProfile profile;  ///< t every st.dt from 0 to st.horizon (empty unless kOptimal)
   int iterations = 0;
   /// The solver's raw solution and multipliers (variables as build_piecewise_jerk_qp orders
   /// them): the next cycle's warm start; unpack_piecewise_jerk(spec, warm_start.x) gives the
   /// unclipped s, v, a. Empty unless kOptimal.
   QpWarmStart warm_start;
+  /// A yield bound (below a yielded region) was moved up, at some t > 0, because the hardest
+  /// comfortable stop (stop_profile with a_min and jerk_max) or the DP's own s lies above it:
+  /// the profile may enter that region. Set whether or not the solve succeeded.
+  bool yield_bounds_relaxed = false;
+  /// Likewise for the lower bound above an overtaken region (moved down to the DP's s).
+  bool overtake_bounds_relaxed = false;
+};
+
+/// Which region bounds make_spec relaxed (see SpeedQpResult).
+struct RelaxedBounds {
+  bool yield = false, overtake = false;
 };
 
 /// The speed QP of Eq. 26 with Eq. 27's limits on the piecewise-jerk builder (x = s, x' = v,
 /// x'' = a over steps of st.dt): w15 (s - s_dp)^2 + w16 a^2 + w17 jerk^2; start state fixed;
 /// 0 <= v <= min(v_max, curvature limit at s_dp(t)); a_min <= a <= a_max; |jerk| <= jerk_max;
-/// s within the path and on the side of each ST region that the DP chose (below a yielded
-/// region, above an overtaken one). N = horizon/dt + 1 points; the reference s_dp is the DP
-/// profile interpolated at the QP times (the stop profile when the DP gave none).
+/// s within the path and on the side of each ST region that the DP profile is on at that
+/// time (below it or above it; the DP's decision where the DP's s is inside). N = horizon/dt
+/// + 1 points; the reference s_dp is the DP profile interpolated at the QP times (the stop
+/// profile when the DP gave none).
 ///
 /// Bounds that the start state or the DP make inconsistent are relaxed, not failed:
 /// - every upper bound (path end, yielded regions, v, a) is kept at or above the hardest stop
@@ -36,6 +48,9 @@ struct SpeedQpResult {
 /// - a region bound that would exclude the DP's own s at that time (the start inside a region,
 ///   the DP's stop extension) is moved to the DP's s;
 /// - a lower bound above the upper one is lowered to it.
+/// make_spec reports (relaxed) whether a region bound was moved at some t > 0: a yield bound
+/// because the hardest stop or the DP's s lies above it, an overtake bound because the DP's
+/// s lies below it (the planner reports the cycle as a fallback for it).
 /// The SpeedLimits give the bounds (make_speed_limits builds them from SpeedQpParams); the
 /// SpeedQpParams give the weights. Fallbacks belong to the caller: a QP that does not reach
 /// kOptimal -> the DP profile; a DP that is not ok -> stop_profile.
@@ -43,7 +58,8 @@ class SpeedQp {
  public:
   SpeedQp(const SpeedQpParams& qp, const StParams& st) : qp_(qp), st_(st) {}
   PiecewiseJerkSpec make_spec(const DpSpeedResult& dp, const StGraph& graph,
-                              const SpeedStart& start, const SpeedLimits& limits) const;
+                              const SpeedStart& start, const SpeedLimits& limits,
+                              RelaxedBounds* relaxed = nullptr) const;
   SpeedQpResult solve(QpSolver& solver, const DpSpeedResult& dp, const StGraph& graph,
                       const SpeedStart& start, const SpeedLimits& limits,
                       const QpWarmStart* warm_start) const;

@@ -18,7 +18,7 @@ struct Planned {
 };
 
 Planned plan(const World& w, const PotentialField& f) {
-  const auto dp = DpPathSearch(w.params.dp_path).search(f, w.grid(f), PathStart{});
+  const auto dp = DpPathSearch(w.params.dp_path, 4.8).search(f, w.grid(f), PathStart{});
   EXPECT_EQ(dp.status, DpPathStatus::kOk);
   CorridorSpec spec;
   spec.stations = w.qp_stations();

@@ -1,6 +1,10 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
+#include <random>
+
+#include "core/geometry/box.h"
 
 #include "core/path/dp_path.h"
 #include "path_fixture.h"
@@ -25,7 +29,7 @@ TEST(DpPathSearch, EmptyRoadKeepsTheLaneCentre) {
   World w;
   const auto f = w.field();
   const auto grid = w.grid(f);
-  const auto result = DpPathSearch(w.params.dp_path).search(f, grid, PathStart{0.0, 0.0, 0.0, 0.0});
+  const auto result = DpPathSearch(w.params.dp_path, 4.8).search(f, grid, PathStart{0.0, 0.0, 0.0, 0.0});
   ASSERT_EQ(result.status, DpPathStatus::kOk);
   ASSERT_EQ(result.path.knot_l.size(), grid.stations().size() + 1);
   for (const double l : result.path.knot_l) EXPECT_DOUBLE_EQ(l, 0.0);
@@ -36,7 +40,7 @@ TEST(DpPathSearch, EdgesStartFromTheStartStateAndMeetTheKnots) {
   World w;
   const auto f = w.field();
   const PathStart start{0.0, 0.6, -0.05, 0.01};
-  const auto result = DpPathSearch(w.params.dp_path).search(f, w.grid(f), start);
+  const auto result = DpPathSearch(w.params.dp_path, 4.8).search(f, w.grid(f), start);
   ASSERT_EQ(result.status, DpPathStatus::kOk);
   const DpPath& p = result.path;
   EXPECT_NEAR(p.eval(0.0, 0), 0.6, 1e-12);
@@ -52,7 +56,7 @@ TEST(DpPathSearch, AvoidsAnObstacleInTheLaneWithoutTouchingIt) {
   w.obstacles = {parked_car(40.0, 0.3)};
   const auto f = w.field();
   for (const SamplingMode mode : {SamplingMode::kUniform, SamplingMode::kAdaptive}) {
-    const auto result = DpPathSearch(w.params.dp_path).search(f, w.grid(f, mode), PathStart{});
+    const auto result = DpPathSearch(w.params.dp_path, 4.8).search(f, w.grid(f, mode), PathStart{});
     ASSERT_EQ(result.status, DpPathStatus::kOk);
     expect_collision_free(w, f, result.path);
     EXPECT_GT(result.path.eval(40.0), 0.3 + 0.95 + 0.95);  // passes on the left
@@ -71,8 +75,8 @@ TEST(DpPathSearch, MirroredWorldGivesAMirroredPath) {
   a.obstacles = {parked_car(30.0, 0.4), parked_car(62.0, -2.0)};
   b.obstacles = {parked_car(30.0, -0.4), parked_car(62.0, 2.0)};
   const auto fa = a.field(), fb = b.field();
-  const auto ra = DpPathSearch(a.params.dp_path).search(fa, a.grid(fa), PathStart{0.0, 0.2, 0.0, 0.0});
-  const auto rb = DpPathSearch(b.params.dp_path).search(fb, b.grid(fb), PathStart{0.0, -0.2, 0.0, 0.0});
+  const auto ra = DpPathSearch(a.params.dp_path, 4.8).search(fa, a.grid(fa), PathStart{0.0, 0.2, 0.0, 0.0});
+  const auto rb = DpPathSearch(b.params.dp_path, 4.8).search(fb, b.grid(fb), PathStart{0.0, -0.2, 0.0, 0.0});
   ASSERT_EQ(ra.status, DpPathStatus::kOk);
   ASSERT_EQ(rb.status, DpPathStatus::kOk);
   ASSERT_EQ(ra.path.knot_l.size(), rb.path.knot_l.size());
@@ -86,7 +90,7 @@ TEST(DpPathSearch, BlockedRoadEndsThePathBeforeTheBlock) {
   World w;
   w.obstacles = {parked_car(50.0, 0.0, 3.0, 3.5), parked_car(50.0, 3.5, 3.0, 3.5)};
   const auto f = w.field();
-  const auto result = DpPathSearch(w.params.dp_path).search(f, w.grid(f), PathStart{});
+  const auto result = DpPathSearch(w.params.dp_path, 4.8).search(f, w.grid(f), PathStart{});
   ASSERT_EQ(result.status, DpPathStatus::kOk);
   EXPECT_LT(result.path.end_s(), 50.0);
   expect_collision_free(w, f, result.path);
@@ -96,7 +100,7 @@ TEST(DpPathSearch, NoPathWhenTheFirstStationIsUnreachable) {
   World w;
   w.obstacles = {parked_car(8.0, 0.0, 2.0, 3.5), parked_car(8.0, 3.5, 2.0, 3.5)};
   const auto f = w.field();
-  const auto result = DpPathSearch(w.params.dp_path).search(f, w.grid(f), PathStart{});
+  const auto result = DpPathSearch(w.params.dp_path, 4.8).search(f, w.grid(f), PathStart{});
   EXPECT_EQ(result.status, DpPathStatus::kNoPath);
 }
 
@@ -112,7 +116,7 @@ TEST(DpPathSearch, ReportedCostIsEqs14To17AlongTheReturnedPath) {
   testing::World w;
   w.obstacles = {testing::parked_car(40.0, 0.3), testing::parked_car(70.0, 3.4)};
   const auto f = w.field();
-  const auto result = DpPathSearch(w.params.dp_path).search(f, w.grid(f), PathStart{0.0, 0.2, 0.01, 0.0});
+  const auto result = DpPathSearch(w.params.dp_path, 4.8).search(f, w.grid(f), PathStart{0.0, 0.2, 0.01, 0.0});
   ASSERT_EQ(result.status, DpPathStatus::kOk);
   const DpPathParams& p = w.params.dp_path;
   double cost = 0.0;
@@ -129,6 +133,83 @@ TEST(DpPathSearch, ReportedCostIsEqs14To17AlongTheReturnedPath) {
     }
   }
   EXPECT_NEAR(result.path.cost, cost, 1e-9 * std::max(1.0, cost));
+}
+
+}  // namespace
+}  // namespace apfplan
+
+namespace apfplan {
+namespace {
+
+// The least distance between the ego's rectangle (4.8 x 1.9 m, heading atan l' relative to
+// the road) and every obstacle footprint at the DP's evaluation points of `path` (every
+// dp_path.eval_ds along each edge; step > 0: every `step` instead), from the Cartesian box
+// geometry of core/geometry (an implementation the DP does not use; the road is straight, so
+// SL is Cartesian).
+double rectangle_clearance(const testing::World& w, const DpPath& path, double step = 0.0) {
+  double least = std::numeric_limits<double>::infinity();
+  const auto check = [&](double s) {
+    const OrientedBox ego{s, path.eval(s), std::atan(path.eval(s, 1)), 4.8, 1.9};
+    for (const auto& ob : w.obstacles) {
+      least = std::min(least, box_distance(ego, OrientedBox{ob.s, ob.l, ob.heading, ob.length,
+                                                            ob.width}));
+    }
+  };
+  for (std::size_t e = 0; e < path.edges.size(); ++e) {
+    const double s0 = path.knot_s[e], T = path.edges[e].length();
+    const int m = step > 0.0 ? static_cast<int>(std::ceil(T / step))
+                             : static_cast<int>(std::lround(T / w.params.dp_path.eval_ds));
+    for (int k = 1; k <= m; ++k) check(s0 + T * k / m - (k == m ? 1e-9 : 0.0));
+  }
+  return least;
+}
+
+TEST(DpPathSearch, TheEgoRectangleCatchesACornerThatTheDiscTestMisses) {
+  // A car in the ego lane (s = 40, l = 0.3) and a box in the left lane (s = 46.3, l = 4.0,
+  // 1.7 x 0.7 m) leave a 2.4 m passage, 0.5 m wider than the ego, just where the ego swerves
+  // back towards its lane. A disc of half the ego width at the centre (ego_length 0: the old
+  // test) takes an edge on which the rectangle's front corner cuts the box; the rectangle
+  // test takes another edge.
+  testing::World w;
+  w.obstacles = {testing::parked_car(40.0, 0.3), testing::parked_car(46.3, 4.0, 1.7, 0.7)};
+  const auto f = w.field();
+  const auto g = w.grid(f);
+  const auto disc = DpPathSearch(w.params.dp_path, 0.0).search(f, g, PathStart{});
+  const auto rect = DpPathSearch(w.params.dp_path, 4.8).search(f, g, PathStart{});
+  ASSERT_EQ(disc.status, DpPathStatus::kOk);
+  ASSERT_EQ(rect.status, DpPathStatus::kOk);
+  EXPECT_EQ(disc.path.end_s(), 80.0);
+  EXPECT_EQ(rect.path.end_s(), 80.0);
+  EXPECT_LE(rectangle_clearance(w, disc.path), 0.0);
+  EXPECT_GT(rectangle_clearance(w, rect.path), 0.0);
+  EXPECT_GT(rectangle_clearance(w, rect.path, 0.05), 0.0);  // and between the points, here
+}
+
+TEST(DpPathSearch, NoEvaluationPointOfAPathTouchesAnObstacleWithTheEgoRectangle) {
+  // 300 random worlds of up to four obstacles of random size, position and heading on the
+  // two-lane road: wherever the DP finds a path, the ego's rectangle at each of its
+  // evaluation points is clear of every footprint (by the independent box geometry).
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> s_draw(12.0, 78.0), l_draw(-1.5, 5.0),
+      size_draw(0.3, 5.0), heading_draw(-1.6, 1.6);
+  int paths = 0;
+  for (int trial = 0; trial < 300; ++trial) {
+    testing::World w;
+    const int n = 1 + trial % 4;
+    for (int i = 0; i < n; ++i) {
+      auto ob = testing::parked_car(s_draw(rng), l_draw(rng), size_draw(rng), 0.3 + 0.4 * size_draw(rng));
+      ob.heading = heading_draw(rng);
+      w.obstacles.push_back(ob);
+    }
+    const auto f = w.field();
+    for (const SamplingMode mode : {SamplingMode::kUniform, SamplingMode::kAdaptive}) {
+      const auto r = DpPathSearch(w.params.dp_path, 4.8).search(f, w.grid(f, mode), PathStart{});
+      if (r.status != DpPathStatus::kOk) continue;
+      ++paths;
+      EXPECT_GT(rectangle_clearance(w, r.path), 0.0) << "trial " << trial;
+    }
+  }
+  EXPECT_GT(paths, 300);  // most worlds have a way through
 }
 
 }  // namespace
