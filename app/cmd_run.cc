@@ -142,8 +142,9 @@ int run_run(const std::vector<std::string>& argv) {
   }
   for (const RunMetrics& m : metrics) {
     std::cout << m.scenario << " " << m.variant << " " << m.sampling << ": progress "
-              << fixed(m.progress, 1) << " m, collisions " << m.collision_steps << ", ok/fallback/stop "
-              << m.status_ok << "/" << m.status_fallback << "/" << m.status_stop
+              << fixed(m.progress, 1) << " m, collisions " << m.collision_steps << ", ok/fallback/stop/emergency "
+              << m.status_ok << "/" << m.status_fallback << "/" << m.status_stop << "/"
+              << m.status_emergency
               << ", plan median " << fixed(m.timing.plan_median, 2) << " ms\n";
   }
   if (args.flag("render")) {

@@ -52,16 +52,17 @@ Table runs_table(const std::vector<RunMetrics>& runs) {
   Table t;
   t.title = "Runs";
   t.columns = {"scenario", "variant", "sampling", "progress [m]", "collision steps", "ok", "fallback",
-               "stop", "yaw rate RMS [rad/s]", "yaw-rate sign changes", "peak lat. acc. [m/s^2]",
-               "comfort (all) [%]", "plan median [ms]", "plan p95 [ms]", "plan max [ms]",
-               "SL samples kept / total"};
+               "stop", "emergency", "yaw rate RMS [rad/s]", "yaw-rate sign changes",
+               "peak lat. acc. [m/s^2]", "comfort (all) [%]", "comfort without emergency (all) [%]",
+               "plan median [ms]", "plan p95 [ms]", "plan max [ms]", "SL samples kept / total"};
   for (const RunMetrics& m : runs) {
     t.rows.push_back({m.scenario, m.variant, m.sampling, fixed(m.progress, 2),
                       std::to_string(m.collision_steps), std::to_string(m.status_ok),
                       std::to_string(m.status_fallback), std::to_string(m.status_stop),
-                      fixed(m.smoothness.yaw_rate_rms, 4),
+                      std::to_string(m.status_emergency), fixed(m.smoothness.yaw_rate_rms, 4),
                       std::to_string(m.smoothness.yaw_rate_sign_changes),
                       fixed(m.smoothness.lat_acc_peak, 3), fixed(100.0 * m.comfort.all, 1),
+                      fixed(100.0 * m.comfort_without_emergency.all, 1),
                       fixed(m.timing.plan_median, 3), fixed(m.timing.plan_p95, 3),
                       fixed(m.timing.plan_max, 3),
                       fixed(m.timing.samples_kept_mean, 1) + " / " +

@@ -116,9 +116,16 @@ struct TrackingParams {      // kinematic bicycle ego and its controllers
   double speed_kp{};         // speed controller gain [1/s]
 };
 
+struct VehicleParams {       // the ego's physical limits, beyond the planner's comfortable ones
+  double a_emergency{};      // emergency deceleration (negative) [m/s^2]
+  double jerk_emergency{};   // jerk of the ramp into a_emergency [m/s^3]
+};
+
 struct SafetyParams {        // the safe lateral gap band, Eq. 4 and Section 2.2
   double gap_min{};          // [m]
   double gap_max{};          // [m]
+  double pass_gap_min{};     // least footprint gap at which a pedestrian or cyclist is passed [m]
+  double crossing_time_gap{};  // the ego reaches a crossing one's conflict zone this long after it [s]
 };
 
 struct SimulationParams {
@@ -146,6 +153,7 @@ struct Params {
   SolverParams solver;
   PlannerParams planner;
   TrackingParams tracking;
+  VehicleParams vehicle;
   SafetyParams safety;
   SimulationParams simulation;
   EvalParams eval;

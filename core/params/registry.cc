@@ -115,9 +115,14 @@ std::vector<ParamSpec> make_registry() {
     APFPLAN_REAL(tracking.lookahead_base, "m", 4.0, 0.1, 50.0, "pure-pursuit lookahead at standstill"),
     APFPLAN_REAL(tracking.lookahead_gain, "s", 0.5, 0.0, 10.0, "pure-pursuit lookahead growth with speed"),
     APFPLAN_REAL(tracking.speed_kp, "1/s", 1.5, 0.0, 100.0, "speed controller gain"),
+    // ---- the ego's physical limits
+    APFPLAN_REAL(vehicle.a_emergency, "m/s^2", -8.0, -15.0, -0.1, "emergency deceleration (negative, at most speed_qp.a_min): a cycle whose comfortable profiles all touch an obstacle brakes at it"),
+    APFPLAN_REAL(vehicle.jerk_emergency, "m/s^3", 40.0, 0.1, 1000.0, "jerk of the ramp into vehicle.a_emergency (default: 0.2 s from 0 to -8 m/s^2, a brake system's pressure build-up)"),
     // ---- safety band, Eq. 4
     APFPLAN_REAL(safety.gap_min, "m", 0.87, 0.0, 10.0, "lower end of the safe lateral gap band (paper: 0.87 m)"),
     APFPLAN_REAL(safety.gap_max, "m", 1.25, 0.0, 10.0, "upper end of the safe lateral gap band (paper: 1.25 m)"),
+    APFPLAN_REAL(safety.pass_gap_min, "m", 0.74, 0.0, 5.0, "least footprint gap at which the ego passes a pedestrian or cyclist; nearer, its ST region blocks (follow or yield). Default: Eq. 4's e(v) at v = 0, below which Eq. 4 read for speed allows no speed"),
+    APFPLAN_REAL(safety.crossing_time_gap, "s", 1.0, 0.0, 10.0, "a crossing pedestrian's or cyclist's ST region lasts this long after it has left the ego's path (post-encroachment time; below 1 s is a serious conflict)"),
     // ---- closed-loop simulation
     APFPLAN_REAL(simulation.duration, "s", 20.0, 0.1, 3600.0, "simulated time"),
     APFPLAN_REAL(simulation.dt, "s", 0.1, 0.001, 1.0, "planning and simulation step (10 Hz)"),
@@ -225,6 +230,11 @@ Status check_params(const Params& params) {
   if (!(params.speed_qp.a_min < 0.0)) {
     return Error{"speed_qp.a_min: must be < 0 m/s^2 (got " + format_number(params.speed_qp.a_min) +
                  ")"};
+  }
+  if (!(params.vehicle.a_emergency <= params.speed_qp.a_min)) {
+    return Error{"vehicle.a_emergency: must be <= speed_qp.a_min = " +
+                 format_number(params.speed_qp.a_min) + " m/s^2 (got " +
+                 format_number(params.vehicle.a_emergency) + ")"};
   }
   if (!(params.speed_qp.a_max > 0.0)) {
     return Error{"speed_qp.a_max: must be > 0 m/s^2 (got " + format_number(params.speed_qp.a_max) +

@@ -22,7 +22,8 @@ struct EgoBox {
 // ego width (the field's d, Eq. 16), and the separating-axis test against the ego's rectangle.
 struct NearBox {
   double cx, cy, c, sn, half_len, half_wid;  // grown by half the ego width
-  double ob_half_len, ob_half_wid;           // the footprint itself
+  double ob_half_len, ob_half_wid;           // the footprint, grown by its least gap
+  double reach;  // beyond this distance() the ego's rectangle cannot meet the grown footprint
   double distance(double s, double l) const {
     const double ds = s - cx, dl = l - cy;
     const double eu = std::max(std::abs(ds * c + dl * sn) - half_len, 0.0);
@@ -62,7 +63,8 @@ struct Interval {
 };
 
 Interval make_interval(const PotentialField& field, const TimeMapping& time, double s_from,
-                       double length, const DpPathParams& p, const EgoBox& ego) {
+                       double length, const DpPathParams& p, const EgoBox& ego,
+                       double vru_gap_min) {
   Interval iv;
   const int m = std::max(1, static_cast<int>(std::lround(length / p.eval_ds)));
   iv.s.resize(static_cast<std::size_t>(m));
@@ -71,7 +73,8 @@ Interval make_interval(const PotentialField& field, const TimeMapping& time, dou
   iv.h1.resize(static_cast<std::size_t>(m));
   // Beyond this longitudinal distance an obstacle neither touches the ego's rectangle nor
   // comes within d_safe of its centre (plus the obstacle's own half extents).
-  const double ego_reach = std::max(ego.half_wid + p.d_safe, std::hypot(ego.half_len, ego.half_wid));
+  const double ego_reach = std::max(ego.half_wid + p.d_safe, std::hypot(ego.half_len, ego.half_wid)) +
+                           vru_gap_min;
   const double T = length;
   for (int k = 0; k < m; ++k) {
     const auto kk = static_cast<std::size_t>(k);
@@ -90,10 +93,14 @@ Interval make_interval(const PotentialField& field, const TimeMapping& time, dou
       const double tt = ob.dynamic ? t : 0.0;
       const double reach = 0.5 * (ob.length + ob.width) + ego_reach;
       if (std::abs(s - ob.s_at(tt)) > reach) continue;
+      // A pedestrian or cyclist is passed at least vru_gap_min away (its ST region blocks
+      // nearer), so the edge test grows its footprint by that; the rectangle grown with square
+      // corners reaches at most sqrt(2) times as far.
+      const double gap = is_vulnerable(ob.kind) ? vru_gap_min : 0.0;
       iv.near[kk].push_back({ob.s_at(tt), ob.l_at(tt), std::cos(ob.heading), std::sin(ob.heading),
                              0.5 * ob.length + field.ego_half_width(),
-                             0.5 * ob.width + field.ego_half_width(), 0.5 * ob.length,
-                             0.5 * ob.width});
+                             0.5 * ob.width + field.ego_half_width(), 0.5 * ob.length + gap,
+                             0.5 * ob.width + gap, ego.reach + std::sqrt(2.0) * gap});
     }
   }
   return iv;
@@ -130,7 +137,7 @@ DpPathResult DpPathSearch::search(const PotentialField& field, const SamplingGri
     double d_min = kInf;
     for (const NearBox& nb : near) {
       const double d = nb.distance(s, l);
-      if (d <= 0.0 || (d <= ego.reach && nb.meets(ego, s, l, dl))) return kInf;
+      if (d <= 0.0 || (d <= nb.reach && nb.meets(ego, s, l, dl))) return kInf;
       d_min = std::min(d_min, d);
     }
     return (d_min <= p.d_safe ? p.w4 / d_min : 0.0) + p.w5 * l * l;
@@ -170,7 +177,7 @@ DpPathResult DpPathSearch::search(const PotentialField& field, const SamplingGri
   // Column 0: from the start state.
   {
     const double s1 = grid.stations()[0];
-    const Interval iv = make_interval(field, time, start.s, s1 - start.s, p, ego);
+    const Interval iv = make_interval(field, time, start.s, s1 - start.s, p, ego, vru_gap_min_);
     for (const int j : grid.kept(0)) {
       const QuinticPolynomial poly(start.l, start.dl, start.ddl, laterals[static_cast<std::size_t>(j)],
                                    0.0, 0.0, s1 - start.s);
@@ -187,7 +194,7 @@ DpPathResult DpPathSearch::search(const PotentialField& field, const SamplingGri
   for (int col = 1; col < columns && last_reached == col - 1; ++col) {
     const double s_from = grid.stations()[static_cast<std::size_t>(col - 1)];
     const double s_to = grid.stations()[static_cast<std::size_t>(col)];
-    const Interval iv = make_interval(field, time, s_from, s_to - s_from, p, ego);
+    const Interval iv = make_interval(field, time, s_from, s_to - s_from, p, ego, vru_gap_min_);
     auto& col_cost = cost[static_cast<std::size_t>(col)];
     auto& col_parent = parent[static_cast<std::size_t>(col)];
     const auto& prev_cost = cost[static_cast<std::size_t>(col - 1)];

@@ -50,18 +50,21 @@ struct DpPathResult {
 /// field's d), moving obstacles placed at the time the ego reaches that s at its current
 /// speed. An edge with a point outside the band, or at which the ego's rectangle (ego_length
 /// x the field's ego width, centred on the point, heading atan l' of the edge relative to the
-/// road, in the SL plane) touches an obstacle footprint, is infeasible and never taken. The
-/// cheapest path to the last station that has a reachable point wins.
+/// road, in the SL plane) touches an obstacle footprint, is infeasible and never taken;
+/// a pedestrian's or cyclist's footprint counts grown by vru_gap_min (safety.pass_gap_min:
+/// the speed planner does not pass them nearer). The cheapest path to the last station that
+/// has a reachable point wins.
 class DpPathSearch {
  public:
-  DpPathSearch(const DpPathParams& params, double ego_length)
-      : params_(params), ego_length_(ego_length) {}
+  DpPathSearch(const DpPathParams& params, double ego_length, double vru_gap_min = 0.0)
+      : params_(params), ego_length_(ego_length), vru_gap_min_(vru_gap_min) {}
   DpPathResult search(const PotentialField& field, const SamplingGrid& grid,
                       const PathStart& start) const;
 
  private:
   DpPathParams params_;
-  double ego_length_;  ///< [m]
+  double ego_length_;   ///< [m]
+  double vru_gap_min_;  ///< [m]
 };
 
 }  // namespace apfplan

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 
 namespace apfplan {
 
@@ -265,7 +266,7 @@ PlanningResult Planner::plan(const PlanningInput& input) {
   // ---- DP path
   t0 = Clock::now();
   const PathStart path_start{start.s, start.l, start.dl, start.ddl};
-  DpPathResult dp = DpPathSearch(p.dp_path, ego_.length).search(field, grid, path_start);
+  DpPathResult dp = DpPathSearch(p.dp_path, ego_.length, p.safety.pass_gap_min).search(field, grid, path_start);
   out.dp_edges = dp.edges_evaluated;
   // Adaptive sampling may drop every point of a narrow passage (their potential is high
   // exactly because they are near obstacles); when its DP cannot reach the horizon, the cycle
@@ -277,7 +278,7 @@ PlanningResult Planner::plan(const PlanningInput& input) {
     SlGridSpec uniform_spec = grid_spec;
     uniform_spec.mode = SamplingMode::kUniform;
     SamplingGrid uniform = SamplingGrid::build(field, uniform_spec);
-    DpPathResult retry = DpPathSearch(p.dp_path, ego_.length).search(field, uniform, path_start);
+    DpPathResult retry = DpPathSearch(p.dp_path, ego_.length, p.safety.pass_gap_min).search(field, uniform, path_start);
     out.dp_edges += retry.edges_evaluated;
     if (retry.status == DpPathStatus::kOk &&
         (dp.status != DpPathStatus::kOk || retry.path.end_s() > dp.path.end_s() + 1e-9)) {
@@ -305,6 +306,8 @@ PlanningResult Planner::plan(const PlanningInput& input) {
     cspec.lane_window = std::max(ego_.length, 2.0 * p.sampling.ds);
     cspec.time = time;
     corridor = build_corridor(field, dp.path, cspec);
+    keep_vulnerable_gap(corridor, field.obstacles(), dp.path, cspec, p.safety.pass_gap_min,
+                        eq4_gap(ego_.target_speed));
     blocked = corridor.blocked_at >= 0 ||
               dp.path.end_s() < start.s + p.sampling.horizon - 0.5 * p.sampling.ds;
     out.ms.corridor = ms_since(t0);
@@ -366,6 +369,10 @@ PlanningResult Planner::plan(const PlanningInput& input) {
     gspec.buffer = p.st.buffer;
     gspec.ego_length = ego_.length;
     gspec.ego_width = ego_.width;
+    // Eq. 4 read for speed, for pedestrians and cyclists (StGraphSpec).
+    gspec.vru_gap_min = p.safety.pass_gap_min;
+    gspec.crossing_time_gap = p.safety.crossing_time_gap;
+    gspec.cap_gap_max = eq4_gap(std::max(p.speed_qp.v_max, v0));
     // Regions come from the planned path only: beyond its end the straight continuation would
     // run into obstacles that the next cycles' paths go around. Unless the road is blocked, the
     // speed planner may still go past the end (the continuation sets the rows and the bound).
@@ -428,11 +435,41 @@ PlanningResult Planner::plan(const PlanningInput& input) {
     out.speed_source = SpeedSource::kStop;
   }
 
+  // ---- predicted contact: the profile, else a comfortable stop, else an emergency stop
+  // Reading of "no comfortable profile avoids the predicted contact": the speed planner's
+  // profile and the stop at speed_qp.a_min are the comfortable candidates; when both touch an
+  // obstacle ahead, the cycle brakes at vehicle.a_emergency (after a vehicle.jerk_emergency
+  // ramp). Beyond the end of a free path the next cycles' paths go around what lies there
+  // (as for the ST graph); before a blockage, or along a stop without a path, they do not.
+  const ContactSpec contact{ego_.length, ego_.width,
+                            have_path && !blocked ? path.s.back()
+                                                  : std::numeric_limits<double>::infinity(),
+                            p.st.dt};
+  bool contact_stop = false, emergency = false;
+  if (predicted_contact(profile, speed_path, field.obstacles(), contact)) {
+    if (out.speed_source != SpeedSource::kStop) {
+      SpeedProfile calm =
+          stop_profile(speed_start, p.speed_qp.a_min, p.speed_qp.jerk_max, p.st.horizon, p.st.dt);
+      if (!predicted_contact(calm, speed_path, field.obstacles(), contact)) {
+        profile = std::move(calm);
+        contact_stop = true;
+      }
+    }
+    if (!contact_stop) {
+      profile = stop_profile(speed_start, p.vehicle.a_emergency, p.vehicle.jerk_emergency,
+                             p.st.horizon, p.st.dt);
+      emergency = true;
+    }
+    out.speed_source = SpeedSource::kStop;
+  }
+
   out.trajectory = combine_trajectory(line_, speed_path, profile, input.time);
   last_ = out.trajectory;
   last_path_ = speed_path;
   // The reason (the most severe, PlanReason's order) and the status.
   const auto note = [&out](PlanReason r) { out.reason = std::min(out.reason, r); };
+  if (emergency) note(PlanReason::kEmergency);
+  if (contact_stop) note(PlanReason::kContactPredicted);
   if (out.path_source == PathSource::kNone) note(PlanReason::kNoPath);
   if (have_path && !dp_speed.ok) note(PlanReason::kNoSpeedProfile);
   note(qp_reason(out.path_qp_status));
@@ -444,7 +481,9 @@ PlanningResult Planner::plan(const PlanningInput& input) {
   if (relaxed.yield) note(PlanReason::kYieldBoundsRelaxed);
   if (relaxed.overtake) note(PlanReason::kOvertakeBoundsRelaxed);
   if (sampling_fallback) note(PlanReason::kSamplingRetry);
-  if (out.path_source == PathSource::kNone || out.speed_source == SpeedSource::kStop) {
+  if (emergency) {
+    out.status = PlanStatus::kEmergency;
+  } else if (out.path_source == PathSource::kNone || out.speed_source == SpeedSource::kStop) {
     out.status = PlanStatus::kStop;
   } else if (out.reason == PlanReason::kNone) {
     out.status = PlanStatus::kOk;

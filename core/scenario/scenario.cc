@@ -9,6 +9,10 @@ std::vector<double> RoadSpec::lane_lines() const {
   return lines;
 }
 
+bool is_vulnerable(ObstacleKind kind) {
+  return kind == ObstacleKind::kPedestrian || kind == ObstacleKind::kBicycle;
+}
+
 std::string_view to_string(ObstacleKind kind) {
   switch (kind) {
     case ObstacleKind::kVehicle:

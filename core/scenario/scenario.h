@@ -44,6 +44,8 @@ enum class MotionKind { kStatic, kLaneFollow, kConstantVelocity, kWaypoints };
 
 std::string_view to_string(ObstacleKind kind);
 std::string_view to_string(MotionKind motion);
+/// Pedestrians and cyclists: the road users whose lateral gap Eq. 4 protects.
+bool is_vulnerable(ObstacleKind kind);
 
 /// A waypoint of `waypoints` motion: at time t after start_time the obstacle is at (s, l).
 struct Waypoint {

@@ -70,7 +70,9 @@ Simulator::EgoState Simulator::advance(const EgoState& ego, const Trajectory& tr
     next.steer = steer;
     const TrajectoryPoint ref = traj.at(now);
     double accel = ref.a + k.speed_kp * (ref.v - st.v);
-    accel = std::clamp(accel, params_.speed_qp.a_min, params_.speed_qp.a_max);
+    // The vehicle brakes as hard as vehicle.a_emergency (an emergency cycle asks for it).
+    accel = std::clamp(accel, std::min(params_.vehicle.a_emergency, params_.speed_qp.a_min),
+                       params_.speed_qp.a_max);
     const double beta = std::atan(0.5 * std::tan(steer));
     const double v_next = std::max(0.0, st.v + accel * h);
     const double v_mid = 0.5 * (st.v + v_next);

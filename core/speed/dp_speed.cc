@@ -31,7 +31,39 @@ double distance_to(const StInterval& iv, double s) {
 // The regions of every boundary at every ST-graph step, with the steps' times.
 class RegionTable {
  public:
-  explicit RegionTable(const StGraph& graph) : graph_(graph) {}
+  explicit RegionTable(const StGraph& graph) : graph_(graph) {
+    // The stations each graph step has a cap at, to skip the cap look-ups away from them.
+    for (const PassingCap& c : graph.caps) {
+      if (zone_lo_.size() < c.cap.size()) {
+        zone_lo_.resize(c.cap.size(), kInf);
+        zone_hi_.resize(c.cap.size(), -kInf);
+      }
+      for (std::size_t k = 0; k < c.cap.size(); ++k) {
+        if (c.cap[k].empty()) continue;
+        zone_lo_[k] = std::min(zone_lo_[k], c.s0[k]);
+        zone_hi_[k] = std::max(zone_hi_[k], c.s0[k] + c.ds * static_cast<double>(c.cap[k].size()));
+      }
+    }
+  }
+
+  // Whether the straight ST segment from (t0, s0) to (t1, s1), at speed v, is faster than a
+  // pedestrian's or cyclist's Eq. 4 cap at a graph step after t0 up to t1.
+  bool over_cap(double t0, double s0, double t1, double s1, double v) const {
+    if (zone_lo_.empty() || !(graph_.dt > 0.0)) return false;
+    const double span = t1 - t0;
+    const auto first = static_cast<long>(std::floor(t0 / graph_.dt + kTimeEps)) + 1;
+    const auto last = std::min(static_cast<long>(std::floor(t1 / graph_.dt + kTimeEps)),
+                               static_cast<long>(zone_lo_.size()) - 1);
+    for (long k = std::max(first, 1L); k <= last; ++k) {
+      const auto idx = static_cast<std::size_t>(k);
+      const double t = graph_.dt * static_cast<double>(k);
+      const double f = span > 0.0 ? std::clamp((t - t0) / span, 0.0, 1.0) : 1.0;
+      const double s = s0 + f * (s1 - s0);
+      if (s < zone_lo_[idx] || s > zone_hi_[idx]) continue;
+      if (v > graph_.speed_cap(k, s) + kSpeedTolerance) return true;
+    }
+    return false;
+  }
 
   // Whether the straight ST segment from (t0, s0) to (t1, s1) meets a region at the graph steps
   // strictly between its ends or at its ends (t0 = 0 excepted when the start is inside), or
@@ -67,6 +99,7 @@ class RegionTable {
 
  private:
   const StGraph& graph_;
+  std::vector<double> zone_lo_, zone_hi_;  // per graph step
 };
 
 // Whether the ego at (t, s) with speed v, braking at a_min, stays at least kTerminalGap below
@@ -259,6 +292,13 @@ DpSpeedResult DpSpeedSearch::search(const StSamplingGrid& grid, const StGraph& g
       Node& node = node_at(c, r);
       if (!(cost < node.cost)) continue;
       if (table.blocked(t_p, s_p, t_c, s)) continue;
+      // Eq. 4 read for speed: beside a pedestrian or cyclist at most its cap at every graph
+      // step of the edge, unless the edge brakes as hard as the rows allow (a start already
+      // too fast for a cap that has just appeared).
+      if (table.over_cap(t_p, s_p, t_c, s, v) &&
+          v > v_p + limits.a_min * dt + row_step / dt + kSpeedTolerance) {
+        continue;
+      }
       node.cost = cost;
       node.prev = prev_row;
       node.ds = ds;

@@ -73,6 +73,11 @@ SpeedLimits make_speed_limits(const SpeedQpParams& params, double v_ref,
 ///   region exists; at t = 0 a start inside a region is not checked.
 /// - A node inside a region, or nearer than 0.5 m to one (cost_obs = +inf), is unusable
 ///   whatever w14 is.
+/// - Eq. 25's d_min for pedestrians and cyclists (reading, Eq. 4 read for speed): the ego's
+///   footprint keeps at least e(v) from theirs, v the edge's speed: at every ST-graph step
+///   of an edge after its start, v <= StGraph::speed_cap there, unless the edge brakes as hard
+///   as the rows allow (so a start faster than a cap that has just appeared is not
+///   infeasible). Nearer than safety.pass_gap_min their regions block as any other's do.
 /// - At the last column the cheapest node is taken among those from which braking at a_min
 ///   (speed = the last finite difference) keeps d_min >= 0.5 m below every region above it,
 ///   each region's lower edge moving on at its last slope (>= 0); the cheapest node overall

@@ -120,7 +120,8 @@ PiecewiseJerkSpec SpeedQp::make_spec(const DpSpeedResult& dp, const StGraph& gra
   for (std::size_t i = 0; i < count; ++i) {
     const double t = dt * static_cast<double>(i);
     spec.x_ref[i] = dp.profile.empty() ? stop.s[i] : dp.profile.eval(t);
-    spec.dx_upper[i] = std::max(limits.limit_at(spec.x_ref[i]), stop.v[i] + v_margin);
+    const double cap = std::min(limits.limit_at(spec.x_ref[i]), graph.speed_cap_at(t, spec.x_ref[i]));
+    spec.dx_upper[i] = std::max(cap, stop.v[i] + v_margin);
     spec.ddx_lower[i] = std::min(limits.a_min, stop.a[i]);
     spec.ddx_upper[i] = std::max(limits.a_max, stop.a[i]);
     if (i > 0) jerk_needed = std::max(jerk_needed, std::abs(stop.a[i] - stop.a[i - 1]) / dt);

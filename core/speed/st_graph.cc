@@ -28,7 +28,132 @@ double refine_edge(const OrientedBox& box, const LateralPath& path, double s_out
   return s_in;
 }
 
+// The path sampled every `step` from s_start (the points the obstacles are tested against).
+struct PathPoints {
+  std::vector<double> s, l;
+  double step = 0.0;
+  double last_index() const { return static_cast<double>(s.size() - 1); }
+};
+
+// The region of one (grown) box on the path: the hull of the centre stations at which the
+// ego's centre line is inside it, widened by half the ego length; nothing when it misses.
+std::optional<StInterval> path_region(const OrientedBox& box, const PathPoints& pts,
+                                      const LateralPath& path, double half_length) {
+  double half_s = 0.0, half_l = 0.0;
+  box_half_extents(box, half_s, half_l);
+  const double s_start = pts.s.front(), s_end = pts.s.back();
+  // Cheap longitudinal filter before the exact point tests.
+  if (!(box.cx + half_s >= s_start) || !(box.cx - half_s <= s_end)) return std::nullopt;
+  const double lo_f = pts.step > 0.0 ? std::ceil((box.cx - half_s - s_start) / pts.step) : 0.0;
+  const double hi_f =
+      pts.step > 0.0 ? std::floor((box.cx + half_s - s_start) / pts.step) : pts.last_index();
+  const auto i_lo = static_cast<std::size_t>(std::clamp(lo_f, 0.0, pts.last_index()));
+  const auto i_hi = static_cast<std::size_t>(std::clamp(hi_f, 0.0, pts.last_index()));
+  double first_hit = kInf, last_hit = -kInf;
+  std::size_t first = 0, last = 0;
+  for (std::size_t i = i_lo; i <= i_hi; ++i) {
+    if (std::abs(pts.l[i] - box.cy) > half_l || !inside(box, pts.s[i], pts.l[i])) continue;
+    if (first_hit == kInf) {
+      first = i;
+      first_hit = pts.s[i];
+    }
+    last = i;
+    last_hit = pts.s[i];
+  }
+  if (first_hit == kInf) return std::nullopt;
+  if (first > 0) first_hit = refine_edge(box, path, pts.s[first - 1], pts.s[first]);
+  if (last + 1 < pts.s.size()) last_hit = refine_edge(box, path, pts.s[last + 1], pts.s[last]);
+  return StInterval{first_hit - half_length, last_hit + half_length};
+}
+
+// out[i] = min of q over [i - w, i + w] (clipped to q), by van Herk / Gil-Werman: O(n).
+std::vector<double> sliding_min(const std::vector<double>& q, std::size_t w) {
+  const std::size_t n = q.size(), span = 2 * w + 1;
+  std::vector<double> padded(n + 2 * w, kInf);
+  std::copy(q.begin(), q.end(), padded.begin() + static_cast<std::ptrdiff_t>(w));
+  const std::size_t m = padded.size();
+  std::vector<double> g(m), h(m);
+  for (std::size_t i = 0; i < m; ++i) {
+    g[i] = i % span == 0 ? padded[i] : std::min(g[i - 1], padded[i]);
+  }
+  for (std::size_t i = m; i-- > 0;) {
+    h[i] = (i + 1) % span == 0 || i + 1 == m ? padded[i] : std::min(h[i + 1], padded[i]);
+  }
+  std::vector<double> out(n);
+  for (std::size_t i = 0; i < n; ++i) out[i] = std::min(h[i], g[i + 2 * w]);
+  return out;
+}
+
+// The Eq. 4 caps of one pedestrian or cyclist (see PassingCap); empty when it caps nowhere.
+PassingCap passing_cap(const PredictedObstacle& ob, const PathPoints& pts,
+                       const StGraphSpec& spec, std::size_t count) {
+  PassingCap cap;
+  cap.ds = pts.step;
+  cap.s0.assign(count, 0.0);
+  cap.cap.resize(count);
+  const double half_width = 0.5 * spec.ego_width;
+  // Half the length of the centre-line segment whose stadium of radius W/2 is the footprint.
+  const auto w = static_cast<std::size_t>(std::max(
+      0.0, std::floor((0.5 * spec.ego_length - half_width) / std::max(pts.step, 1e-9) + 1e-9)));
+  bool any = false;
+  std::vector<double> q;
+  for (std::size_t k = 0; k < count; ++k) {
+    const OrientedBox body = ob.sl_box(spec.dt * static_cast<double>(k), 0.0);
+    double half_s = 0.0, half_l = 0.0;
+    box_half_extents(body, half_s, half_l);
+    const double reach = half_s + half_width + spec.cap_gap_max;
+    const double lo_f = std::ceil((body.cx - reach - pts.s.front()) / pts.step);
+    const double hi_f = std::floor((body.cx + reach - pts.s.front()) / pts.step);
+    if (hi_f < 0.0 || lo_f > pts.last_index()) continue;
+    const auto i_lo = static_cast<std::size_t>(std::clamp(lo_f, 0.0, pts.last_index()));
+    const auto i_hi = static_cast<std::size_t>(std::clamp(hi_f, 0.0, pts.last_index()));
+    q.clear();
+    double q_min = kInf;
+    for (std::size_t i = i_lo; i <= i_hi; ++i) {
+      q.push_back(point_box_distance(body, pts.s[i], pts.l[i]) - half_width);
+      q_min = std::min(q_min, q.back());
+    }
+    if (!(q_min < spec.cap_gap_max)) continue;
+    // Centre stations from w before i_lo to w after i_hi: the footprint there reaches q.
+    const std::size_t c_lo = i_lo >= w ? i_lo - w : 0;
+    const std::size_t c_hi = std::min(i_hi + w, pts.s.size() - 1);
+    std::vector<double> padded(c_hi - c_lo + 1, kInf);
+    std::copy(q.begin(), q.end(), padded.begin() + static_cast<std::ptrdiff_t>(i_lo - c_lo));
+    const std::vector<double> gap = sliding_min(padded, w);
+    cap.s0[k] = pts.s[c_lo];
+    cap.cap[k].resize(gap.size());
+    for (std::size_t i = 0; i < gap.size(); ++i) {
+      cap.cap[k][i] = gap[i] < spec.cap_gap_max ? eq4_speed(std::max(gap[i], 0.0)) : kInf;
+    }
+    any = true;
+  }
+  if (!any) cap.cap.clear();
+  return cap;
+}
+
 }  // namespace
+
+double PassingCap::at(std::size_t k, double s) const {
+  if (k >= cap.size() || cap[k].empty() || !(ds > 0.0)) return kInf;
+  const double f = std::round((s - s0[k]) / ds);
+  if (!(f >= 0.0) || f > static_cast<double>(cap[k].size() - 1)) return kInf;
+  return cap[k][static_cast<std::size_t>(f)];
+}
+
+double StGraph::speed_cap(long k, double s) const {
+  double least = kInf;
+  for (const PassingCap& c : caps) {
+    const long n = static_cast<long>(c.cap.size());
+    if (n == 0) continue;
+    least = std::min(least, c.at(static_cast<std::size_t>(std::clamp(k, 0L, n - 1)), s));
+  }
+  return least;
+}
+
+double StGraph::speed_cap_at(double t, double s) const {
+  if (caps.empty() || !(dt > 0.0)) return kInf;
+  return speed_cap(std::lround(t / dt), s);
+}
 
 bool StBoundary::empty() const {
   return std::none_of(occupied.begin(), occupied.end(), [](bool o) { return o; });
@@ -70,58 +195,63 @@ StGraph build_st_graph(const std::vector<PredictedObstacle>& obstacles, const La
   const int steps = static_cast<int>(std::lround(spec.horizon / spec.dt));
   const double length = graph.s_end - graph.s_start;
   const int segments = std::max(1, static_cast<int>(std::ceil(length / kStPathStep)));
-  const double step = length / segments;
-  std::vector<double> ps(static_cast<std::size_t>(segments) + 1), pl(ps.size());
-  for (std::size_t i = 0; i < ps.size(); ++i) {
-    ps[i] = graph.s_start + step * static_cast<double>(i);
-    pl[i] = path.eval(ps[i]);
+  PathPoints pts;
+  pts.step = length / segments;
+  pts.s.resize(static_cast<std::size_t>(segments) + 1);
+  pts.l.resize(pts.s.size());
+  for (std::size_t i = 0; i < pts.s.size(); ++i) {
+    pts.s[i] = graph.s_start + pts.step * static_cast<double>(i);
+    pts.l[i] = path.eval(pts.s[i]);
   }
-  const double inflate = 0.5 * spec.ego_width + spec.buffer;
   const double half_length = 0.5 * spec.ego_length;
-  const auto last_index = static_cast<double>(segments);
+  const auto count = static_cast<std::size_t>(steps) + 1;
 
   for (std::size_t j = 0; j < obstacles.size(); ++j) {
     const PredictedObstacle& ob = obstacles[j];
+    const bool vulnerable = is_vulnerable(ob.kind);
+    const double margin = vulnerable ? std::max(spec.buffer, spec.vru_gap_min) : spec.buffer;
+    const double inflate = 0.5 * spec.ego_width + margin;
+    // A crossing pedestrian or cyclist also holds its conflict zone (its box grown by the
+    // ordinary ego_width/2 + buffer: where the footprints would meet) for the time gap after
+    // leaving it, the post-encroachment time; the prediction runs backwards for the times
+    // before the cycle.
+    const std::size_t back =
+        vulnerable && ob.crossing && spec.crossing_time_gap > 0.0
+            ? static_cast<std::size_t>(std::lround(spec.crossing_time_gap / spec.dt))
+            : 0;
+    const double conflict = 0.5 * spec.ego_width + spec.buffer;
+    std::vector<std::optional<StInterval>> zone(back > 0 ? count + back : 0);
+    for (std::size_t r = 0; r < zone.size(); ++r) {
+      const double t = spec.dt * (static_cast<double>(r) - static_cast<double>(back));
+      zone[r] = path_region(ob.sl_box(t, conflict), pts, path, half_length);
+    }
     StBoundary b;
     b.obstacle = static_cast<int>(j);
     b.id = ob.id;
-    const auto count = static_cast<std::size_t>(steps) + 1;
     b.t.resize(count);
     b.s_lo.assign(count, 0.0);
     b.s_hi.assign(count, 0.0);
     b.occupied.assign(count, false);
-    for (std::size_t k = 0; k < count; ++k) {
-      const double t = spec.dt * static_cast<double>(k);
-      b.t[k] = t;
-      const OrientedBox box = ob.sl_box(t, inflate);
-      double half_s = 0.0, half_l = 0.0;
-      box_half_extents(box, half_s, half_l);
-      // Cheap longitudinal filter before the exact point tests.
-      if (!(box.cx + half_s >= graph.s_start) || !(box.cx - half_s <= graph.s_end)) continue;
-      const double lo_f = step > 0.0 ? std::ceil((box.cx - half_s - graph.s_start) / step) : 0.0;
-      const double hi_f =
-          step > 0.0 ? std::floor((box.cx + half_s - graph.s_start) / step) : last_index;
-      const auto i_lo = static_cast<std::size_t>(std::clamp(lo_f, 0.0, last_index));
-      const auto i_hi = static_cast<std::size_t>(std::clamp(hi_f, 0.0, last_index));
-      double first_hit = kInf, last_hit = -kInf;
-      std::size_t first = 0, last = 0;
-      for (std::size_t i = i_lo; i <= i_hi; ++i) {
-        if (std::abs(pl[i] - box.cy) > half_l || !inside(box, ps[i], pl[i])) continue;
-        if (first_hit == kInf) {
-          first = i;
-          first_hit = ps[i];
-        }
-        last = i;
-        last_hit = ps[i];
-      }
-      if (first_hit == kInf) continue;
-      if (first > 0) first_hit = refine_edge(box, path, ps[first - 1], ps[first]);
-      if (last + 1 < ps.size()) last_hit = refine_edge(box, path, ps[last + 1], ps[last]);
-      b.s_lo[k] = first_hit - half_length;
-      b.s_hi[k] = last_hit + half_length;
+    const auto merge = [&b](std::size_t k, const std::optional<StInterval>& iv) {
+      if (!iv) return;
+      b.s_lo[k] = b.occupied[k] ? std::min(b.s_lo[k], iv->lo) : iv->lo;
+      b.s_hi[k] = b.occupied[k] ? std::max(b.s_hi[k], iv->hi) : iv->hi;
       b.occupied[k] = true;
+    };
+    for (std::size_t k = 0; k < count; ++k) {
+      b.t[k] = spec.dt * static_cast<double>(k);
+      merge(k, path_region(ob.sl_box(b.t[k], inflate), pts, path, half_length));
+      for (std::size_t r = k; r < k + back; ++r) merge(k, zone[r]);  // zone[k + back]: t[k]
     }
     if (!b.empty()) graph.boundaries.push_back(std::move(b));
+    if (vulnerable && spec.cap_gap_max > 0.0) {
+      PassingCap cap = passing_cap(ob, pts, spec, count);
+      if (!cap.cap.empty()) {
+        cap.obstacle = static_cast<int>(j);
+        cap.id = ob.id;
+        graph.caps.push_back(std::move(cap));
+      }
+    }
   }
   return graph;
 }

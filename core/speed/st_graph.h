@@ -6,6 +6,7 @@
 
 #include "core/field/potential_field.h"
 #include "core/field/predicted_obstacle.h"
+#include "core/field/safe_gap.h"
 #include "core/field/sampling_grid.h"
 #include "core/params/params.h"
 #include "core/path/path_qp.h"
@@ -35,29 +36,66 @@ struct StBoundary {
   std::optional<StInterval> interval_at(double tt) const;
 };
 
+/// Spacing of the path points build_st_graph tests against the obstacles [m].
+inline constexpr double kStPathStep = 0.1;
+
 struct StGraphSpec {
   double horizon = 8.0;                      ///< [s]
   double dt = 0.1;                           ///< [s]
   double buffer = 0.3;                       ///< [m]
   double ego_length = 4.8, ego_width = 1.9;  ///< [m]
+  /// Eq. 4 read for speed (0 for each: pedestrians and cyclists are treated like the others).
+  /// A pedestrian's or cyclist's box grows by ego_width/2 + max(buffer, vru_gap_min)
+  /// (safety.pass_gap_min: nearer than that the ego does not pass; it follows or yields);
+  /// a crossing one's region at t also holds its conflict zone (its box grown by the ordinary
+  /// ego_width/2 + buffer) over [t - crossing_time_gap, t] (safety.crossing_time_gap: the
+  /// ego reaches the conflict zone only that long after it has left it, a post-encroachment
+  /// time; the prediction runs backwards for the times before the cycle); and where
+  /// the footprint gap g to one is below cap_gap_max the ego's speed is capped at eq4_speed(g)
+  /// (StGraph::caps).
+  double vru_gap_min = 0.0;        ///< [m]
+  double crossing_time_gap = 0.0;  ///< [s]
+  double cap_gap_max = 0.0;        ///< [m] e(v) at the highest speed the ego may reach
+};
+
+/// The speed cap beside one pedestrian or cyclist (Eq. 4 read for speed): at graph step k
+/// and ego-centre station s = s0[k] + i kStPathStep (i < cap[k].size()) the ego's speed is at
+/// most cap[k][i] = eq4_speed(g), g the least distance between the ego's footprint at s on
+/// the path and the obstacle's predicted footprint at t[k] (no cap elsewhere). Reading: the
+/// ego's footprint is the stadium of its length and width along the path's centre line
+/// (exact beside the obstacle, its corners rounded by half its width), and the v of e(v) is
+/// the speed the profile has there, so the cap is Eq. 4's margin e(v) <= g.
+struct PassingCap {
+  int obstacle = -1;  ///< index into the obstacle list given to build_st_graph
+  std::string id;
+  double ds = kStPathStep;               ///< station spacing of cap[k] [m]
+  std::vector<double> s0;                ///< per graph step
+  std::vector<std::vector<double>> cap;  ///< per graph step [m/s]
+  /// The cap at step k and station s; +inf where there is none.
+  double at(std::size_t k, double s) const;
 };
 
 struct StGraph {
   std::vector<StBoundary> boundaries;  ///< only obstacles that touch the path in the horizon
+  std::vector<PassingCap> caps;        ///< only pedestrians and cyclists that cap somewhere
   double s_start = 0.0;                ///< the path's first station
   double s_end = 0.0;                  ///< the path's last station
   double horizon = 0.0, dt = 0.0;
+  /// The least cap over `caps` at graph step k (clamped to the steps) and station s; +inf
+  /// where none caps.
+  double speed_cap(long k, double s) const;
+  /// speed_cap at the graph step nearest to time t.
+  double speed_cap_at(double t, double s) const;
 };
 
-/// Spacing of the path points build_st_graph tests against the obstacles [m].
-inline constexpr double kStPathStep = 0.1;
 
 /// Projects each obstacle's constant-velocity prediction onto the path l(s). A path point
 /// (s', l(s')) is hit at time t when it lies inside the obstacle's SL box grown by ego_width/2 +
-/// buffer; the region is [min hit s' - L/2, max hit s' + L/2] (L the ego length; the hull per
-/// obstacle and step). The path is sampled every kStPathStep and the first and last hit
-/// refined by bisection to about 1e-9 m, so on a path that is linear between its stations the
-/// interval edges are exact to rounding. Only hits within [path start, path end] count.
+/// buffer (pedestrians and cyclists: see StGraphSpec); the region is [min hit s' - L/2, max hit
+/// s' + L/2] (L the ego length; the hull per obstacle and step). The path is sampled every
+/// kStPathStep and the first and last hit refined by bisection to about 1e-9 m, so on a path
+/// that is linear between its stations the interval edges are exact to rounding. Only hits
+/// within [path start, path end] count. Caps are on the same kStPathStep stations.
 StGraph build_st_graph(const std::vector<PredictedObstacle>& obstacles, const LateralPath& path,
                        const StGraphSpec& spec);
 
