@@ -119,6 +119,30 @@ double DpPath::eval(double s, int order) const {
 
 DpPathResult DpPathSearch::search(const PotentialField& field, const SamplingGrid& grid,
                                   const PathStart& start) const {
+  DpPathResult kept = search(field, grid, start, vru_gap_min_);
+  const auto reach = [](const DpPathResult& r) {
+    return r.status == DpPathStatus::kOk ? static_cast<int>(r.path.knot_s.size()) : 0;
+  };
+  const bool vulnerable = std::any_of(field.obstacles().begin(), field.obstacles().end(),
+                                      [](const PredictedObstacle& ob) {
+                                        return is_vulnerable(ob.kind) && !ob.crossing;
+                                      });
+  if (!(vru_gap_min_ > 0.0) || !vulnerable || reach(kept) == grid.num_stations() + 1) return kept;
+  // No path keeps the least gap all the way: the one that goes farther without it (the speed
+  // planner then follows, yields or slows beside them).
+  DpPathResult plain = search(field, grid, start, 0.0);
+  plain.edges_evaluated += kept.edges_evaluated;
+  plain.edges_feasible += kept.edges_feasible;
+  if (reach(plain) <= reach(kept)) {
+    kept.edges_evaluated = plain.edges_evaluated;
+    kept.edges_feasible = plain.edges_feasible;
+    return kept;
+  }
+  return plain;
+}
+
+DpPathResult DpPathSearch::search(const PotentialField& field, const SamplingGrid& grid,
+                                  const PathStart& start, double vru_gap_min) const {
   DpPathResult result;
   const int columns = grid.num_stations();
   if (columns == 0) return result;
@@ -177,7 +201,7 @@ DpPathResult DpPathSearch::search(const PotentialField& field, const SamplingGri
   // Column 0: from the start state.
   {
     const double s1 = grid.stations()[0];
-    const Interval iv = make_interval(field, time, start.s, s1 - start.s, p, ego, vru_gap_min_);
+    const Interval iv = make_interval(field, time, start.s, s1 - start.s, p, ego, vru_gap_min);
     for (const int j : grid.kept(0)) {
       const QuinticPolynomial poly(start.l, start.dl, start.ddl, laterals[static_cast<std::size_t>(j)],
                                    0.0, 0.0, s1 - start.s);
@@ -194,7 +218,7 @@ DpPathResult DpPathSearch::search(const PotentialField& field, const SamplingGri
   for (int col = 1; col < columns && last_reached == col - 1; ++col) {
     const double s_from = grid.stations()[static_cast<std::size_t>(col - 1)];
     const double s_to = grid.stations()[static_cast<std::size_t>(col)];
-    const Interval iv = make_interval(field, time, s_from, s_to - s_from, p, ego, vru_gap_min_);
+    const Interval iv = make_interval(field, time, s_from, s_to - s_from, p, ego, vru_gap_min);
     auto& col_cost = cost[static_cast<std::size_t>(col)];
     auto& col_parent = parent[static_cast<std::size_t>(col)];
     const auto& prev_cost = cost[static_cast<std::size_t>(col - 1)];

@@ -51,9 +51,11 @@ struct DpPathResult {
 /// speed. An edge with a point outside the band, or at which the ego's rectangle (ego_length
 /// x the field's ego width, centred on the point, heading atan l' of the edge relative to the
 /// road, in the SL plane) touches an obstacle footprint, is infeasible and never taken;
-/// a pedestrian's or cyclist's footprint counts grown by vru_gap_min (safety.pass_gap_min:
-/// the speed planner does not pass them nearer). The cheapest path to the last station that
-/// has a reachable point wins.
+/// a pedestrian's or cyclist's footprint (not a crossing one's) counts grown by vru_gap_min
+/// (safety.pass_gap_min: the speed planner does not pass them nearer) where a path can keep
+/// it: when no path keeping it reaches the last station, the search without it is taken if
+/// it goes farther (the speed planner then follows, yields or slows beside them). The
+/// cheapest path to the last station that has a reachable point wins.
 class DpPathSearch {
  public:
   DpPathSearch(const DpPathParams& params, double ego_length, double vru_gap_min = 0.0)
@@ -62,6 +64,8 @@ class DpPathSearch {
                       const PathStart& start) const;
 
  private:
+  DpPathResult search(const PotentialField& field, const SamplingGrid& grid,
+                      const PathStart& start, double vru_gap_min) const;
   DpPathParams params_;
   double ego_length_;   ///< [m]
   double vru_gap_min_;  ///< [m]

@@ -41,14 +41,18 @@ void keep_vulnerable_gap(Corridor& corridor, const std::vector<PredictedObstacle
     if (side == 0) continue;
     for (std::size_t i = 0; i < n; ++i) {
       if (std::abs(corridor.s[i] - cs[i]) > hs[i] + half_s_ego[i]) continue;
+      // The gap kept: want, but never more than halfway from gap_min to all the room, so
+      // the corridor keeps half the spare room as width for the QP.
       if (side > 0) {
         const double touch = cl[i] + hl[i] + half_l_ego[i];  // l_min at which the sides touch
         const double room = corridor.l_max[i] - touch;
-        if (room >= gap_min) corridor.l_min[i] = std::max(corridor.l_min[i], touch + std::min(room, want));
+        if (room < gap_min) continue;
+        corridor.l_min[i] = std::max(corridor.l_min[i], touch + std::min(want, 0.5 * (room + gap_min)));
       } else {
         const double touch = cl[i] - hl[i] - half_l_ego[i];
         const double room = touch - corridor.l_min[i];
-        if (room >= gap_min) corridor.l_max[i] = std::min(corridor.l_max[i], touch - std::min(room, want));
+        if (room < gap_min) continue;
+        corridor.l_max[i] = std::min(corridor.l_max[i], touch - std::min(want, 0.5 * (room + gap_min)));
       }
     }
   }

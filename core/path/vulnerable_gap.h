@@ -11,8 +11,9 @@ namespace apfplan {
 /// Eq. 4 in the corridor (reading): beside a pedestrian or cyclist that the path passes (not a
 /// crossing one: the speed planner yields to those), the corridor keeps the ego's footprint a
 /// lateral gap g from the obstacle's: g = gap_want (e(v) at the target speed, so the ego need
-/// not slow) where the corridor leaves room for it, else all the room there is, but at least
-/// gap_min (safety.pass_gap_min); a station without room for gap_min keeps its interval (the
+/// not slow), but at most halfway from gap_min (safety.pass_gap_min) to all the room the
+/// corridor leaves (so the corridor keeps half the spare room as width for the QP), and at
+/// least gap_min; a station without room for gap_min keeps its interval (the
 /// speed planner, which does not pass nearer than gap_min, then follows or yields). The
 /// side is the one the corridor passes it on (Corridor::side), else the DP path's where it
 /// comes nearest; moving obstacles are placed at the time the ego gets there (spec.time).

@@ -19,11 +19,12 @@ std::optional<double> predicted_contact(const SpeedProfile& profile, const Later
     const double t = spec.dt * k;
     const double s = profile.eval(t);
     if (s > spec.s_max) break;
+    const double v = profile.eval(t, 1);
     const OrientedBox ego{s, path.eval(s), std::atan(path.eval(s, 1)), spec.ego_length,
                           spec.ego_width};
     for (const PredictedObstacle& ob : obstacles) {
       const double s_ob = ob.s_at(t);
-      if (!(s_ob > s)) continue;
+      if (!(s_ob > s) || !(v > ob.s_dot)) continue;
       if (s_ob - s > ego_reach + 0.5 * std::hypot(ob.length, ob.width)) continue;
       if (boxes_intersect(ego, ob.sl_box(t, 0.0))) return t;
     }

@@ -19,9 +19,10 @@ struct ContactSpec {
 
 /// The first time t in (0, profile end] (every spec.dt) at which the ego, at s = profile(t) on
 /// `path` (its rectangle at heading atan l' relative to the road, in the SL plane), touches an
-/// obstacle's predicted footprint whose centre is then ahead of the ego's (braking can only
-/// avoid those; a car closing in from behind is not the ego's to brake for); nullopt when
-/// none. Stations beyond spec.s_max end the check.
+/// obstacle's predicted footprint that the ego runs into: its centre is then ahead of the
+/// ego's and the ego is faster along the road than it (braking can only avoid those; a car
+/// closing in from behind or cutting in faster than the ego is not the ego's to brake for);
+/// nullopt when none. Stations beyond spec.s_max end the check.
 std::optional<double> predicted_contact(const SpeedProfile& profile, const LateralPath& path,
                                         const std::vector<PredictedObstacle>& obstacles,
                                         const ContactSpec& spec);

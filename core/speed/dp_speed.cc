@@ -293,10 +293,12 @@ DpSpeedResult DpSpeedSearch::search(const StSamplingGrid& grid, const StGraph& g
       if (!(cost < node.cost)) continue;
       if (table.blocked(t_p, s_p, t_c, s)) continue;
       // Eq. 4 read for speed: beside a pedestrian or cyclist at most its cap at every graph
-      // step of the edge, unless the edge brakes as hard as the rows allow (a start already
-      // too fast for a cap that has just appeared).
+      // step of the edge, unless the chain is over the cap already where the edge starts (a
+      // start too fast for a cap that has just appeared) and the edge brakes as hard as the
+      // rows allow; a chain below the caps may not speed past one and brake later.
       if (table.over_cap(t_p, s_p, t_c, s, v) &&
-          v > v_p + limits.a_min * dt + row_step / dt + kSpeedTolerance) {
+          (!(v_p > graph.speed_cap_at(t_p, s_p) + kSpeedTolerance) ||
+           v > v_p + limits.a_min * dt + row_step / dt + kSpeedTolerance)) {
         continue;
       }
       node.cost = cost;

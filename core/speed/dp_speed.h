@@ -75,9 +75,11 @@ SpeedLimits make_speed_limits(const SpeedQpParams& params, double v_ref,
 ///   whatever w14 is.
 /// - Eq. 25's d_min for pedestrians and cyclists (reading, Eq. 4 read for speed): the ego's
 ///   footprint keeps at least e(v) from theirs, v the edge's speed: at every ST-graph step
-///   of an edge after its start, v <= StGraph::speed_cap there, unless the edge brakes as hard
-///   as the rows allow (so a start faster than a cap that has just appeared is not
-///   infeasible). Nearer than safety.pass_gap_min their regions block as any other's do.
+///   of an edge after its start, v <= StGraph::speed_cap there, unless the chain is over the
+///   cap where the edge starts and the edge brakes as hard as the rows allow (so a start
+///   faster than a cap that has just appeared is not infeasible, and a chain below the caps
+///   may not speed past one and brake later). Nearer than safety.pass_gap_min their regions
+///   block as any other's do.
 /// - At the last column the cheapest node is taken among those from which braking at a_min
 ///   (speed = the last finite difference) keeps d_min >= 0.5 m below every region above it,
 ///   each region's lower edge moving on at its last slope (>= 0); the cheapest node overall

@@ -32,7 +32,8 @@ struct RelaxedBounds {
 /// The speed QP of Eq. 26 with Eq. 27's limits on the piecewise-jerk builder (x = s, x' = v,
 /// x'' = a over steps of st.dt): w15 (s - s_dp)^2 + w16 a^2 + w17 jerk^2; start state fixed;
 /// 0 <= v <= min(v_max, curvature limit at s_dp(t), Eq. 4 cap StGraph::speed_cap_at(t,
-/// s_dp(t))); a_min <= a <= a_max; |jerk| <= jerk_max;
+/// s_dp(t))) (where the solution's own s(t) has a lower Eq. 4 cap, the bound takes it and the
+/// QP is solved once more); a_min <= a <= a_max; |jerk| <= jerk_max;
 /// s within the path and on the side of each ST region that the DP profile is on at that
 /// time (below it or above it; the DP's decision where the DP's s is inside). N = horizon/dt
 /// + 1 points; the reference s_dp is the DP profile interpolated at the QP times (the stop

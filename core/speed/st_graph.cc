@@ -92,9 +92,11 @@ PassingCap passing_cap(const PredictedObstacle& ob, const PathPoints& pts,
   cap.s0.assign(count, 0.0);
   cap.cap.resize(count);
   const double half_width = 0.5 * spec.ego_width;
-  // Half the length of the centre-line segment whose stadium of radius W/2 is the footprint.
+  // Half the length of the centre-line segment whose stadium of radius W/2 covers the
+  // footprint (all of the ego's length: the rectangle's corners are inside), rounded up to
+  // whole path steps (at most one step longer: the cap errs on the safe side).
   const auto w = static_cast<std::size_t>(std::max(
-      0.0, std::floor((0.5 * spec.ego_length - half_width) / std::max(pts.step, 1e-9) + 1e-9)));
+      0.0, std::ceil(0.5 * spec.ego_length / std::max(pts.step, 1e-9) - 1e-9)));
   bool any = false;
   std::vector<double> q;
   for (std::size_t k = 0; k < count; ++k) {

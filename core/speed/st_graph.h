@@ -62,8 +62,10 @@ struct StGraphSpec {
 /// and ego-centre station s = s0[k] + i kStPathStep (i < cap[k].size()) the ego's speed is at
 /// most cap[k][i] = eq4_speed(g), g the least distance between the ego's footprint at s on
 /// the path and the obstacle's predicted footprint at t[k] (no cap elsewhere). Reading: the
-/// ego's footprint is the stadium of its length and width along the path's centre line
-/// (exact beside the obstacle, its corners rounded by half its width), and the v of e(v) is
+/// ego's footprint is the stadium of radius half its width around its length of the path's
+/// centre line: exact beside the obstacle, half its width longer at each end, which covers the
+/// rectangle's corners and is the longitudinal growth its ST region has too (the length is
+/// rounded up to whole kStPathStep: at most 0.1 m more, on the safe side); and the v of e(v) is
 /// the speed the profile has there, so the cap is Eq. 4's margin e(v) <= g.
 struct PassingCap {
   int obstacle = -1;  ///< index into the obstacle list given to build_st_graph

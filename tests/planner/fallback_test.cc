@@ -5,6 +5,7 @@
 // speed_source) say which fallback ran.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -49,7 +50,9 @@ PlanningInput cruising_at(const Scenario& sc, double s, double v) {
 // line (stretch = 1), within `stretch` times them on an offset path (the speed planner limits
 // s'' along the reference line; along a path with slope l' the Cartesian speed is
 // s' sqrt(1 + l'^2), so its derivative differs by a few per cent).
-void expect_kinematically_bounded(const Trajectory& traj, const Params& p, double stretch = 1.0) {
+void expect_kinematically_bounded(const Trajectory& traj, const Params& p, double stretch = 1.0,
+                                  double a_min = 0.0) {
+  if (a_min == 0.0) a_min = p.speed_qp.a_min;
   ASSERT_GE(traj.points.size(), 2u);
   for (std::size_t i = 0; i < traj.points.size(); ++i) {
     const TrajectoryPoint& q = traj.points[i];
@@ -58,7 +61,7 @@ void expect_kinematically_bounded(const Trajectory& traj, const Params& p, doubl
                 std::isfinite(q.a) && std::isfinite(q.s) && std::isfinite(q.l))
         << "point " << i;
     EXPECT_GE(q.v, -1e-6) << "point " << i;
-    EXPECT_GE(q.a, stretch * p.speed_qp.a_min - 1e-3) << "point " << i;
+    EXPECT_GE(q.a, stretch * a_min - 1e-3) << "point " << i;
     EXPECT_LE(q.a, stretch * p.speed_qp.a_max + 1e-3) << "point " << i;
     if (i > 0) {
       const TrajectoryPoint& r = traj.points[i - 1];
@@ -85,8 +88,12 @@ TEST(Fallback, BlockedRoadWithNoPathGivesAStopWithinTheDecelerationLimit) {
   Planner planner(sc, sc.params, PlannerConfig{GuideKind::kApf, SamplingMode::kAdaptive, false});
   const PlanningResult r = planner.plan(cruising_at(sc, 65.0, 5.0));
   EXPECT_EQ(r.status, PlanStatus::kStop);
+  EXPECT_EQ(r.reason, PlanReason::kNoPath);
   EXPECT_EQ(r.path_source, PathSource::kNone);
   EXPECT_EQ(r.speed_source, SpeedSource::kStop);
+  // Neither QP ran (no corridor, no DP speed on a path): not run, not a numerical error.
+  EXPECT_EQ(r.path_qp_status, QpStatus::kNotRun);
+  EXPECT_EQ(r.speed_qp_status, QpStatus::kNotRun);
   expect_kinematically_bounded(r.trajectory, sc.params);
   EXPECT_LT(r.trajectory.points.back().v, 1e-3);
   EXPECT_LT(stop_station(r.trajectory) + 0.5 * sc.ego.length, 80.0 - 0.5);
@@ -102,6 +109,7 @@ TEST(Fallback, QpsThatCannotConvergeFallBackToTheDpPathAndTheDpSpeed) {
   Planner planner(sc, p, PlannerConfig{GuideKind::kApf, SamplingMode::kAdaptive, false});
   const PlanningResult r = planner.plan(cruising_at(sc, 150.0, sc.ego.target_speed));
   EXPECT_EQ(r.status, PlanStatus::kFallback);
+  EXPECT_EQ(r.reason, PlanReason::kQpIterationCap);
   EXPECT_EQ(r.path_source, PathSource::kDp);
   EXPECT_EQ(r.speed_source, SpeedSource::kDp);
   EXPECT_EQ(r.path_qp_status, QpStatus::kMaxIterations);
@@ -111,10 +119,11 @@ TEST(Fallback, QpsThatCannotConvergeFallBackToTheDpPathAndTheDpSpeed) {
   EXPECT_NEAR(r.trajectory.points.back().v, sc.ego.target_speed, 0.5);
 }
 
-TEST(Fallback, NoSpeedProfileThroughAWallJustAheadGivesAStop) {
+TEST(Fallback, NoComfortableProfileThroughAWallJustAheadGivesAnEmergencyStop) {
   // A wall across the road 4 m ahead of the ego's front at 9.72 m/s: no speed profile of the
-  // DP keeps clear of it (stopping takes 11.8 m at a_min), so the cycle brakes at the
-  // deceleration limit and says stop.
+  // DP keeps clear of it, and neither does the stop at a_min (16.7 m with its jerk ramp), so
+  // the cycle brakes at vehicle.a_emergency and says emergency (the contact is predicted even
+  // so: 6.9 m at -8 m/s^2 after the 40 m/s^3 ramp; it is as short as the vehicle allows).
   const Scenario sc = shipped("paper_static");
   Planner planner(sc, sc.params, PlannerConfig{GuideKind::kApf, SamplingMode::kAdaptive, false});
   PlanningInput in = cruising_at(sc, 40.0, sc.ego.target_speed);
@@ -123,9 +132,14 @@ TEST(Fallback, NoSpeedProfileThroughAWallJustAheadGivesAStop) {
   in.obstacles.push_back(
       obstacle_at(sc, "wall_l", 40.0 + 0.5 * sc.ego.length + 4.5, 3.5, 1.0, 3.5));
   const PlanningResult r = planner.plan(in);
-  EXPECT_EQ(r.status, PlanStatus::kStop);
+  EXPECT_EQ(r.status, PlanStatus::kEmergency);
+  EXPECT_EQ(r.reason, PlanReason::kEmergency);
   EXPECT_EQ(r.speed_source, SpeedSource::kStop);
-  expect_kinematically_bounded(r.trajectory, sc.params);
+  expect_kinematically_bounded(r.trajectory, sc.params, 1.0, sc.params.vehicle.a_emergency);
+  // It does brake harder than the comfortable limit allows.
+  double a_least = 0.0;
+  for (const TrajectoryPoint& q : r.trajectory.points) a_least = std::min(a_least, q.a);
+  EXPECT_NEAR(a_least, sc.params.vehicle.a_emergency, 1e-6);
   // Braking from the first point on, down to a stop.
   EXPECT_LT(r.trajectory.points.back().v, 1e-3);
   EXPECT_LT(r.trajectory.points[5].v, r.trajectory.points.front().v);

@@ -1,0 +1,88 @@
+// predicted_contact: when the ego, moving along a path by a speed profile, would run into an
+// obstacle's predicted footprint (what sends a cycle to a comfortable or an emergency stop).
+#include <gtest/gtest.h>
+
+#include <limits>
+
+#include "core/speed/contact.h"
+#include "core/speed/speed_qp.h"
+#include "speed_test_util.h"
+
+namespace apfplan {
+namespace {
+
+using testing::car;
+using testing::straight_path;
+
+SpeedProfile constant_speed(double v, double horizon = 8.0, double dt = 0.1) {
+  SpeedProfile p;
+  for (int k = 0; k <= static_cast<int>(horizon / dt + 0.5); ++k) {
+    p.t.push_back(dt * k);
+    p.s.push_back(v * dt * k);
+    p.v.push_back(v);
+    p.a.push_back(0.0);
+  }
+  return p;
+}
+
+ContactSpec spec() {
+  ContactSpec c;
+  c.ego_length = 4.8;
+  c.ego_width = 1.9;
+  c.s_max = std::numeric_limits<double>::infinity();
+  c.dt = 0.1;
+  return c;
+}
+
+PredictedObstacle box_at(double s, double l, double length, double width, double s_dot = 0.0) {
+  PredictedObstacle ob = car("b", s, l, s_dot);
+  ob.length = length;
+  ob.width = width;
+  ob.heading = 0.0;
+  return ob;
+}
+
+TEST(PredictedContact, AStandingBoxAheadIsTouchedWhenTheFrontReachesIt) {
+  // Front at 2.4 + 10 t meets the box's rear face at 29 m at t = 2.66 s: the first check
+  // step after it is 2.7 s.
+  const auto t = predicted_contact(constant_speed(10.0), straight_path(0.0, 200.0),
+                                   {box_at(30.0, 0.0, 2.0, 2.0)}, spec());
+  ASSERT_TRUE(t.has_value());
+  EXPECT_NEAR(*t, 2.7, 1e-9);
+  // A slower car ahead (5 m/s): the gap of 25.2 m closes at 5 m/s: t = 5.04 -> 5.1 s.
+  const auto t_car = predicted_contact(constant_speed(10.0), straight_path(0.0, 200.0),
+                                       {box_at(30.0, 0.0, 4.8, 1.9, 5.0)}, spec());
+  ASSERT_TRUE(t_car.has_value());
+  EXPECT_NEAR(*t_car, 5.1, 1e-9);
+}
+
+TEST(PredictedContact, BesideBehindFasterOrBeyondTheCheckedPathIsNoContact) {
+  const LateralPath path = straight_path(0.0, 200.0);
+  // A car beside, 0.1 m from the ego's side.
+  EXPECT_FALSE(predicted_contact(constant_speed(10.0), path,
+                                 {box_at(30.0, 0.95 + 0.1 + 0.95, 4.8, 1.9)}, spec()));
+  // A faster car from behind that will run into the ego: not the ego's to brake for.
+  EXPECT_FALSE(predicted_contact(constant_speed(5.0), path, {box_at(-20.0, 0.0, 4.8, 1.9, 15.0)},
+                                 spec()));
+  // A box beyond s_max.
+  ContactSpec short_path = spec();
+  short_path.s_max = 20.0;
+  EXPECT_FALSE(predicted_contact(constant_speed(10.0), path, {box_at(30.0, 0.0, 2.0, 2.0)},
+                                 short_path));
+}
+
+TEST(PredictedContact, AStopShortOfTheBoxDoesNotTouchItAndOneThatCannotDoes) {
+  // The jerk-limited stop from 9.72 m/s at -4 m/s^2 (jerk 4) travels 16.67 m: a wall whose
+  // face is 0.5 m beyond the stopped front is not touched, one 0.5 m short of it is.
+  const SpeedProfile stop = stop_profile({0.0, 9.72, 0.0}, -4.0, 4.0, 8.0, 0.1);
+  const double front = stop.s.back() + 2.4;
+  const LateralPath path = straight_path(0.0, 100.0);
+  EXPECT_FALSE(predicted_contact(stop, path, {box_at(front + 0.5 + 0.5, 0.0, 1.0, 3.5)}, spec()));
+  EXPECT_TRUE(predicted_contact(stop, path, {box_at(front - 0.5 + 0.5, 0.0, 1.0, 3.5)}, spec()));
+  // At -8 m/s^2 (jerk 40) the stop is 6.9 m long: the nearer wall is clear too.
+  const SpeedProfile hard = stop_profile({0.0, 9.72, 0.0}, -8.0, 40.0, 8.0, 0.1);
+  EXPECT_FALSE(predicted_contact(hard, path, {box_at(front - 0.5 + 0.5, 0.0, 1.0, 3.5)}, spec()));
+}
+
+}  // namespace
+}  // namespace apfplan
