@@ -399,7 +399,9 @@ RunMetrics metrics_from_json(const nlohmann::json& j) {
   m.timing.plan_mean = number_or_nan(tm, "plan_ms_mean");
   for (const char* key : {"stage_median", "stage_mean"}) {
     auto& target = std::string(key) == "stage_median" ? m.timing.stage_median : m.timing.stage_mean;
-    for (const auto& [k, v] : tm.value(key, nlohmann::json::object()).items()) {
+    // A named copy: the range of items() must outlive the loop (a temporary's would not).
+    const nlohmann::json stages = tm.value(key, nlohmann::json::object());
+    for (const auto& [k, v] : stages.items()) {
       target[k.substr(0, k.size() - 3)] = v.get<double>();
     }
   }
