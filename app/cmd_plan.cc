@@ -65,7 +65,8 @@ int run_plan(const std::vector<std::string>& argv) {
     return kExitFailure;
   }
   std::cout << scenario->name << " t=" << input.time << " s " << to_string(config.guide) << " "
-            << to_string(config.sampling) << ": " << to_string(result.status) << " (path "
+            << to_string(config.sampling) << ": " << to_string(result.status) << " "
+            << to_string(result.reason) << " (path "
             << to_string(result.path_source) << ", speed " << to_string(result.speed_source)
             << "), " << result.samples_kept << "/" << result.samples_total << " SL samples kept, "
             << result.ms.total << " ms -> " << *args.value("out") << "\n";

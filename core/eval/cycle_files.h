@@ -10,7 +10,8 @@ namespace apfplan {
 
 /// Writes one planning cycle's layers (what `apfplan plan` produces and the cycle figures
 /// draw) into `dir`, each file whole or not at all:
-///   cycle.json     status, sources, start state, timings [ms], sample counts, obstacles seen
+///   cycle.json     status, reason, sources, QP statuses, start state, timings [ms], sample
+///                  counts, obstacles seen
 ///   path.csv       station [m], l [m], l' [-], l'' [1/m], x, y [m], heading [rad], curvature [1/m]
 ///   dp_path.csv    station, l, l', l'' of the DP path every path_qp.ds; dp_knots.csv its knots
 ///   corridor.csv   station, l_min, l_max [m]
