@@ -24,19 +24,23 @@ struct NearBox {
   double cx, cy, c, sn, half_len, half_wid;  // grown by half the ego width
   double ob_half_len, ob_half_wid;           // the footprint, grown by its least gap
   double reach;  // beyond this distance() the ego's rectangle cannot meet the grown footprint
+  double ob_half_s, ob_half_l;  // the grown footprint's extents along and across the road
   double distance(double s, double l) const {
     const double ds = s - cx, dl = l - cy;
     const double eu = std::max(std::abs(ds * c + dl * sn) - half_len, 0.0);
     const double ev = std::max(std::abs(-ds * sn + dl * c) - half_wid, 0.0);
     return std::sqrt(eu * eu + ev * ev);
   }
-  // Whether the ego's rectangle centred at (s, l) with slope dl = l' (heading atan l' relative
-  // to the road, in the SL plane) meets the footprint: separating axes (two rectangles are
+  // Whether the ego's rectangle centred at (s, l) with slope l' (heading atan l' relative to
+  // the road, in the SL plane) meets the footprint: separating axes (two rectangles are
   // disjoint iff one of their four edge normals separates them); touching counts as meeting.
-  bool meets(const EgoBox& ego, double s, double l, double dl) const {
-    const double norm = 1.0 / std::sqrt(1.0 + dl * dl);
-    const double ce = norm, se = dl * norm;  // the ego's heading
+  // (ce, se): cos and sin of the ego's heading atan(dl).
+  bool meets(const EgoBox& ego, double s, double l, double ce, double se) const {
     const double ts = cx - s, tl = cy - l;
+    const double a_se = ego.half_len * std::abs(se);
+    // Their bounding boxes along the road and across it first (cheaper, and most often enough).
+    if (std::abs(tl) > a_se + ego.half_wid * ce + ob_half_l) return false;
+    if (std::abs(ts) > ego.half_len * ce + ego.half_wid * std::abs(se) + ob_half_s) return false;
     const double alpha = std::abs(ce * c + se * sn);  // |e1.f1| = |e2.f2|
     const double beta = std::abs(se * c - ce * sn);   // |e1.f2| = |e2.f1|
     const double a = ego.half_len, b = ego.half_wid, A = ob_half_len, B = ob_half_wid;
@@ -47,6 +51,14 @@ struct NearBox {
     return true;
   }
 };
+
+// The rectangle test, out of line: it runs for the few points near an obstacle, and inlined
+// it would keep the cost of every other point from being inlined into the edge loops.
+[[gnu::noinline]] bool rectangle_meets(const NearBox& nb, const EgoBox& ego, double s, double l,
+                                       double dl) {
+  const double ce = 1.0 / std::sqrt(1.0 + dl * dl);
+  return nb.meets(ego, s, l, ce, dl * ce);
+}
 
 // The evaluation points between two consecutive columns: their stations, the obstacles that
 // can come within d_safe there (a cheap longitudinal filter before any exact distance), and
@@ -97,10 +109,14 @@ Interval make_interval(const PotentialField& field, const TimeMapping& time, dou
       // nearer), so the edge test grows its footprint by that; the rectangle grown with square
       // corners reaches at most sqrt(2) times as far.
       const double gap = is_vulnerable(ob.kind) ? vru_gap_min : 0.0;
-      iv.near[kk].push_back({ob.s_at(tt), ob.l_at(tt), std::cos(ob.heading), std::sin(ob.heading),
+      const double c = std::cos(ob.heading), sn = std::sin(ob.heading);
+      const double half_len = 0.5 * ob.length + gap, half_wid = 0.5 * ob.width + gap;
+      iv.near[kk].push_back({ob.s_at(tt), ob.l_at(tt), c, sn,
                              0.5 * ob.length + field.ego_half_width(),
-                             0.5 * ob.width + field.ego_half_width(), 0.5 * ob.length + gap,
-                             0.5 * ob.width + gap, ego.reach + std::sqrt(2.0) * gap});
+                             0.5 * ob.width + field.ego_half_width(), half_len, half_wid,
+                             ego.reach + std::sqrt(2.0) * gap,
+                             half_len * std::abs(c) + half_wid * std::abs(sn),
+                             half_len * std::abs(sn) + half_wid * std::abs(c)});
     }
   }
   return iv;
@@ -156,12 +172,15 @@ DpPathResult DpPathSearch::search(const PotentialField& field, const SamplingGri
   // band or the ego's rectangle there touches an obstacle (Eqs. 16, 17). The rectangle
   // contains the disc of half the ego width, so d <= 0 is a hit at once, and beyond d > reach
   // the rectangle cannot touch.
-  auto point_cost = [&](const std::vector<NearBox>& near, double s, double l, double dl) {
+  // Inlined into the edge loops on purpose: it is the DP's innermost call (measured: out of
+  // line it doubles the search's time).
+  auto point_cost = [&](const std::vector<NearBox>& near, double s, double l, double dl)
+                        __attribute__((always_inline)) {
     if (!field.in_band(l)) return kInf;
     double d_min = kInf;
     for (const NearBox& nb : near) {
       const double d = nb.distance(s, l);
-      if (d <= 0.0 || (d <= nb.reach && nb.meets(ego, s, l, dl))) return kInf;
+      if (d <= 0.0 || (d <= nb.reach && rectangle_meets(nb, ego, s, l, dl))) return kInf;
       d_min = std::min(d_min, d);
     }
     return (d_min <= p.d_safe ? p.w4 / d_min : 0.0) + p.w5 * l * l;
