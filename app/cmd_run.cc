@@ -182,8 +182,9 @@ int run_run(const std::vector<std::string>& argv) {
     std::cout << m.scenario << " " << m.variant << " " << m.sampling << ": progress "
               << fixed(m.progress, 1) << " m, collisions " << m.collision_steps << " steps ("
               << m.safety.at_fault_collisions << " of " << m.safety.collision_events
-              << " events at fault), ok/fallback/stop "
-              << m.status_ok << "/" << m.status_fallback << "/" << m.status_stop
+              << " events at fault), ok/fallback/stop/emergency "
+              << m.status_ok << "/" << m.status_fallback << "/" << m.status_stop << "/"
+              << m.status_emergency
               << ", plan median " << fixed(m.timing.plan_median, 2) << " ms"
               << (m.goal_reached < 0 ? "" : m.goal_reached ? ", goal reached" : ", goal not reached") << "\n";
   }

@@ -7,10 +7,6 @@
 
 namespace apfplan {
 
-double eq4_margin_m(double speed_mps) {
-  return kEq4Intercept_m + (kKmhPerMps * speed_mps - kEq4SpeedRef_kmh) / kEq4KmhPerMetre;
-}
-
 std::string_view to_string(PassKind kind) {
   switch (kind) {
     case PassKind::kNotPassed:

@@ -1,5 +1,7 @@
 #pragma once
 
+#include "core/field/safety_margin.h"
+
 // Passes of obstacles and the safe band of Eq. 4 (issue 14: does the lateral gap stay in the
 // band on roads nobody tuned for?). Pure functions of the simulator's records, the scenario
 // and the parameters; compute_metrics stores the result per obstacle and summary.json carries
@@ -40,18 +42,13 @@ namespace apfplan {
 
 inline constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-// Eq. 4: e = 0.94 + (v - 40) / 200 [m], v in km/h.
-inline constexpr double kEq4Intercept_m = 0.94;
-inline constexpr double kEq4SpeedRef_kmh = 40.0;
-inline constexpr double kEq4KmhPerMetre = 200.0;
-inline constexpr double kKmhPerMps = 3.6;
 /// A step more than this below e_k counts as *below 5 cm* [m].
 inline constexpr double kDeepBelowMargin_m = 0.05;
 /// A window with at least this share of its steps in band is *mostly in band*.
 inline constexpr double kMostlyInBandShare = 0.8;
 
-/// The margin of Eq. 4 for an ego at `speed_mps` [m].
-double eq4_margin_m(double speed_mps);
+/// The margin of Eq. 4 for an ego at `speed_mps` [m] (core/field/safety_margin.h).
+inline double eq4_margin_m(double speed_mps) { return eq4_margin(speed_mps); }
 
 enum class PassKind { kNotPassed, kCrossing, kPass };
 /// "not_passed", "crossing", "pass".

@@ -18,10 +18,11 @@ inline double eq4_margin(double speed_mps) {
   return kEq4Offset + (3.6 * std::max(speed_mps, 0.0) - kEq4SpeedKmh) / kEq4SpeedScale;
 }
 
-/// Eq. 4 solved for the speed: the speed [m/s] at which a lateral gap g [m] is the margin
-/// (negative when no speed is: g below e(0)).
+/// Eq. 4 solved for the speed (PAPER.md, end of "QP path"): the speed [m/s] at which a lateral
+/// gap g [m] is the margin; 0 at and below e(0) = 0.74 m (no speed makes a smaller gap the
+/// least one).
 inline double eq4_speed(double gap_m) {
-  return (kEq4SpeedKmh + kEq4SpeedScale * (gap_m - kEq4Offset)) / 3.6;
+  return std::max(0.0, (kEq4SpeedKmh + kEq4SpeedScale * (gap_m - kEq4Offset)) / 3.6);
 }
 
 /// The safe band of lateral gaps at one speed: Eq. 4's margin below, safety.gap_max above.

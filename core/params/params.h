@@ -130,10 +130,17 @@ struct TrackingParams {      // kinematic bicycle ego and its controllers
   int substeps{};            // integration sub-steps per simulation step
 };
 
+struct VehicleParams {       // the ego's physical limits, beyond the planner's comfortable ones
+  double a_emergency{};      // emergency deceleration (negative) [m/s^2]
+  double jerk_emergency{};   // jerk of the ramp into a_emergency [m/s^3]
+};
+
 struct SafetyParams {        // the safe lateral gap band, Eq. 4 and Section 2.2
   double gap_min{};          // [m]
   double gap_max{};          // [m]
   double band_min_width{};   // the band [e(v), gap_max] keeps at least this width [m]
+  double pass_gap_min{};     // least footprint gap at which a pedestrian or cyclist is passed [m]
+  double crossing_time_gap{};  // the ego reaches a crossing one's conflict zone this long after it [s]
 };
 
 struct SimulationParams {
@@ -171,6 +178,7 @@ struct Params {
   SolverParams solver;
   PlannerParams planner;
   TrackingParams tracking;
+  VehicleParams vehicle;
   SafetyParams safety;
   SimulationParams simulation;
   EvalParams eval;

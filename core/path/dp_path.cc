@@ -10,17 +10,55 @@ namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-// An obstacle footprint grown by half the ego width near one evaluation station, with its
-// rotation precomputed (the exact distance test runs for every edge through the station).
+// The ego's footprint for the edge test: half extents, and the radius beyond which the
+// footprint grown by half the ego width cannot meet the ego's rectangle.
+struct EgoBox {
+  double half_len, half_wid;
+  double reach;  // circumradius - half width
+};
+
+// An obstacle footprint near one evaluation station, with its rotation precomputed (the exact
+// tests run for every edge through the station): its distance to a point grown by half the
+// ego width (the field's d, Eq. 16), and the separating-axis test against the ego's rectangle.
 struct NearBox {
-  double cx, cy, c, sn, half_len, half_wid;
+  double cx, cy, c, sn, half_len, half_wid;  // grown by half the ego width
+  double ob_half_len, ob_half_wid;           // the footprint, grown by its least gap
+  double reach;  // beyond this distance() the ego's rectangle cannot meet the grown footprint
+  double ob_half_s, ob_half_l;  // the grown footprint's extents along and across the road
   double distance(double s, double l) const {
     const double ds = s - cx, dl = l - cy;
     const double eu = std::max(std::abs(ds * c + dl * sn) - half_len, 0.0);
     const double ev = std::max(std::abs(-ds * sn + dl * c) - half_wid, 0.0);
     return std::sqrt(eu * eu + ev * ev);
   }
+  // Whether the ego's rectangle centred at (s, l) with slope l' (heading atan l' relative to
+  // the road, in the SL plane) meets the footprint: separating axes (two rectangles are
+  // disjoint iff one of their four edge normals separates them); touching counts as meeting.
+  // (ce, se): cos and sin of the ego's heading atan(dl).
+  bool meets(const EgoBox& ego, double s, double l, double ce, double se) const {
+    const double ts = cx - s, tl = cy - l;
+    const double a_se = ego.half_len * std::abs(se);
+    // Their bounding boxes along the road and across it first (cheaper, and most often enough).
+    if (std::abs(tl) > a_se + ego.half_wid * ce + ob_half_l) return false;
+    if (std::abs(ts) > ego.half_len * ce + ego.half_wid * std::abs(se) + ob_half_s) return false;
+    const double alpha = std::abs(ce * c + se * sn);  // |e1.f1| = |e2.f2|
+    const double beta = std::abs(se * c - ce * sn);   // |e1.f2| = |e2.f1|
+    const double a = ego.half_len, b = ego.half_wid, A = ob_half_len, B = ob_half_wid;
+    if (std::abs(ts * ce + tl * se) > a + A * alpha + B * beta) return false;
+    if (std::abs(-ts * se + tl * ce) > b + A * beta + B * alpha) return false;
+    if (std::abs(ts * c + tl * sn) > a * alpha + b * beta + A) return false;
+    if (std::abs(-ts * sn + tl * c) > a * beta + b * alpha + B) return false;
+    return true;
+  }
 };
+
+// The rectangle test, out of line: it runs for the few points near an obstacle, and inlined
+// it would keep the cost of every other point from being inlined into the edge loops.
+[[gnu::noinline]] bool rectangle_meets(const NearBox& nb, const EgoBox& ego, double s, double l,
+                                       double dl) {
+  const double ce = 1.0 / std::sqrt(1.0 + dl * dl);
+  return nb.meets(ego, s, l, ce, dl * ce);
+}
 
 // The evaluation points between two consecutive columns: their stations, the obstacles that
 // can come within d_safe there (a cheap longitudinal filter before any exact distance), and
@@ -32,16 +70,23 @@ struct Interval {
   std::vector<double> s;                   // absolute station of each point
   std::vector<std::vector<NearBox>> near;  // per point
   std::vector<double> h;                   // h(u_k / T)
+  std::vector<double> h1;                  // dh/du at u_k (the edge's l' is (l_b - l_a) h1)
   double smooth = 0.0;                     // sum over k of w1 h1^2 + w2 h2^2 + w3 h3^2
 };
 
 Interval make_interval(const PotentialField& field, const TimeMapping& time, double s_from,
-                       double length, const DpPathParams& p) {
+                       double length, const DpPathParams& p, const EgoBox& ego,
+                       double vru_gap_min) {
   Interval iv;
   const int m = std::max(1, static_cast<int>(std::lround(length / p.eval_ds)));
   iv.s.resize(static_cast<std::size_t>(m));
   iv.near.resize(static_cast<std::size_t>(m));
   iv.h.resize(static_cast<std::size_t>(m));
+  iv.h1.resize(static_cast<std::size_t>(m));
+  // Beyond this longitudinal distance an obstacle neither touches the ego's rectangle nor
+  // comes within d_safe of its centre (plus the obstacle's own half extents).
+  const double ego_reach = std::max(ego.half_wid + p.d_safe, std::hypot(ego.half_len, ego.half_wid)) +
+                           vru_gap_min;
   const double T = length;
   for (int k = 0; k < m; ++k) {
     const auto kk = static_cast<std::size_t>(k);
@@ -51,17 +96,27 @@ Interval make_interval(const PotentialField& field, const TimeMapping& time, dou
     const double x = static_cast<double>(k + 1) / m;
     iv.h[kk] = x * x * x * (10.0 + x * (-15.0 + 6.0 * x));
     const double h1 = 30.0 * x * x * (1.0 - x) * (1.0 - x) / T;            // dh/du
+    iv.h1[kk] = h1;
     const double h2 = 60.0 * x * (1.0 + x * (-3.0 + 2.0 * x)) / (T * T);   // d2h/du2
     const double h3 = 60.0 * (1.0 + x * (-6.0 + 6.0 * x)) / (T * T * T);   // d3h/du3
     iv.smooth += p.w1 * h1 * h1 + p.w2 * h2 * h2 + p.w3 * h3 * h3;
     for (const auto& ob : field.obstacles()) {
       if (ob.crossing) continue;  // left to the speed planner
       const double tt = ob.dynamic ? t : 0.0;
-      const double reach = 0.5 * (ob.length + ob.width) + field.ego_half_width() + p.d_safe;
+      const double reach = 0.5 * (ob.length + ob.width) + ego_reach;
       if (std::abs(s - ob.s_at(tt)) > reach) continue;
-      iv.near[kk].push_back({ob.s_at(tt), ob.l_at(tt), std::cos(ob.heading), std::sin(ob.heading),
+      // A pedestrian or cyclist is passed at least vru_gap_min away (its ST region blocks
+      // nearer), so the edge test grows its footprint by that; the rectangle grown with square
+      // corners reaches at most sqrt(2) times as far.
+      const double gap = is_vulnerable(ob.kind) ? vru_gap_min : 0.0;
+      const double c = std::cos(ob.heading), sn = std::sin(ob.heading);
+      const double half_len = 0.5 * ob.length + gap, half_wid = 0.5 * ob.width + gap;
+      iv.near[kk].push_back({ob.s_at(tt), ob.l_at(tt), c, sn,
                              0.5 * ob.length + field.ego_half_width(),
-                             0.5 * ob.width + field.ego_half_width()});
+                             0.5 * ob.width + field.ego_half_width(), half_len, half_wid,
+                             ego.reach + std::sqrt(2.0) * gap,
+                             half_len * std::abs(c) + half_wid * std::abs(sn),
+                             half_len * std::abs(sn) + half_wid * std::abs(c)});
     }
   }
   return iv;
@@ -80,19 +135,54 @@ double DpPath::eval(double s, int order) const {
 
 DpPathResult DpPathSearch::search(const PotentialField& field, const SamplingGrid& grid,
                                   const PathStart& start) const {
+  DpPathResult kept = search(field, grid, start, vru_gap_min_);
+  const auto reach = [](const DpPathResult& r) {
+    return r.status == DpPathStatus::kOk ? static_cast<int>(r.path.knot_s.size()) : 0;
+  };
+  const bool vulnerable = std::any_of(field.obstacles().begin(), field.obstacles().end(),
+                                      [](const PredictedObstacle& ob) {
+                                        return is_vulnerable(ob.kind) && !ob.crossing;
+                                      });
+  if (!(vru_gap_min_ > 0.0) || !vulnerable || reach(kept) == grid.num_stations() + 1) return kept;
+  // No path keeps the least gap all the way: the one that goes farther without it (the speed
+  // planner then follows, yields or slows beside them).
+  DpPathResult plain = search(field, grid, start, 0.0);
+  plain.edges_evaluated += kept.edges_evaluated;
+  plain.edges_feasible += kept.edges_feasible;
+  if (reach(plain) <= reach(kept)) {
+    kept.edges_evaluated = plain.edges_evaluated;
+    kept.edges_feasible = plain.edges_feasible;
+    return kept;
+  }
+  return plain;
+}
+
+DpPathResult DpPathSearch::search(const PotentialField& field, const SamplingGrid& grid,
+                                  const PathStart& start, double vru_gap_min) const {
   DpPathResult result;
   const int columns = grid.num_stations();
   if (columns == 0) return result;
   const auto& p = params_;
   const TimeMapping& time = grid.spec().time;
 
-  // J_safe + J_ref of the point (s, l) of an edge, or +inf when it leaves the band or
-  // touches an obstacle (Eqs. 16, 17).
-  auto point_cost = [&](const std::vector<NearBox>& near, double s, double l) {
+  const double half_wid = field.ego_half_width();
+  const EgoBox ego{0.5 * ego_length_, half_wid,
+                   std::hypot(0.5 * ego_length_, half_wid) - half_wid};
+  // J_safe + J_ref of the point (s, l) of an edge with slope dl, or +inf when it leaves the
+  // band or the ego's rectangle there touches an obstacle (Eqs. 16, 17). The rectangle
+  // contains the disc of half the ego width, so d <= 0 is a hit at once, and beyond d > reach
+  // the rectangle cannot touch.
+  // Inlined into the edge loops on purpose: it is the DP's innermost call (measured: out of
+  // line it doubles the search's time).
+  auto point_cost = [&](const std::vector<NearBox>& near, double s, double l, double dl)
+                        __attribute__((always_inline)) {
     if (!field.in_band(l)) return kInf;
     double d_min = kInf;
-    for (const NearBox& nb : near) d_min = std::min(d_min, nb.distance(s, l));
-    if (d_min <= 0.0) return kInf;
+    for (const NearBox& nb : near) {
+      const double d = nb.distance(s, l);
+      if (d <= 0.0 || (d <= nb.reach && rectangle_meets(nb, ego, s, l, dl))) return kInf;
+      d_min = std::min(d_min, d);
+    }
     return (d_min <= p.d_safe ? p.w4 / d_min : 0.0) + p.w5 * l * l;
   };
   // The first edge, from the start state: a general quintic.
@@ -100,9 +190,10 @@ DpPathResult DpPathSearch::search(const PotentialField& field, const SamplingGri
     double cost = 0.0;
     for (std::size_t k = 0; k < iv.s.size(); ++k) {
       const double u = iv.s[k] - s_from;
-      const double c = point_cost(iv.near[k], iv.s[k], poly.eval(u, 0));
+      const double d1 = poly.eval(u, 1);
+      const double c = point_cost(iv.near[k], iv.s[k], poly.eval(u, 0), d1);
       if (!(c < kInf)) return kInf;
-      const double d1 = poly.eval(u, 1), d2 = poly.eval(u, 2), d3 = poly.eval(u, 3);
+      const double d2 = poly.eval(u, 2), d3 = poly.eval(u, 3);
       cost += c + p.w1 * d1 * d1 + p.w2 * d2 * d2 + p.w3 * d3 * d3;  // Eq. 15
     }
     return cost;
@@ -112,7 +203,7 @@ DpPathResult DpPathSearch::search(const PotentialField& field, const SamplingGri
     const double delta = l_b - l_a;
     double cost = delta * delta * iv.smooth;  // Eq. 15
     for (std::size_t k = 0; k < iv.s.size(); ++k) {
-      const double c = point_cost(iv.near[k], iv.s[k], l_a + delta * iv.h[k]);
+      const double c = point_cost(iv.near[k], iv.s[k], l_a + delta * iv.h[k], delta * iv.h1[k]);
       if (!(c < kInf)) return kInf;
       cost += c;
     }
@@ -129,7 +220,7 @@ DpPathResult DpPathSearch::search(const PotentialField& field, const SamplingGri
   // Column 0: from the start state.
   {
     const double s1 = grid.stations()[0];
-    const Interval iv = make_interval(field, time, start.s, s1 - start.s, p);
+    const Interval iv = make_interval(field, time, start.s, s1 - start.s, p, ego, vru_gap_min);
     for (const int j : grid.kept(0)) {
       const QuinticPolynomial poly(start.l, start.dl, start.ddl, laterals[static_cast<std::size_t>(j)],
                                    0.0, 0.0, s1 - start.s);
@@ -146,7 +237,7 @@ DpPathResult DpPathSearch::search(const PotentialField& field, const SamplingGri
   for (int col = 1; col < columns && last_reached == col - 1; ++col) {
     const double s_from = grid.stations()[static_cast<std::size_t>(col - 1)];
     const double s_to = grid.stations()[static_cast<std::size_t>(col)];
-    const Interval iv = make_interval(field, time, s_from, s_to - s_from, p);
+    const Interval iv = make_interval(field, time, s_from, s_to - s_from, p, ego, vru_gap_min);
     auto& col_cost = cost[static_cast<std::size_t>(col)];
     auto& col_parent = parent[static_cast<std::size_t>(col)];
     const auto& prev_cost = cost[static_cast<std::size_t>(col - 1)];

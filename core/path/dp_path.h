@@ -48,16 +48,27 @@ struct DpPathResult {
 ///     + w5 sum f^2                                             (J_ref, Eq. 17)
 /// with d the distance to the nearest obstacle footprint grown by half the ego width (the
 /// field's d), moving obstacles placed at the time the ego reaches that s at its current
-/// speed. An edge with a point outside the band or inside an obstacle is infeasible and
-/// never taken. The cheapest path to the last station that has a reachable point wins.
+/// speed. An edge with a point outside the band, or at which the ego's rectangle (ego_length
+/// x the field's ego width, centred on the point, heading atan l' of the edge relative to the
+/// road, in the SL plane) touches an obstacle footprint, is infeasible and never taken;
+/// a pedestrian's or cyclist's footprint (not a crossing one's) counts grown by vru_gap_min
+/// (safety.pass_gap_min: the speed planner does not pass them nearer) where a path can keep
+/// it: when no path keeping it reaches the last station, the search without it is taken if
+/// it goes farther (the speed planner then follows, yields or slows beside them). The
+/// cheapest path to the last station that has a reachable point wins.
 class DpPathSearch {
  public:
-  explicit DpPathSearch(const DpPathParams& params) : params_(params) {}
+  DpPathSearch(const DpPathParams& params, double ego_length, double vru_gap_min = 0.0)
+      : params_(params), ego_length_(ego_length), vru_gap_min_(vru_gap_min) {}
   DpPathResult search(const PotentialField& field, const SamplingGrid& grid,
                       const PathStart& start) const;
 
  private:
+  DpPathResult search(const PotentialField& field, const SamplingGrid& grid,
+                      const PathStart& start, double vru_gap_min) const;
   DpPathParams params_;
+  double ego_length_;   ///< [m]
+  double vru_gap_min_;  ///< [m]
 };
 
 }  // namespace apfplan

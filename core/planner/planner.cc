@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 
 namespace apfplan {
 
@@ -77,8 +78,61 @@ std::string_view to_string(PlanStatus status) {
       return "fallback";
     case PlanStatus::kStop:
       return "stop";
+    case PlanStatus::kEmergency:
+      return "emergency";
   }
   return "?";
+}
+
+std::string_view to_string(PlanReason reason) {
+  switch (reason) {
+    case PlanReason::kEmergency:
+      return "emergency";
+    case PlanReason::kNoPath:
+      return "no_path";
+    case PlanReason::kNoSpeedProfile:
+      return "no_speed_profile";
+    case PlanReason::kContactPredicted:
+      return "contact_predicted";
+    case PlanReason::kQpInfeasible:
+      return "qp_infeasible";
+    case PlanReason::kQpIterationCap:
+      return "qp_iteration_cap";
+    case PlanReason::kQpNumerical:
+      return "qp_numerical";
+    case PlanReason::kQpInvalidInput:
+      return "qp_invalid_input";
+    case PlanReason::kGuideFailed:
+      return "guide_failed";
+    case PlanReason::kRrtUnsolved:
+      return "rrt_unsolved";
+    case PlanReason::kYieldBoundsRelaxed:
+      return "yield_bounds_relaxed";
+    case PlanReason::kOvertakeBoundsRelaxed:
+      return "overtake_bounds_relaxed";
+    case PlanReason::kSamplingRetry:
+      return "sampling_retry";
+    case PlanReason::kNone:
+      return "none";
+  }
+  return "?";
+}
+
+PlanReason qp_reason(QpStatus status) {
+  switch (status) {
+    case QpStatus::kInfeasible:
+      return PlanReason::kQpInfeasible;
+    case QpStatus::kMaxIterations:
+      return PlanReason::kQpIterationCap;
+    case QpStatus::kNumericalError:
+      return PlanReason::kQpNumerical;
+    case QpStatus::kInvalidInput:
+      return PlanReason::kQpInvalidInput;
+    case QpStatus::kOptimal:
+    case QpStatus::kNotRun:
+      break;
+  }
+  return PlanReason::kNone;
 }
 
 std::string_view to_string(PathSource source) {
@@ -216,7 +270,7 @@ PlanningResult Planner::plan(const PlanningInput& input) {
   // ---- DP path
   t0 = Clock::now();
   const PathStart path_start{start.s, start.l, start.dl, start.ddl};
-  DpPathResult dp = DpPathSearch(p.dp_path).search(field, grid, path_start);
+  DpPathResult dp = DpPathSearch(p.dp_path, ego_.length, p.safety.pass_gap_min).search(field, grid, path_start);
   out.dp_edges = dp.edges_evaluated;
   // Adaptive sampling may drop every point of a narrow passage (their potential is high
   // exactly because they are near obstacles); when its DP cannot reach the horizon, the cycle
@@ -228,7 +282,7 @@ PlanningResult Planner::plan(const PlanningInput& input) {
     SlGridSpec uniform_spec = grid_spec;
     uniform_spec.mode = SamplingMode::kUniform;
     SamplingGrid uniform = SamplingGrid::build(field, uniform_spec);
-    DpPathResult retry = DpPathSearch(p.dp_path).search(field, uniform, path_start);
+    DpPathResult retry = DpPathSearch(p.dp_path, ego_.length, p.safety.pass_gap_min).search(field, uniform, path_start);
     out.dp_edges += retry.edges_evaluated;
     if (retry.status == DpPathStatus::kOk &&
         (dp.status != DpPathStatus::kOk || retry.path.end_s() > dp.path.end_s() + 1e-9)) {
@@ -258,6 +312,8 @@ PlanningResult Planner::plan(const PlanningInput& input) {
     cspec.band = safe_band(v0, p.safety.gap_max, p.safety.band_min_width);
     cspec.band_lead = p.apf.band_lead + p.apf.band_ramp;
     corridor = build_corridor(field, dp.path, cspec);
+    keep_vulnerable_gap(corridor, field.obstacles(), dp.path, cspec, p.safety.pass_gap_min,
+                        eq4_margin(ego_.target_speed));
     blocked = corridor.blocked_at >= 0 ||
               dp.path.end_s() < start.s + p.sampling.horizon - 0.5 * p.sampling.ds;
     out.ms.corridor = ms_since(t0);
@@ -306,6 +362,7 @@ PlanningResult Planner::plan(const PlanningInput& input) {
   const LateralPath speed_path =
       have_path && !blocked ? extend_path(path, start.s + reach, p.path_qp.ds) : path;
   const SpeedStart speed_start{start.s, v0, start.s_ddot};
+  RelaxedBounds relaxed;  // of the speed QP whose profile the cycle uses
   SpeedProfile profile;
   StGraph graph;
   std::optional<StSamplingGrid> st_grid;
@@ -319,6 +376,10 @@ PlanningResult Planner::plan(const PlanningInput& input) {
     gspec.ego_length = ego_.length;
     gspec.ego_width = ego_.width;
     gspec.path_step = p.st.path_step;
+    // Eq. 4 read for speed, for pedestrians and cyclists (StGraphSpec).
+    gspec.vru_gap_min = p.safety.pass_gap_min;
+    gspec.crossing_time_gap = p.safety.crossing_time_gap;
+    gspec.cap_gap_max = eq4_margin(std::max(p.speed_qp.v_max, v0));
     // Regions come from the planned path only: beyond its end the straight continuation would
     // run into obstacles that the next cycles' paths go around. Unless the road is blocked, the
     // speed planner may still go past the end (the continuation sets the rows and the bound).
@@ -367,6 +428,7 @@ PlanningResult Planner::plan(const PlanningInput& input) {
         profile = std::move(qp_result.profile);
         speed_warm_ = std::move(qp_result.warm_start);
         out.speed_source = SpeedSource::kQp;
+        relaxed = {qp_result.yield_bounds_relaxed, qp_result.overtake_bounds_relaxed};
       } else {
         profile = dp_speed.profile;
         speed_warm_.reset();
@@ -380,13 +442,57 @@ PlanningResult Planner::plan(const PlanningInput& input) {
     out.speed_source = SpeedSource::kStop;
   }
 
+  // ---- predicted contact: the profile, else a comfortable stop, else an emergency stop
+  // Reading of "no comfortable profile avoids the predicted contact": the speed planner's
+  // profile and the stop at speed_qp.a_min are the comfortable candidates; when both touch an
+  // obstacle ahead, the cycle brakes at vehicle.a_emergency (after a vehicle.jerk_emergency
+  // ramp). Beyond the end of a free path the next cycles' paths go around what lies there
+  // (as for the ST graph); before a blockage, or along a stop without a path, they do not.
+  const ContactSpec contact{ego_.length, ego_.width,
+                            have_path && !blocked ? path.s.back()
+                                                  : std::numeric_limits<double>::infinity(),
+                            p.st.dt};
+  bool contact_stop = false, emergency = false;
+  if (predicted_contact(profile, speed_path, field.obstacles(), contact)) {
+    if (out.speed_source != SpeedSource::kStop) {
+      SpeedProfile calm =
+          stop_profile(speed_start, p.speed_qp.a_min, p.speed_qp.jerk_max, p.st.horizon, p.st.dt);
+      if (!predicted_contact(calm, speed_path, field.obstacles(), contact)) {
+        profile = std::move(calm);
+        contact_stop = true;
+      }
+    }
+    if (!contact_stop) {
+      profile = stop_profile(speed_start, p.vehicle.a_emergency, p.vehicle.jerk_emergency,
+                             p.st.horizon, p.st.dt);
+      emergency = true;
+    }
+    out.speed_source = SpeedSource::kStop;
+  }
+
   out.trajectory = combine_trajectory(line_, speed_path, profile, input.time);
   last_ = out.trajectory;
   last_path_ = speed_path;
-  if (out.path_source == PathSource::kNone || out.speed_source == SpeedSource::kStop) {
+  // The reason (the most severe, PlanReason's order) and the status.
+  const auto note = [&out](PlanReason r) { out.reason = std::min(out.reason, r); };
+  if (emergency) note(PlanReason::kEmergency);
+  if (contact_stop) note(PlanReason::kContactPredicted);
+  if (out.path_source == PathSource::kNone) note(PlanReason::kNoPath);
+  if (have_path && !dp_speed.ok) note(PlanReason::kNoSpeedProfile);
+  note(qp_reason(out.path_qp_status));
+  note(qp_reason(out.speed_qp_status));
+  if (corridor.size() >= 2 && !guide.ok) note(PlanReason::kGuideFailed);
+  if (config_.guide == GuideKind::kRrt && guide.ok && !guide.rrt_solved && corridor.size() >= 2) {
+    note(PlanReason::kRrtUnsolved);
+  }
+  if (relaxed.yield) note(PlanReason::kYieldBoundsRelaxed);
+  if (relaxed.overtake) note(PlanReason::kOvertakeBoundsRelaxed);
+  if (sampling_fallback) note(PlanReason::kSamplingRetry);
+  if (emergency) {
+    out.status = PlanStatus::kEmergency;
+  } else if (out.path_source == PathSource::kNone || out.speed_source == SpeedSource::kStop) {
     out.status = PlanStatus::kStop;
-  } else if (out.path_source == PathSource::kQp && out.speed_source == SpeedSource::kQp &&
-             !sampling_fallback) {
+  } else if (out.reason == PlanReason::kNone) {
     out.status = PlanStatus::kOk;
   } else {
     out.status = PlanStatus::kFallback;

@@ -2,9 +2,13 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
+#include <vector>
 
 namespace apfplan {
 namespace {
+
+constexpr double kInfinity = std::numeric_limits<double>::infinity();
 
 // A stretch of constant jerk.
 struct JerkSegment {
@@ -80,7 +84,8 @@ SpeedProfile stop_profile(const SpeedStart& start, double a_min, double jerk_max
 }
 
 PiecewiseJerkSpec SpeedQp::make_spec(const DpSpeedResult& dp, const StGraph& graph,
-                                     const SpeedStart& start, const SpeedLimits& limits) const {
+                                     const SpeedStart& start, const SpeedLimits& limits,
+                                     RelaxedBounds* relaxed) const {
   PiecewiseJerkSpec spec;
   const double dt = st_.dt;
   const int n = std::max(2, static_cast<int>(std::lround(st_.horizon / dt)) + 1);
@@ -115,33 +120,51 @@ PiecewiseJerkSpec SpeedQp::make_spec(const DpSpeedResult& dp, const StGraph& gra
   for (std::size_t i = 0; i < count; ++i) {
     const double t = dt * static_cast<double>(i);
     spec.x_ref[i] = dp.profile.empty() ? stop.s[i] : dp.profile.eval(t);
-    spec.dx_upper[i] = std::max(limits.limit_at(spec.x_ref[i]), stop.v[i] + v_margin);
+    const double cap = std::min(limits.limit_at(spec.x_ref[i]), graph.speed_cap_at(t, spec.x_ref[i]));
+    spec.dx_upper[i] = std::max(cap, stop.v[i] + v_margin);
     spec.ddx_lower[i] = std::min(limits.a_min, stop.a[i]);
     spec.ddx_upper[i] = std::max(limits.a_max, stop.a[i]);
     if (i > 0) jerk_needed = std::max(jerk_needed, std::abs(stop.a[i] - stop.a[i - 1]) / dt);
   }
   spec.dddx_max = jerk_needed;
 
-  // The DP's side of each region; a bound that would exclude the DP's own s (a start inside a
-  // region, the DP's stop extension) is moved to that s.
+  // The DP's side of each region at each step: below it (an upper bound) where the DP's s is
+  // at or below the region, above it (a lower bound) where the DP's s is at or above it. The
+  // DP keeps outside every region at every graph step, so this is its decision wherever the
+  // region is one piece in time, and stays right where a region comes and goes (a car the
+  // path passes beside, then meets again). Where the DP's own s is inside (a start inside a
+  // region, the DP's stop extension) the bound on the decision's side is moved to that s: a
+  // relaxation. yield_bound[i]: the lowest upper region bound at step i before relaxation.
+  constexpr double kRelaxEps = 1e-6;  // [m] below this a moved bound is rounding, not relaxing
+  RelaxedBounds moved;
+  std::vector<double> yield_bound(count, kInfinity);
   for (std::size_t b = 0; b < graph.boundaries.size(); ++b) {
     const StBoundary& boundary = graph.boundaries[b];
     const StDecision decision = b < dp.decisions.size() ? dp.decisions[b] : StDecision::kYield;
     for (std::size_t i = 0; i < count; ++i) {
       const auto iv = boundary.interval_at(dt * static_cast<double>(i));
       if (!iv) continue;
-      if (decision == StDecision::kYield) {
-        spec.x_upper[i] = std::min(spec.x_upper[i], std::max(iv->lo, spec.x_ref[i]));
+      const double ref = spec.x_ref[i];
+      const bool below = ref <= iv->lo + kRelaxEps, above = ref >= iv->hi - kRelaxEps;
+      // i = 0 is the fixed start: a start inside a region is where it is, not a relaxation.
+      if (below || (!above && decision == StDecision::kYield)) {
+        yield_bound[i] = std::min(yield_bound[i], iv->lo);
+        if (i > 0 && !below) moved.yield = true;
+        spec.x_upper[i] = std::min(spec.x_upper[i], std::max(iv->lo, ref));
       } else {
-        spec.x_lower[i] = std::max(spec.x_lower[i], std::min(iv->hi, spec.x_ref[i]));
+        if (i > 0 && !above) moved.overtake = true;
+        spec.x_lower[i] = std::max(spec.x_lower[i], std::min(iv->hi, ref));
       }
     }
   }
   for (std::size_t i = 0; i < count; ++i) {
     const double t = dt * static_cast<double>(i);
+    // The margin is the sampling slack above; only the stop itself beyond a bound relaxes it.
+    if (i > 0 && stop.s[i] > yield_bound[i] + kRelaxEps) moved.yield = true;
     spec.x_upper[i] = std::max(spec.x_upper[i], stop.s[i] + v_margin * (t + dt));
     spec.x_lower[i] = std::min(spec.x_lower[i], spec.x_upper[i]);
   }
+  if (relaxed) *relaxed = moved;
   return spec;
 }
 
@@ -149,20 +172,53 @@ SpeedQpResult SpeedQp::solve(QpSolver& solver, const DpSpeedResult& dp, const St
                              const SpeedStart& start, const SpeedLimits& limits,
                              const QpWarmStart* warm_start) const {
   SpeedQpResult result;
-  const PiecewiseJerkSpec spec = make_spec(dp, graph, start, limits);
+  RelaxedBounds relaxed;
+  PiecewiseJerkSpec spec = make_spec(dp, graph, start, limits, &relaxed);
+  result.yield_bounds_relaxed = relaxed.yield;
+  result.overtake_bounds_relaxed = relaxed.overtake;
   const QpProblem problem = build_piecewise_jerk_qp(spec);
   if (problem.num_variables() == 0) {
     result.status = QpStatus::kInvalidInput;
     return result;
   }
-  const QpSolution solution = solver.solve(problem, warm_start);
+  QpSolution solution = solver.solve(problem, warm_start);
   result.status = solution.status;
   result.iterations = solution.iterations;
   if (solution.status != QpStatus::kOptimal) return result;
-  const PiecewiseJerkSolution sol = unpack_piecewise_jerk(spec, solution.x);
+  PiecewiseJerkSolution sol = unpack_piecewise_jerk(spec, solution.x);
   if (sol.x.size() != static_cast<std::size_t>(spec.n)) {
     result.status = QpStatus::kNumericalError;
     return result;
+  }
+  // The Eq. 4 caps bound v at the DP's s; where the QP's own s lags behind the DP's as the DP
+  // leaves a cap's zone (the QP smooths its steps) the cap there is lower: the bound takes it
+  // (never below the hardest stop, as in make_spec) and the QP is solved once more.
+  if (!graph.caps.empty()) {
+    const double dt = spec.delta;
+    const SpeedProfile stop = stop_profile({spec.init[0], spec.init[1], spec.init[2]}, limits.a_min,
+                                           limits.jerk_max, dt * (spec.n - 1), dt);
+    const double v_margin = limits.jerk_max * dt * dt;
+    bool tightened = false;
+    for (std::size_t i = 1; i < sol.x.size() && i < stop.v.size(); ++i) {
+      const double bound = std::max(graph.speed_cap_at(dt * static_cast<double>(i), sol.x[i]),
+                                    stop.v[i] + v_margin);
+      if (sol.dx[i] > bound + 1e-6 && bound < spec.dx_upper[i]) {
+        spec.dx_upper[i] = bound;
+        tightened = true;
+      }
+    }
+    if (tightened) {
+      const QpWarmStart first{solution.x, solution.y_eq, solution.y_in, solution.z_box};
+      solution = solver.solve(build_piecewise_jerk_qp(spec), &first);
+      result.status = solution.status;
+      result.iterations += solution.iterations;
+      if (solution.status != QpStatus::kOptimal) return result;
+      sol = unpack_piecewise_jerk(spec, solution.x);
+      if (sol.x.size() != static_cast<std::size_t>(spec.n)) {
+        result.status = QpStatus::kNumericalError;
+        return result;
+      }
+    }
   }
   result.warm_start = {solution.x, solution.y_eq, solution.y_in, solution.z_box};
   // The solver's tolerance may leave v a hair below 0, and at a stop the cubic between two

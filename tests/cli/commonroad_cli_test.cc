@@ -128,7 +128,11 @@ TEST(CommonRoadCli, ShippedScenariosRunWithFourVariantsAndValidSolutions) {
       const auto rows = lines_of(slurp(dir / "ego.csv"));
       ASSERT_GT(rows.size(), 30u) << dir;
       for (std::size_t i = 1; i < rows.size(); ++i) {
-        for (const char* bad : {"nan", "inf"}) EXPECT_EQ(rows[i].find(bad), std::string::npos) << dir << ": " << rows[i];
+        // Field by field: the reason column holds words such as qp_infeasible.
+        std::istringstream fields(rows[i]);
+        for (std::string f; std::getline(fields, f, ',');) {
+          for (const char* bad : {"nan", "-nan", "inf", "-inf"}) EXPECT_NE(f, bad) << dir << ": " << rows[i];
+        }
       }
       const std::string xml = slurp(dir / "solution.xml");
       EXPECT_NE(xml.find("benchmark_id=\"KS2:SM1:" + scenario + ":"), std::string::npos);

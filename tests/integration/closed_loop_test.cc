@@ -33,8 +33,13 @@ TEST(ClosedLoop, PaperStaticPassesBothObstaclesAndReturnsToItsLane) {
   EXPECT_GT(r.ego.back().s, 140.0 + 2.6 + 2.4);
 }
 
+// Run for 30 s, not the scenario's 20 s: since the ego keeps Eq. 4's gap and a post-
+// encroachment time to the crossing pedestrian (issue 15) it reaches the slow car about 20 m
+// later and overtakes it after t = 20 s. The shipped scenario is not retimed to hide that:
+// reproduce's paper_vs_ours behaviour row is decided over its 20 s (README).
 TEST(ClosedLoop, PaperDynamicSlowsYieldsAndOvertakes) {
-  const Scenario s = shipped("paper_dynamic");
+  Scenario s = shipped("paper_dynamic");
+  s.params.simulation.duration = 30.0;
   const SimulationResult r = simulate(s, GuideKind::kApf);
   EXPECT_EQ(r.collisions, 0);
   const RunMetrics m = compute_metrics(s, s.params, r, "apf", "adaptive");

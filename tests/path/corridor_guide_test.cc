@@ -19,7 +19,7 @@ struct Planned {
 };
 
 Planned plan(const World& w, const PotentialField& f) {
-  const auto dp = DpPathSearch(w.params.dp_path).search(f, w.grid(f), PathStart{});
+  const auto dp = DpPathSearch(w.params.dp_path, 4.8).search(f, w.grid(f), PathStart{});
   EXPECT_EQ(dp.status, DpPathStatus::kOk);
   CorridorSpec spec;
   spec.stations = w.qp_stations();
@@ -90,7 +90,7 @@ TEST(Corridor, ObstacleCutsTheBandWhereTheEgoFootprintOverlapsIt) {
 // the side the DP chose, within band_lead of the overlap, as far as the road goes.
 Planned plan_with_band(const World& w, const PotentialField& f, std::vector<double> edges,
                        double lead) {
-  const auto dp = DpPathSearch(w.params.dp_path).search(f, w.grid(f), PathStart{});
+  const auto dp = DpPathSearch(w.params.dp_path, 4.8).search(f, w.grid(f), PathStart{});
   EXPECT_EQ(dp.status, DpPathStatus::kOk);
   CorridorSpec spec;
   spec.stations = w.qp_stations();
