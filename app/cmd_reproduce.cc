@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstdio>
 #include <iostream>
+#include <optional>
 #include <nlohmann/json.hpp>
 
 #include "app/args.h"
@@ -20,12 +21,14 @@
 #include "core/eval/timing_study.h"
 #include "core/render/paper_figures.h"
 #include "core/sim/simulator.h"
+#include "core/suite/evaluate.h"
+#include "core/sweep/suite_spec.h"
 
 namespace apfplan::cli {
 
 const char* const kReproduceHelp =
     "usage: apfplan reproduce [--out DIR] [--scenarios DIR] [--jobs N] [--timing-repeats N]\n"
-    "                         [--set KEY=VALUE]...\n\n"
+    "                         [--suite FILE|none] [--set KEY=VALUE]...\n\n"
     "Reproduces the paper's comparison (Gao et al. 2026, Section 4): paper_static and\n"
     "paper_dynamic from the scenarios folder, each with the four guide lines (traditional, dp,\n"
     "rrt, apf) with adaptive sampling, and again with uniform sampling (the paper's\n"
@@ -33,12 +36,17 @@ const char* const kReproduceHelp =
     "--jobs says: every run's planning inputs replayed through a fresh planner N times\n"
     "(--timing-repeats, interleaved), and the sampling-density experiment: the improved-APF\n"
     "run's inputs re-planned on a dense SL and ST grid (eval.density_*) with adaptive and with\n"
-    "uniform sampling, N times. Writes into DIR (default results/paper):\n"
+    "uniform sampling, N times. Then the held-out test suite (--suite, an apfplan.suite/1 file\n"
+    "of role test; default <scenarios>/suites/test.json): its generated scenarios with the four\n"
+    "guide lines, as `apfplan evaluate` runs them, for the generalisation table and the\n"
+    "paper_vs_ours row that asks whether the APF's band holds where nobody tuned it.\n"
+    "Writes into DIR (default results/paper):\n"
     "  <scenario>/<variant>[-uniform]/  ego.csv, obstacles.csv, summary.json of each run\n"
     "  cycles/<scenario>/<variant>[-uniform]/  the layers of one planning cycle (the first at\n"
     "      which obs_1, resp. obs_3, is 20 m ahead of the ego) for figures\n"
     "  tables/  clearance, smoothness, timing, sampling_density, gains and paper_vs_ours (.md\n"
-    "      and .csv), and the runs and clearance tables of `apfplan run`\n"
+    "      and .csv), and the runs and clearance tables of `apfplan run`; with a suite\n"
+    "      generalisation_test.md, .csv and generalisation_test_passes.csv (apfplan evaluate's)\n"
     "  figures/  the paper's figures (see apfplan render --help)\n"
     "  manifest.json  what ran, with what parameters, on what machine\n\n"
     "  --out DIR        output folder (default results/paper)\n"
@@ -48,7 +56,10 @@ const char* const kReproduceHelp =
     "  --timing-repeats N  timed replays per configuration (default 5; a timing verdict needs\n"
     "                   at least 5); 0 skips the timing and the density experiment (their\n"
     "                   cells read '-' and their verdicts 'no data')\n"
-    "  --set KEY=VALUE  override a registered parameter for both scenarios (repeatable)\n\n"
+    "  --suite FILE|none  the held-out suite (default <scenarios>/suites/test.json; a training\n"
+    "                   suite is refused); none skips it (its paper_vs_ours row reads 'no data')\n"
+    "  --set KEY=VALUE  override a registered parameter for both scenarios and the suite's\n"
+    "                   (repeatable)\n\n"
     "Every number in the tables is computed from the runs; only the paper's own values in\n"
     "paper_vs_ours are typed in, beside ours. Each paper_vs_ours verdict is yes, no, 'no\n"
     "difference measured' (a time difference inside the margin of the repeats: their spread,\n"
@@ -125,7 +136,7 @@ std::vector<ReplayJob> density_jobs(const std::vector<RunOutcome>& outcomes) {
 }  // namespace
 
 int run_reproduce(const std::vector<std::string>& argv) {
-  Args args({"out", "scenarios", "jobs", "timing-repeats", "set"}, {});
+  Args args({"out", "scenarios", "jobs", "timing-repeats", "suite", "set"}, {});
   if (!args.parse(argv) || !args.positional().empty()) {
     std::cerr << "apfplan reproduce: "
               << (args.error().empty() ? "takes no positional arguments" : args.error()) << "\n";
@@ -160,6 +171,23 @@ int run_reproduce(const std::vector<std::string>& argv) {
       return kExitUsage;
     }
     scenarios.push_back(std::move(s).value());
+  }
+  std::optional<sweep::SuiteSpec> suite;
+  if (const std::string path = args.value("suite").value_or((dir / "suites" / "test.json").string());
+      path != "none") {
+    auto loaded = sweep::load_suite(path);
+    if (!loaded) {
+      std::cerr << loaded.error().message << "\n";
+      return kExitUsage;
+    }
+    if (loaded->role != sweep::SuiteRole::kTest) {
+      std::cerr << "apfplan reproduce: " << path
+                << ": /role: must be \"test\" (a suite the parameters were tuned on cannot show "
+                   "that the band generalises; got \""
+                << to_string(loaded->role) << "\")\n";
+      return kExitUsage;
+    }
+    suite = std::move(loaded).value();
   }
   const std::string start = utc_now_iso8601();
   for (const Scenario& s : scenarios) {
@@ -251,6 +279,27 @@ int run_reproduce(const std::vector<std::string>& argv) {
     }
   }
 
+  // ---- the held-out suite, as `apfplan evaluate` runs it (results do not depend on --jobs)
+  if (suite) {
+    if (tty) std::fprintf(stderr, "reproduce: test suite %s (%d scenarios x 4 variants)...\n",
+                          suite->name.c_str(), suite->count);
+    auto evaluation = suite::write_suite_tables(*suite, args.values("set"), out / "tables",
+                                                "generalisation_test", jobs, out / "figures");
+    if (const int sig = interrupt_signal()) {
+      std::cerr << "apfplan reproduce: interrupted by " << signal_name(sig)
+                << " during the test suite; the runs' folders are complete, no paper_vs_ours or "
+                   "manifest written\n";
+      return interrupted_exit_code(sig);
+    }
+    if (!evaluation) {
+      std::cerr << "apfplan reproduce: " << evaluation.error().message << "\n";
+      return kExitFailure;
+    }
+    evidence.generalisation = evaluation->aggregates;
+    evidence.generalisation_suite = suite->name + ", seed " + std::to_string(suite->seed) + ", " +
+                                    std::to_string(suite->count) + " scenarios";
+  }
+
   // ---- tables
   const double lo = evidence.gap_min, hi = evidence.gap_max;
   const std::vector<std::pair<std::string, Table>> tables = {
@@ -277,6 +326,10 @@ int run_reproduce(const std::vector<std::string>& argv) {
                         {"repeats", repeats},
                         {"density_grid", evidence.density_grid},
                         {"margin_min", evidence.time_margin_min}};
+  if (suite) {
+    manifest["test_suite"] = {{"path", suite->source_path}, {"sha256", suite->sha256},
+                              {"seed", suite->seed}, {"count", suite->count}};
+  }
   if (Status st = write_file_atomic(out / "manifest.json", manifest.dump(2) + "\n"); !st) {
     std::cerr << "apfplan reproduce: " << st.error().message << "\n";
     rc = kExitFailure;

@@ -24,6 +24,22 @@ for name in ["paper_vs_ours", "clearance", "gains", "smoothness", "timing", "sam
     md = (tables / f"{name}.md").read_text().replace("## ", "### ", 1)
     parts.append(md)
 text = replace(text, "results", "\n".join(parts))
+def generalisation_rows(md_path):
+    """The per-variant table and the improved APF's per-group rows of a generalisation.md."""
+    text = md_path.read_text()
+    variant = text.split("## Per variant (all counted passes)\n", 1)[1].split("\n## ", 1)[0].strip()
+    groups = text.split("## Per variant and obstacle group\n", 1)[1].strip().splitlines()
+    head = [l for l in groups if l.startswith("| variant") or l.startswith("|---")]
+    apf = [l for l in groups if l.startswith("| apf |")]
+    return variant + "\n\nThe improved APF per obstacle group:\n\n" + "\n".join(head + apf) + "\n"
+
+
+test_md = tables / "generalisation_test.md"
+if test_md.exists():
+    text = replace(text, "generalisation-test", generalisation_rows(test_md))
+train_md = root / "results" / "suites" / "train" / "generalisation.md"
+if train_md.exists():
+    text = replace(text, "generalisation-train", generalisation_rows(train_md))
 bench = root / "results" / "bench" / "bench.md"
 if bench.exists():
     text = replace(text, "bench", bench.read_text())

@@ -673,6 +673,54 @@ PaperComparison dense_planning_time(const PaperEvidence& e) {
   return c;
 }
 
+// Issue 14: does the improved APF keep the band where nobody tuned it? Decided from the held-out
+// suite's aggregates against the thresholds of paper_tables.h.
+PaperComparison generalisation(const PaperEvidence& e) {
+  PaperComparison c;
+  c.id = "generalisation";
+  c.suite = true;
+  c.result = "the APF gap stays inside the band on scenarios nobody tuned for (the held-out test suite)";
+  c.paper = "0.87-1.25 m at obs_1, obs_2, obs_6 (two hand-made scenarios)";
+  const auto find = [&](const std::string& variant, const std::string& group) -> const GroupAggregate* {
+    for (const GroupAggregate& g : e.generalisation) {
+      if (g.variant == variant && g.group == group) return &g;
+    }
+    return nullptr;
+  };
+  const GroupAggregate* a = find("apf", "all");
+  if (!a || a->counted_steps == 0) {
+    return no_data(c, "the improved APF on a held-out suite with counted passes (reproduce --suite)");
+  }
+  const auto pct = [](double share) { return fixed(100.0 * share, 1) + " %"; };
+  bool groups_ok = true;
+  std::string groups;
+  for (const GroupAggregate& g : e.generalisation) {
+    if (g.variant != "apf" || g.group == "all" || g.counted_steps == 0) continue;
+    groups_ok = groups_ok && g.in_band_share() >= kGeneralisationInBandPerGroup;
+    groups += (groups.empty() ? "" : ", ") + g.group + " " + pct(g.in_band_share());
+  }
+  std::string baselines;
+  for (const std::string& v : kBaselines) {
+    if (const GroupAggregate* b = find(v, "all"); b && b->counted_steps > 0) {
+      baselines += (baselines.empty() ? "" : ", ") + v + " " + pct(b->in_band_share());
+    }
+  }
+  const bool slope_ok = a->fit.n >= 2 && std::isfinite(a->fit.slope) &&
+                        std::abs(a->fit.slope) <= kGeneralisationSlopeMax;
+  c.ours = "suite " + e.generalisation_suite + "; improved APF: " + pct(a->in_band_share()) + " of " + std::to_string(a->counted_steps) +
+           " counted passing steps in band (below " + pct(a->below_share()) + ", above " +
+           pct(a->above_share()) + "); by group " + groups + "; steps below e - 0.05 m " +
+           std::to_string(a->below_5cm) + "; slope of gap vs lane-centre gap " +
+           (a->fit.n >= 2 ? fixed(a->fit.slope, 3) : std::string("-")) + "; baselines " +
+           (baselines.empty() ? "none" : baselines);
+  c.reason = "needs >= " + pct(kGeneralisationInBand) + " in band, >= " +
+             pct(kGeneralisationInBandPerGroup) + " per obstacle group, no step below e - 0.05 m, "
+             "|slope| <= " + fixed(kGeneralisationSlopeMax, 2);
+  c.verdict = verdict_of(a->in_band_share() >= kGeneralisationInBand && groups_ok &&
+                         a->below_5cm == 0 && slope_ok);
+  return c;
+}
+
 using ComparisonRow = PaperComparison (*)(const PaperEvidence&);
 
 // The table's rows, in order. A new statement is one function above and one line here.
@@ -680,7 +728,7 @@ constexpr ComparisonRow kComparisonRows[] = {
     static_offset_obs_1,  static_offset_obs_2, static_gap_obs_1_apf, static_gap_obs_1_traditional_dp,
     static_gap_obs_1_rrt, static_gap_obs_2,    static_heading,       dynamic_behaviour,
     dynamic_gap_obs_6,    dynamic_gains,       planning_time,        time_reduction,
-    dense_planning_time,
+    dense_planning_time,  generalisation,
 };
 
 }  // namespace
@@ -701,14 +749,14 @@ Table paper_vs_ours_table(const PaperEvidence& evidence) {
            "'agrees': yes when the paper's statement holds for our numbers, no when it does not, "
            "'no difference measured' for a time difference inside the margin of the repeats, "
            "'no data' when the runs or repeats it needs are missing. 'decided from': the "
-           "closed-loop runs, or the timed replays. Of " + std::to_string(rows.size()) +
+           "closed-loop runs, the timed replays, or the held-out test suite's evaluation. Of " + std::to_string(rows.size()) +
            " statements: " + std::to_string(counts[0]) + " yes, " + std::to_string(counts[1]) +
            " no, " + std::to_string(counts[2]) + " no difference measured, " +
            std::to_string(counts[3]) + " no data.";
   t.columns = {"result", "paper", "ours", "agrees", "decided from", "why they differ"};
   for (const PaperComparison& c : rows) {
     t.rows.push_back({c.result, c.paper, c.ours, std::string(to_string(c.verdict)),
-                      c.timed ? "timing" : "runs", c.verdict == Verdict::kYes ? "" : c.reason});
+                      c.timed ? "timing" : c.suite ? "test suite" : "runs", c.verdict == Verdict::kYes ? "" : c.reason});
   }
   return t;
 }

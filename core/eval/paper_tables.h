@@ -3,6 +3,7 @@
 #include <string>
 #include <vector>
 
+#include "core/eval/generalisation.h"
 #include "core/eval/metrics.h"
 #include "core/eval/tables.h"
 #include "core/eval/timing_study.h"
@@ -44,7 +45,20 @@ struct PaperEvidence {
   std::string density_grid;             ///< its grid, e.g. "SL 2 m x 0.25 m, ST 0.25 s x 0.0625 m"
   double gap_min = 0.87, gap_max = 1.25;  ///< the safe band [m] (safety.gap_min, gap_max)
   double time_margin_min = 0.1;           ///< eval.time_margin_min
+  /// The generalisation table of a held-out suite (apfplan evaluate's aggregates, adaptive
+  /// sampling) and what it was: e.g. "test (seed 14002, 300 scenarios)"; empty when no suite ran.
+  std::vector<GroupAggregate> generalisation;
+  std::string generalisation_suite;
 };
+
+/// The generalisation statement's thresholds (issue 14, "What must be shown"): the improved
+/// APF keeps at least kGeneralisationInBand of the counted passing steps in band, at least
+/// kGeneralisationInBandPerGroup for every obstacle group with counted passes, no step below
+/// e(v) - 0.05 m, and the slope of its gap against the lane-centre gap within
+/// +-kGeneralisationSlopeMax.
+inline constexpr double kGeneralisationInBand = 0.90;
+inline constexpr double kGeneralisationInBandPerGroup = 0.80;
+inline constexpr double kGeneralisationSlopeMax = 0.15;
 
 /// A row's verdict. kNoDifference: a timing statement whose difference lies inside the
 /// margin of the repeats (TimeRatio); kNoData: a run, an obstacle's passing window or the
@@ -60,6 +74,7 @@ struct PaperComparison {
   std::string paper;   ///< the paper's number (typed in: PAPER.md "Experiments")
   std::string ours;    ///< ours, computed
   bool timed = false;  ///< decided from the timed repeats (else from the runs)
+  bool suite = false;  ///< decided from the held-out suite's evaluation (else from the runs)
   Verdict verdict = Verdict::kNoData;
   std::string reason;  ///< why they differ (shown unless the verdict is yes)
 };
@@ -67,7 +82,7 @@ struct PaperComparison {
 /// Every statement of PAPER.md "Experiments", in table order; each row is one small function
 /// of the evidence (paper_tables.cc), so a statement is added by adding a function.
 std::vector<PaperComparison> paper_comparisons(const PaperEvidence& evidence);
-/// The comparisons as a table, with a "decided from" column (runs | timing).
+/// The comparisons as a table, with a "decided from" column (runs | timing | test suite).
 Table paper_vs_ours_table(const PaperEvidence& evidence);
 
 /// The display name of a variant ("improved APF" for apf).

@@ -257,6 +257,20 @@ std::string evaluation_heading(const sweep::SuiteSpec& suite,
          "pedestrians and cyclists: " + std::to_string(crossing) + ".\n";
 }
 
+Status write_evaluation_figures(const fs::path& dir, const std::string& base,
+                                const std::string& suite_name, const Evaluation& e,
+                                double gap_max_m) {
+  const FigureData d = figure_data(e);
+  const render::RenderOptions ro;
+  if (Status st = render::gap_distribution_figure(suite_name, d.steps, gap_max_m, ro)
+                      .save_png(dir / (base + "_gap_distribution.png"));
+      !st) {
+    return st;
+  }
+  return render::gap_vs_lane_centre_figure(suite_name, d.points, d.margin_lo_m, gap_max_m, ro)
+      .save_png(dir / (base + "_gap_vs_lane_centre_gap.png"));
+}
+
 Status write_evaluation(const fs::path& out, const sweep::SuiteSpec& suite,
                         const std::vector<stress::GeneratedScenario>& scenarios,
                         const EvaluateOptions& options, const std::vector<std::string>& overrides,
@@ -275,16 +289,7 @@ Status write_evaluation(const fs::path& out, const sweep::SuiteSpec& suite,
   if (Status st = write_file_atomic(out / "generalisation_passes.csv", e.passes_csv); !st) {
     return st;
   }
-  const FigureData d = figure_data(e);
-  const render::RenderOptions ro;
-  if (Status st = render::gap_distribution_figure(suite.name, d.steps, gap_max, ro)
-                      .save_png(out / "figures" / "generalisation_gap_distribution.png");
-      !st) {
-    return st;
-  }
-  if (Status st =
-          render::gap_vs_lane_centre_figure(suite.name, d.points, d.margin_lo_m, gap_max, ro)
-              .save_png(out / "figures" / "generalisation_gap_vs_lane_centre_gap.png");
+  if (Status st = write_evaluation_figures(out / "figures", "generalisation", suite.name, e, gap_max);
       !st) {
     return st;
   }
@@ -297,7 +302,7 @@ Status write_evaluation(const fs::path& out, const sweep::SuiteSpec& suite,
 Result<Evaluation> write_suite_tables(const sweep::SuiteSpec& suite,
                                       const std::vector<std::string>& overrides,
                                       const fs::path& tables_dir, const std::string& base,
-                                      int jobs) {
+                                      int jobs, const fs::path& figures_dir) {
   auto scenarios = sweep::generate_suite(suite, jobs);
   if (!scenarios) return scenarios.error();
   if (Status st = apply_overrides(*scenarios, overrides); !st) return st.error();
@@ -320,6 +325,13 @@ Result<Evaluation> write_suite_tables(const sweep::SuiteSpec& suite,
   }
   if (Status st = write_file_atomic(tables_dir / (base + "_passes.csv"), e.passes_csv); !st) {
     return st.error();
+  }
+  if (!figures_dir.empty()) {
+    if (Status st = write_evaluation_figures(figures_dir, base, suite.name, e,
+                                             params.safety.gap_max);
+        !st) {
+      return st.error();
+    }
   }
   return e;
 }

@@ -64,14 +64,22 @@ Status write_evaluation(const std::filesystem::path& out, const sweep::SuiteSpec
                         const Evaluation& evaluation, const std::vector<std::string>& command_line,
                         const std::string& start_time_utc);
 
+/// The two figures of an evaluation: dir/<base>_gap_distribution.png and
+/// dir/<base>_gap_vs_lane_centre_gap.png.
+Status write_evaluation_figures(const std::filesystem::path& dir, const std::string& base,
+                                const std::string& suite_name, const Evaluation& evaluation,
+                                double gap_max_m);
+
 /// For `apfplan reproduce`: evaluates the suite with the four guide lines and adaptive
 /// sampling (with `overrides`) on `jobs` threads and writes tables_dir/<base>.md, <base>.csv
-/// and <base>_passes.csv (e.g. base "generalisation_test"). An error for a suite the generator
-/// cannot make, a bad override, an interruption (interrupted() tells) or a file not written.
+/// and <base>_passes.csv (e.g. base "generalisation_test"), and with a figures_dir its two
+/// figures there. An error for a suite the generator cannot make, a bad override, an
+/// interruption (interrupted() tells) or a file not written.
 Result<Evaluation> write_suite_tables(const sweep::SuiteSpec& suite,
                                       const std::vector<std::string>& overrides,
                                       const std::filesystem::path& tables_dir,
-                                      const std::string& base, int jobs);
+                                      const std::string& base, int jobs,
+                                      const std::filesystem::path& figures_dir = {});
 
 /// What check_suite_tables found.
 struct SuiteTablesCheck {

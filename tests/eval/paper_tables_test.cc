@@ -94,6 +94,24 @@ PaperEvidence agreeing() {
   set_timing(e.timing, 10.0, 40.0);
   set_timing(e.density, 10.0, 40.0);
   e.density_grid = "SL 2 m x 0.25 m, ST 0.25 s x 0.1 m";
+  // The held-out suite: the APF in band on 95 % of its counted steps, every group >= 85 %.
+  const auto aggregate = [](const std::string& variant, const std::string& group, long long in,
+                            long long below, long long above) {
+    GroupAggregate g;
+    g.variant = variant;
+    g.group = group;
+    g.counted = 10;
+    g.in_band = in;
+    g.below = below;
+    g.above = above;
+    g.counted_steps = in + below + above;
+    g.fit.n = 10;
+    g.fit.slope = 0.05;
+    return g;
+  };
+  e.generalisation = {aggregate("apf", "all", 950, 10, 40), aggregate("traditional", "all", 300, 600, 100),
+                      aggregate("apf", "car", 470, 5, 25), aggregate("apf", "cyclist", 480, 5, 15)};
+  e.generalisation_suite = "test, seed 1, 300 scenarios";
   return e;
 }
 
@@ -145,7 +163,7 @@ void expect_row(const std::string& id, const std::function<void(PaperEvidence&)>
 
 TEST(PaperVsOurs, EveryRowAgreesOnAgreeingEvidenceAndShowsItsNumbers) {
   const auto rows = paper_comparisons(agreeing());
-  ASSERT_EQ(rows.size(), 13u);
+  ASSERT_EQ(rows.size(), 14u);
   for (const PaperComparison& c : rows) {
     SCOPED_TRACE(c.id);
     EXPECT_EQ(c.verdict, Verdict::kYes);
@@ -276,7 +294,46 @@ TEST(PaperVsOurs, TableSaysWhatEachVerdictWasDecidedFrom) {
   int timed = 0;
   for (const auto& r : t.rows) timed += r[4] == "timing";
   EXPECT_EQ(timed, 3);
-  EXPECT_NE(t.note.find("13 yes, 0 no, 0 no difference measured, 0 no data"), std::string::npos);
+  EXPECT_EQ(std::count_if(t.rows.begin(), t.rows.end(), [](const auto& r) { return r[4] == "test suite"; }), 1);
+  EXPECT_NE(t.note.find("14 yes, 0 no, 0 no difference measured, 0 no data"), std::string::npos);
+}
+
+GroupAggregate& aggregate_of(PaperEvidence& e, const std::string& variant, const std::string& group) {
+  for (GroupAggregate& g : e.generalisation) {
+    if (g.variant == variant && g.group == group) return g;
+  }
+  throw std::runtime_error("no aggregate " + variant + " " + group);
+}
+
+// Issue 14's four conditions, each alone.
+TEST(PaperVsOurs, GeneralisationRowFlipsWithEachOfItsConditions) {
+  const auto starve = [](PaperEvidence& e) { e.generalisation.clear(); };
+  expect_row("generalisation", [](PaperEvidence& e) {
+    GroupAggregate& a = aggregate_of(e, "apf", "all");  // 89 % in band
+    a.in_band = 890;
+    a.above = 100;
+  }, Verdict::kNo, starve);
+  expect_row("generalisation", [](PaperEvidence& e) {
+    GroupAggregate& g = aggregate_of(e, "apf", "cyclist");  // one group at 79 %
+    g.in_band = 395;
+    g.above = 100;
+    g.counted_steps = 500;
+  }, Verdict::kNo, starve);
+  expect_row("generalisation", [](PaperEvidence& e) { aggregate_of(e, "apf", "all").below_5cm = 1; },
+             Verdict::kNo, starve);
+  expect_row("generalisation", [](PaperEvidence& e) { aggregate_of(e, "apf", "all").fit.slope = -0.16; },
+             Verdict::kNo, [](PaperEvidence& e) { aggregate_of(e, "apf", "all").counted_steps = 0; });
+  // A group without counted passes does not decide; the baselines are shown, not judged.
+  PaperEvidence e = agreeing();
+  GroupAggregate empty;
+  empty.variant = "apf";
+  empty.group = "truck";
+  e.generalisation.push_back(empty);
+  aggregate_of(e, "traditional", "all").in_band = 0;
+  const PaperComparison c = row(paper_comparisons(e), "generalisation");  // a copy: the rows are a temporary
+  EXPECT_EQ(c.verdict, Verdict::kYes);
+  EXPECT_NE(c.ours.find("95.0 %"), std::string::npos) << c.ours;
+  EXPECT_NE(c.ours.find("traditional"), std::string::npos) << c.ours;
 }
 
 TEST(TimeRatio, MedianOfPairedRatiosWithTheSpreadOrTheFloorAsMargin) {

@@ -10,10 +10,13 @@
 // the "ours", "agrees" and "why they differ" cells of the paper_vs_ours rows whose "decided
 // from" is "timing", and the whole of sampling_density (every number in it comes from the
 // density experiment). The reproduction runs with --timing-repeats 0, which skips the timing
-// replays and the density experiment (the test then costs what the 16 runs cost, under the
-// sanitizers too); its timing rows must then say "no data".
+// replays and the density experiment, and --suite none, which skips the 300-scenario test
+// suite (the test then costs what the 16 runs cost, under the sanitizers too); its timing rows
+// and its test-suite row must then say "no data". The test suite's tables and its row are
+// checked by CommittedGeneralisationTableMatchesTheCodeOnItsFirstScenarios.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <map>
@@ -23,6 +26,7 @@
 #include "../common/run_binary.h"
 #include "../common/workload.h"
 #include "core/common/csv.h"
+#include "core/eval/paper_tables.h"
 #include "core/suite/evaluate.h"
 
 namespace apfplan {
@@ -100,11 +104,14 @@ TEST(Reproduce, CommittedTablesEqualAFreshReproduction) {
   SCOPED_TRACE("committed tables from " + committed.source);
   const TempDir dir;
   const auto r = run_apfplan({"reproduce", "--out", (dir.path() / "paper").string(), "--scenarios",
-                              (kSourceDir / "scenarios").string(), "--timing-repeats", "0"});
+                              (kSourceDir / "scenarios").string(), "--timing-repeats", "0",
+                              "--suite", "none"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   int compared = 0, verdicts = 0;
   for (const auto& [table, text] : committed.tables) {
     if (table == "sampling_density.csv") continue;  // all of it from the density experiment
+    // The test suite's tables: CommittedGeneralisationTableMatchesTheCodeOnItsFirstScenarios.
+    if (table.rfind("generalisation_test", 0) == 0) continue;
     const CsvData want = parse_csv(text);
     const CsvData got = parse_csv(slurp(dir.path() / "paper" / "tables" / table));
     ASSERT_EQ(want.header, got.header) << table;
@@ -113,12 +120,13 @@ TEST(Reproduce, CommittedTablesEqualAFreshReproduction) {
     const int decided = vs ? column_of(want, "decided from") : -1;
     if (vs) ASSERT_GE(decided, 0);
     for (std::size_t i = 0; i < want.rows.size(); ++i) {
-      const bool timed_row = vs && want.rows[i][static_cast<std::size_t>(decided)] == "timing";
+      const std::string& from = vs ? want.rows[i][static_cast<std::size_t>(decided)] : "";
+      const bool timed_row = from == "timing" || from == "test suite";
       for (std::size_t c = 0; c < want.header.size(); ++c) {
         const std::string& column = want.header[c];
         if (timing_column(column)) continue;
         if (timed_row && (column == "ours" || column == "agrees" || column == "why they differ")) {
-          if (column == "agrees") EXPECT_EQ(got.rows[i][c], "no data") << "row " << i << " without repeats";
+          if (column == "agrees") EXPECT_EQ(got.rows[i][c], "no data") << "row " << i << " without repeats or suite";
           continue;
         }
         EXPECT_EQ(want.rows[i][c], got.rows[i][c]) << table << " row " << i << " column " << column;
@@ -162,6 +170,31 @@ TEST(Reproduce, CommittedGeneralisationTableMatchesTheCodeOnItsFirstScenarios) {
   EXPECT_GT(check->rows_rerun, 0);
   EXPECT_GT(check->cells_compared, 100);
   for (const std::string& m : check->mismatches) ADD_FAILURE() << m;
+  // The paper_vs_ours row decided from the suite is what its committed passes give.
+  auto rows = parse_pass_rows(slurp(tables / "generalisation_test_passes.csv"), "passes");
+  ASSERT_TRUE(rows) << rows.error().message;
+  PaperEvidence evidence;
+  evidence.generalisation = aggregate_passes(*rows);
+  evidence.generalisation_suite = suite->name + ", seed " + std::to_string(suite->seed) + ", " +
+                                  std::to_string(suite->count) + " scenarios";
+  PaperComparison want;
+  for (const PaperComparison& c : paper_comparisons(evidence)) {
+    if (c.suite) want = c;
+  }
+  ASSERT_EQ(want.id, "generalisation");
+  const CsvData vs = parse_csv(slurp(tables / "paper_vs_ours.csv"));
+  const int decided = column_of(vs, "decided from"), ours = column_of(vs, "ours"),
+            agrees = column_of(vs, "agrees"), result = column_of(vs, "result");
+  ASSERT_GE(std::min({decided, ours, agrees, result}), 0);
+  int found = 0;
+  for (const auto& row : vs.rows) {
+    if (row[static_cast<std::size_t>(decided)] != "test suite") continue;
+    ++found;
+    EXPECT_EQ(row[static_cast<std::size_t>(result)], want.result);
+    EXPECT_EQ(row[static_cast<std::size_t>(ours)], want.ours);
+    EXPECT_EQ(row[static_cast<std::size_t>(agrees)], to_string(want.verdict));
+  }
+  EXPECT_EQ(found, 1);
 }
 
 }  // namespace

@@ -193,7 +193,16 @@ TEST(Fallback, NoPathAfterAPathStopsAlongTheLastPath) {
   EXPECT_EQ(r.status, PlanStatus::kStop);
   EXPECT_EQ(r.path_source, PathSource::kNone);
   EXPECT_EQ(r.speed_source, SpeedSource::kStop);
-  expect_kinematically_bounded(r.trajectory, sc.params, 1.1);  // a swerving path: see above
+  // A swerving path: the Cartesian acceleration adds s'^2 l' l'' / sqrt(1 + l'^2) to the
+  // along-road one (see above), up to 17 % with the band line's full-weight walls; the speed
+  // planner's own quantity, s'' along the reference line, keeps the limit itself.
+  expect_kinematically_bounded(r.trajectory, sc.params, 1.2);
+  const auto& pts = r.trajectory.points;
+  for (std::size_t i = 1; i + 1 < pts.size(); ++i) {
+    const double dt0 = pts[i].t - pts[i - 1].t, dt1 = pts[i + 1].t - pts[i].t;
+    const double s_ddot = 2.0 * ((pts[i + 1].s - pts[i].s) / dt1 - (pts[i].s - pts[i - 1].s) / dt0) / (dt0 + dt1);
+    if (pts[i + 1].v > 1e-3) EXPECT_GE(s_ddot, sc.params.speed_qp.a_min - 0.05) << "point " << i;
+  }
   EXPECT_LT(r.trajectory.points.back().v, 1e-3);
   for (const TrajectoryPoint& q : r.trajectory.points) {
     EXPECT_NEAR(q.l, lateral_at(first.trajectory, q.s), 0.02) << "s = " << q.s;
