@@ -19,8 +19,9 @@ def finite(values):
 
 def main(run_dir):
     print("| scenario | variant | goal reached | least lateral gap [m] | least distance [m] "
-          "| collision steps | ok / fallback / stop [cycles] | plan median [ms] | plan max [ms] |")
-    print("|---|---|---|---:|---:|---:|---:|---:|---:|")
+          "| collision steps | collision events (at fault) | least TTC [s] "
+          "| ok / fallback / stop / emergency [cycles] | plan median [ms] | plan max [ms] |")
+    print("|---|---|---|---:|---:|---:|---:|---:|---:|---:|---:|")
     for scenario in sorted(os.listdir(run_dir)):
         for folder, label in VARIANTS:
             path = os.path.join(run_dir, scenario, folder, "summary.json")
@@ -37,7 +38,11 @@ def main(run_dir):
             print(f"| {scenario} | {label} | {reached} | "
                   f"{min(gaps):.2f} | " if gaps else f"| {scenario} | {label} | {reached} | - | ", end="")
             print(f"{min(dists):.2f} | " if dists else "- | ", end="")
-            print(f"{s['collision_steps']} | {st['ok']} / {st['fallback']} / {st['stop']} | "
+            safety = s["safety"]
+            ttc = safety.get("ttc_min_s")
+            print(f"{s['collision_steps']} | {safety['collision_events']} ({safety['at_fault_collisions']}) | "
+                  f"{'-' if ttc is None else f'{ttc:.1f}'} | "
+                  f"{st['ok']} / {st['fallback']} / {st['stop']} / {st.get('emergency', 0)} | "
                   f"{s['timing']['plan_ms_median']:.2f} | {s['timing']['plan_ms_max']:.2f} |")
 
 

@@ -31,27 +31,9 @@ std::string cpu_model() {
   return "unknown";
 }
 
-nlohmann::json make_manifest(const std::vector<const Scenario*>& scenarios,
-                             const std::vector<RunOutcome>& outcomes,
-                             const std::vector<std::string>& command_line,
-                             const std::string& start_time_utc, int jobs) {
+nlohmann::json manifest_header(const std::vector<std::string>& command_line,
+                               const std::string& start_time_utc, int jobs) {
   const BuildInfo& info = build_info();
-  nlohmann::json sc = nlohmann::json::array();
-  for (const Scenario* s : scenarios) {
-    sc.push_back({{"name", s->name},
-                  {"path", s->source_path},
-                  {"sha256", s->sha256},
-                  {"seed", s->params.simulation.seed},
-                  {"params", params_to_json(s->params)},
-                  {"params_changed_from_defaults", params_diff_json(s->params, default_params())}});
-  }
-  nlohmann::json runs = nlohmann::json::array();
-  for (const RunOutcome& o : outcomes) {
-    runs.push_back({{"scenario", o.job.scenario->name},
-                    {"variant", to_string(o.job.variant)},
-                    {"sampling", to_string(o.job.sampling)},
-                    {"wall_s", o.wall_s}});
-  }
   return {{"tool", "apfplan"},
           {"version", info.version},
           {"git_revision", info.git_revision},
@@ -61,9 +43,37 @@ nlohmann::json make_manifest(const std::vector<const Scenario*>& scenarios,
           {"cpu", cpu_model()},
           {"command_line", command_line},
           {"start_time_utc", start_time_utc},
-          {"jobs", jobs},
-          {"scenarios", sc},
-          {"runs", runs}};
+          {"jobs", jobs}};
+}
+
+nlohmann::json run_walls(const std::vector<RunOutcome>& outcomes) {
+  nlohmann::json runs = nlohmann::json::array();
+  for (const RunOutcome& o : outcomes) {
+    runs.push_back({{"scenario", o.job.scenario->name},
+                    {"variant", to_string(o.job.variant)},
+                    {"sampling", to_string(o.job.sampling)},
+                    {"wall_s", o.wall_s}});
+  }
+  return runs;
+}
+
+nlohmann::json make_manifest(const std::vector<const Scenario*>& scenarios,
+                             const std::vector<RunOutcome>& outcomes,
+                             const std::vector<std::string>& command_line,
+                             const std::string& start_time_utc, int jobs) {
+  nlohmann::json sc = nlohmann::json::array();
+  for (const Scenario* s : scenarios) {
+    sc.push_back({{"name", s->name},
+                  {"path", s->source_path},
+                  {"sha256", s->sha256},
+                  {"seed", s->params.simulation.seed},
+                  {"params", params_to_json(s->params)},
+                  {"params_changed_from_defaults", params_diff_json(s->params, default_params())}});
+  }
+  nlohmann::json m = manifest_header(command_line, start_time_utc, jobs);
+  m["scenarios"] = sc;
+  m["runs"] = run_walls(outcomes);
+  return m;
 }
 
 }  // namespace apfplan

@@ -18,6 +18,13 @@ nlohmann::json make_manifest(const std::vector<const Scenario*>& scenarios,
                              const std::vector<std::string>& command_line,
                              const std::string& start_time_utc, int jobs);
 
+/// The head every manifest shares: tool, version, git revision and tree state, build type,
+/// compiler, CPU model, command line, start time (UTC) and job count.
+nlohmann::json manifest_header(const std::vector<std::string>& command_line,
+                               const std::string& start_time_utc, int jobs);
+/// Each run's scenario, variant, sampling and wall time [s].
+nlohmann::json run_walls(const std::vector<RunOutcome>& outcomes);
+
 /// "2026-12-14T17:13:06Z".
 std::string utc_now_iso8601();
 

@@ -88,7 +88,6 @@ nlohmann::json manifest(const sweep::SuiteSpec& suite,
                         const EvaluateOptions& options, const std::vector<std::string>& overrides,
                         const Evaluation& e, const std::vector<std::string>& command_line,
                         const std::string& start_time_utc) {
-  const BuildInfo& info = build_info();
   nlohmann::json sc = nlohmann::json::array();
   for (const auto& g : scenarios) {
     const Scenario& s = g.scenario;
@@ -99,22 +98,8 @@ nlohmann::json manifest(const sweep::SuiteSpec& suite,
                   {"seed", s.params.simulation.seed},
                   {"params_changed_from_defaults", params_diff_json(s.params, default_params())}});
   }
-  nlohmann::json runs = nlohmann::json::array();
-  for (const RunOutcome& o : e.outcomes) {
-    runs.push_back({{"scenario", o.job.scenario->name},
-                    {"variant", to_string(o.job.variant)},
-                    {"sampling", to_string(o.job.sampling)},
-                    {"wall_s", o.wall_s}});
-  }
-  return {{"tool", "apfplan"},
-          {"version", info.version},
-          {"git_revision", info.git_revision},
-          {"build_type", info.build_type},
-          {"compiler", info.compiler},
-          {"cpu", cpu_model()},
-          {"command_line", command_line},
-          {"start_time_utc", start_time_utc},
-          {"jobs", options.jobs},
+  nlohmann::json m = manifest_header(command_line, start_time_utc, options.jobs);
+  const nlohmann::json rest = {
           {"suite",
            {{"path", suite.source_path},
             {"sha256", suite.sha256},
@@ -129,7 +114,9 @@ nlohmann::json manifest(const sweep::SuiteSpec& suite,
           {"overrides", overrides},
           {"default_params", params_to_json(default_params())},
           {"scenarios", sc},
-          {"runs", runs}};
+          {"runs", run_walls(e.outcomes)}};
+  m.update(rest);
+  return m;
 }
 
 // A passes file's variant folder back to its job: "apf-uniform" -> apf, uniform.

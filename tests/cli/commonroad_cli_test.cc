@@ -28,13 +28,7 @@ using apfplan::testing::TempDir;
 const fs::path kData = kSourceDir / "tests" / "data" / "commonroad";
 const char* const kShipped[] = {"USA_US101-3_3_T-1.xml", "ZAM_Tutorial-1_2_T-1.xml", "DEU_Test-1_1_T-1.xml"};
 
-std::vector<std::string> lines_of(const std::string& text) {
-  std::vector<std::string> lines;
-  std::istringstream in(text);
-  std::string line;
-  while (std::getline(in, line)) lines.push_back(line);
-  return lines;
-}
+using apfplan::testing::lines_of;
 
 struct Expectation {
   std::string file, path, substring;

@@ -28,13 +28,7 @@ using apfplan::testing::slurp;
 using apfplan::testing::TempDir;
 const fs::path kCorpus = kSourceDir / "tests" / "bad_inputs";
 
-std::vector<std::string> lines_of(const std::string& text) {
-  std::vector<std::string> lines;
-  std::istringstream in(text);
-  std::string line;
-  while (std::getline(in, line)) lines.push_back(line);
-  return lines;
-}
+using apfplan::testing::lines_of;
 
 bool printable(const std::string& s) {
   return std::all_of(s.begin(), s.end(), [](char c) { return c >= 0x20 && c <= 0x7E; });

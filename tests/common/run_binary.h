@@ -42,6 +42,15 @@ class TempDir {
   fs::path path_;
 };
 
+/// The lines of a text, without their '\n' (a last line without one counts; no empty line
+/// after a final '\n').
+inline std::vector<std::string> lines_of(const std::string& text) {
+  std::vector<std::string> lines;
+  std::istringstream in(text);
+  for (std::string line; std::getline(in, line);) lines.push_back(line);
+  return lines;
+}
+
 inline std::string slurp(const fs::path& path) {
   std::ifstream in(path, std::ios::binary);
   std::ostringstream out;

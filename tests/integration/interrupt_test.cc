@@ -39,20 +39,7 @@ RunResult interrupt_after_first_run(const std::vector<std::string>& args, const 
   return wait_apfplan(pid, out, err);
 }
 
-std::vector<std::string> lines(const std::string& text) {
-  std::vector<std::string> out;
-  std::string line;
-  for (const char c : text) {
-    if (c == '\n') {
-      out.push_back(line);
-      line.clear();
-    } else {
-      line += c;
-    }
-  }
-  if (!line.empty()) out.push_back(line);
-  return out;
-}
+using apfplan::testing::lines_of;
 
 // Every run folder (one holding ego.csv, obstacles.csv or summary.json) has all three, whole;
 // no temporary file is left. Returns the number of run folders.
@@ -84,7 +71,7 @@ TEST(Interrupt, SigintDuringRunFinishesTheRunInFlightAndWritesNoTables) {
   const RunResult r = interrupt_after_first_run(args, out, dir.path(), SIGINT);
   ASSERT_TRUE(r.exited) << "killed by signal " << r.signal;
   EXPECT_EQ(r.exit_code, 130) << r.err;
-  const auto err = lines(r.err);
+  const auto err = lines_of(r.err);
   ASSERT_EQ(err.size(), 1u) << r.err;
   EXPECT_NE(err[0].find("apfplan run: interrupted by SIGINT after "), std::string::npos) << err[0];
   EXPECT_NE(err[0].find(" of 16 runs"), std::string::npos) << err[0];
@@ -105,7 +92,7 @@ TEST(Interrupt, SigtermDuringReproduceWritesNoTablesFiguresOrManifest) {
       out, dir.path(), SIGTERM);
   ASSERT_TRUE(r.exited) << "killed by signal " << r.signal;
   EXPECT_EQ(r.exit_code, 143) << r.err;
-  const auto err = lines(r.err);
+  const auto err = lines_of(r.err);
   ASSERT_EQ(err.size(), 1u) << r.err;
   EXPECT_NE(err[0].find("apfplan reproduce: interrupted by SIGTERM after "), std::string::npos);
   const std::size_t runs = expect_only_complete_runs(out);
@@ -127,18 +114,18 @@ TEST(Interrupt, SigintDuringSweepCommitsTheRunsInFlightAndTheSameCommandContinue
   ASSERT_GT(pid, 0);
   // --verbose prints a line per committed run: interrupt after the first.
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::minutes(3);
-  while (lines(slurp(log)).empty() && std::chrono::steady_clock::now() < deadline) {
+  while (lines_of(slurp(log)).empty() && std::chrono::steady_clock::now() < deadline) {
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
   }
   ::kill(pid, SIGINT);
   const RunResult r = wait_apfplan(pid, log, errf);
   ASSERT_TRUE(r.exited) << "killed by signal " << r.signal;
   EXPECT_EQ(r.exit_code, 130) << r.err;
-  const auto err = lines(r.err);
+  const auto err = lines_of(r.err);
   ASSERT_EQ(err.size(), 1u) << r.err;
   EXPECT_NE(err[0].find("apfplan sweep: interrupted by SIGINT after "), std::string::npos);
   // Per-run lines, then nothing else on stdout (no summary line).
-  const std::size_t committed = lines(r.out).size();
+  const std::size_t committed = lines_of(r.out).size();
   EXPECT_GE(committed, 1u);
   EXPECT_LT(committed, 12u);
   const RunResult rerun = run_apfplan({"sweep", smoke.string(), "--out", out.string()});

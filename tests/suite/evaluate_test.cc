@@ -35,20 +35,7 @@ void write(const fs::path& path, const std::string& text) {
   std::ofstream(path, std::ios::binary) << text;
 }
 
-std::vector<std::string> lines(const std::string& text) {
-  std::vector<std::string> out;
-  std::string line;
-  for (const char c : text) {
-    if (c == '\n') {
-      out.push_back(line);
-      line.clear();
-    } else {
-      line += c;
-    }
-  }
-  if (!line.empty()) out.push_back(line);
-  return out;
-}
+using apfplan::testing::lines_of;
 
 class EvaluateCli : public ::testing::Test {
  protected:
@@ -134,7 +121,7 @@ TEST_F(EvaluateCli, BadSuitesAndArgumentsExit2WithOneLineAndWriteNothing) {
     const fs::path out = dir_.path() / "never";
     const RunResult r = run_apfplan({"evaluate", bad.string(), "--out", out.string()});
     EXPECT_EQ(r.exit_code, 2) << text;
-    EXPECT_EQ(lines(r.err).size(), 1u) << r.err;
+    EXPECT_EQ(lines_of(r.err).size(), 1u) << r.err;
     EXPECT_EQ(r.err.rfind(bad.string() + ": " + pointer + ": ", 0), 0u) << r.err;
     EXPECT_FALSE(fs::exists(out)) << text;
   }
@@ -153,7 +140,7 @@ TEST_F(EvaluateCli, BadSuitesAndArgumentsExit2WithOneLineAndWriteNothing) {
   for (const auto& a : args) {
     const RunResult r = run_apfplan(a);
     EXPECT_EQ(r.exit_code, 2) << a.back() << "\n" << r.err;
-    EXPECT_EQ(lines(r.err).size(), 1u) << r.err;
+    EXPECT_EQ(lines_of(r.err).size(), 1u) << r.err;
   }
   EXPECT_FALSE(fs::exists(x));
 }

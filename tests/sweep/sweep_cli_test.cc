@@ -21,6 +21,7 @@
 #include <sstream>
 #include <thread>
 
+#include "../common/run_binary.h"
 #include "core/common/csv.h"
 #include "core/sweep/sweep_db.h"
 #include "tests/sweep/sweep_test_util.h"
@@ -103,13 +104,7 @@ RunResult apfplan(std::vector<std::string> args) {
   return run(args);
 }
 
-std::vector<std::string> lines_of(const std::string& text) {
-  std::vector<std::string> lines;
-  std::istringstream in(text);
-  std::string line;
-  while (std::getline(in, line)) lines.push_back(line);
-  return lines;
-}
+using apfplan::testing::lines_of;
 
 // What must not depend on threads, shards or resuming: per run id, the identity columns and
 // every metric but the timing ones.
