@@ -3,6 +3,7 @@
 # (`apfplan reproduce` wall time and peak RSS via /usr/bin/time -v), and writes
 # results/bench/bench.json (raw Google Benchmark output), results/bench/reproduce_time.txt
 # (--timing-repeats 0), results/bench/reproduce_timed_time.txt (the default, with timing) and
+# results/bench/evaluate_test_time.txt (apfplan evaluate over the 300-scenario test suite, 2 jobs),
 # results/bench/sweep_rates.txt (runs/s of the smoke sweep with --jobs 1 and 2, three times each)
 # and results/bench/bench.md (the table the README shows).
 #   tools/bench.sh [--quick]     --quick: fewer repetitions (for a smoke check)
@@ -20,12 +21,16 @@ mv "$out/bench.json.tmp" "$out/bench.json"
 tmp=$(mktemp -d)
 # The target's reproduction: the 16 runs, cycles, tables and figures, without the timing
 # replays and the density experiment; then the whole default reproduction, for the record.
-/usr/bin/time -v build/release/apfplan reproduce --out "$tmp/paper" --timing-repeats 0 >/dev/null \
-  2>"$out/reproduce_time.txt.tmp"
+/usr/bin/time -v build/release/apfplan reproduce --out "$tmp/paper" --timing-repeats 0 --suite none \
+  >/dev/null 2>"$out/reproduce_time.txt.tmp"
 mv "$out/reproduce_time.txt.tmp" "$out/reproduce_time.txt"
 /usr/bin/time -v build/release/apfplan reproduce --out "$tmp/paper_timed" >/dev/null \
   2>"$out/reproduce_timed_time.txt.tmp"
 mv "$out/reproduce_timed_time.txt.tmp" "$out/reproduce_timed_time.txt"
+# The held-out suite as `apfplan evaluate` runs it: 300 scenarios x 4 guide lines, 2 jobs.
+/usr/bin/time -v build/release/apfplan evaluate scenarios/suites/test.json --out "$tmp/test" --jobs 2 \
+  >/dev/null 2>"$out/evaluate_test_time.txt.tmp"
+mv "$out/evaluate_test_time.txt.tmp" "$out/evaluate_test_time.txt"
 for rep in 1 2 3; do
   for jobs in 1 2; do
     rm -rf "$tmp/sweep"

@@ -1,5 +1,6 @@
 #pragma once
 
+#include "core/common/nan.h"
 #include "core/field/safety_margin.h"
 
 // Passes of obstacles and the safe band of Eq. 4 (issue 14: does the lateral gap stay in the
@@ -40,7 +41,6 @@
 
 namespace apfplan {
 
-inline constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 /// A step more than this below e_k counts as *below 5 cm* [m].
 inline constexpr double kDeepBelowMargin_m = 0.05;

@@ -5,13 +5,13 @@
 #include <cmath>
 #include <nlohmann/json.hpp>
 
+#include "core/common/nan.h"
 #include "core/geometry/frenet.h"
 
 namespace apfplan {
 
 namespace {
 
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 // Round-off of the Frenet projections and of the speed QP's bounds: below this a footprint is
 // on the road's edge and a speed at its limit, not beyond. Not a tunable.
 constexpr double kRoundOff = 1e-9;

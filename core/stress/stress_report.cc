@@ -62,6 +62,7 @@ std::vector<VariantTally> tally(const StressResult& result) {
         t->cycles_ok += run.status_ok;
         t->cycles_fallback += run.status_fallback;
         t->cycles_stop += run.status_stop;
+        t->cycles_emergency += run.status_emergency;
         t->progress_sum_m += run.progress_m;
       }
     }
@@ -88,22 +89,22 @@ Table stress_table(const StressResult& result) {
       "classified at its first contact as nuPlan's no_ego_at_fault_collisions does (the "
       "obstacle stands; or the ego's front hits it; or it meets the ego's side while the ego "
       "is not inside one lane), of which static: with a standing obstacle. Cycles: planning "
-      "cycles by status, over all runs.";
+      "cycles by status, over all runs (emergency: braking at vehicle.a_emergency).";
   t.columns = {"variant",           "runs",
                "crashes [runs]",    "non-finite [runs]",
                "collisions [runs]", "collision steps [steps]",
                "at fault [runs]",   "at fault, static [runs]",
                "ok [cycles]",       "fallback [cycles]",
-               "stop [cycles]",     "ok share [%]",
+               "stop [cycles]",     "emergency [cycles]", "ok share [%]",
                "progress mean [m]"};
   for (const VariantTally& v : tally(result)) {
-    const long long cycles = v.cycles_ok + v.cycles_fallback + v.cycles_stop;
+    const long long cycles = v.cycles_ok + v.cycles_fallback + v.cycles_stop + v.cycles_emergency;
     t.rows.push_back(
         {v.variant, std::to_string(v.runs), std::to_string(v.crashes), std::to_string(v.non_finite),
          std::to_string(v.collision_runs), std::to_string(v.collision_steps),
          std::to_string(v.at_fault_runs), std::to_string(v.at_fault_static_runs),
          std::to_string(v.cycles_ok), std::to_string(v.cycles_fallback),
-         std::to_string(v.cycles_stop),
+         std::to_string(v.cycles_stop), std::to_string(v.cycles_emergency),
          fixed(cycles > 0 ? 100.0 * static_cast<double>(v.cycles_ok) / static_cast<double>(cycles)
                           : kNaN,
                1),

@@ -23,7 +23,7 @@ struct VariantTally {
   long long collision_steps = 0;
   int at_fault_runs = 0;         ///< runs with an at-fault collision (safety_metrics.h)
   int at_fault_static_runs = 0;  ///< runs with an at-fault collision with a standing obstacle
-  long long cycles_ok = 0, cycles_fallback = 0, cycles_stop = 0;
+  long long cycles_ok = 0, cycles_fallback = 0, cycles_stop = 0, cycles_emergency = 0;
   double progress_sum_m = 0.0;
 };
 

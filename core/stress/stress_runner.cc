@@ -48,6 +48,7 @@ RunCheck check_run(const Scenario& scenario, GuideKind variant) {
     check.status_ok = m.status_ok;
     check.status_fallback = m.status_fallback;
     check.status_stop = m.status_stop;
+    check.status_emergency = m.status_emergency;
     check.progress_m = m.progress;
     check.collision_events = m.safety.collision_events;
     check.at_fault_collisions = m.safety.at_fault_collisions;

@@ -30,7 +30,7 @@ struct RunCheck {
   std::string crash;       ///< non-empty: what went wrong (an exception, malformed records)
   std::string non_finite;  ///< non-empty: where the first NaN or infinity is
   int collision_steps = 0;
-  int status_ok = 0, status_fallback = 0, status_stop = 0;  ///< planning cycles
+  int status_ok = 0, status_fallback = 0, status_stop = 0, status_emergency = 0;  ///< planning cycles
   double progress_m = 0.0;
   int collision_events = 0;            ///< safety_metrics.h
   int at_fault_collisions = 0;         ///< at-fault collision events

@@ -60,7 +60,7 @@ TEST(StressCli, HundredScenariosRunWithoutCrashOrNonFiniteValueAndTheirFailuresR
   ASSERT_GE(non_finite, 0);
   for (const char* column : {"collisions [runs]", "collision steps [steps]", "at fault [runs]",
                              "at fault, static [runs]", "ok [cycles]", "fallback [cycles]",
-                             "stop [cycles]", "progress mean [m]"}) {
+                             "stop [cycles]", "emergency [cycles]", "progress mean [m]"}) {
     EXPECT_GE(table.column(column), 0) << column;
   }
   const std::vector<std::string> names = {"traditional", "dp", "rrt", "apf", "all"};
