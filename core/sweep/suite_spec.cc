@@ -12,7 +12,7 @@ namespace {
 namespace sj = scenario_json;
 using sj::JsonReader;
 
-constexpr int kMaxSeed = 2147483647;
+constexpr int kMaxSuiteSeed = 2147483647;
 constexpr int kMaxCount = 100000;
 constexpr double kMinDuration = 5.0, kMaxDuration = 120.0;  // [s]
 
@@ -25,7 +25,7 @@ SuiteSpec read_suite(const JsonReader& root) {
   spec.description = root.optional_string("description", "");
   root.required_choice("generator", {"passing"});
   spec.generator = "passing";
-  spec.seed = root.required_integer("seed", 0, kMaxSeed);
+  spec.seed = root.required_integer("seed", 0, kMaxSuiteSeed);
   spec.count = root.required_integer("count", 1, kMaxCount);
   spec.duration_s =
       root.required_number("duration", sj::Bound::closed(kMinDuration, kMaxDuration, "s"));

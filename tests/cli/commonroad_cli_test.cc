@@ -30,24 +30,8 @@ const char* const kShipped[] = {"USA_US101-3_3_T-1.xml", "ZAM_Tutorial-1_2_T-1.x
 
 using apfplan::testing::lines_of;
 
-struct Expectation {
-  std::string file, path, substring;
-};
-
-std::vector<Expectation> read_manifest() {
-  std::ifstream in(kData / "bad" / "expected.txt");
-  std::vector<Expectation> out;
-  std::string line;
-  while (std::getline(in, line)) {
-    if (line.empty() || line[0] == '#') continue;
-    std::istringstream fields(line);
-    Expectation e;
-    std::getline(fields, e.file, '\t');
-    std::getline(fields, e.path, '\t');
-    std::getline(fields, e.substring);
-    out.push_back(e);
-  }
-  return out;
+std::vector<apfplan::testing::ExpectedError> read_manifest() {
+  return apfplan::testing::read_expected_errors(kData / "bad" / "expected.txt");
 }
 
 bool have_xmllint() { return std::system("xmllint --version >/dev/null 2>&1") == 0; }
@@ -64,7 +48,7 @@ TEST(CommonRoadCli, EveryBadFileGivesOneLineWithItsElementPath) {
   const auto lines = lines_of(r.err);
   ASSERT_EQ(lines.size(), manifest.size()) << r.err;
   for (std::size_t i = 0; i < manifest.size(); ++i) {
-    const std::string head = (kData / "bad" / manifest[i].file).string() + ": " + manifest[i].path + ": ";
+    const std::string head = (kData / "bad" / manifest[i].file).string() + ": " + manifest[i].where + ": ";
     EXPECT_EQ(lines[i].rfind(head, 0), 0u) << "expected " << head << "\ngot " << lines[i];
     EXPECT_NE(lines[i].find(manifest[i].substring), std::string::npos) << lines[i];
   }

@@ -34,24 +34,8 @@ bool printable(const std::string& s) {
   return std::all_of(s.begin(), s.end(), [](char c) { return c >= 0x20 && c <= 0x7E; });
 }
 
-struct Expectation {
-  std::string file, pointer, substring;
-};
-
-std::vector<Expectation> read_manifest() {
-  std::ifstream in(kCorpus / "expected.txt");
-  std::vector<Expectation> out;
-  std::string line;
-  while (std::getline(in, line)) {
-    if (line.empty() || line[0] == '#') continue;
-    std::istringstream fields(line);
-    Expectation e;
-    std::getline(fields, e.file, '\t');
-    std::getline(fields, e.pointer, '\t');
-    std::getline(fields, e.substring);
-    out.push_back(e);
-  }
-  return out;
+std::vector<apfplan::testing::ExpectedError> read_manifest() {
+  return apfplan::testing::read_expected_errors(kCorpus / "expected.txt");
 }
 
 // The contract of `apfplan validate BAD_FILE`: exit 2, no crash, nothing on stdout, exactly
@@ -83,7 +67,7 @@ void expect_rejected(const fs::path& path, const std::string& pointer,
 TEST(CliValidate, EveryBadInputIsRejectedWithItsOneLineError) {
   const auto manifest = read_manifest();
   ASSERT_GE(manifest.size(), 30u);
-  for (const auto& e : manifest) expect_rejected(kCorpus / e.file, e.pointer, e.substring);
+  for (const auto& e : manifest) expect_rejected(kCorpus / e.file, e.where, e.substring);
 }
 
 TEST(CliValidate, FilesOfTheCorpusWithoutAManifestLineAreRejectedToo) {

@@ -13,14 +13,14 @@
 namespace apfplan::stress {
 namespace {
 
-constexpr double kDuration = 14.0;
+constexpr double kPassingDuration = 14.0;
 
 TEST(PassingGenerator, SameSeedAndIndexGiveTheSameBytes) {
   for (int index = 0; index < 30; ++index) {
-    const std::string a = passing_scenario_json(5, index, 0, kDuration).dump(2);
-    EXPECT_EQ(a, passing_scenario_json(5, index, 0, kDuration).dump(2)) << index;
-    auto ga = generate_passing_scenario(5, index, kDuration);
-    auto gb = generate_passing_scenario(5, index, kDuration);
+    const std::string a = passing_scenario_json(5, index, 0, kPassingDuration).dump(2);
+    EXPECT_EQ(a, passing_scenario_json(5, index, 0, kPassingDuration).dump(2)) << index;
+    auto ga = generate_passing_scenario(5, index, kPassingDuration);
+    auto gb = generate_passing_scenario(5, index, kPassingDuration);
     ASSERT_TRUE(ga && gb);
     EXPECT_EQ(ga->document, gb->document);
     EXPECT_EQ(ga->scenario.sha256, gb->scenario.sha256);
@@ -28,7 +28,7 @@ TEST(PassingGenerator, SameSeedAndIndexGiveTheSameBytes) {
   std::set<std::string> documents;
   for (const std::uint64_t seed : {1ull, 2ull, 18446744073709551615ull}) {
     for (int index = 0; index < 10; ++index) {
-      auto doc = passing_scenario_json(seed, index, 0, kDuration);
+      auto doc = passing_scenario_json(seed, index, 0, kPassingDuration);
       doc.erase("name");
       doc.erase("description");
       documents.insert(doc.dump());
@@ -41,7 +41,7 @@ TEST(PassingGenerator, SameSeedAndIndexGiveTheSameBytes) {
 
 TEST(PassingGenerator, TheLoaderAcceptsEveryFirstDraw) {
   for (int index = 0; index < 1000; ++index) {
-    const std::string text = passing_scenario_json(9, index, 0, kDuration).dump(2);
+    const std::string text = passing_scenario_json(9, index, 0, kPassingDuration).dump(2);
     const auto parsed = parse_scenario(text, "draw.json");
     ASSERT_TRUE(parsed.ok()) << index << ": " << parsed.error().message;
   }
@@ -73,7 +73,7 @@ TEST(PassingGenerator, FourHundredDrawsCoverTheDistributionAndKeepTheSpacingRule
   double w_lo = 10, w_hi = 0, v_lo = 100, v_hi = 0, offset_lo = 10, offset_hi = -10;
   constexpr int kDraws = 400;
   for (int index = 0; index < kDraws; ++index) {
-    auto g = generate_passing_scenario(21, index, kDuration);
+    auto g = generate_passing_scenario(21, index, kPassingDuration);
     ASSERT_TRUE(g.ok()) << g.error().message;
     const Scenario& s = g->scenario;
     SCOPED_TRACE(s.name);
@@ -103,7 +103,7 @@ TEST(PassingGenerator, FourHundredDrawsCoverTheDistributionAndKeepTheSpacingRule
     EXPECT_EQ(s.ego.l, 0.0);
     v_lo = std::min(v_lo, s.ego.speed);
     v_hi = std::max(v_hi, s.ego.speed);
-    EXPECT_GE(s.reference_line.length(), s.ego.s + s.ego.speed * kDuration + 80.0);
+    EXPECT_GE(s.reference_line.length(), s.ego.s + s.ego.speed * kPassingDuration + 80.0);
 
     std::vector<Window> windows;
     int passes = 0;
@@ -120,7 +120,7 @@ TEST(PassingGenerator, FourHundredDrawsCoverTheDistributionAndKeepTheSpacingRule
         const double front = s.ego.s + v * o.start_time + 0.5 * s.ego.length;
         EXPECT_GE(o.s - 0.5 * o.width - front, 0.3 * v + v * v / 16.0 + 2.9) << o.id;
         EXPECT_GT(o.start_time, 0.0);
-        EXPECT_LE(o.start_time + (o.s - 0.5 * o.width - front) / v, 0.9 * kDuration + 1.0 + 1e-3)
+        EXPECT_LE(o.start_time + (o.s - 0.5 * o.width - front) / v, 0.9 * kPassingDuration + 1.0 + 1e-3)
             << "reached within the run";
         continue;
       }
@@ -170,7 +170,7 @@ TEST(PassingGenerator, FourHundredDrawsCoverTheDistributionAndKeepTheSpacingRule
               [](const Window& a, const Window& b) { return a.start < b.start; });
     EXPECT_GE(windows.front().start, 2.0 - 1e-3);
     for (std::size_t i = 0; i < windows.size(); ++i) {
-      EXPECT_LE(windows[i].end, 0.9 * kDuration + 1e-3);
+      EXPECT_LE(windows[i].end, 0.9 * kPassingDuration + 1e-3);
       if (i > 0) {
         EXPECT_GE(windows[i].start - windows[i - 1].end, 2.0 - 1e-3);
       }
