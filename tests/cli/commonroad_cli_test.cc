@@ -30,14 +30,14 @@ const char* const kShipped[] = {"USA_US101-3_3_T-1.xml", "ZAM_Tutorial-1_2_T-1.x
 
 using apfplan::testing::lines_of;
 
-std::vector<apfplan::testing::ExpectedError> read_manifest() {
+std::vector<apfplan::testing::ExpectedError> bad_xml_expectations() {
   return apfplan::testing::read_expected_errors(kData / "bad" / "expected.txt");
 }
 
 bool have_xmllint() { return std::system("xmllint --version >/dev/null 2>&1") == 0; }
 
 TEST(CommonRoadCli, EveryBadFileGivesOneLineWithItsElementPath) {
-  const auto manifest = read_manifest();
+  const auto manifest = bad_xml_expectations();
   ASSERT_GE(manifest.size(), 15u);
   std::vector<std::string> args = {"validate"};
   for (const auto& e : manifest) args.push_back((kData / "bad" / e.file).string());

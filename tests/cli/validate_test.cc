@@ -34,7 +34,7 @@ bool printable(const std::string& s) {
   return std::all_of(s.begin(), s.end(), [](char c) { return c >= 0x20 && c <= 0x7E; });
 }
 
-std::vector<apfplan::testing::ExpectedError> read_manifest() {
+std::vector<apfplan::testing::ExpectedError> corpus_expectations() {
   return apfplan::testing::read_expected_errors(kCorpus / "expected.txt");
 }
 
@@ -65,7 +65,7 @@ void expect_rejected(const fs::path& path, const std::string& pointer,
 }
 
 TEST(CliValidate, EveryBadInputIsRejectedWithItsOneLineError) {
-  const auto manifest = read_manifest();
+  const auto manifest = corpus_expectations();
   ASSERT_GE(manifest.size(), 30u);
   for (const auto& e : manifest) expect_rejected(kCorpus / e.file, e.where, e.substring);
 }
@@ -74,7 +74,7 @@ TEST(CliValidate, FilesOfTheCorpusWithoutAManifestLineAreRejectedToo) {
   // A file added without its line in expected.txt (the scenario tests flag those) still has
   // to give the contract's one line.
   std::set<std::string> listed;
-  for (const auto& e : read_manifest()) listed.insert(e.file);
+  for (const auto& e : corpus_expectations()) listed.insert(e.file);
   for (const auto& entry : fs::directory_iterator(kCorpus)) {
     const std::string name = entry.path().filename().string();
     if (name == "README.md" || name == "expected.txt" || name == "generate.py") continue;
@@ -99,7 +99,7 @@ TEST(CliValidate, MissingFileIsRejected) {
 }
 
 TEST(CliValidate, ManyFilesGiveOneLinePerBadFile) {
-  const auto manifest = read_manifest();
+  const auto manifest = corpus_expectations();
   std::vector<std::string> args = {"validate",
                                    (kSourceDir / "scenarios" / "s_curve.json").string()};
   for (const auto& e : manifest) args.push_back((kCorpus / e.file).string());
