@@ -296,8 +296,7 @@ int run_reproduce(const std::vector<std::string>& argv) {
       return kExitFailure;
     }
     evidence.generalisation = evaluation->aggregates;
-    evidence.generalisation_suite = suite->name + ", seed " + std::to_string(suite->seed) + ", " +
-                                    std::to_string(suite->count) + " scenarios";
+    evidence.generalisation_suite = apfplan::suite::suite_title(*suite);
   }
 
   // ---- tables

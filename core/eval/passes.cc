@@ -143,7 +143,7 @@ std::vector<PassMetrics> compute_passes(const Scenario& scenario, const Params& 
     std::size_t least = window.front();
     for (const std::size_t k : window) {
       const double gap = record(k, i).lateral_gap;
-      const double e = eq4_margin_m(result.ego[k].speed);
+      const double e = eq4_margin(result.ego[k].speed);
       p.step_gap_m.push_back(gap);
       p.step_margin_m.push_back(e);
       p.margin_min_m = std::isnan(p.margin_min_m) ? e : std::min(p.margin_min_m, e);

@@ -47,8 +47,6 @@ inline constexpr double kDeepBelowMargin_m = 0.05;
 /// A window with at least this share of its steps in band is *mostly in band*.
 inline constexpr double kMostlyInBandShare = 0.8;
 
-/// The margin of Eq. 4 for an ego at `speed_mps` [m] (core/field/safety_margin.h).
-inline double eq4_margin_m(double speed_mps) { return eq4_margin(speed_mps); }
 
 enum class PassKind { kNotPassed, kCrossing, kPass };
 /// "not_passed", "crossing", "pass".

@@ -244,6 +244,11 @@ std::string evaluation_heading(const sweep::SuiteSpec& suite,
          "pedestrians and cyclists: " + std::to_string(crossing) + ".\n";
 }
 
+std::string suite_title(const sweep::SuiteSpec& suite) {
+  return suite.name + ", seed " + std::to_string(suite.seed) + ", " + std::to_string(suite.count) +
+         " scenarios";
+}
+
 Status write_evaluation_figures(const fs::path& dir, const std::string& base,
                                 const std::string& suite_name, const Evaluation& e,
                                 double gap_max_m) {

@@ -49,6 +49,9 @@ struct Evaluation {
 Evaluation evaluate(const std::vector<stress::GeneratedScenario>& scenarios,
                     const EvaluateOptions& options);
 
+/// How paper_vs_ours names a suite: "<name>, seed <seed>, <count> scenarios".
+std::string suite_title(const sweep::SuiteSpec& suite);
+
 /// The head of generalisation.md: the suite, what ran, and what the scenarios hold.
 std::string evaluation_heading(const sweep::SuiteSpec& suite,
                                const std::vector<stress::GeneratedScenario>& scenarios,

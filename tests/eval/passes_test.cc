@@ -92,9 +92,9 @@ void add_step(SimulationResult& r, double ego_s, double ego_l, double ego_speed,
 }
 
 TEST(Eq4Margin, IsThePapersFormulaInKilometresPerHour) {
-  EXPECT_NEAR(eq4_margin_m(40.0 / 3.6), 0.94, 1e-12);
-  EXPECT_NEAR(eq4_margin_m(35.0 / 3.6), 0.915, 1e-12);  // PAPER.md: "0.915 m there"
-  EXPECT_NEAR(eq4_margin_m(14.0), 0.94 + (50.4 - 40.0) / 200.0, 1e-12);
+  EXPECT_NEAR(eq4_margin(40.0 / 3.6), 0.94, 1e-12);
+  EXPECT_NEAR(eq4_margin(35.0 / 3.6), 0.915, 1e-12);  // PAPER.md: "0.915 m there"
+  EXPECT_NEAR(eq4_margin(14.0), 0.94 + (50.4 - 40.0) / 200.0, 1e-12);
 }
 
 TEST(Passes, StepsAreInBandBelowOrAboveTheSpeedDependentBand) {
@@ -102,7 +102,7 @@ TEST(Passes, StepsAreInBandBelowOrAboveTheSpeedDependentBand) {
   SimulationResult r;
   add_step(r, 10.0, 0.0, 10.0, {{100.0, 0.6}}, sc);  // no overlap: not in the window
   // Speeds 10 m/s (e = 0.87) and 12 m/s (e = 0.906); the obstacle at l = 0.6, W 1.9.
-  const double e10 = eq4_margin_m(10.0), e12 = eq4_margin_m(12.0);
+  const double e10 = eq4_margin(10.0), e12 = eq4_margin(12.0);
   const double base = 0.6 + 1.9;                                    // ego l at which the gap is 0
   add_step(r, 98.0, base + e10 + 0.01, 10.0, {{100.0, 0.6}}, sc);   // in band (just above e)
   add_step(r, 99.0, base + e10 - 0.01, 10.0, {{100.0, 0.6}}, sc);   // below, by 1 cm
@@ -178,7 +178,7 @@ TEST(Passes, RoomIsMeasuredToTheBandEdgeOnTheSideTheEgoPasses) {
     add_step(r, 100.0, 3.7, 14.0, {{100.0, 0.6, 2.5, 10.0}}, sc);
     const PassMetrics p = compute_passes(sc, sc.params, r).at(0);
     EXPECT_NEAR(p.room_min_m, 3.025, 1e-12);
-    EXPECT_NEAR(p.room_excess_min_m, 3.025 - 1.9 - eq4_margin_m(14.0), 1e-12);
+    EXPECT_NEAR(p.room_excess_min_m, 3.025 - 1.9 - eq4_margin(14.0), 1e-12);
     EXPECT_EQ(p.filter, PassFilter::kCounted);
   }
   // The same truck 0.3 m further left (l = 0.9) leaves 2.725 m < 2.892: no room.

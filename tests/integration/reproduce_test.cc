@@ -175,8 +175,7 @@ TEST(Reproduce, CommittedGeneralisationTableMatchesTheCodeOnItsFirstScenarios) {
   ASSERT_TRUE(rows) << rows.error().message;
   PaperEvidence evidence;
   evidence.generalisation = aggregate_passes(*rows);
-  evidence.generalisation_suite = suite->name + ", seed " + std::to_string(suite->seed) + ", " +
-                                  std::to_string(suite->count) + " scenarios";
+  evidence.generalisation_suite = apfplan::suite::suite_title(*suite);
   PaperComparison want;
   for (const PaperComparison& c : paper_comparisons(evidence)) {
     if (c.suite) want = c;
