@@ -141,6 +141,10 @@ std::string_view to_string(PathSource source) {
       return "qp";
     case PathSource::kDp:
       return "dp";
+    case PathSource::kLast:
+      return "last";
+    case PathSource::kHold:
+      return "hold";
     case PathSource::kNone:
       return "none";
   }
@@ -217,8 +221,10 @@ std::vector<PredictedObstacle> Planner::predict(const std::vector<ObstacleState>
   return out;
 }
 
-FrenetState Planner::stitch(const PlanningInput& input, bool& replanned) const {
+FrenetState Planner::stitch(const PlanningInput& input, bool& replanned,
+                            double& lateral_error) const {
   replanned = true;
+  lateral_error = 0.0;
   if (!last_.empty() && input.time >= last_.start_time() && input.time <= last_.end_time()) {
     // Apollo's trajectory stitcher: continue the last plan where the ego should be now, unless
     // the ego has drifted too far from it.
@@ -229,6 +235,7 @@ FrenetState Planner::stitch(const PlanningInput& input, bool& replanned) const {
     if (std::abs(lat) <= params_.planner.stitch_lateral &&
         std::abs(lon) <= params_.planner.stitch_longitudinal) {
       replanned = false;
+      lateral_error = std::abs(lat);
       return p.frenet();
     }
   }
@@ -240,7 +247,8 @@ PlanningResult Planner::plan(const PlanningInput& input) {
   PlanningResult out;
   const Params& p = params_;
   const std::uint64_t cycle = cycle_++;
-  out.start = stitch(input, out.replanned);
+  double tracking_error = 0.0;
+  out.start = stitch(input, out.replanned, tracking_error);
   const FrenetState& start = out.start;
   const double v0 = std::max(start.s_dot, 0.0);
 
@@ -305,7 +313,10 @@ PlanningResult Planner::plan(const PlanningInput& input) {
     for (int i = 0; i <= n; ++i) cspec.stations.push_back(start.s + i * p.path_qp.ds);
     cspec.ego_length = ego_.length;
     cspec.ego_width = ego_.width;
-    cspec.buffer = p.corridor.buffer;
+    // The corridor keeps the measured ego clear, not only the planned one: a cycle that
+    // continues the last trajectory while the vehicle runs beside it (pure pursuit cutting a
+    // swerve's corner) widens the buffer by that lateral error (0 with ideal tracking).
+    cspec.buffer = p.corridor.buffer + tracking_error;
     cspec.lane_edges = lane_edges;
     cspec.lane_window = std::max(ego_.length, p.corridor.lane_window_stations * p.sampling.ds);
     cspec.time = time;
@@ -342,9 +353,19 @@ PlanningResult Planner::plan(const PlanningInput& input) {
         path_warm_ = std::move(qp_result.warm_start);
         out.path_source = PathSource::kQp;
       } else {
-        path = sample_dp_path(dp.path, corridor.s);
+        // The QP failed: the rest of the last cycle's QP path when the ego is on it (smooth and
+        // drivable at this speed, as Apollo falls back to its last path), else the DP path,
+        // whose knots may swing across lanes in a way no vehicle follows at speed.
         path_warm_.reset();
-        out.path_source = PathSource::kDp;
+        if (last_path_drivable_) {
+          path = rest_of(last_path_, start.s, start.l, start.dl, start.ddl, p.planner.stitch_lateral);
+        }
+        if (!path.empty()) {
+          out.path_source = PathSource::kLast;
+        } else {
+          path = sample_dp_path(dp.path, corridor.s);
+          out.path_source = PathSource::kDp;
+        }
       }
       out.ms.qp_path = ms_since(t0);
     }
@@ -359,7 +380,7 @@ PlanningResult Planner::plan(const PlanningInput& input) {
 
   // ---- ST graph, ST sampling, DP speed, speed QP
   const double reach = std::max(p.sampling.horizon, p.speed_qp.v_max * p.st.horizon);
-  const LateralPath speed_path =
+  LateralPath speed_path =
       have_path && !blocked ? extend_path(path, start.s + reach, p.path_qp.ds) : path;
   const SpeedStart speed_start{start.s, v0, start.s_ddot};
   RelaxedBounds relaxed;  // of the speed QP whose profile the cycle uses
@@ -466,6 +487,18 @@ PlanningResult Planner::plan(const PlanningInput& input) {
       profile = stop_profile(speed_start, p.vehicle.a_emergency, p.vehicle.jerk_emergency,
                              p.st.horizon, p.st.dt);
       emergency = true;
+      // An emergency stop whose path still leads into the contact (a lane change towards what
+      // stands in the other lane) brakes holding the lateral offset instead, when that stays
+      // clear: braking hard is safer straight than in the middle of a swerve.
+      if (predicted_contact(profile, speed_path, field.obstacles(), contact)) {
+        LateralPath straight = hold_lane(start.s, start.l, p.planner.hold_length);
+        const ContactSpec straight_contact{ego_.length, ego_.width,
+                                           std::numeric_limits<double>::infinity(), p.st.dt};
+        if (!predicted_contact(profile, straight, field.obstacles(), straight_contact)) {
+          speed_path = std::move(straight);
+          out.path_source = PathSource::kHold;
+        }
+      }
     }
     out.speed_source = SpeedSource::kStop;
   }
@@ -473,6 +506,8 @@ PlanningResult Planner::plan(const PlanningInput& input) {
   out.trajectory = combine_trajectory(line_, speed_path, profile, input.time);
   last_ = out.trajectory;
   last_path_ = speed_path;
+  last_path_drivable_ =
+      out.path_source == PathSource::kQp || out.path_source == PathSource::kLast;
   // The reason (the most severe, PlanReason's order) and the status.
   const auto note = [&out](PlanReason r) { out.reason = std::min(out.reason, r); };
   if (emergency) note(PlanReason::kEmergency);

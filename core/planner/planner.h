@@ -96,7 +96,10 @@ inline constexpr PlanReason kAllPlanReasons[] = {
     PlanReason::kYieldBoundsRelaxed, PlanReason::kOvertakeBoundsRelaxed,
     PlanReason::kSamplingRetry,      PlanReason::kNone};
 
-enum class PathSource { kQp, kDp, kNone };
+/// Where a cycle's path comes from: the path QP; the DP path (the QP failed and the ego is not
+/// on a drivable last path); the rest of the last cycle's drivable path (the QP failed);
+/// a hold of the lateral offset (an emergency stop whose path leads into the contact); none.
+enum class PathSource { kQp, kDp, kLast, kHold, kNone };
 std::string_view to_string(PathSource source);
 std::string_view to_string(SpeedSource source);
 
@@ -173,7 +176,9 @@ class Planner {
                                          double ego_s) const;
 
  private:
-  FrenetState stitch(const PlanningInput& input, bool& replanned) const;
+  /// The start state; lateral_error: the measured ego's lateral distance from the last
+  /// trajectory when the cycle continues it (0 when it replans from the measured state).
+  FrenetState stitch(const PlanningInput& input, bool& replanned, double& lateral_error) const;
 
   RoadSpec road_;
   std::vector<double> lane_edges_;  ///< road edges and lane lines, increasing [m]
@@ -187,6 +192,7 @@ class Planner {
   StSamplingGrid st_grid_spare_;   ///< the last cycle's ST grid, whose storage the next one takes
   Trajectory last_;
   LateralPath last_path_;  ///< the path the last trajectory followed (empty before the first)
+  bool last_path_drivable_ = false;  ///< last_path_ came from a path QP (directly or as kLast)
   std::uint64_t cycle_ = 0;
 };
 

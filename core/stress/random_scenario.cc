@@ -1,5 +1,7 @@
 #include "core/stress/random_scenario.h"
 
+#include "core/stress/brake_test.h"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -426,16 +428,25 @@ bool is_blocked(const Scenario& scenario) {
 
 Result<GeneratedScenario> generate_scenario(std::uint64_t seed, int index, double duration_s) {
   return generate_scenario_with(random_scenario_json, scenario_name(seed, index), seed, index,
-                                duration_s);
+                                duration_s, /*brake_test=*/true);
 }
 
 Result<GeneratedScenario> generate_scenario_with(ScenarioDraw draw, std::string name,
-                                                 std::uint64_t seed, int index, double duration_s) {
+                                                 std::uint64_t seed, int index, double duration_s,
+                                                 bool brake_test) {
   GeneratedScenario out;
   out.name = std::move(name);
   for (int attempt = 0; attempt < kMaxAttempts; ++attempt) {
     std::string text = draw(seed, index, attempt, duration_s).dump(2) + "\n";
     auto scenario = parse_scenario(text, out.name + ".json");
+    if (scenario && brake_test) {
+      if (auto failure = brake_test_failure(*scenario)) {
+        out.rejections.push_back(out.name + ".json: an inevitable collision at the start: braking "
+                                 "after 1 s still hits " + *failure);
+        ++out.inevitable;
+        continue;
+      }
+    }
     if (scenario) {
       out.document = std::move(text);
       out.scenario = std::move(scenario).value();
@@ -445,7 +456,8 @@ Result<GeneratedScenario> generate_scenario_with(ScenarioDraw draw, std::string 
     out.rejections.push_back(scenario.error().message);
   }
   return Error{out.name + ": the generator's " + std::to_string(kMaxAttempts) +
-               " attempts were all rejected by the loader (a generator bug); the last: " +
+               " attempts were all rejected (by the loader: a generator bug; or by the brake test); "
+               "the last: " +
                out.rejections.back()};
 }
 

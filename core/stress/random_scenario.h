@@ -65,7 +65,8 @@ struct GeneratedScenario {
   std::string document;  ///< the JSON text, as parse_scenario read it
   Scenario scenario;
   int attempt = 0;                      ///< the accepted attempt (0: the first)
-  std::vector<std::string> rejections;  ///< the loader's error line for each earlier attempt
+  std::vector<std::string> rejections;  ///< why each earlier attempt was redrawn
+  int inevitable = 0;  ///< of those, attempts the loader accepted but the brake test refused
 };
 
 /// Static obstacles standing across the whole band at one station, leaving no lateral gap as
@@ -76,16 +77,20 @@ bool is_blocked(const Scenario& scenario);
 /// Attempts per scenario before the generator gives up (a generator bug).
 inline constexpr int kMaxAttempts = 20;
 
-/// Draws attempts 0, 1, ... of scenario `index` until parse_scenario accepts one; an Error (with
-/// the last rejection) when none of kMaxAttempts is accepted.
+/// Draws attempts 0, 1, ... of scenario `index` until parse_scenario accepts one whose start
+/// passes the brake test (core/stress/brake_test.h: braking alone, after 1 s, avoids every
+/// at-fault contact; an attempt that fails it is an inevitable collision, redrawn and counted in
+/// `inevitable`); an Error (with the last rejection) when none of kMaxAttempts is accepted.
 Result<GeneratedScenario> generate_scenario(std::uint64_t seed, int index, double duration_s);
 
 /// A profile of the generator: the document of (seed, index, attempt, duration).
 using ScenarioDraw = nlohmann::ordered_json (*)(std::uint64_t seed, int index, int attempt,
                                                 double duration_s);
 /// generate_scenario with another profile's draw, the scenario named `name` (its file name
-/// `name`.json in errors).
+/// `name`.json in errors); with brake_test false, only the loader decides (the passing suites:
+/// their crossing obstacles are timed by the generator against the ego's own stop).
 Result<GeneratedScenario> generate_scenario_with(ScenarioDraw draw, std::string name,
-                                                 std::uint64_t seed, int index, double duration_s);
+                                                 std::uint64_t seed, int index, double duration_s,
+                                                 bool brake_test = false);
 
 }  // namespace apfplan::stress

@@ -142,6 +142,7 @@ std::filesystem::path failure_file(FailureKind kind, const std::string& scenario
 std::string stress_markdown(const StressResult& result) {
   const StressOptions& o = result.options;
   int curved = 0, blocked = 0, single_lane = 0, first_try = 0, rejections = 0, generator = 0;
+  int inevitable = 0, inevitable_scenarios = 0;
   int obstacles = 0, most_obstacles = 0;
   std::array<int, 5> kinds{};
   std::array<int, 4> motions{};
@@ -155,7 +156,9 @@ std::string stress_markdown(const StressResult& result) {
     blocked += s.blocked;
     single_lane += s.lanes == 1;
     first_try += s.attempt == 0;
-    rejections += s.attempt;
+    rejections += s.attempt - s.inevitable;
+    inevitable += s.inevitable;
+    inevitable_scenarios += s.inevitable > 0;
     int n = 0;
     for (std::size_t k = 0; k < kinds.size(); ++k) {
       kinds[k] += s.kinds[k];
@@ -186,8 +189,12 @@ std::string stress_markdown(const StressResult& result) {
           (k + 1 < motions.size() ? ", " : ".\n\n");
   }
   md += "Generator: " + std::to_string(count - generator - first_try) + " of " +
-        std::to_string(count) + " documents rejected by the loader on the first try (" +
-        std::to_string(rejections) + " rejections in all); " + std::to_string(generator) +
+        std::to_string(count) + " scenarios redrawn on the first try: " +
+        std::to_string(rejections) + " documents rejected by the loader, and " +
+        std::to_string(inevitable) + " (in " + std::to_string(inevitable_scenarios) +
+        " scenarios) that start in an inevitable collision (the brake test: the ego holding its "
+        "speed and lane for 1 s, then braking at vehicle.a_emergency, still has an at-fault "
+        "collision with an obstacle's scripted motion); " + std::to_string(generator) +
         " scenarios with no document accepted in " + std::to_string(kMaxAttempts) +
         " attempts.\n\n";
   const VariantTally all = tally(result).back();

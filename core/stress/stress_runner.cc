@@ -91,6 +91,7 @@ ScenarioCheck check_scenario(const StressOptions& options, int index) {
       return out;
     }
     out.attempt = generated->attempt;
+    out.inevitable = generated->inevitable;
     const Scenario& scenario = generated->scenario;
     describe_scenario(scenario, out);
     bool failed = false;

@@ -51,7 +51,8 @@ bool has_failure(const RunCheck& run, FailureKind kind);
 /// One generated scenario and its runs.
 struct ScenarioCheck {
   std::string name;
-  int attempt = 0;              ///< the accepted attempt = loader rejections before it
+  int attempt = 0;              ///< the accepted attempt = attempts redrawn before it
+  int inevitable = 0;           ///< of those, refused by the brake test (core/stress/brake_test.h)
   std::string generator_error;  ///< non-empty: no attempt was accepted (and no runs)
   std::string document;         ///< the scenario file; kept only when a run failed
   bool curved = false, blocked = false;

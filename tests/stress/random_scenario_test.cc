@@ -75,7 +75,9 @@ TEST(StressGenerator, TheLoaderAcceptsAlmostEveryFirstDrawAndEveryScenarioWithin
     first_try += parsed.ok();
     auto generated = generate_scenario(3, index, kDuration);
     ASSERT_TRUE(generated.ok()) << generated.error().message;
-    EXPECT_EQ(generated->attempt == 0, parsed.ok());
+    // A first draw is taken unless the loader or the brake test refuses it.
+    if (!parsed.ok()) EXPECT_GT(generated->attempt, 0);
+    if (parsed.ok()) EXPECT_EQ(generated->attempt == 0, generated->inevitable == 0);
     EXPECT_EQ(generated->scenario.name, scenario_name(3, index));
   }
   EXPECT_GE(first_try, kDraws * 95 / 100);
