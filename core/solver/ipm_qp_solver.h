@@ -54,7 +54,6 @@ class IpmQpSolver final : public QpSolver {
   IpmQpSolver(const IpmQpSolver&) = delete;
   IpmQpSolver& operator=(const IpmQpSolver&) = delete;
 
-  QpSolution solve(const QpProblem& problem, const QpWarmStart* warm_start) override;
   std::string_view name() const override { return "ipm"; }
 
   /// Diagnostics of the solver object and of its last solve.
@@ -67,6 +66,9 @@ class IpmQpSolver final : public QpSolver {
   Stats stats() const;
 
  private:
+  void begin_solve() override;
+  QpSolution solve_checked(const QpProblem& problem, const QpWarmStart* warm_start) override;
+
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };

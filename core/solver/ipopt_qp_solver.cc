@@ -225,20 +225,8 @@ IpoptQpSolver::~IpoptQpSolver() {
   impl_->app = nullptr;
 }
 
-QpSolution IpoptQpSolver::solve(const QpProblem& problem, const QpWarmStart* warm_start) {
+QpSolution IpoptQpSolver::solve_checked(const QpProblem& problem, const QpWarmStart* warm_start) {
   QpSolution out;
-  switch (qp_detail::check_qp_problem(problem)) {
-    case qp_detail::QpCheck::kInvalid:
-      out.status = QpStatus::kInvalidInput;
-      return out;
-    case qp_detail::QpCheck::kBoundsContradict:
-      out.status = QpStatus::kInfeasible;
-      out.x = Eigen::VectorXd::Zero(problem.num_variables());
-      return out;
-    case qp_detail::QpCheck::kOk:
-      break;
-  }
-
   Ipopt::SmartPtr<QpTnlp> tnlp = new QpTnlp(problem, warm_start, out);
   const std::lock_guard<std::mutex> lock(ipopt_mutex());
   Impl& s = *impl_;

@@ -18,10 +18,11 @@ class IpoptQpSolver final : public QpSolver {
   IpoptQpSolver(const IpoptQpSolver&) = delete;
   IpoptQpSolver& operator=(const IpoptQpSolver&) = delete;
 
-  QpSolution solve(const QpProblem& problem, const QpWarmStart* warm_start) override;
   std::string_view name() const override { return "ipopt"; }
 
  private:
+  QpSolution solve_checked(const QpProblem& problem, const QpWarmStart* warm_start) override;
+
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };

@@ -1,7 +1,8 @@
 #pragma once
 
-// Input checks shared by the QP back ends, so that both report the same status for the same
-// malformed or trivially infeasible problem.
+// Input checks of the QP back ends: QpSolver::solve runs check_qp_problem once for all of
+// them, so that they report the same status for the same malformed or trivially infeasible
+// problem.
 
 #include "core/solver/qp_solver.h"
 

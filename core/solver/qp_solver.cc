@@ -27,6 +27,23 @@ std::string_view to_string(QpStatus status) {
   return "unknown";
 }
 
+QpSolution QpSolver::solve(const QpProblem& problem, const QpWarmStart* warm_start) {
+  begin_solve();
+  QpSolution out;
+  switch (qp_detail::check_qp_problem(problem)) {
+    case qp_detail::QpCheck::kInvalid:
+      out.status = QpStatus::kInvalidInput;
+      return out;
+    case qp_detail::QpCheck::kBoundsContradict:
+      out.status = QpStatus::kInfeasible;
+      out.x = Eigen::VectorXd::Zero(problem.num_variables());
+      return out;
+    case qp_detail::QpCheck::kOk:
+      break;
+  }
+  return solve_checked(problem, warm_start);
+}
+
 std::unique_ptr<QpSolver> make_qp_solver(QpBackend backend, const SolverParams& params) {
   switch (backend) {
     case QpBackend::kIpopt:

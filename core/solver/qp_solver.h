@@ -59,11 +59,24 @@ struct QpWarmStart {
 /// The QP back end behind one small interface (Apollo keeps its OSQP call behind
 /// PiecewiseJerkProblem the same way). An instance may keep state between solves (symbolic
 /// factorisations, an IpoptApplication) but is used by one thread at a time.
+///
+/// solve() checks the problem once for every back end (core/solver/qp_check.h): inconsistent
+/// sizes or non-finite data give kInvalidInput and an empty x, a lower bound above its upper
+/// one kInfeasible and a zero x; only a problem that passes reaches the back end's
+/// solve_checked().
 class QpSolver {
  public:
   virtual ~QpSolver() = default;
-  virtual QpSolution solve(const QpProblem& problem, const QpWarmStart* warm_start) = 0;
+  QpSolution solve(const QpProblem& problem, const QpWarmStart* warm_start);
   virtual std::string_view name() const = 0;
+
+ protected:
+  /// Called by solve() before the check, so that a back end can reset per-solve diagnostics
+  /// also for a problem the check rejects.
+  virtual void begin_solve() {}
+
+ private:
+  virtual QpSolution solve_checked(const QpProblem& problem, const QpWarmStart* warm_start) = 0;
 };
 
 /// kIpm: IpmQpSolver (core/solver/ipm_qp_solver.h), the fast default; kIpopt: IpoptQpSolver

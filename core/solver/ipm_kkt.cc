@@ -1,0 +1,264 @@
+// The KKT system of IpmQpSolver (ipm_qp_solver.h): its pattern in a fill-reducing order, the
+// value slot of every contribution, assembly, factorisation by SparseLdlt and the refined solve.
+
+#include <Eigen/OrderingMethods>
+#include <Eigen/SparseCore>
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <vector>
+
+#include "core/solver/ipm_detail.h"
+
+namespace apfplan::ipm_detail {
+namespace {
+
+// Quasi-definite regularisation of the KKT matrix: +delta on the primal, -delta on the dual
+// block (Vanderbei 1995: a quasi-definite matrix has an LDL' factorisation for any symmetric
+// permutation). Refinement against the unregularised matrix removes its effect; the dual one is
+// small because a step's error in the equality rows is about kRegDual |dy|, and multipliers of
+// 1e5 occur (a position pinned between stiff jerk terms).
+constexpr double kRegPrimal = 1e-9;
+constexpr double kRegDual = 1e-11;
+constexpr double kPivotFloor = 1e-13;
+constexpr double kPivotReplacement = 1e-8;
+constexpr int kMaxRefinementSteps = 4;
+
+// y = K0 x for the permuted upper triangle, K0 = K without the static regularisation.
+void multiply_kkt(const Kkt& kkt, const std::vector<double>& x, std::vector<double>& y) {
+  const auto dim = static_cast<size_t>(kkt.dim);
+  for (size_t i = 0; i < dim; ++i) y[i] = -kkt.reg[i] * x[i];
+  for (size_t c = 0; c < dim; ++c) {
+    const double xc = x[c];
+    double yc = 0.0;
+    for (Index a = kkt.col_ptr[c]; a < kkt.col_ptr[c + 1]; ++a) {
+      const auto r = static_cast<size_t>(kkt.row_idx[a]);
+      const double v = kkt.val[a];
+      if (r == c) {
+        yc += v * xc;
+      } else {
+        y[r] += v * xc;
+        yc += v * x[r];
+      }
+    }
+    y[c] += yc;
+  }
+}
+
+}  // namespace
+
+void build_kkt_structure(const StandardForm& sf, Kkt& kkt) {
+  const Index n = sf.n, mc = sf.mc(), me = sf.me();
+  kkt.dim = n + mc + me;
+  // Contributions as (row, col) in original numbering, upper triangle.
+  struct Entry {
+    Index row, col;
+  };
+  std::vector<Entry> entries;
+  entries.reserve(static_cast<size_t>(kkt.dim) + sf.p_idx.size() + sf.e_idx.size() +
+                  sf.c_idx.size());
+  for (Index i = 0; i < kkt.dim; ++i) entries.push_back({i, i});
+  kkt.p_slot.assign(sf.p_idx.size(), -1);
+  for (Index c = 0; c < n; ++c) {
+    for (Index a = sf.p_ptr[c]; a < sf.p_ptr[c + 1]; ++a) {
+      const Index r = sf.p_idx[a];
+      if (r < c) entries.push_back({r, c});
+      if (r == c) kkt.p_slot[a] = -2;
+    }
+  }
+  for (Index r = 0; r < mc; ++r) {
+    for (Index a = sf.c_ptr[r]; a < sf.c_ptr[r + 1]; ++a) {
+      entries.push_back({sf.c_idx[a], n + r});
+    }
+  }
+  for (Index e = 0; e < me; ++e) {
+    for (Index a = sf.e_ptr[e]; a < sf.e_ptr[e + 1]; ++a) {
+      entries.push_back({sf.e_idx[a], n + mc + e});
+    }
+  }
+  // Fill-reducing order (approximate minimum degree) of the symmetric pattern.
+  std::vector<Eigen::Triplet<double>> triplets;
+  triplets.reserve(2 * entries.size());
+  for (const Entry& en : entries) {
+    triplets.emplace_back(en.row, en.col, 1.0);
+    if (en.row != en.col) triplets.emplace_back(en.col, en.row, 1.0);
+  }
+  Eigen::SparseMatrix<double> pattern(kkt.dim, kkt.dim);
+  pattern.setFromTriplets(triplets.begin(), triplets.end());
+  Eigen::PermutationMatrix<Eigen::Dynamic, Eigen::Dynamic, int> order;
+  Eigen::AMDOrdering<int>()(pattern, order);  // order.indices()[new] = old
+  kkt.new_of_old.assign(static_cast<size_t>(kkt.dim), 0);
+  for (Index k = 0; k < kkt.dim; ++k) kkt.new_of_old[static_cast<size_t>(order.indices()[k])] = k;
+
+  // Permuted upper triangle; every contribution mapped to its slot.
+  const auto dim = static_cast<size_t>(kkt.dim);
+  struct Keyed {
+    Index col, row, entry;
+  };
+  std::vector<Keyed> keyed(entries.size());
+  for (size_t t = 0; t < entries.size(); ++t) {
+    const Index a = kkt.new_of_old[entries[t].row];
+    const Index b = kkt.new_of_old[entries[t].col];
+    keyed[t] = {std::max(a, b), std::min(a, b), static_cast<Index>(t)};
+  }
+  std::sort(keyed.begin(), keyed.end(), [](const Keyed& x, const Keyed& y) {
+    return x.col != y.col ? x.col < y.col : x.row < y.row;
+  });
+  std::vector<Index> slot_of_entry(entries.size());
+  kkt.col_ptr.assign(dim + 1, 0);
+  kkt.row_idx.clear();
+  for (size_t t = 0; t < keyed.size(); ++t) {
+    if (t == 0 || keyed[t].col != keyed[t - 1].col || keyed[t].row != keyed[t - 1].row) {
+      kkt.row_idx.push_back(keyed[t].row);
+      ++kkt.col_ptr[keyed[t].col + 1];
+    }
+    slot_of_entry[keyed[t].entry] = static_cast<Index>(kkt.row_idx.size()) - 1;
+  }
+  for (size_t k = 0; k < dim; ++k) kkt.col_ptr[k + 1] += kkt.col_ptr[k];
+
+  size_t t = 0;
+  kkt.diag_slot.resize(dim);
+  for (size_t i = 0; i < dim; ++i) kkt.diag_slot[i] = slot_of_entry[t++];
+  for (size_t a = 0; a < kkt.p_slot.size(); ++a) {
+    const Index c = static_cast<Index>(
+        std::upper_bound(sf.p_ptr.begin(), sf.p_ptr.end(), static_cast<Index>(a)) -
+        sf.p_ptr.begin() - 1);
+    if (sf.p_idx[a] < c) kkt.p_slot[a] = slot_of_entry[t++];
+  }
+  kkt.c_slot.resize(sf.c_idx.size());
+  for (size_t a = 0; a < sf.c_idx.size(); ++a) kkt.c_slot[a] = slot_of_entry[t++];
+  kkt.e_slot.resize(sf.e_idx.size());
+  for (size_t a = 0; a < sf.e_idx.size(); ++a) kkt.e_slot[a] = slot_of_entry[t++];
+
+  kkt.base.assign(kkt.row_idx.size(), 0.0);
+  kkt.val.assign(kkt.row_idx.size(), 0.0);
+  kkt.reg.assign(dim, 0.0);
+  kkt.sign.assign(dim, 0.0);
+  kkt.block.assign(dim, 0);
+  for (size_t i = 0; i < dim; ++i) {
+    const auto k = static_cast<size_t>(kkt.new_of_old[i]);
+    const bool primal = i < static_cast<size_t>(n);
+    kkt.reg[k] = primal ? kRegPrimal : -kRegDual;
+    kkt.sign[k] = primal ? 1.0 : -1.0;
+    kkt.block[k] = primal ? 0 : i < static_cast<size_t>(n + mc) ? 1 : 2;
+  }
+  kkt.ldlt.analyze(kkt.dim, kkt.col_ptr, kkt.row_idx);
+}
+
+void fill_kkt_base(const StandardForm& sf, Kkt& kkt) {
+  std::fill(kkt.base.begin(), kkt.base.end(), 0.0);
+  for (Index i = 0; i < kkt.dim; ++i) {
+    kkt.base[kkt.diag_slot[i]] = kkt.reg[kkt.new_of_old[i]];
+  }
+  for (Index c = 0; c < sf.n; ++c) {
+    for (Index a = sf.p_ptr[c]; a < sf.p_ptr[c + 1]; ++a) {
+      const Index slot = kkt.p_slot[a];
+      if (slot == -2) {
+        kkt.base[kkt.diag_slot[c]] += sf.p_val[a];
+      } else if (slot >= 0) {
+        kkt.base[slot] += sf.p_val[a];
+      }
+    }
+  }
+  for (size_t a = 0; a < sf.c_idx.size(); ++a) {
+    kkt.base[kkt.c_slot[a]] += sf.c_val[a];
+  }
+  for (size_t a = 0; a < sf.e_idx.size(); ++a) {
+    kkt.base[kkt.e_slot[a]] += sf.e_val[a];
+  }
+}
+
+void IpmCore::load(const QpProblem& problem) {
+  build_standard_form(problem, sf, scratch);
+  if (sf.n == 0) return;  // everything fixed by the presolve: no system to solve
+  if (!analysed || !structure.matches(sf)) {
+    structure.assign(sf);
+    build_kkt_structure(sf, kkt);
+    ws.resize(sf, kkt.dim);
+    analysed = true;
+    ++analyses;
+  }
+  fill_kkt_base(sf, kkt);
+  factor_nonzeros = kkt.ldlt.nonzeros_l();
+  q_norm = inf_norm(sf.q);
+  scale_eq = 1.0 + inf_norm(sf.e_rhs);
+  scale_in = 1.0 + inf_norm(sf.k_beta);
+}
+
+bool IpmCore::factorize() {
+  Kkt& k = kkt;
+  std::copy(k.base.begin(), k.base.end(), k.val.begin());
+  const Index n = sf.n, mc = sf.mc();
+  for (Index r = 0; r < mc; ++r) {
+    k.val[k.diag_slot[n + r]] -= 1.0 / ws.d_row[r];
+  }
+  for (size_t t = 0; t < sf.bvar.size(); ++t) {
+    k.val[static_cast<size_t>(k.diag_slot[sf.bvar[t]])] += ws.d_row[static_cast<size_t>(mc) + t];
+  }
+  int replaced = 0;
+  const bool ok = k.ldlt.factorize(k.col_ptr, k.row_idx, k.val, k.sign, kPivotFloor,
+                                   kPivotReplacement, replaced);
+  regularized += replaced;
+  return ok;
+}
+
+void IpmCore::solve_kkt(const std::array<double, 3>& aim) {
+  Workspace& w = ws;
+  const auto dim = static_cast<size_t>(kkt.dim);
+  const Index* const new_of_old = kkt.new_of_old.data();
+  // The blocks are contiguous in the original order: [x | u | y].
+  const std::array<size_t, 4> edge{0, static_cast<size_t>(sf.n),
+                                   static_cast<size_t>(sf.n + sf.mc()), dim};
+  const auto block_max = [&edge](const std::vector<double>& v, size_t b) {
+    double m = 0.0;
+    for (size_t i = edge[b]; i < edge[b + 1]; ++i) m = std::max(m, std::abs(v[i]));
+    return m;
+  };
+  std::array<double, 3> target{};
+  for (size_t b = 0; b < 3; ++b) {
+    target[b] = kRefinementRelative * block_max(w.rhs, b) + aim[b] + kRefinementFloor;
+  }
+  for (size_t i = 0; i < dim; ++i) w.px_perm[new_of_old[i]] = w.rhs[i];
+  kkt.ldlt.solve(w.px_perm.data());
+  for (size_t i = 0; i < dim; ++i) w.sol[i] = w.px_perm[new_of_old[i]];
+  // The regularised factor solves K0 + diag(reg) to near machine precision, so the residual
+  // against K0 is about reg .* x (reg constant per block): when that is inside the targets,
+  // no check is needed.
+  const bool refine = kRegPrimal * block_max(w.sol, 0) > target[0] ||
+                      kRegDual * block_max(w.sol, 1) > target[1] ||
+                      kRegDual * block_max(w.sol, 2) > target[2];
+  if (!refine) return;
+  for (size_t i = 0; i < dim; ++i) w.pb[new_of_old[i]] = w.rhs[i];
+  double last = HUGE_VAL;
+  for (int step = 0; step < kMaxRefinementSteps; ++step) {
+    multiply_kkt(kkt, w.px_perm, w.pk);
+    double excess = 0.0;  // largest residual relative to its block's target
+    for (size_t i = 0; i < dim; ++i) {
+      w.pr[i] = w.pb[i] - w.pk[i];
+      excess = std::max(excess, std::abs(w.pr[i]) / target[static_cast<size_t>(kkt.block[i])]);
+    }
+    if (!(excess > 1.0) || excess > 0.5 * last) break;
+    last = excess;
+    kkt.ldlt.solve(w.pr.data());
+    for (size_t i = 0; i < dim; ++i) w.px_perm[i] += w.pr[i];
+  }
+  for (size_t i = 0; i < dim; ++i) w.sol[i] = w.px_perm[new_of_old[i]];
+}
+
+void IpmCore::solve_reduced(const double* rhs_x, const double* rhs_y,
+                            const std::array<double, 3>& aim) {
+  Workspace& w = ws;
+  const auto n = static_cast<size_t>(sf.n), mc = static_cast<size_t>(sf.mc());
+  const auto me = static_cast<size_t>(sf.me());
+  for (size_t i = 0; i < n; ++i) w.rhs[i] = rhs_x[i];
+  for (size_t t = 0; t < sf.bvar.size(); ++t) {
+    w.rhs[sf.bvar[t]] += w.h_row[mc + t];
+  }
+  for (size_t r = 0; r < mc; ++r) w.rhs[n + r] = w.h_row[r] / w.d_row[r];
+  for (size_t e = 0; e < me; ++e) w.rhs[n + mc + e] = rhs_y[e];
+  solve_kkt(aim);
+  std::copy(w.sol.begin(), w.sol.begin() + static_cast<long>(n), w.dx.begin());
+  std::copy(w.sol.begin() + static_cast<long>(n + mc), w.sol.end(), w.dy.begin());
+}
+
+}  // namespace apfplan::ipm_detail

@@ -1,0 +1,133 @@
+// The elastic phase one of IpmQpSolver (ipm_qp_solver.h): the LP of least l1 constraint
+// violation, solved by the same method, that decides whether a problem is infeasible.
+
+#include <Eigen/SparseCore>
+#include <algorithm>
+#include <cmath>
+#include <memory>
+#include <vector>
+
+#include "core/solver/ipm_detail.h"
+
+namespace apfplan {
+namespace ipm_detail {
+namespace {
+
+// Proximal weight on x in the elastic LP: keeps x bounded (the LP's x is otherwise free in
+// the directions no constraint sees) and is far below the exact-penalty threshold.
+constexpr double kPhaseOneProximal = 1e-8;
+// A least l1 violation above this share of the data scale (or 10 tol, if larger) is
+// infeasible: an order of magnitude below a violation of 1e-6 of the scale, which must be
+// called infeasible, and above what the elastic LP leaves on a feasible problem.
+constexpr double kInfeasibleShare = 1e-7;
+// The elastic LP only has to tell a violation above the feasibility threshold from zero; a
+// tighter tolerance only meets its degeneracy.
+constexpr double kPhaseOneTolerance = 1e-7;
+// The proximal term pulls x towards its centre and so adds violation wherever the feasible
+// points lie far from it (|x| in the thousands against bounds of order ten: the violation
+// it adds can exceed the threshold on a problem feasible with a sliver of 1e-6). A verdict
+// "infeasible" is therefore confirmed by re-solving with the term centred at the last answer
+// (a proximal-point step), until the violation stops halving (then it is the problem's own),
+// at most this many times.
+constexpr int kPhaseOneRecentring = 12;
+
+}  // namespace
+
+// min sum t + sum (e+ + e-) + proximal ||x||^2 over [x; t; e+; e-] with E x + e+ - e- = b,
+// sigma_k (g_k(x) - beta_k) + t_k >= 0, t, e+, e- >= 0.
+QpProblem elastic_problem(const StandardForm& sf) {
+  const Index n = sf.n, mk = sf.mk(), me = sf.me(), mc = sf.mc();
+  const Index total = n + mk + 2 * me;
+  QpProblem lp;
+  std::vector<Eigen::Triplet<double>> t;
+  t.reserve(static_cast<size_t>(n));
+  for (Index j = 0; j < n; ++j) t.emplace_back(j, j, kPhaseOneProximal);
+  lp.P.resize(total, total);
+  lp.P.setFromTriplets(t.begin(), t.end());
+  lp.q = Eigen::VectorXd::Ones(total);
+  lp.q.head(n).setZero();
+  t.clear();
+  for (Index e = 0; e < me; ++e) {
+    for (Index a = sf.e_ptr[e]; a < sf.e_ptr[e + 1]; ++a) {
+      t.emplace_back(e, sf.e_idx[a], sf.e_val[a]);
+    }
+    t.emplace_back(e, n + mk + e, 1.0);
+    t.emplace_back(e, n + mk + me + e, -1.0);
+  }
+  lp.A_eq.resize(me, total);
+  lp.A_eq.setFromTriplets(t.begin(), t.end());
+  lp.b_eq = Eigen::Map<const Eigen::VectorXd>(sf.e_rhs.data(), me);
+  t.clear();
+  lp.in_lower.resize(mk);
+  lp.in_upper = Eigen::VectorXd::Constant(mk, HUGE_VAL);
+  for (Index k = 0; k < mk; ++k) {
+    const auto kk = static_cast<size_t>(k);
+    const Index row = sf.k_row[kk];
+    const double sigma = sf.k_sigma[kk];
+    if (row < mc) {
+      for (Index a = sf.c_ptr[row]; a < sf.c_ptr[row + 1]; ++a) {
+        t.emplace_back(k, sf.c_idx[a], sigma * sf.c_val[a]);
+      }
+    } else {
+      t.emplace_back(k, sf.bvar[row - mc], sigma);
+    }
+    t.emplace_back(k, n + k, 1.0);
+    lp.in_lower[k] = sigma * sf.k_beta[kk];
+  }
+  lp.A_in.resize(mk, total);
+  lp.A_in.setFromTriplets(t.begin(), t.end());
+  lp.x_lower = Eigen::VectorXd::Zero(total);
+  lp.x_lower.head(n).setConstant(-HUGE_VAL);
+  lp.x_upper = Eigen::VectorXd::Constant(total, HUGE_VAL);
+  return lp;
+}
+
+double l1_violation(const StandardForm& sf, const double* x, std::vector<double>& g_buffer) {
+  double v = 0.0;
+  for (Index e = 0; e < sf.me(); ++e) {
+    double sum = -sf.e_rhs[e];
+    for (Index a = sf.e_ptr[e]; a < sf.e_ptr[e + 1]; ++a) {
+      sum += sf.e_val[a] * x[sf.e_idx[a]];
+    }
+    v += std::abs(sum);
+  }
+  multiply_g(sf, x, g_buffer);
+  for (size_t k = 0; k < sf.k_row.size(); ++k) {
+    v += std::max(0.0, -sf.k_sigma[k] * (g_buffer[sf.k_row[k]] - sf.k_beta[k]));
+  }
+  return v;
+}
+
+}  // namespace ipm_detail
+
+IpmQpSolver::Impl::Feasibility IpmQpSolver::Impl::check_feasibility(
+    const ipm_detail::IpmCore& core, Eigen::VectorXd& least_violation_x) {
+  using namespace ipm_detail;
+  phase_one_ran = true;
+  if (!phase_one) phase_one = std::make_unique<IpmCore>();
+  QpProblem lp = elastic_problem(core.sf);
+  const double tolerance = std::max(params.tolerance, kPhaseOneTolerance);
+  const double threshold =
+      std::max(kInfeasibleShare, 10.0 * params.tolerance) * data_scale(core.sf);
+  const Index n = core.sf.n;
+  std::vector<double> g(static_cast<size_t>(core.sf.mg()));
+  QpSolution sol = run(*phase_one, lp, nullptr, tolerance, false);
+  double last_violation = HUGE_VAL;
+  for (int pass = 0;; ++pass) {
+    if (sol.x.size() != lp.num_variables() || !sol.x.allFinite()) return Feasibility::kUnknown;
+    least_violation_x = sol.x.head(n);
+    const double violation = l1_violation(core.sf, least_violation_x.data(), g);
+    if (violation <= threshold) return Feasibility::kFeasible;
+    if (sol.status != QpStatus::kOptimal) return Feasibility::kUnknown;
+    if (pass == kPhaseOneRecentring || violation > 0.5 * last_violation) break;
+    last_violation = violation;
+    // Re-centre the proximal term, (kPhaseOneProximal / 2) |x - c|^2 with c the last x.
+    lp.q.head(n) = -kPhaseOneProximal * least_violation_x;
+    sol = run(*phase_one, lp, nullptr, tolerance, false);
+  }
+  // The LP minimises this violation (up to the proximal term, centred at its own answer), so
+  // at its optimum it is the least there is.
+  return Feasibility::kInfeasible;
+}
+
+}  // namespace apfplan
