@@ -142,25 +142,35 @@ bool free_part(const StandardForm& sf, const Scratch& m, Index r, std::vector<In
   return any;
 }
 
+// The rows of E and G of the last problem dropped (their capacity kept).
+void clear_rows(StandardForm& sf) {
+  sf.e_ptr.assign(1, 0);
+  sf.c_ptr.assign(1, 0);
+  for (auto* v : {&sf.e_idx, &sf.e_kind, &sf.e_src, &sf.c_idx, &sf.c_src, &sf.bvar, &sf.k_row,
+                  &sf.row_count, &sf.row_first}) {
+    v->clear();
+  }
+  for (auto* v : {&sf.e_val, &sf.e_rhs, &sf.c_val, &sf.k_sigma, &sf.k_beta}) v->clear();
+}
+
+// Row r of `rows` = rhs as a row of E (kind 0: of A_eq, 1: of A_in), or, when no free variable
+// is left in it, only checked against rhs.
+void add_e_row(StandardForm& sf, const Scratch& rows, Index r, double rhs, int kind) {
+  double shift = 0.0;
+  if (!free_part(sf, rows, r, sf.e_idx, sf.e_val, shift)) {
+    if (!agree(shift, rhs)) sf.presolve_infeasible = true;
+    return;
+  }
+  sf.e_ptr.push_back(static_cast<Index>(sf.e_idx.size()));
+  sf.e_rhs.push_back(rhs - shift);
+  sf.e_kind.push_back(kind);
+  sf.e_src.push_back(r);
+}
+
 // The rows of A_eq (row-compressed in `rows`) that fix no variable, as the first rows of E.
 void add_equality_rows(const QpProblem& p, const Scratch& rows, StandardForm& sf) {
-  sf.e_ptr.assign(1, 0);
-  sf.e_idx.clear();
-  sf.e_val.clear();
-  sf.e_rhs.clear();
-  sf.e_kind.clear();
-  sf.e_src.clear();
   for (Index r = 0; r < static_cast<Index>(p.A_eq.rows()); ++r) {
-    if (rows.singleton[r]) continue;
-    double shift = 0.0;
-    if (!free_part(sf, rows, r, sf.e_idx, sf.e_val, shift)) {
-      if (!agree(shift, p.b_eq[r])) sf.presolve_infeasible = true;
-      continue;
-    }
-    sf.e_ptr.push_back(static_cast<Index>(sf.e_idx.size()));
-    sf.e_rhs.push_back(p.b_eq[r] - shift);
-    sf.e_kind.push_back(0);
-    sf.e_src.push_back(r);
+    if (!rows.singleton[r]) add_e_row(sf, rows, r, p.b_eq[r], 0);
   }
 }
 
@@ -186,31 +196,14 @@ void add_one_sided(StandardForm& sf, Index g_row, int code, double lower, double
 // The rows of A_in (row-compressed in `rows`): equal sides append a row to E, others become
 // the A_in rows of G.
 void add_inequality_rows(const QpProblem& p, const Scratch& rows, StandardForm& sf) {
-  sf.c_ptr.assign(1, 0);
-  sf.c_idx.clear();
-  sf.c_val.clear();
-  sf.c_src.clear();
-  sf.bvar.clear();
-  sf.k_row.clear();
-  sf.k_sigma.clear();
-  sf.k_beta.clear();
-  sf.row_count.clear();
-  sf.row_first.clear();
   for (Index r = 0; r < static_cast<Index>(p.A_in.rows()); ++r) {
     const int code = bound_code(p.in_lower[r], p.in_upper[r]);
     if (code == kNone) continue;
-    double shift = 0.0;
     if (code == kFixed) {
-      if (!free_part(sf, rows, r, sf.e_idx, sf.e_val, shift)) {
-        if (!agree(shift, p.in_lower[r])) sf.presolve_infeasible = true;
-        continue;
-      }
-      sf.e_ptr.push_back(static_cast<Index>(sf.e_idx.size()));
-      sf.e_rhs.push_back(p.in_lower[r] - shift);
-      sf.e_kind.push_back(1);
-      sf.e_src.push_back(r);
+      add_e_row(sf, rows, r, p.in_lower[r], 1);
       continue;
     }
+    double shift = 0.0;
     if (!free_part(sf, rows, r, sf.c_idx, sf.c_val, shift)) {
       const double slack = kPresolveTolerance * (1.0 + std::abs(shift));
       if (shift < p.in_lower[r] - slack || shift > p.in_upper[r] + slack) {
@@ -254,6 +247,7 @@ void build_standard_form(const QpProblem& p, StandardForm& sf, Scratch& rows) {
   fix_variables(p, sf, rows);
   number_free_variables(rows.flags, sf);
   restrict_objective(p, sf);
+  clear_rows(sf);
   add_equality_rows(p, rows, sf);
   to_rows(p.A_in, rows.ptr, rows.idx, rows.val, rows.fill);
   add_inequality_rows(p, rows, sf);
