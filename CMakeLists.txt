@@ -130,12 +130,14 @@ apfplan_module(commonroad DEPS apfplan_eval pugixml::pugixml)
 
 # The asan preset builds in unity mode (CMAKE_UNITY_BUILD: one translation unit per target,
 # which almost halves the instrumented build's time). These files compile on their own: the
-# first four and passing_scenario.cc (random_scenario.cc's kPi, mm, Layout) define file-local
+# first three and passing_scenario.cc (random_scenario.cc's kPi, mm, Layout) define file-local
 # helpers under the same names as a sibling's (kNan, px, kInf, ...), the last two give a named struct members of file-local types, which g++ flags
 # (-Wsubobject-linkage) once the file is included into another. A new clash shows as a
-# redefinition error or that warning in the asan build.
+# redefinition error or that warning in the asan build. The paper figures keep their helpers
+# in render::paper, the parts of Axes theirs in render::axes_internal (paper_style.h,
+# axes_internal.h), and so build in the unity file.
 set_source_files_properties(
-  core/render/figure.cc core/render/paper_figures.cc core/render/run_data.cc
+  core/render/figure.cc core/render/run_data.cc
   core/speed/st_graph.cc core/stress/passing_scenario.cc core/solver/ipm_qp_solver.cc
   core/sweep/sweep_db.cc DIRECTORY ${PROJECT_SOURCE_DIR} PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
 

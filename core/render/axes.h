@@ -1,5 +1,6 @@
 #pragma once
 
+#include <array>
 #include <opencv2/core.hpp>
 #include <optional>
 #include <string>
@@ -201,11 +202,34 @@ class Axes {
   std::optional<Extent> data_extent(bool x_axis, bool tight) const;
   AxisMap resolve_axis(bool x_axis) const;
   std::pair<double, double> value_range() const;
+  // Drawing (axes_draw.cc): draw_item calls the draw of the item's kind.
   void draw_item(cv::Mat& image, const AxesLayout& l, double scale, const Item& item) const;
+  void draw(cv::Mat& image, const AxesLayout& l, double scale, const Line& line) const;
+  void draw(cv::Mat& image, const AxesLayout& l, double scale, const Scatter& scatter) const;
+  void draw(cv::Mat& image, const AxesLayout& l, double scale, const Band& band) const;
+  void draw(cv::Mat& image, const AxesLayout& l, double scale, const Fill& fill) const;
+  void draw(cv::Mat& image, const AxesLayout& l, double scale, const Box& box) const;
+  void draw(cv::Mat& image, const AxesLayout& l, double scale, const RefLine& line) const;
+  void draw(cv::Mat& image, const AxesLayout& l, double scale, const Text& text) const;
+  void draw(cv::Mat& image, const AxesLayout& l, double scale, const Grid2D& grid) const;
+  /// v's colour on the colour scale, its no-value colour where v has none.
+  Color value_color(const AxesLayout& l, double v) const;
+  void draw_color_bar(cv::Mat& image, const AxesLayout& l, double scale) const;
+
+  // The legend (axes_legend.cc).
+  /// The items with a label, in the order added.
+  std::vector<const Item*> legend_entries() const;
   /// Width and height [px] of the legend box, 0 x 0 when it has no entry.
   cv::Size2d legend_size(double scale) const;
+  /// Top left corner of the legend box for legend_ (not Hidden).
+  cv::Point2d legend_origin(const AxesLayout& l, double scale, cv::Size2d size) const;
+  /// Which of the four corners in the plot covers the fewest drawn points (LegendLoc::Best).
+  std::size_t least_covered(const AxesLayout& l, double scale,
+                            const std::array<cv::Point2d, 4>& corner, cv::Size2d size) const;
+  /// An entry's line, marker or fill swatch from x0 to x1 at height yc [px].
+  void draw_legend_swatch(cv::Mat& image, const Item& item, double x0, double x1, double yc,
+                          double scale) const;
   void draw_legend(cv::Mat& image, const AxesLayout& l, double scale) const;
-  void draw_color_bar(cv::Mat& image, const AxesLayout& l, double scale) const;
 
   std::string title_, x_label_, y_label_, color_bar_label_;
   std::optional<Extent> x_limits_, y_limits_;

@@ -5,6 +5,8 @@
 #include <cstdio>
 #include <limits>
 
+#include "core/render/paper_series.h"
+
 namespace apfplan::render {
 
 namespace {
@@ -40,16 +42,6 @@ LineStyle line_style(Color color, double width_px, Dash dash = Dash::Solid) {
   return s;
 }
 
-const RunSeries* obstacle_run(const std::vector<RunSeries>& runs) {
-  const RunSeries* first = nullptr;
-  for (const RunSeries& r : runs) {
-    if (r.obstacles.empty()) continue;
-    if (r.variant == "apf") return &r;
-    if (first == nullptr) first = &r;
-  }
-  return first;
-}
-
 // Steps at 0, every, 2 every, ... and the last one.
 std::vector<std::size_t> footprint_steps(const std::vector<double>& t, double every) {
   std::vector<std::size_t> out;
@@ -62,14 +54,6 @@ std::vector<std::size_t> footprint_steps(const std::vector<double>& t, double ev
   }
   if (!t.empty() && (out.empty() || out.back() != t.size() - 1)) out.push_back(t.size() - 1);
   return out;
-}
-
-void add_range(double& lo, double& hi, const std::vector<double>& v) {
-  for (const double x : v) {
-    if (!std::isfinite(x)) continue;
-    lo = std::min(lo, x);
-    hi = std::max(hi, x);
-  }
 }
 
 }  // namespace
@@ -86,14 +70,14 @@ Figure commonroad_xy_figure(const std::string& scenario, const Scenario& sc,
   // The view: the ego trajectories and the obstacles' tracks, with a margin.
   double x_lo = std::numeric_limits<double>::infinity(), x_hi = -x_lo, y_lo = x_lo, y_hi = x_hi;
   for (const RunSeries& r : runs) {
-    add_range(x_lo, x_hi, r.ego.x);
-    add_range(y_lo, y_hi, r.ego.y);
+    paper::add_range(x_lo, x_hi, r.ego.x);
+    paper::add_range(y_lo, y_hi, r.ego.y);
   }
-  const RunSeries* traffic = obstacle_run(runs);
+  const RunSeries* traffic = paper::obstacle_run(runs);
   if (traffic != nullptr) {
     for (const ObstacleTrack& o : traffic->obstacles) {
-      add_range(x_lo, x_hi, o.x);
-      add_range(y_lo, y_hi, o.y);
+      paper::add_range(x_lo, x_hi, o.x);
+      paper::add_range(y_lo, y_hi, o.y);
     }
   }
   if (x_hi > x_lo && y_hi > y_lo) {

@@ -60,6 +60,11 @@ VariantLook variant_look(std::string_view variant);
 /// The planning period the plan time is measured against [ms] (the 0.1 s cycle).
 inline constexpr double kRealTimeLimitMs = 100.0;
 
+// The figures live in render::paper beside the helpers they share (paper_style.h,
+// paper_series.h, st_layers.h), one file per family; the using-declarations at the end name
+// them in render.
+namespace paper {
+
 /// Fig. 8. runs: the adaptive runs; obstacles are taken from the improved APF run (or the
 /// first that has them); zoom panels below the overview for each static obstacle near the
 /// trajectories and each moving one that is overtaken (at most four).
@@ -113,5 +118,20 @@ Figure cycle_figure(const std::string& scenario, const CycleLayers& cycle,
 /// The ST graph with the DP and QP s(t) of one cycle, and v(t) in a second panel.
 Figure speed_st_figure(const std::string& scenario, const CycleLayers& cycle,
                        std::optional<double> target_speed_mps, const RenderOptions& options);
+
+}  // namespace paper
+
+using paper::cycle_figure;
+using paper::gap_figure;
+using paper::heading_figure;
+using paper::longitudinal_figure;
+using paper::paired_variants;
+using paper::passed_obstacles;
+using paper::plan_time_figure;
+using paper::sl_sampling_figure;
+using paper::speed_figure;
+using paper::speed_st_figure;
+using paper::st_sampling_figure;
+using paper::xy_figure;
 
 }  // namespace apfplan::render
