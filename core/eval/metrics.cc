@@ -104,22 +104,40 @@ ComfortMetrics comfort_shares(const ComfortSignals& sig, const std::vector<bool>
   return cm;
 }
 
+// A number of a metrics struct under its summary.json key: written as null where it is not
+// finite, read back as NaN where it is null or missing.
+template <class T>
+struct NumberKey {
+  double T::*field;
+  const char* key;
+};
+
+template <class T, std::size_t N>
+void put_numbers(nlohmann::json& j, const T& from, const NumberKey<T> (&keys)[N]) {
+  for (const auto& [field, key] : keys) j[key] = number_or_null(from.*field);
+}
+
+template <class T, std::size_t N>
+void get_numbers(const nlohmann::json& j, T& to, const NumberKey<T> (&keys)[N]) {
+  for (const auto& [field, key] : keys) to.*field = number_or_nan(j, key);
+}
+
+constexpr NumberKey<ComfortMetrics> kComfortKeys[] = {
+    {&ComfortMetrics::lon_acc, "lon_acc"},   {&ComfortMetrics::lat_acc, "lat_acc"},
+    {&ComfortMetrics::yaw_rate, "yaw_rate"}, {&ComfortMetrics::yaw_acc, "yaw_acc"},
+    {&ComfortMetrics::lon_jerk, "lon_jerk"}, {&ComfortMetrics::jerk, "jerk"},
+    {&ComfortMetrics::all, "all"},
+};
+
 nlohmann::json comfort_json(const ComfortMetrics& cm) {
-  return {{"lon_acc", number_or_null(cm.lon_acc)},   {"lat_acc", number_or_null(cm.lat_acc)},
-          {"yaw_rate", number_or_null(cm.yaw_rate)}, {"yaw_acc", number_or_null(cm.yaw_acc)},
-          {"lon_jerk", number_or_null(cm.lon_jerk)}, {"jerk", number_or_null(cm.jerk)},
-          {"all", number_or_null(cm.all)}};
+  nlohmann::json j = nlohmann::json::object();
+  put_numbers(j, cm, kComfortKeys);
+  return j;
 }
 
 ComfortMetrics comfort_from_json(const nlohmann::json& cm) {
   ComfortMetrics c;
-  c.lon_acc = number_or_nan(cm, "lon_acc");
-  c.lat_acc = number_or_nan(cm, "lat_acc");
-  c.yaw_rate = number_or_nan(cm, "yaw_rate");
-  c.yaw_acc = number_or_nan(cm, "yaw_acc");
-  c.lon_jerk = number_or_nan(cm, "lon_jerk");
-  c.jerk = number_or_nan(cm, "jerk");
-  c.all = number_or_nan(cm, "all");
+  get_numbers(cm, c, kComfortKeys);
   return c;
 }
 
@@ -144,33 +162,27 @@ double quantile(std::vector<double> values, double q) {
   return values[i] + (pos - static_cast<double>(i)) * (values[j] - values[i]);
 }
 
-RunMetrics compute_metrics(const Scenario& scenario, const Params& params,
-                           const SimulationResult& result, std::string variant,
-                           std::string sampling) {
-  RunMetrics m;
-  m.scenario = scenario.name;
-  m.variant = std::move(variant);
-  m.sampling = std::move(sampling);
-  m.steps = static_cast<int>(result.ego.size());
-  if (result.ego.empty()) return m;
-  const double dt = params.simulation.dt;
-  const double band_lo = params.safety.gap_min, band_hi = params.safety.gap_max;
+namespace {
 
-  // ---- clearance per obstacle over its passing window
+// Clearance to each obstacle over its passing window, in scenario order.
+std::vector<ClearanceMetrics> clearance_metrics(const Scenario& scenario, const Params& params,
+                                                const SimulationResult& result) {
+  const double band_lo = params.safety.gap_min, band_hi = params.safety.gap_max;
+  std::vector<ClearanceMetrics> obstacles;
   std::map<std::string, std::size_t> index;
   for (const auto& spec : scenario.obstacles) {
-    index[spec.id] = m.obstacles.size();
+    index[spec.id] = obstacles.size();
     ClearanceMetrics c;
     c.id = spec.id;
-    m.obstacles.push_back(c);
+    obstacles.push_back(c);
   }
-  std::vector<double> gaps_sum(m.obstacles.size(), 0.0);
-  std::vector<int> in_band(m.obstacles.size(), 0);
+  std::vector<double> gaps_sum(obstacles.size(), 0.0);
+  std::vector<int> in_band(obstacles.size(), 0);
   const std::size_t per_step = scenario.obstacles.size();
   for (std::size_t k = 0; k < result.obstacles.size(); ++k) {
     const ObstacleRecord& o = result.obstacles[k];
     const EgoRecord& e = result.ego[per_step ? k / per_step : 0];
-    ClearanceMetrics& c = m.obstacles[index.at(o.id)];
+    ClearanceMetrics& c = obstacles[index.at(o.id)];
     c.min_distance = std::isnan(c.min_distance) ? o.distance : std::min(c.min_distance, o.distance);
     const double ahead = o.s - e.s;
     if (ahead >= 0.0 && ahead <= kNearAhead) {
@@ -197,26 +209,32 @@ RunMetrics compute_metrics(const Scenario& scenario, const Params& params,
     const EgoRecord& last = result.ego.back();
     for (std::size_t k = result.obstacles.size() - per_step; k < result.obstacles.size(); ++k) {
       const ObstacleRecord& o = result.obstacles[k];
-      ClearanceMetrics& c = m.obstacles[index.at(o.id)];
-      c.overtaken = c.passing_steps > 0 &&
-                    last.s - 0.5 * scenario.ego.length > o.s + 0.5 * o.length;
+      ClearanceMetrics& c = obstacles[index.at(o.id)];
+      c.overtaken =
+          c.passing_steps > 0 && last.s - 0.5 * scenario.ego.length > o.s + 0.5 * o.length;
     }
   }
-  for (std::size_t i = 0; i < m.obstacles.size(); ++i) {
-    ClearanceMetrics& c = m.obstacles[i];
+  for (std::size_t i = 0; i < obstacles.size(); ++i) {
+    ClearanceMetrics& c = obstacles[i];
     if (c.passing_steps > 0) {
       c.gap_mean = gaps_sum[i] / c.passing_steps;
       c.in_band_share = static_cast<double>(in_band[i]) / c.passing_steps;
     }
   }
-  m.collision_steps = result.collisions;
+  return obstacles;
+}
+
+// Each obstacle's pass against the band of Eq. 4 (passes.h), and the counted ones pooled.
+BandEq4Summary band_eq4_passes(const Scenario& scenario, const Params& params,
+                               const SimulationResult& result,
+                               std::vector<ClearanceMetrics>& obstacles) {
+  BandEq4Summary b;
   std::vector<PassMetrics> passes = compute_passes(scenario, params, result);
-  for (std::size_t i = 0; i < m.obstacles.size(); ++i) {
-    ClearanceMetrics& c = m.obstacles[i];
+  for (std::size_t i = 0; i < obstacles.size(); ++i) {
+    ClearanceMetrics& c = obstacles[i];
     c.group = obstacle_group(scenario.obstacles[i]);
     c.pass = std::move(passes[i]);
     if (!c.pass.counted()) continue;
-    BandEq4Summary& b = m.band_eq4;
     ++b.counted_passes;
     b.steps += c.pass.steps;
     b.in_band += c.pass.in_band;
@@ -224,26 +242,30 @@ RunMetrics compute_metrics(const Scenario& scenario, const Params& params,
     b.above += c.pass.above;
     b.below_5cm += c.pass.below_5cm;
   }
-  if (scenario.goal) {
-    const GoalOutcome goal = evaluate_goal(*scenario.goal, result.ego);
-    m.goal_reached = goal.reached ? 1 : 0;
-    if (goal.reached) m.goal_reached_time = goal.time;
-  }
+  return b;
+}
 
-  // ---- heading smoothness and comfort
-  const std::size_t n = result.ego.size();
+// The ego's motion at every step: the comfort signals (lon_acc is the recorded acceleration),
+// the speed and the heading relative to the road.
+struct MotionSignals {
+  ComfortSignals comfort;
+  std::vector<double> speed, rel_heading;
+};
+
+MotionSignals motion_signals(const Scenario& scenario, double dt,
+                             const std::vector<EgoRecord>& ego) {
+  const std::size_t n = ego.size();
   std::vector<double> yaw_rate(n, 0.0), speed(n), accel(n), rel_heading(n);
   for (std::size_t k = 0; k < n; ++k) {
-    speed[k] = result.ego[k].speed;
-    accel[k] = result.ego[k].accel;
-    rel_heading[k] = normalize_angle(result.ego[k].heading -
-                                     scenario.reference_line.at(result.ego[k].s).heading);
+    speed[k] = ego[k].speed;
+    accel[k] = ego[k].accel;
+    rel_heading[k] = normalize_angle(ego[k].heading - scenario.reference_line.at(ego[k].s).heading);
   }
   for (std::size_t k = 0; k < n; ++k) {
     const std::size_t a = k == 0 ? 0 : k - 1, b = k + 1 == n ? n - 1 : k + 1;
     if (b > a) {
-      yaw_rate[k] = normalize_angle(result.ego[b].heading - result.ego[a].heading) /
-                    (static_cast<double>(b - a) * dt);
+      yaw_rate[k] =
+          normalize_angle(ego[b].heading - ego[a].heading) / (static_cast<double>(b - a) * dt);
     }
   }
   std::vector<double> lat_acc(n);
@@ -251,44 +273,47 @@ RunMetrics compute_metrics(const Scenario& scenario, const Params& params,
   const std::vector<double> lat_jerk = derivative(lat_acc, dt);
   const std::vector<double> lon_jerk = derivative(accel, dt);
   const std::vector<double> yaw_acc = derivative(yaw_rate, dt);
-  SmoothnessMetrics& sm = m.smoothness;
+  return {{accel, lat_acc, yaw_rate, yaw_acc, lon_jerk, lat_jerk}, speed, rel_heading};
+}
+
+SmoothnessMetrics smoothness_metrics(const MotionSignals& motion, const std::vector<EgoRecord>& ego,
+                                     double yaw_rate_deadband) {
+  const std::vector<double>& yaw_rate = motion.comfort.yaw_rate;
+  SmoothnessMetrics sm;
   sm.yaw_rate_rms = rms(yaw_rate);
   sm.yaw_rate_max = max_abs(yaw_rate);
   int last_sign = 0;
   for (const double r : yaw_rate) {
-    if (std::abs(r) <= params.eval.yaw_rate_deadband) continue;
+    if (std::abs(r) <= yaw_rate_deadband) continue;
     const int sign = r > 0 ? 1 : -1;
     if (last_sign != 0 && sign != last_sign) ++sm.yaw_rate_sign_changes;
     last_sign = sign;
   }
-  sm.lat_acc_peak = max_abs(lat_acc);
-  sm.lat_jerk_rms = rms(lat_jerk);
-  for (const auto& e : result.ego) sm.curvature_max = std::max(sm.curvature_max, std::abs(e.curvature));
-  const auto [hmin, hmax] = std::minmax_element(rel_heading.begin(), rel_heading.end());
+  sm.lat_acc_peak = max_abs(motion.comfort.lat_acc);
+  sm.lat_jerk_rms = rms(motion.comfort.lat_jerk);
+  for (const auto& e : ego) sm.curvature_max = std::max(sm.curvature_max, std::abs(e.curvature));
+  const auto [hmin, hmax] =
+      std::minmax_element(motion.rel_heading.begin(), motion.rel_heading.end());
   sm.heading_range = *hmax - *hmin;
+  return sm;
+}
 
-  const ComfortSignals signals{accel, lat_acc, yaw_rate, yaw_acc, lon_jerk, lat_jerk};
-  int counted = 0;
-  m.comfort = comfort_shares(signals, std::vector<bool>(n, true), counted);
-  std::vector<bool> calm = emergency_motion_steps(result.ego);
-  calm.flip();
-  m.comfort_without_emergency = comfort_shares(signals, calm, m.comfort_steps_without_emergency);
-
-  // ---- progress, status, timing
-  m.s_end = result.ego.back().s;
-  m.progress = result.ego.back().s - result.ego.front().s;
-  m.l_end = result.ego.back().l;
-  m.speed_min = *std::min_element(speed.begin(), speed.end());
-  m.target_speed = scenario.ego.target_speed;
-  std::vector<double> plan, sampling_ms, dp_path, corridor, guide, qp_path, st_graph, dp_speed,
-      qp_speed, kept, total, st_kept, st_total;
+// Cycles per plan status and per reason (every reason listed).
+void count_cycles(const std::vector<EgoRecord>& ego, RunMetrics& m) {
   for (const PlanReason r : kAllPlanReasons) m.reason_cycles[std::string(to_string(r))] = 0;
-  for (const auto& e : result.ego) {
+  for (const auto& e : ego) {
     ++m.reason_cycles[std::string(to_string(e.reason))];
     m.status_ok += e.status == PlanStatus::kOk;
     m.status_fallback += e.status == PlanStatus::kFallback;
     m.status_stop += e.status == PlanStatus::kStop;
     m.status_emergency += e.status == PlanStatus::kEmergency;
+  }
+}
+
+TimingMetrics timing_metrics(const std::vector<EgoRecord>& ego) {
+  std::vector<double> plan, sampling_ms, dp_path, corridor, guide, qp_path, st_graph, dp_speed,
+      qp_speed, kept, total, st_kept, st_total;
+  for (const auto& e : ego) {
     plan.push_back(e.ms.total);
     sampling_ms.push_back(e.ms.sampling);
     dp_path.push_back(e.ms.dp_path);
@@ -303,14 +328,14 @@ RunMetrics compute_metrics(const Scenario& scenario, const Params& params,
     st_kept.push_back(e.st_samples_kept);
     st_total.push_back(e.st_samples_total);
   }
-  TimingMetrics& tm = m.timing;
+  TimingMetrics tm;
   tm.plan_median = quantile(plan, 0.5);
   tm.plan_p95 = quantile(plan, 0.95);
   tm.plan_max = quantile(plan, 1.0);
   tm.plan_mean = mean(plan);
   const std::pair<const char*, const std::vector<double>*> stages[] = {
-      {"sampling", &sampling_ms}, {"dp_path", &dp_path},   {"corridor", &corridor},
-      {"guide", &guide},          {"qp_path", &qp_path},   {"st_graph", &st_graph},
+      {"sampling", &sampling_ms}, {"dp_path", &dp_path},  {"corridor", &corridor},
+      {"guide", &guide},          {"qp_path", &qp_path},  {"st_graph", &st_graph},
       {"dp_speed", &dp_speed},    {"qp_speed", &qp_speed}};
   for (const auto& [name, values] : stages) {
     tm.stage_median[name] = quantile(*values, 0.5);
@@ -320,9 +345,66 @@ RunMetrics compute_metrics(const Scenario& scenario, const Params& params,
   tm.samples_kept_mean = mean(kept);
   tm.st_samples_total_mean = mean(st_total);
   tm.st_samples_kept_mean = mean(st_kept);
+  return tm;
+}
+
+}  // namespace
+
+RunMetrics compute_metrics(const Scenario& scenario, const Params& params,
+                           const SimulationResult& result, std::string variant,
+                           std::string sampling) {
+  RunMetrics m;
+  m.scenario = scenario.name;
+  m.variant = std::move(variant);
+  m.sampling = std::move(sampling);
+  m.steps = static_cast<int>(result.ego.size());
+  if (result.ego.empty()) return m;
+  m.obstacles = clearance_metrics(scenario, params, result);
+  m.collision_steps = result.collisions;
+  m.band_eq4 = band_eq4_passes(scenario, params, result, m.obstacles);
+  if (scenario.goal) {
+    const GoalOutcome goal = evaluate_goal(*scenario.goal, result.ego);
+    m.goal_reached = goal.reached ? 1 : 0;
+    if (goal.reached) m.goal_reached_time = goal.time;
+  }
+
+  const MotionSignals motion = motion_signals(scenario, params.simulation.dt, result.ego);
+  m.smoothness = smoothness_metrics(motion, result.ego, params.eval.yaw_rate_deadband);
+  int counted = 0;
+  m.comfort = comfort_shares(motion.comfort, std::vector<bool>(result.ego.size(), true), counted);
+  std::vector<bool> calm = emergency_motion_steps(result.ego);
+  calm.flip();
+  m.comfort_without_emergency =
+      comfort_shares(motion.comfort, calm, m.comfort_steps_without_emergency);
+
+  m.s_end = result.ego.back().s;
+  m.progress = result.ego.back().s - result.ego.front().s;
+  m.l_end = result.ego.back().l;
+  m.speed_min = *std::min_element(motion.speed.begin(), motion.speed.end());
+  m.target_speed = scenario.ego.target_speed;
+  count_cycles(result.ego, m);
+  m.timing = timing_metrics(result.ego);
   m.safety = compute_safety_metrics(scenario, params, result);
   return m;
 }
+
+namespace {
+
+// The clearance numbers of an obstacle's row of summary.json; its counts, names and pass are
+// listed where the row is written and read.
+constexpr NumberKey<ClearanceMetrics> kClearanceKeys[] = {
+    {&ClearanceMetrics::passing_start, "passing_start_s"},
+    {&ClearanceMetrics::passing_end, "passing_end_s"},
+    {&ClearanceMetrics::gap_min, "gap_min_m"},
+    {&ClearanceMetrics::gap_max, "gap_max_m"},
+    {&ClearanceMetrics::gap_mean, "gap_mean_m"},
+    {&ClearanceMetrics::in_band_share, "in_band_share"},
+    {&ClearanceMetrics::max_lateral_offset, "max_lateral_offset_m"},
+    {&ClearanceMetrics::min_distance, "min_distance_m"},
+    {&ClearanceMetrics::ego_speed_min_near, "ego_speed_min_near_mps"},
+};
+
+}  // namespace
 
 nlohmann::json metrics_to_json(const RunMetrics& m) {
   nlohmann::json obstacles = nlohmann::json::array();
@@ -330,16 +412,7 @@ nlohmann::json metrics_to_json(const RunMetrics& m) {
     const PassMetrics& p = c.pass;
     obstacles.push_back({{"id", c.id},
                          {"passing_steps", c.passing_steps},
-                         {"passing_start_s", number_or_null(c.passing_start)},
-                         {"passing_end_s", number_or_null(c.passing_end)},
-                         {"gap_min_m", number_or_null(c.gap_min)},
-                         {"gap_max_m", number_or_null(c.gap_max)},
-                         {"gap_mean_m", number_or_null(c.gap_mean)},
-                         {"in_band_share", number_or_null(c.in_band_share)},
-                         {"max_lateral_offset_m", number_or_null(c.max_lateral_offset)},
-                         {"min_distance_m", number_or_null(c.min_distance)},
                          {"collision_steps", c.collision_steps},
-                         {"ego_speed_min_near_mps", number_or_null(c.ego_speed_min_near)},
                          {"overtaken", c.overtaken},
                          {"group", to_string(c.group)},
                          {"pass", to_string(p.kind)},
@@ -360,6 +433,7 @@ nlohmann::json metrics_to_json(const RunMetrics& m) {
                          {"room_min_m", number_or_null(p.room_min_m)},
                          {"room_excess_min_m", number_or_null(p.room_excess_min_m)},
                          {"lane_centre_gap_m", number_or_null(p.lane_centre_gap_m)}});
+    put_numbers(obstacles.back(), c, kClearanceKeys);
   }
   const BandEq4Summary& b = m.band_eq4;
   const nlohmann::json band_eq4 = {{"counted_passes", b.counted_passes},
@@ -423,17 +497,9 @@ RunMetrics metrics_from_json(const nlohmann::json& j) {
     ClearanceMetrics c;
     c.id = o.value("id", "");
     c.passing_steps = o.value("passing_steps", 0);
-    c.passing_start = number_or_nan(o, "passing_start_s");
-    c.passing_end = number_or_nan(o, "passing_end_s");
-    c.gap_min = number_or_nan(o, "gap_min_m");
-    c.gap_max = number_or_nan(o, "gap_max_m");
-    c.gap_mean = number_or_nan(o, "gap_mean_m");
-    c.in_band_share = number_or_nan(o, "in_band_share");
-    c.max_lateral_offset = number_or_nan(o, "max_lateral_offset_m");
-    c.min_distance = number_or_nan(o, "min_distance_m");
     c.collision_steps = o.value("collision_steps", 0);
-    c.ego_speed_min_near = number_or_nan(o, "ego_speed_min_near_mps");
     c.overtaken = o.value("overtaken", false);
+    get_numbers(o, c, kClearanceKeys);
     const std::string group = o.value("group", "other");
     for (const ObstacleGroup g : kAllObstacleGroups) {
       if (to_string(g) == group) c.group = g;

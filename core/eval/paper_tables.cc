@@ -4,62 +4,13 @@
 #include <cmath>
 #include <limits>
 
+#include "core/eval/paper_lookup.h"
+
 namespace apfplan {
 
 namespace {
 
-const std::vector<std::string> kVariants = {"traditional", "dp", "rrt", "apf"};
-
-const RunMetrics* find_run(const std::vector<RunMetrics>& runs, const std::string& scenario,
-                           const std::string& variant, const std::string& sampling) {
-  for (const RunMetrics& m : runs) {
-    if (m.scenario == scenario && m.variant == variant && m.sampling == sampling) return &m;
-  }
-  return nullptr;
-}
-
-const ClearanceMetrics* find_obstacle(const RunMetrics* m, const std::string& id) {
-  if (!m) return nullptr;
-  for (const ClearanceMetrics& c : m->obstacles) {
-    if (c.id == id) return &c;
-  }
-  return nullptr;
-}
-
-std::vector<std::string> scenarios_of(const std::vector<RunMetrics>& runs) {
-  std::vector<std::string> out;
-  for (const RunMetrics& m : runs) {
-    if (std::find(out.begin(), out.end(), m.scenario) == out.end()) out.push_back(m.scenario);
-  }
-  return out;
-}
-
-std::string range(const ClearanceMetrics* c, int decimals = 2) {
-  if (!c || c->passing_steps == 0) return "not passed";
-  return fixed(c->gap_min, decimals) + "-" + fixed(c->gap_max, decimals);
-}
-
-double reduction(double adaptive, double uniform) {
-  return uniform > 0.0 ? (uniform - adaptive) / uniform : kNaN;
-}
-
-std::string signed_percent(double share) {
-  if (!std::isfinite(share)) return "-";
-  return (share >= 0 ? "+" : "") + fixed(100.0 * share, 2) + " %";
-}
-
-// Mean gap over the obstacles both runs passed, each obstacle weighted equally.
-double pooled_mean_gap(const RunMetrics& a, const RunMetrics& b, bool first) {
-  double sum = 0.0;
-  int n = 0;
-  for (const ClearanceMetrics& ca : a.obstacles) {
-    const ClearanceMetrics* cb = find_obstacle(&b, ca.id);
-    if (ca.passing_steps == 0 || !cb || cb->passing_steps == 0) continue;
-    sum += first ? ca.gap_mean : cb->gap_mean;
-    ++n;
-  }
-  return n ? sum / n : kNaN;
-}
+using namespace paper_lookup;
 
 }  // namespace
 
@@ -117,190 +68,6 @@ Table paper_smoothness_table(const std::vector<RunMetrics>& runs) {
   }
   return t;
 }
-
-namespace {
-
-const RepeatedTiming* find_timing(const std::vector<RepeatedTiming>& timing,
-                                  const std::string& scenario, const std::string& variant,
-                                  const std::string& sampling) {
-  for (const RepeatedTiming& t : timing) {
-    if (t.scenario == scenario && t.variant == variant && t.sampling == sampling) return &t;
-  }
-  return nullptr;
-}
-
-// Uniform / adaptive ratio of one statistic of two timed configurations (no repeats: NaN).
-TimeRatio pair_ratio(const RepeatedTiming* adaptive, const RepeatedTiming* uniform,
-                     double TimingRepeat::*field, double margin_floor) {
-  if (!adaptive || !uniform) return {};
-  return time_ratio(uniform->values(field), adaptive->values(field), margin_floor);
-}
-
-double median_or_nan(const RepeatedTiming* t, double TimingRepeat::*field) {
-  return t ? t->median(field) : kNaN;
-}
-
-std::string measured_text(const TimeRatio& r) {
-  if (!r.enough()) return r.repeats == 0 ? "-" : "too few repeats";
-  if (!r.measured()) return "no difference measured";
-  return r.median > 1.0 ? "adaptive faster" : "adaptive slower";
-}
-
-std::string kept_text(double kept, double total) { return fixed(kept, 1) + " / " + fixed(total, 0); }
-
-}  // namespace
-
-Table paper_timing_table(const std::vector<RunMetrics>& runs,
-                         const std::vector<RepeatedTiming>& timing, double margin_floor) {
-  int repeats = 0;
-  for (const RepeatedTiming& t : timing) repeats = std::max(repeats, static_cast<int>(t.repeats.size()));
-  Table t;
-  t.title = "Adaptive vs uniform sampling (the paper's computation-time comparison)";
-  t.note = "Samples: SL grid points kept (mean per cycle) of the grid's total, from the runs. "
-           "Times: every run's planning inputs replayed through a fresh planner on one thread, " +
-           std::to_string(repeats) +
-           " times, interleaved; per replay the median, mean and max over its cycles, then the "
-           "median over the replays. Ratio = uniform / adaptive of the cycles' medians: the "
-           "median of the replays' ratios +/- the larger of their spread (the largest distance "
-           "of a replay's ratio from that median) and eval.time_margin_min = " +
-           fixed(margin_floor, 2) + "; a ratio within its margin of 1 is 'no difference measured'.";
-  t.columns = {"scenario", "variant", "SL kept adaptive", "SL kept uniform", "kept reduction [%]",
-               "plan median adaptive [ms]", "plan median uniform [ms]", "plan uniform/adaptive [x]",
-               "plan mean adaptive [ms]", "plan mean uniform [ms]", "DP path median adaptive [ms]",
-               "DP path median uniform [ms]", "DP path uniform/adaptive [x]",
-               "plan max adaptive [ms]", "plan max uniform [ms]", "plan time (timed)"};
-  for (const std::string& scenario : scenarios_of(runs)) {
-    for (const std::string& v : kVariants) {
-      const RunMetrics* a = find_run(runs, scenario, v, "adaptive");
-      const RunMetrics* u = find_run(runs, scenario, v, "uniform");
-      if (!a || !u) continue;
-      const RepeatedTiming* ta = find_timing(timing, scenario, v, "adaptive");
-      const RepeatedTiming* tu = find_timing(timing, scenario, v, "uniform");
-      const TimeRatio plan = pair_ratio(ta, tu, &TimingRepeat::plan_median, margin_floor);
-      const TimeRatio dp = pair_ratio(ta, tu, &TimingRepeat::dp_path_median, margin_floor);
-      auto ms = [&](const RepeatedTiming* r, double TimingRepeat::*field, int decimals) {
-        return fixed(median_or_nan(r, field), decimals);
-      };
-      t.rows.push_back(
-          {scenario, variant_title(v), kept_text(a->timing.samples_kept_mean, a->timing.samples_total_mean),
-           kept_text(u->timing.samples_kept_mean, u->timing.samples_total_mean),
-           percent(reduction(a->timing.samples_kept_mean, u->timing.samples_kept_mean)),
-           ms(ta, &TimingRepeat::plan_median, 3), ms(tu, &TimingRepeat::plan_median, 3), format_ratio(plan),
-           ms(ta, &TimingRepeat::plan_mean, 3), ms(tu, &TimingRepeat::plan_mean, 3),
-           ms(ta, &TimingRepeat::dp_path_median, 3), ms(tu, &TimingRepeat::dp_path_median, 3),
-           format_ratio(dp), ms(ta, &TimingRepeat::plan_max, 2), ms(tu, &TimingRepeat::plan_max, 2),
-           measured_text(plan)});
-    }
-  }
-  return t;
-}
-
-namespace {
-
-// The paper's computation-time numbers (Section 4): conventional sampling's mean cycle
-// against every adaptive cycle below 100 ms, so uniform / adaptive >= 3.66.
-constexpr double kPaperUniformMeanMs = 365.7;
-constexpr double kPaperAdaptiveBoundMs = 100.0;
-constexpr double kPaperTimeRatio = kPaperUniformMeanMs / kPaperAdaptiveBoundMs;
-
-std::vector<std::string> density_scenarios(const std::vector<RepeatedTiming>& density) {
-  std::vector<std::string> out;
-  for (const RepeatedTiming& t : density) {
-    if (std::find(out.begin(), out.end(), t.scenario) == out.end()) out.push_back(t.scenario);
-  }
-  return out;
-}
-
-// The dense-grid timings of both modes, summed over `scenarios` repeat by repeat.
-struct DensityPair {
-  std::vector<double> dp_path_a, dp_path_u, dp_speed_a, dp_speed_u, dp_a, dp_u, plan_a, plan_u;
-  bool complete = false;
-};
-
-DensityPair density_pair(const std::vector<RepeatedTiming>& density,
-                         const std::vector<std::string>& scenarios) {
-  DensityPair p;
-  const std::pair<std::vector<double> DensityPair::*, double TimingRepeat::*> adaptive[] = {
-      {&DensityPair::dp_path_a, &TimingRepeat::dp_path_median},
-      {&DensityPair::dp_speed_a, &TimingRepeat::dp_speed_median},
-      {&DensityPair::dp_a, &TimingRepeat::dp_stages_median},
-      {&DensityPair::plan_a, &TimingRepeat::plan_median}};
-  const std::pair<std::vector<double> DensityPair::*, double TimingRepeat::*> uniform[] = {
-      {&DensityPair::dp_path_u, &TimingRepeat::dp_path_median},
-      {&DensityPair::dp_speed_u, &TimingRepeat::dp_speed_median},
-      {&DensityPair::dp_u, &TimingRepeat::dp_stages_median},
-      {&DensityPair::plan_u, &TimingRepeat::plan_median}};
-  for (const auto& [mode, fields] : {std::pair{"adaptive", &adaptive}, std::pair{"uniform", &uniform}}) {
-    for (const auto& [member, field] : *fields) {
-      std::vector<std::vector<double>> parts;
-      for (const std::string& s : scenarios) {
-        const RepeatedTiming* t = find_timing(density, s, "apf", mode);
-        if (!t) return p;
-        parts.push_back(t->values(field));
-      }
-      p.*member = sum_by_repeat(parts);
-    }
-  }
-  p.complete = !scenarios.empty();
-  return p;
-}
-
-double median_value(std::vector<double> v) { return quantile(std::move(v), 0.5); }
-
-}  // namespace
-
-Table paper_sampling_density_table(const std::vector<RepeatedTiming>& density,
-                                   const std::string& grid, double margin_floor) {
-  int repeats = 0;
-  for (const RepeatedTiming& t : density) repeats = std::max(repeats, static_cast<int>(t.repeats.size()));
-  Table t;
-  t.title = "Sampling density: the paper's time claim on a grid where sampling matters";
-  t.note = "The planning inputs of the closed-loop improved-APF run (adaptive sampling, "
-           "calibrated grid) re-planned on a dense grid (" + grid +
-           ") with adaptive and with uniform sampling, in one process on one thread, " +
-           std::to_string(repeats) +
-           " times, interleaved. Times per cycle: the median over a replay's cycles, then the "
-           "median over the replays; DP stages = DP path + DP speed. Ratio = uniform / adaptive, "
-           "the median of the replays' ratios +/- the larger of their spread and "
-           "eval.time_margin_min = " +
-           fixed(margin_floor, 2) + ". Paper: conventional sampling 365.7 ms mean, adaptive "
-           "every cycle < 100 ms, a ratio of at least " + fixed(kPaperTimeRatio, 2) + "x. "
-           "The behaviour runs keep their calibrated grid; this experiment is about time only.";
-  t.columns = {"scenario", "cycles", "SL kept adaptive", "SL kept uniform", "ST kept adaptive",
-               "ST kept uniform", "DP path adaptive [ms]", "DP path uniform [ms]",
-               "DP path uniform/adaptive [x]", "DP speed uniform/adaptive [x]",
-               "DP stages uniform/adaptive [x]", "cycle adaptive [ms]", "cycle uniform [ms]",
-               "cycle uniform/adaptive [x]", "paper uniform/adaptive [x]"};
-  std::vector<std::string> scenarios = density_scenarios(density);
-  std::vector<std::vector<std::string>> groups;
-  for (const std::string& s : scenarios) groups.push_back({s});
-  if (scenarios.size() > 1) groups.push_back(scenarios);
-  for (const auto& group : groups) {
-    const DensityPair p = density_pair(density, group);
-    if (!p.complete) continue;
-    std::string kept_a = "-", kept_u = "-", st_a = "-", st_u = "-", cycles = "-";
-    if (group.size() == 1) {
-      const RepeatedTiming* a = find_timing(density, group[0], "apf", "adaptive");
-      const RepeatedTiming* u = find_timing(density, group[0], "apf", "uniform");
-      kept_a = kept_text(a->samples_kept_mean, a->samples_total_mean);
-      kept_u = kept_text(u->samples_kept_mean, u->samples_total_mean);
-      st_a = kept_text(a->st_samples_kept_mean, a->st_samples_total_mean);
-      st_u = kept_text(u->st_samples_kept_mean, u->st_samples_total_mean);
-      cycles = std::to_string(a->cycles);
-    }
-    auto ratio = [&](const std::vector<double>& slow, const std::vector<double>& fast) {
-      return format_ratio(time_ratio(slow, fast, margin_floor));
-    };
-    t.rows.push_back({group.size() == 1 ? group[0] : "both (sum)", cycles, kept_a, kept_u, st_a, st_u,
-                      fixed(median_value(p.dp_path_a), 3), fixed(median_value(p.dp_path_u), 3),
-                      ratio(p.dp_path_u, p.dp_path_a), ratio(p.dp_speed_u, p.dp_speed_a),
-                      ratio(p.dp_u, p.dp_a), fixed(median_value(p.plan_a), 3),
-                      fixed(median_value(p.plan_u), 3), ratio(p.plan_u, p.plan_a),
-                      ">= " + fixed(kPaperTimeRatio, 2)});
-  }
-  return t;
-}
-
 Table paper_gains_table(const std::vector<RunMetrics>& runs) {
   Table t;
   t.title = "Mean-gap gain of improved APF over each baseline (adaptive sampling)";
@@ -381,16 +148,23 @@ PaperComparison no_data(PaperComparison c, const std::string& missing) {
   return c;
 }
 
+PaperComparison decided(PaperComparison c, std::string ours, Verdict verdict) {
+  c.ours = std::move(ours);
+  c.verdict = verdict;
+  return c;
+}
+
 Verdict verdict_of(bool holds) { return holds ? Verdict::kYes : Verdict::kNo; }
 
-// The baselines' clearance to `id`: those that passed it; false when a baseline run is missing.
-bool baselines_passing(const PaperEvidence& e, const std::string& scenario, const std::string& id,
-                       std::vector<const ClearanceMetrics*>& out) {
-  for (const std::string& v : kBaselines) {
-    if (!run_of(e, scenario, v)) return false;
-    if (const ClearanceMetrics* c = passed(e, scenario, v, id)) out.push_back(c);
-  }
-  return true;
+// A statement's fixed text: what it compares, the paper's number and why ours may differ;
+// ours and the verdict are its function's to decide (decided, no_data).
+PaperComparison statement(std::string id, std::string result, std::string paper,
+                          std::string reason) {
+  return {.id = std::move(id),
+          .result = std::move(result),
+          .paper = std::move(paper),
+          .ours = {},
+          .reason = std::move(reason)};
 }
 
 double max_of(const std::vector<const ClearanceMetrics*>& cs, double ClearanceMetrics::*field) {
@@ -405,95 +179,106 @@ double min_of(const std::vector<const ClearanceMetrics*>& cs, double ClearanceMe
   return out;
 }
 
+// Who passed obstacle `id`: the improved APF (nullptr when it did not, or when a baseline run
+// is missing) and the baselines that did.
+struct Passers {
+  const ClearanceMetrics* apf = nullptr;
+  std::vector<const ClearanceMetrics*> baselines;
+};
+
+Passers passers(const PaperEvidence& e, const std::string& scenario, const std::string& id) {
+  const ClearanceMetrics* apf = passed(e, scenario, "apf", id);
+  if (!apf) return {};
+  Passers p;
+  for (const std::string& v : kBaselines) {
+    if (!run_of(e, scenario, v)) return {};
+    if (const ClearanceMetrics* c = passed(e, scenario, v, id)) p.baselines.push_back(c);
+  }
+  p.apf = apf;
+  return p;
+}
+
+// The baselines' gap range, "0.45-0.74 m"; "none passed" when none did.
+std::string gap_range_text(const std::vector<const ClearanceMetrics*>& cs) {
+  if (cs.empty()) return "none passed";
+  return fixed(min_of(cs, &ClearanceMetrics::gap_min), 2) + "-" +
+         fixed(max_of(cs, &ClearanceMetrics::gap_max), 2) + " m";
+}
+
 PaperComparison static_offset(const PaperEvidence& e, const std::string& id, double paper_apf,
                               double paper_other) {
-  PaperComparison c;
-  c.id = "static_offset_" + id;
-  c.result = "static: max lateral offset passing " + id + ", improved APF (others)";
-  c.paper = fixed(paper_apf, 2) + " m (others < " + fixed(paper_other, 2) + " m)";
-  c.reason = "the offset follows from our lane width (3.5 m) and obstacle positions; " + kLost;
-  const ClearanceMetrics* a = passed(e, kStatic, "apf", id);
-  std::vector<const ClearanceMetrics*> others;
-  if (!a || !baselines_passing(e, kStatic, id, others) || others.empty()) {
-    return no_data(c, "improved APF and a baseline passing " + id);
-  }
-  const double others_max = max_of(others, &ClearanceMetrics::max_lateral_offset);
-  c.ours = fixed(a->max_lateral_offset, 2) + " m (others <= " + fixed(others_max, 2) + " m)";
-  c.verdict = verdict_of(a->max_lateral_offset > others_max);
-  return c;
+  PaperComparison c = statement(
+      "static_offset_" + id, "static: max lateral offset passing " + id + ", improved APF (others)",
+      fixed(paper_apf, 2) + " m (others < " + fixed(paper_other, 2) + " m)",
+      "the offset follows from our lane width (3.5 m) and obstacle positions; " + kLost);
+  const Passers p = passers(e, kStatic, id);
+  if (!p.apf || p.baselines.empty()) return no_data(c, "improved APF and a baseline passing " + id);
+  const double others_max = max_of(p.baselines, &ClearanceMetrics::max_lateral_offset);
+  return decided(
+      std::move(c),
+      fixed(p.apf->max_lateral_offset, 2) + " m (others <= " + fixed(others_max, 2) + " m)",
+      verdict_of(p.apf->max_lateral_offset > others_max));
 }
 
 PaperComparison static_offset_obs_1(const PaperEvidence& e) { return static_offset(e, "obs_1", 3.48, 3.40); }
 PaperComparison static_offset_obs_2(const PaperEvidence& e) { return static_offset(e, "obs_2", 3.62, 3.50); }
 
 PaperComparison static_gap_obs_1_apf(const PaperEvidence& e) {
-  PaperComparison c;
-  c.id = "static_gap_obs_1_apf";
-  c.result = "static: lateral gap to obs_1, improved APF";
-  c.paper = "0.89-1.06 m (inside 0.87-1.25)";
-  c.reason = "the gap is set by the field constants (apf.k_rep, apf.k_att) and our obstacle positions";
+  PaperComparison c = statement(
+      "static_gap_obs_1_apf", "static: lateral gap to obs_1, improved APF",
+      "0.89-1.06 m (inside 0.87-1.25)",
+      "the gap is set by the field constants (apf.k_rep, apf.k_att) and our obstacle positions");
   const ClearanceMetrics* a = passed(e, kStatic, "apf", "obs_1");
   if (!a) return no_data(c, "improved APF passing obs_1");
   const bool inside = in_band(e, *a);
-  c.ours = range(a) + " m" + (inside ? " (inside the band)" : " (not entirely inside)");
-  c.verdict = verdict_of(inside);
-  return c;
+  return decided(std::move(c),
+                 range(a) + " m" + (inside ? " (inside the band)" : " (not entirely inside)"),
+                 verdict_of(inside));
 }
 
 PaperComparison static_gap_obs_1_traditional_dp(const PaperEvidence& e) {
-  PaperComparison c;
-  c.id = "static_gap_obs_1_traditional_dp";
-  c.result = "static: lateral gap to obs_1, traditional / DP";
-  c.paper = "entirely below 0.87 m";
-  c.reason = "the corridor midline and the DP path keep what our corridor buffer and DP weights allow";
+  PaperComparison c = statement(
+      "static_gap_obs_1_traditional_dp", "static: lateral gap to obs_1, traditional / DP",
+      "entirely below 0.87 m",
+      "the corridor midline and the DP path keep what our corridor buffer and DP weights allow");
   const ClearanceMetrics* t = passed(e, kStatic, "traditional", "obs_1");
   const ClearanceMetrics* d = passed(e, kStatic, "dp", "obs_1");
   if (!t || !d) return no_data(c, "traditional and DP passing obs_1");
   const bool below = t->gap_max < e.gap_min && d->gap_max < e.gap_min;
-  c.ours = "max " + fixed(t->gap_max, 2) + " m / " + fixed(d->gap_max, 2) + " m" +
-           (below ? " (entirely below)" : "");
-  c.verdict = verdict_of(below);
-  return c;
+  return decided(std::move(c),
+                 "max " + fixed(t->gap_max, 2) + " m / " + fixed(d->gap_max, 2) + " m" +
+                     (below ? " (entirely below)" : ""),
+                 verdict_of(below));
 }
 
 PaperComparison static_gap_obs_1_rrt(const PaperEvidence& e) {
-  PaperComparison c;
-  c.id = "static_gap_obs_1_rrt";
-  c.result = "static: lateral gap to obs_1, RRT";
-  c.paper = "0.75-0.93 m";
-  c.reason = "RRT is random; ours is seeded (simulation.seed) and its tree path is clamped into the corridor";
+  PaperComparison c =
+      statement("static_gap_obs_1_rrt", "static: lateral gap to obs_1, RRT", "0.75-0.93 m",
+                "RRT is random; ours is seeded (simulation.seed) and its tree path is clamped into "
+                "the corridor");
   const ClearanceMetrics* r = passed(e, kStatic, "rrt", "obs_1");
   if (!r) return no_data(c, "RRT passing obs_1");
-  c.ours = range(r) + " m";
   // The paper's RRT range dips below the band (0.75 < 0.87): the statement is that RRT does.
-  c.verdict = verdict_of(r->gap_min < e.gap_min);
-  return c;
+  return decided(std::move(c), range(r) + " m", verdict_of(r->gap_min < e.gap_min));
 }
 
 PaperComparison static_gap_obs_2(const PaperEvidence& e) {
-  PaperComparison c;
-  c.id = "static_gap_obs_2";
-  c.result = "static: lateral gap to obs_2, improved APF / others";
-  c.paper = "0.88-0.91 m / 0.45-0.74 m";
-  c.reason = kLost;
-  const ClearanceMetrics* a = passed(e, kStatic, "apf", "obs_2");
-  std::vector<const ClearanceMetrics*> others;
-  if (!a || !baselines_passing(e, kStatic, "obs_2", others) || others.empty()) {
-    return no_data(c, "improved APF and a baseline passing obs_2");
-  }
-  const double lo = min_of(others, &ClearanceMetrics::gap_min);
-  const double hi = max_of(others, &ClearanceMetrics::gap_max);
-  c.ours = range(a) + " m / " + fixed(lo, 2) + "-" + fixed(hi, 2) + " m";
-  c.verdict = verdict_of(in_band(e, *a) && hi < e.gap_min);
-  return c;
+  PaperComparison c =
+      statement("static_gap_obs_2", "static: lateral gap to obs_2, improved APF / others",
+                "0.88-0.91 m / 0.45-0.74 m", kLost);
+  const Passers p = passers(e, kStatic, "obs_2");
+  if (!p.apf || p.baselines.empty()) return no_data(c, "improved APF and a baseline passing obs_2");
+  return decided(std::move(c), range(p.apf) + " m / " + gap_range_text(p.baselines),
+                 verdict_of(in_band(e, *p.apf) &&
+                            max_of(p.baselines, &ClearanceMetrics::gap_max) < e.gap_min));
 }
 
 PaperComparison static_heading(const PaperEvidence& e) {
-  PaperComparison c;
-  c.id = "static_heading";
-  c.result = "static: heading";
-  c.paper = "improved APF smooth; traditional largest swings; DP and RRT oscillate";
-  c.reason = "the yaw-rate RMS also grows with how far a variant moves out: a wider berth costs heading change";
+  PaperComparison c =
+      statement("static_heading", "static: heading",
+                "improved APF smooth; traditional largest swings; DP and RRT oscillate",
+                "the yaw-rate RMS also grows with how far a variant moves out: a wider berth costs "
+                "heading change");
   for (const std::string& v : kVariants) {
     if (!run_of(e, kStatic, v)) return no_data(c, "the " + variant_title(v) + " run");
   }
@@ -521,11 +306,11 @@ PaperComparison static_heading(const PaperEvidence& e) {
 }
 
 PaperComparison dynamic_behaviour(const PaperEvidence& e) {
-  PaperComparison c;
-  c.id = "dynamic_behaviour";
-  c.result = "dynamic: behaviour (improved APF)";
-  c.paper = "slows for obs_3, slows for obs_4/obs_5, overtakes obs_6";
-  c.reason = "our obs_4 comes from behind in the left lane and passes the ego, which keeps its lane; " + kLost;
+  PaperComparison c = statement(
+      "dynamic_behaviour", "dynamic: behaviour (improved APF)",
+      "slows for obs_3, slows for obs_4/obs_5, overtakes obs_6",
+      "our obs_4 comes from behind in the left lane and passes the ego, which keeps its lane; " +
+          kLost);
   const RunMetrics* a = run_of(e, kDynamic, "apf");
   const ClearanceMetrics* p3 = find_obstacle(a, "obs_3");
   const ClearanceMetrics* p5 = find_obstacle(a, "obs_5");
@@ -535,40 +320,29 @@ PaperComparison dynamic_behaviour(const PaperEvidence& e) {
   auto slowed = [&](const ClearanceMetrics* o) {
     return std::isfinite(o->ego_speed_min_near) && o->ego_speed_min_near < 0.9 * a->target_speed;
   };
-  c.ours = "min speed near obs_3 " + fixed(p3->ego_speed_min_near, 2) + " m/s, near obs_5 " +
-           fixed(p5->ego_speed_min_near, 2) + " m/s; obs_6 " +
-           (p6->overtaken ? "overtaken" : "not overtaken") + "; collisions " +
-           std::to_string(a->collision_steps);
-  c.verdict = verdict_of(slowed(p3) && slowed(p5) && p6->overtaken && a->collision_steps == 0);
-  return c;
+  return decided(std::move(c),
+                 "min speed near obs_3 " + fixed(p3->ego_speed_min_near, 2) + " m/s, near obs_5 " +
+                     fixed(p5->ego_speed_min_near, 2) + " m/s; obs_6 " +
+                     (p6->overtaken ? "overtaken" : "not overtaken") + "; collisions " +
+                     std::to_string(a->collision_steps),
+                 verdict_of(slowed(p3) && slowed(p5) && p6->overtaken && a->collision_steps == 0));
 }
 
 PaperComparison dynamic_gap_obs_6(const PaperEvidence& e) {
-  PaperComparison c;
-  c.id = "dynamic_gap_obs_6";
-  c.result = "dynamic: lateral gap to obs_6, improved APF / others";
-  c.paper = "0.88-0.95 m / 0.52-0.92 m";
-  c.reason = kLost;
-  const ClearanceMetrics* a = passed(e, kDynamic, "apf", "obs_6");
-  std::vector<const ClearanceMetrics*> others;
-  if (!a || !baselines_passing(e, kDynamic, "obs_6", others)) {
-    return no_data(c, "improved APF passing obs_6 and the baseline runs");
-  }
-  const std::string others_text =
-      others.empty() ? "none passed"
-                     : fixed(min_of(others, &ClearanceMetrics::gap_min), 2) + "-" +
-                           fixed(max_of(others, &ClearanceMetrics::gap_max), 2) + " m";
-  c.ours = range(a) + " m / " + others_text;
-  c.verdict = verdict_of(in_band(e, *a));
-  return c;
+  PaperComparison c =
+      statement("dynamic_gap_obs_6", "dynamic: lateral gap to obs_6, improved APF / others",
+                "0.88-0.95 m / 0.52-0.92 m", kLost);
+  const Passers p = passers(e, kDynamic, "obs_6");
+  if (!p.apf) return no_data(c, "improved APF passing obs_6 and the baseline runs");
+  return decided(std::move(c), range(p.apf) + " m / " + gap_range_text(p.baselines),
+                 verdict_of(in_band(e, *p.apf)));
 }
 
 PaperComparison dynamic_gains(const PaperEvidence& e) {
-  PaperComparison c;
-  c.id = "dynamic_gains";
-  c.result = "dynamic: mean lateral gap gain of improved APF over traditional, DP, RRT";
-  c.paper = "+53.78 %, +41.86 %, +18.06 % (conclusion: +58.69 % over traditional)";
-  c.reason = "the gains depend on the baselines' gaps, i.e. on our corridor buffer and weights; " + kLost;
+  PaperComparison c = statement(
+      "dynamic_gains", "dynamic: mean lateral gap gain of improved APF over traditional, DP, RRT",
+      "+53.78 %, +41.86 %, +18.06 % (conclusion: +58.69 % over traditional)",
+      "the gains depend on the baselines' gaps, i.e. on our corridor buffer and weights; " + kLost);
   const RunMetrics* a = run_of(e, kDynamic, "apf");
   if (!a) return no_data(c, "the improved-APF run");
   bool all_positive = true;
@@ -599,14 +373,14 @@ std::string repeats_text(const TimeRatio& r) {
 }
 
 PaperComparison planning_time(const PaperEvidence& e) {
-  PaperComparison c;
-  c.id = "planning_time";
+  PaperComparison c = statement(
+      "planning_time", "planning time per cycle, APF adaptive / conventional sampling",
+      "every cycle < 100 ms / mean 365.7 ms (uniform/adaptive >= " + fixed(kPaperTimeRatio, 2) +
+          "x)",
+      "on the calibrated grid (sampling.ds = 20 m, 4 stations) the DP path is a few per cent of a "
+      "cycle, so sampling cannot move the cycle time; the sampling-density row measures it on a "
+      "dense grid. Ours is C++ on a sparse interior-point QP; the paper ran MATLAB/Simulink");
   c.timed = true;
-  c.result = "planning time per cycle, APF adaptive / conventional sampling";
-  c.paper = "every cycle < 100 ms / mean 365.7 ms (uniform/adaptive >= " + fixed(kPaperTimeRatio, 2) + "x)";
-  c.reason = "on the calibrated grid (sampling.ds = 20 m, 4 stations) the DP path is a few per cent of a "
-             "cycle, so sampling cannot move the cycle time; the sampling-density row measures it on a "
-             "dense grid. Ours is C++ on a sparse interior-point QP; the paper ran MATLAB/Simulink";
   std::vector<std::vector<double>> adaptive, uniform;
   double adaptive_max = 0.0, uniform_mean = 0.0;
   for (const std::string& s : {kStatic, kDynamic}) {
@@ -621,20 +395,20 @@ PaperComparison planning_time(const PaperEvidence& e) {
     uniform_mean += 0.5 * u->median(&TimingRepeat::plan_mean);
   }
   const TimeRatio r = time_ratio(sum_by_repeat(uniform), sum_by_repeat(adaptive), e.time_margin_min);
-  c.ours = "max " + fixed(adaptive_max, 2) + " ms / mean " + fixed(uniform_mean, 2) +
-           " ms; uniform/adaptive " + format_ratio(r) + " (cycle medians, " + repeats_text(r) + ")";
-  c.verdict = ratio_verdict(r);
-  return c;
+  return decided(std::move(c),
+                 "max " + fixed(adaptive_max, 2) + " ms / mean " + fixed(uniform_mean, 2) +
+                     " ms; uniform/adaptive " + format_ratio(r) + " (cycle medians, " +
+                     repeats_text(r) + ")",
+                 ratio_verdict(r));
 }
 
 PaperComparison time_reduction(const PaperEvidence& e) {
-  PaperComparison c;
-  c.id = "time_reduction";
+  PaperComparison c = statement(
+      "time_reduction", "computation time reduction claimed",
+      "23.89 % (derived in the text from 249.15 m vs 201.42 m of progress)",
+      "we measure the time itself; the paper derives it from distances, which measure progress, "
+      "not time; on the calibrated grid the DP path is a few per cent of a cycle");
   c.timed = true;
-  c.result = "computation time reduction claimed";
-  c.paper = "23.89 % (derived in the text from 249.15 m vs 201.42 m of progress)";
-  c.reason = "we measure the time itself; the paper derives it from distances, which measure progress, "
-             "not time; on the calibrated grid the DP path is a few per cent of a cycle";
   const RepeatedTiming* a = find_timing(e.timing, kStatic, "apf", "adaptive");
   const RepeatedTiming* u = find_timing(e.timing, kStatic, "apf", "uniform");
   const TimeRatio r = a && u ? time_ratio(u->values(&TimingRepeat::plan_median),
@@ -645,32 +419,35 @@ PaperComparison time_reduction(const PaperEvidence& e) {
   const RunMetrics* ra = run_of(e, kStatic, "apf");
   const RunMetrics* rt = run_of(e, kStatic, "traditional");
   const double progress_gain = ra && rt ? (ra->progress - rt->progress) / rt->progress : kNaN;
-  c.ours = "plan time (static, APF): " + (red < 0.0 ? percent(-red) + " more" : percent(red) + " less") +
-           " with adaptive sampling (uniform/adaptive " + format_ratio(r) + ", " + repeats_text(r) +
-           "); progress APF vs traditional: " + signed_percent(progress_gain);
   // The statement: adaptive sampling reduces the computation time.
-  c.verdict = !r.measured() ? Verdict::kNoDifference : verdict_of(r.median > 1.0);
-  return c;
+  return decided(
+      std::move(c),
+      "plan time (static, APF): " + (red < 0.0 ? percent(-red) + " more" : percent(red) + " less") +
+          " with adaptive sampling (uniform/adaptive " + format_ratio(r) + ", " + repeats_text(r) +
+          "); progress APF vs traditional: " + signed_percent(progress_gain),
+      !r.measured() ? Verdict::kNoDifference : verdict_of(r.median > 1.0));
 }
 
 PaperComparison dense_planning_time(const PaperEvidence& e) {
-  PaperComparison c;
-  c.id = "dense_planning_time";
+  PaperComparison c = statement(
+      "dense_planning_time",
+      "planning time per cycle on a dense grid (" + e.density_grid +
+          "), uniform / adaptive sampling",
+      "365.7 ms / < 100 ms (>= " + fixed(kPaperTimeRatio, 2) + "x)",
+      "adaptive sampling thins the DP path's grid, but the field, the ST graph, the guide line "
+      "and both QPs cost the same with either sampling; see the sampling-density table");
   c.timed = true;
-  c.result = "planning time per cycle on a dense grid (" + e.density_grid + "), uniform / adaptive sampling";
-  c.paper = "365.7 ms / < 100 ms (>= " + fixed(kPaperTimeRatio, 2) + "x)";
-  c.reason = "adaptive sampling thins the DP path's grid, but the field, the ST graph, the guide line "
-             "and both QPs cost the same with either sampling; see the sampling-density table";
   const DensityPair p = density_pair(e.density, {kStatic, kDynamic});
   const TimeRatio cycle = p.complete ? time_ratio(p.plan_u, p.plan_a, e.time_margin_min) : TimeRatio{};
   if (!cycle.enough()) return no_data(c, "the sampling-density experiment (reproduce --timing-repeats)");
   const TimeRatio dp = time_ratio(p.dp_u, p.dp_a, e.time_margin_min);
   const TimeRatio dp_path = time_ratio(p.dp_path_u, p.dp_path_a, e.time_margin_min);
-  c.ours = "cycle " + fixed(median_value(p.plan_u), 2) + " ms / " + fixed(median_value(p.plan_a), 2) +
-           " ms: " + format_ratio(cycle) + "; DP path " + format_ratio(dp_path) + ", DP stages " +
-           format_ratio(dp) + " (cycle medians, " + repeats_text(cycle) + ")";
-  c.verdict = ratio_verdict(cycle);
-  return c;
+  return decided(std::move(c),
+                 "cycle " + fixed(median_value(p.plan_u), 2) + " ms / " +
+                     fixed(median_value(p.plan_a), 2) + " ms: " + format_ratio(cycle) +
+                     "; DP path " + format_ratio(dp_path) + ", DP stages " + format_ratio(dp) +
+                     " (cycle medians, " + repeats_text(cycle) + ")",
+                 ratio_verdict(cycle));
 }
 
 // Issue 14: does the improved APF keep the band where nobody tuned it? Decided from the held-out
