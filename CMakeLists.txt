@@ -22,7 +22,7 @@ list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
 # and GCC fuses by default wherever the target has FMA (aarch64, x86-64 with -march=haswell
 # and later), clang within an expression, so the closed-loop trajectories would differ by
 # target. No fast-math: it lets the compiler reorder sums and assume no NaN or infinity.
-# What this does and does not make identical across machines: README "Reliability".
+# What this does and does not make identical across machines: docs/reliability.md.
 foreach(_flags CMAKE_CXX_FLAGS CMAKE_CXX_FLAGS_RELEASE CMAKE_CXX_FLAGS_DEBUG
                CMAKE_CXX_FLAGS_RELWITHDEBINFO CMAKE_CXX_FLAGS_MINSIZEREL)
   if(${_flags} MATCHES "(^| )(-ffast-math|-Ofast|-ffp-contract=(fast|on))")

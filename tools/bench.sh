@@ -5,7 +5,7 @@
 # (--timing-repeats 0), results/bench/reproduce_timed_time.txt (the default, with timing) and
 # results/bench/evaluate_test_time.txt (apfplan evaluate over the 300-scenario test suite, 2 jobs),
 # results/bench/sweep_rates.txt (runs/s of the smoke sweep with --jobs 1 and 2, three times each)
-# and results/bench/bench.md (the table the README shows).
+# and results/bench/bench.md (the table docs/performance.md shows).
 #   tools/bench.sh [--quick]     --quick: fewer repetitions (for a smoke check)
 set -euo pipefail
 cd "$(dirname "$0")/.."

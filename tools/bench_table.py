@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Turns the outputs of tools/bench.sh into the Markdown the README shows: the Google
+"""Turns the outputs of tools/bench.sh into the Markdown docs/performance.md shows: the Google
 Benchmark JSON (median over repetitions of each benchmark and its counters), the targets of
 the performance issue with the measured value beside each, the `/usr/bin/time -v` output of
 `apfplan reproduce` and the sweep rates (runs/s of the smoke sweep with --jobs 1 and 2).

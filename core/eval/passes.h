@@ -8,7 +8,7 @@
 // and the parameters; compute_metrics stores the result per obstacle and summary.json carries
 // it, so that `apfplan evaluate`, sweeps and `tune` read the same numbers.
 //
-// Definitions (the README's "Suites and evaluate" repeats them):
+// Definitions (docs/generalisation.md repeats them):
 // - A *pass* is an obstacle with passing steps (overlap, DESIGN.md "Metrics") that is not
 //   crossing: its lateral speed |l_dot| = speed |sin(heading - road heading)| (as the planner
 //   computes it) stays at or below planner.crossing_speed at every passing step. An obstacle

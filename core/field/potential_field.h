@@ -20,7 +20,7 @@ struct FieldEgo {
 /// U_rep sums the strip-leaf fields of the static obstacles, U_dyn the collision-risk fields of
 /// the moving ones at their constant-velocity positions at time t, U_b is the road boundary.
 ///
-/// Readings (each also in the README):
+/// Readings (each also in docs/readings.md):
 /// - d is the distance from the point (a candidate ego centre) to the obstacle footprint
 ///   grown by half the ego width, not to the centroid: beside an obstacle d is then the lateral
 ///   gap the ego would keep, so the field constants set that gap directly, and a long truck is
@@ -37,7 +37,7 @@ struct FieldEgo {
 ///   lanes, default; reading: the paper's Fig. 5 says adaptive sampling "reduces the samples
 ///   around lane lines and obstacles", and so each lane centre becomes a well of U_b) or, as
 ///   the formula is written, to the road edges (apf.boundary = road), which drops only the
-///   samples beside the road edges and obstacles (README, "Readings").
+///   samples beside the road edges and obstacles (docs/readings.md).
 /// - U_dyn's velocity term uses v_e0 = |v_ego - v_obs| and beta between that relative velocity
 ///   and the line from the point to the obstacle; it acts only for cos(beta) > 0 (closing in),
 ///   as Eq. 10 says; the acceleration term likewise only for cos(gamma) > 0.

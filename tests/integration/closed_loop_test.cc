@@ -93,7 +93,7 @@ TEST(ClosedLoop, EveryShippedScenarioRunsWithoutCollisionForEveryVariant) {
 // run. Across compilers and CPUs the build's -ffp-contract=off and no fast-math
 // (CMakeLists.txt) keep our own arithmetic the same IEEE-754 operations in the same order;
 // the C library's exp/pow/atan2/sin/cos and Eigen's SIMD kernels may still differ in the last
-// bit on another machine, and this test does not claim otherwise (README "Reliability").
+// bit on another machine, and this test does not claim otherwise (docs/reliability.md).
 TEST(ClosedLoop, IsDeterministic) {
   const Scenario s = shipped("paper_dynamic");
   for (const GuideKind g : {GuideKind::kRrt, GuideKind::kApf}) {

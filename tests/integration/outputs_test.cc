@@ -162,8 +162,8 @@ std::string summary_without_timing(const std::string& text) {
 // (under the sanitizers on the first 8 s of each run, tests/common/workload.h). Guaranteed for
 // one binary on one machine; across compilers and CPUs only our own arithmetic is pinned
 // (-ffp-contract=off, no fast-math: CMakeLists.txt), not the C library's transcendental
-// functions or Eigen's SIMD kernels, so another machine may differ in the last bits (README
-// "Reliability").
+// functions or Eigen's SIMD kernels, so another machine may differ in the last bits
+// (docs/reliability.md).
 TEST(RunOutputs, ResultsAreByteIdenticalAcrossRepeatsAndJobCounts) {
   const TempDir one, two, again;
   std::vector<std::string> common = {"run",

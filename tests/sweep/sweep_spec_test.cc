@@ -306,7 +306,7 @@ TEST(ShippedSweeps, LoadAndExpandToTheDescribedRuns) {
   EXPECT_EQ(tune->scenarios.size(), 2u);
   EXPECT_EQ(tune->params.size(), 3u);
   EXPECT_EQ(tune->max_evaluations, 40);
-  // The band calibration (README "Calibration") starts from the pre-calibration values, so the
+  // The band calibration (docs/generalisation.md, "Calibration") starts from the pre-calibration values, so the
   // command repeats it although the registry now holds its result.
   auto band = load_tune(dir / "tune_apf_band.json");
   ASSERT_TRUE(band) << band.error().message;
