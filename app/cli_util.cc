@@ -1,8 +1,11 @@
 #include "app/cli_util.h"
 
+#include <unistd.h>
+
 #include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <cstdio>
 #include <iostream>
 
 #include "app/args.h"
@@ -89,6 +92,22 @@ int report_interrupt(const std::string& command, const std::vector<RunOutcome>& 
             << " of " << outcomes.size()
             << " runs; the finished runs' folders are complete, no tables or manifest written\n";
   return interrupted_exit_code(sig);
+}
+
+Batch run_batch(const std::string& command, const std::vector<RunJob>& jobs, int threads,
+                const std::filesystem::path& out,
+                const std::function<void(const RunOutcome&, int done)>& print_progress) {
+  install_interrupt_handlers();
+  const bool tty = ::isatty(STDERR_FILENO) != 0;
+  Batch batch;
+  batch.outcomes = run_jobs(jobs, threads, out, [&](const RunOutcome& o, int done) {
+    if (!tty) return;
+    print_progress(o, done);
+    if (static_cast<std::size_t>(done) == jobs.size()) std::fprintf(stderr, "\n");
+  });
+  batch.exit_code = report_interrupt(command, batch.outcomes);
+  if (batch.exit_code != 0 && tty) std::fprintf(stderr, "\n");
+  return batch;
 }
 
 }  // namespace apfplan::cli

@@ -1,5 +1,7 @@
 #pragma once
 
+#include <filesystem>
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -35,5 +37,20 @@ Result<double> parse_number(const std::string& option, const std::string& text);
 /// COMMAND: interrupted by SIGINT after K of N runs; ...") and returns the exit code 128 +
 /// signal, so the caller writes nothing more; 0 when the batch ran to the end.
 int report_interrupt(const std::string& command, const std::vector<RunOutcome>& outcomes);
+
+/// A batch of closed-loop runs as `apfplan COMMAND` drives it, and how it ended.
+struct Batch {
+  std::vector<RunOutcome> outcomes;
+  int exit_code = 0;  ///< 0, or 128 + signal when SIGINT or SIGTERM stopped it
+};
+
+/// Installs the SIGINT / SIGTERM handlers and runs `jobs` on `threads` threads into `out`
+/// (run_jobs). While stderr is a terminal, `print_progress(outcome, done)` rewrites the
+/// progress line after each finished run, and a newline ends the last one. When a signal
+/// stopped the batch, report_interrupt's line (after a newline on a terminal) and its exit
+/// code: the caller then writes nothing more.
+Batch run_batch(const std::string& command, const std::vector<RunJob>& jobs, int threads,
+                const std::filesystem::path& out,
+                const std::function<void(const RunOutcome&, int done)>& print_progress);
 
 }  // namespace apfplan::cli

@@ -208,20 +208,14 @@ int run_reproduce(const std::vector<std::string>& argv) {
       for (const GuideKind v : kAllGuideKinds) list.push_back({&s, v, m, repeats > 0});
     }
   }
-  install_interrupt_handlers();
   const bool tty = ::isatty(STDERR_FILENO) != 0;
-  const auto outcomes = run_jobs(list, jobs, out, [&](const RunOutcome& o, int done) {
-    if (tty) {
-      std::fprintf(stderr, "\rreproduce: %d/%zu runs (last: %s %s %s)      ", done, list.size(),
-                   o.job.scenario->name.c_str(), std::string(to_string(o.job.variant)).c_str(),
-                   std::string(to_string(o.job.sampling)).c_str());
-      if (static_cast<std::size_t>(done) == list.size()) std::fprintf(stderr, "\n");
-    }
+  const Batch batch = run_batch("reproduce", list, jobs, out, [&](const RunOutcome& o, int done) {
+    std::fprintf(stderr, "\rreproduce: %d/%zu runs (last: %s %s %s)      ", done, list.size(),
+                 o.job.scenario->name.c_str(), std::string(to_string(o.job.variant)).c_str(),
+                 std::string(to_string(o.job.sampling)).c_str());
   });
-  if (const int rc = report_interrupt("reproduce", outcomes)) {
-    if (tty) std::fprintf(stderr, "\n");
-    return rc;
-  }
+  if (batch.exit_code != 0) return batch.exit_code;
+  const std::vector<RunOutcome>& outcomes = batch.outcomes;
   int rc = kExitOk;
   std::vector<RunMetrics> metrics;
   for (const RunOutcome& o : outcomes) {

@@ -1,5 +1,3 @@
-#include <unistd.h>
-
 #include <cstdio>
 #include <iostream>
 #include <nlohmann/json.hpp>
@@ -9,7 +7,6 @@
 #include "app/cli_util.h"
 #include "app/commands.h"
 #include "core/common/file_io.h"
-#include "core/common/interrupt.h"
 #include "core/commonroad/solution.h"
 #include "core/eval/run_files.h"
 #include "core/eval/batch.h"
@@ -130,19 +127,13 @@ int run_run(const std::vector<std::string>& argv) {
       return kExitFailure;
     }
   }
-  install_interrupt_handlers();
-  const bool tty = ::isatty(STDERR_FILENO) != 0;
-  const auto outcomes = run_jobs(list, jobs, out, [&](const RunOutcome& o, int done) {
-    if (!tty) return;
+  const Batch batch = run_batch("run", list, jobs, out, [&](const RunOutcome& o, int done) {
     std::fprintf(stderr, "\r%d/%zu runs done (last: %s %s %s, %.1f s)   ", done, list.size(),
                  o.job.scenario->name.c_str(), std::string(to_string(o.job.variant)).c_str(),
                  std::string(to_string(o.job.sampling)).c_str(), o.wall_s);
-    if (static_cast<std::size_t>(done) == list.size()) std::fprintf(stderr, "\n");
   });
-  if (const int rc = report_interrupt("run", outcomes)) {
-    if (tty) std::fprintf(stderr, "\n");
-    return rc;
-  }
+  if (batch.exit_code != 0) return batch.exit_code;
+  const std::vector<RunOutcome>& outcomes = batch.outcomes;
   int rc = kExitOk;
   std::vector<RunMetrics> metrics;
   for (const RunOutcome& o : outcomes) {

@@ -161,18 +161,6 @@ void print_progress(const std::string& name, const SweepProgress& p) {
   std::fflush(stderr);
 }
 
-DbInfo sweep_db_info(const SweepSpec& spec, const SweepPlan& plan) {
-  DbInfo info;
-  info.kind = "sweep";
-  info.name = spec.name;
-  info.source = spec.source_path;
-  info.sha256 = spec.sha256;
-  info.spec_text = spec.text;
-  info.run_count = plan.runs.size();
-  info.parameters = parameters_json(plan.params);
-  return info;
-}
-
 }  // namespace
 
 int run_sweep(const std::vector<std::string>& argv) {
@@ -230,7 +218,8 @@ int run_sweep(const std::vector<std::string>& argv) {
     return kExitOk;
   }
   const fs::path db_file = fs::path(*args.value("out")) / kDbFileName;
-  auto db = SweepDb::open_for_writing(db_file, sweep_db_info(*spec, *plan), plan->params);
+  auto db = SweepDb::open_for_writing(
+      db_file, spec_db_info("sweep", *spec, plan->runs.size(), plan->params), plan->params);
   if (!db) {
     std::cerr << "apfplan sweep: " << db.error().message << "\n";
     return db.error().message.find("holds the results of") != std::string::npos ||

@@ -36,6 +36,7 @@
 #include <nlohmann/json.hpp>
 #include <set>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "core/common/result.h"
@@ -65,6 +66,23 @@ struct DbInfo {
 
 /// The swept parameters as stored in DbInfo::parameters: [{"name", "unit", "type"}, ...].
 nlohmann::json parameters_json(const std::vector<const ParamSpec*>& params);
+
+/// The DbInfo of a database made from a sweep or tune file: `kind`, the file's name,
+/// source_path, sha256 and text (`spec`: a SweepSpec or TuneSpec), the runs of its whole
+/// expansion and its swept parameters.
+template <class Spec>
+DbInfo spec_db_info(std::string kind, const Spec& spec, std::size_t run_count,
+                    const std::vector<const ParamSpec*>& params) {
+  DbInfo info;
+  info.kind = std::move(kind);
+  info.name = spec.name;
+  info.source = spec.source_path;
+  info.sha256 = spec.sha256;
+  info.spec_text = spec.text;
+  info.run_count = run_count;
+  info.parameters = parameters_json(params);
+  return info;
+}
 
 class SweepDb {
  public:

@@ -143,16 +143,10 @@ Result<std::vector<Scenario>> tune_scenarios(const TuneSpec& spec, int jobs) {
 }
 
 DbInfo tune_db_info(const TuneSpec& spec, std::optional<std::size_t> scenario_count) {
-  DbInfo info;
-  info.kind = "tune";
-  info.name = spec.name;
-  info.source = spec.source_path;
-  info.sha256 = spec.sha256;
-  info.spec_text = spec.text;
-  info.run_count = static_cast<std::size_t>(spec.max_evaluations) *
-                   scenario_count.value_or(spec.scenarios.size());
-  info.parameters = parameters_json(tune_columns(spec));
-  return info;
+  return spec_db_info("tune", spec,
+                      static_cast<std::size_t>(spec.max_evaluations) *
+                          scenario_count.value_or(spec.scenarios.size()),
+                      tune_columns(spec));
 }
 
 std::vector<const ParamSpec*> tune_columns(const TuneSpec& spec) {

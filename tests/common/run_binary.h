@@ -1,21 +1,23 @@
 #pragma once
 
-// Running the built apfplan binary from a test (posix_spawn, stdout and stderr to files) and
-// scratch directories: shared by the cli, integration and sweep tests.
+// Running the built apfplan binary from a test (posix_spawn, stdout and stderr to files):
+// shared by the cli, integration and sweep tests, with the scratch directories of files.h and
+// the bad-input corpus lists of expected_errors.h.
 #include <fcntl.h>
 #include <gtest/gtest.h>
 #include <spawn.h>
-#include <stdlib.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <cerrno>
 #include <cstring>
 #include <filesystem>
-#include <fstream>
 #include <sstream>
 #include <string>
 #include <vector>
+
+#include "tests/common/expected_errors.h"
+#include "tests/common/files.h"
 
 extern char** environ;
 
@@ -26,22 +28,6 @@ namespace fs = std::filesystem;
 inline const fs::path kSourceDir = APFPLAN_SOURCE_DIR;
 inline const fs::path kBinary = APFPLAN_BINARY;
 
-class TempDir {
- public:
-  TempDir() {
-    std::string pattern = (fs::temp_directory_path() / "apfplan_test_XXXXXX").string();
-    path_ = ::mkdtemp(pattern.data());
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path_, ec);
-  }
-  const fs::path& path() const { return path_; }
-
- private:
-  fs::path path_;
-};
-
 /// The lines of a text, without their '\n' (a last line without one counts; no empty line
 /// after a final '\n').
 inline std::vector<std::string> lines_of(const std::string& text) {
@@ -49,36 +35,6 @@ inline std::vector<std::string> lines_of(const std::string& text) {
   std::istringstream in(text);
   for (std::string line; std::getline(in, line);) lines.push_back(line);
   return lines;
-}
-
-/// One line of a bad-input corpus's expected.txt: the file, where the error points (a JSON
-/// pointer or an XML element path) and a substring of the message, tab-separated; '#' lines
-/// and empty ones are skipped.
-struct ExpectedError {
-  std::string file, where, substring;
-};
-
-inline std::vector<ExpectedError> read_expected_errors(const fs::path& expected_txt) {
-  std::ifstream in(expected_txt);
-  std::vector<ExpectedError> out;
-  std::string line;
-  while (std::getline(in, line)) {
-    if (line.empty() || line[0] == '#') continue;
-    std::istringstream fields(line);
-    ExpectedError e;
-    std::getline(fields, e.file, '\t');
-    std::getline(fields, e.where, '\t');
-    std::getline(fields, e.substring);
-    out.push_back(e);
-  }
-  return out;
-}
-
-inline std::string slurp(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream out;
-  out << in.rdbuf();
-  return out.str();
 }
 
 struct RunResult {

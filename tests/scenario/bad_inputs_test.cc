@@ -1,17 +1,17 @@
 // The bad-input corpus (tests/bad_inputs/) through load_scenario, and the shipped scenarios.
 // tests/cli/ checks the same corpus through the apfplan binary.
 #include <gtest/gtest.h>
-#include <stdlib.h>
 
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <set>
-#include <sstream>
 #include <string>
 #include <vector>
 
 #include "core/scenario/scenario.h"
+#include "tests/common/expected_errors.h"
+#include "tests/common/files.h"
 
 namespace apfplan {
 namespace {
@@ -21,41 +21,11 @@ namespace fs = std::filesystem;
 const fs::path kSourceDir = APFPLAN_SOURCE_DIR;
 const fs::path kCorpus = kSourceDir / "tests" / "bad_inputs";
 
-struct Expectation {
-  std::string file, pointer, substring;
-};
-
-std::vector<Expectation> read_manifest() {
-  std::ifstream in(kCorpus / "expected.txt");
-  std::vector<Expectation> out;
-  std::string line;
-  while (std::getline(in, line)) {
-    if (line.empty() || line[0] == '#') continue;
-    std::istringstream fields(line);
-    Expectation e;
-    std::getline(fields, e.file, '\t');
-    std::getline(fields, e.pointer, '\t');
-    std::getline(fields, e.substring);
-    out.push_back(e);
-  }
-  return out;
+std::vector<testing::ExpectedError> read_manifest() {
+  return testing::read_expected_errors(kCorpus / "expected.txt");
 }
 
-class TempDir {
- public:
-  TempDir() {
-    std::string pattern = (fs::temp_directory_path() / "apfplan_scenario_XXXXXX").string();
-    path_ = ::mkdtemp(pattern.data());
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path_, ec);
-  }
-  const fs::path& path() const { return path_; }
-
- private:
-  fs::path path_;
-};
+using testing::TempDir;
 
 TEST(BadInputs, EveryFileIsListedInTheManifestAndTheOtherWayRound) {
   const auto manifest = read_manifest();
@@ -77,7 +47,7 @@ TEST(BadInputs, EachFileGivesItsExpectedOneLineError) {
     const auto result = load_scenario(path);
     ASSERT_FALSE(result.ok()) << e.file << " loaded";
     const std::string& message = result.error().message;
-    const std::string head = path.string() + ": " + e.pointer + ": ";
+    const std::string head = path.string() + ": " + e.where + ": ";
     EXPECT_EQ(message.rfind(head, 0), 0u) << e.file << "\n  got: " << message;
     EXPECT_NE(message.find(e.substring, head.size()), std::string::npos)
         << e.file << "\n  got: " << message;

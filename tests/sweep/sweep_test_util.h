@@ -1,43 +1,21 @@
 #pragma once
 
-// Helpers of the sweep tests: temporary folders and scenario files.
-
-#include <stdlib.h>
+// Helpers of the sweep tests: scenario files (temporary folders and slurp from
+// tests/common/files.h).
 
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
-#include <sstream>
 #include <string>
+
+#include "tests/common/files.h"
 
 namespace apfplan::sweep::testing {
 
 inline const std::filesystem::path kSourceDir = APFPLAN_SOURCE_DIR;
 
-class TempDir {
- public:
-  TempDir() {
-    std::string pattern = (std::filesystem::temp_directory_path() / "apfplan_sweep_XXXXXX").string();
-    path_ = ::mkdtemp(pattern.data());
-  }
-  ~TempDir() {
-    std::error_code ec;
-    std::filesystem::remove_all(path_, ec);
-  }
-  TempDir(const TempDir&) = delete;
-  TempDir& operator=(const TempDir&) = delete;
-  const std::filesystem::path& path() const { return path_; }
-
- private:
-  std::filesystem::path path_;
-};
-
-inline std::string slurp(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream out;
-  out << in.rdbuf();
-  return out.str();
-}
+using apfplan::testing::slurp;
+using apfplan::testing::TempDir;
 
 inline void write_text(const std::filesystem::path& path, const std::string& text) {
   std::filesystem::create_directories(path.parent_path());
