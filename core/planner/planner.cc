@@ -502,6 +502,17 @@ PlanningResult Planner::plan(const PlanningInput& input) {
     }
     out.speed_source = SpeedSource::kStop;
   }
+  // An emergency stop, once begun, brakes to a standstill (as an AEB latches): a later cycle
+  // whose profile stops anyway does not ease back towards speed_qp.a_min, which would lengthen
+  // the stop it was started for (our choice, after stress_1_0737: a pedestrian who stepped
+  // in and stood was touched at 0.1 m/s once the comfortable stop took over).
+  const bool stops = !profile.v.empty() && profile.v.back() <= p.eval.stopped_speed;
+  if (!emergency && last_emergency_ && stops && v0 > 0.0) {
+    profile = stop_profile(speed_start, p.vehicle.a_emergency, p.vehicle.jerk_emergency,
+                           p.st.horizon, p.st.dt);
+    emergency = true;
+  }
+  last_emergency_ = emergency;
 
   out.trajectory = combine_trajectory(line_, speed_path, profile, input.time);
   last_ = out.trajectory;

@@ -193,6 +193,7 @@ class Planner {
   Trajectory last_;
   LateralPath last_path_;  ///< the path the last trajectory followed (empty before the first)
   bool last_path_drivable_ = false;  ///< last_path_ came from a path QP (directly or as kLast)
+  bool last_emergency_ = false;      ///< the last cycle braked at vehicle.a_emergency
   std::uint64_t cycle_ = 0;
 };
 
