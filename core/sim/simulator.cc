@@ -5,6 +5,7 @@
 
 #include "core/geometry/box.h"
 #include "core/sim/obstacle_motion.h"
+#include "core/sim/obstacle_record.h"
 
 namespace apfplan {
 
@@ -14,6 +15,23 @@ void measure_clearance(const EgoSpec& ego_size, double ego_s, double ego_l, doub
   o.lateral_gap = std::abs(ego_l - o.l) - 0.5 * (ego_size.width + o.width);
   o.distance = box_distance(OrientedBox{ego_x, ego_y, ego_heading, ego_size.length, ego_size.width},
                             OrientedBox{o.x, o.y, o.heading, o.length, o.width});
+}
+
+ObstacleRecord obstacle_record(const ObstacleState& o, const EgoRecord& ego,
+                               const EgoSpec& ego_size, const ReferenceLine& line) {
+  ObstacleRecord ob;
+  ob.t = ego.t;
+  ob.id = o.id;
+  ob.kind = o.kind;
+  ob.x = o.x;
+  ob.y = o.y;
+  ob.heading = o.heading;
+  ob.speed = o.speed;
+  ob.length = o.length;
+  ob.width = o.width;
+  xy_to_frenet(line, o.x, o.y, ob.s, ob.l);
+  measure_clearance(ego_size, ego.s, ego.l, ego.x, ego.y, ego.heading, ob);
+  return ob;
 }
 
 Simulator::Simulator(const Scenario& scenario, const Params& params, const PlannerConfig& config)
@@ -136,18 +154,7 @@ SimulationResult Simulator::run(std::vector<PlanningInput>* inputs_seen) {
     rec.st_samples_kept = plan.st_samples_kept;
     bool collided = false;
     for (const ObstacleState& o : input.obstacles) {
-      ObstacleRecord ob;
-      ob.t = t;
-      ob.id = o.id;
-      ob.kind = o.kind;
-      ob.x = o.x;
-      ob.y = o.y;
-      ob.heading = o.heading;
-      ob.speed = o.speed;
-      ob.length = o.length;
-      ob.width = o.width;
-      xy_to_frenet(line, o.x, o.y, ob.s, ob.l);
-      measure_clearance(ego_spec, rec.s, rec.l, rec.x, rec.y, rec.heading, ob);
+      ObstacleRecord ob = obstacle_record(o, rec, ego_spec, line);
       collided = collided || ob.distance <= 0.0;
       result.obstacles.push_back(std::move(ob));
     }

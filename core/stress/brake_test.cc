@@ -7,6 +7,7 @@
 #include "core/eval/tables.h"
 #include "core/geometry/frenet.h"
 #include "core/sim/obstacle_motion.h"
+#include "core/sim/obstacle_record.h"
 #include "core/sim/simulator.h"
 
 namespace apfplan::stress {
@@ -32,19 +33,8 @@ std::optional<std::string> brake_test_failure(const Scenario& scenario, double r
     rec.speed = v;
     rec.accel = a;
     for (const ObstacleSpec& spec : scenario.obstacles) {
-      const ObstacleState o = obstacle_state_at(spec, line, t);
-      ObstacleRecord ob;
-      ob.t = t;
-      ob.id = o.id;
-      ob.kind = o.kind;
-      ob.x = o.x;
-      ob.y = o.y;
-      ob.heading = o.heading;
-      ob.speed = o.speed;
-      ob.length = o.length;
-      ob.width = o.width;
-      xy_to_frenet(line, o.x, o.y, ob.s, ob.l);
-      measure_clearance(scenario.ego, rec.s, rec.l, rec.x, rec.y, rec.heading, ob);
+      ObstacleRecord ob =
+          obstacle_record(obstacle_state_at(spec, line, t), rec, scenario.ego, line);
       run.collisions += ob.distance <= 0.0;
       run.obstacles.push_back(std::move(ob));
     }
