@@ -474,6 +474,10 @@ PlanningResult Planner::plan(const PlanningInput& input) {
                                                   : std::numeric_limits<double>::infinity(),
                             p.st.dt};
   bool contact_stop = false, emergency = false;
+  const auto emergency_stop = [&] {
+    return stop_profile(speed_start, p.vehicle.a_emergency, p.vehicle.jerk_emergency,
+                        p.st.horizon, p.st.dt);
+  };
   if (predicted_contact(profile, speed_path, field.obstacles(), contact)) {
     if (out.speed_source != SpeedSource::kStop) {
       SpeedProfile calm =
@@ -484,8 +488,7 @@ PlanningResult Planner::plan(const PlanningInput& input) {
       }
     }
     if (!contact_stop) {
-      profile = stop_profile(speed_start, p.vehicle.a_emergency, p.vehicle.jerk_emergency,
-                             p.st.horizon, p.st.dt);
+      profile = emergency_stop();
       emergency = true;
       // An emergency stop whose path still leads into the contact (a lane change towards what
       // stands in the other lane) brakes holding the lateral offset instead, when that stays
@@ -508,8 +511,7 @@ PlanningResult Planner::plan(const PlanningInput& input) {
   // in and stood was touched at 0.1 m/s once the comfortable stop took over).
   const bool stops = !profile.v.empty() && profile.v.back() <= p.eval.stopped_speed;
   if (!emergency && last_emergency_ && stops && v0 > 0.0) {
-    profile = stop_profile(speed_start, p.vehicle.a_emergency, p.vehicle.jerk_emergency,
-                           p.st.horizon, p.st.dt);
+    profile = emergency_stop();
     emergency = true;
   }
   last_emergency_ = emergency;
