@@ -406,12 +406,15 @@ PlanningResult Planner::plan(const PlanningInput& input) {
     // speed planner may still go past the end (the continuation sets the rows and the bound).
     graph = build_st_graph(field.obstacles(), path, gspec);
     graph.s_end = std::max(graph.s_end, speed_path.s.back());
-    // The DP resolves speed in steps of ds/dt: the row spacing is nudged (by at most half a
-    // step) so that V_ref is a whole number of rows per column and free-road cruising is exact.
+    // The DP resolves speed in steps of ds/dt: the row spacing is narrowed (never widened) so
+    // that V_ref is a whole number of rows per column and free-road cruising is exact. Never
+    // widened, because the DP's accelerations are whole multiples of ds/dt^2: a spacing 2 %
+    // wider than 0.25 m at 0.5 s made 2 m/s^2 two steps of 1.02 and so out of reach, and the DP
+    // accelerated at half of speed_qp.a_max and braked at -3.07 instead of -4 m/s^2.
     StSamplingParams st_sampling = p.st_sampling;
     const double rows_per_column = ego_.target_speed * st_sampling.dt / st_sampling.ds;
     if (rows_per_column >= 1.0) {
-      st_sampling.ds = ego_.target_speed * st_sampling.dt / std::round(rows_per_column);
+      st_sampling.ds = ego_.target_speed * st_sampling.dt / std::ceil(rows_per_column - 1e-9);
     }
     st_grid = StSamplingGrid::build(graph, field, speed_path, st_sampling, config_.sampling,
                                     std::move(st_grid_spare_));

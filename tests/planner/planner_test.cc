@@ -149,6 +149,40 @@ TEST(Planner, ReplansFromTheMeasuredStateWhenTheEgoDriftsAway) {
   EXPECT_NEAR(second.start.l, first.trajectory.at(0.1).l + 0.8, 1e-6);
 }
 
+TEST(Planner, TheDpSpeedReachesTheAccelerationLimitForAnyTargetSpeed) {
+  // The planner narrows the DP's row spacing so that V_ref is a whole number of rows per
+  // column. Its accelerations are whole multiples of ds/dt^2, so a spacing widened even 2 %
+  // (9.72 m/s: 19.44 rows of 0.25 m rounded to 19) puts a_max = 2 m/s^2 out of reach and
+  // halves the DP's acceleration. From a slow start on a free road, the DP must accelerate
+  // within one step of a_max, and never beyond it.
+  for (const double target : {5.0, 7.3, 9.72, 12.1, 14.9}) {
+    Scenario sc = shipped("paper_static");
+    sc.obstacles.clear();
+    sc.ego.target_speed = target;
+    sc.params.speed_qp.v_max = std::max(sc.params.speed_qp.v_max, target);
+    Planner planner(sc, sc.params, PlannerConfig{GuideKind::kApf, SamplingMode::kAdaptive, true});
+    PlanningInput in = input_at(sc, 20.0);
+    FrenetState f;
+    f.s = 20.0;
+    f.s_dot = 1.0;
+    in.ego = to_cartesian(sc.reference_line, f);
+    const PlanningResult r = planner.plan(in);
+    ASSERT_TRUE(r.debug && r.debug->dp_speed.ok) << target;
+    const SpeedProfile& dp = r.debug->dp_speed.profile;
+    const double dt = sc.params.st_sampling.dt;
+    const double step = sc.params.st_sampling.ds / (dt * dt);  // the configured resolution
+    double a_peak = -1e9;
+    for (std::size_t k = 2; k < dp.s.size(); ++k) {
+      a_peak = std::max(a_peak, (dp.s[k] - 2.0 * dp.s[k - 1] + dp.s[k - 2]) / (dt * dt));
+    }
+    // a_max is two configured steps; narrowing the rows (10-30 per column here) shortens a
+    // step by under a tenth, so two steps stay within 0.2 m/s^2 of a_max. A widened spacing
+    // leaves one step, about a_max / 2.
+    EXPECT_GE(a_peak, sc.params.speed_qp.a_max - 0.5 * step) << "target " << target << " m/s";
+    EXPECT_LE(a_peak, sc.params.speed_qp.a_max + 1e-6) << "target " << target << " m/s";
+  }
+}
+
 TEST(Planner, CycleSeedsDifferPerCycleAndRepeat) {
   EXPECT_EQ(cycle_seed(1, 5), cycle_seed(1, 5));
   EXPECT_NE(cycle_seed(1, 5), cycle_seed(1, 6));
