@@ -8,7 +8,9 @@ Prints each differing file; exit 1 if any differ.
 """
 import csv, io, json, pathlib, re, sys
 
-TIMING = re.compile(r"(_ms$|\[ms\]|time_s$|wall|elapsed)")
+TIMING = re.compile(r"(_ms$|_ms_|\[ms\]|time_s$|time_utc|wall|elapsed|^timing$)")
+SKIP_FILES = re.compile(r"(^DONE$|^plan_time_.*\.png$)")  # the marker file; figures of wall times
+CHECKOUT = re.compile(r"^.*?/(?=(tests|scenarios)/)")  # the checkout a path was run from
 VOLATILE_KEYS = {"git", "revision", "git_revision", "dirty", "created", "date", "command", "command_line",
                  "started", "finished", "host", "cpu", "out", "tool_version", "build", "compiler"}
 
@@ -18,6 +20,8 @@ def strip_json(x):
         return {k: strip_json(v) for k, v in x.items() if not TIMING.search(k) and k not in VOLATILE_KEYS}
     if isinstance(x, list):
         return [strip_json(v) for v in x]
+    if isinstance(x, str):
+        return CHECKOUT.sub("", x)
     return x
 
 
@@ -60,8 +64,8 @@ def normal(path):
 
 def main():
     a, b = map(pathlib.Path, sys.argv[1:3])
-    fa = {p.relative_to(a) for p in a.rglob("*") if p.is_file()}
-    fb = {p.relative_to(b) for p in b.rglob("*") if p.is_file()}
+    fa = {p.relative_to(a) for p in a.rglob("*") if p.is_file() and not SKIP_FILES.match(p.name)}
+    fb = {p.relative_to(b) for p in b.rglob("*") if p.is_file() and not SKIP_FILES.match(p.name)}
     bad = 0
     for p in sorted(fa ^ fb):
         print(f"only in {'A' if p in fa else 'B'}: {p}"); bad += 1
