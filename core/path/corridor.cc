@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
 
 namespace apfplan {
 
@@ -46,6 +47,188 @@ double ego_lane_centre(const std::vector<double>& edges) {
   return 0.0;
 }
 
+// One side per obstacle: where the DP path passes it, weighted by how deep the footprints
+// overlap, so the stations beside the obstacle decide rather than those barely touching.
+std::vector<int> obstacle_sides(const std::vector<PredictedObstacle>& obstacles, const DpPath& dp,
+                                const CorridorSpec& spec, const std::vector<Footprint>& ego) {
+  const std::size_t n = spec.stations.size();
+  std::vector<int> side(obstacles.size(), 0);
+  for (std::size_t k = 0; k < obstacles.size(); ++k) {
+    if (obstacles[k].crossing) continue;  // left to the speed planner
+    double vote = 0.0;
+    bool any = false;
+    for (std::size_t i = 0; i < n; ++i) {
+      const ObstacleSlice sl = slice(obstacles[k], spec.stations[i], spec.time, ego[i]);
+      if (!sl.overlaps) continue;
+      any = true;
+      vote += (dp.eval(spec.stations[i]) >= 0.5 * (sl.lo + sl.hi) ? 1.0 : -1.0) * sl.depth;
+    }
+    if (any) side[k] = vote >= 0.0 ? 1 : -1;
+  }
+  return side;
+}
+
+struct PassedSides {
+  std::vector<Corridor::Passed> right, left;  // per station
+};
+
+// The obstacles being passed at each station, within band_lead along s, that are in the way
+// of an ego at the ego-lane centre: the nearest on each side.
+PassedSides passed_obstacles(const std::vector<PredictedObstacle>& obstacles,
+                             const std::vector<int>& side, const CorridorSpec& spec,
+                             const std::vector<Footprint>& ego) {
+  const std::size_t n = spec.stations.size();
+  PassedSides out;
+  out.right.assign(n, {});
+  out.left.assign(n, {});
+  const double l_ref = spec.lane_edges.size() >= 2 ? ego_lane_centre(spec.lane_edges) : 0.0;
+  if (!(spec.band.hi > 0.0)) return out;
+  for (std::size_t i = 0; i < n; ++i) {
+    const Footprint lead{ego[i].half_s + spec.band_lead, ego[i].half_l};
+    for (std::size_t k = 0; k < obstacles.size(); ++k) {
+      if (side[k] == 0) continue;
+      const ObstacleSlice sl = slice(obstacles[k], spec.stations[i], spec.time, lead);
+      if (!sl.overlaps) continue;
+      const double gap_ref = l_ref >= sl.hi   ? l_ref - ego[i].half_l - sl.hi
+                             : l_ref <= sl.lo ? sl.lo - l_ref - ego[i].half_l
+                                              : -ego[i].half_l;
+      if (!(gap_ref < spec.band.hi)) continue;
+      // The nearest edge on each side binds; the distance is the least of the side's.
+      const double distance = std::max(0.0, spec.band_lead - sl.depth);
+      auto& passed = side[k] > 0 ? out.right[i] : out.left[i];
+      const double edge = side[k] > 0 ? sl.hi : sl.lo;
+      if (passed.obstacle < 0) {
+        passed = {static_cast<int>(k), edge, distance};
+        continue;
+      }
+      if (side[k] * (edge - passed.edge) > 0.0) {
+        passed.obstacle = static_cast<int>(k);
+        passed.edge = edge;
+      }
+      passed.distance = std::min(passed.distance, distance);
+    }
+  }
+  return out;
+}
+
+struct LateralBand {
+  std::vector<double> lo, hi;  // per station [m]
+};
+
+// The lanes each station's DP footprint touches (the ego lane always); the whole road band
+// without lane edges.
+LateralBand lanes_touched(const PotentialField& field, const DpPath& dp, const CorridorSpec& spec,
+                          const std::vector<Footprint>& ego) {
+  const std::size_t n = spec.stations.size();
+  const std::vector<double>& edges = spec.lane_edges;
+  LateralBand lanes{std::vector<double>(n, field.l_lb()), std::vector<double>(n, field.l_ub())};
+  if (edges.size() < 2) return lanes;
+  double ego_lane_lo = edges.front(), ego_lane_hi = edges.back();
+  for (std::size_t k = 0; k + 1 < edges.size(); ++k) {
+    if (edges[k] <= 0.0 && edges[k + 1] >= 0.0) {
+      ego_lane_lo = edges[k];
+      ego_lane_hi = edges[k + 1];
+    }
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    const double l = dp.eval(spec.stations[i]);
+    const double a = l - ego[i].half_l, b = l + ego[i].half_l;
+    lanes.lo[i] = ego_lane_lo;
+    lanes.hi[i] = ego_lane_hi;
+    for (std::size_t k = 0; k + 1 < edges.size(); ++k) {
+      if (b > edges[k] && a < edges[k + 1]) {
+        lanes.lo[i] = std::min(lanes.lo[i], edges[k]);
+        lanes.hi[i] = std::max(lanes.hi[i], edges[k + 1]);
+      }
+    }
+  }
+  return lanes;
+}
+
+// The lanes touched, widened to what is touched within lane_window along s, so a lane change
+// is not squeezed at its ends.
+LateralBand within_lane_window(const CorridorSpec& spec, const LateralBand& lanes) {
+  const std::size_t n = spec.stations.size();
+  LateralBand band{std::vector<double>(n), std::vector<double>(n)};
+  for (std::size_t i = 0; i < n; ++i) {
+    band.lo[i] = lanes.lo[i];
+    band.hi[i] = lanes.hi[i];
+    const double window = std::max(spec.lane_window, spec.ego_length);
+    const auto first = std::lower_bound(spec.stations.begin(), spec.stations.end(),
+                                        spec.stations[i] - window);
+    const auto last = std::upper_bound(spec.stations.begin(), spec.stations.end(),
+                                       spec.stations[i] + window);
+    for (auto j = static_cast<std::size_t>(first - spec.stations.begin());
+         j < static_cast<std::size_t>(last - spec.stations.begin()); ++j) {
+      band.lo[i] = std::min(band.lo[i], lanes.lo[j]);
+      band.hi[i] = std::max(band.hi[i], lanes.hi[j]);
+    }
+  }
+  return band;
+}
+
+// Beside an obstacle being passed, room for every gap of the band on the side the DP chose,
+// as far as the road goes (the obstacles' cuts in free_interval still apply).
+void admit_safe_band(const PotentialField& field, const CorridorSpec& spec,
+                     const std::vector<Footprint>& ego, const PassedSides& passed,
+                     LateralBand& band) {
+  for (std::size_t i = 0; i < spec.stations.size(); ++i) {
+    const double reach = 2.0 * ego[i].half_l + spec.band.hi;
+    if (passed.right[i].obstacle >= 0) {
+      band.hi[i] = std::max(band.hi[i], passed.right[i].edge + reach);
+    }
+    if (passed.left[i].obstacle >= 0) {
+      band.lo[i] = std::min(band.lo[i], passed.left[i].edge - reach);
+    }
+    band.lo[i] = std::max(band.lo[i], field.l_lb());
+    band.hi[i] = std::min(band.hi[i], field.l_ub());
+  }
+}
+
+// The free interval [lo, hi] at station i for an ego footprint: the band shrunk by half_l,
+// cut by each overlapping obstacle grown by half_l + buffer on the side the DP chose. Static
+// obstacles cut first; a moving one cuts only where room is left after the cut, since where
+// it fills the road the speed planner yields to it instead (it will have moved on).
+void free_interval(const std::vector<PredictedObstacle>& obstacles, const std::vector<int>& side,
+                   const CorridorSpec& spec, const LateralBand& band, std::size_t i,
+                   const Footprint& fp, double& lo, double& hi) {
+  lo = band.lo[i] + fp.half_l;
+  hi = band.hi[i] - fp.half_l;
+  for (const bool moving : {false, true}) {
+    for (std::size_t k = 0; k < obstacles.size(); ++k) {
+      if (obstacles[k].dynamic != moving || side[k] == 0) continue;
+      const ObstacleSlice sl = slice(obstacles[k], spec.stations[i], spec.time, fp);
+      if (!sl.overlaps) continue;
+      const double grow = fp.half_l + spec.buffer;
+      double new_lo = lo, new_hi = hi;
+      if (side[k] > 0) {
+        new_lo = std::max(lo, sl.hi + grow);
+      } else {
+        new_hi = std::min(hi, sl.lo - grow);
+      }
+      if (moving && new_lo > new_hi) continue;
+      lo = new_lo;
+      hi = new_hi;
+    }
+  }
+}
+
+// Station 0 is the start state, fixed by the QP whatever its bounds; beyond it, stop at the
+// first station with no room.
+void stop_where_blocked(Corridor& cor) {
+  for (std::size_t i = 1; i < cor.s.size(); ++i) {
+    if (cor.l_min[i] > cor.l_max[i]) {
+      cor.blocked_at = static_cast<int>(i);
+      cor.s.resize(i);
+      cor.l_min.resize(i);
+      cor.l_max.resize(i);
+      cor.passed_right.resize(i);
+      cor.passed_left.resize(i);
+      break;
+    }
+  }
+}
+
 }  // namespace
 
 Corridor build_corridor(const PotentialField& field, const DpPath& dp, const CorridorSpec& spec) {
@@ -57,150 +240,20 @@ Corridor build_corridor(const PotentialField& field, const DpPath& dp, const Cor
   // obstacles.
   const std::vector<Footprint> ego(n, footprint_at(0.0, spec.ego_length, spec.ego_width));
 
-  // One side per obstacle: where the DP path passes it, weighted by how deep the footprints
-  // overlap, so the stations beside the obstacle decide rather than those barely touching.
-  cor.side.assign(obstacles.size(), 0);
-  for (std::size_t k = 0; k < obstacles.size(); ++k) {
-    if (obstacles[k].crossing) continue;  // left to the speed planner
-    double vote = 0.0;
-    bool any = false;
-    for (std::size_t i = 0; i < n; ++i) {
-      const ObstacleSlice sl = slice(obstacles[k], spec.stations[i], spec.time, ego[i]);
-      if (!sl.overlaps) continue;
-      any = true;
-      vote += (dp.eval(spec.stations[i]) >= 0.5 * (sl.lo + sl.hi) ? 1.0 : -1.0) * sl.depth;
-    }
-    if (any) cor.side[k] = vote >= 0.0 ? 1 : -1;
-  }
-
-  // The obstacles being passed at each station, within band_lead along s, that are in the way
-  // of an ego at the ego-lane centre: the nearest on each side.
-  cor.passed_right.assign(n, {});
-  cor.passed_left.assign(n, {});
-  const double l_ref = spec.lane_edges.size() >= 2 ? ego_lane_centre(spec.lane_edges) : 0.0;
-  if (spec.band.hi > 0.0) {
-    for (std::size_t i = 0; i < n; ++i) {
-      const Footprint lead{ego[i].half_s + spec.band_lead, ego[i].half_l};
-      for (std::size_t k = 0; k < obstacles.size(); ++k) {
-        if (cor.side[k] == 0) continue;
-        const ObstacleSlice sl = slice(obstacles[k], spec.stations[i], spec.time, lead);
-        if (!sl.overlaps) continue;
-        const double gap_ref = l_ref >= sl.hi   ? l_ref - ego[i].half_l - sl.hi
-                               : l_ref <= sl.lo ? sl.lo - l_ref - ego[i].half_l
-                                                : -ego[i].half_l;
-        if (!(gap_ref < spec.band.hi)) continue;
-        // The nearest edge on each side binds; the distance is the least of the side's.
-        const double distance = std::max(0.0, spec.band_lead - sl.depth);
-        auto& passed = cor.side[k] > 0 ? cor.passed_right[i] : cor.passed_left[i];
-        const double edge = cor.side[k] > 0 ? sl.hi : sl.lo;
-        if (passed.obstacle < 0) {
-          passed = {static_cast<int>(k), edge, distance};
-          continue;
-        }
-        if (cor.side[k] * (edge - passed.edge) > 0.0) {
-          passed.obstacle = static_cast<int>(k);
-          passed.edge = edge;
-        }
-        passed.distance = std::min(passed.distance, distance);
-      }
-    }
-  }
-
-  // The lanes each station's DP footprint touches (the ego lane always), then widened to
-  // what is touched within lane_window along s, so a lane change is not squeezed at its ends.
-  const std::vector<double>& edges = spec.lane_edges;
-  std::vector<double> lane_lo(n, field.l_lb()), lane_hi(n, field.l_ub());
-  if (edges.size() >= 2) {
-    double ego_lane_lo = edges.front(), ego_lane_hi = edges.back();
-    for (std::size_t k = 0; k + 1 < edges.size(); ++k) {
-      if (edges[k] <= 0.0 && edges[k + 1] >= 0.0) {
-        ego_lane_lo = edges[k];
-        ego_lane_hi = edges[k + 1];
-      }
-    }
-    for (std::size_t i = 0; i < n; ++i) {
-      const double l = dp.eval(spec.stations[i]);
-      const double a = l - ego[i].half_l, b = l + ego[i].half_l;
-      lane_lo[i] = ego_lane_lo;
-      lane_hi[i] = ego_lane_hi;
-      for (std::size_t k = 0; k + 1 < edges.size(); ++k) {
-        if (b > edges[k] && a < edges[k + 1]) {
-          lane_lo[i] = std::min(lane_lo[i], edges[k]);
-          lane_hi[i] = std::max(lane_hi[i], edges[k + 1]);
-        }
-      }
-    }
-  }
-  std::vector<double> band_lo(n), band_hi(n);
-  for (std::size_t i = 0; i < n; ++i) {
-    band_lo[i] = lane_lo[i];
-    band_hi[i] = lane_hi[i];
-    const double window = std::max(spec.lane_window, spec.ego_length);
-    const auto first = std::lower_bound(spec.stations.begin(), spec.stations.end(),
-                                        spec.stations[i] - window);
-    const auto last = std::upper_bound(spec.stations.begin(), spec.stations.end(),
-                                       spec.stations[i] + window);
-    for (auto j = static_cast<std::size_t>(first - spec.stations.begin());
-         j < static_cast<std::size_t>(last - spec.stations.begin()); ++j) {
-      band_lo[i] = std::min(band_lo[i], lane_lo[j]);
-      band_hi[i] = std::max(band_hi[i], lane_hi[j]);
-    }
-    // Beside an obstacle being passed, room for every gap of the band on the side the DP
-    // chose, as far as the road goes (the obstacles' cuts below still apply).
-    const double reach = 2.0 * ego[i].half_l + spec.band.hi;
-    if (cor.passed_right[i].obstacle >= 0) {
-      band_hi[i] = std::max(band_hi[i], cor.passed_right[i].edge + reach);
-    }
-    if (cor.passed_left[i].obstacle >= 0) {
-      band_lo[i] = std::min(band_lo[i], cor.passed_left[i].edge - reach);
-    }
-    band_lo[i] = std::max(band_lo[i], field.l_lb());
-    band_hi[i] = std::min(band_hi[i], field.l_ub());
-  }
-
-  // The free interval at station i for an ego footprint: the band shrunk by half_l, cut by
-  // each overlapping obstacle grown by half_l + buffer on the side the DP chose. Static
-  // obstacles cut first; a moving one cuts only where room is left after the cut, since where
-  // it fills the road the speed planner yields to it instead (it will have moved on).
-  auto interval = [&](std::size_t i, const Footprint& fp, double& lo, double& hi) {
-    lo = band_lo[i] + fp.half_l;
-    hi = band_hi[i] - fp.half_l;
-    for (const bool moving : {false, true}) {
-      for (std::size_t k = 0; k < obstacles.size(); ++k) {
-        if (obstacles[k].dynamic != moving || cor.side[k] == 0) continue;
-        const ObstacleSlice sl = slice(obstacles[k], spec.stations[i], spec.time, fp);
-        if (!sl.overlaps) continue;
-        const double grow = fp.half_l + spec.buffer;
-        double new_lo = lo, new_hi = hi;
-        if (cor.side[k] > 0) {
-          new_lo = std::max(lo, sl.hi + grow);
-        } else {
-          new_hi = std::min(hi, sl.lo - grow);
-        }
-        if (moving && new_lo > new_hi) continue;
-        lo = new_lo;
-        hi = new_hi;
-      }
-    }
-  };
+  cor.side = obstacle_sides(obstacles, dp, spec, ego);
+  PassedSides passed = passed_obstacles(obstacles, cor.side, spec, ego);
+  LateralBand band = within_lane_window(spec, lanes_touched(field, dp, spec, ego));
+  admit_safe_band(field, spec, ego, passed, band);
+  cor.passed_right = std::move(passed.right);
+  cor.passed_left = std::move(passed.left);
 
   cor.s = spec.stations;
   cor.l_min.resize(n);
   cor.l_max.resize(n);
-  for (std::size_t i = 0; i < n; ++i) interval(i, ego[i], cor.l_min[i], cor.l_max[i]);
-  // Station 0 is the start state, fixed by the QP whatever its bounds; beyond it, stop at the
-  // first station with no room.
-  for (std::size_t i = 1; i < n; ++i) {
-    if (cor.l_min[i] > cor.l_max[i]) {
-      cor.blocked_at = static_cast<int>(i);
-      cor.s.resize(i);
-      cor.l_min.resize(i);
-      cor.l_max.resize(i);
-      cor.passed_right.resize(i);
-      cor.passed_left.resize(i);
-      break;
-    }
+  for (std::size_t i = 0; i < n; ++i) {
+    free_interval(obstacles, cor.side, spec, band, i, ego[i], cor.l_min[i], cor.l_max[i]);
   }
+  stop_where_blocked(cor);
   return cor;
 }
 
