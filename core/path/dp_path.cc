@@ -157,25 +157,22 @@ DpPathResult DpPathSearch::search(const PotentialField& field, const SamplingGri
   return plain;
 }
 
-DpPathResult DpPathSearch::search(const PotentialField& field, const SamplingGrid& grid,
-                                  const PathStart& start, double vru_gap_min) const {
-  DpPathResult result;
-  const int columns = grid.num_stations();
-  if (columns == 0) return result;
-  const auto& p = params_;
-  const TimeMapping& time = grid.spec().time;
+namespace {
 
-  const double half_wid = field.ego_half_width();
-  const EgoBox ego{0.5 * ego_length_, half_wid,
-                   std::hypot(0.5 * ego_length_, half_wid) - half_wid};
+// The cost of the search's edges (Eqs. 15-17).
+struct EdgeCost {
+  const PotentialField& field;
+  const DpPathParams& p;
+  const EgoBox& ego;
+
   // J_safe + J_ref of the point (s, l) of an edge with slope dl, or +inf when it leaves the
   // band or the ego's rectangle there touches an obstacle (Eqs. 16, 17). The rectangle
   // contains the disc of half the ego width, so d <= 0 is a hit at once, and beyond d > reach
   // the rectangle cannot touch.
   // Inlined into the edge loops on purpose: it is the DP's innermost call (measured: out of
   // line it doubles the search's time).
-  auto point_cost = [&](const std::vector<NearBox>& near, double s, double l, double dl)
-                        __attribute__((always_inline)) {
+  [[gnu::always_inline]] inline double point(const std::vector<NearBox>& near, double s, double l,
+                                             double dl) const {
     if (!field.in_band(l)) return kInf;
     double d_min = kInf;
     for (const NearBox& nb : near) {
@@ -184,85 +181,85 @@ DpPathResult DpPathSearch::search(const PotentialField& field, const SamplingGri
       d_min = std::min(d_min, d);
     }
     return (d_min <= p.d_safe ? p.w4 / d_min : 0.0) + p.w5 * l * l;
-  };
+  }
+
   // The first edge, from the start state: a general quintic.
-  auto start_edge_cost = [&](const QuinticPolynomial& poly, double s_from, const Interval& iv) {
+  double start_edge(const QuinticPolynomial& poly, double s_from, const Interval& iv) const {
     double cost = 0.0;
     for (std::size_t k = 0; k < iv.s.size(); ++k) {
       const double u = iv.s[k] - s_from;
       const double d1 = poly.eval(u, 1);
-      const double c = point_cost(iv.near[k], iv.s[k], poly.eval(u, 0), d1);
+      const double c = point(iv.near[k], iv.s[k], poly.eval(u, 0), d1);
       if (!(c < kInf)) return kInf;
       const double d2 = poly.eval(u, 2), d3 = poly.eval(u, 3);
       cost += c + p.w1 * d1 * d1 + p.w2 * d2 * d2 + p.w3 * d3 * d3;  // Eq. 15
     }
     return cost;
-  };
+  }
+
   // An edge between grid points, on the interval's shared basis.
-  auto grid_edge_cost = [&](double l_a, double l_b, const Interval& iv) {
+  double grid_edge(double l_a, double l_b, const Interval& iv) const {
     const double delta = l_b - l_a;
     double cost = delta * delta * iv.smooth;  // Eq. 15
     for (std::size_t k = 0; k < iv.s.size(); ++k) {
-      const double c = point_cost(iv.near[k], iv.s[k], l_a + delta * iv.h[k], delta * iv.h1[k]);
+      const double c = point(iv.near[k], iv.s[k], l_a + delta * iv.h[k], delta * iv.h1[k]);
       if (!(c < kInf)) return kInf;
       cost += c;
     }
     return cost;
-  };
-
-  const auto& laterals = grid.laterals();
-  const auto n_lat = static_cast<std::size_t>(grid.num_laterals());
-  std::vector<std::vector<double>> cost(static_cast<std::size_t>(columns),
-                                        std::vector<double>(n_lat, kInf));
-  std::vector<std::vector<int>> parent(static_cast<std::size_t>(columns),
-                                       std::vector<int>(n_lat, -1));
-
-  // Column 0: from the start state.
-  {
-    const double s1 = grid.stations()[0];
-    const Interval iv = make_interval(field, time, start.s, s1 - start.s, p, ego, vru_gap_min);
-    for (const int j : grid.kept(0)) {
-      const QuinticPolynomial poly(start.l, start.dl, start.ddl, laterals[static_cast<std::size_t>(j)],
-                                   0.0, 0.0, s1 - start.s);
-      ++result.edges_evaluated;
-      const double c = start_edge_cost(poly, start.s, iv);
-      if (c < kInf) ++result.edges_feasible;
-      cost[0][static_cast<std::size_t>(j)] = c;
-    }
   }
-  int last_reached = std::any_of(cost[0].begin(), cost[0].end(), [](double c) { return c < kInf; })
-                         ? 0
-                         : -1;
-  // Columns 1..: edges between grid points (l' = l'' = 0 at both ends).
-  for (int col = 1; col < columns && last_reached == col - 1; ++col) {
-    const double s_from = grid.stations()[static_cast<std::size_t>(col - 1)];
-    const double s_to = grid.stations()[static_cast<std::size_t>(col)];
-    const Interval iv = make_interval(field, time, s_from, s_to - s_from, p, ego, vru_gap_min);
-    auto& col_cost = cost[static_cast<std::size_t>(col)];
-    auto& col_parent = parent[static_cast<std::size_t>(col)];
-    const auto& prev_cost = cost[static_cast<std::size_t>(col - 1)];
-    for (const int i : grid.kept(col - 1)) {
-      const double base = prev_cost[static_cast<std::size_t>(i)];
-      if (!(base < kInf)) continue;
-      for (const int j : grid.kept(col)) {
-        ++result.edges_evaluated;
-        const double c = grid_edge_cost(laterals[static_cast<std::size_t>(i)],
-                                        laterals[static_cast<std::size_t>(j)], iv);
-        if (!(c < kInf)) continue;
-        ++result.edges_feasible;
-        if (base + c < col_cost[static_cast<std::size_t>(j)]) {
-          col_cost[static_cast<std::size_t>(j)] = base + c;
-          col_parent[static_cast<std::size_t>(j)] = i;
-        }
+};
+
+// Per column, per lateral index: the least cost of reaching the point, and the lateral index
+// it is reached from in the previous column (-1: none).
+using CostTable = std::vector<std::vector<double>>;
+using ParentTable = std::vector<std::vector<int>>;
+
+bool any_reached(const std::vector<double>& col_cost) {
+  return std::any_of(col_cost.begin(), col_cost.end(), [](double c) { return c < kInf; });
+}
+
+// Column 0: from the start state.
+void relax_start_column(const EdgeCost& edge_cost, const SamplingGrid& grid, const PathStart& start,
+                        const Interval& iv, std::vector<double>& col_cost, DpPathResult& result) {
+  const auto& laterals = grid.laterals();
+  const double s1 = grid.stations()[0];
+  for (const int j : grid.kept(0)) {
+    const QuinticPolynomial poly(start.l, start.dl, start.ddl, laterals[static_cast<std::size_t>(j)],
+                                 0.0, 0.0, s1 - start.s);
+    ++result.edges_evaluated;
+    const double c = edge_cost.start_edge(poly, start.s, iv);
+    if (c < kInf) ++result.edges_feasible;
+    col_cost[static_cast<std::size_t>(j)] = c;
+  }
+}
+
+// Column col from column col - 1: edges between grid points (l' = l'' = 0 at both ends).
+void relax_column(const EdgeCost& edge_cost, const SamplingGrid& grid, int col, const Interval& iv,
+                  const std::vector<double>& prev_cost, std::vector<double>& col_cost,
+                  std::vector<int>& col_parent, DpPathResult& result) {
+  const auto& laterals = grid.laterals();
+  for (const int i : grid.kept(col - 1)) {
+    const double base = prev_cost[static_cast<std::size_t>(i)];
+    if (!(base < kInf)) continue;
+    for (const int j : grid.kept(col)) {
+      ++result.edges_evaluated;
+      const double c = edge_cost.grid_edge(laterals[static_cast<std::size_t>(i)],
+                                           laterals[static_cast<std::size_t>(j)], iv);
+      if (!(c < kInf)) continue;
+      ++result.edges_feasible;
+      if (base + c < col_cost[static_cast<std::size_t>(j)]) {
+        col_cost[static_cast<std::size_t>(j)] = base + c;
+        col_parent[static_cast<std::size_t>(j)] = i;
       }
     }
-    if (std::any_of(col_cost.begin(), col_cost.end(), [](double c) { return c < kInf; })) {
-      last_reached = col;
-    }
   }
-  if (last_reached < 0) return result;
+}
 
-  // Backtrack from the cheapest point of the last reached column.
+// Backtrack from the cheapest point of the last reached column.
+DpPath backtrack(const SamplingGrid& grid, const PathStart& start, const CostTable& cost,
+                 const ParentTable& parent, int last_reached) {
+  const auto& laterals = grid.laterals();
   const auto& final_cost = cost[static_cast<std::size_t>(last_reached)];
   int j = static_cast<int>(std::distance(
       final_cost.begin(), std::min_element(final_cost.begin(), final_cost.end())));
@@ -271,7 +268,7 @@ DpPathResult DpPathSearch::search(const PotentialField& field, const SamplingGri
     chain[static_cast<std::size_t>(col)] = j;
     j = parent[static_cast<std::size_t>(col)][static_cast<std::size_t>(j)];
   }
-  DpPath& path = result.path;
+  DpPath path;
   path.cost = final_cost[static_cast<std::size_t>(chain.back())];
   path.knot_s.push_back(start.s);
   path.knot_l.push_back(start.l);
@@ -286,6 +283,45 @@ DpPathResult DpPathSearch::search(const PotentialField& field, const SamplingGri
     path.knot_l.push_back(l);
     path.knot_lateral.push_back(lat);
   }
+  return path;
+}
+
+}  // namespace
+
+DpPathResult DpPathSearch::search(const PotentialField& field, const SamplingGrid& grid,
+                                  const PathStart& start, double vru_gap_min) const {
+  DpPathResult result;
+  const int columns = grid.num_stations();
+  if (columns == 0) return result;
+  const auto& p = params_;
+  const TimeMapping& time = grid.spec().time;
+
+  const double half_wid = field.ego_half_width();
+  const EgoBox ego{0.5 * ego_length_, half_wid,
+                   std::hypot(0.5 * ego_length_, half_wid) - half_wid};
+  const EdgeCost edge_cost{field, p, ego};
+
+  const auto n_lat = static_cast<std::size_t>(grid.num_laterals());
+  CostTable cost(static_cast<std::size_t>(columns), std::vector<double>(n_lat, kInf));
+  ParentTable parent(static_cast<std::size_t>(columns), std::vector<int>(n_lat, -1));
+
+  {
+    const double s1 = grid.stations()[0];
+    const Interval iv = make_interval(field, time, start.s, s1 - start.s, p, ego, vru_gap_min);
+    relax_start_column(edge_cost, grid, start, iv, cost[0], result);
+  }
+  int last_reached = any_reached(cost[0]) ? 0 : -1;
+  for (int col = 1; col < columns && last_reached == col - 1; ++col) {
+    const double s_from = grid.stations()[static_cast<std::size_t>(col - 1)];
+    const double s_to = grid.stations()[static_cast<std::size_t>(col)];
+    const Interval iv = make_interval(field, time, s_from, s_to - s_from, p, ego, vru_gap_min);
+    const auto c = static_cast<std::size_t>(col);
+    relax_column(edge_cost, grid, col, iv, cost[c - 1], cost[c], parent[c], result);
+    if (any_reached(cost[c])) last_reached = col;
+  }
+  if (last_reached < 0) return result;
+
+  result.path = backtrack(grid, start, cost, parent, last_reached);
   result.status = DpPathStatus::kOk;
   return result;
 }
