@@ -373,26 +373,36 @@ std::vector<std::size_t> worst_runs(const SweepResults& results, const ReportMet
   return idx;
 }
 
-std::string report_markdown(const SweepResults& results, const std::vector<std::string>& figures,
-                            std::size_t top) {
+namespace {
+
+struct StatusCounts {
+  std::size_t ok = 0, collision = 0, error = 0;
+};
+
+StatusCounts status_counts(const SweepResults& results) {
+  StatusCounts n;
+  for (const ResultRow& row : results.runs) {
+    if (row.status == "ok") ++n.ok;
+    else if (row.status == "collision") ++n.collision;
+    else ++n.error;
+  }
+  return n;
+}
+
+// The title, where the results come from, and how many runs they hold.
+void append_heading(std::string& out, const SweepResults& results, const StatusCounts& n) {
   const auto info = [&](const char* key) {
     const auto it = results.info.find(key);
     return it == results.info.end() ? std::string("?") : it->second;
   };
-  std::size_t ok = 0, collision = 0, error = 0;
-  for (const ResultRow& row : results.runs) {
-    if (row.status == "ok") ++ok;
-    else if (row.status == "collision") ++collision;
-    else ++error;
-  }
-  std::string out = "# " + (info("kind") == "tune" ? std::string("Tune") : std::string("Sweep")) +
-                    " report: " + info("name") + "\n\n";
+  out += "# " + (info("kind") == "tune" ? std::string("Tune") : std::string("Sweep")) +
+         " report: " + info("name") + "\n\n";
   out += "Source `" + info("source") + "` (sha256 `" + info("sha256").substr(0, 16) +
          "`), apfplan " + info("apfplan_version") + " (git " + info("git_revision") +
          "), created " + info("created_utc") + ".\n\n";
   out += "Runs recorded: " + std::to_string(results.runs.size()) + " of " + info("run_count") +
-         " (ok " + std::to_string(ok) + ", collision " + std::to_string(collision) + ", error " +
-         std::to_string(error) + ").";
+         " (ok " + std::to_string(n.ok) + ", collision " + std::to_string(n.collision) +
+         ", error " + std::to_string(n.error) + ").";
   if (!results.params.empty()) {
     out += " Swept parameters:";
     for (std::size_t i = 0; i < results.params.size(); ++i) {
@@ -401,7 +411,9 @@ std::string report_markdown(const SweepResults& results, const std::vector<std::
     out += ".";
   }
   out += "\n\n";
+}
 
+void append_best_and_worst(std::string& out, const SweepResults& results, std::size_t top) {
   out += "## Best and worst runs\n\n";
   for (const ReportMetric& m : report_metrics()) {
     out += "### " + m.label + " (" + (m.higher_is_better ? "higher" : "lower") +
@@ -422,66 +434,77 @@ std::string report_markdown(const SweepResults& results, const std::vector<std::
     add(worst_runs(results, m, top), "worst");
     out += "\n";
   }
+}
 
-  const std::vector<Factor> factors = sweep_factors(results);
-  if (!factors.empty()) {
-    out += "## Effects\n\nMean of each metric per level of a factor, over every run at that "
-           "level (all scenarios, seeds and values of the other factors). The effect size is "
-           "the spread of the level means (largest minus smallest), with the best level.\n\n";
-    std::vector<std::string> header = {"factor"};
-    for (const ReportMetric& m : report_metrics()) header.push_back(m.label);
-    table_header(out, header);
-    for (const Factor& f : factors) {
-      std::vector<std::string> cells = {f.name};
-      for (const ReportMetric& m : report_metrics()) {
-        const LevelMeans lm = level_means(results, f, m.name);
-        int best = -1;
-        double lo = kNan, hi = kNan;
-        for (std::size_t k = 0; k < lm.mean.size(); ++k) {
-          if (lm.count[k] == 0) continue;
-          const double v = lm.mean[k];
-          lo = std::isfinite(lo) ? std::min(lo, v) : v;
-          hi = std::isfinite(hi) ? std::max(hi, v) : v;
-          if (best < 0 || (m.higher_is_better ? v > lm.mean[static_cast<std::size_t>(best)]
-                                              : v < lm.mean[static_cast<std::size_t>(best)])) {
-            best = static_cast<int>(k);
-          }
-        }
-        const double spread = hi - lo;
-        cells.push_back(best < 0 ? "-"
-                                 : (m.name == "summary.in_band_share"
-                                        ? fixed(100.0 * spread, 1) + " pp"
-                                        : fixed(spread, m.decimals)) +
-                                       " (best " + f.labels[static_cast<std::size_t>(best)] + ")");
-      }
-      table_row(out, cells);
-    }
-    out += "\n";
-    for (const Factor& f : factors) {
-      out += "### " + f.name + "\n\n";
-      std::vector<std::string> h = {f.name + (f.log_bins ? " (log bins)" : ""), "runs"};
-      for (const ReportMetric& m : report_metrics()) h.push_back(m.label);
-      table_header(out, h);
-      std::vector<LevelMeans> lms;
-      for (const ReportMetric& m : report_metrics()) lms.push_back(level_means(results, f, m.name));
-      std::vector<std::size_t> runs_at(f.labels.size(), 0);
-      for (const int k : f.level) {
-        if (k >= 0) ++runs_at[static_cast<std::size_t>(k)];
-      }
-      for (std::size_t k = 0; k < f.labels.size(); ++k) {
-        std::vector<std::string> cells = {f.labels[k], std::to_string(runs_at[k])};
-        for (std::size_t m = 0; m < lms.size(); ++m) {
-          cells.push_back(format_metric(report_metrics()[m], lms[m].mean[k]));
-        }
-        table_row(out, cells);
-      }
-      out += "\n";
-      const std::string fig = "effect_" + figure_name(f.name) + ".png";
-      if (std::find(figures.begin(), figures.end(), fig) != figures.end()) {
-        out += "![" + f.name + "](" + fig + ")\n\n";
-      }
+// A factor's effect on a metric: the spread of its level means, with the best level.
+std::string effect_cell(const SweepResults& results, const Factor& f, const ReportMetric& m) {
+  const LevelMeans lm = level_means(results, f, m.name);
+  int best = -1;
+  double lo = kNan, hi = kNan;
+  for (std::size_t k = 0; k < lm.mean.size(); ++k) {
+    if (lm.count[k] == 0) continue;
+    const double v = lm.mean[k];
+    lo = std::isfinite(lo) ? std::min(lo, v) : v;
+    hi = std::isfinite(hi) ? std::max(hi, v) : v;
+    if (best < 0 || (m.higher_is_better ? v > lm.mean[static_cast<std::size_t>(best)]
+                                        : v < lm.mean[static_cast<std::size_t>(best)])) {
+      best = static_cast<int>(k);
     }
   }
+  const double spread = hi - lo;
+  return best < 0 ? "-"
+                  : (m.name == "summary.in_band_share" ? fixed(100.0 * spread, 1) + " pp"
+                                                       : fixed(spread, m.decimals)) +
+                        " (best " + f.labels[static_cast<std::size_t>(best)] + ")";
+}
+
+// One factor's level means, and its effect figure where one was drawn.
+void append_factor_levels(std::string& out, const SweepResults& results, const Factor& f,
+                          const std::vector<std::string>& figures) {
+  out += "### " + f.name + "\n\n";
+  std::vector<std::string> h = {f.name + (f.log_bins ? " (log bins)" : ""), "runs"};
+  for (const ReportMetric& m : report_metrics()) h.push_back(m.label);
+  table_header(out, h);
+  std::vector<LevelMeans> lms;
+  for (const ReportMetric& m : report_metrics()) lms.push_back(level_means(results, f, m.name));
+  std::vector<std::size_t> runs_at(f.labels.size(), 0);
+  for (const int k : f.level) {
+    if (k >= 0) ++runs_at[static_cast<std::size_t>(k)];
+  }
+  for (std::size_t k = 0; k < f.labels.size(); ++k) {
+    std::vector<std::string> cells = {f.labels[k], std::to_string(runs_at[k])};
+    for (std::size_t m = 0; m < lms.size(); ++m) {
+      cells.push_back(format_metric(report_metrics()[m], lms[m].mean[k]));
+    }
+    table_row(out, cells);
+  }
+  out += "\n";
+  const std::string fig = "effect_" + figure_name(f.name) + ".png";
+  if (std::find(figures.begin(), figures.end(), fig) != figures.end()) {
+    out += "![" + f.name + "](" + fig + ")\n\n";
+  }
+}
+
+void append_effects(std::string& out, const SweepResults& results,
+                    const std::vector<std::string>& figures) {
+  const std::vector<Factor> factors = sweep_factors(results);
+  if (factors.empty()) return;
+  out += "## Effects\n\nMean of each metric per level of a factor, over every run at that "
+         "level (all scenarios, seeds and values of the other factors). The effect size is "
+         "the spread of the level means (largest minus smallest), with the best level.\n\n";
+  std::vector<std::string> header = {"factor"};
+  for (const ReportMetric& m : report_metrics()) header.push_back(m.label);
+  table_header(out, header);
+  for (const Factor& f : factors) {
+    std::vector<std::string> cells = {f.name};
+    for (const ReportMetric& m : report_metrics()) cells.push_back(effect_cell(results, f, m));
+    table_row(out, cells);
+  }
+  out += "\n";
+  for (const Factor& f : factors) append_factor_levels(out, results, f, figures);
+}
+
+void append_heat_maps(std::string& out, const std::vector<std::string>& figures) {
   bool heading = false;
   for (const auto& fig : figures) {
     if (!fig.starts_with("heatmap_")) continue;
@@ -489,28 +512,42 @@ std::string report_markdown(const SweepResults& results, const std::vector<std::
     heading = true;
     out += "![" + fig + "](" + fig + ")\n\n";
   }
+}
 
-  if (collision + error > 0) {
-    out += "## Runs with a collision or an error\n\n";
-    std::vector<std::string> header = run_header(results);
-    header.push_back("status");
-    header.push_back("error");
-    table_header(out, header);
-    std::size_t listed = 0;
-    for (const ResultRow& row : results.runs) {
-      if (row.status == "ok") continue;
-      if (listed++ == kMaxFailedListed) break;
-      auto cells = run_cells(results, row);
-      cells.push_back(row.status);
-      cells.push_back(row.error.empty() ? "-" : row.error);
-      table_row(out, cells);
-    }
-    if (collision + error > kMaxFailedListed) {
-      out += "\n(first " + std::to_string(kMaxFailedListed) + " of " +
-             std::to_string(collision + error) + ")\n";
-    }
-    out += "\n";
+void append_failed_runs(std::string& out, const SweepResults& results, const StatusCounts& n) {
+  if (n.collision + n.error == 0) return;
+  out += "## Runs with a collision or an error\n\n";
+  std::vector<std::string> header = run_header(results);
+  header.push_back("status");
+  header.push_back("error");
+  table_header(out, header);
+  std::size_t listed = 0;
+  for (const ResultRow& row : results.runs) {
+    if (row.status == "ok") continue;
+    if (listed++ == kMaxFailedListed) break;
+    auto cells = run_cells(results, row);
+    cells.push_back(row.status);
+    cells.push_back(row.error.empty() ? "-" : row.error);
+    table_row(out, cells);
   }
+  if (n.collision + n.error > kMaxFailedListed) {
+    out += "\n(first " + std::to_string(kMaxFailedListed) + " of " +
+           std::to_string(n.collision + n.error) + ")\n";
+  }
+  out += "\n";
+}
+
+}  // namespace
+
+std::string report_markdown(const SweepResults& results, const std::vector<std::string>& figures,
+                            std::size_t top) {
+  const StatusCounts n = status_counts(results);
+  std::string out;
+  append_heading(out, results, n);
+  append_best_and_worst(out, results, top);
+  append_effects(out, results, figures);
+  append_heat_maps(out, figures);
+  append_failed_runs(out, results, n);
   return out;
 }
 
