@@ -29,10 +29,12 @@ namespace {
         [](Params& p, double v) { p.path = static_cast<decltype(p.path)>(static_cast<int>(v)); } \
   }
 
-std::vector<ParamSpec> make_registry() {
-  // clang-format off
+// The parameters, one function per group (the groups as in Params, the order in which
+// `apfplan params` lists them).
+// clang-format off
+// Improved APF, Eqs. 5-13
+std::vector<ParamSpec> apf_params() {
   return {
-    // ---- improved APF, Eqs. 5-13
     APFPLAN_REAL(apf.k_rep, "1", 1.0, 0.0, 1e6, "repulsive gain k_rep of U_rep and U_dyn (Eqs. 7, 10)"),
     APFPLAN_REAL(apf.d0, "m", 40.0, 30.0, 60.0, "influence distance d0 of the repulsive fields (paper: 30-60 m)"),
     APFPLAN_REAL(apf.m_d, "1", 0.6, 0.0, 10.0, "constant m_d of the distance factor k_d(alpha) (paper: 0.6)"),
@@ -48,12 +50,22 @@ std::vector<ParamSpec> make_registry() {
     APFPLAN_REAL(apf.band_lead, "m", 3.0, 0.0, 50.0, "the band's walls act at full weight w10_wall this far before and after the footprints overlap along s"),
     APFPLAN_REAL(apf.band_ramp, "m", 0.0, 0.0, 100.0, "beyond band_lead the band's weight eases from w10_wall to w10_base over this distance (smoothstep); the corridor leaves room for the band over band_lead + band_ramp"),
     APFPLAN_REAL(apf.moving_speed, "m/s", 0.1, 0.0, 10.0, "obstacles faster than this are dynamic (U_dyn), the others static (U_rep)"),
-    // ---- SL sampling
+  };
+}
+
+// SL sampling
+std::vector<ParamSpec> sampling_params() {
+  return {
     APFPLAN_REAL(sampling.horizon, "m", 80.0, 10.0, 300.0, "path planning horizon ahead of the start station"),
     APFPLAN_REAL(sampling.ds, "m", 20.0, 1.0, 50.0, "SL grid station spacing"),
     APFPLAN_REAL(sampling.dl, "m", 0.25, 0.05, 2.0, "SL grid lateral spacing"),
     APFPLAN_REAL(sampling.u_max, "1", 2.8, 0.0, 1e9, "adaptive sampling drops SL points with U_APF above this"),
-    // ---- DP path, Eqs. 14-17
+  };
+}
+
+// DP path, Eqs. 14-17
+std::vector<ParamSpec> dp_path_params() {
+  return {
     APFPLAN_REAL(dp_path.w1, "1", 200.0, 0.0, 1e9, "DP path weight w1 on l'^2"),
     APFPLAN_REAL(dp_path.w2, "m^2", 100.0, 0.0, 1e9, "DP path weight w2 on l''^2"),
     APFPLAN_REAL(dp_path.w3, "m^4", 100.0, 0.0, 1e9, "DP path weight w3 on l'''^2"),
@@ -61,10 +73,20 @@ std::vector<ParamSpec> make_registry() {
     APFPLAN_REAL(dp_path.w5, "1/m^2", 0.25, 0.0, 1e9, "DP path weight w5 on l^2 (lane centre)"),
     APFPLAN_REAL(dp_path.d_safe, "m", 2.0, 0.0, 50.0, "DP path safety cost acts below this distance to an obstacle"),
     APFPLAN_REAL(dp_path.eval_ds, "m", 1.0, 0.1, 10.0, "spacing of the cost points along each quintic DP edge"),
-    // ---- corridor
+  };
+}
+
+// Corridor
+std::vector<ParamSpec> corridor_params() {
+  return {
     APFPLAN_REAL(corridor.buffer, "m", 0.2, 0.0, 5.0, "extra lateral clearance of the corridor beyond the ego footprint"),
     APFPLAN_REAL(corridor.lane_window_stations, "1", 2.0, 0.0, 20.0, "the corridor (and the APF guide line's attraction) takes the lanes the DP path's footprint uses within this many SL stations ahead, at least the ego length (reading)"),
-    // ---- path QP, Eqs. 18-21
+  };
+}
+
+// Path QP, Eqs. 18-21
+std::vector<ParamSpec> path_qp_params() {
+  return {
     APFPLAN_REAL(path_qp.ds, "m", 0.4, 0.05, 5.0, "path QP station spacing"),
     APFPLAN_REAL(path_qp.w6, "1", 1.0, 0.0, 1e9, "path QP weight w6 on l'^2"),
     APFPLAN_REAL(path_qp.w7, "m^2", 500.0, 0.0, 1e9, "path QP weight w7 on l''^2"),
@@ -80,26 +102,51 @@ std::vector<ParamSpec> make_registry() {
     APFPLAN_REAL(path_qp.dl_max, "1", 0.5, 0.01, 2.0, "bound on |l'| (heading relative to the road)"),
     APFPLAN_REAL(path_qp.kappa_max, "1/m", 0.2, 0.001, 1.0, "vehicle curvature limit; bounds l'' with the reference curvature"),
     APFPLAN_REAL(path_qp.dddl_max, "1/m^2", 0.1, 1e-4, 100.0, "bound on |l'''|"),
-    // ---- RRT guide line
+  };
+}
+
+// RRT guide line
+std::vector<ParamSpec> rrt_params() {
+  return {
     APFPLAN_INT(rrt.max_iterations, "1", 3000, 10, 1000000, "RRT iterations per cycle (count based: deterministic)"),
     APFPLAN_REAL(rrt.range, "m", 6.0, 0.1, 100.0, "RRT extension length in the scaled SL space"),
     APFPLAN_REAL(rrt.goal_bias, "1", 0.1, 0.0, 1.0, "RRT probability of sampling the goal region"),
     APFPLAN_REAL(rrt.l_scale, "1", 4.0, 0.1, 100.0, "lateral scale of the SL metric RRT plans in"),
-    // ---- ST graph
+  };
+}
+
+// ST graph
+std::vector<ParamSpec> st_params() {
+  return {
     APFPLAN_REAL(st.horizon, "s", 8.0, 1.0, 30.0, "speed planning horizon"),
     APFPLAN_REAL(st.dt, "s", 0.1, 0.01, 1.0, "ST graph and speed QP time step"),
     APFPLAN_REAL(st.path_step, "m", 0.1, 0.01, 5.0, "the ST graph tests the path against the obstacles every this (each first and last hit then refined by bisection)"),
     APFPLAN_REAL(st.buffer, "m", 0.1, 0.0, 10.0, "extra clearance of ST regions beyond half the ego width (keep it below corridor.buffer, or a path the corridor allows counts as a collision)"),
-    // ---- ST sampling
+  };
+}
+
+// ST sampling
+std::vector<ParamSpec> st_sampling_params() {
+  return {
     APFPLAN_REAL(st_sampling.dt, "s", 0.5, 0.05, 4.0, "DP speed grid column spacing"),
     APFPLAN_REAL(st_sampling.ds, "m", 0.25, 0.05, 10.0, "DP speed grid row spacing (the DP resolves a in steps of ds / dt^2)"),
     APFPLAN_REAL(st_sampling.u_max, "1", 4.0, 0.0, 1e9, "adaptive ST sampling drops points with U_dyn above this"),
-    // ---- DP speed, Eqs. 22-25
+  };
+}
+
+// DP speed, Eqs. 22-25
+std::vector<ParamSpec> dp_speed_params() {
+  return {
     APFPLAN_REAL(dp_speed.w11, "s^2/m^2", 1.0, 0.0, 1e9, "DP speed weight w11 on (v - V_ref)^2"),
     APFPLAN_REAL(dp_speed.w12, "s^4/m^2", 1.0, 0.0, 1e9, "DP speed weight w12 on a^2"),
     APFPLAN_REAL(dp_speed.w13, "s^6/m^2", 0.1, 0.0, 1e9, "DP speed weight w13 on jerk^2"),
     APFPLAN_REAL(dp_speed.w14, "1", 100.0, 0.0, 1e9, "DP speed weight w14 on the obstacle cost (Eq. 25)"),
-    // ---- speed QP, Eqs. 26-27
+  };
+}
+
+// Speed QP, Eqs. 26-27
+std::vector<ParamSpec> speed_qp_params() {
+  return {
     APFPLAN_REAL(speed_qp.w15, "1/m^2", 1.0, 0.0, 1e9, "speed QP weight w15 on (s - s_dp)^2"),
     APFPLAN_REAL(speed_qp.w16, "s^4/m^2", 1.0, 0.0, 1e9, "speed QP weight w16 on a^2"),
     APFPLAN_REAL(speed_qp.w17, "s^6/m^2", 1.0, 0.0, 1e9, "speed QP weight w17 on jerk^2"),
@@ -108,17 +155,32 @@ std::vector<ParamSpec> make_registry() {
     APFPLAN_REAL(speed_qp.a_min, "m/s^2", -4.0, -10.0, -0.1, "deceleration limit (negative)"),
     APFPLAN_REAL(speed_qp.jerk_max, "m/s^3", 4.0, 0.1, 100.0, "|jerk| limit"),
     APFPLAN_REAL(speed_qp.lat_acc_max, "m/s^2", 2.5, 0.1, 20.0, "lateral acceleration limit, v <= sqrt(a_lat / |kappa|)"),
-    // ---- QP back end
+  };
+}
+
+// QP back end
+std::vector<ParamSpec> solver_params() {
+  return {
     APFPLAN_CHOICE(solver.backend, 0, "QP back end: ipm (banded interior point, default) or ipopt (reference)", "ipm", "ipopt"),
     APFPLAN_INT(solver.max_iterations, "1", 100, 1, 10000, "iteration cap per QP solve"),
     APFPLAN_REAL(solver.tolerance, "1", 1e-8, 1e-14, 1e-2, "QP optimality tolerance"),
-    // ---- planning cycle
+  };
+}
+
+// Planning cycle
+std::vector<ParamSpec> planner_params() {
+  return {
     APFPLAN_REAL(planner.stitch_lateral, "m", 0.5, 0.0, 10.0, "replan from the measured state beyond this lateral error to the last trajectory"),
     APFPLAN_REAL(planner.crossing_speed, "m/s", 0.5, 0.0, 100.0, "obstacles moving across the road faster than this are not path obstacles; the speed planner yields to them"),
     APFPLAN_REAL(planner.stitch_longitudinal, "m", 2.5, 0.0, 50.0, "replan from the measured state beyond this longitudinal error"),
     APFPLAN_REAL(planner.time_speed_min, "m/s", 1.0, 0.01, 20.0, "the path stages place moving obstacles where they are when the ego gets there at its current speed, but at least this speed (a stopped ego still sees them move)"),
     APFPLAN_REAL(planner.hold_length, "m", 1.0, 0.1, 100.0, "length of the path that holds the lateral offset when a cycle finds no path and the ego is not on the last one"),
-    // ---- ego tracking (kinematic_bicycle)
+  };
+}
+
+// Ego tracking (kinematic_bicycle)
+std::vector<ParamSpec> tracking_params() {
+  return {
     APFPLAN_REAL(tracking.wheelbase, "m", 2.8, 0.5, 10.0, "ego wheelbase of the kinematic bicycle"),
     APFPLAN_REAL(tracking.max_steer, "rad", 0.6, 0.01, 1.5, "steering angle limit"),
     APFPLAN_REAL(tracking.max_steer_rate, "rad/s", 0.8, 0.01, 20.0, "steering rate limit"),
@@ -126,21 +188,41 @@ std::vector<ParamSpec> make_registry() {
     APFPLAN_REAL(tracking.lookahead_gain, "s", 0.5, 0.0, 10.0, "pure-pursuit lookahead growth with speed"),
     APFPLAN_REAL(tracking.speed_kp, "1/s", 1.5, 0.0, 100.0, "speed controller gain"),
     APFPLAN_INT(tracking.substeps, "1", 10, 1, 1000, "integration sub-steps of the kinematic bicycle per simulation step"),
-    // ---- the ego's physical limits
+  };
+}
+
+// The ego's physical limits
+std::vector<ParamSpec> vehicle_params() {
+  return {
     APFPLAN_REAL(vehicle.a_emergency, "m/s^2", -8.0, -15.0, -0.1, "emergency deceleration (negative, at most speed_qp.a_min): a cycle whose comfortable profiles all touch an obstacle brakes at it"),
     APFPLAN_REAL(vehicle.jerk_emergency, "m/s^3", 40.0, 0.1, 1000.0, "jerk of the ramp into vehicle.a_emergency (default: 0.2 s from 0 to -8 m/s^2, a brake system's pressure build-up)"),
-    // ---- safety band, Eq. 4
+  };
+}
+
+// Safety band, Eq. 4
+std::vector<ParamSpec> safety_params() {
+  return {
     APFPLAN_REAL(safety.gap_min, "m", 0.87, 0.0, 10.0, "lower end of the safe lateral gap band (paper: 0.87 m)"),
     APFPLAN_REAL(safety.gap_max, "m", 1.25, 0.0, 10.0, "upper end of the safe lateral gap band (paper: 1.25 m)"),
     APFPLAN_REAL(safety.band_min_width, "m", 0.1, 0.01, 1.0, "the safe band [e(v), gap_max] keeps at least this width: above about 100 km/h, where Eq. 4's e(v) reaches gap_max, its upper end moves up (reading)"),
     APFPLAN_REAL(safety.pass_gap_min, "m", 0.74, 0.0, 5.0, "least footprint gap at which the ego passes a pedestrian or cyclist; nearer, its ST region blocks (follow or yield). Default: Eq. 4's e(v) at v = 0, below which Eq. 4 read for speed allows no speed"),
     APFPLAN_REAL(safety.crossing_time_gap, "s", 1.0, 0.0, 10.0, "a crossing pedestrian's or cyclist's ST region lasts this long after it has left the ego's path (post-encroachment time; below 1 s is a serious conflict)"),
-    // ---- closed-loop simulation
+  };
+}
+
+// Closed-loop simulation
+std::vector<ParamSpec> simulation_params() {
+  return {
     APFPLAN_REAL(simulation.duration, "s", 20.0, 0.1, 3600.0, "simulated time"),
     APFPLAN_REAL(simulation.dt, "s", 0.1, 0.001, 1.0, "planning and simulation step (10 Hz)"),
     APFPLAN_INT(simulation.seed, "1", 1, 0, 2147483647, "seed of the RRT guide line and of random perturbations"),
     APFPLAN_CHOICE(simulation.tracking, 0, "ego tracking: ideal (trajectory at t + dt) or kinematic_bicycle", "ideal", "kinematic_bicycle"),
-    // ---- evaluation
+  };
+}
+
+// Evaluation
+std::vector<ParamSpec> eval_params() {
+  return {
     APFPLAN_REAL(eval.yaw_rate_deadband, "rad/s", 0.02, 0.0, 10.0, "yaw-rate sign changes count only beyond this dead band"),
     APFPLAN_REAL(eval.stopped_speed, "m/s", 0.05, 0.0, 5.0, "safety metrics: the ego or an obstacle at or below this speed stands (nuPlan: 0.05 m/s)"),
     APFPLAN_REAL(eval.ttc_horizon, "s", 3.0, 0.1, 20.0, "time to collision: ego and obstacles projected at constant velocity up to this horizon (nuPlan: 3 s)"),
@@ -153,7 +235,20 @@ std::vector<ParamSpec> make_registry() {
     APFPLAN_REAL(eval.density_st_dt, "s", 0.25, 0.05, 4.0, "reproduce, sampling-density experiment: ST column spacing of the dense grid (twice the calibrated columns; the behaviour runs keep st_sampling.dt)"),
     APFPLAN_REAL(eval.density_st_ds, "m", 0.0625, 0.01, 10.0, "reproduce, sampling-density experiment: ST row spacing of the dense grid (four times the calibrated rows: ds / dt^2 stays at the calibrated 1 m/s^2)"),
   };
-  // clang-format on
+}
+// clang-format on
+
+std::vector<ParamSpec> make_registry() {
+  std::vector<ParamSpec> registry;
+  for (auto* group :
+       {&apf_params, &sampling_params, &dp_path_params, &corridor_params, &path_qp_params,
+        &rrt_params, &st_params, &st_sampling_params, &dp_speed_params, &speed_qp_params,
+        &solver_params, &planner_params, &tracking_params, &vehicle_params, &safety_params,
+        &simulation_params, &eval_params}) {
+    const std::vector<ParamSpec> specs = group();
+    registry.insert(registry.end(), specs.begin(), specs.end());
+  }
+  return registry;
 }
 
 std::string format_number(double v) {
