@@ -64,6 +64,19 @@ LateralPath extend_path(LateralPath path, double s_end, double ds) {
   return path;
 }
 
+// Adds the wall time from its construction to its destruction to one StageTimings field.
+class StageTimer {
+ public:
+  explicit StageTimer(double& ms) : ms_(ms), start_(Clock::now()) {}
+  ~StageTimer() { ms_ += ms_since(start_); }
+  StageTimer(const StageTimer&) = delete;
+  StageTimer& operator=(const StageTimer&) = delete;
+
+ private:
+  double& ms_;
+  Clock::time_point start_;
+};
+
 bool same_shape(const QpWarmStart& w, const PiecewiseJerkSpec& spec) {
   return w.x.size() == 3 * static_cast<Eigen::Index>(spec.n);
 }
@@ -221,132 +234,210 @@ std::vector<PredictedObstacle> Planner::predict(const std::vector<ObstacleState>
   return out;
 }
 
-FrenetState Planner::stitch(const PlanningInput& input, bool& replanned,
-                            double& lateral_error) const {
-  replanned = true;
-  lateral_error = 0.0;
-  if (!last_.empty() && input.time >= last_.start_time() && input.time <= last_.end_time()) {
+struct Planner::CycleStart {
+  FrenetState state;
+  bool replanned = true;
+  /// The measured ego's lateral distance from the previous trajectory when the cycle
+  /// continues it (0 when it replans from the measured state).
+  double tracking_error = 0.0;
+  double v0 = 0.0;                 ///< the start speed, at least 0
+  std::vector<double> lane_edges;  ///< this cycle's road edges and lane lines
+  TimeMapping time;
+  PathStart path_start() const { return {state.s, state.l, state.dl, state.ddl}; }
+  SpeedStart speed_start() const { return {state.s, v0, state.s_ddot}; }
+};
+
+struct Planner::Sampled {
+  PotentialField field;
+  SlGridSpec grid_spec;
+  SamplingGrid grid;
+};
+
+struct Planner::PathPlan {
+  DpPathResult dp;
+  bool sampling_retry = false;  ///< the DP of the uniform grid was used
+  Corridor corridor;
+  GuideReference guide;
+  /// The path QP's path, or its fallback; without a path, the rest of the previous path or a
+  /// hold of the lateral offset (have_path false).
+  LateralPath path;
+  bool have_path = false;
+  bool blocked = true;  ///< the corridor stops before the horizon (an obstacle blocks the road)
+};
+
+struct Planner::SpeedPlan {
+  LateralPath path;  ///< the path the profile runs along (the planned path, continued straight)
+  StGraph graph;
+  std::optional<StSamplingGrid> st_grid;
+  DpSpeedResult dp;
+  SpeedProfile profile;
+  RelaxedBounds relaxed;  // of the speed QP whose profile the cycle uses
+  bool contact_stop = false;  ///< a comfortable stop replaced a profile that touched an obstacle
+};
+
+PreviousCycle handover(const PlanningResult& result) {
+  PreviousCycle next;
+  next.trajectory = result.trajectory;
+  next.path = result.path;
+  next.path_drivable =
+      result.path_source == PathSource::kQp || result.path_source == PathSource::kLast;
+  next.emergency = result.status == PlanStatus::kEmergency;
+  return next;
+}
+
+Planner::CycleStart Planner::stitch(const PlanningInput& input) const {
+  CycleStart c;
+  const Trajectory& last = input.previous.trajectory;
+  if (!last.empty() && input.time >= last.start_time() && input.time <= last.end_time()) {
     // Apollo's trajectory stitcher: continue the last plan where the ego should be now, unless
     // the ego has drifted too far from it.
-    const TrajectoryPoint p = last_.at(input.time);
+    const TrajectoryPoint p = last.at(input.time);
     const double dx = input.ego.x - p.x, dy = input.ego.y - p.y;
-    const double c = std::cos(p.heading), sn = std::sin(p.heading);
-    const double lon = dx * c + dy * sn, lat = -dx * sn + dy * c;
+    const double cs = std::cos(p.heading), sn = std::sin(p.heading);
+    const double lon = dx * cs + dy * sn, lat = -dx * sn + dy * cs;
     if (std::abs(lat) <= params_.planner.stitch_lateral &&
         std::abs(lon) <= params_.planner.stitch_longitudinal) {
-      replanned = false;
-      lateral_error = std::abs(lat);
-      return p.frenet();
+      c.replanned = false;
+      c.tracking_error = std::abs(lat);
+      c.state = p.frenet();
     }
   }
-  return to_frenet(line_, input.ego);
+  if (c.replanned) c.state = to_frenet(line_, input.ego);
+  c.v0 = std::max(c.state.s_dot, 0.0);
+  // A road whose lanes vary in width: this cycle's edges over its horizon (RoadSpec::edges_over).
+  c.lane_edges = road_.varying_width()
+                     ? road_.edges_over(c.state.s, c.state.s + params_.sampling.horizon)
+                     : lane_edges_;
+  c.time = TimeMapping{c.state.s, c.v0, params_.st.horizon, params_.planner.time_speed_min};
+  return c;
 }
 
 PlanningResult Planner::plan(const PlanningInput& input) {
-  const auto t_cycle = Clock::now();
   PlanningResult out;
-  const Params& p = params_;
-  const std::uint64_t cycle = cycle_++;
-  double tracking_error = 0.0;
-  out.start = stitch(input, out.replanned, tracking_error);
-  const FrenetState& start = out.start;
-  const double v0 = std::max(start.s_dot, 0.0);
+  {
+    const StageTimer cycle_timer(out.ms.total);
+    const CycleStart start = stitch(input);
+    out.start = start.state;
+    out.replanned = start.replanned;
+    Sampled sampled = sample(input, start, out);
+    PathPlan path = plan_path(start, sampled, input.previous, out);
+    SpeedPlan speed = plan_speed(start, sampled.field, path, out);
+    const bool emergency = check_contact(start, sampled.field, path, input.previous, speed, out);
+    assemble(input, path, speed, emergency, out);
+    if (config_.keep_debug) {
+      keep_debug(sampled, path, speed, out);
+    } else if (speed.st_grid) {
+      st_grid_spare_ = std::move(*speed.st_grid);
+    }
+  }
+  ++cycle_;
+  return out;
+}
 
-  // ---- field and SL sampling
-  auto t0 = Clock::now();
-  // A road whose lanes vary in width: this cycle's edges over its horizon (RoadSpec::edges_over).
-  const std::vector<double> lane_edges =
-      road_.varying_width() ? road_.edges_over(start.s, start.s + p.sampling.horizon) : lane_edges_;
-  const PotentialField field(p.apf, lane_edges.front(), lane_edges.back(),
-                             FieldEgo{v0, start.s_ddot, ego_.width},
-                             predict(input.obstacles, start.s), lane_edges);
-  const TimeMapping time{start.s, v0, p.st.horizon, p.planner.time_speed_min};
+Planner::Sampled Planner::sample(const PlanningInput& input, const CycleStart& start,
+                                 PlanningResult& out) const {
+  const StageTimer timer(out.ms.sampling);
+  const Params& p = params_;
+  PotentialField field(p.apf, start.lane_edges.front(), start.lane_edges.back(),
+                       FieldEgo{start.v0, start.state.s_ddot, ego_.width},
+                       predict(input.obstacles, start.state.s), start.lane_edges);
   SlGridSpec grid_spec;
-  grid_spec.s0 = start.s;
+  grid_spec.s0 = start.state.s;
   grid_spec.horizon = p.sampling.horizon;
   grid_spec.ds = p.sampling.ds;
   grid_spec.dl = p.sampling.dl;
   grid_spec.u_max = p.sampling.u_max;
   grid_spec.mode = config_.sampling;
-  grid_spec.time = time;
-  grid_spec.margin = eq4_margin(v0);
+  grid_spec.time = start.time;
+  grid_spec.margin = eq4_margin(start.v0);
   SamplingGrid grid = SamplingGrid::build(field, grid_spec);
   out.samples_total = grid.total_count();
   out.samples_kept = grid.kept_count();
-  out.ms.sampling = ms_since(t0);
+  return Sampled{std::move(field), grid_spec, std::move(grid)};
+}
 
-  // ---- DP path
-  t0 = Clock::now();
-  const PathStart path_start{start.s, start.l, start.dl, start.ddl};
-  DpPathResult dp = DpPathSearch(p.dp_path, ego_.length, p.safety.pass_gap_min).search(field, grid, path_start);
+DpPathResult Planner::search_dp_path(const CycleStart& start, Sampled& sampled, bool& retried,
+                                     PlanningResult& out) const {
+  const StageTimer timer(out.ms.dp_path);
+  const Params& p = params_;
+  const DpPathSearch search(p.dp_path, ego_.length, p.safety.pass_gap_min);
+  DpPathResult dp = search.search(sampled.field, sampled.grid, start.path_start());
   out.dp_edges = dp.edges_evaluated;
   // Adaptive sampling may drop every point of a narrow passage (their potential is high
   // exactly because they are near obstacles); when its DP cannot reach the horizon, the cycle
   // searches the uniform grid again and reports a fallback, so that only a real blockage
   // shortens the path.
-  bool sampling_fallback = false;
+  retried = false;
   if (config_.sampling == SamplingMode::kAdaptive &&
-      (dp.status != DpPathStatus::kOk || dp.path.knot_s.size() < grid.stations().size() + 1)) {
-    SlGridSpec uniform_spec = grid_spec;
+      (dp.status != DpPathStatus::kOk ||
+       dp.path.knot_s.size() < sampled.grid.stations().size() + 1)) {
+    SlGridSpec uniform_spec = sampled.grid_spec;
     uniform_spec.mode = SamplingMode::kUniform;
-    SamplingGrid uniform = SamplingGrid::build(field, uniform_spec);
-    DpPathResult retry = DpPathSearch(p.dp_path, ego_.length, p.safety.pass_gap_min).search(field, uniform, path_start);
+    SamplingGrid uniform = SamplingGrid::build(sampled.field, uniform_spec);
+    DpPathResult retry = search.search(sampled.field, uniform, start.path_start());
     out.dp_edges += retry.edges_evaluated;
     if (retry.status == DpPathStatus::kOk &&
         (dp.status != DpPathStatus::kOk || retry.path.end_s() > dp.path.end_s() + 1e-9)) {
       dp = std::move(retry);
-      grid = std::move(uniform);
-      sampling_fallback = true;
+      sampled.grid = std::move(uniform);
+      retried = true;
     }
   }
-  out.ms.dp_path = ms_since(t0);
+  return dp;
+}
 
-  // ---- corridor, guide line, path QP
-  LateralPath path;
-  Corridor corridor;
-  GuideReference guide;
-  bool blocked = true;
-  if (dp.status == DpPathStatus::kOk) {
-    t0 = Clock::now();
+Planner::PathPlan Planner::plan_path(const CycleStart& start, Sampled& sampled,
+                                     const PreviousCycle& previous, PlanningResult& out) {
+  const Params& p = params_;
+  const PotentialField& field = sampled.field;
+  const FrenetState& s0 = start.state;
+  PathPlan plan;
+  plan.dp = search_dp_path(start, sampled, plan.sampling_retry, out);
+  const DpPath& dp = plan.dp.path;
+  LateralPath& path = plan.path;
+  if (plan.dp.status == DpPathStatus::kOk) {
     CorridorSpec cspec;
-    const int n = static_cast<int>(std::floor((dp.path.end_s() - start.s) / p.path_qp.ds + 1e-9));
-    for (int i = 0; i <= n; ++i) cspec.stations.push_back(start.s + i * p.path_qp.ds);
-    cspec.ego_length = ego_.length;
-    cspec.ego_width = ego_.width;
-    // The corridor keeps the measured ego clear, not only the planned one: a cycle that
-    // continues the last trajectory while the vehicle runs beside it (pure pursuit cutting a
-    // swerve's corner) widens the buffer by that lateral error (0 with ideal tracking).
-    cspec.buffer = p.corridor.buffer + tracking_error;
-    cspec.lane_edges = lane_edges;
-    cspec.lane_window = std::max(ego_.length, p.corridor.lane_window_stations * p.sampling.ds);
-    cspec.time = time;
-    cspec.band = safe_band(v0, p.safety.gap_max, p.safety.band_min_width);
-    cspec.band_lead = p.apf.band_lead + p.apf.band_ramp;
-    corridor = build_corridor(field, dp.path, cspec);
-    keep_vulnerable_gap(corridor, field.obstacles(), dp.path, cspec, p.safety.pass_gap_min,
-                        eq4_margin(ego_.target_speed));
-    blocked = corridor.blocked_at >= 0 ||
-              dp.path.end_s() < start.s + p.sampling.horizon - 0.5 * p.sampling.ds;
-    out.ms.corridor = ms_since(t0);
-
+    {
+      const StageTimer timer(out.ms.corridor);
+      const int n = static_cast<int>(std::floor((dp.end_s() - s0.s) / p.path_qp.ds + 1e-9));
+      for (int i = 0; i <= n; ++i) cspec.stations.push_back(s0.s + i * p.path_qp.ds);
+      cspec.ego_length = ego_.length;
+      cspec.ego_width = ego_.width;
+      // The corridor keeps the measured ego clear, not only the planned one: a cycle that
+      // continues the last trajectory while the vehicle runs beside it (pure pursuit cutting a
+      // swerve's corner) widens the buffer by that lateral error (0 with ideal tracking).
+      cspec.buffer = p.corridor.buffer + start.tracking_error;
+      cspec.lane_edges = start.lane_edges;
+      cspec.lane_window = std::max(ego_.length, p.corridor.lane_window_stations * p.sampling.ds);
+      cspec.time = start.time;
+      cspec.band = safe_band(start.v0, p.safety.gap_max, p.safety.band_min_width);
+      cspec.band_lead = p.apf.band_lead + p.apf.band_ramp;
+      plan.corridor = build_corridor(field, dp, cspec);
+      keep_vulnerable_gap(plan.corridor, field.obstacles(), dp, cspec, p.safety.pass_gap_min,
+                          eq4_margin(ego_.target_speed));
+      plan.blocked = plan.corridor.blocked_at >= 0 ||
+                     dp.end_s() < s0.s + p.sampling.horizon - 0.5 * p.sampling.ds;
+    }
+    const Corridor& corridor = plan.corridor;
     if (corridor.size() >= 2) {
-      t0 = Clock::now();
-      const GuideLineInput gin{corridor, dp.path, field, path_start, time, p,
-                               cycle_seed(static_cast<std::uint64_t>(p.simulation.seed), cycle),
-                               lane_edges, cspec.lane_window, v0};
-      guide = make_guide_line(config_.guide)->build(gin);
-      out.ms.guide = ms_since(t0);
-
-      t0 = Clock::now();
+      {
+        const StageTimer timer(out.ms.guide);
+        const GuideLineInput gin{corridor, dp, field, start.path_start(), start.time, p,
+                                 cycle_seed(static_cast<std::uint64_t>(p.simulation.seed), cycle_),
+                                 start.lane_edges, cspec.lane_window, start.v0};
+        plan.guide = make_guide_line(config_.guide)->build(gin);
+      }
+      const StageTimer timer(out.ms.qp_path);
       std::vector<double> kappa_ref(corridor.s.size());
       for (std::size_t i = 0; i < corridor.s.size(); ++i) kappa_ref[i] = line_.at(corridor.s[i]).kappa;
       const PathQp qp(p.path_qp);
-      const PiecewiseJerkSpec shape = qp.make_spec(corridor, guide, path_start, kappa_ref);
+      const PiecewiseJerkSpec shape = qp.make_spec(corridor, plan.guide, start.path_start(), kappa_ref);
       const QpWarmStart* warm =
           path_warm_ && same_shape(*path_warm_, shape) ? &*path_warm_ : nullptr;
       PathQpResult qp_result =
-          guide.ok ? qp.solve(*path_solver_, corridor, guide, path_start, kappa_ref, warm)
-                   : PathQpResult{};
+          plan.guide.ok
+              ? qp.solve(*path_solver_, corridor, plan.guide, start.path_start(), kappa_ref, warm)
+              : PathQpResult{};
       out.path_qp_status = qp_result.status;
       if (qp_result.status == QpStatus::kOptimal) {
         path = std::move(qp_result.path);
@@ -357,151 +448,168 @@ PlanningResult Planner::plan(const PlanningInput& input) {
         // drivable at this speed, as Apollo falls back to its last path), else the DP path,
         // whose knots may swing across lanes in a way no vehicle follows at speed.
         path_warm_.reset();
-        if (last_path_drivable_) {
-          path = rest_of(last_path_, start.s, start.l, start.dl, start.ddl, p.planner.stitch_lateral);
+        if (previous.path_drivable) {
+          path = rest_of(previous.path, s0.s, s0.l, s0.dl, s0.ddl, p.planner.stitch_lateral);
         }
         if (!path.empty()) {
           out.path_source = PathSource::kLast;
         } else {
-          path = sample_dp_path(dp.path, corridor.s);
+          path = sample_dp_path(dp, corridor.s);
           out.path_source = PathSource::kDp;
         }
       }
-      out.ms.qp_path = ms_since(t0);
     }
   }
-  const bool have_path = !path.empty();
-  if (!have_path) {
+  plan.have_path = !path.empty();
+  if (!plan.have_path) {
     // No path this cycle: the stop follows the rest of the last path when the ego is on it,
     // else holds the lateral position.
-    path = rest_of(last_path_, start.s, start.l, start.dl, start.ddl, p.planner.stitch_lateral);
-    if (path.empty()) path = hold_lane(start.s, start.l, p.planner.hold_length);
+    path = rest_of(previous.path, s0.s, s0.l, s0.dl, s0.ddl, p.planner.stitch_lateral);
+    if (path.empty()) path = hold_lane(s0.s, s0.l, p.planner.hold_length);
   }
+  return plan;
+}
 
-  // ---- ST graph, ST sampling, DP speed, speed QP
+StSamplingParams Planner::st_sampling() const {
+  // The DP resolves speed in steps of ds/dt: the row spacing is narrowed (never widened) so
+  // that V_ref is a whole number of rows per column and free-road cruising is exact. Never
+  // widened, because the DP's accelerations are whole multiples of ds/dt^2: a spacing 2 %
+  // wider than 0.25 m at 0.5 s made 2 m/s^2 two steps of 1.02 and so out of reach, and the DP
+  // accelerated at half of speed_qp.a_max and braked at -3.07 instead of -4 m/s^2.
+  StSamplingParams st_sampling = params_.st_sampling;
+  const double rows_per_column = ego_.target_speed * st_sampling.dt / st_sampling.ds;
+  if (rows_per_column >= 1.0) {
+    st_sampling.ds = ego_.target_speed * st_sampling.dt / std::ceil(rows_per_column - 1e-9);
+  }
+  return st_sampling;
+}
+
+SpeedLimits Planner::speed_limits(const LateralPath& path) const {
+  const SpeedQpParams& q = params_.speed_qp;
+  SpeedLimits limits;
+  limits.v_ref = ego_.target_speed;
+  limits.v_max = q.v_max;
+  limits.a_max = q.a_max;
+  limits.a_min = q.a_min;
+  limits.jerk_max = q.jerk_max;
+  limits.stations = path.s;
+  limits.v_max_at.resize(path.s.size());
+  for (std::size_t i = 0; i < path.s.size(); ++i) {
+    // kappa ~ kappa_ref + l'' for small l and l'.
+    const double kappa = std::abs(line_.at(path.s[i]).kappa + path.ddl[i]);
+    limits.v_max_at[i] = kappa > 1e-6 ? std::sqrt(q.lat_acc_max / kappa) : q.v_max;
+  }
+  return limits;
+}
+
+SpeedProfile Planner::stop(const SpeedStart& start, double a_min, double jerk_max) const {
+  return stop_profile(start, a_min, jerk_max, params_.st.horizon, params_.st.dt);
+}
+
+Planner::SpeedPlan Planner::plan_speed(const CycleStart& start, const PotentialField& field,
+                                       const PathPlan& path, PlanningResult& out) {
+  const Params& p = params_;
+  SpeedPlan plan;
   const double reach = std::max(p.sampling.horizon, p.speed_qp.v_max * p.st.horizon);
-  LateralPath speed_path =
-      have_path && !blocked ? extend_path(path, start.s + reach, p.path_qp.ds) : path;
-  const SpeedStart speed_start{start.s, v0, start.s_ddot};
-  RelaxedBounds relaxed;  // of the speed QP whose profile the cycle uses
-  SpeedProfile profile;
-  StGraph graph;
-  std::optional<StSamplingGrid> st_grid;
-  DpSpeedResult dp_speed;
-  if (have_path) {
-    t0 = Clock::now();
-    StGraphSpec gspec;
-    gspec.horizon = p.st.horizon;
-    gspec.dt = p.st.dt;
-    gspec.buffer = p.st.buffer;
-    gspec.ego_length = ego_.length;
-    gspec.ego_width = ego_.width;
-    gspec.path_step = p.st.path_step;
-    // Eq. 4 read for speed, for pedestrians and cyclists (StGraphSpec).
-    gspec.vru_gap_min = p.safety.pass_gap_min;
-    gspec.crossing_time_gap = p.safety.crossing_time_gap;
-    gspec.cap_gap_max = eq4_margin(std::max(p.speed_qp.v_max, v0));
-    // Regions come from the planned path only: beyond its end the straight continuation would
-    // run into obstacles that the next cycles' paths go around. Unless the road is blocked, the
-    // speed planner may still go past the end (the continuation sets the rows and the bound).
-    graph = build_st_graph(field.obstacles(), path, gspec);
-    graph.s_end = std::max(graph.s_end, speed_path.s.back());
-    // The DP resolves speed in steps of ds/dt: the row spacing is narrowed (never widened) so
-    // that V_ref is a whole number of rows per column and free-road cruising is exact. Never
-    // widened, because the DP's accelerations are whole multiples of ds/dt^2: a spacing 2 %
-    // wider than 0.25 m at 0.5 s made 2 m/s^2 two steps of 1.02 and so out of reach, and the DP
-    // accelerated at half of speed_qp.a_max and braked at -3.07 instead of -4 m/s^2.
-    StSamplingParams st_sampling = p.st_sampling;
-    const double rows_per_column = ego_.target_speed * st_sampling.dt / st_sampling.ds;
-    if (rows_per_column >= 1.0) {
-      st_sampling.ds = ego_.target_speed * st_sampling.dt / std::ceil(rows_per_column - 1e-9);
+  plan.path = path.have_path && !path.blocked
+                  ? extend_path(path.path, start.state.s + reach, p.path_qp.ds)
+                  : path.path;
+  const SpeedStart speed_start = start.speed_start();
+  if (path.have_path) {
+    {
+      const StageTimer timer(out.ms.st_graph);
+      StGraphSpec gspec;
+      gspec.horizon = p.st.horizon;
+      gspec.dt = p.st.dt;
+      gspec.buffer = p.st.buffer;
+      gspec.ego_length = ego_.length;
+      gspec.ego_width = ego_.width;
+      gspec.path_step = p.st.path_step;
+      // Eq. 4 read for speed, for pedestrians and cyclists (StGraphSpec).
+      gspec.vru_gap_min = p.safety.pass_gap_min;
+      gspec.crossing_time_gap = p.safety.crossing_time_gap;
+      gspec.cap_gap_max = eq4_margin(std::max(p.speed_qp.v_max, start.v0));
+      // Regions come from the planned path only: beyond its end the straight continuation
+      // would run into obstacles that the next cycles' paths go around. Unless the road is
+      // blocked, the speed planner may still go past the end (the continuation sets the rows
+      // and the bound).
+      plan.graph = build_st_graph(field.obstacles(), path.path, gspec);
+      plan.graph.s_end = std::max(plan.graph.s_end, plan.path.s.back());
+      plan.st_grid = StSamplingGrid::build(plan.graph, field, plan.path, st_sampling(),
+                                           config_.sampling, std::move(st_grid_spare_));
+      out.st_samples_total = plan.st_grid->total_count();
+      out.st_samples_kept = plan.st_grid->kept_count();
     }
-    st_grid = StSamplingGrid::build(graph, field, speed_path, st_sampling, config_.sampling,
-                                    std::move(st_grid_spare_));
-    out.st_samples_total = st_grid->total_count();
-    out.st_samples_kept = st_grid->kept_count();
-    out.ms.st_graph = ms_since(t0);
-
-    SpeedLimits limits;
-    limits.v_ref = ego_.target_speed;
-    limits.v_max = p.speed_qp.v_max;
-    limits.a_max = p.speed_qp.a_max;
-    limits.a_min = p.speed_qp.a_min;
-    limits.jerk_max = p.speed_qp.jerk_max;
-    limits.stations = speed_path.s;
-    limits.v_max_at.resize(speed_path.s.size());
-    for (std::size_t i = 0; i < speed_path.s.size(); ++i) {
-      // kappa ~ kappa_ref + l'' for small l and l'.
-      const double kappa = std::abs(line_.at(speed_path.s[i]).kappa + speed_path.ddl[i]);
-      limits.v_max_at[i] = kappa > 1e-6 ? std::sqrt(p.speed_qp.lat_acc_max / kappa) : p.speed_qp.v_max;
+    const SpeedLimits limits = speed_limits(plan.path);
+    {
+      const StageTimer timer(out.ms.dp_speed);
+      plan.dp = dp_speed_search_.search(*plan.st_grid, plan.graph, speed_start, limits);
     }
-
-    t0 = Clock::now();
-    dp_speed = dp_speed_search_.search(*st_grid, graph, speed_start, limits);
-    out.ms.dp_speed = ms_since(t0);
-
-    t0 = Clock::now();
-    if (dp_speed.ok) {
+    const StageTimer timer(out.ms.qp_speed);
+    if (plan.dp.ok) {
       const SpeedQp sqp(p.speed_qp, p.st);
-      const PiecewiseJerkSpec shape = sqp.make_spec(dp_speed, graph, speed_start, limits);
+      const PiecewiseJerkSpec shape = sqp.make_spec(plan.dp, plan.graph, speed_start, limits);
       const QpWarmStart* warm =
           speed_warm_ && same_shape(*speed_warm_, shape) ? &*speed_warm_ : nullptr;
-      SpeedQpResult qp_result = sqp.solve(*speed_solver_, dp_speed, graph, speed_start, limits, warm);
+      SpeedQpResult qp_result =
+          sqp.solve(*speed_solver_, plan.dp, plan.graph, speed_start, limits, warm);
       out.speed_qp_status = qp_result.status;
       if (qp_result.status == QpStatus::kOptimal) {
-        profile = std::move(qp_result.profile);
+        plan.profile = std::move(qp_result.profile);
         speed_warm_ = std::move(qp_result.warm_start);
         out.speed_source = SpeedSource::kQp;
-        relaxed = {qp_result.yield_bounds_relaxed, qp_result.overtake_bounds_relaxed};
+        plan.relaxed = {qp_result.yield_bounds_relaxed, qp_result.overtake_bounds_relaxed};
       } else {
-        profile = dp_speed.profile;
+        plan.profile = plan.dp.profile;
         speed_warm_.reset();
         out.speed_source = SpeedSource::kDp;
       }
     }
-    out.ms.qp_speed = ms_since(t0);
   }
-  if (profile.empty()) {
-    profile = stop_profile(speed_start, p.speed_qp.a_min, p.speed_qp.jerk_max, p.st.horizon, p.st.dt);
+  if (plan.profile.empty()) {
+    plan.profile = stop(speed_start, p.speed_qp.a_min, p.speed_qp.jerk_max);
     out.speed_source = SpeedSource::kStop;
   }
+  return plan;
+}
 
-  // ---- predicted contact: the profile, else a comfortable stop, else an emergency stop
+bool Planner::check_contact(const CycleStart& start, const PotentialField& field,
+                            const PathPlan& path, const PreviousCycle& previous,
+                            SpeedPlan& speed, PlanningResult& out) const {
   // Reading of "no comfortable profile avoids the predicted contact": the speed planner's
   // profile and the stop at speed_qp.a_min are the comfortable candidates; when both touch an
   // obstacle ahead, the cycle brakes at vehicle.a_emergency (after a vehicle.jerk_emergency
   // ramp). Beyond the end of a free path the next cycles' paths go around what lies there
   // (as for the ST graph); before a blockage, or along a stop without a path, they do not.
+  const Params& p = params_;
+  const SpeedStart speed_start = start.speed_start();
   const ContactSpec contact{ego_.length, ego_.width,
-                            have_path && !blocked ? path.s.back()
-                                                  : std::numeric_limits<double>::infinity(),
+                            path.have_path && !path.blocked
+                                ? path.path.s.back()
+                                : std::numeric_limits<double>::infinity(),
                             p.st.dt};
-  bool contact_stop = false, emergency = false;
-  const auto emergency_stop = [&] {
-    return stop_profile(speed_start, p.vehicle.a_emergency, p.vehicle.jerk_emergency,
-                        p.st.horizon, p.st.dt);
-  };
-  if (predicted_contact(profile, speed_path, field.obstacles(), contact)) {
+  const std::vector<PredictedObstacle>& obstacles = field.obstacles();
+  bool emergency = false;
+  if (predicted_contact(speed.profile, speed.path, obstacles, contact)) {
     if (out.speed_source != SpeedSource::kStop) {
-      SpeedProfile calm =
-          stop_profile(speed_start, p.speed_qp.a_min, p.speed_qp.jerk_max, p.st.horizon, p.st.dt);
-      if (!predicted_contact(calm, speed_path, field.obstacles(), contact)) {
-        profile = std::move(calm);
-        contact_stop = true;
+      SpeedProfile calm = stop(speed_start, p.speed_qp.a_min, p.speed_qp.jerk_max);
+      if (!predicted_contact(calm, speed.path, obstacles, contact)) {
+        speed.profile = std::move(calm);
+        speed.contact_stop = true;
       }
     }
-    if (!contact_stop) {
-      profile = emergency_stop();
+    if (!speed.contact_stop) {
+      speed.profile = stop(speed_start, p.vehicle.a_emergency, p.vehicle.jerk_emergency);
       emergency = true;
       // An emergency stop whose path still leads into the contact (a lane change towards what
       // stands in the other lane) brakes holding the lateral offset instead, when that stays
       // clear: braking hard is safer straight than in the middle of a swerve.
-      if (predicted_contact(profile, speed_path, field.obstacles(), contact)) {
-        LateralPath straight = hold_lane(start.s, start.l, p.planner.hold_length);
+      if (predicted_contact(speed.profile, speed.path, obstacles, contact)) {
+        LateralPath straight = hold_lane(start.state.s, start.state.l, p.planner.hold_length);
         const ContactSpec straight_contact{ego_.length, ego_.width,
                                            std::numeric_limits<double>::infinity(), p.st.dt};
-        if (!predicted_contact(profile, straight, field.obstacles(), straight_contact)) {
-          speed_path = std::move(straight);
+        if (!predicted_contact(speed.profile, straight, obstacles, straight_contact)) {
+          speed.path = std::move(straight);
           out.path_source = PathSource::kHold;
         }
       }
@@ -512,33 +620,34 @@ PlanningResult Planner::plan(const PlanningInput& input) {
   // whose profile stops anyway does not ease back towards speed_qp.a_min, which would lengthen
   // the stop it was started for (our choice, after stress_1_0737: a pedestrian who stepped
   // in and stood was touched at 0.1 m/s once the comfortable stop took over).
-  const bool stops = !profile.v.empty() && profile.v.back() <= p.eval.stopped_speed;
-  if (!emergency && last_emergency_ && stops && v0 > 0.0) {
-    profile = emergency_stop();
+  const bool stops = !speed.profile.v.empty() && speed.profile.v.back() <= p.eval.stopped_speed;
+  if (!emergency && previous.emergency && stops && start.v0 > 0.0) {
+    speed.profile = stop(speed_start, p.vehicle.a_emergency, p.vehicle.jerk_emergency);
     emergency = true;
   }
-  last_emergency_ = emergency;
+  return emergency;
+}
 
-  out.trajectory = combine_trajectory(line_, speed_path, profile, input.time);
-  last_ = out.trajectory;
-  last_path_ = speed_path;
-  last_path_drivable_ =
-      out.path_source == PathSource::kQp || out.path_source == PathSource::kLast;
+void Planner::assemble(const PlanningInput& input, const PathPlan& path, SpeedPlan& speed,
+                       bool emergency, PlanningResult& out) const {
+  out.trajectory = combine_trajectory(line_, speed.path, speed.profile, input.time);
+  out.path = speed.path;
   // The reason (the most severe, PlanReason's order) and the status.
   const auto note = [&out](PlanReason r) { out.reason = std::min(out.reason, r); };
   if (emergency) note(PlanReason::kEmergency);
-  if (contact_stop) note(PlanReason::kContactPredicted);
+  if (speed.contact_stop) note(PlanReason::kContactPredicted);
   if (out.path_source == PathSource::kNone) note(PlanReason::kNoPath);
-  if (have_path && !dp_speed.ok) note(PlanReason::kNoSpeedProfile);
+  if (path.have_path && !speed.dp.ok) note(PlanReason::kNoSpeedProfile);
   note(qp_reason(out.path_qp_status));
   note(qp_reason(out.speed_qp_status));
-  if (corridor.size() >= 2 && !guide.ok) note(PlanReason::kGuideFailed);
-  if (config_.guide == GuideKind::kRrt && guide.ok && !guide.rrt_solved && corridor.size() >= 2) {
+  const bool guided = path.corridor.size() >= 2;
+  if (guided && !path.guide.ok) note(PlanReason::kGuideFailed);
+  if (config_.guide == GuideKind::kRrt && guided && path.guide.ok && !path.guide.rrt_solved) {
     note(PlanReason::kRrtUnsolved);
   }
-  if (relaxed.yield) note(PlanReason::kYieldBoundsRelaxed);
-  if (relaxed.overtake) note(PlanReason::kOvertakeBoundsRelaxed);
-  if (sampling_fallback) note(PlanReason::kSamplingRetry);
+  if (speed.relaxed.yield) note(PlanReason::kYieldBoundsRelaxed);
+  if (speed.relaxed.overtake) note(PlanReason::kOvertakeBoundsRelaxed);
+  if (path.sampling_retry) note(PlanReason::kSamplingRetry);
   if (emergency) {
     out.status = PlanStatus::kEmergency;
   } else if (out.path_source == PathSource::kNone || out.speed_source == SpeedSource::kStop) {
@@ -548,26 +657,22 @@ PlanningResult Planner::plan(const PlanningInput& input) {
   } else {
     out.status = PlanStatus::kFallback;
   }
-  out.ms.total = ms_since(t_cycle);
+}
 
-  if (config_.keep_debug) {
-    auto debug = std::make_shared<PlanningDebug>();
-    debug->obstacles = field.obstacles();
-    debug->grid = std::move(grid);
-    debug->dp_path = std::move(dp.path);
-    debug->corridor = std::move(corridor);
-    debug->guide = std::move(guide);
-    debug->path = path;
-    debug->st_graph = std::move(graph);
-    debug->st_grid = std::move(st_grid);
-    debug->dp_speed = std::move(dp_speed);
-    if (out.speed_source == SpeedSource::kQp) debug->qp_speed = profile;
-    debug->field.emplace(field);
-    out.debug = std::move(debug);
-  } else if (st_grid) {
-    st_grid_spare_ = std::move(*st_grid);
-  }
-  return out;
+void Planner::keep_debug(Sampled& sampled, PathPlan& path, SpeedPlan& speed, PlanningResult& out) {
+  auto debug = std::make_shared<PlanningDebug>();
+  debug->obstacles = sampled.field.obstacles();
+  debug->grid = std::move(sampled.grid);
+  debug->dp_path = std::move(path.dp.path);
+  debug->corridor = std::move(path.corridor);
+  debug->guide = std::move(path.guide);
+  debug->path = path.path;
+  debug->st_graph = std::move(speed.graph);
+  debug->st_grid = std::move(speed.st_grid);
+  debug->dp_speed = std::move(speed.dp);
+  if (out.speed_source == SpeedSource::kQp) debug->qp_speed = speed.profile;
+  debug->field.emplace(sampled.field);
+  out.debug = std::move(debug);
 }
 
 }  // namespace apfplan

@@ -32,11 +32,21 @@ struct ObstacleState {
   double length = 0.0, width = 0.0, mass = 0.0;
 };
 
+/// What one cycle hands to the next (DESIGN.md: PlanningInput's "previous trajectory"); empty
+/// before a run's first cycle. handover() makes it from a PlanningResult.
+struct PreviousCycle {
+  Trajectory trajectory;       ///< the next cycle stitches its start to it
+  LateralPath path;            ///< the path the trajectory runs along
+  bool path_drivable = false;  ///< `path` came from a path QP (directly or as its rest)
+  bool emergency = false;      ///< that cycle braked at vehicle.a_emergency
+};
+
 /// One planning cycle's input.
 struct PlanningInput {
   double time = 0.0;                     ///< simulation time [s]
   CartesianState ego;                    ///< measured ego state
   std::vector<ObstacleState> obstacles;  ///< current states
+  PreviousCycle previous;                ///< the run's last cycle (empty for the first)
 };
 
 /// ok: path QP and speed QP solved, nothing relaxed; fallback: the cycle used a second-best
@@ -141,6 +151,7 @@ struct PlanningResult {
   bool replanned = false;   ///< started from the measured state, not the last trajectory
   FrenetState start;        ///< the (stitched) start state
   Trajectory trajectory;
+  LateralPath path;         ///< the path the trajectory runs along
   StageTimings ms;
   int samples_total = 0, samples_kept = 0;        ///< SL grid
   int st_samples_total = 0, st_samples_kept = 0;  ///< ST grid
@@ -154,11 +165,17 @@ struct PlannerConfig {
   bool keep_debug = false;
 };
 
-/// One planning cycle, top to bottom (DESIGN.md "One planning cycle"):
-///   stitch -> Frenet projection -> field + SL grid -> DP path -> corridor -> guide line ->
-///   path QP -> ST graph -> ST grid -> DP speed -> speed QP -> trajectory.
-/// A Planner belongs to one run: it keeps the last trajectory (for stitching), the QP warm
-/// starts and the cycle count (which seeds the RRT guide line), and is used by one thread.
+/// The next cycle's PlanningInput::previous from this cycle's result.
+PreviousCycle handover(const PlanningResult& result);
+
+/// One planning cycle, top to bottom (DESIGN.md "One planning cycle"), as five stages:
+///   stitch (start state from PlanningInput::previous, or the measured state) ->
+///   sample (field + SL grid) -> plan_path (DP path, corridor, guide line, path QP) ->
+///   plan_speed (ST graph, ST grid, DP speed, speed QP) -> check_contact (comfortable or
+///   emergency stop) -> assemble (trajectory, reason, status).
+/// A Planner belongs to one run and one thread: besides its input it keeps only caches (the
+/// QP warm starts, the DP speed tables, the ST grid's storage) and the cycle count (which
+/// seeds the RRT guide line).
 class Planner {
  public:
   Planner(const Scenario& scenario, const Params& params, const PlannerConfig& config);
@@ -176,9 +193,31 @@ class Planner {
                                          double ego_s) const;
 
  private:
-  /// The start state; lateral_error: the measured ego's lateral distance from the last
-  /// trajectory when the cycle continues it (0 when it replans from the measured state).
-  FrenetState stitch(const PlanningInput& input, bool& replanned, double& lateral_error) const;
+  struct CycleStart;  // the stitched start and what every stage derives from it
+  struct Sampled;     // the field and the SL grid
+  struct PathPlan;    // DP path, corridor, guide line, path
+  struct SpeedPlan;   // the speed stage's path, ST graph, ST grid, DP speed, profile
+
+  CycleStart stitch(const PlanningInput& input) const;
+  Sampled sample(const PlanningInput& input, const CycleStart& start, PlanningResult& out) const;
+  PathPlan plan_path(const CycleStart& start, Sampled& sampled, const PreviousCycle& previous,
+                     PlanningResult& out);
+  SpeedPlan plan_speed(const CycleStart& start, const PotentialField& field,
+                       const PathPlan& path, PlanningResult& out);
+  /// The profile, else a comfortable stop, else an emergency stop; true: an emergency stop.
+  bool check_contact(const CycleStart& start, const PotentialField& field, const PathPlan& path,
+                     const PreviousCycle& previous, SpeedPlan& speed, PlanningResult& out) const;
+  void assemble(const PlanningInput& input, const PathPlan& path, SpeedPlan& speed,
+                bool emergency, PlanningResult& out) const;
+  void keep_debug(Sampled& sampled, PathPlan& path, SpeedPlan& speed, PlanningResult& out);
+
+  DpPathResult search_dp_path(const CycleStart& start, Sampled& sampled, bool& retried,
+                              PlanningResult& out) const;
+  /// The row spacing of this run's DP speed grid (narrowed so V_ref is whole rows).
+  StSamplingParams st_sampling() const;
+  /// The speed limits along `path`: speed_qp's and the curvature's.
+  SpeedLimits speed_limits(const LateralPath& path) const;
+  SpeedProfile stop(const SpeedStart& start, double a_min, double jerk_max) const;
 
   RoadSpec road_;
   std::vector<double> lane_edges_;  ///< road edges and lane lines, increasing [m]
@@ -190,10 +229,6 @@ class Planner {
   std::optional<QpWarmStart> path_warm_, speed_warm_;
   DpSpeedSearch dp_speed_search_;  ///< keeps its tables from cycle to cycle
   StSamplingGrid st_grid_spare_;   ///< the last cycle's ST grid, whose storage the next one takes
-  Trajectory last_;
-  LateralPath last_path_;  ///< the path the last trajectory followed (empty before the first)
-  bool last_path_drivable_ = false;  ///< last_path_ came from a path QP (directly or as kLast)
-  bool last_emergency_ = false;      ///< the last cycle braked at vehicle.a_emergency
   std::uint64_t cycle_ = 0;
 };
 

@@ -126,11 +126,14 @@ SimulationResult Simulator::run(std::vector<PlanningInput>* inputs_seen) {
   const double dt = params_.simulation.dt;
   const int steps = static_cast<int>(std::lround(params_.simulation.duration / dt));
   result.ego.reserve(static_cast<std::size_t>(steps + 1));
+  PreviousCycle previous;
   for (int k = 0; k <= steps; ++k) {
     const double t = k * dt;
-    const PlanningInput input = input_at(t, ego);
+    PlanningInput input = input_at(t, ego);
+    input.previous = std::move(previous);
     const PlanningResult plan = planner.plan(input);
     if (inputs_seen) inputs_seen->push_back(input);
+    previous = handover(plan);
 
     EgoRecord rec;
     rec.t = t;
@@ -175,7 +178,9 @@ PlanningResult Simulator::run_until(double t_target, PlanningInput& input_seen) 
   PlanningResult plan;
   for (int k = 0; k <= steps; ++k) {
     const double t = k * dt;
+    PreviousCycle previous = k > 0 ? handover(plan) : PreviousCycle{};
     input_seen = input_at(t, ego);
+    input_seen.previous = std::move(previous);
     plan = planner.plan(input_seen);
     if (t >= t_target - 1e-9 || k == steps) break;
     ego = advance(ego, plan.trajectory, t, dt);

@@ -189,6 +189,7 @@ TEST(Fallback, NoPathAfterAPathStopsAlongTheLastPath) {
   const double wall_s = first.trajectory.at(0.1).s + 0.5 * sc.ego.length + 17.0;
   in.obstacles.push_back(obstacle_at(sc, "wall_r", wall_s, 0.0, 1.0, 3.5));
   in.obstacles.push_back(obstacle_at(sc, "wall_l", wall_s, 3.5, 1.0, 3.5));
+  in.previous = handover(first);
   const PlanningResult r = planner.plan(in);
   EXPECT_EQ(r.status, PlanStatus::kStop);
   EXPECT_EQ(r.path_source, PathSource::kNone);
@@ -201,7 +202,9 @@ TEST(Fallback, NoPathAfterAPathStopsAlongTheLastPath) {
   for (std::size_t i = 1; i + 1 < pts.size(); ++i) {
     const double dt0 = pts[i].t - pts[i - 1].t, dt1 = pts[i + 1].t - pts[i].t;
     const double s_ddot = 2.0 * ((pts[i + 1].s - pts[i].s) / dt1 - (pts[i].s - pts[i - 1].s) / dt0) / (dt0 + dt1);
-    if (pts[i + 1].v > 1e-3) EXPECT_GE(s_ddot, sc.params.speed_qp.a_min - 0.05) << "point " << i;
+    if (pts[i + 1].v > 1e-3) {
+      EXPECT_GE(s_ddot, sc.params.speed_qp.a_min - 0.05) << "point " << i;
+    }
   }
   EXPECT_LT(r.trajectory.points.back().v, 1e-3);
   for (const TrajectoryPoint& q : r.trajectory.points) {

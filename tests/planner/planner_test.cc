@@ -133,7 +133,29 @@ TEST(Planner, StitchedTrajectoriesAreContinuousAcrossCycles) {
     }
     last = r.trajectory;
     in.ego = last.at(in.time + 0.1).cartesian();
+    in.previous = handover(r);
   }
+}
+
+TEST(Planner, TheStartComesFromThePreviousCycleGivenAsInputNotFromHiddenState) {
+  // Without a previous cycle in its input the planner replans from the measured state, even
+  // right after a cycle whose trajectory the ego is on (it keeps no trajectory of its own);
+  // handed over, that cycle is what the start stitches to.
+  const Scenario sc = shipped("paper_static");
+  Planner planner(sc, sc.params, PlannerConfig{GuideKind::kApf, SamplingMode::kAdaptive, false});
+  PlanningInput in = input_at(sc, 20.0);
+  const PlanningResult first = planner.plan(in);
+  EXPECT_TRUE(first.replanned);
+  in.time = 0.1;
+  in.ego = first.trajectory.at(0.1).cartesian();
+  in.ego.y += 0.3;  // within planner.stitch_lateral: a stitched start stays on the trajectory
+  const PlanningResult fresh = planner.plan(in);
+  EXPECT_TRUE(fresh.replanned);
+  EXPECT_NEAR(fresh.start.l, first.trajectory.at(0.1).l + 0.3, 1e-6);
+  in.previous = handover(first);
+  const PlanningResult stitched = planner.plan(in);
+  EXPECT_FALSE(stitched.replanned);
+  EXPECT_NEAR(stitched.start.l, first.trajectory.at(0.1).l, 1e-6);
 }
 
 TEST(Planner, ReplansFromTheMeasuredStateWhenTheEgoDriftsAway) {
@@ -144,6 +166,7 @@ TEST(Planner, ReplansFromTheMeasuredStateWhenTheEgoDriftsAway) {
   in.time = 0.1;
   in.ego = first.trajectory.at(0.1).cartesian();
   in.ego.y += 0.8;  // beyond planner.stitch_lateral (0.5 m)
+  in.previous = handover(first);
   const PlanningResult second = planner.plan(in);
   EXPECT_TRUE(second.replanned);
   EXPECT_NEAR(second.start.l, first.trajectory.at(0.1).l + 0.8, 1e-6);
