@@ -631,7 +631,7 @@ bool Planner::check_contact(const CycleStart& start, const PotentialField& field
 void Planner::assemble(const PlanningInput& input, const PathPlan& path, SpeedPlan& speed,
                        bool emergency, PlanningResult& out) const {
   out.trajectory = combine_trajectory(line_, speed.path, speed.profile, input.time);
-  out.path = speed.path;
+  out.path = std::move(speed.path);  // the speed stage is done with it
   // The reason (the most severe, PlanReason's order) and the status.
   const auto note = [&out](PlanReason r) { out.reason = std::min(out.reason, r); };
   if (emergency) note(PlanReason::kEmergency);
