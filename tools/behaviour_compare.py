@@ -11,7 +11,7 @@ import csv, io, json, pathlib, re, sys
 TIMING = re.compile(r"(_ms$|_ms_|\[ms\]|time_s$|time_utc|wall|elapsed|^timing$)")
 SKIP_FILES = re.compile(r"(^DONE$|^plan_time_.*\.png$)")  # the marker file; figures of wall times
 CHECKOUT = re.compile(r"^.*?/(?=(tests|scenarios)/)")  # the checkout a path was run from
-VOLATILE_KEYS = {"git", "revision", "git_revision", "dirty", "created", "date", "command", "command_line",
+VOLATILE_KEYS = {"git", "revision", "git_revision", "git_tree", "dirty", "created", "date", "command", "command_line",
                  "started", "finished", "host", "cpu", "out", "tool_version", "build", "compiler"}
 
 
