@@ -77,30 +77,6 @@ class StageTimer {
   Clock::time_point start_;
 };
 
-// The obstacles without the moving ones behind the ego in its lane (the lane of its centre,
-// and theirs), which the path and speed stages do not plan for, as Apollo's deciders ignore
-// them: the ego cannot pass one by path, and the time mapping places one faster than a slow
-// or stopped ego at the ego's own stations ahead, which shut the ego's lane. On a
-// development suite (passing_52001_0243, 0558) the ego, stopped for a crossing cyclist or
-// pedestrian, stood on no_path with the road clear until the slow car behind ran into it.
-// Standing ones are kept (they cannot come into the way), and so is one behind in another
-// lane, which a lane change must still leave room for. The contact check never brakes for
-// one from behind either (predicted_contact).
-std::vector<PredictedObstacle> without_followers(std::vector<PredictedObstacle> obstacles,
-                                                 const FrenetState& ego, double ego_length,
-                                                 const std::vector<double>& lane_edges) {
-  for (std::size_t k = 0; k + 1 < lane_edges.size(); ++k) {
-    const double lo = lane_edges[k], hi = lane_edges[k + 1];
-    if (!(ego.l >= lo && ego.l <= hi)) continue;
-    const double rear = ego.s - 0.5 * ego_length;
-    std::erase_if(obstacles, [&](const PredictedObstacle& o) {
-      return o.dynamic && !o.crossing && o.l >= lo && o.l <= hi && o.s + 0.5 * o.length <= rear;
-    });
-    break;
-  }
-  return obstacles;
-}
-
 bool same_shape(const QpWarmStart& w, const PiecewiseJerkSpec& spec) {
   return w.x.size() == 3 * static_cast<Eigen::Index>(spec.n);
 }
@@ -271,9 +247,7 @@ Planner::Sampled Planner::sample(const PlanningInput& input, const CycleStart& s
   const Params& p = params_;
   PotentialField field(p.apf, start.lane_edges.front(), start.lane_edges.back(),
                        FieldEgo{start.v0, start.state.s_ddot, ego_.width},
-                       without_followers(predict(input.obstacles, start.state.s), start.state,
-                                         ego_.length, start.lane_edges),
-                       start.lane_edges);
+                       predict(input.obstacles, start.state.s), start.lane_edges);
   SlGridSpec grid_spec;
   grid_spec.s0 = start.state.s;
   grid_spec.horizon = p.sampling.horizon;
