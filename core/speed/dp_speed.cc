@@ -200,6 +200,27 @@ SpeedLimits make_speed_limits(const SpeedQpParams& params, double v_ref,
   return limits;
 }
 
+// What the steps of one search share: its inputs, the grid's axes and steps, and the start.
+struct DpSpeedSearch::Frame {
+  const StSamplingGrid& grid;
+  const StGraph& graph;
+  const SpeedLimits& limits;
+  const RegionTable& table;
+  const std::vector<double>& times;
+  const std::vector<double>& rows;
+  int num_columns = 0;
+  int num_rows = 0;
+  double dt = 0.0;           // [s] the first column's time, the step between columns
+  double dt2 = 0.0;          // dt * dt [s^2]
+  double row_step = 0.0;     // [m]
+  double start_s = 0.0;      // [m]
+  double v0 = 0.0;           // the start's speed, not below 0 [m/s]
+  double a0 = 0.0;           // [m/s^2]
+  double start_limit = 0.0;  // the speed limit at start_s [m/s]
+
+  std::size_t at(int c, int r) const { return static_cast<std::size_t>(c * num_rows + r); }
+};
+
 DpSpeedResult DpSpeedSearch::search(const StSamplingGrid& grid, const StGraph& graph,
                                     const SpeedStart& start, const SpeedLimits& limits) {
   DpSpeedResult result;
@@ -214,170 +235,216 @@ DpSpeedResult DpSpeedSearch::search(const StSamplingGrid& grid, const StGraph& g
   }
   const double dt = times.front();
   if (!(dt > 0.0)) return result;
-  const double dt2 = dt * dt;
-  const double row_step = num_rows > 1 ? rows[1] - rows[0] : 0.0;
-  const double v0 = std::max(start.v, 0.0);
-  const double a0 = start.a;
+  const RegionTable table(graph);
+  const Frame f{.grid = grid,
+                .graph = graph,
+                .limits = limits,
+                .table = table,
+                .times = times,
+                .rows = rows,
+                .num_columns = num_columns,
+                .num_rows = num_rows,
+                .dt = dt,
+                .dt2 = dt * dt,
+                .row_step = num_rows > 1 ? rows[1] - rows[0] : 0.0,
+                .start_s = start.s,
+                .v0 = std::max(start.v, 0.0),
+                .a0 = start.a,
+                .start_limit = limits.limit_at(start.s)};
 
   // The speed limit at every row, looked up once (transitions test it millions of times).
-  std::vector<double>& row_limit = row_limit_;
-  row_limit.resize(static_cast<std::size_t>(num_rows));
-  for (int r = 0; r < num_rows; ++r) row_limit[static_cast<std::size_t>(r)] = limits.limit_at(rows[static_cast<std::size_t>(r)]);
-  const double start_limit = limits.limit_at(start.s);
+  row_limit_.resize(static_cast<std::size_t>(num_rows));
+  for (int r = 0; r < num_rows; ++r) {
+    row_limit_[static_cast<std::size_t>(r)] = limits.limit_at(rows[static_cast<std::size_t>(r)]);
+  }
+  fill_node_obstacles(f);
 
-  // Eq. 25 per node: the sum over the regions at the column's time; +inf for an unusable node.
-  std::vector<double>& node_obstacle = node_obstacle_;
-  node_obstacle.assign(static_cast<std::size_t>(num_columns * num_rows), kInf);
+  result.transitions_evaluated = forward_pass(f);
+  const int last = farthest_column(f);
+  if (last < 0) return result;
+  const int best = choose_end(f, last);
+  result.profile = build_profile(f, last, best);
+
+  result.ok = true;
+  result.cost = nodes_[f.at(last, best)].cost;
+  result.columns_reached = last + 1;
+  result.extended_by_stop = last + 1 < num_columns;
+  result.decisions = decide(graph, result.profile);
+  return result;
+}
+
+// Eq. 25 per node: the sum over the regions at the column's time; +inf for an unusable node.
+void DpSpeedSearch::fill_node_obstacles(const Frame& f) {
+  node_obstacle_.assign(static_cast<std::size_t>(f.num_columns * f.num_rows), kInf);
   std::vector<StInterval> regions;
-  for (int c = 0; c < num_columns; ++c) {
+  for (int c = 0; c < f.num_columns; ++c) {
     regions.clear();
-    for (const StBoundary& b : graph.boundaries) {
-      if (const auto iv = b.interval_at(times[static_cast<std::size_t>(c)])) regions.push_back(*iv);
+    for (const StBoundary& b : f.graph.boundaries) {
+      if (const auto iv = b.interval_at(f.times[static_cast<std::size_t>(c)])) {
+        regions.push_back(*iv);
+      }
     }
-    for (int r : grid.kept(c)) {
-      const double s = rows[static_cast<std::size_t>(r)];
+    for (int r : f.grid.kept(c)) {
+      const double s = f.rows[static_cast<std::size_t>(r)];
       double sum = 0.0;
       for (const StInterval& iv : regions) sum += collision_cost(distance_to(iv, s));
-      node_obstacle[static_cast<std::size_t>(c * num_rows + r)] = sum;
+      node_obstacle_[f.at(c, r)] = sum;
     }
   }
+}
 
-  const RegionTable table(graph);
-  std::vector<Node>& nodes = nodes_;
-  nodes.assign(static_cast<std::size_t>(num_columns * num_rows), Node{});
-  const auto node_at = [&](int c, int r) -> Node& {
-    return nodes[static_cast<std::size_t>(c * num_rows + r)];
-  };
-  const double w11 = params_.w11, w12 = params_.w12, w13 = params_.w13, w14 = params_.w14;
-
-  // Relaxes every node of column c reachable from a predecessor at (t_p, s_p) whose chain has
-  // step ds_p and acceleration a_p.
-  const auto expand = [&](int c, int prev_row, double t_p, double s_p, double ds_p, double a_p,
-                          double cost_p) {
-    const double v_p = ds_p / dt;
-    const double ds_lo = std::max(0.0, ds_p + (limits.a_min - kAccelTolerance) * dt2);
-    const double ds_hi = std::min(
-        ds_p + (limits.a_max + kAccelTolerance) * dt2,
-        (std::max(limits.v_max, v_p + limits.a_min * dt + row_step / dt) + kSpeedTolerance) * dt);
-    if (ds_hi < ds_lo) return;
-    int r_lo = 0, r_hi = 0;
-    if (row_step > 0.0) {
-      r_lo = static_cast<int>(std::ceil((s_p + ds_lo - rows.front()) / row_step - 1e-9));
-      r_hi = static_cast<int>(std::floor((s_p + ds_hi - rows.front()) / row_step + 1e-9));
-      r_lo = std::max(r_lo, 0);
-      r_hi = std::min(r_hi, num_rows - 1);
-    }
-    const double t_c = times[static_cast<std::size_t>(c)];
-    for (int r = r_lo; r <= r_hi; ++r) {
-      const double obstacle = node_obstacle[static_cast<std::size_t>(c * num_rows + r)];
-      if (!std::isfinite(obstacle)) continue;
-      const double s = rows[static_cast<std::size_t>(r)];
-      const double ds = s - s_p;
-      if (ds < -kStationEps) continue;
-      ++result.transitions_evaluated;
-      const double v = std::max(ds, 0.0) / dt;
-      const double a = (ds - ds_p) / dt2;
-      if (a < limits.a_min - kAccelTolerance || a > limits.a_max + kAccelTolerance) continue;
-      // Above the limit only when already above it (a start faster than the limit), and then
-      // braking as hard as the rows allow (one row short of a_min at most): a chain below the
-      // limit may not speed past it and brake later.
-      if (v > row_limit[static_cast<std::size_t>(r)] + kSpeedTolerance) {
-        const double v_brake = v_p + limits.a_min * dt + row_step / dt;
-        const double limit_p = prev_row < 0 ? start_limit : row_limit[static_cast<std::size_t>(prev_row)];
-        const bool was_above = v_p > limit_p + kSpeedTolerance;
-        if (!was_above || v > v_brake + kSpeedTolerance) continue;
-      }
-      const double jerk = (a - a_p) / dt;
-      const double dv = v - limits.v_ref;
-      const double cost = cost_p + w11 * dv * dv + w12 * a * a + w13 * jerk * jerk +
-                          (obstacle > 0.0 ? w14 * obstacle : 0.0);
-      Node& node = node_at(c, r);
-      if (!(cost < node.cost)) continue;
-      if (table.blocked(t_p, s_p, t_c, s)) continue;
-      // Eq. 4 read for speed: beside a pedestrian or cyclist at most its cap at every graph
-      // step of the edge, unless the chain is over the cap already where the edge starts (a
-      // start too fast for a cap that has just appeared) and the edge brakes as hard as the
-      // rows allow; a chain below the caps may not speed past one and brake later.
-      if (table.over_cap(t_p, s_p, t_c, s, v) &&
-          (!(v_p > graph.speed_cap_at(t_p, s_p) + kSpeedTolerance) ||
-           v > v_p + limits.a_min * dt + row_step / dt + kSpeedTolerance)) {
-        continue;
-      }
-      node.cost = cost;
-      node.prev = prev_row;
-      node.ds = ds;
-      node.accel = a;
-    }
-  };
-
+// Every column relaxed in turn, the first from the start, each later one from the reachable
+// nodes of the column before; returns the node pairs whose kinematics were tested.
+int DpSpeedSearch::forward_pass(const Frame& f) {
+  nodes_.assign(static_cast<std::size_t>(f.num_columns * f.num_rows), Node{});
   // The start's earlier point by constant-acceleration extrapolation (see the header).
-  const double ds_start = std::max(0.0, v0 * dt - 0.5 * a0 * dt2);
-  expand(0, -1, 0.0, start.s, ds_start, a0, 0.0);
-  for (int c = 1; c < num_columns; ++c) {
-    for (int r : grid.kept(c - 1)) {
-      const Node& p = node_at(c - 1, r);
+  const double ds_start = std::max(0.0, f.v0 * f.dt - 0.5 * f.a0 * f.dt2);
+  int transitions = expand(f, 0, -1, 0.0, f.start_s, ds_start, f.a0, 0.0);
+  for (int c = 1; c < f.num_columns; ++c) {
+    for (int r : f.grid.kept(c - 1)) {
+      const Node& p = nodes_[f.at(c - 1, r)];
       if (!std::isfinite(p.cost)) continue;
-      expand(c, r, times[static_cast<std::size_t>(c - 1)], rows[static_cast<std::size_t>(r)], p.ds,
-             p.accel, p.cost);
+      transitions += expand(f, c, r, f.times[static_cast<std::size_t>(c - 1)],
+                            f.rows[static_cast<std::size_t>(r)], p.ds, p.accel, p.cost);
     }
   }
-  // The farthest column the search reached.
+  return transitions;
+}
+
+// Relaxes every node of column c reachable from a predecessor at (t_p, s_p) whose chain has
+// step ds_p and acceleration a_p; returns the node pairs whose kinematics were tested.
+int DpSpeedSearch::expand(const Frame& f, int c, int prev_row, double t_p, double s_p, double ds_p,
+                          double a_p, double cost_p) {
+  const SpeedLimits& limits = f.limits;
+  const auto& rows = f.rows;
+  const double dt = f.dt, dt2 = f.dt2, row_step = f.row_step;
+  const double w11 = params_.w11, w12 = params_.w12, w13 = params_.w13, w14 = params_.w14;
+  int transitions = 0;
+  const double v_p = ds_p / dt;
+  const double ds_lo = std::max(0.0, ds_p + (limits.a_min - kAccelTolerance) * dt2);
+  const double ds_hi = std::min(
+      ds_p + (limits.a_max + kAccelTolerance) * dt2,
+      (std::max(limits.v_max, v_p + limits.a_min * dt + row_step / dt) + kSpeedTolerance) * dt);
+  if (ds_hi < ds_lo) return transitions;
+  int r_lo = 0, r_hi = 0;
+  if (row_step > 0.0) {
+    r_lo = static_cast<int>(std::ceil((s_p + ds_lo - rows.front()) / row_step - 1e-9));
+    r_hi = static_cast<int>(std::floor((s_p + ds_hi - rows.front()) / row_step + 1e-9));
+    r_lo = std::max(r_lo, 0);
+    r_hi = std::min(r_hi, f.num_rows - 1);
+  }
+  const double t_c = f.times[static_cast<std::size_t>(c)];
+  for (int r = r_lo; r <= r_hi; ++r) {
+    const double obstacle = node_obstacle_[f.at(c, r)];
+    if (!std::isfinite(obstacle)) continue;
+    const double s = rows[static_cast<std::size_t>(r)];
+    const double ds = s - s_p;
+    if (ds < -kStationEps) continue;
+    ++transitions;
+    const double v = std::max(ds, 0.0) / dt;
+    const double a = (ds - ds_p) / dt2;
+    if (a < limits.a_min - kAccelTolerance || a > limits.a_max + kAccelTolerance) continue;
+    // Above the limit only when already above it (a start faster than the limit), and then
+    // braking as hard as the rows allow (one row short of a_min at most): a chain below the
+    // limit may not speed past it and brake later.
+    if (v > row_limit_[static_cast<std::size_t>(r)] + kSpeedTolerance) {
+      const double v_brake = v_p + limits.a_min * dt + row_step / dt;
+      const double limit_p =
+          prev_row < 0 ? f.start_limit : row_limit_[static_cast<std::size_t>(prev_row)];
+      const bool was_above = v_p > limit_p + kSpeedTolerance;
+      if (!was_above || v > v_brake + kSpeedTolerance) continue;
+    }
+    const double jerk = (a - a_p) / dt;
+    const double dv = v - limits.v_ref;
+    const double cost = cost_p + w11 * dv * dv + w12 * a * a + w13 * jerk * jerk +
+                        (obstacle > 0.0 ? w14 * obstacle : 0.0);
+    Node& node = nodes_[f.at(c, r)];
+    if (!(cost < node.cost)) continue;
+    if (f.table.blocked(t_p, s_p, t_c, s)) continue;
+    // Eq. 4 read for speed: beside a pedestrian or cyclist at most its cap at every graph
+    // step of the edge, unless the chain is over the cap already where the edge starts (a
+    // start too fast for a cap that has just appeared) and the edge brakes as hard as the
+    // rows allow; a chain below the caps may not speed past one and brake later.
+    if (f.table.over_cap(t_p, s_p, t_c, s, v) &&
+        (!(v_p > f.graph.speed_cap_at(t_p, s_p) + kSpeedTolerance) ||
+         v > v_p + limits.a_min * dt + row_step / dt + kSpeedTolerance)) {
+      continue;
+    }
+    node.cost = cost;
+    node.prev = prev_row;
+    node.ds = ds;
+    node.accel = a;
+  }
+  return transitions;
+}
+
+// The farthest column the search reached; -1 when it reached none.
+int DpSpeedSearch::farthest_column(const Frame& f) const {
   int last = -1;
-  for (int c = num_columns - 1; c >= 0 && last < 0; --c) {
-    for (int r : grid.kept(c)) {
-      if (std::isfinite(node_at(c, r).cost)) {
+  for (int c = f.num_columns - 1; c >= 0 && last < 0; --c) {
+    for (int r : f.grid.kept(c)) {
+      if (std::isfinite(nodes_[f.at(c, r)].cost)) {
         last = c;
         break;
       }
     }
   }
-  if (last < 0) return result;
+  return last;
+}
 
-  // At the horizon, prefer the cheapest end from which a stop at a_min still keeps clear of
-  // the regions ahead; without such an end, the cheapest.
-  const bool full = last + 1 == num_columns;
+// The row the chain ends at in column last. At the horizon, prefer the cheapest end from which
+// a stop at a_min still keeps clear of the regions ahead; without such an end, the cheapest.
+int DpSpeedSearch::choose_end(const Frame& f, int last) const {
+  const bool full = last + 1 == f.num_columns;
   int best = -1, best_safe = -1;
-  for (int r : grid.kept(last)) {
-    const Node& node = node_at(last, r);
+  for (int r : f.grid.kept(last)) {
+    const Node& node = nodes_[f.at(last, r)];
     if (!std::isfinite(node.cost)) continue;
-    if (best < 0 || node.cost < node_at(last, best).cost) best = r;
-    if (full && (best_safe < 0 || node.cost < node_at(last, best_safe).cost) &&
-        can_stop_clear(graph, times.back(), rows[static_cast<std::size_t>(r)], node.ds / dt,
-                       limits.a_min)) {
+    if (best < 0 || node.cost < nodes_[f.at(last, best)].cost) best = r;
+    if (full && (best_safe < 0 || node.cost < nodes_[f.at(last, best_safe)].cost) &&
+        can_stop_clear(f.graph, f.times.back(), f.rows[static_cast<std::size_t>(r)], node.ds / f.dt,
+                       f.limits.a_min)) {
       best_safe = r;
     }
   }
   if (best_safe >= 0) best = best_safe;
+  return best;
+}
+
+// The stations of the chain ending at (last, best), one per column up to last.
+std::vector<double> DpSpeedSearch::backtrack(const Frame& f, int last, int best) const {
   std::vector<double> chain(static_cast<std::size_t>(last) + 1);
   int row = best;
   for (int c = last; c >= 0; --c) {
-    chain[static_cast<std::size_t>(c)] = rows[static_cast<std::size_t>(row)];
-    row = node_at(c, row).prev;
+    chain[static_cast<std::size_t>(c)] = f.rows[static_cast<std::size_t>(row)];
+    row = nodes_[f.at(c, row)].prev;
   }
+  return chain;
+}
 
-  SpeedProfile& profile = result.profile;
+// The profile of the chain ending at (last, best): the start, the chain, the stop extension to
+// the last column when the chain ends before it, v and a by differences.
+SpeedProfile DpSpeedSearch::build_profile(const Frame& f, int last, int best) const {
+  const std::vector<double> chain = backtrack(f, last, best);
+  const auto& times = f.times;
+  const auto& rows = f.rows;
+  SpeedProfile profile;
   profile.t.push_back(0.0);
-  profile.s.push_back(start.s);
+  profile.s.push_back(f.start_s);
   for (int c = 0; c <= last; ++c) {
     profile.t.push_back(times[static_cast<std::size_t>(c)]);
     profile.s.push_back(chain[static_cast<std::size_t>(c)]);
   }
   // Stop extension: brake at a_min in the same finite differences, never backwards, never
   // beyond the last row.
-  double ds = node_at(last, best).ds;
-  for (int c = last + 1; c < num_columns; ++c) {
-    ds = std::max(0.0, ds + limits.a_min * dt2);
+  double ds = nodes_[f.at(last, best)].ds;
+  for (int c = last + 1; c < f.num_columns; ++c) {
+    ds = std::max(0.0, ds + f.limits.a_min * f.dt2);
     profile.t.push_back(times[static_cast<std::size_t>(c)]);
     profile.s.push_back(std::min(profile.s.back() + ds, std::max(rows.back(), profile.s.back())));
   }
-  differentiate(profile, v0, a0, dt);
-
-  result.ok = true;
-  result.cost = node_at(last, best).cost;
-  result.columns_reached = last + 1;
-  result.extended_by_stop = last + 1 < num_columns;
-  result.decisions = decide(graph, profile);
-  return result;
+  differentiate(profile, f.v0, f.a0, f.dt);
+  return profile;
 }
 
 }  // namespace apfplan

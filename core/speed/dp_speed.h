@@ -107,6 +107,18 @@ class DpSpeedSearch {
     double ds = 0.0;     // s - s_prev [m]
     double accel = 0.0;  // a of Eq. 22 at this node [m/s^2]
   };
+  struct Frame;  // what the steps of one search share (dp_speed.cc)
+
+  // The steps of search, in order (expand relaxes from one predecessor, for forward_pass).
+  void fill_node_obstacles(const Frame& f);
+  int forward_pass(const Frame& f);
+  int expand(const Frame& f, int c, int prev_row, double t_p, double s_p, double ds_p, double a_p,
+             double cost_p);
+  int farthest_column(const Frame& f) const;
+  int choose_end(const Frame& f, int last) const;
+  std::vector<double> backtrack(const Frame& f, int last, int best) const;
+  SpeedProfile build_profile(const Frame& f, int last, int best) const;
+
   DpSpeedParams params_;
   std::vector<Node> nodes_;              // column-major: [column * rows + row]
   std::vector<double> node_obstacle_;    // Eq. 25 per node, +inf for an unusable one
