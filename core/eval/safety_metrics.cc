@@ -211,84 +211,148 @@ double time_to_collision(const OrientedBox& a, double speed_a, const OrientedBox
   return kNaN;
 }
 
-SafetyMetrics compute_safety_metrics(const Scenario& scenario, const Params& params,
-                                     const SimulationResult& result) {
-  SafetyMetrics out;
-  out.speed_limit = params.speed_qp.v_max;
-  const std::size_t n = result.ego.size(), m = scenario.obstacles.size();
-  if (n == 0) return out;
-  const EvalParams& ev = params.eval;
-  const RoadSpec& road = scenario.road;
+namespace {
 
-  // ---- per step: the ego's footprint, its extent in l, lane, drivable area, speed limit
-  std::vector<OrientedBox> boxes(n);
-  std::vector<bool> in_lane(n), stopped(n);
-  int on_road = 0, within_limit = 0;
+// Per step: the ego's footprint, its extent in l, whether it is inside one lane, whether the ego
+// stands (at the step and the one before).
+struct EgoSteps {
+  std::vector<OrientedBox> boxes;
+  std::vector<double> l_lo, l_hi;
+  std::vector<bool> in_lane, stopped;
+};
+
+EgoSteps ego_steps(const Scenario& scenario, const EvalParams& ev,
+                   const std::vector<EgoRecord>& ego) {
+  const std::size_t n = ego.size();
+  EgoSteps out;
+  out.boxes.resize(n);
+  out.l_lo.resize(n);
+  out.l_hi.resize(n);
+  out.in_lane.resize(n);
+  out.stopped.resize(n);
   for (std::size_t k = 0; k < n; ++k) {
-    const EgoRecord& e = result.ego[k];
-    boxes[k] = ego_box(scenario.ego, e);
+    const EgoRecord& e = ego[k];
+    out.boxes[k] = ego_box(scenario.ego, e);
     double lo = 0.0, hi = 0.0;
-    footprint_l_range(scenario.reference_line, boxes[k], lo, hi);
-    const double excursion = std::max({hi - road.l_ub(), road.l_lb() - lo, 0.0});
-    out.drivable_excursion_max = std::max(out.drivable_excursion_max, excursion);
-    on_road += excursion <= kRoundOff;
-    in_lane[k] = inside_one_lane(road, lo, hi);
-    const double excess = e.speed - out.speed_limit;
-    out.speed_excess_max = std::max(out.speed_excess_max, excess);
-    within_limit += excess <= kRoundOff;
-    stopped[k] =
-        e.speed <= ev.stopped_speed && (k == 0 || result.ego[k - 1].speed <= ev.stopped_speed);
+    footprint_l_range(scenario.reference_line, out.boxes[k], lo, hi);
+    out.l_lo[k] = lo;
+    out.l_hi[k] = hi;
+    out.in_lane[k] = inside_one_lane(scenario.road, lo, hi);
+    out.stopped[k] =
+        e.speed <= ev.stopped_speed && (k == 0 || ego[k - 1].speed <= ev.stopped_speed);
   }
-  out.drivable_area_share = static_cast<double>(on_road) / static_cast<double>(n);
-  out.speed_limit_share = static_cast<double>(within_limit) / static_cast<double>(n);
-  if (m == 0 || result.obstacles.size() != n * m) return out;
-  auto record = [&](std::size_t k, std::size_t j) -> const ObstacleRecord& {
-    return result.obstacles[k * m + j];
-  };
+  return out;
+}
 
-  // ---- collision events, each classified at its first contact step
-  std::vector<std::vector<bool>> at_fault_start(n, std::vector<bool>(m, false));
+// The share of steps within a bound and the largest amount beyond it.
+struct Compliance {
+  double share = SafetyMetrics::kUndefined;
+  double beyond_max = 0.0;
+};
+
+// The footprint inside the road's band [l_lb, l_ub]; the largest excursion [m].
+Compliance drivable_area_compliance(const RoadSpec& road, const EgoSteps& steps) {
+  const std::size_t n = steps.boxes.size();
+  Compliance out;
+  int on_road = 0;
+  for (std::size_t k = 0; k < n; ++k) {
+    const double excursion =
+        std::max({steps.l_hi[k] - road.l_ub(), road.l_lb() - steps.l_lo[k], 0.0});
+    out.beyond_max = std::max(out.beyond_max, excursion);
+    on_road += excursion <= kRoundOff;
+  }
+  out.share = static_cast<double>(on_road) / static_cast<double>(n);
+  return out;
+}
+
+// The speed at or below the limit; the largest excess [m/s].
+Compliance speed_limit_compliance(const std::vector<EgoRecord>& ego, double speed_limit) {
+  const std::size_t n = ego.size();
+  Compliance out;
+  int within_limit = 0;
+  for (const EgoRecord& e : ego) {
+    const double excess = e.speed - speed_limit;
+    out.beyond_max = std::max(out.beyond_max, excess);
+    within_limit += excess <= kRoundOff;
+  }
+  out.share = static_cast<double>(within_limit) / static_cast<double>(n);
+  return out;
+}
+
+// The obstacles' records: one per step and obstacle, in scenario order within each step.
+struct ObstacleRecords {
+  const std::vector<ObstacleRecord>& records;
+  std::size_t m;  // obstacles
+  const ObstacleRecord& at(std::size_t k, std::size_t j) const { return records[k * m + j]; }
+};
+
+// The collision with obstacle j (spec) that starts at step k, classified there; t_end and steps
+// are left to the caller.
+CollisionEvent classify_collision(const ObstacleSpec& spec, const EvalParams& ev,
+                                  const std::vector<EgoRecord>& ego, const EgoSteps& steps,
+                                  const ObstacleRecords& records, std::size_t k, std::size_t j) {
+  const ObstacleRecord& o = records.at(k, j);
+  const ObstacleRecord& prev = records.at(k == 0 ? 0 : k - 1, j);
+  CollisionEvent ev_out;
+  ev_out.obstacle = o.id;
+  ev_out.kind = o.kind;
+  ev_out.t_start = o.t;
+  ev_out.ego_speed = ego[k].speed;
+  ev_out.obstacle_speed = o.speed;
+  ev_out.ego_stopped = steps.stopped[k];
+  ev_out.ego_in_lane = steps.in_lane[k];
+  const bool standing = spec.motion == MotionKind::kStatic ||
+                        (o.speed <= ev.stopped_speed && prev.speed <= ev.stopped_speed);
+  if (standing) {
+    ev_out.contact = ContactClass::kStatic;
+    ev_out.at_fault = true;
+  } else {
+    const OrientedBox ob = obstacle_box(o);
+    Vec2 moved{0.0, 0.0};
+    if (k > 0) {
+      const Vec2 now = to_local(steps.boxes[k], {o.x, o.y});
+      const Vec2 before = to_local(steps.boxes[k - 1], {prev.x, prev.y});
+      moved = {now.x - before.x, now.y - before.y};
+    }
+    ev_out.contact = contact_side(steps.boxes[k], contact_point(steps.boxes[k], ob), moved);
+    ev_out.at_fault =
+        !ev_out.ego_stopped && (ev_out.contact == ContactClass::kFront ||
+                                (ev_out.contact == ContactClass::kSide && !ev_out.ego_in_lane));
+  }
+  return ev_out;
+}
+
+// Per step, per obstacle: whether an at-fault collision starts there.
+using AtFaultStarts = std::vector<std::vector<bool>>;
+
+// The collision events, each classified at its first contact step; obstacle by obstacle, not yet
+// in order of first contact.
+std::vector<CollisionEvent> collision_events(const Scenario& scenario, const EvalParams& ev,
+                                             const std::vector<EgoRecord>& ego,
+                                             const EgoSteps& steps, const ObstacleRecords& records,
+                                             AtFaultStarts& at_fault_start) {
+  const std::size_t n = ego.size(), m = records.m;
+  std::vector<CollisionEvent> out;
   for (std::size_t j = 0; j < m; ++j) {
     const ObstacleSpec& spec = scenario.obstacles[j];
     for (std::size_t k = 0; k < n; ++k) {
-      if (record(k, j).distance > 0.0) continue;
-      const ObstacleRecord& o = record(k, j);
-      const ObstacleRecord& prev = record(k == 0 ? 0 : k - 1, j);
-      CollisionEvent ev_out;
-      ev_out.obstacle = o.id;
-      ev_out.kind = o.kind;
-      ev_out.t_start = o.t;
-      ev_out.ego_speed = result.ego[k].speed;
-      ev_out.obstacle_speed = o.speed;
-      ev_out.ego_stopped = stopped[k];
-      ev_out.ego_in_lane = in_lane[k];
-      const bool standing = spec.motion == MotionKind::kStatic ||
-                            (o.speed <= ev.stopped_speed && prev.speed <= ev.stopped_speed);
-      if (standing) {
-        ev_out.contact = ContactClass::kStatic;
-        ev_out.at_fault = true;
-      } else {
-        const OrientedBox ob = obstacle_box(o);
-        Vec2 moved{0.0, 0.0};
-        if (k > 0) {
-          const Vec2 now = to_local(boxes[k], {o.x, o.y});
-          const Vec2 before = to_local(boxes[k - 1], {prev.x, prev.y});
-          moved = {now.x - before.x, now.y - before.y};
-        }
-        ev_out.contact = contact_side(boxes[k], contact_point(boxes[k], ob), moved);
-        ev_out.at_fault =
-            !ev_out.ego_stopped && (ev_out.contact == ContactClass::kFront ||
-                                    (ev_out.contact == ContactClass::kSide && !ev_out.ego_in_lane));
-      }
+      if (records.at(k, j).distance > 0.0) continue;
+      CollisionEvent ev_out = classify_collision(spec, ev, ego, steps, records, k, j);
       at_fault_start[k][j] = ev_out.at_fault;
       std::size_t last = k;
-      while (last + 1 < n && record(last + 1, j).distance <= 0.0) ++last;
-      ev_out.t_end = record(last, j).t;
+      while (last + 1 < n && records.at(last + 1, j).distance <= 0.0) ++last;
+      ev_out.t_end = records.at(last, j).t;
       ev_out.steps = static_cast<int>(last - k + 1);
-      out.collisions.push_back(ev_out);
+      out.push_back(ev_out);
       k = last;
     }
   }
+  return out;
+}
+
+// The events in order of first contact, and the counts of the at-fault ones.
+void record_collisions(std::vector<CollisionEvent> events, SafetyMetrics& out) {
+  out.collisions = std::move(events);
   std::stable_sort(
       out.collisions.begin(), out.collisions.end(),
       [](const CollisionEvent& a, const CollisionEvent& b) { return a.t_start < b.t_start; });
@@ -302,34 +366,79 @@ SafetyMetrics compute_safety_metrics(const Scenario& scenario, const Params& par
       out.at_fault_obstacles.push_back(c.obstacle);
     }
   }
+}
 
-  // ---- least time to collision
+// Least time to collision.
+struct LeastTtc {
+  double ttc = SafetyMetrics::kUndefined;  // [s]; NaN: never within the horizon
+  double t = SafetyMetrics::kUndefined;    // the step [s]
+  std::string obstacle;
+};
+
+LeastTtc least_time_to_collision(const Scenario& scenario, const Params& params,
+                                 const std::vector<EgoRecord>& ego, const EgoSteps& steps,
+                                 const ObstacleRecords& records,
+                                 const AtFaultStarts& at_fault_start) {
+  const std::size_t n = ego.size(), m = records.m;
+  const EvalParams& ev = params.eval;
+  LeastTtc out;
   const double rear_axle = 0.5 * std::min(params.tracking.wheelbase, scenario.ego.length);
   auto take = [&](double ttc, double t, const std::string& id) {
-    if (std::isfinite(ttc) && !(ttc >= out.ttc_min)) {
-      out.ttc_min = ttc;
-      out.ttc_min_t = t;
-      out.ttc_min_obstacle = id;
+    if (std::isfinite(ttc) && !(ttc >= out.ttc)) {
+      out.ttc = ttc;
+      out.t = t;
+      out.obstacle = id;
     }
   };
   for (std::size_t k = 0; k < n; ++k) {
-    const EgoRecord& e = result.ego[k];
+    const EgoRecord& e = ego[k];
     for (std::size_t j = 0; j < m; ++j) {
-      if (at_fault_start[k][j]) take(0.0, e.t, record(k, j).id);
+      if (at_fault_start[k][j]) take(0.0, e.t, records.at(k, j).id);
     }
     if (e.speed <= ev.stopped_speed) continue;
     for (std::size_t j = 0; j < m; ++j) {
-      const ObstacleRecord& o = record(k, j);
+      const ObstacleRecord& o = records.at(k, j);
       if (o.distance <= 0.0) continue;
-      const double angle = bearing(boxes[k], rear_axle, {o.x, o.y});
+      const double angle = bearing(steps.boxes[k], rear_axle, {o.x, o.y});
       const bool relevant =
-          angle < ev.ttc_ahead_angle || (!in_lane[k] && angle <= ev.ttc_behind_angle);
+          angle < ev.ttc_ahead_angle || (!steps.in_lane[k] && angle <= ev.ttc_behind_angle);
       if (!relevant) continue;
-      take(time_to_collision(boxes[k], e.speed, obstacle_box(o), o.speed, ev.ttc_horizon,
+      take(time_to_collision(steps.boxes[k], e.speed, obstacle_box(o), o.speed, ev.ttc_horizon,
                              ev.ttc_step),
            e.t, o.id);
     }
   }
+  return out;
+}
+
+}  // namespace
+
+SafetyMetrics compute_safety_metrics(const Scenario& scenario, const Params& params,
+                                     const SimulationResult& result) {
+  SafetyMetrics out;
+  out.speed_limit = params.speed_qp.v_max;
+  const std::size_t n = result.ego.size(), m = scenario.obstacles.size();
+  if (n == 0) return out;
+  const EvalParams& ev = params.eval;
+
+  const EgoSteps steps = ego_steps(scenario, ev, result.ego);
+  const Compliance drivable = drivable_area_compliance(scenario.road, steps);
+  out.drivable_excursion_max = drivable.beyond_max;
+  out.drivable_area_share = drivable.share;
+  const Compliance speed = speed_limit_compliance(result.ego, out.speed_limit);
+  out.speed_excess_max = speed.beyond_max;
+  out.speed_limit_share = speed.share;
+  if (m == 0 || result.obstacles.size() != n * m) return out;
+  const ObstacleRecords records{result.obstacles, m};
+
+  AtFaultStarts at_fault_start(n, std::vector<bool>(m, false));
+  record_collisions(collision_events(scenario, ev, result.ego, steps, records, at_fault_start),
+                    out);
+  const LeastTtc ttc =
+      least_time_to_collision(scenario, params, result.ego, steps, records, at_fault_start);
+  out.ttc_min = ttc.ttc;
+  out.ttc_min_t = ttc.t;
+  out.ttc_min_obstacle = ttc.obstacle;
   return out;
 }
 
