@@ -56,24 +56,13 @@ std::vector<std::size_t> footprint_steps(const std::vector<double>& t, double ev
   return out;
 }
 
-}  // namespace
-
-Figure commonroad_xy_figure(const std::string& scenario, const Scenario& sc,
-                            const std::vector<RunSeries>& runs, const RenderOptions& options,
-                            double footprint_every_s) {
-  const CommonRoadSource& src = *sc.commonroad;
-  Figure fig({.width_px = options.width, .height_px = options.height, .scale = options.scale,
-              .title = "XY on the map: " + scenario + " (CommonRoad " + src.version + ")"});
-  Axes& ax = fig.add_subplot(1, 1, 0, 0);
-  ax.x_label("x [m]").y_label("y [m]").legend(LegendLoc::Best).equal_aspect();
-
-  // The view: the ego trajectories and the obstacles' tracks, with a margin.
+// The view: the ego trajectories and the obstacles' tracks, with a margin.
+void set_view(Axes& ax, const std::vector<RunSeries>& runs, const RunSeries* traffic) {
   double x_lo = std::numeric_limits<double>::infinity(), x_hi = -x_lo, y_lo = x_lo, y_hi = x_hi;
   for (const RunSeries& r : runs) {
     paper::add_range(x_lo, x_hi, r.ego.x);
     paper::add_range(y_lo, y_hi, r.ego.y);
   }
-  const RunSeries* traffic = paper::obstacle_run(runs);
   if (traffic != nullptr) {
     for (const ObstacleTrack& o : traffic->obstacles) {
       paper::add_range(x_lo, x_hi, o.x);
@@ -84,10 +73,12 @@ Figure commonroad_xy_figure(const std::string& scenario, const Scenario& sc,
     const double pad = 8.0;
     ax.x_limits(x_lo - pad, x_hi + pad).y_limits(y_lo - pad, y_hi + pad);
   }
+}
 
-  // Lanelets: every one outlined, the route's shaded; drawn whole (the axes clip them).
+// Lanelets: every one outlined, the route's shaded; drawn whole (the axes clip them).
+void draw_lanelets(Axes& ax, const std::vector<LaneletShape>& lanelets) {
   bool route_labelled = false, other_labelled = false;
-  for (const LaneletShape& l : src.lanelets) {
+  for (const LaneletShape& l : lanelets) {
     std::vector<double> xs, ys;
     for (const auto& p : l.left) {
       xs.push_back(p[0]);
@@ -108,55 +99,63 @@ Figure commonroad_xy_figure(const std::string& scenario, const Scenario& sc,
     ax.polygon(xs, ys, fill_style(l.route ? kRoute : kLanelet, l.route ? 0.28 : 0.6, kBound, 1.2),
                label);
   }
-  if (sc.goal) {
-    const std::string label = "goal, t = " + fixed1(sc.goal->t_from) + "-" + fixed1(sc.goal->t_to) + " s";
-    bool first = true;
-    for (const GoalArea& a : sc.goal->areas) {
-      std::vector<double> xs, ys;
-      if (a.polygon.empty()) {
-        for (int k = 0; k < 48; ++k) {
-          xs.push_back(a.cx + a.radius * std::cos(k * 2.0 * 3.141592653589793 / 48));
-          ys.push_back(a.cy + a.radius * std::sin(k * 2.0 * 3.141592653589793 / 48));
-        }
-      } else {
-        for (const auto& p : a.polygon) {
-          xs.push_back(p[0]);
-          ys.push_back(p[1]);
-        }
-      }
-      ax.polygon(xs, ys, fill_style(kGoal, 0.0, kGoal, 3.0, Dash::Dashed), first ? label : "");
-      first = false;
-    }
-  }
+}
 
-  // Recorded obstacles: footprints along time, light to dark, tracks dotted, ids at the end.
+// The goal's areas, dashed (a circle where an area has no polygon), one legend entry.
+void draw_goal(Axes& ax, const GoalSpec& goal) {
+  const std::string label = "goal, t = " + fixed1(goal.t_from) + "-" + fixed1(goal.t_to) + " s";
+  bool first = true;
+  for (const GoalArea& a : goal.areas) {
+    std::vector<double> xs, ys;
+    if (a.polygon.empty()) {
+      for (int k = 0; k < 48; ++k) {
+        xs.push_back(a.cx + a.radius * std::cos(k * 2.0 * 3.141592653589793 / 48));
+        ys.push_back(a.cy + a.radius * std::sin(k * 2.0 * 3.141592653589793 / 48));
+      }
+    } else {
+      for (const auto& p : a.polygon) {
+        xs.push_back(p[0]);
+        ys.push_back(p[1]);
+      }
+    }
+    ax.polygon(xs, ys, fill_style(kGoal, 0.0, kGoal, 3.0, Dash::Dashed), first ? label : "");
+    first = false;
+  }
+}
+
+// Recorded obstacles: footprints along time, light to dark, tracks dotted, ids at the end.
+void draw_recorded_obstacles(Axes& ax, const std::vector<RunSeries>& runs, const RunSeries& traffic,
+                             double footprint_every_s) {
   double t_end = 0.0;
   for (const RunSeries& r : runs) {
     if (!r.ego.t.empty()) t_end = std::max(t_end, r.ego.t.back());
   }
   const auto shade = [&](double t) { return t_end > 0.0 ? std::clamp(t / t_end, 0.0, 1.0) : 1.0; };
   bool obstacle_labelled = false;
-  if (traffic != nullptr) {
-    for (const ObstacleTrack& o : traffic->obstacles) {
-      if (o.t.empty()) continue;
-      ax.plot(o.x, o.y, "", line_style(kObstacle, 1.2, Dash::Dotted));
-      for (const std::size_t i : footprint_steps(o.t, footprint_every_s)) {
-        const double k = shade(o.t[i]);
-        ax.box({o.x[i], o.y[i], o.length_m[i], o.width_m[i], o.heading_rad[i]},
-               fill_style(kObstacle, 0.08 + 0.5 * k, kObstacle, 1.0),
-               obstacle_labelled ? "" : "recorded obstacles every " + fixed1(footprint_every_s) + " s (darker = later)");
-        obstacle_labelled = true;
-      }
-      TextStyle ts;
-      ts.height_px = 13.0;
-      ts.h = HAlign::Center;
-      ts.v = VAlign::Baseline;
-      ts.color = kObstacle;
-      ax.text(o.x.back(), o.y.back() + 0.5 * o.width_m.back() + 0.6, o.id, ts);
+  for (const ObstacleTrack& o : traffic.obstacles) {
+    if (o.t.empty()) continue;
+    ax.plot(o.x, o.y, "", line_style(kObstacle, 1.2, Dash::Dotted));
+    for (const std::size_t i : footprint_steps(o.t, footprint_every_s)) {
+      const double k = shade(o.t[i]);
+      ax.box({o.x[i], o.y[i], o.length_m[i], o.width_m[i], o.heading_rad[i]},
+             fill_style(kObstacle, 0.08 + 0.5 * k, kObstacle, 1.0),
+             obstacle_labelled
+                 ? ""
+                 : "recorded obstacles every " + fixed1(footprint_every_s) + " s (darker = later)");
+      obstacle_labelled = true;
     }
+    TextStyle ts;
+    ts.height_px = 13.0;
+    ts.h = HAlign::Center;
+    ts.v = VAlign::Baseline;
+    ts.color = kObstacle;
+    ax.text(o.x.back(), o.y.back() + 0.5 * o.width_m.back() + 0.6, o.id, ts);
   }
+}
 
-  // The variants' ego trajectories; the improved APF ego's footprints at the same times.
+// The variants' ego trajectories; the improved APF ego's footprints at the same times.
+void draw_ego(Axes& ax, const std::vector<RunSeries>& runs, const EgoSpec& ego,
+              double footprint_every_s) {
   for (const RunSeries& r : runs) {
     const VariantLook look = variant_look(r.variant);
     ax.plot(r.ego.x, r.ego.y, look.label, look.line);
@@ -165,12 +164,30 @@ Figure commonroad_xy_figure(const std::string& scenario, const Scenario& sc,
     if (r.variant != "apf" || r.ego.t.empty()) continue;
     bool labelled = false;
     for (const std::size_t i : footprint_steps(r.ego.t, footprint_every_s)) {
-      ax.box({r.ego.x[i], r.ego.y[i], sc.ego.length, sc.ego.width, r.ego.heading_rad[i]},
+      ax.box({r.ego.x[i], r.ego.y[i], ego.length, ego.width, r.ego.heading_rad[i]},
              fill_style(colors::kWhite, 0.5, colors::kBlack, 1.6),
              labelled ? "" : "ego (improved APF) every " + fixed1(footprint_every_s) + " s");
       labelled = true;
     }
   }
+}
+
+}  // namespace
+
+Figure commonroad_xy_figure(const std::string& scenario, const Scenario& sc,
+                            const std::vector<RunSeries>& runs, const RenderOptions& options,
+                            double footprint_every_s) {
+  const CommonRoadSource& src = *sc.commonroad;
+  Figure fig({.width_px = options.width, .height_px = options.height, .scale = options.scale,
+              .title = "XY on the map: " + scenario + " (CommonRoad " + src.version + ")"});
+  Axes& ax = fig.add_subplot(1, 1, 0, 0);
+  ax.x_label("x [m]").y_label("y [m]").legend(LegendLoc::Best).equal_aspect();
+  const RunSeries* traffic = paper::obstacle_run(runs);
+  set_view(ax, runs, traffic);
+  draw_lanelets(ax, src.lanelets);
+  if (sc.goal) draw_goal(ax, *sc.goal);
+  if (traffic != nullptr) draw_recorded_obstacles(ax, runs, *traffic, footprint_every_s);
+  draw_ego(ax, runs, sc.ego, footprint_every_s);
   return fig;
 }
 
