@@ -404,6 +404,89 @@ constexpr NumberKey<ClearanceMetrics> kClearanceKeys[] = {
     {&ClearanceMetrics::ego_speed_min_near, "ego_speed_min_near_mps"},
 };
 
+// summary.json's blocks back, as metrics_to_json writes them: an obstacle's row, band_eq4,
+// smoothness, timing.
+ClearanceMetrics obstacle_from_json(const nlohmann::json& o) {
+  ClearanceMetrics c;
+  c.id = o.value("id", "");
+  c.passing_steps = o.value("passing_steps", 0);
+  c.collision_steps = o.value("collision_steps", 0);
+  c.overtaken = o.value("overtaken", false);
+  get_numbers(o, c, kClearanceKeys);
+  const std::string group = o.value("group", "other");
+  for (const ObstacleGroup g : kAllObstacleGroups) {
+    if (to_string(g) == group) c.group = g;
+  }
+  PassMetrics& p = c.pass;
+  const std::string kind = o.value("pass", "not_passed");
+  for (const PassKind k : {PassKind::kNotPassed, PassKind::kCrossing, PassKind::kPass}) {
+    if (to_string(k) == kind) p.kind = k;
+  }
+  const std::string filter = o.value("band_filter", "not_a_pass");
+  for (const PassFilter f :
+       {PassFilter::kNotAPass, PassFilter::kCounted, PassFilter::kNotInWay, PassFilter::kNoRoom}) {
+    if (to_string(f) == filter) p.filter = f;
+  }
+  p.steps = o.value("band_eq4_steps", 0);
+  p.in_band = o.value("band_eq4_in_steps", 0);
+  p.below = o.value("band_eq4_below_steps", 0);
+  p.above = o.value("band_eq4_above_steps", 0);
+  p.below_5cm = o.value("band_eq4_below_5cm_steps", 0);
+  p.margin_min_m = number_or_nan(o, "margin_eq4_min_m");
+  p.margin_max_m = number_or_nan(o, "margin_eq4_max_m");
+  p.side = o.value("pass_side", 0);
+  p.centre_gap_m = number_or_nan(o, "centre_gap_m");
+  p.room_min_m = number_or_nan(o, "room_min_m");
+  p.room_excess_min_m = number_or_nan(o, "room_excess_min_m");
+  p.lane_centre_gap_m = number_or_nan(o, "lane_centre_gap_m");
+  return c;
+}
+
+BandEq4Summary band_eq4_from_json(const nlohmann::json& band) {
+  BandEq4Summary b;
+  b.counted_passes = band.value("counted_passes", 0);
+  b.steps = band.value("steps", 0);
+  b.in_band = band.value("in_steps", 0);
+  b.below = band.value("below_steps", 0);
+  b.above = band.value("above_steps", 0);
+  b.below_5cm = band.value("below_5cm_steps", 0);
+  return b;
+}
+
+SmoothnessMetrics smoothness_from_json(const nlohmann::json& sm) {
+  SmoothnessMetrics s;
+  s.yaw_rate_rms = number_or_nan(sm, "yaw_rate_rms_radps");
+  s.yaw_rate_max = number_or_nan(sm, "yaw_rate_max_radps");
+  s.yaw_rate_sign_changes = sm.value("yaw_rate_sign_changes", 0);
+  s.lat_acc_peak = number_or_nan(sm, "lat_acc_peak_mps2");
+  s.lat_jerk_rms = number_or_nan(sm, "lat_jerk_rms_mps3");
+  s.curvature_max = number_or_nan(sm, "curvature_max_per_m");
+  s.heading_range = number_or_nan(sm, "heading_range_rad");
+  return s;
+}
+
+TimingMetrics timing_from_json(const nlohmann::json& tm) {
+  TimingMetrics t;
+  t.plan_median = number_or_nan(tm, "plan_ms_median");
+  t.plan_p95 = number_or_nan(tm, "plan_ms_p95");
+  t.plan_max = number_or_nan(tm, "plan_ms_max");
+  t.plan_mean = number_or_nan(tm, "plan_ms_mean");
+  for (const char* key : {"stage_median", "stage_mean"}) {
+    auto& target = std::string(key) == "stage_median" ? t.stage_median : t.stage_mean;
+    // Bound to a name: a range-for over value(...).items() would iterate a destroyed
+    // temporary (only the outermost temporary of the range expression lives on).
+    const nlohmann::json stages = tm.value(key, nlohmann::json::object());
+    for (const auto& [k, v] : stages.items()) {
+      target[k.substr(0, k.size() - 3)] = v.get<double>();
+    }
+  }
+  t.samples_total_mean = number_or_nan(tm, "samples_total_mean");
+  t.samples_kept_mean = number_or_nan(tm, "samples_kept_mean");
+  t.st_samples_total_mean = number_or_nan(tm, "st_samples_total_mean");
+  t.st_samples_kept_mean = number_or_nan(tm, "st_samples_kept_mean");
+  return t;
+}
+
 }  // namespace
 
 nlohmann::json metrics_to_json(const RunMetrics& m) {
@@ -494,55 +577,10 @@ RunMetrics metrics_from_json(const nlohmann::json& j) {
   m.sampling = j.value("sampling", "");
   m.steps = j.value("steps", 0);
   for (const auto& o : j.value("obstacles", nlohmann::json::array())) {
-    ClearanceMetrics c;
-    c.id = o.value("id", "");
-    c.passing_steps = o.value("passing_steps", 0);
-    c.collision_steps = o.value("collision_steps", 0);
-    c.overtaken = o.value("overtaken", false);
-    get_numbers(o, c, kClearanceKeys);
-    const std::string group = o.value("group", "other");
-    for (const ObstacleGroup g : kAllObstacleGroups) {
-      if (to_string(g) == group) c.group = g;
-    }
-    PassMetrics& p = c.pass;
-    const std::string kind = o.value("pass", "not_passed");
-    for (const PassKind k : {PassKind::kNotPassed, PassKind::kCrossing, PassKind::kPass}) {
-      if (to_string(k) == kind) p.kind = k;
-    }
-    const std::string filter = o.value("band_filter", "not_a_pass");
-    for (const PassFilter f : {PassFilter::kNotAPass, PassFilter::kCounted, PassFilter::kNotInWay,
-                               PassFilter::kNoRoom}) {
-      if (to_string(f) == filter) p.filter = f;
-    }
-    p.steps = o.value("band_eq4_steps", 0);
-    p.in_band = o.value("band_eq4_in_steps", 0);
-    p.below = o.value("band_eq4_below_steps", 0);
-    p.above = o.value("band_eq4_above_steps", 0);
-    p.below_5cm = o.value("band_eq4_below_5cm_steps", 0);
-    p.margin_min_m = number_or_nan(o, "margin_eq4_min_m");
-    p.margin_max_m = number_or_nan(o, "margin_eq4_max_m");
-    p.side = o.value("pass_side", 0);
-    p.centre_gap_m = number_or_nan(o, "centre_gap_m");
-    p.room_min_m = number_or_nan(o, "room_min_m");
-    p.room_excess_min_m = number_or_nan(o, "room_excess_min_m");
-    p.lane_centre_gap_m = number_or_nan(o, "lane_centre_gap_m");
-    m.obstacles.push_back(c);
+    m.obstacles.push_back(obstacle_from_json(o));
   }
-  const auto band = j.value("band_eq4", nlohmann::json::object());
-  m.band_eq4.counted_passes = band.value("counted_passes", 0);
-  m.band_eq4.steps = band.value("steps", 0);
-  m.band_eq4.in_band = band.value("in_steps", 0);
-  m.band_eq4.below = band.value("below_steps", 0);
-  m.band_eq4.above = band.value("above_steps", 0);
-  m.band_eq4.below_5cm = band.value("below_5cm_steps", 0);
-  const auto sm = j.value("smoothness", nlohmann::json::object());
-  m.smoothness.yaw_rate_rms = number_or_nan(sm, "yaw_rate_rms_radps");
-  m.smoothness.yaw_rate_max = number_or_nan(sm, "yaw_rate_max_radps");
-  m.smoothness.yaw_rate_sign_changes = sm.value("yaw_rate_sign_changes", 0);
-  m.smoothness.lat_acc_peak = number_or_nan(sm, "lat_acc_peak_mps2");
-  m.smoothness.lat_jerk_rms = number_or_nan(sm, "lat_jerk_rms_mps3");
-  m.smoothness.curvature_max = number_or_nan(sm, "curvature_max_per_m");
-  m.smoothness.heading_range = number_or_nan(sm, "heading_range_rad");
+  m.band_eq4 = band_eq4_from_json(j.value("band_eq4", nlohmann::json::object()));
+  m.smoothness = smoothness_from_json(j.value("smoothness", nlohmann::json::object()));
   m.comfort = comfort_from_json(j.value("comfort_share", nlohmann::json::object()));
   m.comfort_without_emergency =
       comfort_from_json(j.value("comfort_share_without_emergency", nlohmann::json::object()));
@@ -553,24 +591,7 @@ RunMetrics metrics_from_json(const nlohmann::json& j) {
   m.l_end = number_or_nan(pr, "l_end_m");
   m.speed_min = number_or_nan(pr, "speed_min_mps");
   m.target_speed = number_or_nan(pr, "target_speed_mps");
-  const auto tm = j.value("timing", nlohmann::json::object());
-  m.timing.plan_median = number_or_nan(tm, "plan_ms_median");
-  m.timing.plan_p95 = number_or_nan(tm, "plan_ms_p95");
-  m.timing.plan_max = number_or_nan(tm, "plan_ms_max");
-  m.timing.plan_mean = number_or_nan(tm, "plan_ms_mean");
-  for (const char* key : {"stage_median", "stage_mean"}) {
-    auto& target = std::string(key) == "stage_median" ? m.timing.stage_median : m.timing.stage_mean;
-    // Bound to a name: a range-for over value(...).items() would iterate a destroyed
-    // temporary (only the outermost temporary of the range expression lives on).
-    const nlohmann::json stages = tm.value(key, nlohmann::json::object());
-    for (const auto& [k, v] : stages.items()) {
-      target[k.substr(0, k.size() - 3)] = v.get<double>();
-    }
-  }
-  m.timing.samples_total_mean = number_or_nan(tm, "samples_total_mean");
-  m.timing.samples_kept_mean = number_or_nan(tm, "samples_kept_mean");
-  m.timing.st_samples_total_mean = number_or_nan(tm, "st_samples_total_mean");
-  m.timing.st_samples_kept_mean = number_or_nan(tm, "st_samples_kept_mean");
+  m.timing = timing_from_json(j.value("timing", nlohmann::json::object()));
   const auto st = j.value("status", nlohmann::json::object());
   m.status_ok = st.value("ok", 0);
   m.status_fallback = st.value("fallback", 0);
