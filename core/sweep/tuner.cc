@@ -155,6 +155,96 @@ std::vector<const ParamSpec*> tune_columns(const TuneSpec& spec) {
   return out;
 }
 
+namespace {
+
+Status create_evaluations_table(SweepDb& db) {
+  return db.exec(
+      "CREATE TABLE IF NOT EXISTS evaluations (evaluation INTEGER PRIMARY KEY, objective "
+      "REAL NOT NULL, parameters TEXT NOT NULL, run_ids TEXT NOT NULL);");
+}
+
+// The optimiser's start in [0, 1]^n: each parameter's start value, else the first scenario's
+// value clamped into its range.
+std::vector<double> unit_start(const TuneSpec& spec, const Params& first_scenario) {
+  const std::size_t n = spec.params.size();
+  std::vector<double> start(n);
+  for (std::size_t j = 0; j < n; ++j) {
+    const TuneParam& p = spec.params[j];
+    const double v0 = p.start ? *p.start : std::clamp(p.spec->get(first_scenario), p.from, p.to);
+    start[j] = to_unit(p, v0);
+  }
+  return start;
+}
+
+// Appends the runs of evaluation e (one per scenario, at e.values) to the plan, their ids to
+// e.run_ids; returns their indices into plan.runs.
+std::vector<std::size_t> add_evaluation_runs(const TuneSpec& spec, SweepPlan& plan,
+                                             TuneEvaluation& e) {
+  std::vector<std::size_t> indices;
+  for (std::size_t s = 0; s < plan.scenarios.size(); ++s) {
+    SweepRun run;
+    run.index = static_cast<std::size_t>(e.index) * plan.scenarios.size() + s;
+    run.scenario = s;
+    run.variant = spec.variant;
+    run.sampling = spec.sampling;
+    run.seed = spec.seed ? *spec.seed : plan.scenarios[s].params.simulation.seed;
+    run.values = e.values;
+    run.id = run_id(plan.scenarios[s].sha256, run.variant, run.sampling, run.seed, plan.params,
+                    run.values);
+    e.run_ids.push_back(run.id);
+    indices.push_back(plan.runs.size());
+    plan.runs.push_back(std::move(run));
+  }
+  return indices;
+}
+
+// The evaluation's objective: the mean of scenario_objective over its runs.
+Result<double> mean_objective(const TuneSpec& spec, const SweepDb& db,
+                              const std::vector<std::string>& run_ids) {
+  double sum = 0.0;
+  for (const std::string& id : run_ids) {
+    auto metrics = db.metrics_of(id);
+    if (!metrics) return metrics.error();
+    // A run without metrics failed; collision_steps > 0 means it touched an obstacle.
+    const auto c = metrics->find("collision_steps");
+    const bool bad = metrics->empty() || (c != metrics->end() && c->second > 0.0);
+    sum += scenario_objective(*metrics, bad, spec.weights, spec.objective);
+  }
+  return sum / static_cast<double>(run_ids.size());
+}
+
+// The evaluations table's parameters column: {"name": value} of the tuned parameters.
+std::string values_json(const TuneSpec& spec, const std::vector<double>& values) {
+  nlohmann::json out = nlohmann::json::object();
+  for (std::size_t j = 0; j < spec.params.size(); ++j) {
+    out[std::string(spec.params[j].spec->name)] = values[j];
+  }
+  return out.dump();
+}
+
+// The first of the evaluations with the greatest objective.
+std::size_t best_evaluation(const std::vector<TuneEvaluation>& evaluations) {
+  std::size_t best = 0;
+  for (std::size_t i = 1; i < evaluations.size(); ++i) {
+    if (evaluations[i].objective > evaluations[best].objective) best = i;
+  }
+  return best;
+}
+
+// TuneResult::planner_block: the evaluation's values by registry group and field.
+nlohmann::json planner_block(const TuneSpec& spec, const TuneEvaluation& best) {
+  nlohmann::json planner = nlohmann::json::object();
+  for (std::size_t j = 0; j < spec.params.size(); ++j) {
+    const ParamSpec& p = *spec.params[j].spec;
+    nlohmann::json value = best.values[j];
+    if (p.type == ParamType::kInteger) value = std::llround(best.values[j]);
+    planner[std::string(p.group())][std::string(p.field())] = value;
+  }
+  return {{"planner", planner}};
+}
+
+}  // namespace
+
 Result<TuneResult> run_tune(const TuneSpec& spec, SweepDb& db, int jobs,
                             const std::function<void(const TuneEvaluation&)>& on_evaluation) {
   SweepPlan plan;
@@ -162,21 +252,11 @@ Result<TuneResult> run_tune(const TuneSpec& spec, SweepDb& db, int jobs,
   if (!scenarios) return scenarios.error();
   plan.scenarios = std::move(scenarios).value();
   plan.params = tune_columns(spec);
-  if (Status st = db.exec(
-          "CREATE TABLE IF NOT EXISTS evaluations (evaluation INTEGER PRIMARY KEY, objective "
-          "REAL NOT NULL, parameters TEXT NOT NULL, run_ids TEXT NOT NULL);");
-      !st) {
-    return st.error();
-  }
+  if (Status st = create_evaluations_table(db); !st) return st.error();
 
   const std::size_t n = spec.params.size();
-  std::vector<double> start(n), lower(n, 0.0), upper(n, 1.0);
-  for (std::size_t j = 0; j < n; ++j) {
-    const TuneParam& p = spec.params[j];
-    const double v0 = p.start ? *p.start
-                              : std::clamp(p.spec->get(plan.scenarios.front().params), p.from, p.to);
-    start[j] = to_unit(p, v0);
-  }
+  const std::vector<double> start = unit_start(spec, plan.scenarios.front().params);
+  const std::vector<double> lower(n, 0.0), upper(n, 1.0);
 
   TuneResult result;
   Status failure;  // a database error: stops the optimiser (forced_stop) and is returned
@@ -185,21 +265,7 @@ Result<TuneResult> run_tune(const TuneSpec& spec, SweepDb& db, int jobs,
     TuneEvaluation e;
     e.index = static_cast<int>(result.evaluations.size());
     for (std::size_t j = 0; j < n; ++j) e.values.push_back(from_unit(spec.params[j], u[j]));
-    std::vector<std::size_t> indices;
-    for (std::size_t s = 0; s < plan.scenarios.size(); ++s) {
-      SweepRun run;
-      run.index = static_cast<std::size_t>(e.index) * plan.scenarios.size() + s;
-      run.scenario = s;
-      run.variant = spec.variant;
-      run.sampling = spec.sampling;
-      run.seed = spec.seed ? *spec.seed : plan.scenarios[s].params.simulation.seed;
-      run.values = e.values;
-      run.id = run_id(plan.scenarios[s].sha256, run.variant, run.sampling, run.seed, plan.params,
-                      run.values);
-      e.run_ids.push_back(run.id);
-      indices.push_back(plan.runs.size());
-      plan.runs.push_back(std::move(run));
-    }
+    const std::vector<std::size_t> indices = add_evaluation_runs(spec, plan, e);
     RunnerOptions options;
     options.jobs = jobs;
     const RunnerResult ran = run_plan(plan, indices, db, options);
@@ -214,22 +280,13 @@ Result<TuneResult> run_tune(const TuneSpec& spec, SweepDb& db, int jobs,
       throw nlopt::forced_stop();
     }
     e.ran = ran.progress.done - ran.progress.skipped;
-    double sum = 0.0;
-    for (const std::string& id : e.run_ids) {
-      auto metrics = db.metrics_of(id);
-      if (!metrics) {
-        failure = metrics.error();
-        throw nlopt::forced_stop();
-      }
-      // A run without metrics failed; collision_steps > 0 means it touched an obstacle.
-      const auto c = metrics->find("collision_steps");
-      const bool bad = metrics->empty() || (c != metrics->end() && c->second > 0.0);
-      sum += scenario_objective(*metrics, bad, spec.weights, spec.objective);
+    const Result<double> objective = mean_objective(spec, db, e.run_ids);
+    if (!objective) {
+      failure = objective.error();
+      throw nlopt::forced_stop();
     }
-    e.objective = sum / static_cast<double>(e.run_ids.size());
-    nlohmann::json values = nlohmann::json::object();
-    for (std::size_t j = 0; j < n; ++j) values[std::string(spec.params[j].spec->name)] = e.values[j];
-    if (Status st = record_evaluation(db, e.index, e.objective, values.dump(),
+    e.objective = *objective;
+    if (Status st = record_evaluation(db, e.index, e.objective, values_json(spec, e.values),
                                       nlohmann::json(e.run_ids).dump());
         !st) {
       failure = st;
@@ -245,20 +302,8 @@ Result<TuneResult> run_tune(const TuneSpec& spec, SweepDb& db, int jobs,
   if (!failure) return failure.error();
   if (!optimum) return optimum.error();
   result.stop_reason = optimum->stop_reason;
-  for (std::size_t i = 1; i < result.evaluations.size(); ++i) {
-    if (result.evaluations[i].objective > result.evaluations[result.best].objective) {
-      result.best = i;
-    }
-  }
-  nlohmann::json planner = nlohmann::json::object();
-  const TuneEvaluation& best = result.evaluations.at(result.best);
-  for (std::size_t j = 0; j < n; ++j) {
-    const ParamSpec& p = *spec.params[j].spec;
-    nlohmann::json value = best.values[j];
-    if (p.type == ParamType::kInteger) value = std::llround(best.values[j]);
-    planner[std::string(p.group())][std::string(p.field())] = value;
-  }
-  result.planner_block = {{"planner", planner}};
+  result.best = best_evaluation(result.evaluations);
+  result.planner_block = planner_block(spec, result.evaluations.at(result.best));
   return result;
 }
 
