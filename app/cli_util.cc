@@ -83,6 +83,17 @@ Result<double> parse_number(const std::string& option, const std::string& text) 
   return v;
 }
 
+std::optional<int> jobs_option(const std::optional<std::string>& value, const std::string& command) {
+  if (!value) return default_jobs();
+  auto n = parse_number("jobs", *value);
+  if (!n || *n < 1 || *n != std::floor(*n) || *n > 4096) {
+    std::cerr << "apfplan " << command << ": --jobs: expected a positive integer, got '" << *value
+              << "'\n";
+    return std::nullopt;
+  }
+  return static_cast<int>(*n);
+}
+
 int report_interrupt(const std::string& command, const std::vector<RunOutcome>& outcomes) {
   const int sig = interrupt_signal();
   if (sig == 0) return 0;

@@ -33,6 +33,11 @@ Result<std::vector<SamplingMode>> parse_sampling(const std::string& text);
 /// A non-negative number from an option value, or an error naming the option.
 Result<double> parse_number(const std::string& option, const std::string& text);
 
+/// The --jobs value of `command` (default_jobs() when absent): a positive integer up to 4096,
+/// else one line on stderr ("apfplan COMMAND: --jobs: expected a positive integer, got 'X'")
+/// and nullopt.
+std::optional<int> jobs_option(const std::optional<std::string>& value, const std::string& command);
+
 /// After run_jobs: when SIGINT or SIGTERM stopped it, prints one line on stderr ("apfplan
 /// COMMAND: interrupted by SIGINT after K of N runs; ...") and returns the exit code 128 +
 /// signal, so the caller writes nothing more; 0 when the batch ran to the end.

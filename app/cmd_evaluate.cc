@@ -69,15 +69,9 @@ int run_evaluate(const std::vector<std::string>& argv) {
   }
   options.variants = *variants;
   options.sampling = *sampling;
-  options.jobs = default_jobs();
-  if (auto j = args.value("jobs")) {
-    auto n = parse_number("jobs", *j);
-    if (!n || *n < 1 || *n != std::floor(*n) || *n > 4096) {
-      std::cerr << "apfplan evaluate: --jobs: expected a positive integer, got '" << *j << "'\n";
-      return kExitUsage;
-    }
-    options.jobs = static_cast<int>(*n);
-  }
+  const std::optional<int> jobs = jobs_option(args.value("jobs"), "evaluate");
+  if (!jobs) return kExitUsage;
+  options.jobs = *jobs;
   auto spec = sweep::load_suite(args.positional().front());
   if (!spec) {
     std::cerr << spec.error().message << "\n";

@@ -142,15 +142,9 @@ int run_reproduce(const std::vector<std::string>& argv) {
               << (args.error().empty() ? "takes no positional arguments" : args.error()) << "\n";
     return kExitUsage;
   }
-  int jobs = default_jobs();
-  if (auto j = args.value("jobs")) {
-    auto n = parse_number("jobs", *j);
-    if (!n || *n < 1 || *n != static_cast<int>(*n)) {
-      std::cerr << "apfplan reproduce: --jobs: expected a positive integer, got '" << *j << "'\n";
-      return kExitUsage;
-    }
-    jobs = static_cast<int>(*n);
-  }
+  const std::optional<int> jobs_arg = jobs_option(args.value("jobs"), "reproduce");
+  if (!jobs_arg) return kExitUsage;
+  const int jobs = *jobs_arg;
   int repeats = kMinTimingRepeats;
   if (auto r = args.value("timing-repeats")) {
     auto n = parse_number("timing-repeats", *r);

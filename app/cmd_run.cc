@@ -71,15 +71,9 @@ int run_run(const std::vector<std::string>& argv) {
     std::cerr << "apfplan run: " << (!variants ? variants.error() : sampling.error()).message << "\n";
     return kExitUsage;
   }
-  int jobs = default_jobs();
-  if (auto j = args.value("jobs")) {
-    auto n = parse_number("jobs", *j);
-    if (!n || *n < 1 || *n != static_cast<int>(*n)) {
-      std::cerr << "apfplan run: --jobs: expected a positive integer, got '" << *j << "'\n";
-      return kExitUsage;
-    }
-    jobs = static_cast<int>(*n);
-  }
+  const std::optional<int> jobs_arg = jobs_option(args.value("jobs"), "run");
+  if (!jobs_arg) return kExitUsage;
+  const int jobs = *jobs_arg;
   std::vector<Scenario> scenarios;
   std::vector<std::string> texts;  // what scenario.json of each scenario folder holds
   std::set<std::string> names;
