@@ -207,6 +207,7 @@ std::vector<ParamSpec> safety_params() {
     APFPLAN_REAL(safety.band_min_width, "m", 0.1, 0.01, 1.0, "the safe band [e(v), gap_max] keeps at least this width: above about 100 km/h, where Eq. 4's e(v) reaches gap_max, its upper end moves up (reading)"),
     APFPLAN_REAL(safety.pass_gap_min, "m", 0.74, 0.0, 5.0, "least footprint gap at which the ego passes a pedestrian or cyclist; nearer, its ST region blocks (follow or yield). Default: Eq. 4's e(v) at v = 0, below which Eq. 4 read for speed allows no speed"),
     APFPLAN_REAL(safety.crossing_time_gap, "s", 1.0, 0.0, 10.0, "a crossing pedestrian's or cyclist's ST region lasts this long after it has left the ego's path (post-encroachment time; below 1 s is a serious conflict)"),
+    APFPLAN_INT(safety.yield_to_crossing, "1", 1, 0, 1, "1: the DP speed search never places the ego ahead of a crossing pedestrian's or cyclist's ST region (it yields, as Apollo's speed decider stops for pedestrians), unless the ego is already at or past the region when it first appears; 0: it may pass ahead of it, speeding up to the road limit"),
   };
 }
 

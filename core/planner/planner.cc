@@ -77,6 +77,31 @@ class StageTimer {
   Clock::time_point start_;
 };
 
+// The obstacles without the moving ones behind the ego in its lane (the lane of its centre,
+// and theirs), which the path stages (field, SL grid, DP path, corridor) do not plan for: the
+// ego cannot pass one by path, and the time mapping places one faster than a slow or stopped
+// ego at the ego's own stations ahead, which shuts the ego's lane. On a development suite
+// (passing_52001_0243, 0558) the ego, stopped for a crossing cyclist or pedestrian, stood on
+// no_path with the road clear until the slow car behind ran into it. The speed stage and the
+// contact check keep them: their ST regions rise from below and keep the ego ahead of them
+// (left out there too, the cars closing in from behind on dense_traffic ran into the
+// traditional and DP runs). Standing ones are kept (they cannot come into the way), and so is
+// one behind in another lane, which a lane change must still leave room for.
+std::vector<PredictedObstacle> without_followers(std::vector<PredictedObstacle> obstacles,
+                                                 const FrenetState& ego, double ego_length,
+                                                 const std::vector<double>& lane_edges) {
+  for (std::size_t k = 0; k + 1 < lane_edges.size(); ++k) {
+    const double lo = lane_edges[k], hi = lane_edges[k + 1];
+    if (!(ego.l >= lo && ego.l <= hi)) continue;
+    const double rear = ego.s - 0.5 * ego_length;
+    std::erase_if(obstacles, [&](const PredictedObstacle& o) {
+      return o.dynamic && !o.crossing && o.l >= lo && o.l <= hi && o.s + 0.5 * o.length <= rear;
+    });
+    break;
+  }
+  return obstacles;
+}
+
 bool same_shape(const QpWarmStart& w, const PiecewiseJerkSpec& spec) {
   return w.x.size() == 3 * static_cast<Eigen::Index>(spec.n);
 }
@@ -155,9 +180,10 @@ struct Planner::CycleStart {
 };
 
 struct Planner::Sampled {
-  PotentialField field;
+  PotentialField field;  ///< the path stages' obstacles: without the followers (without_followers)
   SlGridSpec grid_spec;
   SamplingGrid grid;
+  std::vector<PredictedObstacle> obstacles;  ///< every predicted one: the speed stage's
 };
 
 struct Planner::PathPlan {
@@ -228,8 +254,9 @@ PlanningResult Planner::plan(const PlanningInput& input) {
     out.replanned = start.replanned;
     Sampled sampled = sample(input, start, out);
     PathPlan path = plan_path(start, sampled, input.previous, out);
-    SpeedPlan speed = plan_speed(start, sampled.field, path, out);
-    const bool emergency = check_contact(start, sampled.field, path, input.previous, speed, out);
+    SpeedPlan speed = plan_speed(start, sampled, path, out);
+    const bool emergency =
+        check_contact(start, sampled.obstacles, path, input.previous, speed, out);
     assemble(input, path, speed, emergency, out);
     if (config_.keep_debug) {
       keep_debug(sampled, path, speed, out);
@@ -245,9 +272,11 @@ Planner::Sampled Planner::sample(const PlanningInput& input, const CycleStart& s
                                  PlanningResult& out) const {
   const StageTimer timer(out.ms.sampling);
   const Params& p = params_;
+  std::vector<PredictedObstacle> predicted = predict(input.obstacles, start.state.s);
   PotentialField field(p.apf, start.lane_edges.front(), start.lane_edges.back(),
                        FieldEgo{start.v0, start.state.s_ddot, ego_.width},
-                       predict(input.obstacles, start.state.s), start.lane_edges);
+                       without_followers(predicted, start.state, ego_.length, start.lane_edges),
+                       start.lane_edges);
   SlGridSpec grid_spec;
   grid_spec.s0 = start.state.s;
   grid_spec.horizon = p.sampling.horizon;
@@ -260,7 +289,7 @@ Planner::Sampled Planner::sample(const PlanningInput& input, const CycleStart& s
   SamplingGrid grid = SamplingGrid::build(field, grid_spec);
   out.samples_total = grid.total_count();
   out.samples_kept = grid.kept_count();
-  return Sampled{std::move(field), grid_spec, std::move(grid)};
+  return Sampled{std::move(field), grid_spec, std::move(grid), std::move(predicted)};
 }
 
 DpPathResult Planner::search_dp_path(const CycleStart& start, Sampled& sampled, bool& retried,
@@ -413,7 +442,7 @@ SpeedProfile Planner::stop(const SpeedStart& start, double a_min, double jerk_ma
   return stop_profile(start, a_min, jerk_max, params_.st.horizon, params_.st.dt);
 }
 
-Planner::SpeedPlan Planner::plan_speed(const CycleStart& start, const PotentialField& field,
+Planner::SpeedPlan Planner::plan_speed(const CycleStart& start, const Sampled& sampled,
                                        const PathPlan& path, PlanningResult& out) {
   const Params& p = params_;
   SpeedPlan plan;
@@ -435,14 +464,15 @@ Planner::SpeedPlan Planner::plan_speed(const CycleStart& start, const PotentialF
       // Eq. 4 read for speed, for pedestrians and cyclists (StGraphSpec).
       gspec.vru_gap_min = p.safety.pass_gap_min;
       gspec.crossing_time_gap = p.safety.crossing_time_gap;
+      gspec.yield_to_crossing = p.safety.yield_to_crossing != 0;
       gspec.cap_gap_max = eq4_margin(std::max(p.speed_qp.v_max, start.v0));
       // Regions come from the planned path only: beyond its end the straight continuation
       // would run into obstacles that the next cycles' paths go around. Unless the road is
       // blocked, the speed planner may still go past the end (the continuation sets the rows
       // and the bound).
-      plan.graph = build_st_graph(field.obstacles(), path.path, gspec);
+      plan.graph = build_st_graph(sampled.obstacles, path.path, gspec);
       plan.graph.s_end = std::max(plan.graph.s_end, plan.path.s.back());
-      plan.st_grid = StSamplingGrid::build(plan.graph, field, plan.path, st_sampling(),
+      plan.st_grid = StSamplingGrid::build(plan.graph, sampled.field, plan.path, st_sampling(),
                                            config_.sampling, std::move(st_grid_spare_));
       out.st_samples_total = plan.st_grid->total_count();
       out.st_samples_kept = plan.st_grid->kept_count();
@@ -480,7 +510,8 @@ Planner::SpeedPlan Planner::plan_speed(const CycleStart& start, const PotentialF
   return plan;
 }
 
-bool Planner::check_contact(const CycleStart& start, const PotentialField& field,
+bool Planner::check_contact(const CycleStart& start,
+                            const std::vector<PredictedObstacle>& obstacles,
                             const PathPlan& path, const PreviousCycle& previous,
                             SpeedPlan& speed, PlanningResult& out) const {
   // Reading of "no comfortable profile avoids the predicted contact": the speed planner's
@@ -495,7 +526,6 @@ bool Planner::check_contact(const CycleStart& start, const PotentialField& field
                                 ? path.path.s.back()
                                 : std::numeric_limits<double>::infinity(),
                             p.st.dt};
-  const std::vector<PredictedObstacle>& obstacles = field.obstacles();
   bool emergency = false;
   if (predicted_contact(speed.profile, speed.path, obstacles, contact)) {
     if (out.speed_source != SpeedSource::kStop) {
@@ -568,7 +598,7 @@ void Planner::assemble(const PlanningInput& input, const PathPlan& path, SpeedPl
 
 void Planner::keep_debug(Sampled& sampled, PathPlan& path, SpeedPlan& speed, PlanningResult& out) {
   auto debug = std::make_shared<PlanningDebug>();
-  debug->obstacles = sampled.field.obstacles();
+  debug->obstacles = sampled.obstacles;
   debug->grid = std::move(sampled.grid);
   debug->dp_path = std::move(path.dp.path);
   debug->corridor = std::move(path.corridor);

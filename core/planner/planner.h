@@ -128,7 +128,7 @@ struct StageTimings {
 
 /// Everything a figure of one cycle draws. Filled only when PlannerConfig::keep_debug.
 struct PlanningDebug {
-  std::vector<PredictedObstacle> obstacles;
+  std::vector<PredictedObstacle> obstacles;  ///< every predicted one (the ST graph's indices); field holds the path stages'
   std::optional<SamplingGrid> grid;
   DpPath dp_path;
   Corridor corridor;
@@ -202,11 +202,12 @@ class Planner {
   Sampled sample(const PlanningInput& input, const CycleStart& start, PlanningResult& out) const;
   PathPlan plan_path(const CycleStart& start, Sampled& sampled, const PreviousCycle& previous,
                      PlanningResult& out);
-  SpeedPlan plan_speed(const CycleStart& start, const PotentialField& field,
-                       const PathPlan& path, PlanningResult& out);
+  SpeedPlan plan_speed(const CycleStart& start, const Sampled& sampled, const PathPlan& path,
+                       PlanningResult& out);
   /// The profile, else a comfortable stop, else an emergency stop; true: an emergency stop.
-  bool check_contact(const CycleStart& start, const PotentialField& field, const PathPlan& path,
-                     const PreviousCycle& previous, SpeedPlan& speed, PlanningResult& out) const;
+  bool check_contact(const CycleStart& start, const std::vector<PredictedObstacle>& obstacles,
+                     const PathPlan& path, const PreviousCycle& previous, SpeedPlan& speed,
+                     PlanningResult& out) const;
   void assemble(const PlanningInput& input, const PathPlan& path, SpeedPlan& speed,
                 bool emergency, PlanningResult& out) const;
   void keep_debug(Sampled& sampled, PathPlan& path, SpeedPlan& speed, PlanningResult& out);

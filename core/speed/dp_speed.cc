@@ -33,7 +33,17 @@ double distance_to(const StInterval& iv, double s) {
 // The regions of every boundary at every ST-graph step, with the steps' times.
 class RegionTable {
  public:
-  explicit RegionTable(const StGraph& graph) : graph_(graph) {
+  RegionTable(const StGraph& graph, double start_s) : graph_(graph) {
+    // A yield-only region bars the stations ahead of it too, unless the ego starts at or past
+    // its lower edge where it first appears (already in or beyond the conflict zone: there is
+    // nothing left to yield to).
+    barred_ahead_.reserve(graph.boundaries.size());
+    for (const StBoundary& b : graph.boundaries) {
+      const auto first = std::find(b.occupied.begin(), b.occupied.end(), true);
+      const auto k = static_cast<std::size_t>(std::distance(b.occupied.begin(), first));
+      barred_ahead_.push_back(b.yield_only && first != b.occupied.end() &&
+                              start_s < b.s_lo[k] - kStationEps);
+    }
     // The stations each graph step has a cap at, to skip the cap look-ups away from them.
     for (const PassingCap& c : graph.caps) {
       if (zone_lo_.size() < c.cap.size()) {
@@ -69,13 +79,15 @@ class RegionTable {
 
   // Whether the straight ST segment from (t0, s0) to (t1, s1) meets a region at the graph steps
   // strictly between its ends or at its ends (t0 = 0 excepted when the start is inside), or
-  // changes sides of one while it exists.
+  // changes sides of one while it exists, or is ahead of a region barred ahead.
   bool blocked(double t0, double s0, double t1, double s1) const {
     if (!(graph_.dt > 0.0)) return false;
     const double span = t1 - t0;
     const auto first = static_cast<long>(std::ceil(t0 / graph_.dt - kTimeEps));
     const auto last = static_cast<long>(std::floor(t1 / graph_.dt + kTimeEps));
-    for (const StBoundary& b : graph_.boundaries) {
+    for (std::size_t j = 0; j < graph_.boundaries.size(); ++j) {
+      const StBoundary& b = graph_.boundaries[j];
+      const bool barred_ahead = barred_ahead_[j];
       int side = 0;
       const long steps = static_cast<long>(b.t.size());
       for (long k = std::max(first, 0L); k <= std::min(last, steps - 1); ++k) {
@@ -92,6 +104,7 @@ class RegionTable {
           return true;
         }
         const int now = s < b.s_lo[idx] ? -1 : 1;
+        if (barred_ahead && now > 0) return true;
         if (side != 0 && now != side) return true;
         side = now;
       }
@@ -102,6 +115,7 @@ class RegionTable {
  private:
   const StGraph& graph_;
   std::vector<double> zone_lo_, zone_hi_;  // per graph step
+  std::vector<bool> barred_ahead_;          // per boundary
 };
 
 // Whether the ego at (t, s) with speed v, braking at a_min, stays at least kTerminalGap below
@@ -235,7 +249,7 @@ DpSpeedResult DpSpeedSearch::search(const StSamplingGrid& grid, const StGraph& g
   }
   const double dt = times.front();
   if (!(dt > 0.0)) return result;
-  const RegionTable table(graph);
+  const RegionTable table(graph, start.s);
   const Frame f{.grid = grid,
                 .graph = graph,
                 .limits = limits,

@@ -234,6 +234,7 @@ StGraph build_st_graph(const std::vector<PredictedObstacle>& obstacles, const La
     b.s_lo.assign(count, 0.0);
     b.s_hi.assign(count, 0.0);
     b.occupied.assign(count, false);
+    b.yield_only = vulnerable && ob.crossing && spec.yield_to_crossing;
     const auto merge = [&b](std::size_t k, const std::optional<StInterval>& iv) {
       if (!iv) return;
       b.s_lo[k] = b.occupied[k] ? std::min(b.s_lo[k], iv->lo) : iv->lo;

@@ -29,6 +29,9 @@ struct StBoundary {
   std::string id;
   std::vector<double> t, s_lo, s_hi;
   std::vector<bool> occupied;
+  /// A crossing pedestrian's or cyclist's region with StGraphSpec::yield_to_crossing: the
+  /// speed search may only stay behind it (DpSpeedSearch).
+  bool yield_only = false;
   bool empty() const;  ///< occupied nowhere
   /// The region at any time tt: linear between two neighbouring steps that are both occupied,
   /// the occupied one's interval where only one of the two is (so a region is never shorter in
@@ -54,6 +57,8 @@ struct StGraphSpec {
   double vru_gap_min = 0.0;        ///< [m]
   double crossing_time_gap = 0.0;  ///< [s]
   double cap_gap_max = 0.0;        ///< [m] e(v) at the highest speed the ego may reach
+  /// A crossing pedestrian's or cyclist's region is yield-only (safety.yield_to_crossing).
+  bool yield_to_crossing = false;
 };
 
 /// The speed cap beside one pedestrian or cyclist (Eq. 4 read for speed): at graph step k

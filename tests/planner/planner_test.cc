@@ -206,6 +206,43 @@ TEST(Planner, TheDpSpeedReachesTheAccelerationLimitForAnyTargetSpeed) {
   }
 }
 
+TEST(Planner, AStoppedEgoWithACarClosingFromBehindInItsLaneStillFindsItsWayAhead) {
+  // The time mapping places a car from behind that is faster than a stopped ego at the ego's
+  // own stations ahead; planned for by the path stages, it shut the ego's lane and the ego
+  // stood (no_path) until the car ran into it. The path stages leave such a follower out; the
+  // speed stage keeps it (its region rises from below), and one behind in the other lane
+  // stays in for both.
+  Scenario sc = shipped("paper_static");
+  sc.obstacles.clear();
+  Planner planner(sc, sc.params, PlannerConfig{GuideKind::kApf, SamplingMode::kAdaptive, true});
+  PlanningInput in;
+  FrenetState f;
+  f.s = 60.0;
+  in.ego = to_cartesian(sc.reference_line, f);  // standing in the right lane's centre
+  const auto car = [&](const char* id, double s, double l) {
+    ObstacleState o;
+    o.id = id;
+    frenet_to_xy(sc.reference_line, s, l, o.x, o.y);
+    o.heading = sc.reference_line.at(s).heading;
+    o.speed = 4.0;
+    o.length = 4.8;
+    o.width = 1.9;
+    o.mass = 1500.0;
+    return o;
+  };
+  in.obstacles.push_back(car("follower", 60.0 - 4.8 - 6.0, 0.2));
+  in.obstacles.push_back(car("beside_behind", 60.0 - 4.8 - 6.0, sc.road.lane_width));
+  const PlanningResult r = planner.plan(in);
+  EXPECT_EQ(r.path_source, PathSource::kQp) << to_string(r.reason);
+  EXPECT_NE(r.status, PlanStatus::kStop) << to_string(r.reason);
+  EXPECT_GT(r.trajectory.points.back().s, 60.0 + 10.0);
+  ASSERT_TRUE(r.debug && r.debug->field);
+  const auto& seen = r.debug->field->obstacles();
+  EXPECT_EQ(seen.size(), 1u);
+  EXPECT_TRUE(!seen.empty() && seen.front().id == "beside_behind");
+  EXPECT_EQ(r.debug->obstacles.size(), 2u);  // the speed stage's
+}
+
 TEST(Planner, CycleSeedsDifferPerCycleAndRepeat) {
   EXPECT_EQ(cycle_seed(1, 5), cycle_seed(1, 5));
   EXPECT_NE(cycle_seed(1, 5), cycle_seed(1, 6));

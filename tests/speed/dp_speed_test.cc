@@ -119,6 +119,46 @@ TEST(DpSpeed, APedestrianThatCrossedBeforeTheEgoArrivesHasNoEffect) {
   EXPECT_EQ(gone.dp.profile.s, free_road.dp.profile.s);
 }
 
+TEST(DpSpeed, ACrossingPedestrianIsNeverPassedAheadOfWhenItsRegionIsYieldOnly) {
+  // On the path (|l| <= 1.55 m) from 2.5 s to 5.08 s at s = 25 m, region [21.05, 28.95]:
+  // accelerating at 2 m/s^2 the ego is past 28.95 m by 2.5 s, far cheaper than standing
+  // until 5.08 s; yield-only, it stays behind the region and never speeds up to do so.
+  const auto run = [](bool yield_only) {
+    SpeedCase c;
+    PredictedObstacle ped = pedestrian("ped", 25.0, -(1.55 + 1.2 * 2.5), 1.2);
+    ped.crossing = true;
+    c.obstacles = {ped};
+    c.spec.yield_to_crossing = yield_only;
+    c.run();
+    return c;
+  };
+  const SpeedCase ahead = run(false);
+  ASSERT_TRUE(ahead.dp.ok);
+  ASSERT_EQ(ahead.graph.boundaries.size(), 1u);
+  EXPECT_FALSE(ahead.graph.boundaries[0].yield_only);
+  EXPECT_EQ(ahead.dp.decisions[0], StDecision::kOvertake);  // what the flag forbids
+  const SpeedCase behind = run(true);
+  ASSERT_TRUE(behind.dp.ok);
+  ASSERT_EQ(behind.graph.boundaries.size(), 1u);
+  const StBoundary& b = behind.graph.boundaries[0];
+  EXPECT_TRUE(b.yield_only);
+  EXPECT_EQ(behind.dp.decisions[0], StDecision::kYield);
+  for (std::size_t k = 0; k < b.t.size(); ++k) {
+    if (b.occupied[k]) EXPECT_LT(behind.dp.profile.eval(b.t[k]), b.s_lo[k]) << b.t[k];
+  }
+  for (double v : behind.dp.profile.v) EXPECT_LE(v, 9.72 + 1e-6);
+  // A start already at or past the region where it first appears has nothing to yield to.
+  SpeedCase past;
+  PredictedObstacle ped = pedestrian("ped", 25.0, -(1.55 + 1.2 * 2.5), 1.2);
+  ped.crossing = true;
+  past.obstacles = {ped};
+  past.spec.yield_to_crossing = true;
+  past.start = {30.0, 9.72, 0.0};
+  past.path = testing::straight_path(30.0, 130.0);
+  past.run();
+  EXPECT_TRUE(past.dp.ok);
+}
+
 TEST(DpSpeed, FollowsASlowLeadCarBelowItsRegion) {
   SpeedCase c;
   c.obstacles = {car("slow", 25.0, 0.0, 5.0)};

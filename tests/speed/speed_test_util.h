@@ -102,6 +102,7 @@ struct SpeedCase {
   SpeedStart start{0.0, 9.72, 0.0};
   SpeedLimits limits = default_limits();
   SamplingMode mode = SamplingMode::kUniform;
+  StGraphSpec spec = default_graph_spec();
 
   StGraph graph;
   StSamplingGrid grid;
@@ -109,7 +110,7 @@ struct SpeedCase {
 
   SpeedCase& run() {
     const Params p = default_params();
-    graph = build_st_graph(obstacles, path, default_graph_spec());
+    graph = build_st_graph(obstacles, path, spec);
     const PotentialField field(p.apf, -1.75, 5.25, FieldEgo{start.v, start.a, kEgoWidth},
                                obstacles);
     grid = StSamplingGrid::build(graph, field, path, p.st_sampling, mode);
