@@ -29,20 +29,41 @@ double distance_to(const StInterval& iv, double s) {
   return 0.0;
 }
 
+// The distance a stop from the start takes: the acceleration ramps to a_min at jerk_max and
+// stays there until the speed is 0 (integrated every 10 ms, rounded up a step).
+double comfortable_stop_distance(const SpeedStart& start, const SpeedLimits& limits) {
+  constexpr double kStep = 0.01;  // [s]
+  double v = std::max(start.v, 0.0), a = std::min(start.a, 0.0), d = 0.0;
+  const double jerk = limits.jerk_max > 0.0 ? limits.jerk_max : kInf;
+  for (int i = 0; v > 0.0 && i < 100000; ++i) {
+    a = std::max(limits.a_min, a - jerk * kStep);
+    const double v_next = std::max(0.0, v + a * kStep);
+    d += v * kStep;  // the step's larger speed: never short
+    v = v_next;
+  }
+  return d;
+}
+
 // One DP node: the cheapest chain reaching it.
 // The regions of every boundary at every ST-graph step, with the steps' times.
 class RegionTable {
  public:
-  RegionTable(const StGraph& graph, double start_s) : graph_(graph) {
-    // A yield-only region bars the stations ahead of it too, unless the ego starts at or past
-    // its lower edge where it first appears (already in or beyond the conflict zone: there is
-    // nothing left to yield to).
+  RegionTable(const StGraph& graph, const SpeedStart& start, const SpeedLimits& limits)
+      : graph_(graph) {
+    // A yield-only region bars the stations ahead of it too, when a comfortable stop (a_min
+    // after a jerk_max ramp) still ends behind its lowest lower edge: then yielding costs
+    // comfort at most. When it does not (the ego is already too near, or in or past the
+    // zone), the region is an ordinary one and passing ahead stays possible: forcing a yield
+    // there left only profiles whose bounds the speed QP relaxes, and the ego ran into the
+    // pedestrian it could have passed.
+    const double stop_end = start.s + comfortable_stop_distance(start, limits);
     barred_ahead_.reserve(graph.boundaries.size());
     for (const StBoundary& b : graph.boundaries) {
-      const auto first = std::find(b.occupied.begin(), b.occupied.end(), true);
-      const auto k = static_cast<std::size_t>(std::distance(b.occupied.begin(), first));
-      barred_ahead_.push_back(b.yield_only && first != b.occupied.end() &&
-                              start_s < b.s_lo[k] - kStationEps);
+      double lowest = kInf;
+      for (std::size_t k = 0; k < b.occupied.size(); ++k) {
+        if (b.occupied[k]) lowest = std::min(lowest, b.s_lo[k]);
+      }
+      barred_ahead_.push_back(b.yield_only && stop_end < lowest - kStationEps);
     }
     // The stations each graph step has a cap at, to skip the cap look-ups away from them.
     for (const PassingCap& c : graph.caps) {
@@ -249,7 +270,7 @@ DpSpeedResult DpSpeedSearch::search(const StSamplingGrid& grid, const StGraph& g
   }
   const double dt = times.front();
   if (!(dt > 0.0)) return result;
-  const RegionTable table(graph, start.s);
+  const RegionTable table(graph, start, limits);
   const Frame f{.grid = grid,
                 .graph = graph,
                 .limits = limits,

@@ -72,10 +72,11 @@ SpeedLimits make_speed_limits(const SpeedQpParams& params, double v_ref,
 ///   (s linear in t) it must be outside every region and stay on one side of it while the
 ///   region exists; at t = 0 a start inside a region is not checked. A yield-only region
 ///   (StBoundary::yield_only: a crossing pedestrian or cyclist) may not be passed ahead of
-///   either: the edge must stay below it at every step it exists, unless the start is at or
-///   past its lower edge where it first appears (reading of issue 15's "the ego reaches the
-///   conflict zone only after it has left it", as Apollo's speed decider stops for
-///   pedestrians instead of overtaking them).
+///   either: the edge must stay below it at every step it exists, when a comfortable stop
+///   from the start (a_min after a jerk_max ramp) ends behind its lowest lower edge; when it
+///   does not, it is an ordinary region (reading of issue 15's "the ego reaches the conflict
+///   zone only after it has left it", as Apollo's speed decider stops for pedestrians, where
+///   the ego can stop).
 /// - A node inside a region, or nearer than 0.5 m to one (cost_obs = +inf), is unusable
 ///   whatever w14 is.
 /// - Eq. 25's d_min for pedestrians and cyclists (reading, Eq. 4 read for speed): the ego's

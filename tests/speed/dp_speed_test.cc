@@ -122,7 +122,8 @@ TEST(DpSpeed, APedestrianThatCrossedBeforeTheEgoArrivesHasNoEffect) {
 TEST(DpSpeed, ACrossingPedestrianIsNeverPassedAheadOfWhenItsRegionIsYieldOnly) {
   // On the path (|l| <= 1.55 m) from 2.5 s to 5.08 s at s = 25 m, region [21.05, 28.95]:
   // accelerating at 2 m/s^2 the ego is past 28.95 m by 2.5 s, far cheaper than standing
-  // until 5.08 s; yield-only, it stays behind the region and never speeds up to do so.
+  // until 5.08 s; yield-only, it stays behind the region (a comfortable stop from 0 m at
+  // 9.72 m/s ends at about 16.7 m) and never speeds up to do so.
   const auto run = [](bool yield_only) {
     SpeedCase c;
     PredictedObstacle ped = pedestrian("ped", 25.0, -(1.55 + 1.2 * 2.5), 1.2);
@@ -147,6 +148,17 @@ TEST(DpSpeed, ACrossingPedestrianIsNeverPassedAheadOfWhenItsRegionIsYieldOnly) {
     if (b.occupied[k]) EXPECT_LT(behind.dp.profile.eval(b.t[k]), b.s_lo[k]) << b.t[k];
   }
   for (double v : behind.dp.profile.v) EXPECT_LE(v, 9.72 + 1e-6);
+  // Too near for a comfortable stop before it (8 m further on: the stop at a_min after the
+  // jerk ramp would end beyond 21.05 m), it is an ordinary region: passing ahead stays open.
+  SpeedCase near;
+  PredictedObstacle near_ped = pedestrian("ped", 25.0, -(1.55 + 1.2 * 2.5), 1.2);
+  near_ped.crossing = true;
+  near.obstacles = {near_ped};
+  near.spec.yield_to_crossing = true;
+  near.start = {8.0, 9.72, 0.0};
+  near.run();
+  ASSERT_TRUE(near.dp.ok);
+  EXPECT_EQ(near.dp.decisions[0], StDecision::kOvertake);
   // A start already at or past the region where it first appears has nothing to yield to.
   SpeedCase past;
   PredictedObstacle ped = pedestrian("ped", 25.0, -(1.55 + 1.2 * 2.5), 1.2);
