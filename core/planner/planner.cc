@@ -525,7 +525,7 @@ bool Planner::check_contact(const CycleStart& start,
                             path.have_path && !path.blocked
                                 ? path.path.s.back()
                                 : std::numeric_limits<double>::infinity(),
-                            p.st.dt};
+                            p.st.dt, p.safety.pass_gap_min};
   bool emergency = false;
   if (predicted_contact(speed.profile, speed.path, obstacles, contact)) {
     if (out.speed_source != SpeedSource::kStop) {
@@ -544,7 +544,8 @@ bool Planner::check_contact(const CycleStart& start,
       if (predicted_contact(speed.profile, speed.path, obstacles, contact)) {
         LateralPath straight = hold_lane(start.state.s, start.state.l, p.planner.hold_length);
         const ContactSpec straight_contact{ego_.length, ego_.width,
-                                           std::numeric_limits<double>::infinity(), p.st.dt};
+                                           std::numeric_limits<double>::infinity(), p.st.dt,
+                                           p.safety.pass_gap_min};
         if (!predicted_contact(speed.profile, straight, obstacles, straight_contact)) {
           speed.path = std::move(straight);
           out.path_source = PathSource::kHold;

@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "core/geometry/box.h"
+#include "core/scenario/scenario.h"
 
 namespace apfplan {
 
@@ -25,8 +26,9 @@ std::optional<double> predicted_contact(const SpeedProfile& profile, const Later
     for (const PredictedObstacle& ob : obstacles) {
       const double s_ob = ob.s_at(t);
       if (!(s_ob > s) || !(v > ob.s_dot)) continue;
-      if (s_ob - s > ego_reach + 0.5 * std::hypot(ob.length, ob.width)) continue;
-      if (boxes_intersect(ego, ob.sl_box(t, 0.0))) return t;
+      const double grow = is_vulnerable(ob.kind) ? spec.vru_margin : 0.0;
+      if (s_ob - s > ego_reach + 0.5 * std::hypot(ob.length, ob.width) + grow) continue;
+      if (boxes_intersect(ego, ob.sl_box(t, grow))) return t;
     }
   }
   return std::nullopt;

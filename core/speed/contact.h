@@ -15,6 +15,9 @@ struct ContactSpec {
   double ego_length = 4.8, ego_width = 1.9;  ///< [m]
   double s_max = 0.0;  ///< stations beyond this are not checked [m]
   double dt = 0.1;     ///< check step [s]
+  /// A pedestrian's or cyclist's footprint grows by this [m] (safety.pass_gap_min: nearer
+  /// than that the ego does not pass one, so coming nearer counts as touching it).
+  double vru_margin = 0.0;
 };
 
 /// The first time t in (0, profile end] (every spec.dt) at which the ego, at s = profile(t) on

@@ -55,15 +55,17 @@ TEST(PlanStatus, AFreeRoadIsOkWithNoReason) {
 }
 
 TEST(PlanStatus, ARelaxedYieldBoundIsAFallbackWithItsReason) {
-  // A pedestrian crossing slowly (0.6 m/s) in the middle of the lane, its near edge 0.5 m
+  // A pedestrian crossing slowly (0.6 m/s) in the middle of the lane, its near edge 1.0 m
   // beyond where the hardest comfortable stop from 9.72 m/s (16.67 m) puts the ego's front.
-  // Its ST region, grown by the least gap (0.74 m) and half the ego width, begins 1.19 m
+  // Its ST region, grown by the least gap (0.74 m) and half the ego width, begins 0.69 m
   // before that edge: no comfortable profile stays below it, so the speed QP moves the yield
-  // bound up to the stop. The stop itself keeps clear of the pedestrian: no contact, no
-  // emergency; the cycle is a fallback that says why.
+  // bound up to the stop. The stop itself keeps more than the least gap from the pedestrian:
+  // no contact, no emergency; the cycle is a fallback that says why. (0.5 m beyond, the stop
+  // would come nearer than the least gap, which the contact check counts as touching: an
+  // emergency; see the end.)
   const Scenario sc = shipped("paper_static");
   const double s0 = 150.0, stop = 16.67;
-  const double near_edge = s0 + 0.5 * sc.ego.length + stop + 0.5;
+  const double near_edge = s0 + 0.5 * sc.ego.length + stop + 1.0;
   Planner planner(sc, sc.params, PlannerConfig{GuideKind::kApf, SamplingMode::kAdaptive, false});
   const PlanningResult r =
       planner.plan(ego_at(sc, s0, sc.ego.target_speed, {walker(sc, near_edge + 0.3, 0.0, 0.6)}));
@@ -82,6 +84,12 @@ TEST(PlanStatus, ARelaxedYieldBoundIsAFallbackWithItsReason) {
     EXPECT_FALSE(boxes_intersect(ego, ped)) << "t = " << t;
   }
   EXPECT_LT(v_least, 3.0);
+  // Half a metre nearer, the comfortable stop ends 0.5 m from it, below the least gap.
+  Planner nearer(sc, sc.params, PlannerConfig{GuideKind::kApf, SamplingMode::kAdaptive, false});
+  const PlanningResult e = nearer.plan(
+      ego_at(sc, s0, sc.ego.target_speed, {walker(sc, near_edge - 0.5 + 0.3, 0.0, 0.6)}));
+  EXPECT_EQ(e.status, PlanStatus::kEmergency);
+  EXPECT_EQ(e.reason, PlanReason::kEmergency);
 }
 
 TEST(PlanStatus, AnRrtThatDoesNotReachItsGoalIsAFallbackWithItsReason) {

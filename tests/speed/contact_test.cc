@@ -56,6 +56,23 @@ TEST(PredictedContact, AStandingBoxAheadIsTouchedWhenTheFrontReachesIt) {
   EXPECT_NEAR(*t_car, 5.1, 1e-9);
 }
 
+TEST(PredictedContact, APedestrianOrCyclistIsTouchedWhenTheEgoComesNearerThanTheMargin) {
+  // A standing pedestrian 30 m ahead whose box (0.6 m wide along l) ends 0.5 m beside the
+  // ego's side: no contact of the footprints; with the least gap of 0.74 m as the margin, the
+  // ego's front meets the grown box. A car in its place is not grown.
+  const double l = 0.5 * 1.9 + 0.5 + 0.3;
+  PredictedObstacle ped = testing::pedestrian("p", 30.0, l, 0.0);
+  ped.dynamic = false;
+  const LateralPath path = straight_path(0.0, 200.0);
+  EXPECT_FALSE(predicted_contact(constant_speed(10.0), path, {ped}, spec()));
+  ContactSpec margin = spec();
+  margin.vru_margin = 0.74;
+  EXPECT_TRUE(predicted_contact(constant_speed(10.0), path, {ped}, margin));
+  EXPECT_FALSE(predicted_contact(constant_speed(10.0), path, {box_at(30.0, l, 0.6, 0.6)}, margin));
+  margin.vru_margin = 0.45;  // below the 0.5 m gap
+  EXPECT_FALSE(predicted_contact(constant_speed(10.0), path, {ped}, margin));
+}
+
 TEST(PredictedContact, BesideBehindFasterOrBeyondTheCheckedPathIsNoContact) {
   const LateralPath path = straight_path(0.0, 200.0);
   // A car beside, 0.1 m from the ego's side.
