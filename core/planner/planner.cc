@@ -78,15 +78,19 @@ class StageTimer {
 };
 
 // The obstacles without the moving ones behind the ego in its lane (the lane of its centre,
-// and theirs), which the path stages (field, SL grid, DP path, corridor) do not plan for: the
-// ego cannot pass one by path, and the time mapping places one faster than a slow or stopped
-// ego at the ego's own stations ahead, which shuts the ego's lane. On a development suite
+// and theirs), for a second try of the path stages (field, SL grid, DP path, corridor) when
+// the first finds no path: the time mapping places a follower faster than a slow or stopped
+// ego at the ego's own stations ahead, which can shut the ego's lane. On a development suite
 // (passing_52001_0243, 0558) the ego, stopped for a crossing cyclist or pedestrian, stood on
-// no_path with the road clear until the slow car behind ran into it. The speed stage and the
-// contact check keep them: their ST regions rise from below and keep the ego ahead of them
-// (left out there too, the cars closing in from behind on dense_traffic ran into the
-// traditional and DP runs). Standing ones are kept (they cannot come into the way), and so is
-// one behind in another lane, which a lane change must still leave room for.
+// no_path with the road clear until the slow car behind ran into it. Where a path exists they
+// stay in (on ZAM_Tutorial-1_2 the improved APF moves aside from a car closing in at 23 m/s
+// that changes into its lane; left out always, it was hit from behind; left out only below
+// planner.time_speed_min, the ego of 0558 crept at 1.2-1.4 m/s between no_path cycles and
+// was hit). The speed stage and the contact check always keep them: their ST regions rise
+// from below and keep the ego ahead of them (left out there too, the cars closing in from
+// behind on dense_traffic ran into the traditional and DP runs). Standing ones are kept
+// (they cannot come into the way), and so is one behind in another lane, which a lane change
+// must still leave room for.
 std::vector<PredictedObstacle> without_followers(std::vector<PredictedObstacle> obstacles,
                                                  const FrenetState& ego, double ego_length,
                                                  const std::vector<double>& lane_edges) {
@@ -252,8 +256,27 @@ PlanningResult Planner::plan(const PlanningInput& input) {
     const CycleStart start = stitch(input);
     out.start = start.state;
     out.replanned = start.replanned;
-    Sampled sampled = sample(input, start, out);
+    Sampled sampled = sample(input, start, Followers::kKept, out);
     PathPlan path = plan_path(start, sampled, input.previous, out);
+    if (!path.have_path) {
+      // Without a path, once more without the followers (without_followers): when they were
+      // what shut the ego's lane, the cycle drives on. A try that finds none either leaves
+      // the cycle's record as the first made it (but for the time both took).
+      const PlanningResult first = out;
+      Sampled lean = sample(input, start, Followers::kLeftOut, out);
+      PathPlan retry;
+      if (lean.field.obstacles().size() < sampled.obstacles.size()) {
+        retry = plan_path(start, lean, input.previous, out);
+      }
+      if (retry.have_path) {
+        sampled = std::move(lean);
+        path = std::move(retry);
+      } else {
+        const StageTimings ms = out.ms;
+        out = first;
+        out.ms = ms;
+      }
+    }
     SpeedPlan speed = plan_speed(start, sampled, path, out);
     const bool emergency =
         check_contact(start, sampled.obstacles, path, input.previous, speed, out);
@@ -269,13 +292,16 @@ PlanningResult Planner::plan(const PlanningInput& input) {
 }
 
 Planner::Sampled Planner::sample(const PlanningInput& input, const CycleStart& start,
-                                 PlanningResult& out) const {
+                                 Followers followers, PlanningResult& out) const {
   const StageTimer timer(out.ms.sampling);
   const Params& p = params_;
   std::vector<PredictedObstacle> predicted = predict(input.obstacles, start.state.s);
   PotentialField field(p.apf, start.lane_edges.front(), start.lane_edges.back(),
                        FieldEgo{start.v0, start.state.s_ddot, ego_.width},
-                       without_followers(predicted, start.state, ego_.length, start.lane_edges),
+                       followers == Followers::kLeftOut
+                           ? without_followers(predicted, start.state, ego_.length,
+                                               start.lane_edges)
+                           : predicted,
                        start.lane_edges);
   SlGridSpec grid_spec;
   grid_spec.s0 = start.state.s;

@@ -199,7 +199,9 @@ class Planner {
   struct SpeedPlan;   // the speed stage's path, ST graph, ST grid, DP speed, profile
 
   CycleStart stitch(const PlanningInput& input) const;
-  Sampled sample(const PlanningInput& input, const CycleStart& start, PlanningResult& out) const;
+  enum class Followers { kKept, kLeftOut };  // see without_followers (planner.cc)
+  Sampled sample(const PlanningInput& input, const CycleStart& start, Followers followers,
+                 PlanningResult& out) const;
   PathPlan plan_path(const CycleStart& start, Sampled& sampled, const PreviousCycle& previous,
                      PlanningResult& out);
   SpeedPlan plan_speed(const CycleStart& start, const Sampled& sampled, const PathPlan& path,
