@@ -184,7 +184,7 @@ struct Planner::CycleStart {
 };
 
 struct Planner::Sampled {
-  PotentialField field;  ///< the path stages' obstacles: without the followers (without_followers)
+  PotentialField field;  ///< the path stages' obstacles (the second try's: without_followers)
   SlGridSpec grid_spec;
   SamplingGrid grid;
   std::vector<PredictedObstacle> obstacles;  ///< every predicted one: the speed stage's
