@@ -256,27 +256,15 @@ PlanningResult Planner::plan(const PlanningInput& input) {
     const CycleStart start = stitch(input);
     out.start = start.state;
     out.replanned = start.replanned;
-    Sampled sampled = sample(input, start, Followers::kKept, out);
-    PathPlan path = plan_path(start, sampled, input.previous, out);
-    if (!path.have_path) {
-      // Without a path, once more without the followers (without_followers): when they were
-      // what shut the ego's lane, the cycle drives on. A try that finds none either leaves
-      // the cycle's record as the first made it (but for the time both took).
-      const PlanningResult first = out;
-      Sampled lean = sample(input, start, Followers::kLeftOut, out);
-      PathPlan retry;
-      if (lean.field.obstacles().size() < sampled.obstacles.size()) {
-        retry = plan_path(start, lean, input.previous, out);
-      }
-      if (retry.have_path) {
-        sampled = std::move(lean);
-        path = std::move(retry);
-      } else {
-        const StageTimings ms = out.ms;
-        out = first;
-        out.ms = ms;
-      }
+    std::vector<PredictedObstacle> predicted;
+    {
+      const StageTimer timer(out.ms.sampling);
+      predicted = predict(input.obstacles, start.state.s);
     }
+    std::vector<PredictedObstacle> path_obstacles = predicted;
+    Sampled sampled = sample(start, std::move(predicted), std::move(path_obstacles), out);
+    PathPlan path = plan_path(start, sampled, input.previous, out);
+    if (!path.have_path) retry_without_followers(start, input.previous, sampled, path, out);
     SpeedPlan speed = plan_speed(start, sampled, path, out);
     const bool emergency =
         check_contact(start, sampled.obstacles, path, input.previous, speed, out);
@@ -291,18 +279,35 @@ PlanningResult Planner::plan(const PlanningInput& input) {
   return out;
 }
 
-Planner::Sampled Planner::sample(const PlanningInput& input, const CycleStart& start,
-                                 Followers followers, PlanningResult& out) const {
+void Planner::retry_without_followers(const CycleStart& start, const PreviousCycle& previous,
+                                      Sampled& sampled, PathPlan& path, PlanningResult& out) {
+  // When the followers were what shut the ego's lane, the cycle drives on. A try that finds
+  // no path either leaves the cycle's record as the first made it (but for the time both took).
+  std::vector<PredictedObstacle> lean =
+      without_followers(sampled.obstacles, start.state, ego_.length, start.lane_edges);
+  if (lean.size() == sampled.obstacles.size()) return;  // none to leave out
+  const PlanningResult first = out;
+  Sampled tried = sample(start, sampled.obstacles, std::move(lean), out);
+  PathPlan retry = plan_path(start, tried, previous, out);
+  if (retry.have_path) {
+    sampled = std::move(tried);
+    path = std::move(retry);
+    return;
+  }
+  const StageTimings ms = out.ms;
+  out = first;
+  out.ms = ms;
+}
+
+Planner::Sampled Planner::sample(const CycleStart& start,
+                                 std::vector<PredictedObstacle> predicted,
+                                 std::vector<PredictedObstacle> path_obstacles,
+                                 PlanningResult& out) const {
   const StageTimer timer(out.ms.sampling);
   const Params& p = params_;
-  std::vector<PredictedObstacle> predicted = predict(input.obstacles, start.state.s);
   PotentialField field(p.apf, start.lane_edges.front(), start.lane_edges.back(),
                        FieldEgo{start.v0, start.state.s_ddot, ego_.width},
-                       followers == Followers::kLeftOut
-                           ? without_followers(predicted, start.state, ego_.length,
-                                               start.lane_edges)
-                           : predicted,
-                       start.lane_edges);
+                       std::move(path_obstacles), start.lane_edges);
   SlGridSpec grid_spec;
   grid_spec.s0 = start.state.s;
   grid_spec.horizon = p.sampling.horizon;

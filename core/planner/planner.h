@@ -199,11 +199,15 @@ class Planner {
   struct SpeedPlan;   // the speed stage's path, ST graph, ST grid, DP speed, profile
 
   CycleStart stitch(const PlanningInput& input) const;
-  enum class Followers { kKept, kLeftOut };  // see without_followers (planner.cc)
-  Sampled sample(const PlanningInput& input, const CycleStart& start, Followers followers,
-                 PlanningResult& out) const;
+  /// The field and SL grid of path_obstacles; Sampled::obstacles holds all of predicted.
+  Sampled sample(const CycleStart& start, std::vector<PredictedObstacle> predicted,
+                 std::vector<PredictedObstacle> path_obstacles, PlanningResult& out) const;
   PathPlan plan_path(const CycleStart& start, Sampled& sampled, const PreviousCycle& previous,
                      PlanningResult& out);
+  /// After a cycle without a path: the path stages once more without the followers
+  /// (without_followers, planner.cc); sampled and path become that try's when it has one.
+  void retry_without_followers(const CycleStart& start, const PreviousCycle& previous,
+                               Sampled& sampled, PathPlan& path, PlanningResult& out);
   SpeedPlan plan_speed(const CycleStart& start, const Sampled& sampled, const PathPlan& path,
                        PlanningResult& out);
   /// The profile, else a comfortable stop, else an emergency stop; true: an emergency stop.

@@ -124,12 +124,14 @@ TEST(DpSpeed, ACrossingPedestrianIsNeverPassedAheadOfWhenItsRegionIsYieldOnly) {
   // accelerating at 2 m/s^2 the ego is past 28.95 m by 2.5 s, far cheaper than standing
   // until 5.08 s; yield-only, it stays behind the region (a comfortable stop from 0 m at
   // 9.72 m/s ends at about 16.7 m) and never speeds up to do so.
-  const auto run = [](bool yield_only) {
+  const auto run = [](bool yield_only, double s0 = 0.0) {
     SpeedCase c;
     PredictedObstacle ped = pedestrian("ped", 25.0, -(1.55 + 1.2 * 2.5), 1.2);
     ped.crossing = true;
     c.obstacles = {ped};
     c.spec.yield_to_crossing = yield_only;
+    c.start = {s0, 9.72, 0.0};
+    c.path = testing::straight_path(s0, s0 + 100.0);
     c.run();
     return c;
   };
@@ -150,25 +152,11 @@ TEST(DpSpeed, ACrossingPedestrianIsNeverPassedAheadOfWhenItsRegionIsYieldOnly) {
   for (double v : behind.dp.profile.v) EXPECT_LE(v, 9.72 + 1e-6);
   // Too near for a comfortable stop before it (8 m further on: the stop at a_min after the
   // jerk ramp would end beyond 21.05 m), it is an ordinary region: passing ahead stays open.
-  SpeedCase near;
-  PredictedObstacle near_ped = pedestrian("ped", 25.0, -(1.55 + 1.2 * 2.5), 1.2);
-  near_ped.crossing = true;
-  near.obstacles = {near_ped};
-  near.spec.yield_to_crossing = true;
-  near.start = {8.0, 9.72, 0.0};
-  near.run();
+  const SpeedCase near = run(true, 8.0);
   ASSERT_TRUE(near.dp.ok);
   EXPECT_EQ(near.dp.decisions[0], StDecision::kOvertake);
   // A start already at or past the region where it first appears has nothing to yield to.
-  SpeedCase past;
-  PredictedObstacle ped = pedestrian("ped", 25.0, -(1.55 + 1.2 * 2.5), 1.2);
-  ped.crossing = true;
-  past.obstacles = {ped};
-  past.spec.yield_to_crossing = true;
-  past.start = {30.0, 9.72, 0.0};
-  past.path = testing::straight_path(30.0, 130.0);
-  past.run();
-  EXPECT_TRUE(past.dp.ok);
+  EXPECT_TRUE(run(true, 30.0).dp.ok);
 }
 
 TEST(DpSpeed, FollowsASlowLeadCarBelowItsRegion) {
