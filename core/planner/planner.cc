@@ -209,6 +209,7 @@ struct Planner::SpeedPlan {
   DpSpeedResult dp;
   SpeedProfile profile;
   RelaxedBounds relaxed;  // of the speed QP whose profile the cycle uses
+  double limit_excess = 0.0;  ///< that QP's SpeedQpResult::speed_limit_excess [m/s]
   bool contact_stop = false;  ///< a comfortable stop replaced a profile that touched an obstacle
 };
 
@@ -527,6 +528,7 @@ Planner::SpeedPlan Planner::plan_speed(const CycleStart& start, const Sampled& s
         speed_warm_ = std::move(qp_result.warm_start);
         out.speed_source = SpeedSource::kQp;
         plan.relaxed = {qp_result.yield_bounds_relaxed, qp_result.overtake_bounds_relaxed};
+        plan.limit_excess = qp_result.speed_limit_excess;
       } else {
         plan.profile = plan.dp.profile;
         speed_warm_.reset();
@@ -616,6 +618,9 @@ void Planner::assemble(const PlanningInput& input, const PathPlan& path, SpeedPl
   }
   if (speed.relaxed.yield) note(PlanReason::kYieldBoundsRelaxed);
   if (speed.relaxed.overtake) note(PlanReason::kOvertakeBoundsRelaxed);
+  if (out.speed_source == SpeedSource::kQp && speed.limit_excess > kSpeedLimitTolerance) {
+    note(PlanReason::kSpeedLimitExceeded);
+  }
   if (path.sampling_retry) note(PlanReason::kSamplingRetry);
   if (emergency) {
     out.status = PlanStatus::kEmergency;

@@ -51,7 +51,7 @@ struct PlanningInput {
 
 /// ok: path QP and speed QP solved, nothing relaxed; fallback: the cycle used a second-best
 /// result (a QP failed and the DP result was used, a guide line did not reach its goal, the
-/// speed QP relaxed a region bound, the uniform-grid retry); stop: no path or no speed
+/// speed QP relaxed a region bound or exceeds a speed limit, the uniform-grid retry); stop: no path or no speed
 /// profile, or the planned profile would touch an obstacle that a comfortable stop avoids: a
 /// stop within the comfortable deceleration limit (speed_qp.a_min); emergency: no comfortable
 /// profile avoids a predicted contact: a stop at vehicle.a_emergency.
@@ -74,6 +74,9 @@ std::string_view to_string(PlanStatus status);
 ///   yield_bounds_relaxed     the speed QP moved a yield bound up to the hardest comfortable
 ///                            stop (or to the DP's own s): the profile may enter that region
 ///   overtake_bounds_relaxed  likewise for an overtaken region's lower bound
+///   speed_limit_exceeded     the speed QP's profile is faster than v_max, the curvature limit
+///                            or an Eq. 4 cap at its own station by more than
+///                            kSpeedLimitTolerance (no comfortable stop gets below it in time)
 ///   sampling_retry     adaptive sampling left no way through; the uniform grid's DP was used
 ///   none               ok
 /// The path_source, speed_source and the QP statuses say which stages the fallback used.
@@ -90,6 +93,7 @@ enum class PlanReason {
   kRrtUnsolved,
   kYieldBoundsRelaxed,
   kOvertakeBoundsRelaxed,
+  kSpeedLimitExceeded,
   kSamplingRetry,
   kNone,
 };
@@ -104,7 +108,8 @@ inline constexpr PlanReason kAllPlanReasons[] = {
     PlanReason::kQpNumerical,        PlanReason::kQpInvalidInput,
     PlanReason::kGuideFailed,        PlanReason::kRrtUnsolved,
     PlanReason::kYieldBoundsRelaxed, PlanReason::kOvertakeBoundsRelaxed,
-    PlanReason::kSamplingRetry,      PlanReason::kNone};
+    PlanReason::kSpeedLimitExceeded, PlanReason::kSamplingRetry,
+    PlanReason::kNone};
 
 /// Where a cycle's path comes from: the path QP; the DP path (the QP failed and the ego is not
 /// on a drivable last path); the rest of the last cycle's drivable path (the QP failed);

@@ -190,35 +190,40 @@ SpeedQpResult SpeedQp::solve(QpSolver& solver, const DpSpeedResult& dp, const St
     result.status = QpStatus::kNumericalError;
     return result;
   }
-  // The Eq. 4 caps bound v at the DP's s; where the QP's own s lags behind the DP's as the DP
-  // leaves a cap's zone (the QP smooths its steps) the cap there is lower: the bound takes it
-  // (never below the hardest stop, as in make_spec) and the QP is solved once more.
-  if (!graph.caps.empty()) {
-    const double dt = spec.delta;
-    const SpeedProfile stop = stop_profile({spec.init[0], spec.init[1], spec.init[2]}, limits.a_min,
-                                           limits.jerk_max, dt * (spec.n - 1), dt);
-    const double v_margin = limits.jerk_max * dt * dt;
-    bool tightened = false;
-    for (std::size_t i = 1; i < sol.x.size() && i < stop.v.size(); ++i) {
-      const double bound = std::max(graph.speed_cap_at(dt * static_cast<double>(i), sol.x[i]),
-                                    stop.v[i] + v_margin);
-      if (sol.dx[i] > bound + 1e-6 && bound < spec.dx_upper[i]) {
-        spec.dx_upper[i] = bound;
-        tightened = true;
-      }
+  // The speed limits (curvature, Eq. 4 caps) bound v at the DP's s; where the QP's own s
+  // differs (the QP smooths the DP's steps: it lags as the DP leaves a cap's zone, or runs
+  // ahead into a curve) the limit there is lower: the bound takes it (never below the hardest
+  // stop, as in make_spec) and the QP is solved once more.
+  const double dt = spec.delta;
+  const SpeedProfile stop = stop_profile({spec.init[0], spec.init[1], spec.init[2]}, limits.a_min,
+                                         limits.jerk_max, dt * (spec.n - 1), dt);
+  const double v_margin = limits.jerk_max * dt * dt;
+  const auto limit_at = [&](std::size_t i, double s) {
+    return std::min(limits.limit_at(s), graph.speed_cap_at(dt * static_cast<double>(i), s));
+  };
+  bool tightened = false;
+  for (std::size_t i = 1; i < sol.x.size() && i < stop.v.size(); ++i) {
+    const double bound = std::max(limit_at(i, sol.x[i]), stop.v[i] + v_margin);
+    if (sol.dx[i] > bound + 1e-6 && bound < spec.dx_upper[i]) {
+      spec.dx_upper[i] = bound;
+      tightened = true;
     }
-    if (tightened) {
-      const QpWarmStart first{solution.x, solution.y_eq, solution.y_in, solution.z_box};
-      solution = solver.solve(build_piecewise_jerk_qp(spec), &first);
-      result.status = solution.status;
-      result.iterations += solution.iterations;
-      if (solution.status != QpStatus::kOptimal) return result;
-      sol = unpack_piecewise_jerk(spec, solution.x);
-      if (sol.x.size() != static_cast<std::size_t>(spec.n)) {
-        result.status = QpStatus::kNumericalError;
-        return result;
-      }
+  }
+  if (tightened) {
+    const QpWarmStart first{solution.x, solution.y_eq, solution.y_in, solution.z_box};
+    solution = solver.solve(build_piecewise_jerk_qp(spec), &first);
+    result.status = solution.status;
+    result.iterations += solution.iterations;
+    if (solution.status != QpStatus::kOptimal) return result;
+    sol = unpack_piecewise_jerk(spec, solution.x);
+    if (sol.x.size() != static_cast<std::size_t>(spec.n)) {
+      result.status = QpStatus::kNumericalError;
+      return result;
     }
+  }
+  for (std::size_t i = 1; i < sol.x.size(); ++i) {
+    result.speed_limit_excess =
+        std::max(result.speed_limit_excess, sol.dx[i] - limit_at(i, sol.x[i]));
   }
   result.warm_start = {solution.x, solution.y_eq, solution.y_in, solution.z_box};
   // The solver's tolerance may leave v a hair below 0, and at a stop the cubic between two

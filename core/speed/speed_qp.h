@@ -22,7 +22,18 @@ struct SpeedQpResult {
   bool yield_bounds_relaxed = false;
   /// Likewise for the lower bound above an overtaken region (moved down to the DP's s).
   bool overtake_bounds_relaxed = false;
+  /// The most the profile's v exceeds the speed limit at its own s (SpeedLimits::limit_at:
+  /// v_max and the curvature limit; StGraph::speed_cap_at: the Eq. 4 caps) [m/s], 0 when it
+  /// never does. Above kSpeedLimitTolerance the cycle is not ok: where the hardest comfortable
+  /// stop is above a limit the bound is raised to that stop (make_spec), so the plan drives
+  /// faster than its own limit (a curve or a cyclist too near to slow for in time).
+  double speed_limit_excess = 0.0;
 };
+
+/// The speed QP's profile exceeding a speed limit by more than this is a fallback
+/// (`speed_limit_exceeded`): twice the stop margin jerk_max dt^2 at the defaults (4 m/s^3,
+/// 0.1 s), above what the QP's tolerance and the limit's interpolation leave.
+inline constexpr double kSpeedLimitTolerance = 0.05;  // [m/s]
 
 /// Which region bounds make_spec relaxed (see SpeedQpResult).
 struct RelaxedBounds {
@@ -32,7 +43,7 @@ struct RelaxedBounds {
 /// The speed QP of Eq. 26 with Eq. 27's limits on the piecewise-jerk builder (x = s, x' = v,
 /// x'' = a over steps of st.dt): w15 (s - s_dp)^2 + w16 a^2 + w17 jerk^2; start state fixed;
 /// 0 <= v <= min(v_max, curvature limit at s_dp(t), Eq. 4 cap StGraph::speed_cap_at(t,
-/// s_dp(t))) (where the solution's own s(t) has a lower Eq. 4 cap, the bound takes it and the
+/// s_dp(t))) (where the solution's own s(t) has a lower limit, the bound takes it and the
 /// QP is solved once more); a_min <= a <= a_max; |jerk| <= jerk_max;
 /// s within the path and on the side of each ST region that the DP profile is on at that
 /// time (below it or above it; the DP's decision where the DP's s is inside). N = horizon/dt

@@ -54,6 +54,30 @@ TEST(PlanStatus, AFreeRoadIsOkWithNoReason) {
   }
 }
 
+TEST(PlanStatus, ACurveTooNearToSlowForIsAFallbackThatSaysTheSpeedLimitIsExceeded) {
+  // curved_static's arc (kappa = 1/150 m from s = 60 m) with speed_qp.lat_acc_max = 0.5 m/s^2:
+  // its limit is sqrt(0.5 * 150) = 8.66 m/s. From 15 m/s, 10 m before the arc, no braking
+  // within a_min = -4 m/s^2 gets below sqrt(15^2 - 2 * 4 * 10) = 12.0 m/s there: the speed QP
+  // can only raise its bound to the hardest stop, and the cycle must not call that ok. 60 m
+  // before the arc it slows in time: ok.
+  Scenario sc = shipped("curved_static");
+  sc.params.speed_qp.lat_acc_max = 0.5;
+  for (const double s0 : {50.0, 0.0}) {
+    SCOPED_TRACE(s0);
+    Planner planner(sc, sc.params, PlannerConfig{GuideKind::kApf, SamplingMode::kAdaptive, false});
+    const PlanningResult r = planner.plan(ego_at(sc, s0, 15.0, {}));
+    EXPECT_EQ(r.speed_source, SpeedSource::kQp);
+    EXPECT_EQ(r.speed_qp_status, QpStatus::kOptimal);
+    if (s0 > 0.0) {
+      EXPECT_EQ(r.status, PlanStatus::kFallback);
+      EXPECT_EQ(r.reason, PlanReason::kSpeedLimitExceeded);
+    } else {
+      EXPECT_EQ(r.status, PlanStatus::kOk);
+      EXPECT_EQ(r.reason, PlanReason::kNone);
+    }
+  }
+}
+
 TEST(PlanStatus, ARelaxedYieldBoundIsAFallbackWithItsReason) {
   // A pedestrian crossing slowly (0.6 m/s) in the middle of the lane, its near edge 1.0 m
   // beyond where the hardest comfortable stop from 9.72 m/s (16.67 m) puts the ego's front.

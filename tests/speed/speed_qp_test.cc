@@ -145,6 +145,38 @@ TEST(SpeedQp, RelaxesInconsistentBoundsInsteadOfFailing) {
   EXPECT_NEAR(r.profile.v.back(), 0.0, 1e-3);
 }
 
+TEST(SpeedQp, ACurveTooNearToSlowForIsReportedAsExceedingItsSpeedLimit) {
+  // kappa = 0.05 1/m: the lateral-acceleration limit is sqrt(2.5 / 0.05) = 7.07 m/s. From
+  // 18 m/s no braking within a_min = -4 m/s^2 gets below sqrt(18^2 - 2 * 4 * 20) = 12.8 m/s in
+  // the 20 m before the curve (the jerk ramp only adds to it), so the profile exceeds the limit
+  // by at least 5.7 m/s; the same curve 120 m ahead is slowed for in time.
+  const double v_curve = std::sqrt(default_params().speed_qp.lat_acc_max / 0.05);
+  auto solver = ipopt();
+  for (const double curve_s : {20.0, 120.0}) {
+    SCOPED_TRACE(curve_s);
+    SpeedCase c;
+    c.path = testing::straight_path(0.0, 200.0);
+    c.start = {0.0, 18.0, 0.0};
+    SpeedQpParams road = default_params().speed_qp;
+    road.v_max = 20.0;  // the start is below the road limit
+    c.limits = make_speed_limits(road, 18.0, {0.0, curve_s - 0.01, curve_s, 200.0},
+                                 {0.0, 0.0, 0.05, 0.05});
+    c.run();
+    const SpeedQpResult r = speed_qp().solve(*solver, c.dp, c.graph, c.start, c.limits, nullptr);
+    ASSERT_EQ(r.status, QpStatus::kOptimal);
+    double excess = 0.0;  // recomputed here at the profile's own stations
+    for (std::size_t i = 1; i < r.profile.s.size(); ++i) {
+      excess = std::max(excess, r.profile.v[i] - c.limits.limit_at(r.profile.s[i]));
+    }
+    EXPECT_NEAR(r.speed_limit_excess, excess, 1e-6);
+    if (curve_s < 50.0) {
+      EXPECT_GE(r.speed_limit_excess, std::sqrt(18.0 * 18.0 - 2.0 * 4.0 * 20.0) - v_curve);
+    } else {
+      EXPECT_LE(r.speed_limit_excess, kSpeedLimitTolerance);
+    }
+  }
+}
+
 TEST(SpeedQp, DegenerateInputsGiveNoNaN) {
   LateralPath point;
   point.s = {10.0};
