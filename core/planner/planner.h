@@ -51,10 +51,11 @@ struct PlanningInput {
 
 /// ok: path QP and speed QP solved, nothing relaxed; fallback: the cycle used a second-best
 /// result (a QP failed and the DP result was used, a guide line did not reach its goal, the
-/// speed QP relaxed a region bound or exceeds a speed limit, the uniform-grid retry); stop: no path or no speed
-/// profile, or the planned profile would touch an obstacle that a comfortable stop avoids: a
-/// stop within the comfortable deceleration limit (speed_qp.a_min); emergency: no comfortable
-/// profile avoids a predicted contact: a stop at vehicle.a_emergency.
+/// speed QP relaxed a region bound or exceeds a speed limit, the uniform-grid retry); stop: no
+/// path or no speed profile, or the planned profile would touch an obstacle that a
+/// comfortable stop avoids: a stop within the comfortable deceleration limit
+/// (speed_qp.a_min); emergency: no comfortable profile avoids a predicted contact: a stop at
+/// vehicle.a_emergency.
 enum class PlanStatus { kOk, kFallback, kStop, kEmergency };
 std::string_view to_string(PlanStatus status);
 
