@@ -38,6 +38,12 @@ std::vector<JerkSegment> stop_segments(double v0, double a0, double a_min, doubl
   return {{(a0 - a_peak) / j, -j}, {-a_peak / j, j}};
 }
 
+// The speed limit at time t and station s: v_max and the curvature limit (SpeedLimits), and
+// the Eq. 4 caps of the ST graph.
+double speed_limit(const SpeedLimits& limits, const StGraph& graph, double t, double s) {
+  return std::min(limits.limit_at(s), graph.speed_cap_at(t, s));
+}
+
 }  // namespace
 
 SpeedProfile stop_profile(const SpeedStart& start, double a_min, double jerk_max, double horizon,
@@ -86,6 +92,13 @@ SpeedProfile stop_profile(const SpeedStart& start, double a_min, double jerk_max
 PiecewiseJerkSpec SpeedQp::make_spec(const DpSpeedResult& dp, const StGraph& graph,
                                      const SpeedStart& start, const SpeedLimits& limits,
                                      RelaxedBounds* relaxed) const {
+  SpeedProfile stop;
+  return spec_and_stop(dp, graph, start, limits, relaxed, stop);
+}
+
+PiecewiseJerkSpec SpeedQp::spec_and_stop(const DpSpeedResult& dp, const StGraph& graph,
+                                         const SpeedStart& start, const SpeedLimits& limits,
+                                         RelaxedBounds* relaxed, SpeedProfile& stop) const {
   PiecewiseJerkSpec spec;
   const double dt = st_.dt;
   const int n = std::max(2, static_cast<int>(std::lround(st_.horizon / dt)) + 1);
@@ -102,8 +115,7 @@ PiecewiseJerkSpec SpeedQp::make_spec(const DpSpeedResult& dp, const StGraph& gra
 
   // The hardest admissible stop: every upper bound is kept at or above it, so that braking
   // always stays possible (it also covers a start outside the v and a limits).
-  const SpeedProfile stop =
-      stop_profile({s0, v0, a0}, limits.a_min, limits.jerk_max, dt * (n - 1), dt);
+  stop = stop_profile({s0, v0, a0}, limits.a_min, limits.jerk_max, dt * (n - 1), dt);
   // Sampling a continuous stop whose phases switch between samples differs from the QP's
   // piecewise-constant jerk by O(jerk dt^2) in v; these margins absorb it.
   const double v_margin = limits.jerk_max * dt * dt;
@@ -120,8 +132,8 @@ PiecewiseJerkSpec SpeedQp::make_spec(const DpSpeedResult& dp, const StGraph& gra
   for (std::size_t i = 0; i < count; ++i) {
     const double t = dt * static_cast<double>(i);
     spec.x_ref[i] = dp.profile.empty() ? stop.s[i] : dp.profile.eval(t);
-    const double cap = std::min(limits.limit_at(spec.x_ref[i]), graph.speed_cap_at(t, spec.x_ref[i]));
-    spec.dx_upper[i] = std::max(cap, stop.v[i] + v_margin);
+    spec.dx_upper[i] =
+        std::max(speed_limit(limits, graph, t, spec.x_ref[i]), stop.v[i] + v_margin);
     spec.ddx_lower[i] = std::min(limits.a_min, stop.a[i]);
     spec.ddx_upper[i] = std::max(limits.a_max, stop.a[i]);
     if (i > 0) jerk_needed = std::max(jerk_needed, std::abs(stop.a[i] - stop.a[i - 1]) / dt);
@@ -173,7 +185,8 @@ SpeedQpResult SpeedQp::solve(QpSolver& solver, const DpSpeedResult& dp, const St
                              const QpWarmStart* warm_start) const {
   SpeedQpResult result;
   RelaxedBounds relaxed;
-  PiecewiseJerkSpec spec = make_spec(dp, graph, start, limits, &relaxed);
+  SpeedProfile stop;
+  PiecewiseJerkSpec spec = spec_and_stop(dp, graph, start, limits, &relaxed, stop);
   result.yield_bounds_relaxed = relaxed.yield;
   result.overtake_bounds_relaxed = relaxed.overtake;
   const QpProblem problem = build_piecewise_jerk_qp(spec);
@@ -195,11 +208,9 @@ SpeedQpResult SpeedQp::solve(QpSolver& solver, const DpSpeedResult& dp, const St
   // ahead into a curve) the limit there is lower: the bound takes it (never below the hardest
   // stop, as in make_spec) and the QP is solved once more.
   const double dt = spec.delta;
-  const SpeedProfile stop = stop_profile({spec.init[0], spec.init[1], spec.init[2]}, limits.a_min,
-                                         limits.jerk_max, dt * (spec.n - 1), dt);
   const double v_margin = limits.jerk_max * dt * dt;
   const auto limit_at = [&](std::size_t i, double s) {
-    return std::min(limits.limit_at(s), graph.speed_cap_at(dt * static_cast<double>(i), s));
+    return speed_limit(limits, graph, dt * static_cast<double>(i), s);
   };
   bool tightened = false;
   for (std::size_t i = 1; i < sol.x.size() && i < stop.v.size(); ++i) {

@@ -78,6 +78,11 @@ class SpeedQp {
                       const QpWarmStart* warm_start) const;
 
  private:
+  // make_spec, handing out the hardest stop its bounds are kept at or above (solve's second
+  // pass keeps to it too).
+  PiecewiseJerkSpec spec_and_stop(const DpSpeedResult& dp, const StGraph& graph,
+                                  const SpeedStart& start, const SpeedLimits& limits,
+                                  RelaxedBounds* relaxed, SpeedProfile& stop) const;
   SpeedQpParams qp_;
   StParams st_;
 };
