@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Runs the benchmark harness (bench/, Google Benchmark) and the whole-run figure
 # (`apfplan reproduce` wall time and peak RSS via /usr/bin/time -v), and writes
-# results/bench/revision.txt (the git revision measured), results/bench/bench.json (raw Google
+# results/bench/revision.txt (the git revision measured), results/bench/flags.txt (the
+# release build's compiler flags), results/bench/bench.json (raw Google
 # Benchmark output), results/bench/reproduce_time.txt
 # (--timing-repeats 0), results/bench/reproduce_timed_time.txt (the default, with timing) and
 # results/bench/evaluate_test_time.txt (apfplan evaluate over the 300-scenario test suite, 2 jobs),
@@ -17,6 +18,8 @@ mkdir -p "$out"
 revision=$(git rev-parse HEAD 2>/dev/null || echo unknown)
 [[ -n $(git status --porcelain --untracked-files=normal -- . ':(exclude)results' 2>/dev/null) ]] && revision+=" (dirty tree)"
 echo "$revision" >"$out/revision.txt"
+# The compiler flags of the build measured (bench.md names them).
+sed -n 's/^CMAKE_CXX_FLAGS_RELEASE:STRING=//p' build/release/CMakeCache.txt >"$out/flags.txt"
 reps=5
 [[ ${1:-} == --quick ]] && reps=1
 build/release/bench/apfplan_bench --benchmark_repetitions="$reps" \

@@ -102,7 +102,9 @@ def main(bench_json, time_txt, sweep_txt):
     reps = max((b.get("repetitions", 1) for b in data["benchmarks"]), default=1)
     revision_txt = os.path.join(os.path.dirname(bench_json), "revision.txt")
     revision = open(revision_txt).read().strip() if os.path.exists(revision_txt) else "unknown"
-    print(f"Machine: {cpu_model()}, {ctx.get('num_cpus', '?')} CPUs; Release build (-O2); "
+    flags_txt = os.path.join(os.path.dirname(bench_json), "flags.txt")
+    flags = open(flags_txt).read().strip() if os.path.exists(flags_txt) else "flags unknown"
+    print(f"Machine: {cpu_model()}, {ctx.get('num_cpus', '?')} CPUs; Release build ({flags}); "
           f"{ctx.get('date', '')}; revision {revision}; medians over {reps} repetitions.")
     print()
 

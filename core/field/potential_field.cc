@@ -13,8 +13,9 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 
 // Distance from (s, l) to the box and its gradient (unit vector away from the box); d = 0
 // inside, with a zero gradient.
-double box_distance_gradient(const OrientedBox& box, double s, double l, double& gs, double& gl) {
-  const double c = std::cos(box.heading), sn = std::sin(box.heading);
+double box_distance_gradient(const BoxFrame& frame, double s, double l, double& gs, double& gl) {
+  const OrientedBox& box = frame.box;
+  const double c = frame.cos_h, sn = frame.sin_h;
   const double ds = s - box.cx, dl = l - box.cy;
   const double along = ds * c + dl * sn, across = -ds * sn + dl * c;
   const double eu = std::max(std::abs(along) - 0.5 * box.length, 0.0);
@@ -207,7 +208,7 @@ Vec2 PotentialField::force(double s, double l, double t) const {
     const double so = ob.s_at(tt), lo = ob.l_at(tt);
     if (std::abs(s - so) > src.reach_s) continue;
     double gs = 0.0, gl = 0.0;
-    const OrientedBox box = ob.sl_box(tt, half_width_);
+    const BoxFrame box(ob.sl_box(tt, half_width_), src.cos_h, src.sin_h);  // ob.heading's
     const double d = box_distance_gradient(box, s, l, gs, gl);
     const double slope = distance_term_slope(k_mi(src, so, lo, s, l), d);
     f.x -= slope * gs;

@@ -11,9 +11,10 @@ OrientedBox PredictedObstacle::sl_box(double t, double inflate) const {
   return OrientedBox{s_at(t), l_at(t), heading, length + 2.0 * inflate, width + 2.0 * inflate};
 }
 
-double point_box_distance(const OrientedBox& box, double s, double l) {
+double point_box_distance(const BoxFrame& frame, double s, double l) {
   // In the box frame the distance to an axis-aligned rectangle is the norm of the excess.
-  const double c = std::cos(box.heading), sn = std::sin(box.heading);
+  const OrientedBox& box = frame.box;
+  const double c = frame.cos_h, sn = frame.sin_h;
   const double ds = s - box.cx, dl = l - box.cy;
   const double u = std::abs(ds * c + dl * sn) - 0.5 * box.length;
   const double v = std::abs(-ds * sn + dl * c) - 0.5 * box.width;
@@ -21,8 +22,9 @@ double point_box_distance(const OrientedBox& box, double s, double l) {
   return std::sqrt(eu * eu + ev * ev);
 }
 
-void box_half_extents(const OrientedBox& box, double& half_s, double& half_l) {
-  const double c = std::abs(std::cos(box.heading)), sn = std::abs(std::sin(box.heading));
+void box_half_extents(const BoxFrame& frame, double& half_s, double& half_l) {
+  const OrientedBox& box = frame.box;
+  const double c = std::abs(frame.cos_h), sn = std::abs(frame.sin_h);
   half_s = 0.5 * (box.length * c + box.width * sn);
   half_l = 0.5 * (box.length * sn + box.width * c);
 }

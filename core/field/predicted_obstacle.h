@@ -1,5 +1,6 @@
 #pragma once
 
+#include <cmath>
 #include <string>
 
 #include "core/geometry/box.h"
@@ -36,10 +37,27 @@ struct PredictedObstacle {
   OrientedBox sl_box(double t, double inflate) const;
 };
 
+/// A box with the cosine and sine of its heading, computed once for the many point tests
+/// against it (or given: a predicted obstacle's heading is the same at every time).
+struct BoxFrame {
+  explicit BoxFrame(const OrientedBox& b)
+      : box(b), cos_h(std::cos(b.heading)), sin_h(std::sin(b.heading)) {}
+  BoxFrame(const OrientedBox& b, double cos_heading, double sin_heading)
+      : box(b), cos_h(cos_heading), sin_h(sin_heading) {}
+  OrientedBox box;
+  double cos_h, sin_h;
+};
+
 /// Distance in the SL plane from (s, l) to the box; 0 inside.
-double point_box_distance(const OrientedBox& box, double s, double l);
+double point_box_distance(const BoxFrame& frame, double s, double l);
+inline double point_box_distance(const OrientedBox& box, double s, double l) {
+  return point_box_distance(BoxFrame(box), s, l);
+}
 
 /// Half of the box's extent along s and along l (its axis-aligned bounding box).
-void box_half_extents(const OrientedBox& box, double& half_s, double& half_l);
+void box_half_extents(const BoxFrame& frame, double& half_s, double& half_l);
+inline void box_half_extents(const OrientedBox& box, double& half_s, double& half_l) {
+  box_half_extents(BoxFrame(box), half_s, half_l);
+}
 
 }  // namespace apfplan

@@ -16,6 +16,20 @@ double LateralPath::eval(double station, int order) const {
   return v[i - 1] + f * (v[i] - v[i - 1]);
 }
 
+double LateralPath::eval_near(double station, std::size_t& segment) const {
+  // The interval eval() finds: the i with s[i-1] <= station < s[i], inside (s.front(), s.back()).
+  const std::size_t i = segment;
+  if (i >= 1 && i < s.size() && s[i - 1] <= station && station < s[i] && station > s.front()) {
+    const double f = (station - s[i - 1]) / (s[i] - s[i - 1]);
+    return l[i - 1] + f * (l[i] - l[i - 1]);
+  }
+  if (!s.empty() && station > s.front() && station < s.back()) {
+    segment = static_cast<std::size_t>(
+        std::distance(s.begin(), std::upper_bound(s.begin(), s.end(), station)));
+  }
+  return eval(station, 0);
+}
+
 PiecewiseJerkSpec PathQp::make_spec(const Corridor& corridor, const GuideReference& guide,
                                     const PathStart& start,
                                     const std::vector<double>& kappa_ref) const {

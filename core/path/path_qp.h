@@ -16,6 +16,9 @@ struct LateralPath {
   bool empty() const { return s.empty(); }
   /// Linear interpolation between stations (l, l', l'' by order 0..2); constant beyond.
   double eval(double station, int order = 0) const;
+  /// eval(station, 0), bit for bit, for a run of nearby stations: `segment` (start at 0) keeps
+  /// the interval of the last call, so that a station in it needs no search.
+  double eval_near(double station, std::size_t& segment) const;
 };
 
 struct PathQpResult {

@@ -165,9 +165,19 @@ struct Workspace {
 struct IpmCore {
   StandardForm sf;
   Scratch scratch;
-  Structure structure;  // of the last analysis
+  Structure structure;  // of the loaded problem's analysis
   Kkt kkt;
   Workspace ws;
+  // Analyses of patterns met before, the most recently set aside first: the planner's problems
+  // alternate between a few patterns (a bound that turns finite, a stop row that comes and
+  // goes), and an analysis is the costliest part of a solve on a new pattern. A pattern found
+  // here is swapped in, not analysed again; its result is the same, bit for bit.
+  struct Analysis {
+    Structure structure;
+    Kkt kkt;
+    Workspace ws;
+  };
+  std::vector<Analysis> spare;  // at most kSpareAnalyses
   bool analysed = false;
   int analyses = 0;
   int regularized = 0;

@@ -23,6 +23,8 @@ constexpr double kRegDual = 1e-11;
 constexpr double kPivotFloor = 1e-13;
 constexpr double kPivotReplacement = 1e-8;
 constexpr int kMaxRefinementSteps = 4;
+// Analyses kept besides the loaded problem's (IpmCore::spare).
+constexpr std::size_t kSpareAnalyses = 3;
 
 // y = K0 x for the permuted upper triangle, K0 = K without the static regularisation.
 void multiply_kkt(const Kkt& kkt, const std::vector<double>& x, std::vector<double>& y) {
@@ -76,54 +78,94 @@ void build_kkt_structure(const StandardForm& sf, Kkt& kkt) {
       entries.push_back({sf.e_idx[a], n + mc + e});
     }
   }
-  // Fill-reducing order (approximate minimum degree) of the symmetric pattern.
-  std::vector<Eigen::Triplet<double>> triplets;
-  triplets.reserve(2 * entries.size());
+  // Fill-reducing order (approximate minimum degree) of the symmetric pattern, given to AMD
+  // in the form Eigen's AMDOrdering hands it: both triangles, each column's rows ascending and
+  // unique. The pattern is symmetric already, so A' + A (what AMDOrdering would form first) is
+  // the pattern itself and the ordering routine is called on it directly; counting sorts
+  // build it (the analysis runs in a planning cycle whenever a pattern is new).
+  const auto dim = static_cast<size_t>(kkt.dim);
+  std::vector<Index> sym_ptr(dim + 1, 0);
   for (const Entry& en : entries) {
-    triplets.emplace_back(en.row, en.col, 1.0);
-    if (en.row != en.col) triplets.emplace_back(en.col, en.row, 1.0);
+    ++sym_ptr[static_cast<size_t>(en.col) + 1];
+    if (en.row != en.col) ++sym_ptr[static_cast<size_t>(en.row) + 1];
   }
-  Eigen::SparseMatrix<double> pattern(kkt.dim, kkt.dim);
-  pattern.setFromTriplets(triplets.begin(), triplets.end());
-  Eigen::PermutationMatrix<Eigen::Dynamic, Eigen::Dynamic, int> order;
-  Eigen::AMDOrdering<int>()(pattern, order);  // order.indices()[new] = old
-  kkt.new_of_old.assign(static_cast<size_t>(kkt.dim), 0);
+  for (size_t k = 0; k < dim; ++k) sym_ptr[k + 1] += sym_ptr[k];
+  std::vector<Index> sym_idx(static_cast<size_t>(sym_ptr[dim]));
+  {
+    std::vector<Index> next(sym_ptr.begin(), sym_ptr.end() - 1);
+    for (const Entry& en : entries) {
+      sym_idx[static_cast<size_t>(next[static_cast<size_t>(en.col)]++)] = en.row;
+      if (en.row != en.col) sym_idx[static_cast<size_t>(next[static_cast<size_t>(en.row)]++)] = en.col;
+    }
+  }
+  Eigen::SparseMatrix<double, Eigen::ColMajor, Index> pattern(kkt.dim, kkt.dim);
+  {
+    Index nnz = 0;
+    std::vector<Index> unique_ptr(dim + 1, 0);
+    for (size_t c = 0; c < dim; ++c) {
+      const auto begin = sym_idx.begin() + sym_ptr[c], end = sym_idx.begin() + sym_ptr[c + 1];
+      std::sort(begin, end);
+      const auto last = std::unique(begin, end);
+      nnz += static_cast<Index>(last - begin);
+      unique_ptr[c + 1] = nnz;
+    }
+    pattern.resizeNonZeros(nnz);
+    for (size_t c = 0; c < dim; ++c) {
+      std::copy(sym_idx.begin() + sym_ptr[c],
+                sym_idx.begin() + sym_ptr[c] + (unique_ptr[c + 1] - unique_ptr[c]),
+                pattern.innerIndexPtr() + unique_ptr[c]);
+    }
+    std::copy(unique_ptr.begin(), unique_ptr.end(), pattern.outerIndexPtr());
+    std::fill(pattern.valuePtr(), pattern.valuePtr() + nnz, 1.0);
+  }
+  Eigen::PermutationMatrix<Eigen::Dynamic, Eigen::Dynamic, Index> order;
+  Eigen::internal::minimum_degree_ordering(pattern, order);  // order.indices()[new] = old
+  kkt.new_of_old.assign(dim, 0);
   for (Index k = 0; k < kkt.dim; ++k) kkt.new_of_old[static_cast<size_t>(order.indices()[k])] = k;
 
-  // Permuted upper triangle; every contribution mapped to its slot.
-  const auto dim = static_cast<size_t>(kkt.dim);
+  // Permuted upper triangle, each column's rows ascending and unique; every contribution
+  // mapped to its slot (a counting sort by column, then each column sorted by row).
   struct Keyed {
-    Index col, row, entry;
+    Index row, entry;
   };
-  std::vector<Keyed> keyed(entries.size());
-  for (size_t t = 0; t < entries.size(); ++t) {
-    const Index a = kkt.new_of_old[entries[t].row];
-    const Index b = kkt.new_of_old[entries[t].col];
-    keyed[t] = {std::max(a, b), std::min(a, b), static_cast<Index>(t)};
+  std::vector<Index> by_col(dim + 1, 0);
+  for (const Entry& en : entries) {
+    const Index a = kkt.new_of_old[static_cast<size_t>(en.row)];
+    const Index b = kkt.new_of_old[static_cast<size_t>(en.col)];
+    ++by_col[static_cast<size_t>(std::max(a, b)) + 1];
   }
-  std::sort(keyed.begin(), keyed.end(), [](const Keyed& x, const Keyed& y) {
-    return x.col != y.col ? x.col < y.col : x.row < y.row;
-  });
+  for (size_t k = 0; k < dim; ++k) by_col[k + 1] += by_col[k];
+  std::vector<Keyed> keyed(entries.size());
+  {
+    std::vector<Index> next(by_col.begin(), by_col.end() - 1);
+    for (size_t t = 0; t < entries.size(); ++t) {
+      const Index a = kkt.new_of_old[static_cast<size_t>(entries[t].row)];
+      const Index b = kkt.new_of_old[static_cast<size_t>(entries[t].col)];
+      keyed[static_cast<size_t>(next[static_cast<size_t>(std::max(a, b))]++)] = {
+          std::min(a, b), static_cast<Index>(t)};
+    }
+  }
   std::vector<Index> slot_of_entry(entries.size());
   kkt.col_ptr.assign(dim + 1, 0);
   kkt.row_idx.clear();
-  for (size_t t = 0; t < keyed.size(); ++t) {
-    if (t == 0 || keyed[t].col != keyed[t - 1].col || keyed[t].row != keyed[t - 1].row) {
-      kkt.row_idx.push_back(keyed[t].row);
-      ++kkt.col_ptr[keyed[t].col + 1];
+  kkt.row_idx.reserve(entries.size());
+  for (size_t c = 0; c < dim; ++c) {
+    const auto begin = keyed.begin() + by_col[c], end = keyed.begin() + by_col[c + 1];
+    std::sort(begin, end, [](const Keyed& x, const Keyed& y) { return x.row < y.row; });
+    for (auto it = begin; it != end; ++it) {
+      if (it == begin || it->row != (it - 1)->row) kkt.row_idx.push_back(it->row);
+      slot_of_entry[static_cast<size_t>(it->entry)] = static_cast<Index>(kkt.row_idx.size()) - 1;
     }
-    slot_of_entry[keyed[t].entry] = static_cast<Index>(kkt.row_idx.size()) - 1;
+    kkt.col_ptr[c + 1] = static_cast<Index>(kkt.row_idx.size());
   }
-  for (size_t k = 0; k < dim; ++k) kkt.col_ptr[k + 1] += kkt.col_ptr[k];
 
   size_t t = 0;
   kkt.diag_slot.resize(dim);
   for (size_t i = 0; i < dim; ++i) kkt.diag_slot[i] = slot_of_entry[t++];
-  for (size_t a = 0; a < kkt.p_slot.size(); ++a) {
-    const Index c = static_cast<Index>(
-        std::upper_bound(sf.p_ptr.begin(), sf.p_ptr.end(), static_cast<Index>(a)) -
-        sf.p_ptr.begin() - 1);
-    if (sf.p_idx[a] < c) kkt.p_slot[a] = slot_of_entry[t++];
+  for (Index c = 0; c < n; ++c) {
+    for (Index a = sf.p_ptr[c]; a < sf.p_ptr[c + 1]; ++a) {
+      if (sf.p_idx[a] < c) kkt.p_slot[a] = slot_of_entry[t++];
+    }
   }
   kkt.c_slot.resize(sf.c_idx.size());
   for (size_t a = 0; a < sf.c_idx.size(); ++a) kkt.c_slot[a] = slot_of_entry[t++];
@@ -172,11 +214,24 @@ void IpmCore::load(const QpProblem& problem) {
   build_standard_form(problem, sf, scratch);
   if (sf.n == 0) return;  // everything fixed by the presolve: no system to solve
   if (!analysed || !structure.matches(sf)) {
-    structure.assign(sf);
-    build_kkt_structure(sf, kkt);
-    ws.resize(sf, kkt.dim);
+    const auto hit = std::find_if(spare.begin(), spare.end(), [this](const Analysis& a) {
+      return a.structure.matches(sf);
+    });
+    if (hit != spare.end()) {
+      std::swap(structure, hit->structure);
+      std::swap(kkt, hit->kkt);
+      std::swap(ws, hit->ws);
+    } else {
+      if (analysed) {
+        spare.insert(spare.begin(), Analysis{std::move(structure), std::move(kkt), std::move(ws)});
+        if (spare.size() > kSpareAnalyses) spare.pop_back();
+      }
+      structure.assign(sf);
+      build_kkt_structure(sf, kkt);
+      ws.resize(sf, kkt.dim);
+      ++analyses;
+    }
     analysed = true;
-    ++analyses;
   }
   fill_kkt_base(sf, kkt);
   factor_nonzeros = kkt.ldlt.nonzeros_l();

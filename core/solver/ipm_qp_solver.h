@@ -27,8 +27,9 @@ namespace apfplan {
 /// equal bounds or by a singleton row of A_eq (the start state) are substituted out first;
 /// their multipliers come from the original stationarity rows. The ordering, the
 /// elimination tree, the pattern of L and all workspace are computed once per sparsity pattern
-/// (including which bounds are finite or fixed) and reused across iterations and solves; the
-/// iteration loop allocates nothing (the feasibility check below aside).
+/// (including which bounds are finite or fixed) and reused across iterations and solves, for
+/// the last four patterns met (a planner's problems alternate between a few); the iteration
+/// loop allocates nothing (the feasibility check below aside).
 ///
 /// Termination, like Ipopt's optimality test: primal residuals <= tol (1 + |data|), dual
 /// residual <= tol (1 + max(|Px|, |q|)) (scaled up once the mean multiplier exceeds 100), and
@@ -59,7 +60,8 @@ class IpmQpSolver final : public QpSolver {
 
   /// Diagnostics of the solver object and of its last solve.
   struct Stats {
-    int symbolic_analyses = 0;   ///< orderings + elimination trees computed so far (main problem)
+    int symbolic_analyses = 0;   ///< orderings + elimination trees computed so far (main problem;
+                                 ///< a pattern still kept is not analysed again)
     bool phase_one_ran = false;  ///< last solve ran the elastic feasibility LP
     int phase_one_solves = 0;    ///< elastic LP solves of the last solve (re-centrings included)
     long factor_nonzeros = 0;    ///< nonzeros of L of the last main KKT factorisation

@@ -11,15 +11,16 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr double kTimeEps = 1e-9;  // [s] a time within this of a graph step is that step
 constexpr int kBisections = 30;    // st.path_step (0.1 m) / 2^30 ~ 1e-10 m
 
-bool inside(const OrientedBox& box, double s, double l) {
+bool inside(const BoxFrame& box, double s, double l) {
   return point_box_distance(box, s, l) <= 0.0;
 }
 
 // The path station between s_out (not hit) and s_in (hit) where the path enters the box.
-double refine_edge(const OrientedBox& box, const LateralPath& path, double s_out, double s_in) {
+double refine_edge(const BoxFrame& box, const LateralPath& path, double s_out, double s_in) {
+  std::size_t segment = 0;
   for (int i = 0; i < kBisections; ++i) {
     const double mid = 0.5 * (s_out + s_in);
-    if (inside(box, mid, path.eval(mid))) {
+    if (inside(box, mid, path.eval_near(mid, segment))) {
       s_in = mid;
     } else {
       s_out = mid;
@@ -39,8 +40,9 @@ struct PathPoints {
 // ego's centre line is inside it, widened by half the ego length; nothing when it misses.
 std::optional<StInterval> path_region(const OrientedBox& box, const PathPoints& pts,
                                       const LateralPath& path, double half_length) {
+  const BoxFrame frame(box);
   double half_s = 0.0, half_l = 0.0;
-  box_half_extents(box, half_s, half_l);
+  box_half_extents(frame, half_s, half_l);
   const double s_start = pts.s.front(), s_end = pts.s.back();
   // Cheap longitudinal filter before the exact point tests.
   if (!(box.cx + half_s >= s_start) || !(box.cx - half_s <= s_end)) return std::nullopt;
@@ -52,7 +54,7 @@ std::optional<StInterval> path_region(const OrientedBox& box, const PathPoints& 
   double first_hit = kInf, last_hit = -kInf;
   std::size_t first = 0, last = 0;
   for (std::size_t i = i_lo; i <= i_hi; ++i) {
-    if (std::abs(pts.l[i] - box.cy) > half_l || !inside(box, pts.s[i], pts.l[i])) continue;
+    if (std::abs(pts.l[i] - box.cy) > half_l || !inside(frame, pts.s[i], pts.l[i])) continue;
     if (first_hit == kInf) {
       first = i;
       first_hit = pts.s[i];
@@ -61,8 +63,8 @@ std::optional<StInterval> path_region(const OrientedBox& box, const PathPoints& 
     last_hit = pts.s[i];
   }
   if (first_hit == kInf) return std::nullopt;
-  if (first > 0) first_hit = refine_edge(box, path, pts.s[first - 1], pts.s[first]);
-  if (last + 1 < pts.s.size()) last_hit = refine_edge(box, path, pts.s[last + 1], pts.s[last]);
+  if (first > 0) first_hit = refine_edge(frame, path, pts.s[first - 1], pts.s[first]);
+  if (last + 1 < pts.s.size()) last_hit = refine_edge(frame, path, pts.s[last + 1], pts.s[last]);
   return StInterval{first_hit - half_length, last_hit + half_length};
 }
 
@@ -100,12 +102,12 @@ PassingCap passing_cap(const PredictedObstacle& ob, const PathPoints& pts,
   bool any = false;
   std::vector<double> q;
   for (std::size_t k = 0; k < count; ++k) {
-    const OrientedBox body = ob.sl_box(spec.dt * static_cast<double>(k), 0.0);
+    const BoxFrame body(ob.sl_box(spec.dt * static_cast<double>(k), 0.0));
     double half_s = 0.0, half_l = 0.0;
     box_half_extents(body, half_s, half_l);
     const double reach = half_s + half_width + spec.cap_gap_max;
-    const double lo_f = std::ceil((body.cx - reach - pts.s.front()) / pts.step);
-    const double hi_f = std::floor((body.cx + reach - pts.s.front()) / pts.step);
+    const double lo_f = std::ceil((body.box.cx - reach - pts.s.front()) / pts.step);
+    const double hi_f = std::floor((body.box.cx + reach - pts.s.front()) / pts.step);
     if (hi_f < 0.0 || lo_f > pts.last_index()) continue;
     const auto i_lo = static_cast<std::size_t>(std::clamp(lo_f, 0.0, pts.last_index()));
     const auto i_hi = static_cast<std::size_t>(std::clamp(hi_f, 0.0, pts.last_index()));

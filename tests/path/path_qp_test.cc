@@ -86,4 +86,33 @@ TEST(PathQp, EveryCorridorThePreCheckRejectsIsOneTheSolverFindsInfeasible) {
 }
 
 }  // namespace
+
+TEST(LateralPath, EvalNearIsEvalBitForBit) {
+  // Stations in random order and in bisection runs, inside, on and beyond the knots.
+  std::mt19937_64 rng(11);
+  LateralPath path;
+  double s = -3.0;
+  for (int i = 0; i < 40; ++i) {
+    path.s.push_back(s);
+    path.l.push_back(std::uniform_real_distribution<double>(-2.0, 2.0)(rng));
+    s += std::uniform_real_distribution<double>(0.2, 2.0)(rng);
+  }
+  std::uniform_real_distribution<double> station(path.s.front() - 1.0, path.s.back() + 1.0);
+  std::size_t segment = 0;
+  for (int i = 0; i < 2000; ++i) {
+    const double x = i % 10 == 0 ? path.s[static_cast<std::size_t>(i / 10) % path.s.size()]
+                                 : station(rng);
+    EXPECT_EQ(path.eval_near(x, segment), path.eval(x)) << "station " << x;
+    double lo = x, hi = x + 0.1;  // a bisection run from here
+    for (int k = 0; k < 20; ++k) {
+      const double mid = 0.5 * (lo + hi);
+      EXPECT_EQ(path.eval_near(mid, segment), path.eval(mid)) << "station " << mid;
+      (k % 2 == 0 ? lo : hi) = mid;
+    }
+  }
+  LateralPath empty;
+  std::size_t none = 0;
+  EXPECT_EQ(empty.eval_near(1.0, none), empty.eval(1.0));
+}
+
 }  // namespace apfplan

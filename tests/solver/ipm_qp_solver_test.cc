@@ -130,6 +130,41 @@ TEST(IpmQpSolver, SymbolicAnalysisIsReusedWhileThePatternIsUnchanged) {
   EXPECT_LT(inf_norm(sol.x - IpoptQpSolver(params()).solve(changed, nullptr).x), 1e-5);
 }
 
+TEST(IpmQpSolver, PatternsMetBeforeAreNotAnalysedAgain) {
+  // Problems alternating between patterns (a bound that turns finite and back, as the
+  // planner's do) keep one analysis per pattern, up to the spare ones kept, and solve bit for
+  // bit as a fresh solver does.
+  std::mt19937_64 rng(47);
+  const PiecewiseJerkSpec base = testing::random_spec(rng, {120, 120}, false);
+  std::vector<PiecewiseJerkSpec> specs(4, base);
+  specs[1].x_upper[30] = kInf;
+  specs[2].x_lower[50] = -kInf;
+  specs[3].x_upper[30] = kInf;
+  specs[3].x_lower[50] = -kInf;
+  IpmQpSolver solver(params());
+  for (int round = 0; round < 3; ++round) {
+    for (std::size_t k = 0; k < specs.size(); ++k) {
+      for (auto& r : specs[k].x_ref) r += 0.01;  // values change every solve
+      const QpProblem qp = build_piecewise_jerk_qp(specs[k]);
+      const QpSolution reused = solver.solve(qp, nullptr);
+      const QpSolution fresh = IpmQpSolver(params()).solve(qp, nullptr);
+      ASSERT_EQ(reused.status, QpStatus::kOptimal) << "round " << round << " pattern " << k;
+      EXPECT_EQ(reused.iterations, fresh.iterations);
+      EXPECT_EQ(inf_norm(reused.x - fresh.x), 0.0) << "round " << round << " pattern " << k;
+    }
+  }
+  EXPECT_EQ(solver.stats().symbolic_analyses, 4);
+  // A fifth pattern is analysed; the one it set aside is still kept.
+  PiecewiseJerkSpec fifth = base;
+  fifth.dx_upper[70] = kInf;
+  ASSERT_EQ(solver.solve(build_piecewise_jerk_qp(fifth), nullptr).status, QpStatus::kOptimal);
+  EXPECT_EQ(solver.stats().symbolic_analyses, 5);
+  const QpProblem back = build_piecewise_jerk_qp(specs[3]);
+  const QpSolution again = solver.solve(back, nullptr);
+  EXPECT_EQ(solver.stats().symbolic_analyses, 5);
+  EXPECT_EQ(inf_norm(again.x - IpmQpSolver(params()).solve(back, nullptr).x), 0.0);
+}
+
 TEST(IpmQpSolver, IterationLoopDoesNotAllocate) {
   // Two problems of one pattern that need different numbers of iterations allocate the same:
   // the per-solve buffers (copies of the input, the solution), nothing per iteration.
