@@ -5,29 +5,39 @@
 
 namespace apfplan {
 
+namespace {
+
+// The index of the first station above `station` (s.front() < station < s.back()).
+std::size_t segment_of(const std::vector<double>& s, double station) {
+  return static_cast<std::size_t>(
+      std::distance(s.begin(), std::upper_bound(s.begin(), s.end(), station)));
+}
+
+// v linearly interpolated at `station` in [s[i-1], s[i]).
+double interpolate(const std::vector<double>& s, const std::vector<double>& v, std::size_t i,
+                   double station) {
+  const double f = (station - s[i - 1]) / (s[i] - s[i - 1]);
+  return v[i - 1] + f * (v[i] - v[i - 1]);
+}
+
+}  // namespace
+
 double LateralPath::eval(double station, int order) const {
   const std::vector<double>& v = order == 0 ? l : order == 1 ? dl : ddl;
   if (s.empty()) return 0.0;
   if (station <= s.front()) return v.front();
   if (station >= s.back()) return order == 0 ? v.back() : 0.0;
-  const auto it = std::upper_bound(s.begin(), s.end(), station);
-  const auto i = static_cast<std::size_t>(std::distance(s.begin(), it));
-  const double f = (station - s[i - 1]) / (s[i] - s[i - 1]);
-  return v[i - 1] + f * (v[i] - v[i - 1]);
+  return interpolate(s, v, segment_of(s, station), station);
 }
 
 double LateralPath::eval_near(double station, std::size_t& segment) const {
-  // The interval eval() finds: the i with s[i-1] <= station < s[i], inside (s.front(), s.back()).
+  if (s.empty() || station <= s.front() || station >= s.back()) return eval(station, 0);
+  // The interval eval() would find: the i with s[i-1] <= station < s[i].
   const std::size_t i = segment;
-  if (i >= 1 && i < s.size() && s[i - 1] <= station && station < s[i] && station > s.front()) {
-    const double f = (station - s[i - 1]) / (s[i] - s[i - 1]);
-    return l[i - 1] + f * (l[i] - l[i - 1]);
+  if (!(i >= 1 && i < s.size() && s[i - 1] <= station && station < s[i])) {
+    segment = segment_of(s, station);
   }
-  if (!s.empty() && station > s.front() && station < s.back()) {
-    segment = static_cast<std::size_t>(
-        std::distance(s.begin(), std::upper_bound(s.begin(), s.end(), station)));
-  }
-  return eval(station, 0);
+  return interpolate(s, l, segment, station);
 }
 
 PiecewiseJerkSpec PathQp::make_spec(const Corridor& corridor, const GuideReference& guide,

@@ -72,8 +72,8 @@ PlanningInput Simulator::input_at(double t, const EgoState& ego) const {
 
 Simulator::EgoState Simulator::advance(const EgoState& ego, const Trajectory& traj, double t,
                                        double dt) const {
-  EgoState next = ego;
   if (params_.simulation.tracking == Tracking::kKs2) return advance_ks2(ego, traj, t, dt);
+  EgoState next = ego;
   if (params_.simulation.tracking == Tracking::kIdeal || traj.empty()) {
     const TrajectoryPoint p = traj.at(t + dt);
     next.state = p.cartesian();

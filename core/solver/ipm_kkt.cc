@@ -47,15 +47,57 @@ void multiply_kkt(const Kkt& kkt, const std::vector<double>& x, std::vector<doub
   }
 }
 
+// A contribution to the KKT matrix: (row, col) in the original numbering, upper triangle.
+struct Entry {
+  Index row, col;
+};
+
+// new_of_old of an approximate-minimum-degree order of the symmetric pattern of `entries`
+// (every diagonal among them). AMD is given the pattern as Eigen's AMDOrdering hands it: both
+// triangles, each column's rows ascending and unique; the pattern is symmetric already, so
+// A' + A (what AMDOrdering forms first) is the pattern itself and the ordering routine is
+// called on it directly. Counting sorts build it: the analysis runs in a planning cycle
+// whenever a pattern is new.
+std::vector<Index> fill_reducing_order(const std::vector<Entry>& entries, Index dim_index) {
+  const auto dim = static_cast<size_t>(dim_index);
+  std::vector<Index> ptr(dim + 1, 0);
+  for (const Entry& en : entries) {
+    ++ptr[static_cast<size_t>(en.col) + 1];
+    if (en.row != en.col) ++ptr[static_cast<size_t>(en.row) + 1];
+  }
+  for (size_t k = 0; k < dim; ++k) ptr[k + 1] += ptr[k];
+  std::vector<Index> idx(static_cast<size_t>(ptr[dim]));
+  std::vector<Index> next(ptr.begin(), ptr.end() - 1);
+  for (const Entry& en : entries) {
+    idx[static_cast<size_t>(next[static_cast<size_t>(en.col)]++)] = en.row;
+    if (en.row != en.col) idx[static_cast<size_t>(next[static_cast<size_t>(en.row)]++)] = en.col;
+  }
+  std::vector<Index> outer(dim + 1, 0), inner;
+  inner.reserve(idx.size());
+  for (size_t c = 0; c < dim; ++c) {
+    const auto begin = idx.begin() + ptr[c], end = idx.begin() + ptr[c + 1];
+    std::sort(begin, end);
+    inner.insert(inner.end(), begin, std::unique(begin, end));
+    outer[c + 1] = static_cast<Index>(inner.size());
+  }
+  Eigen::SparseMatrix<double, Eigen::ColMajor, Index> pattern(dim_index, dim_index);
+  pattern.resizeNonZeros(static_cast<Index>(inner.size()));
+  std::copy(outer.begin(), outer.end(), pattern.outerIndexPtr());
+  std::copy(inner.begin(), inner.end(), pattern.innerIndexPtr());
+  std::fill(pattern.valuePtr(), pattern.valuePtr() + inner.size(), 1.0);
+  Eigen::PermutationMatrix<Eigen::Dynamic, Eigen::Dynamic, Index> order;
+  Eigen::internal::minimum_degree_ordering(pattern, order);  // order.indices()[new] = old
+  std::vector<Index> new_of_old(dim, 0);
+  for (Index k = 0; k < dim_index; ++k) new_of_old[static_cast<size_t>(order.indices()[k])] = k;
+  return new_of_old;
+}
+
 }  // namespace
 
 void build_kkt_structure(const StandardForm& sf, Kkt& kkt) {
   const Index n = sf.n, mc = sf.mc(), me = sf.me();
   kkt.dim = n + mc + me;
   // Contributions as (row, col) in original numbering, upper triangle.
-  struct Entry {
-    Index row, col;
-  };
   std::vector<Entry> entries;
   entries.reserve(static_cast<size_t>(kkt.dim) + sf.p_idx.size() + sf.e_idx.size() +
                   sf.c_idx.size());
@@ -78,50 +120,8 @@ void build_kkt_structure(const StandardForm& sf, Kkt& kkt) {
       entries.push_back({sf.e_idx[a], n + mc + e});
     }
   }
-  // Fill-reducing order (approximate minimum degree) of the symmetric pattern, given to AMD
-  // in the form Eigen's AMDOrdering hands it: both triangles, each column's rows ascending and
-  // unique. The pattern is symmetric already, so A' + A (what AMDOrdering would form first) is
-  // the pattern itself and the ordering routine is called on it directly; counting sorts
-  // build it (the analysis runs in a planning cycle whenever a pattern is new).
   const auto dim = static_cast<size_t>(kkt.dim);
-  std::vector<Index> sym_ptr(dim + 1, 0);
-  for (const Entry& en : entries) {
-    ++sym_ptr[static_cast<size_t>(en.col) + 1];
-    if (en.row != en.col) ++sym_ptr[static_cast<size_t>(en.row) + 1];
-  }
-  for (size_t k = 0; k < dim; ++k) sym_ptr[k + 1] += sym_ptr[k];
-  std::vector<Index> sym_idx(static_cast<size_t>(sym_ptr[dim]));
-  {
-    std::vector<Index> next(sym_ptr.begin(), sym_ptr.end() - 1);
-    for (const Entry& en : entries) {
-      sym_idx[static_cast<size_t>(next[static_cast<size_t>(en.col)]++)] = en.row;
-      if (en.row != en.col) sym_idx[static_cast<size_t>(next[static_cast<size_t>(en.row)]++)] = en.col;
-    }
-  }
-  Eigen::SparseMatrix<double, Eigen::ColMajor, Index> pattern(kkt.dim, kkt.dim);
-  {
-    Index nnz = 0;
-    std::vector<Index> unique_ptr(dim + 1, 0);
-    for (size_t c = 0; c < dim; ++c) {
-      const auto begin = sym_idx.begin() + sym_ptr[c], end = sym_idx.begin() + sym_ptr[c + 1];
-      std::sort(begin, end);
-      const auto last = std::unique(begin, end);
-      nnz += static_cast<Index>(last - begin);
-      unique_ptr[c + 1] = nnz;
-    }
-    pattern.resizeNonZeros(nnz);
-    for (size_t c = 0; c < dim; ++c) {
-      std::copy(sym_idx.begin() + sym_ptr[c],
-                sym_idx.begin() + sym_ptr[c] + (unique_ptr[c + 1] - unique_ptr[c]),
-                pattern.innerIndexPtr() + unique_ptr[c]);
-    }
-    std::copy(unique_ptr.begin(), unique_ptr.end(), pattern.outerIndexPtr());
-    std::fill(pattern.valuePtr(), pattern.valuePtr() + nnz, 1.0);
-  }
-  Eigen::PermutationMatrix<Eigen::Dynamic, Eigen::Dynamic, Index> order;
-  Eigen::internal::minimum_degree_ordering(pattern, order);  // order.indices()[new] = old
-  kkt.new_of_old.assign(dim, 0);
-  for (Index k = 0; k < kkt.dim; ++k) kkt.new_of_old[static_cast<size_t>(order.indices()[k])] = k;
+  kkt.new_of_old = fill_reducing_order(entries, kkt.dim);
 
   // Permuted upper triangle, each column's rows ascending and unique; every contribution
   // mapped to its slot (a counting sort by column, then each column sorted by row).
