@@ -180,18 +180,29 @@ void shut_lane_left(const CorridorSpec& spec, const LateralBand& touched, Latera
 }
 
 // At the goal's stations where the DP path passes inside its interval, the ego centre's room
-// is that interval (CorridorSpec::goal).
+// is that interval, eased in over the taper before them (CorridorSpec::goal).
 void gate_goal(const DpPath& dp, const CorridorSpec& spec, const std::vector<Footprint>& ego,
                LateralBand& band) {
   const CorridorSpec::GoalGate& g = spec.goal;
-  if (!(g.s_lo <= g.s_hi)) return;
+  if (!(g.s_lo <= g.s_hi) || spec.stations.empty()) return;
+  const auto inside = [&](double s) {
+    const double l = dp.eval(s);
+    return s >= g.s_lo && s <= g.s_hi && l >= g.l_lo && l <= g.l_hi;
+  };
+  if (std::none_of(spec.stations.begin(), spec.stations.end(), inside)) return;
+  const double taper_from = std::max(g.s_lo - g.taper, spec.stations.front());
   for (std::size_t i = 0; i < spec.stations.size(); ++i) {
     const double s = spec.stations[i];
-    if (s < g.s_lo || s > g.s_hi) continue;
-    const double l = dp.eval(s);
-    if (l < g.l_lo || l > g.l_hi) continue;
-    band.lo[i] = std::max(band.lo[i], g.room_lo - ego[i].half_l);
-    band.hi[i] = std::min(band.hi[i], g.room_hi + ego[i].half_l);
+    const double lo = g.room_lo - ego[i].half_l, hi = g.room_hi + ego[i].half_l;
+    if (inside(s)) {
+      band.lo[i] = std::max(band.lo[i], lo);
+      band.hi[i] = std::min(band.hi[i], hi);
+    } else if (s < g.s_lo && s > taper_from) {
+      // 0 where the taper begins, 1 at the area.
+      const double f = (s - taper_from) / (g.s_lo - taper_from);
+      if (lo > band.lo[i]) band.lo[i] += f * (lo - band.lo[i]);
+      if (hi < band.hi[i]) band.hi[i] -= f * (band.hi[i] - hi);
+    }
   }
 }
 

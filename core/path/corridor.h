@@ -65,9 +65,12 @@ struct CorridorSpec {
   double leaving_open = 0.0;
   /// A goal area to pass through: at the stations [s_lo, s_hi] where the DP path is inside
   /// [l_lo, l_hi], the ego centre's room is [room_lo, room_hi] (every guide line then passes
-  /// through the area). Empty (s_lo > s_hi) by default.
+  /// through the area); when it is at any of them, the room eases in linearly over `taper`
+  /// before s_lo (from the start, when that is nearer), so that the path bends into a short
+  /// area gently instead of at a notch. Empty (s_lo > s_hi) by default.
   struct GoalGate {
     double s_lo = 0.0, s_hi = -1.0, l_lo = 0.0, l_hi = 0.0, room_lo = 0.0, room_hi = 0.0;  ///< [m]
+    double taper = 0.0;  ///< [m]
   } goal;
 };
 

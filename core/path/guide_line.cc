@@ -86,6 +86,15 @@ double apf_guide_point(const PotentialField& field, double s, double t, double l
 
 namespace {
 
+// The lane centre that attracts the apf line at station s: that of the lane the DP path is in,
+// or during a lane change that of the lane being changed to. Reading: the DP path crosses the
+// lane line a fixed distance ahead of the ego in every cycle, so a line drawn to the DP path's
+// lane put the change off cycle after cycle (USA_US101-6_1: no lateral progress in 3.5 s).
+double attracting_centre(const GuideLineInput& in, double s) {
+  if (std::isfinite(in.changing_to)) return in.changing_to;
+  return in.lane_edges.empty() ? 0.0 : lane_centre_at(in.lane_edges, in.dp.eval(s));
+}
+
 GuideReference constant_weight(std::vector<double> ref, double weight) {
   GuideReference g;
   g.weight.assign(ref.size(), weight);
@@ -198,7 +207,7 @@ class ApfGuide final : public GuideLine {
     const bool have_passes = c.passed_right.size() == c.s.size() && c.passed_left.size() == c.s.size();
     for (std::size_t i = 0; i < c.s.size(); ++i) {
       const double t = in.time.at(c.s[i]);
-      double l_att = in.lane_edges.empty() ? 0.0 : lane_centre_at(in.lane_edges, in.dp.eval(c.s[i]));
+      double l_att = attracting_centre(in, c.s[i]);
       if (l_att < c.l_min[i] || l_att > c.l_max[i]) l_att = open_lane_centre(in.lane_edges, c, i, l_att);
       if (i == 0) {
         g.ref[i] = in.start.l;
@@ -264,9 +273,7 @@ class ApfGuide final : public GuideLine {
     // line put off its return cycle after cycle; the corridor keeps the ego clear of the
     // obstacle while it is still beside it.
     std::vector<double> dp_centre(c.s.size(), 0.0), l_att(c.s.size(), 0.0);
-    for (std::size_t i = 0; i < c.s.size() && !in.lane_edges.empty(); ++i) {
-      dp_centre[i] = lane_centre_at(in.lane_edges, in.dp.eval(c.s[i]));
-    }
+    for (std::size_t i = 0; i < c.s.size(); ++i) dp_centre[i] = attracting_centre(in, c.s[i]);
     const double window = in.lane_window;
     for (std::size_t i = 0, hi = 0; i < c.s.size(); ++i) {
       hi = std::max(hi, i);

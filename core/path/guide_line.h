@@ -1,6 +1,7 @@
 #pragma once
 
 #include <cstdint>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <string_view>
@@ -36,6 +37,9 @@ struct GuideLineInput {
   std::vector<double> lane_edges;
   double lane_window = 4.8;  ///< [m] as CorridorSpec::lane_window
   double ego_speed = 0.0;    ///< [m/s] at the start: Eq. 4's margin of the APF band
+  /// During a lane change, the centre of the lane being changed to (NaN otherwise) [m]: for
+  /// apf, the lane whose centre attracts the line, instead of the DP path's.
+  double changing_to = std::numeric_limits<double>::quiet_NaN();
 };
 
 /// The guide-line term of the path QP: sum_i weight[i] (l_i - ref[i])^2 at the corridor's

@@ -56,8 +56,8 @@ PiecewiseJerkSpec PathQp::make_spec(const Corridor& corridor, const GuideReferen
   spec.ddx_upper.resize(n);
   for (std::size_t i = 0; i < n; ++i) {
     const double k = i < kappa_ref.size() ? kappa_ref[i] : 0.0;
-    spec.ddx_lower[i] = -params_.kappa_max - k;
-    spec.ddx_upper[i] = params_.kappa_max - k;
+    spec.ddx_lower[i] = std::max(-params_.kappa_max - k, std::min(0.0, -ddl_comfort_ - k));
+    spec.ddx_upper[i] = std::min(params_.kappa_max - k, std::max(0.0, ddl_comfort_ - k));
   }
   spec.dddx_max = params_.dddl_max;
   spec.x_ref = guide.ref;

@@ -1,5 +1,6 @@
 #pragma once
 
+#include <limits>
 #include <vector>
 
 #include "core/path/corridor.h"
@@ -34,7 +35,12 @@ struct PathQpResult {
 /// kappa_ref + l'' for small l and l'), |l'''| <= dddl_max.
 class PathQp {
  public:
-  explicit PathQp(const PathQpParams& params) : params_(params) {}
+  /// ddl_comfort: a bound on the lateral motion's own curvature [1/m] (infinite: none). Each
+  /// l'' bound is then pulled to within ddl_comfort of -kappa_ref (so that |kappa_ref + l''|
+  /// stays within it), never past 0: it never asks the path to bend where the road bends.
+  explicit PathQp(const PathQpParams& params,
+                  double ddl_comfort = std::numeric_limits<double>::infinity())
+      : params_(params), ddl_comfort_(ddl_comfort) {}
 
   /// kappa_ref[i]: reference-line curvature at corridor station i.
   PiecewiseJerkSpec make_spec(const Corridor& corridor, const GuideReference& guide,
@@ -46,6 +52,7 @@ class PathQp {
 
  private:
   PathQpParams params_;
+  double ddl_comfort_;
 };
 
 /// A necessary condition for the path QP to be feasible: some l(s) that starts at start.l and

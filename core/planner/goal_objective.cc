@@ -26,7 +26,7 @@ GoalObjective goal_objective(const std::vector<GoalAreaSl>& areas,
     const double d = std::max({room_lo - in.l, in.l - room_hi, 0.0});
     const double reach = r.s_weight - in.s;
     if (!in.changing && (in.gated || 32.0 * d <= in.dddl_max * reach * reach * reach)) {
-      out.gate = {r.s_weight, a.s_hi, a.l_lo, a.l_hi, room_lo, room_hi};
+      out.gate = {r.s_weight, a.s_hi, a.l_lo, a.l_hi, room_lo, room_hi, r.ramp};
       out.gated = true;
     }
     break;

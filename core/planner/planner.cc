@@ -211,6 +211,10 @@ struct Planner::CycleStart {
   LaneDecision lane;
   CorridorSpec::GoalGate goal_gate;  ///< the goal area the corridor passes through (reading 44)
   double dddl_max = 0.0;  ///< the path QP's |l'''| bound this cycle (path_dddl_max)
+  /// The path QP's bound on the lateral motion's own curvature (PathQp): during a lane change
+  /// the curvature the speed planner allows at the path's speed without braking
+  /// (speed_qp.lat_acc_max / v^2), else none [1/m].
+  double ddl_comfort = std::numeric_limits<double>::infinity();
   PathStart path_start() const { return {state.s, state.l, state.dl, state.ddl}; }
   SpeedStart speed_start() const { return {state.s, v0, state.s_ddot}; }
 };
@@ -346,15 +350,25 @@ void Planner::choose_lane(CycleStart& start, const std::vector<PredictedObstacle
   start.l_ref = goal.l_ref;
   start.goal_gate = goal.gate;
   goal_gated_ = goal.gated;
+  // Reading: a lane change is a manoeuvre of comfort, not of evasion: it bends the path no more
+  // than the speed planner allows at the path's speed, so that it never brakes for its own
+  // curve (sharper changes braked at 3 m/s^2 on US-101, and the recorded cars behind ran up).
+  if (start.lane.changing) {
+    const double v = path_speed(start);
+    start.ddl_comfort = params_.speed_qp.lat_acc_max / (v * v);
+  }
 }
 
 double Planner::path_dddl_max(const CycleStart& start) const {
   // Reading: the path is no sharper than the ego can steer along it. dkappa/dt = v dkappa/ds,
   // and dkappa/ds ~ l''' near the line, so |l'''| <= steer_rate_max / (wheelbase v) at the
   // speed it is driven: the start's, or the target speed it will be driven at when higher.
-  const double v_path = std::max({start.v0, limits_target(start.state.s), 1.0});
   return std::min(params_.path_qp.dddl_max,
-                  params_.vehicle.steer_rate_max / (params_.tracking.wheelbase * v_path));
+                  params_.vehicle.steer_rate_max / (params_.tracking.wheelbase * path_speed(start)));
+}
+
+double Planner::path_speed(const CycleStart& start) const {
+  return std::max({start.v0, limits_target(start.state.s), 1.0});
 }
 
 GapSpec Planner::gap_spec(double v) const {
@@ -472,10 +486,11 @@ Planner::PathPlan Planner::plan_path(const CycleStart& start, Sampled& sampled,
       cspec.leaving_l = start.lane.leaving_l;
       if (start.lane.changing) {
         // The lane left stays open as far from where the change started as a lateral move
-        // into the new lane takes at the path QP's l''' bound J: D = (32 d / J)^(1/3) for a
-        // move d (bang-bang jerk), d the distance between the two lanes' centres.
+        // into the new lane takes within the path QP's l'' and l''' bounds
+        // (lateral_move_distance), d the distance between the two lanes' centres.
         const double d = std::abs(start.lane.l_ref - start.lane.leaving_l);
-        cspec.leaving_open = start.lane.started_s + std::cbrt(32.0 * d / start.dddl_max) - s0.s;
+        cspec.leaving_open = start.lane.started_s - s0.s +
+                             lateral_move_distance(d, start.ddl_comfort, start.dddl_max);
       }
       cspec.goal = start.goal_gate;
       plan.corridor = build_corridor(field, dp, cspec);
@@ -490,7 +505,9 @@ Planner::PathPlan Planner::plan_path(const CycleStart& start, Sampled& sampled,
         const StageTimer timer(out.ms.guide);
         const GuideLineInput gin{corridor, dp, field, start.path_start(), start.time, p,
                                  cycle_seed(static_cast<std::uint64_t>(p.simulation.seed), cycle_),
-                                 start.lane_edges, cspec.lane_window, start.v0};
+                                 start.lane_edges, cspec.lane_window, start.v0,
+                                 start.lane.changing ? start.lane.l_ref
+                                                     : std::numeric_limits<double>::quiet_NaN()};
         plan.guide = make_guide_line(config_.guide)->build(gin);
       }
       const StageTimer timer(out.ms.qp_path);
@@ -498,7 +515,7 @@ Planner::PathPlan Planner::plan_path(const CycleStart& start, Sampled& sampled,
       for (std::size_t i = 0; i < corridor.s.size(); ++i) kappa_ref[i] = line_.at(corridor.s[i]).kappa;
       PathQpParams qp_params = p.path_qp;
       qp_params.dddl_max = start.dddl_max;
-      const PathQp qp(qp_params);
+      const PathQp qp(qp_params, start.ddl_comfort);
       const PiecewiseJerkSpec shape = qp.make_spec(corridor, plan.guide, start.path_start(), kappa_ref);
       const QpWarmStart* warm =
           path_warm_ && same_shape(*path_warm_, shape) ? &*path_warm_ : nullptr;

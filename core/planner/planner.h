@@ -214,6 +214,8 @@ class Planner {
   GapSpec gap_spec(double v) const;  ///< a lane change's gap check at ego speed v
   /// The path QP's bound on |l'''| this cycle (reading 38).
   double path_dddl_max(const CycleStart& start) const;
+  /// The speed the path is driven at: the start's, or the target speed when higher (>= 1 m/s).
+  double path_speed(const CycleStart& start) const;
   /// The field and SL grid of path_obstacles; Sampled::obstacles holds all of predicted.
   Sampled sample(const CycleStart& start, std::vector<PredictedObstacle> predicted,
                  std::vector<PredictedObstacle> path_obstacles, PlanningResult& out) const;

@@ -196,6 +196,51 @@ TEST(GuideLine, ApfBandLineSitsInsideTheBandBesideTheObstacleAndOnTheLaneCentreE
   EXPECT_GT(easing, 10);
 }
 
+TEST(Corridor, AGoalGateEasesInOverItsTaperAndHoldsTheRoomInsideTheArea) {
+  // A 2 m long area over the ego lane's left part: the room [0.2, 0.6] at its stations, eased
+  // in linearly over the 20 m before it; nothing where the DP path does not pass inside.
+  World w;
+  const auto f = w.field();
+  const auto dp = DpPathSearch(w.params.dp_path, 4.8).search(f, w.grid(f), PathStart{});
+  ASSERT_EQ(dp.status, DpPathStatus::kOk);
+  CorridorSpec spec;
+  spec.stations = w.qp_stations();
+  spec.buffer = w.params.corridor.buffer;
+  spec.time = w.time();
+  spec.lane_edges = {w.l_lb, 1.75, w.l_ub};
+  const Corridor open = build_corridor(f, dp.path, spec);
+  spec.goal = {40.0, 42.0, -0.2, 1.0, 0.2, 0.6, 20.0};
+  const Corridor gated = build_corridor(f, dp.path, spec);
+  // The corridor's centre bounds sit `shift` inside its footprint band (the ego's half width
+  // and the buffer), so a band bound b gives the centre bound b + shift.
+  const double shift = open.l_min.front() - w.l_lb;
+  const double lo = 0.2 - 0.5 * spec.ego_width + shift, hi = 0.6 + 0.5 * spec.ego_width - shift;
+  int in_area = 0, in_taper = 0;
+  for (int i = 0; i < gated.size(); ++i) {
+    const double s = gated.s[i];
+    if (s >= 40.0 && s <= 42.0) {
+      ++in_area;
+      EXPECT_NEAR(gated.l_min[i], lo, 1e-9) << s;
+      EXPECT_NEAR(gated.l_max[i], hi, 1e-9) << s;
+    } else if (s > 20.0 && s < 40.0) {
+      ++in_taper;
+      const double x = (s - 20.0) / 20.0;
+      EXPECT_NEAR(gated.l_min[i], open.l_min[i] + x * (lo - open.l_min[i]), 1e-9) << s;
+      EXPECT_NEAR(gated.l_max[i], open.l_max[i] - x * (open.l_max[i] - hi), 1e-9) << s;
+    } else {
+      EXPECT_EQ(gated.l_min[i], open.l_min[i]) << s;
+      EXPECT_EQ(gated.l_max[i], open.l_max[i]) << s;
+    }
+  }
+  EXPECT_GE(in_area, 5);
+  EXPECT_GE(in_taper, 40);
+  // The DP path (on the lane centre) does not pass inside an area over the next lane.
+  spec.goal = {40.0, 42.0, 2.5, 4.0, 2.9, 3.6, 20.0};
+  const Corridor elsewhere = build_corridor(f, dp.path, spec);
+  EXPECT_EQ(elsewhere.l_min, open.l_min);
+  EXPECT_EQ(elsewhere.l_max, open.l_max);
+}
+
 TEST(Corridor, StopsBeforeAFullBlock) {
   World w;
   w.obstacles = {parked_car(50.0, 0.0, 3.0, 3.5), parked_car(50.0, 3.5, 3.0, 3.5)};
@@ -231,6 +276,26 @@ TEST(GuideLine, ApfLineIsTheLaneCentreWhereNoObstacleActs) {
   for (int i = 0; i < p.corridor.size(); ++i) {
     EXPECT_NEAR(apf.ref[i], 0.0, 1e-3);
     EXPECT_DOUBLE_EQ(apf.weight[i], w.params.path_qp.w10_base);
+  }
+}
+
+TEST(GuideLine, ApfLineHeadsForTheLaneBeingChangedToFromTheFirstStation) {
+  // The DP path keeps the right lane; the corridor spans both lanes, as during a lane change.
+  World w;
+  const auto f = w.field();
+  Planned p = plan(w, f);
+  std::fill(p.corridor.l_max.begin(), p.corridor.l_max.end(), 5.25 - 0.95);
+  for (ApfGuideForm form : {ApfGuideForm::kBand, ApfGuideForm::kField}) {
+    w.params.apf.guide = form;
+    GuideLineInput in{p.corridor, p.dp, f, PathStart{}, w.time(), w.params, 1,
+                      {w.l_lb, 1.75, w.l_ub}};
+    const auto keeping = make_guide_line(GuideKind::kApf)->build(in);
+    in.changing_to = 3.5;
+    const auto changing = make_guide_line(GuideKind::kApf)->build(in);
+    for (int i = 1; i < p.corridor.size(); ++i) {
+      EXPECT_NEAR(keeping.ref[i], 0.0, 1e-3) << i;
+      EXPECT_NEAR(changing.ref[i], 3.5, 1e-3) << i;
+    }
   }
 }
 

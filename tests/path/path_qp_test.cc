@@ -87,6 +87,29 @@ TEST(PathQp, EveryCorridorThePreCheckRejectsIsOneTheSolverFindsInfeasible) {
 
 }  // namespace
 
+TEST(PathQp, TheComfortBoundKeepsTheLateralCurvatureNearTheRoadsAndNeverForcesABend) {
+  const Params p = default_params();
+  const Corridor c = straight_corridor(4, 0.4, -1.0, 1.0);
+  const std::vector<double> kappa_ref = {0.0, 0.004, 0.02, -0.02};
+  const PiecewiseJerkSpec plain = PathQp(p.path_qp).make_spec(c, zero_guide(c), PathStart{}, kappa_ref);
+  const PiecewiseJerkSpec comfort =
+      PathQp(p.path_qp, 0.01).make_spec(c, zero_guide(c), PathStart{}, kappa_ref);
+  for (std::size_t i = 0; i < kappa_ref.size(); ++i) {
+    EXPECT_DOUBLE_EQ(plain.ddx_lower[i], -p.path_qp.kappa_max - kappa_ref[i]);
+    EXPECT_DOUBLE_EQ(plain.ddx_upper[i], p.path_qp.kappa_max - kappa_ref[i]);
+  }
+  // |kappa_ref + l''| <= 0.01 where the road is straighter than that ...
+  EXPECT_DOUBLE_EQ(comfort.ddx_lower[0], -0.01);
+  EXPECT_DOUBLE_EQ(comfort.ddx_upper[0], 0.01);
+  EXPECT_DOUBLE_EQ(comfort.ddx_lower[1], -0.014);
+  EXPECT_DOUBLE_EQ(comfort.ddx_upper[1], 0.006);
+  // ... and where it bends more, l'' may straighten the path, and l'' = 0 stays allowed.
+  EXPECT_DOUBLE_EQ(comfort.ddx_lower[2], -0.03);
+  EXPECT_DOUBLE_EQ(comfort.ddx_upper[2], 0.0);
+  EXPECT_DOUBLE_EQ(comfort.ddx_lower[3], 0.0);
+  EXPECT_DOUBLE_EQ(comfort.ddx_upper[3], 0.03);
+}
+
 TEST(LateralPath, EvalNearIsEvalBitForBit) {
   // Stations in random order and in bisection runs, inside, on and beyond the knots.
   std::mt19937_64 rng(11);

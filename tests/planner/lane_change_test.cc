@@ -4,8 +4,12 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <vector>
+
+#include "core/solver/piecewise_jerk.h"
+#include "core/solver/qp_solver.h"
 
 namespace apfplan {
 namespace {
@@ -75,6 +79,55 @@ TEST(LaneChange, ACarBesideTheEgoRefusesAndOneTwoLanesOverOnlyWhenTooNear) {
   PredictedObstacle walker = gap_car("f", 100.0, 3.5, 1.0);
   walker.kind = ObstacleKind::kPedestrian;
   EXPECT_TRUE(check_gap({walker}, 100.0, 15.0, 1.75, 5.25, gap_spec()).accepted);
+}
+
+// Whether a rest-to-rest lateral move of d fits within `length` at |l''| <= ddl_max and
+// |l'''| <= dddl_max, as a second solver (Ipopt) finds it: the piecewise-jerk problem of the
+// path QP, with l held at d over the last stations.
+bool move_fits(double d, double ddl_max, double dddl_max, double length) {
+  constexpr double kDelta = 0.1;
+  constexpr int kHeld = 10;
+  PiecewiseJerkSpec spec;
+  spec.n = static_cast<int>(std::ceil(length / kDelta)) + kHeld + 1;
+  spec.delta = kDelta;
+  const auto n = static_cast<std::size_t>(spec.n);
+  spec.x_lower.assign(n, -1e3);
+  spec.x_upper.assign(n, 1e3);
+  for (std::size_t i = n - kHeld - 1; i < n; ++i) spec.x_lower[i] = spec.x_upper[i] = d;
+  spec.dx_lower.assign(n, -1e3);
+  spec.dx_upper.assign(n, 1e3);
+  spec.ddx_lower.assign(n, -ddl_max);
+  spec.ddx_upper.assign(n, ddl_max);
+  spec.dddx_max = dddl_max;
+  spec.x_ref.assign(n, 0.0);
+  spec.w_x_ref.assign(n, 0.0);
+  spec.w_dddx = 1.0;
+  SolverParams sp;
+  sp.backend = QpBackend::kIpopt;
+  sp.max_iterations = 3000;
+  sp.tolerance = 1e-9;
+  const auto solver = make_qp_solver(QpBackend::kIpopt, sp);
+  return solver->solve(build_piecewise_jerk_qp(spec), nullptr).status == QpStatus::kOptimal;
+}
+
+TEST(LaneChange, ALateralMoveNeedsTheDistanceASecondSolverFinds) {
+  // Without the l'' bound: the bang-bang (32 d / J)^(1/3).
+  EXPECT_NEAR(lateral_move_distance(3.4, 1e9, 0.002), std::cbrt(32.0 * 3.4 / 0.002), 1e-9);
+  EXPECT_NEAR(lateral_move_distance(-3.4, 1e9, 0.002), lateral_move_distance(3.4, 1e9, 0.002), 1e-12);
+  // Where the bang-bang peak l'' = J D / 4 meets the bound, both forms agree.
+  const double bb = std::cbrt(32.0 * 3.4 / 0.002);
+  EXPECT_NEAR(lateral_move_distance(3.4, 0.002 * bb / 4.0 * (1.0 - 1e-12), 0.002), bb, 1e-6);
+  // One US-101 lane at 16.7 m/s (l'' <= 2.5 / 16.7^2, l''' <= 0.002: the l'' bound binds),
+  // the same with a loose l'' bound, and a short sharp move: each fits in 4 % more than the
+  // distance and not in 4 % less, as Ipopt finds.
+  for (const auto& [d, a, j] : {std::array<double, 3>{3.4, 2.5 / (16.7 * 16.7), 0.002},
+                               std::array<double, 3>{3.4, 0.2, 0.002},
+                               std::array<double, 3>{1.0, 0.004, 0.01}}) {
+    const double length = lateral_move_distance(d, a, j);
+    EXPECT_TRUE(move_fits(d, a, j, 1.04 * length)) << d << " " << a << " " << j << ": " << length;
+    EXPECT_FALSE(move_fits(d, a, j, 0.96 * length)) << d << " " << a << " " << j << ": " << length;
+  }
+  EXPECT_GT(lateral_move_distance(3.4, 2.5 / (16.7 * 16.7), 0.002), bb);
 }
 
 TEST(LaneChange, LaneOfFindsTheLaneHoldingAnOffset) {
