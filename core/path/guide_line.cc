@@ -87,7 +87,7 @@ double apf_guide_point(const PotentialField& field, double s, double t, double l
 namespace {
 
 // The lane centre that attracts the apf line at station s: that of the lane the DP path is in,
-// or during a lane change that of the lane being changed to. Reading: the DP path crosses the
+// or during a lane change that of the lane being changed to. Reading 45: the DP path crosses the
 // lane line a fixed distance ahead of the ego in every cycle, so a line drawn to the DP path's
 // lane put the change off cycle after cycle (USA_US101-6_1: no lateral progress in 3.5 s).
 double attracting_centre(const GuideLineInput& in, double s) {
@@ -187,7 +187,8 @@ class ApfGuide final : public GuideLine {
   // Issue 14's guide line (reading, PAPER.md "QP path"): beside each obstacle being passed
   // (Corridor::passed_*), the minimum of the band potential (band_guide.h), with w10 =
   // path_qp.w10_wall; elsewhere the centre of the lane the DP path is in at that station
-  // (the nearest lane centre the corridor leaves open where it shuts that one out), with the
+  // (during a lane change the lane being changed to; the nearest lane centre the corridor
+  // leaves open where it shuts that one out), with the
   // field-adaptive w10 of Eq. 20. The gap beside an obstacle then comes from the band and the
   // obstacle's equivalent mass, not from where the lane centres lie.
   static GuideReference build_band(const GuideLineInput& in) {

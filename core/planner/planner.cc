@@ -350,12 +350,16 @@ void Planner::choose_lane(CycleStart& start, const std::vector<PredictedObstacle
   start.l_ref = goal.l_ref;
   start.goal_gate = goal.gate;
   goal_gated_ = goal.gated;
-  // Reading: a lane change is a manoeuvre of comfort, not of evasion: it bends the path no more
+  // Reading 45: a lane change is a manoeuvre of comfort, not of evasion: it bends the path no more
   // than the speed planner allows at the path's speed, so that it never brakes for its own
-  // curve (sharper changes braked at 3 m/s^2 on US-101, and the recorded cars behind ran up).
+  // curve (sharper changes braked at 3 m/s^2 on US-101, and the recorded cars behind ran up);
+  // unless the goal's areas end before such a change would be done (a gap that opened late),
+  // when it may bend as sharply as the vehicle can and the speed planner slows for it.
   if (start.lane.changing) {
     const double v = path_speed(start);
-    start.ddl_comfort = params_.speed_qp.lat_acc_max / (v * v);
+    const double comfort = params_.speed_qp.lat_acc_max / (v * v);
+    const double left = lateral_move_distance(start.lane.l_ref - start.state.l, comfort, start.dddl_max);
+    if (!goal_ || start.state.s + left <= goal_->s_hi) start.ddl_comfort = comfort;
   }
 }
 

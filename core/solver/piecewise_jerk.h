@@ -49,9 +49,10 @@ Status check_piecewise_jerk_spec(const PiecewiseJerkSpec& spec);
 QpProblem build_piecewise_jerk_qp(const PiecewiseJerkSpec& spec);
 
 /// A necessary condition for the QP to be feasible, in O(n): the intervals of x, x', x'' that
-/// the start, the jerk rows and the continuity rows can reach, point by point, each cut by its
-/// bounds (interval arithmetic on the rows of build_piecewise_jerk_qp, so each interval holds
-/// every feasible value). false: some point's interval is empty, and no solution exists.
+/// the rows of build_piecewise_jerk_qp leave, each row projected on each of its variables
+/// (interval propagation, as HC4 does it), one sweep from the start forward and one back, so
+/// each interval holds every feasible value. false: some interval is empty, and no solution
+/// exists.
 bool piecewise_jerk_reachable(const PiecewiseJerkSpec& spec);
 
 struct PiecewiseJerkSolution {

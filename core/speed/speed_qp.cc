@@ -194,6 +194,12 @@ SpeedQpResult SpeedQp::solve(QpSolver& solver, const DpSpeedResult& dp, const St
     result.status = QpStatus::kInvalidInput;
     return result;
   }
+  // A profile the bounds rule out is infeasible: said at once, not after the solver's
+  // iterations and its elastic LP (3 ms a cycle in dense traffic).
+  if (!piecewise_jerk_reachable(spec)) {
+    result.status = QpStatus::kInfeasible;
+    return result;
+  }
   QpSolution solution = solver.solve(problem, warm_start);
   result.status = solution.status;
   result.iterations = solution.iterations;
@@ -221,6 +227,10 @@ SpeedQpResult SpeedQp::solve(QpSolver& solver, const DpSpeedResult& dp, const St
     }
   }
   if (tightened) {
+    if (!piecewise_jerk_reachable(spec)) {
+      result.status = QpStatus::kInfeasible;
+      return result;
+    }
     const QpWarmStart first{solution.x, solution.y_eq, solution.y_in, solution.z_box};
     solution = solver.solve(build_piecewise_jerk_qp(spec), &first);
     result.status = solution.status;

@@ -129,7 +129,7 @@ TEST(PiecewiseJerk, UnreachableSpecsAreExactlyAmongTheInfeasibleOnes) {
   sp.tolerance = 1e-8;
   const auto solver = make_qp_solver(QpBackend::kIpopt, sp);
   int unreachable = 0, solved = 0;
-  for (int trial = 0; trial < 60; ++trial) {
+  for (int trial = 0; trial < 120; ++trial) {
     PiecewiseJerkSpec spec;
     spec.n = 25;
     spec.delta = 1.0;
@@ -142,6 +142,16 @@ TEST(PiecewiseJerk, UnreachableSpecsAreExactlyAmongTheInfeasibleOnes) {
     const double centre = 2.5 * u(rng);
     spec.x_lower[static_cast<std::size_t>(gate)] = centre - 0.3;
     spec.x_upper[static_cast<std::size_t>(gate)] = centre + 0.3;
+    // In every other trial a band the path must then stay in, from a later station on (what
+    // the backward sweep is for).
+    if (trial % 2 == 1) {
+      const int band = gate + 1 + static_cast<int>((u(rng) + 1.0) * 3.0);
+      const double middle = 1.5 * u(rng);
+      for (int i = band; i < spec.n; ++i) {
+        spec.x_lower[static_cast<std::size_t>(i)] = middle - 0.2;
+        spec.x_upper[static_cast<std::size_t>(i)] = middle + 0.2;
+      }
+    }
     spec.dx_lower.assign(spec.n, -0.5);
     spec.dx_upper.assign(spec.n, 0.5);
     spec.ddx_lower.assign(spec.n, -0.1);
@@ -160,8 +170,49 @@ TEST(PiecewiseJerk, UnreachableSpecsAreExactlyAmongTheInfeasibleOnes) {
       EXPECT_NE(sol.status, QpStatus::kOptimal) << "trial " << trial;
     }
   }
-  EXPECT_GT(unreachable, 5);
-  EXPECT_GT(solved, 5);
+  EXPECT_GT(unreachable, 10);
+  EXPECT_GT(solved, 10);
+}
+
+// A gate the start reaches only while moving away from where the corridor goes next: x in
+// [-0.1, 0.1] at point 5, then [-0.7, -0.5] from point 6 on, from l' = -0.17. Each interval
+// alone can be met from the start (a forward sweep lets it through), but getting 0.4 further
+// in one step needs l' the gate rules out; the backward sweep finds it, and Ipopt agrees.
+TEST(PiecewiseJerk, TheBackwardSweepFindsAGateFollowedByAStepTheStartCannotMake) {
+  PiecewiseJerkSpec spec;
+  spec.n = 12;
+  spec.delta = 1.0;
+  spec.init = {0.0, -0.17, 0.0};
+  spec.dddx_max = 0.05;
+  spec.x_lower.assign(12, -2.0);
+  spec.x_upper.assign(12, 2.0);
+  spec.x_lower[5] = -0.1;
+  spec.x_upper[5] = 0.1;
+  for (std::size_t i = 6; i < 12; ++i) {
+    spec.x_lower[i] = -0.7;
+    spec.x_upper[i] = -0.5;
+  }
+  spec.dx_lower.assign(12, -0.5);
+  spec.dx_upper.assign(12, 0.5);
+  spec.ddx_lower.assign(12, -0.1);
+  spec.ddx_upper.assign(12, 0.1);
+  spec.x_ref.assign(12, 0.0);
+  spec.w_x_ref.assign(12, 1.0);
+  EXPECT_FALSE(piecewise_jerk_reachable(spec));
+  SolverParams sp;
+  sp.backend = QpBackend::kIpopt;
+  sp.max_iterations = 3000;
+  sp.tolerance = 1e-8;
+  EXPECT_NE(make_qp_solver(QpBackend::kIpopt, sp)->solve(build_piecewise_jerk_qp(spec), nullptr).status,
+            QpStatus::kOptimal);
+  // Without the band after the gate, the gate alone is one the start can pass.
+  for (std::size_t i = 6; i < 12; ++i) {
+    spec.x_lower[i] = -2.0;
+    spec.x_upper[i] = 2.0;
+  }
+  EXPECT_TRUE(piecewise_jerk_reachable(spec));
+  EXPECT_EQ(make_qp_solver(QpBackend::kIpopt, sp)->solve(build_piecewise_jerk_qp(spec), nullptr).status,
+            QpStatus::kOptimal);
 }
 
 }  // namespace
