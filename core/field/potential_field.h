@@ -1,5 +1,6 @@
 #pragma once
 
+#include <algorithm>
 #include <vector>
 
 #include "core/field/predicted_obstacle.h"
@@ -78,6 +79,10 @@ class PotentialField {
   bool in_obstacle(double s, double l, double t, double extra = 0.0) const;
   /// True when the ego centre at l keeps its footprint inside the band: U_b < inf.
   bool in_band(double l) const { return l > l_lb_ + half_width_ && l < l_ub_ - half_width_; }
+  /// How far l lies outside the band (0 inside it) [m].
+  double band_excess(double l) const {
+    return std::max({0.0, l_lb_ + half_width_ - l, l - (l_ub_ - half_width_)});
+  }
 
   const std::vector<PredictedObstacle>& obstacles() const { return obstacles_; }
   const ApfParams& params() const { return params_; }

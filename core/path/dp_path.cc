@@ -172,9 +172,11 @@ struct EdgeCost {
   // the rectangle cannot touch.
   // Inlined into the edge loops on purpose: it is the DP's innermost call (measured: out of
   // line it doubles the search's time).
+  // start_excess: how far outside the band the edge's start lies (0 for grid edges); a point
+  // no further out than that is in it (below).
   [[gnu::always_inline]] inline double point(const std::vector<NearBox>& near, double s, double l,
-                                             double dl) const {
-    if (!field.in_band(l)) return kInf;
+                                             double dl, double start_excess = 0.0) const {
+    if (!field.in_band(l) && !(start_excess > 0.0 && field.band_excess(l) <= start_excess)) return kInf;
     double d_min = kInf;
     for (const NearBox& nb : near) {
       const double d = nb.distance(s, l);
@@ -186,12 +188,17 @@ struct EdgeCost {
   }
 
   // The first edge, from the start state: a general quintic.
+  // Reading 46: a start outside the band (a recorded initial state near the road's edge, a
+  // cycle that begins beside it) may be left along the edge as long as the edge gets no
+  // further out: else every edge from it leaves the band at once and no path exists
+  // (USA_US101-5_1 from t = 0 with its ego 0.8 m left of its lane's centre).
   double start_edge(const QuinticPolynomial& poly, double s_from, const Interval& iv) const {
     double cost = 0.0;
+    const double start_excess = field.band_excess(poly.eval(0.0, 0));
     for (std::size_t k = 0; k < iv.s.size(); ++k) {
       const double u = iv.s[k] - s_from;
       const double d1 = poly.eval(u, 1);
-      const double c = point(iv.near[k], iv.s[k], poly.eval(u, 0), d1);
+      const double c = point(iv.near[k], iv.s[k], poly.eval(u, 0), d1, start_excess);
       if (!(c < kInf)) return kInf;
       const double d2 = poly.eval(u, 2), d3 = poly.eval(u, 3);
       cost += c + p.w1 * d1 * d1 + p.w2 * d2 * d2 + p.w3 * d3 * d3;  // Eq. 15

@@ -110,6 +110,25 @@ TEST(DpPathSearch, NoPathWhenTheFirstStationIsUnreachable) {
 namespace apfplan {
 namespace {
 
+// A start beside the band (the road's edge nearer than half the ego's width: a recorded initial
+// state, a cycle that begins after a swerve) is left back into it; no point of the path is
+// further out than the start, and a start one step further out gives a path as well.
+TEST(DpPathSearch, AStartOutsideTheBandIsLeftBackIntoIt) {
+  World w;
+  const auto f = w.field();
+  const double edge = w.l_lb + f.ego_half_width();  // the band's lower end
+  for (const double out : {0.05, 0.3}) {
+    const PathStart start{0.0, edge - out, 0.0, 0.0};
+    ASSERT_FALSE(f.in_band(start.l));
+    const auto result = DpPathSearch(w.params.dp_path, 4.8).search(f, w.grid(f), start);
+    ASSERT_EQ(result.status, DpPathStatus::kOk) << out;
+    for (double s = 0.0; s <= result.path.end_s(); s += 0.5) {
+      EXPECT_LE(f.band_excess(result.path.eval(s)), out + 1e-9) << out << " s=" << s;
+    }
+    EXPECT_TRUE(f.in_band(result.path.knot_l.back())) << out;
+  }
+}
+
 TEST(DpPathSearch, ReportedCostIsEqs14To17AlongTheReturnedPath) {
   // Recompute J_dp of the returned path from its quintic edges, point by point, with the
   // obstacle distance from point_box_distance: independent of the search's shared basis.
