@@ -68,14 +68,24 @@ constexpr double kProjectionRounding = 1e-12;
 // Tightens every range of the linear row lo <= sum_k c[k] y[k] <= hi to the values that some
 // choice of the others allows (interval projection, as HC4 does it). false: a range is empty.
 bool revise(const double* c, Range* const* y, int m, double lo, double hi, double slack) {
+  // Each term's least and greatest value, and their sums (the others' sums are these less the
+  // term's own: O(m) a row; an infinite term is counted apart so that no inf - inf arises).
+  double term_lo[5], term_hi[5];
+  double sum_lo = 0.0, sum_hi = 0.0;
+  int inf_lo = 0, inf_hi = 0;
+  for (int k = 0; k < m; ++k) {
+    const double a = c[k] * y[k]->lo, b = c[k] * y[k]->hi;
+    term_lo[k] = std::min(a, b);
+    term_hi[k] = std::max(a, b);
+    if (std::isfinite(term_lo[k])) sum_lo += term_lo[k]; else ++inf_lo;
+    if (std::isfinite(term_hi[k])) sum_hi += term_hi[k]; else ++inf_hi;
+  }
   for (int j = 0; j < m; ++j) {
-    double others_lo = 0.0, others_hi = 0.0;
-    for (int k = 0; k < m; ++k) {
-      if (k == j) continue;
-      const double a = c[k] * y[k]->lo, b = c[k] * y[k]->hi;
-      others_lo += std::min(a, b);
-      others_hi += std::max(a, b);
-    }
+    const bool own_lo_inf = !std::isfinite(term_lo[j]), own_hi_inf = !std::isfinite(term_hi[j]);
+    const double others_lo =
+        inf_lo > (own_lo_inf ? 1 : 0) ? -kInf : sum_lo - (own_lo_inf ? 0.0 : term_lo[j]);
+    const double others_hi =
+        inf_hi > (own_hi_inf ? 1 : 0) ? kInf : sum_hi - (own_hi_inf ? 0.0 : term_hi[j]);
     double r0 = (lo - others_hi) / c[j], r1 = (hi - others_lo) / c[j];
     if (c[j] < 0.0) std::swap(r0, r1);
     r0 -= kProjectionRounding * (1.0 + std::abs(r0));
