@@ -176,7 +176,9 @@ struct EdgeCost {
   // no further out than that is in it (below).
   [[gnu::always_inline]] inline double point(const std::vector<NearBox>& near, double s, double l,
                                              double dl, double start_excess = 0.0) const {
-    if (!field.in_band(l) && !(start_excess > 0.0 && field.band_excess(l) <= start_excess)) return kInf;
+    if (!field.in_band(l) && !(start_excess > 0.0 && field.band_excess(l) <= start_excess)) {
+      return kInf;
+    }
     double d_min = kInf;
     for (const NearBox& nb : near) {
       const double d = nb.distance(s, l);

@@ -358,7 +358,8 @@ void Planner::choose_lane(CycleStart& start, const std::vector<PredictedObstacle
   if (start.lane.changing) {
     const double v = path_speed(start);
     const double comfort = params_.speed_qp.lat_acc_max / (v * v);
-    const double left = lateral_move_distance(start.lane.l_ref - start.state.l, comfort, start.dddl_max);
+    const double left =
+        lateral_move_distance(start.lane.l_ref - start.state.l, comfort, start.dddl_max);
     if (!goal_ || start.state.s + left <= goal_->s_hi) start.ddl_comfort = comfort;
   }
 }
@@ -367,8 +368,9 @@ double Planner::path_dddl_max(const CycleStart& start) const {
   // Reading: the path is no sharper than the ego can steer along it. dkappa/dt = v dkappa/ds,
   // and dkappa/ds ~ l''' near the line, so |l'''| <= steer_rate_max / (wheelbase v) at the
   // speed it is driven: the start's, or the target speed it will be driven at when higher.
-  return std::min(params_.path_qp.dddl_max,
-                  params_.vehicle.steer_rate_max / (params_.tracking.wheelbase * path_speed(start)));
+  const double steer_limited =
+      params_.vehicle.steer_rate_max / (params_.tracking.wheelbase * path_speed(start));
+  return std::min(params_.path_qp.dddl_max, steer_limited);
 }
 
 double Planner::path_speed(const CycleStart& start) const {
