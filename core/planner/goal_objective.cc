@@ -1,6 +1,7 @@
 #include "core/planner/goal_objective.h"
 
 #include <algorithm>
+#include <limits>
 
 #include "core/planner/lane_change.h"
 
@@ -25,7 +26,8 @@ GoalObjective goal_objective(const std::vector<GoalAreaSl>& areas,
     r.goal_weight = in.weight;
     const double d = std::max({room_lo - in.l, in.l - room_hi, 0.0});
     const double reach = r.s_weight - in.s;
-    if (!in.changing && (in.gated || 32.0 * d <= in.dddl_max * reach * reach * reach)) {
+    const double unbounded = std::numeric_limits<double>::infinity();  // no l'' bound
+    if (!in.changing && (in.gated || lateral_move_distance(d, unbounded, in.dddl_max) <= reach)) {
       out.gate = {r.s_weight, a.s_hi, a.l_lo, a.l_hi, room_lo, room_hi, r.ramp};
       out.gated = true;
     }

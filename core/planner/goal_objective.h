@@ -38,8 +38,8 @@ struct GoalObjective {
 /// ramp of max(lead_time v, min_ramp) before the area, and weighs `weight` times as much along
 /// it (an area around the ego from a ramp ahead of it on). The corridor passes through the
 /// quarter-inside interval from there to the area's end, unless a lane change is under way or
-/// the path cannot get inside in time: a move d within D at |l'''| <= J needs
-/// 32 d <= J D^3 (bang-bang jerk); once taken (gated) it is kept.
+/// the path cannot get inside in time (lateral_move_distance at |l'''| <= J, bang-bang
+/// jerk); once taken (gated) it is kept.
 /// lane_edges: this cycle's road edges and lane lines, increasing [m].
 GoalObjective goal_objective(const std::vector<GoalAreaSl>& areas,
                              const std::vector<double>& lane_edges, const GoalObjectiveInput& in);

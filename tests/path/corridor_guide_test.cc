@@ -18,15 +18,19 @@ struct Planned {
   Corridor corridor;
 };
 
-Planned plan(const World& w, const PotentialField& f) {
-  const auto dp = DpPathSearch(w.params.dp_path, 4.8).search(f, w.grid(f), PathStart{});
-  EXPECT_EQ(dp.status, DpPathStatus::kOk);
+CorridorSpec corridor_spec(const World& w) {
   CorridorSpec spec;
   spec.stations = w.qp_stations();
   spec.buffer = w.params.corridor.buffer;
   spec.time = w.time();
   spec.lane_edges = {w.l_lb, 1.75, w.l_ub};
-  return {dp.path, build_corridor(f, dp.path, spec)};
+  return spec;
+}
+
+Planned plan(const World& w, const PotentialField& f) {
+  const auto dp = DpPathSearch(w.params.dp_path, 4.8).search(f, w.grid(f), PathStart{});
+  EXPECT_EQ(dp.status, DpPathStatus::kOk);
+  return {dp.path, build_corridor(f, dp.path, corridor_spec(w))};
 }
 
 TEST(Corridor, EmptyRoadIsTheEgoLaneShrunkByHalfTheEgoWidth) {
@@ -92,10 +96,7 @@ Planned plan_with_band(const World& w, const PotentialField& f, std::vector<doub
                        double lead) {
   const auto dp = DpPathSearch(w.params.dp_path, 4.8).search(f, w.grid(f), PathStart{});
   EXPECT_EQ(dp.status, DpPathStatus::kOk);
-  CorridorSpec spec;
-  spec.stations = w.qp_stations();
-  spec.buffer = w.params.corridor.buffer;
-  spec.time = w.time();
+  CorridorSpec spec = corridor_spec(w);
   spec.lane_edges = std::move(edges);
   spec.band = safe_band(w.speed, w.params.safety.gap_max, w.params.safety.band_min_width);
   spec.band_lead = lead;
@@ -201,16 +202,11 @@ TEST(Corridor, AGoalGateEasesInOverItsTaperAndHoldsTheRoomInsideTheArea) {
   // in linearly over the 20 m before it; nothing where the DP path does not pass inside.
   World w;
   const auto f = w.field();
-  const auto dp = DpPathSearch(w.params.dp_path, 4.8).search(f, w.grid(f), PathStart{});
-  ASSERT_EQ(dp.status, DpPathStatus::kOk);
-  CorridorSpec spec;
-  spec.stations = w.qp_stations();
-  spec.buffer = w.params.corridor.buffer;
-  spec.time = w.time();
-  spec.lane_edges = {w.l_lb, 1.75, w.l_ub};
-  const Corridor open = build_corridor(f, dp.path, spec);
+  const Planned p = plan(w, f);
+  const Corridor& open = p.corridor;
+  CorridorSpec spec = corridor_spec(w);
   spec.goal = {40.0, 42.0, -0.2, 1.0, 0.2, 0.6, 20.0};
-  const Corridor gated = build_corridor(f, dp.path, spec);
+  const Corridor gated = build_corridor(f, p.dp, spec);
   // The corridor's centre bounds sit `shift` inside its footprint band (the ego's half width
   // and the buffer), so a band bound b gives the centre bound b + shift.
   const double shift = open.l_min.front() - w.l_lb;
@@ -236,7 +232,7 @@ TEST(Corridor, AGoalGateEasesInOverItsTaperAndHoldsTheRoomInsideTheArea) {
   EXPECT_GE(in_taper, 40);
   // The DP path (on the lane centre) does not pass inside an area over the next lane.
   spec.goal = {40.0, 42.0, 2.5, 4.0, 2.9, 3.6, 20.0};
-  const Corridor elsewhere = build_corridor(f, dp.path, spec);
+  const Corridor elsewhere = build_corridor(f, p.dp, spec);
   EXPECT_EQ(elsewhere.l_min, open.l_min);
   EXPECT_EQ(elsewhere.l_max, open.l_max);
 }
