@@ -4,8 +4,9 @@
 # tracking instead of the ks2 ego (real_ideal_tracking/: what the plans alone would give,
 # docs/readings.md row 40), and of the three small files (three/), tables only (their runs/ folders are git-ignored), the README's lane-change
 # figure (real/figures/lane_change_USA_US101-15_1.png: the improved APF's cycle at 1.5 s, mid-way
-# into the goal's lane), then copies the tables into the docs (tools/readme_results.py). About
-# 10-20 s with 2 jobs.
+# into the goal's lane), the calibration of the time gap behind a car ahead (follow_gap/:
+# tools/follow_gap_sweep.sh), then copies the tables into the docs (tools/readme_results.py).
+# About 90 s with 2 jobs.
 #   tools/commonroad_results.sh [BIN] [--no-docs]   BIN: the apfplan binary (default
 #                                      build/release/apfplan); --no-docs: leave the docs' copies
 #                                      (tools/regenerate.sh copies every table last)
@@ -31,4 +32,5 @@ mkdir -p results/commonroad/real/figures
 "$bin" plan "$shared/real/$name.xml" --at 1.5 --out "$tmp/cycles/$name/apf" >/dev/null
 "$bin" render "$tmp" --only cycle_ --width 1900 >/dev/null
 mv "$tmp/figures/cycle_${name}_apf.png" results/commonroad/real/figures/lane_change_USA_US101-15_1.png
+tools/follow_gap_sweep.sh "$bin" >/dev/null
 if ((docs)); then python3 tools/readme_results.py; fi

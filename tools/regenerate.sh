@@ -10,7 +10,7 @@
 #   train         apfplan evaluate scenarios/suites/train.json -> results/suites/train   2 min
 #   stress        apfplan stress --count 1000 --seed 1 -> results/stress/seed_1          21 min
 #   stress-91817  the same with --seed 91817 -> results/stress/seed_91817                14 min
-#   commonroad    tools/commonroad_results.sh: results/commonroad (../shared/commonroad)  20 s
+#   commonroad    tools/commonroad_results.sh: results/commonroad (../shared/commonroad)  90 s
 #   bench         tools/bench.sh: results/bench (with nothing else running)             not run here
 #
 # Each stress folder also gets command.txt: the command, the revision it ran at and its wall

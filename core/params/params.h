@@ -82,6 +82,8 @@ struct StParams {            // ST graph
   double dt{};               // time step of the ST graph and of the speed QP [s]
   double buffer{};           // extra clearance around obstacle footprints [m]
   double path_step{};        // spacing of the path points tested against the obstacles [m]
+  double follow_time_gap{};  // time gap kept behind a car ahead on the path [s]
+  double follow_decel{};     // the most braking a car nearer than that gap asks for [m/s^2]
 };
 
 struct StSamplingParams {    // ST sampling grid (uniform | adaptive), paper Fig. 5 e/f

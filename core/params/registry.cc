@@ -121,6 +121,8 @@ std::vector<ParamSpec> st_params() {
     APFPLAN_REAL(st.horizon, "s", 8.0, 1.0, 30.0, "speed planning horizon"),
     APFPLAN_REAL(st.dt, "s", 0.1, 0.01, 1.0, "ST graph and speed QP time step"),
     APFPLAN_REAL(st.path_step, "m", 0.1, 0.01, 5.0, "the ST graph tests the path against the obstacles every this (each first and last hit then refined by bisection)"),
+    APFPLAN_REAL(st.follow_time_gap, "s", 0.0, 0.0, 10.0, "behind a car ahead on the path the speed planner keeps this time gap: the car's speed along the road times it, beyond the ST region's margin (Apollo's follow distance), or the middle of the space to the car behind when that is less; 0: none (the default: no time gap tried on ../shared/commonroad/real did better on both solved files and ok cycles, results/commonroad/follow_gap)"),
+    APFPLAN_REAL(st.follow_decel, "m/s^2", 0.25, 0.05, 10.0, "a car ahead nearer than st.follow_time_gap (a cut-in) asks for no more braking than this (after a ramp at speed_qp.jerk_max) to open the gap again; calibrated on ../shared/commonroad/real (0.25 did better than 0.5 and 1 at every time gap tried)"),
     APFPLAN_REAL(st.buffer, "m", 0.1, 0.0, 10.0, "extra clearance of ST regions beyond half the ego width (keep it below corridor.buffer, or a path the corridor allows counts as a collision)"),
   };
 }

@@ -5,6 +5,8 @@
 #include <cmath>
 #include <limits>
 
+#include "core/speed/follow_gap.h"
+
 namespace apfplan {
 
 namespace {
@@ -670,17 +672,30 @@ Planner::SpeedPlan Planner::plan_speed(const CycleStart& start, const Sampled& s
       out.st_samples_total = plan.st_grid->total_count();
       out.st_samples_kept = plan.st_grid->kept_count();
     }
-    // With a goal: the nearest car behind in the ego's path, within d0 (its speed along the
-    // road), which holding back for the goal's interval must not go below.
+    // The nearest car behind in the ego's path, within d0: with a goal, holding back for the
+    // goal's interval must not go below its speed along the road; and the time gap to a car
+    // ahead asks for no more than the middle of the space between the two (FollowSpec).
     double v_follower = 0.0, gap = HUGE_VAL;
+    const PredictedObstacle* follower = nullptr;
     for (const PredictedObstacle& o : sampled.obstacles) {
-      if (!goal_) break;
       const double behind = start.state.s - o.s;
       const bool in_path = std::abs(o.l - start.state.l) < 0.5 * (ego_.width + o.width);
       if (in_path && behind > 0.0 && behind < std::min(gap, p.apf.d0)) {
         gap = behind;
-        v_follower = std::max(0.0, o.s_dot);
+        follower = &o;
       }
+    }
+    if (goal_ && follower) v_follower = std::max(0.0, follower->s_dot);
+    {
+      FollowSpec follow;
+      follow.time_gap = p.st.follow_time_gap;
+      follow.a_comfort = -p.st.follow_decel;
+      follow.jerk_max = p.speed_qp.jerk_max;
+      if (follower) {
+        follow.rear_s = follower->s + 0.5 * (follower->length + ego_.length) + p.st.buffer;
+        follow.rear_v = std::max(0.0, follower->s_dot);
+      }
+      add_follow_bounds(plan.graph, sampled.obstacles, speed_start, follow);
     }
     const SpeedLimits limits = speed_limits(plan.path, start.clock, v_follower);
     {

@@ -162,7 +162,11 @@ PiecewiseJerkSpec SpeedQp::spec_and_stop(const DpSpeedResult& dp, const StGraph&
       if (below || (!above && decision == StDecision::kYield)) {
         yield_bound[i] = std::min(yield_bound[i], iv->lo);
         if (i > 0 && !below) moved.yield = true;
-        spec.x_upper[i] = std::min(spec.x_upper[i], std::max(iv->lo, ref));
+        // A leader's time gap (StBoundary::s_follow), which the DP keeps to as well.
+        const double hi = i < boundary.s_follow.size() && boundary.occupied[i]
+                              ? std::min(iv->lo, boundary.s_follow[i])
+                              : iv->lo;
+        spec.x_upper[i] = std::min(spec.x_upper[i], std::max(hi, ref));
       } else {
         if (i > 0 && !above) moved.overtake = true;
         spec.x_lower[i] = std::max(spec.x_lower[i], std::min(iv->hi, ref));

@@ -32,6 +32,10 @@ struct StBoundary {
   /// A crossing pedestrian's or cyclist's region with StGraphSpec::yield_to_crossing: the
   /// speed search may only stay behind it (DpSpeedSearch).
   bool yield_only = false;
+  /// The time gap behind a car the ego follows (add_follow_bounds, core/speed/follow_gap.h):
+  /// empty, or per graph step the highest station the ego may have at t[k] while it stays
+  /// below the region (at most s_lo[k]). The speed search and QP keep to it on the yield side.
+  std::vector<double> s_follow;
   bool empty() const;  ///< occupied nowhere
   /// The region at any time tt: linear between two neighbouring steps that are both occupied,
   /// the occupied one's interval where only one of the two is (so a region is never shorter in
