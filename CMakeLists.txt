@@ -131,7 +131,7 @@ apfplan_module(benchmark DEPS apfplan_commonroad apfplan_sweep)
 
 # The asan preset builds in unity mode (CMAKE_UNITY_BUILD: one translation unit per target,
 # which almost halves the instrumented build's time). These files compile on their own: the
-# first three and passing_scenario.cc (random_scenario.cc's kPi, mm, Layout) define file-local
+# first three and passing_scenario.cc (random_scenario.cc's kPi, kBrakeDecel, clothoid) define file-local
 # helpers under the same names as a sibling's (kNan, px, kInf, ...), the last one gives a
 # named struct members of file-local types, which g++ flags (-Wsubobject-linkage) once the
 # file is included into another. A new clash shows as a redefinition error or that warning in

@@ -24,9 +24,9 @@ std::string variant_title(const std::string& variant) {
 Table paper_clearance_table(const std::vector<RunMetrics>& runs, double gap_min, double gap_max) {
   Table t;
   t.title = "Lateral clearance while passing (paper Table 2 analogue, adaptive sampling)";
-  t.note = "Passing window: steps where the longitudinal extents of ego and obstacle overlap. "
-           "Lateral gap = |l_ego - l_obs| - (W_ego + W_obs)/2. Safe band [" + fixed(gap_min, 2) +
-           ", " + fixed(gap_max, 2) + "] m. Max lateral offset: largest |l| of the ego in the window.";
+  t.note = "Passing window: steps where the longitudinal extents of ego and obstacle overlap. " +
+           lateral_gap_note(gap_min, gap_max) +
+           " Max lateral offset: largest |l| of the ego in the window.";
   t.columns = {"scenario", "obstacle", "variant", "gap range [m]", "gap mean [m]", "in band [%]",
                "max lateral offset [m]", "min distance [m]", "collision steps"};
   for (const std::string& scenario : scenarios_of(runs)) {

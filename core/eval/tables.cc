@@ -71,12 +71,16 @@ Table runs_table(const std::vector<RunMetrics>& runs) {
   return t;
 }
 
+std::string lateral_gap_note(double gap_min, double gap_max) {
+  return "Lateral gap = |l_ego - l_obs| - (W_ego + W_obs)/2. Safe band [" + fixed(gap_min, 2) +
+         ", " + fixed(gap_max, 2) + "] m.";
+}
+
 Table clearance_table(const std::vector<RunMetrics>& runs, double gap_min, double gap_max) {
   Table t;
   t.title = "Lateral clearance while passing";
-  t.note = "Passing window: the steps where the longitudinal extents of ego and obstacle overlap. "
-           "Lateral gap = |l_ego - l_obs| - (W_ego + W_obs)/2. Safe band [" + fixed(gap_min, 2) +
-           ", " + fixed(gap_max, 2) + "] m.";
+  t.note = "Passing window: the steps where the longitudinal extents of ego and obstacle overlap. " +
+           lateral_gap_note(gap_min, gap_max);
   t.columns = {"scenario", "variant", "sampling", "obstacle", "window [s]", "gap min [m]",
                "gap max [m]", "gap mean [m]", "in band [%]", "max lateral offset [m]",
                "min distance [m]", "collision steps"};

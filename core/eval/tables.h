@@ -27,6 +27,9 @@ std::string percent(double share, int decimals = 1);
 
 /// One row per run: progress, collisions, status counts, smoothness, timing.
 Table runs_table(const std::vector<RunMetrics>& runs);
+/// The clearance tables' definition of the lateral gap and the safe band [gap_min, gap_max]
+/// (one sentence each, after the table's own sentence on its passing window).
+std::string lateral_gap_note(double gap_min, double gap_max);
 /// One row per run and obstacle: the passing-window clearance.
 Table clearance_table(const std::vector<RunMetrics>& runs, double gap_min, double gap_max);
 

@@ -26,17 +26,6 @@ constexpr double kCrossingWait = 4.0;    // [s] the ego may stand for a crossing
 constexpr double kRearSpare = 10.0;      // [m] a passed moving obstacle stays this far behind
 constexpr int kRedraws = 8;
 
-double mm(double value) { return round_to(value, 3); }
-
-struct Layout {
-  double lane_width = 3.5;
-  int lanes_left = 1;
-  double ego_s = 0.0, ego_length = 0.0, ego_width = 0.0, ego_speed = 0.0;
-  double duration = 0.0;
-  double band_lo() const { return -0.5 * lane_width; }  // lanes_right is 0
-  double band_hi() const { return lane_width * (0.5 + lanes_left); }
-};
-
 nlohmann::ordered_json arc(double length, double curvature) {
   return {{"length", length}, {"curvature", round_to(curvature, 6)}};
 }
@@ -90,7 +79,7 @@ struct Pass {
   double s = 0.0, t_start = 0.0, t_end = 0.0;  // placement, with the ego at its start speed
 };
 
-Pass draw_pass(StressRng& rng, const Layout& lay) {
+Pass draw_pass(StressRng& rng, const RoadLayout& lay) {
   Pass p;
   const double v = lay.ego_speed;
   const double u = rng.uniform01();
@@ -132,7 +121,7 @@ Pass draw_pass(StressRng& rng, const Layout& lay) {
 double brake_start(double closing) { return closing / (2.0 * kBrakeDecel) + kBrakeSpare / closing; }
 
 // Places p so its window starts at t_start; fills s and t_end.
-void place_at(Pass& p, const Layout& lay, double t_start) {
+void place_at(Pass& p, const RoadLayout& lay, double t_start) {
   const double closing = lay.ego_speed - p.speed;
   const double half = 0.5 * (lay.ego_length + p.length);
   p.t_start = t_start;
@@ -153,7 +142,7 @@ bool conflict(const Pass& a, const Pass& b, double duration) {
 }
 
 // The passes, one after another along the ego's nominal timeline, ending by `budget`.
-std::vector<Pass> place_passes(StressRng& rng, const Layout& lay, int wanted, double budget) {
+std::vector<Pass> place_passes(StressRng& rng, const RoadLayout& lay, int wanted, double budget) {
   std::vector<Pass> out;
   const double v = lay.ego_speed;
   for (int k = 0; k < wanted; ++k) {
@@ -200,7 +189,7 @@ struct Crossing {
 // when it starts (at least the 8 m/s^2 stop after 0.3 s, and about as far as the ego travels
 // while the crosser reaches the ego lane); it reaches that path after every passed moving
 // obstacle has fallen far enough behind that a wait of kCrossingWait s leaves it behind.
-Crossing draw_crossing(StressRng& rng, const Layout& lay) {
+Crossing draw_crossing(StressRng& rng, const RoadLayout& lay) {
   Crossing c;
   c.pedestrian = rng.chance(0.6);
   if (c.pedestrian) {
@@ -223,7 +212,7 @@ Crossing draw_crossing(StressRng& rng, const Layout& lay) {
 double stop_distance(double v) { return kReaction * v + v * v / (2.0 * kEmergencyDecel); }
 
 // Fixes the crosser's station and start time for an ego reaching its path at t_reach.
-void time_crossing(Crossing& c, StressRng& rng, const Layout& lay, double earliest_reach) {
+void time_crossing(Crossing& c, StressRng& rng, const RoadLayout& lay, double earliest_reach) {
   const double v = lay.ego_speed;
   // Lateral distance to the ego lane's near edge, and so when it gets there.
   const double to_lane = c.l < 0.0 ? -0.5 * lay.lane_width - c.l : c.l - 0.5 * lay.lane_width;
@@ -234,7 +223,7 @@ void time_crossing(Crossing& c, StressRng& rng, const Layout& lay, double earlie
   c.s = mm(lay.ego_s + v * c.t_reach + 0.5 * lay.ego_length + 0.5 * c.width);
 }
 
-double crossing_earliest(const std::vector<Pass>& passes, const Layout& lay) {
+double crossing_earliest(const std::vector<Pass>& passes, const RoadLayout& lay) {
   const double v = lay.ego_speed;
   double t = passes.empty() ? kFirstWindow : passes.back().t_end + kMinSeparation;
   for (const Pass& p : passes) {
@@ -246,7 +235,7 @@ double crossing_earliest(const std::vector<Pass>& passes, const Layout& lay) {
 }
 
 std::string describe(std::uint64_t seed, int index, int attempt, bool curved, std::size_t segments,
-                     const Layout& lay, const std::vector<Pass>& passes, const Crossing* crossing) {
+                     const RoadLayout& lay, const std::vector<Pass>& passes, const Crossing* crossing) {
   std::string list;
   for (const Pass& p : passes) {
     char buf[160];
@@ -279,15 +268,13 @@ nlohmann::ordered_json obstacle_json(const std::string& id, const char* kind, do
 }  // namespace
 
 std::string passing_scenario_name(std::uint64_t seed, int index) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "passing_%llu_%04d", static_cast<unsigned long long>(seed), index);
-  return buf;
+  return scenario_name(seed, index, "passing");
 }
 
 nlohmann::ordered_json passing_scenario_json(std::uint64_t seed, int index, int attempt,
                                              double duration_s) {
   StressRng rng(derived_seed(seed, index, attempt));
-  Layout lay;
+  RoadLayout lay;
   lay.duration = duration_s;
   lay.lane_width = mm(rng.uniform(3.25, 3.75));
   lay.lanes_left = rng.integer(1, 2);

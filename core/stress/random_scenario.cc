@@ -21,20 +21,6 @@ constexpr double kBrakeDecel = 3.0;       // [m/s^2] obstacles ahead leave this 
 constexpr int kMaxObstacles = 8;
 constexpr double kHeadingMax = 3.1415;  // [rad] obstacle headings are in [-pi, pi], rounded
 
-double mm(double value) { return round_to(value, 3); }
-
-// What the obstacle placement needs to know of the road and the ego.
-struct Layout {
-  double lane_width = 3.5;
-  int lanes_left = 0, lanes_right = 0;
-  double road_length = 0.0;
-  double ego_s = 0.0, ego_l = 0.0, ego_length = 0.0, ego_width = 0.0, ego_speed = 0.0;
-
-  double band_lo() const { return -lane_width * (0.5 + lanes_right); }
-  double band_hi() const { return lane_width * (0.5 + lanes_left); }
-  double lane_centre(int lane) const { return lane * lane_width; }  // lane in [-right, left]
-};
-
 nlohmann::ordered_json segment(double length, double curvature) {
   return {{"length", mm(length)}, {"curvature", round_to(curvature, 6)}};
 }
@@ -122,7 +108,7 @@ const char* draw_motion(StressRng& rng, const KindSpec& kind) {
 }
 
 // A lateral position: near a lane centre, or on the pavement beside the band.
-double draw_offset(StressRng& rng, const Layout& layout) {
+double draw_offset(StressRng& rng, const RoadLayout& layout) {
   if (rng.chance(0.15)) {
     const double beyond = rng.uniform(0.5, kPavement);
     return rng.chance(0.5) ? layout.band_hi() + beyond : layout.band_lo() - beyond;
@@ -133,7 +119,7 @@ double draw_offset(StressRng& rng, const Layout& layout) {
 }
 
 // Waypoints after the start (times strictly increasing), each leg at most the kind's speed.
-nlohmann::ordered_json draw_waypoints(StressRng& rng, const Layout& layout, const KindSpec& kind,
+nlohmann::ordered_json draw_waypoints(StressRng& rng, const RoadLayout& layout, const KindSpec& kind,
                                       double s, double l) {
   nlohmann::ordered_json points = nlohmann::ordered_json::array();
   const int count = rng.integer(1, 4);
@@ -159,7 +145,7 @@ struct Placed {
 // A free spot for an obstacle of circumradius `radius` that moves at `speed_along` along the
 // road: not touching the ego at t = 0, and when it is ahead in the ego's lane and slower than
 // the ego, far enough ahead to brake for. Gives up (false) after a few tries.
-bool place(StressRng& rng, const Layout& layout, double radius, double speed_along, Placed& out) {
+bool place(StressRng& rng, const RoadLayout& layout, double radius, double speed_along, Placed& out) {
   for (int tries = 0; tries < 12; ++tries) {
     const double s = rng.uniform(std::max(0.0, layout.ego_s - 40.0),
                                  std::min(layout.road_length - 5.0, layout.ego_s + 250.0));
@@ -179,7 +165,7 @@ bool place(StressRng& rng, const Layout& layout, double radius, double speed_alo
   return false;
 }
 
-nlohmann::ordered_json draw_obstacle(StressRng& rng, const Layout& layout, int number) {
+nlohmann::ordered_json draw_obstacle(StressRng& rng, const RoadLayout& layout, int number) {
   const KindSpec& kind = draw_kind(rng);
   const std::string motion = draw_motion(rng, kind);
   const double length = mm(rng.uniform(kind.length_lo, kind.length_hi));
@@ -227,7 +213,7 @@ nlohmann::ordered_json draw_obstacle(StressRng& rng, const Layout& layout, int n
 // One static obstacle per lane at the same station, together spanning the band edge to edge:
 // barriers as wide as their lane (and a little more, so no sliver of gap is left), or a car
 // standing across its lane. Far enough ahead that the ego can stop.
-std::vector<nlohmann::ordered_json> draw_blockade(StressRng& rng, const Layout& layout) {
+std::vector<nlohmann::ordered_json> draw_blockade(StressRng& rng, const RoadLayout& layout) {
   std::vector<nlohmann::ordered_json> out;
   const double stop = layout.ego_speed * layout.ego_speed / (2.0 * kBrakeDecel);
   const double s =
@@ -263,7 +249,7 @@ std::vector<nlohmann::ordered_json> draw_blockade(StressRng& rng, const Layout& 
 }
 
 std::string describe(std::uint64_t seed, int index, int attempt, bool curved, std::size_t segments,
-                     const Layout& layout, double target_speed, std::size_t obstacles,
+                     const RoadLayout& layout, double target_speed, std::size_t obstacles,
                      bool blocked) {
   char buf[512];
   std::snprintf(buf, sizeof buf,
@@ -313,16 +299,19 @@ std::uint64_t derived_seed(std::uint64_t seed, int index, int attempt) {
   return splitmix(h ^ (static_cast<std::uint64_t>(static_cast<std::uint32_t>(attempt)) << 32));
 }
 
-std::string scenario_name(std::uint64_t seed, int index) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "stress_%llu_%04d", static_cast<unsigned long long>(seed), index);
+double mm(double value) { return round_to(value, 3); }
+
+std::string scenario_name(std::uint64_t seed, int index, const char* prefix) {
+  char buf[96];
+  std::snprintf(buf, sizeof buf, "%s_%llu_%04d", prefix, static_cast<unsigned long long>(seed),
+                index);
   return buf;
 }
 
 nlohmann::ordered_json random_scenario_json(std::uint64_t seed, int index, int attempt,
                                             double duration_s) {
   StressRng rng(derived_seed(seed, index, attempt));
-  Layout layout;
+  RoadLayout layout;
   layout.lane_width = mm(rng.uniform(2.8, 4.0));
   layout.lanes_left = rng.integer(0, 3);
   layout.lanes_right = rng.integer(0, 3);

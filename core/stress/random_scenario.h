@@ -50,8 +50,25 @@ double round_to(double value, int decimals);
 /// the three, so neighbouring indices and seeds give unrelated streams).
 std::uint64_t derived_seed(std::uint64_t seed, int index, int attempt);
 
-/// "stress_<seed>_<index, 4 digits or more>": the scenario's name and failure file name.
-std::string scenario_name(std::uint64_t seed, int index);
+/// round_to(value, 3): a length or speed as the generators write it (to the millimetre).
+double mm(double value);
+
+/// What the generators' obstacle placement needs to know of the road and the ego.
+struct RoadLayout {
+  double lane_width = 3.5;
+  int lanes_left = 0, lanes_right = 0;
+  double road_length = 0.0;  ///< [m]
+  double duration = 0.0;     ///< [s] simulation.duration
+  double ego_s = 0.0, ego_l = 0.0, ego_length = 0.0, ego_width = 0.0, ego_speed = 0.0;
+
+  double band_lo() const { return -lane_width * (0.5 + lanes_right); }
+  double band_hi() const { return lane_width * (0.5 + lanes_left); }
+  double lane_centre(int lane) const { return lane * lane_width; }  // lane in [-right, left]
+};
+
+/// "<prefix>_<seed>_<index, 4 digits or more>": a generated scenario's name and failure file
+/// name ("stress" for the random scenarios, "passing" for the passing ones).
+std::string scenario_name(std::uint64_t seed, int index, const char* prefix = "stress");
 
 /// The document of scenario `index` of the set `seed`, drawn with derived_seed(seed, index,
 /// attempt). The road is long enough for `duration_s` at the ego's higher of start and target

@@ -44,10 +44,13 @@ struct RunResult {
   std::string out, err;
 };
 
-// Starts the binary with stdout and stderr sent to files (so that nothing is lost or
-// interleaved) and stdin from /dev/null; returns its pid, or -1 after a test failure.
-inline pid_t spawn_apfplan(const std::vector<std::string>& args, const fs::path& out_path,
-                           const fs::path& err_path) {
+// Starts argv[0] (looked up on PATH when it has no '/') with stdout and stderr sent to files
+// (so that nothing is lost or interleaved), stdin from /dev/null, and this process's
+// environment with the entries of env_extra ("K=V") put in; returns its pid, or -1 after a
+// test failure.
+inline pid_t spawn_process(const std::vector<std::string>& argv_in, const fs::path& out_path,
+                           const fs::path& err_path,
+                           const std::vector<std::string>& env_extra = {}) {
   posix_spawn_file_actions_t actions;
   posix_spawn_file_actions_init(&actions);
   posix_spawn_file_actions_addopen(&actions, STDIN_FILENO, "/dev/null", O_RDONLY, 0);
@@ -55,23 +58,40 @@ inline pid_t spawn_apfplan(const std::vector<std::string>& args, const fs::path&
                                    O_WRONLY | O_CREAT | O_TRUNC, 0644);
   posix_spawn_file_actions_addopen(&actions, STDERR_FILENO, err_path.c_str(),
                                    O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  std::vector<std::string> argv_storage = {kBinary.string()};
-  argv_storage.insert(argv_storage.end(), args.begin(), args.end());
+  std::vector<std::string> argv_storage = argv_in;
   std::vector<char*> argv;
   for (auto& a : argv_storage) argv.push_back(a.data());
   argv.push_back(nullptr);
+  std::vector<std::string> env_storage;
+  for (char** e = environ; *e != nullptr; ++e) env_storage.emplace_back(*e);
+  for (const auto& kv : env_extra) {
+    const std::string key = kv.substr(0, kv.find('=') + 1);
+    std::erase_if(env_storage, [&](const std::string& e) { return e.starts_with(key); });
+    env_storage.push_back(kv);
+  }
+  std::vector<char*> envp;
+  for (auto& e : env_storage) envp.push_back(e.data());
+  envp.push_back(nullptr);
   pid_t pid = 0;
-  const int rc = posix_spawn(&pid, kBinary.c_str(), &actions, nullptr, argv.data(), environ);
+  const int rc = posix_spawnp(&pid, argv[0], &actions, nullptr, argv.data(), envp.data());
   posix_spawn_file_actions_destroy(&actions);
   if (rc != 0) {
-    ADD_FAILURE() << "cannot start " << kBinary << ": " << std::strerror(rc);
+    ADD_FAILURE() << "cannot start " << argv_in[0] << ": " << std::strerror(rc);
     return -1;
   }
   return pid;
 }
 
+// The built binary with `args`, as spawn_process starts it.
+inline pid_t spawn_apfplan(const std::vector<std::string>& args, const fs::path& out_path,
+                           const fs::path& err_path) {
+  std::vector<std::string> argv = {kBinary.string()};
+  argv.insert(argv.end(), args.begin(), args.end());
+  return spawn_process(argv, out_path, err_path);
+}
+
 // Waits for a spawned process and collects its exit status and output.
-inline RunResult wait_apfplan(pid_t pid, const fs::path& out_path, const fs::path& err_path) {
+inline RunResult wait_process(pid_t pid, const fs::path& out_path, const fs::path& err_path) {
   RunResult run;
   if (pid < 0) return run;
   int status = 0;
@@ -85,10 +105,18 @@ inline RunResult wait_apfplan(pid_t pid, const fs::path& out_path, const fs::pat
   return run;
 }
 
-inline RunResult run_apfplan(const std::vector<std::string>& args) {
+// A process run to its end (spawn_process, then wait_process), its output in a scratch folder.
+inline RunResult run_process(const std::vector<std::string>& argv,
+                             const std::vector<std::string>& env_extra = {}) {
   const TempDir dir;
   const fs::path out_path = dir.path() / "stdout", err_path = dir.path() / "stderr";
-  return wait_apfplan(spawn_apfplan(args, out_path, err_path), out_path, err_path);
+  return wait_process(spawn_process(argv, out_path, err_path, env_extra), out_path, err_path);
+}
+
+inline RunResult run_apfplan(const std::vector<std::string>& args) {
+  std::vector<std::string> argv = {kBinary.string()};
+  argv.insert(argv.end(), args.begin(), args.end());
+  return run_process(argv);
 }
 
 }  // namespace apfplan::testing

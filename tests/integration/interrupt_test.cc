@@ -36,7 +36,7 @@ RunResult interrupt_after_first_run(const std::vector<std::string>& args, const 
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
   }
   ::kill(pid, sig);
-  return wait_apfplan(pid, out, err);
+  return wait_process(pid, out, err);
 }
 
 using apfplan::testing::lines_of;
@@ -118,7 +118,7 @@ TEST(Interrupt, SigintDuringSweepCommitsTheRunsInFlightAndTheSameCommandContinue
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
   }
   ::kill(pid, SIGINT);
-  const RunResult r = wait_apfplan(pid, log, errf);
+  const RunResult r = wait_process(pid, log, errf);
   ASSERT_TRUE(r.exited) << "killed by signal " << r.signal;
   EXPECT_EQ(r.exit_code, 130) << r.err;
   const auto err = lines_of(r.err);

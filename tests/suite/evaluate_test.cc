@@ -162,7 +162,7 @@ TEST_F(EvaluateCli, SigintStopsAfterTheRunsInFlightAndWritesNoTable) {
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
   }
   ::kill(pid, SIGINT);
-  const RunResult r = apfplan::testing::wait_apfplan(pid, logs / "stdout", logs / "stderr");
+  const RunResult r = apfplan::testing::wait_process(pid, logs / "stdout", logs / "stderr");
   EXPECT_EQ(r.exit_code, 130) << r.err;
   EXPECT_NE(r.err.find("apfplan evaluate: interrupted by SIGINT after"), std::string::npos)
       << r.err;

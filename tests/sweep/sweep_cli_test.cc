@@ -5,10 +5,8 @@
 // parallel on localhost equals the unsharded sweep, the Slurm script parses and submits an
 // array and a dependent merge (with a stub sbatch), export, sweep-report and tune write
 // their files.
-#include <fcntl.h>
 #include <gtest/gtest.h>
 #include <signal.h>
-#include <spawn.h>
 #include <sqlite3.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -26,8 +24,6 @@
 #include "core/sweep/sweep_db.h"
 #include "tests/sweep/sweep_test_util.h"
 
-extern char** environ;
-
 namespace apfplan::sweep {
 namespace {
 
@@ -40,63 +36,11 @@ using testing::write_text;
 const fs::path kBinary = APFPLAN_BINARY;
 const fs::path kSmoke = kSourceDir / "scenarios" / "sweeps" / "smoke.json";
 
-struct RunResult {
-  bool exited = false;
-  int exit_code = -1;
-  std::string out, err;
-};
+using apfplan::testing::RunResult;
+using apfplan::testing::spawn_process;
 
-// posix_spawn with stdout and stderr to files and extra environment entries ("K=V").
-pid_t spawn(const std::vector<std::string>& argv_in, const fs::path& out, const fs::path& err,
-            const std::vector<std::string>& env_extra = {}) {
-  posix_spawn_file_actions_t actions;
-  posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_addopen(&actions, STDIN_FILENO, "/dev/null", O_RDONLY, 0);
-  posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, out.c_str(),
-                                   O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  posix_spawn_file_actions_addopen(&actions, STDERR_FILENO, err.c_str(),
-                                   O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  std::vector<std::string> argv_storage = argv_in;
-  std::vector<char*> argv;
-  for (auto& a : argv_storage) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  std::vector<std::string> env_storage;
-  for (char** e = environ; *e != nullptr; ++e) env_storage.emplace_back(*e);
-  for (const auto& kv : env_extra) {
-    const std::string key = kv.substr(0, kv.find('=') + 1);
-    std::erase_if(env_storage, [&](const std::string& e) { return e.starts_with(key); });
-    env_storage.push_back(kv);
-  }
-  std::vector<char*> envp;
-  for (auto& e : env_storage) envp.push_back(e.data());
-  envp.push_back(nullptr);
-  pid_t pid = 0;
-  const int rc = posix_spawnp(&pid, argv[0], &actions, nullptr, argv.data(), envp.data());
-  posix_spawn_file_actions_destroy(&actions);
-  if (rc != 0) {
-    ADD_FAILURE() << "cannot start " << argv_in[0] << ": " << std::strerror(rc);
-    return -1;
-  }
-  return pid;
-}
-
-RunResult wait_for(pid_t pid, const fs::path& out, const fs::path& err) {
-  RunResult run;
-  if (pid < 0) return run;
-  int status = 0;
-  while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {
-  }
-  run.exited = WIFEXITED(status);
-  run.exit_code = run.exited ? WEXITSTATUS(status) : -1;
-  run.out = slurp(out);
-  run.err = slurp(err);
-  return run;
-}
-
-RunResult run(std::vector<std::string> argv, const std::vector<std::string>& env = {}) {
-  const TempDir logs;
-  const fs::path out = logs.path() / "stdout", err = logs.path() / "stderr";
-  return wait_for(spawn(argv, out, err, env), out, err);
+RunResult run(const std::vector<std::string>& argv, const std::vector<std::string>& env = {}) {
+  return apfplan::testing::run_process(argv, env);
 }
 
 RunResult apfplan(std::vector<std::string> args) {
@@ -220,9 +164,9 @@ TEST(SweepCli, TwoShardsMergedEqualTheUnshardedSweep) {
 TEST(SweepCli, SigkilledSweepResumesWithEveryRunExactlyOnce) {
   const TempDir dir;
   const fs::path out = dir.path() / "out", log = dir.path() / "log", err = dir.path() / "err";
-  const pid_t pid = spawn({kBinary.string(), "sweep", kSmoke.string(), "--out", out.string(),
-                           "--jobs", "2", "--verbose"},
-                          log, err);
+  const pid_t pid = spawn_process(
+      {kBinary.string(), "sweep", kSmoke.string(), "--out", out.string(), "--jobs", "2", "--verbose"},
+      log, err);
   ASSERT_GT(pid, 0);
   // --verbose prints a line after each commit: kill once two runs are in the database.
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::minutes(3);
