@@ -82,18 +82,6 @@ void footprint_l_range(const ReferenceLine& line, const OrientedBox& box, double
   }
 }
 
-// Inside one lane: on the road and both ends of the l extent in the same lane, with the road's
-// edges and lane lines at station s.
-bool inside_one_lane(const RoadSpec& road, double s, double lo, double hi) {
-  const std::vector<double> edges = road.edges_at(s);
-  if (lo < edges.front() - kRoundOff || hi > edges.back() + kRoundOff) return false;
-  auto lane_of = [&](double l) {
-    const auto it = std::upper_bound(edges.begin() + 1, edges.end() - 1, l);
-    return it - edges.begin();
-  };
-  return lane_of(lo + kRoundOff) == lane_of(hi - kRoundOff);
-}
-
 // Angle between the ego's heading and the line from its rear axle to p [rad], 0..pi.
 double bearing(const OrientedBox& ego, double rear_offset, Vec2 p) {
   const double c = std::cos(ego.heading), s = std::sin(ego.heading);
@@ -233,7 +221,7 @@ EgoSteps ego_steps(const Scenario& scenario, const EvalParams& ev,
     out.l_lo[k] = lo;
     out.l_hi[k] = hi;
     out.s[k] = e.s;
-    out.in_lane[k] = inside_one_lane(scenario.road, e.s, lo, hi);
+    out.in_lane[k] = scenario.road.inside_one_lane(e.s, lo, hi);
     out.stopped[k] =
         e.speed <= ev.stopped_speed && (k == 0 || ego[k - 1].speed <= ev.stopped_speed);
   }

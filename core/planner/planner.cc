@@ -737,7 +737,8 @@ bool Planner::check_contact(const CycleStart& start,
                             SpeedPlan& speed, PlanningResult& out) const {
   // Reading of "no comfortable profile avoids the predicted contact": the speed planner's
   // profile and the stop at speed_qp.a_min are the comfortable candidates; when both touch an
-  // obstacle ahead, the cycle brakes at vehicle.a_emergency (after a vehicle.jerk_emergency
+  // obstacle (ahead, or beside the ego while it is across a lane line: predicted_contact), the
+  // cycle brakes at vehicle.a_emergency (after a vehicle.jerk_emergency
   // ramp). Beyond the end of a free path the next cycles' paths go around what lies there
   // (as for the ST graph); before a blockage, or along a stop without a path, they do not.
   const Params& p = params_;
@@ -746,7 +747,8 @@ bool Planner::check_contact(const CycleStart& start,
                             path.have_path && !path.blocked
                                 ? path.path.s.back()
                                 : std::numeric_limits<double>::infinity(),
-                            p.st.dt, p.safety.pass_gap_min};
+                            p.st.dt, p.safety.pass_gap_min, &road_,
+                            p.safety.side_contact_horizon};
   bool emergency = false;
   if (predicted_contact(speed.profile, speed.path, obstacles, contact)) {
     if (out.speed_source != SpeedSource::kStop) {
@@ -766,7 +768,8 @@ bool Planner::check_contact(const CycleStart& start,
         LateralPath straight = hold_lane(start.state.s, start.state.l, p.planner.hold_length);
         const ContactSpec straight_contact{ego_.length, ego_.width,
                                            std::numeric_limits<double>::infinity(), p.st.dt,
-                                           p.safety.pass_gap_min};
+                                           p.safety.pass_gap_min, &road_,
+                                           p.safety.side_contact_horizon};
         if (!predicted_contact(speed.profile, straight, obstacles, straight_contact)) {
           speed.path = std::move(straight);
           out.path_source = PathSource::kHold;

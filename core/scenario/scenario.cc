@@ -20,6 +20,17 @@ double RoadSpec::l_ub() const {
   return hi;
 }
 
+bool RoadSpec::inside_one_lane(double s, double lo, double hi) const {
+  constexpr double kRoundOff = 1e-9;  // [m]
+  const std::vector<double> edges = edges_at(s);
+  if (lo < edges.front() - kRoundOff || hi > edges.back() + kRoundOff) return false;
+  auto lane_of = [&](double l) {
+    const auto it = std::upper_bound(edges.begin() + 1, edges.end() - 1, l);
+    return it - edges.begin();
+  };
+  return lane_of(lo + kRoundOff) == lane_of(hi - kRoundOff);
+}
+
 std::vector<double> RoadSpec::edges_at(double s) const {
   if (lane_edges.empty()) {
     std::vector<double> edges = {l_lb()};

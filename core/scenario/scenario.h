@@ -60,6 +60,9 @@ struct RoadSpec {
   /// Road edges and lane lines at station s, increasing (l_lb, lane_lines, l_ub without
   /// lane_edges).
   std::vector<double> edges_at(double s) const;
+  /// Whether the l extent [lo, hi] at station s is on the road and within one lane (edges_at,
+  /// to within 1e-9 m).
+  bool inside_one_lane(double s, double lo, double hi) const;
   /// What the planner uses over its horizon [s0, s1] (one set per cycle): without lane_edges
   /// exactly edges_at(s); with them, the road edges at their narrowest over [s0, s1] and each
   /// lane line at its mean there (sampled every metre or finer), every lane kept >= 0.5 m.

@@ -1,6 +1,7 @@
 #include "core/speed/contact.h"
 
 #include <cmath>
+#include <vector>
 
 #include "core/geometry/box.h"
 #include "core/scenario/scenario.h"
@@ -16,6 +17,10 @@ std::optional<double> predicted_contact(const SpeedProfile& profile, const Later
   const double t_end = profile.t.back();
   const int steps = static_cast<int>(std::floor(t_end / spec.dt + 1e-9));
   const double ego_reach = 0.5 * std::hypot(spec.ego_length, spec.ego_width);
+  // Obstacles met in a way that does not count (a car closing in from behind, a side contact
+  // while the ego is inside one lane): at the later steps, where its prediction runs on through
+  // the ego, such an obstacle does not count either.
+  std::vector<char> met(obstacles.size(), 0);
   for (int k = 1; k <= steps; ++k) {
     const double t = spec.dt * k;
     const double s = profile.eval(t);
@@ -23,12 +28,22 @@ std::optional<double> predicted_contact(const SpeedProfile& profile, const Later
     const double v = profile.eval(t, 1);
     const OrientedBox ego{s, path.eval(s), std::atan(path.eval(s, 1)), spec.ego_length,
                           spec.ego_width};
-    for (const PredictedObstacle& ob : obstacles) {
+    for (std::size_t j = 0; j < obstacles.size(); ++j) {
+      const PredictedObstacle& ob = obstacles[j];
       const double s_ob = ob.s_at(t);
-      if (!(s_ob > s) || !(v > ob.s_dot)) continue;
+      const bool runs_into = s_ob > s && v > ob.s_dot;
+      if (met[j] || (!runs_into && (!spec.road || t > spec.side_horizon))) continue;
       const double grow = is_vulnerable(ob.kind) ? spec.vru_margin : 0.0;
-      if (s_ob - s > ego_reach + 0.5 * std::hypot(ob.length, ob.width) + grow) continue;
-      if (boxes_intersect(ego, ob.sl_box(t, grow))) return t;
+      if (std::abs(s_ob - s) > ego_reach + 0.5 * std::hypot(ob.length, ob.width) + grow) continue;
+      if (!boxes_intersect(ego, ob.sl_box(t, grow))) continue;
+      if (runs_into) return t;
+      const bool closes_from_behind = s_ob < s - 0.5 * spec.ego_length && !(v > ob.s_dot);
+      const double half_l = 0.5 * spec.ego_length * std::abs(std::sin(ego.heading)) +
+                            0.5 * spec.ego_width * std::abs(std::cos(ego.heading));
+      if (!closes_from_behind && !spec.road->inside_one_lane(s, ego.cy - half_l, ego.cy + half_l)) {
+        return t;
+      }
+      met[j] = 1;
     }
   }
   return std::nullopt;

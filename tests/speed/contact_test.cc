@@ -88,6 +88,50 @@ TEST(PredictedContact, BesideBehindFasterOrBeyondTheCheckedPathIsNoContact) {
                                  short_path));
 }
 
+// Two lanes of 3.5 m (lines at -1.75, 1.75, 5.25): the ego's lane and one to its left.
+RoadSpec two_lanes() {
+  RoadSpec road;
+  road.lane_width = 3.5;
+  road.lanes_left = 1;
+  return road;
+}
+
+// A faster car beside the ego (1 m ahead), moving into the ego's lane at 1 m/s: while the ego
+// keeps its lane the side contact (at 1.6 s) is the car's doing, not counted; with the ego across the lane line (l = 1.2)
+// it is counted, from the road given on, and only within the side horizon.
+TEST(PredictedContact, ASideContactCountsWhereTheEgoIsAcrossALaneLine) {
+  const RoadSpec road = two_lanes();
+  PredictedObstacle cut_in = box_at(1.0, 3.5, 4.8, 1.9, 12.0);
+  cut_in.l_dot = -1.0;
+  ContactSpec with_road = spec();
+  with_road.road = &road;
+  const LateralPath in_lane = straight_path(0.0, 200.0);
+  EXPECT_FALSE(predicted_contact(constant_speed(10.0), in_lane, {cut_in}, with_road));
+  LateralPath across = in_lane;
+  for (double& l : across.l) l = 1.2;
+  EXPECT_FALSE(predicted_contact(constant_speed(10.0), across, {cut_in}, spec()));
+  const auto t = predicted_contact(constant_speed(10.0), across, {cut_in}, with_road);
+  ASSERT_TRUE(t.has_value());
+  // Footprints meet when the gap of 3.5 - 1.2 - 1.9 = 0.4 m has closed at 1 m/s (touching at
+  // 0.4 s, overlapping at the step after).
+  EXPECT_GE(*t, 0.4 - 1e-9);
+  EXPECT_LE(*t, 0.5 + 1e-9);
+  ContactSpec short_horizon = with_road;
+  short_horizon.side_horizon = 0.2;
+  EXPECT_FALSE(predicted_contact(constant_speed(10.0), across, {cut_in}, short_horizon));
+}
+
+// A car closing in from behind in line is never the ego's to brake for, across a line or not.
+TEST(PredictedContact, ACarClosingFromBehindNeverCounts) {
+  const RoadSpec road = two_lanes();
+  ContactSpec with_road = spec();
+  with_road.road = &road;
+  LateralPath across = straight_path(0.0, 200.0);
+  for (double& l : across.l) l = 1.2;
+  EXPECT_FALSE(predicted_contact(constant_speed(5.0), across, {box_at(-20.0, 1.2, 4.8, 1.9, 15.0)},
+                                 with_road));
+}
+
 TEST(PredictedContact, AStopShortOfTheBoxDoesNotTouchItAndOneThatCannotDoes) {
   // The jerk-limited stop from 9.72 m/s at -4 m/s^2 (jerk 4) travels 16.67 m: a wall whose
   // face is 0.5 m beyond the stopped front is not touched, one 0.5 m short of it is.
