@@ -79,8 +79,9 @@ std::string lateral_gap_note(double gap_min, double gap_max) {
 Table clearance_table(const std::vector<RunMetrics>& runs, double gap_min, double gap_max) {
   Table t;
   t.title = "Lateral clearance while passing";
-  t.note = "Passing window: the steps where the longitudinal extents of ego and obstacle overlap. " +
-           lateral_gap_note(gap_min, gap_max);
+  t.note =
+      "Passing window: the steps where the longitudinal extents of ego and obstacle overlap. " +
+      lateral_gap_note(gap_min, gap_max);
   t.columns = {"scenario", "variant", "sampling", "obstacle", "window [s]", "gap min [m]",
                "gap max [m]", "gap mean [m]", "in band [%]", "max lateral offset [m]",
                "min distance [m]", "collision steps"};

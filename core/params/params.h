@@ -156,7 +156,7 @@ struct SafetyParams {        // the safe lateral gap band, Eq. 4 and Section 2.2
   double pass_gap_min{};     // least footprint gap at which a pedestrian or cyclist is passed [m]
   double crossing_time_gap{};  // the ego reaches a crossing one's conflict zone this long after it [s]
   int yield_to_crossing{};     // 1: the ego never passes ahead of a crossing pedestrian or cyclist
-  double side_contact_horizon{};  // a predicted side contact across a lane line counts this far ahead [s]
+  double side_contact_horizon{};  // side contacts across a lane line count this far ahead [s]
 };
 
 struct SimulationParams {

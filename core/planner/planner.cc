@@ -743,11 +743,14 @@ bool Planner::check_contact(const CycleStart& start,
   // (as for the ST graph); before a blockage, or along a stop without a path, they do not.
   const Params& p = params_;
   const SpeedStart speed_start = start.speed_start();
-  const ContactSpec contact{ego_.length, ego_.width,
+  const ContactSpec contact{ego_.length,
+                            ego_.width,
                             path.have_path && !path.blocked
                                 ? path.path.s.back()
                                 : std::numeric_limits<double>::infinity(),
-                            p.st.dt, p.safety.pass_gap_min, &road_,
+                            p.st.dt,
+                            p.safety.pass_gap_min,
+                            &road_,
                             p.safety.side_contact_horizon};
   bool emergency = false;
   if (predicted_contact(speed.profile, speed.path, obstacles, contact)) {
@@ -766,9 +769,12 @@ bool Planner::check_contact(const CycleStart& start,
       // clear: braking hard is safer straight than in the middle of a swerve.
       if (predicted_contact(speed.profile, speed.path, obstacles, contact)) {
         LateralPath straight = hold_lane(start.state.s, start.state.l, p.planner.hold_length);
-        const ContactSpec straight_contact{ego_.length, ego_.width,
-                                           std::numeric_limits<double>::infinity(), p.st.dt,
-                                           p.safety.pass_gap_min, &road_,
+        const ContactSpec straight_contact{ego_.length,
+                                           ego_.width,
+                                           std::numeric_limits<double>::infinity(),
+                                           p.st.dt,
+                                           p.safety.pass_gap_min,
+                                           &road_,
                                            p.safety.side_contact_horizon};
         if (!predicted_contact(speed.profile, straight, obstacles, straight_contact)) {
           speed.path = std::move(straight);

@@ -34,9 +34,11 @@ struct ContactSpec {
 /// spec.road, one beside the ego or faster than it while the ego's footprint is not inside one
 /// lane (a side contact the ego is at fault for: its own lateral move, or a cut-in it meets
 /// across a lane line; braking lets a faster one pass, and the emergency stop then holds the
-/// lane), up to spec.side_horizon. A car whose centre is behind the ego's rear that is not slower than the ego (it
-/// closes in from behind) never counts: braking cannot avoid it. nullopt when none. Stations
-/// beyond spec.s_max end the check.
+/// lane), up to spec.side_horizon. A car whose centre is behind the ego's rear that is not
+/// slower than the ego (it closes in from behind) never counts: braking cannot avoid it. Nor
+/// does an obstacle at the steps after one that did not count (a car closing in from behind,
+/// or a side contact while the ego is inside one lane), where its prediction runs on through
+/// the ego. nullopt when none. Stations beyond spec.s_max end the check.
 std::optional<double> predicted_contact(const SpeedProfile& profile, const LateralPath& path,
                                         const std::vector<PredictedObstacle>& obstacles,
                                         const ContactSpec& spec);

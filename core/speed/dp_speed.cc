@@ -127,8 +127,7 @@ class RegionTable {
         const int now = s < b.s_lo[idx] ? -1 : 1;
         if (barred_ahead && now > 0) return true;
         // Below a leader's region: no nearer than its time gap (StBoundary::s_follow).
-        if (now < 0 && !b.s_follow.empty() && s > b.s_follow[idx] + kStationEps &&
-            t > kTimeEps) {
+        if (now < 0 && !b.s_follow.empty() && s > b.s_follow[idx] + kStationEps && t > kTimeEps) {
           return true;
         }
         if (side != 0 && now != side) return true;

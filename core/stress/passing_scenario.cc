@@ -235,7 +235,8 @@ double crossing_earliest(const std::vector<Pass>& passes, const RoadLayout& lay)
 }
 
 std::string describe(std::uint64_t seed, int index, int attempt, bool curved, std::size_t segments,
-                     const RoadLayout& lay, const std::vector<Pass>& passes, const Crossing* crossing) {
+                     const RoadLayout& lay, const std::vector<Pass>& passes,
+                     const Crossing* crossing) {
   std::string list;
   for (const Pass& p : passes) {
     char buf[160];

@@ -119,8 +119,8 @@ double draw_offset(StressRng& rng, const RoadLayout& layout) {
 }
 
 // Waypoints after the start (times strictly increasing), each leg at most the kind's speed.
-nlohmann::ordered_json draw_waypoints(StressRng& rng, const RoadLayout& layout, const KindSpec& kind,
-                                      double s, double l) {
+nlohmann::ordered_json draw_waypoints(StressRng& rng, const RoadLayout& layout,
+                                      const KindSpec& kind, double s, double l) {
   nlohmann::ordered_json points = nlohmann::ordered_json::array();
   const int count = rng.integer(1, 4);
   double t = 0.0;
@@ -145,7 +145,8 @@ struct Placed {
 // A free spot for an obstacle of circumradius `radius` that moves at `speed_along` along the
 // road: not touching the ego at t = 0, and when it is ahead in the ego's lane and slower than
 // the ego, far enough ahead to brake for. Gives up (false) after a few tries.
-bool place(StressRng& rng, const RoadLayout& layout, double radius, double speed_along, Placed& out) {
+bool place(StressRng& rng, const RoadLayout& layout, double radius, double speed_along,
+           Placed& out) {
   for (int tries = 0; tries < 12; ++tries) {
     const double s = rng.uniform(std::max(0.0, layout.ego_s - 40.0),
                                  std::min(layout.road_length - 5.0, layout.ego_s + 250.0));

@@ -19,7 +19,8 @@ Scenario one_lane_behind_a_car() {
   const std::string body =
       cr::lanelet(1, 0, 1200, 0.0, 3.5, cr::ref("successor", 2) + cr::ref("trafficSignRef", 50)) +
       cr::lanelet(2, 1200, 1300, 0.0, 3.5, cr::ref("predecessor", 1)) + cr::speed_sign(50, 20.0) +
-      cr::car(7, 0, 300, 80.0, 1.75, 10.0) + cr::problem(20.0, 1.75, 15.0, cr::ref("lanelet", 2), 0, 300);
+      cr::car(7, 0, 300, 80.0, 1.75, 10.0) +
+      cr::problem(20.0, 1.75, 15.0, cr::ref("lanelet", 2), 0, 300);
   auto imported = import_commonroad(cr::document(body), "follow.xml");
   EXPECT_TRUE(imported.ok()) << (imported ? "" : imported.error().message);
   auto scenario = load_imported(*imported, "follow.xml");

@@ -97,8 +97,8 @@ RoadSpec two_lanes() {
 }
 
 // A faster car beside the ego (1 m ahead), moving into the ego's lane at 1 m/s: while the ego
-// keeps its lane the side contact (at 1.6 s) is the car's doing, not counted; with the ego across the lane line (l = 1.2)
-// it is counted, from the road given on, and only within the side horizon.
+// keeps its lane the side contact (at 1.6 s) is the car's doing, not counted; with the ego across
+// the lane line (l = 1.2) it is counted, from the road given on, and only within the side horizon.
 TEST(PredictedContact, ASideContactCountsWhereTheEgoIsAcrossALaneLine) {
   const RoadSpec road = two_lanes();
   PredictedObstacle cut_in = box_at(1.0, 3.5, 4.8, 1.9, 12.0);

@@ -55,7 +55,8 @@ TEST(FollowGap, ACutInAsksForNoMoreThanTheComfortableStop) {
   const FollowSpec spec = spec_with_gap(1.5);
   add_follow_bounds(graph, obstacles, start, spec);
   const StBoundary& b = graph.boundaries[0];
-  const SpeedProfile stop = stop_profile(start, spec.a_comfort, spec.jerk_max, b.t.back(), graph.dt);
+  const SpeedProfile stop =
+      stop_profile(start, spec.a_comfort, spec.jerk_max, b.t.back(), graph.dt);
   ASSERT_EQ(stop.s.size(), b.t.size());
   bool floor_binds = false, gap_binds = false;
   for (std::size_t k = 0; k < b.t.size(); ++k) {
@@ -94,8 +95,9 @@ TEST(FollowGap, ACarBehindLimitsTheGapToTheMiddleOfTheSpace) {
 
 // Standing and oncoming obstacles, and a time gap of 0, get no bound: the graph is as built.
 TEST(FollowGap, OnlyCarsMovingAlongTheRoadGetABound) {
-  const std::vector<PredictedObstacle> obstacles = {
-      car("parked", 40.0, 0.0, 0.0), car("oncoming", 120.0, 0.0, -10.0), car("lead", 70.0, 0.0, 8.0)};
+  const std::vector<PredictedObstacle> obstacles = {car("parked", 40.0, 0.0, 0.0),
+                                                    car("oncoming", 120.0, 0.0, -10.0),
+                                                    car("lead", 70.0, 0.0, 8.0)};
   const SpeedStart start{0.0, 9.72, 0.0};
   StGraph graph = graph_of(obstacles);
   ASSERT_EQ(graph.boundaries.size(), 3u);
@@ -127,7 +129,8 @@ TEST(FollowGap, TheSpeedSearchAndQpKeepToTheBound) {
   ASSERT_EQ(c.dp.decisions.size(), 1u);
   EXPECT_EQ(c.dp.decisions[0], StDecision::kYield);
   auto solver = make_qp_solver(QpBackend::kIpopt, p.solver);
-  const SpeedQpResult qp = SpeedQp(p.speed_qp, p.st).solve(*solver, c.dp, c.graph, c.start, c.limits, nullptr);
+  const SpeedQpResult qp =
+      SpeedQp(p.speed_qp, p.st).solve(*solver, c.dp, c.graph, c.start, c.limits, nullptr);
   ASSERT_EQ(qp.status, QpStatus::kOptimal);
   const StBoundary& b = c.graph.boundaries[0];
   double least_gap = 1e9;

@@ -164,9 +164,9 @@ TEST(SweepCli, TwoShardsMergedEqualTheUnshardedSweep) {
 TEST(SweepCli, SigkilledSweepResumesWithEveryRunExactlyOnce) {
   const TempDir dir;
   const fs::path out = dir.path() / "out", log = dir.path() / "log", err = dir.path() / "err";
-  const pid_t pid = spawn_process(
-      {kBinary.string(), "sweep", kSmoke.string(), "--out", out.string(), "--jobs", "2", "--verbose"},
-      log, err);
+  const pid_t pid = spawn_process({kBinary.string(), "sweep", kSmoke.string(), "--out",
+                                   out.string(), "--jobs", "2", "--verbose"},
+                                  log, err);
   ASSERT_GT(pid, 0);
   // --verbose prints a line after each commit: kill once two runs are in the database.
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::minutes(3);
