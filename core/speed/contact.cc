@@ -38,8 +38,8 @@ std::optional<double> predicted_contact(const SpeedProfile& profile, const Later
       if (!boxes_intersect(ego, ob.sl_box(t, grow))) continue;
       if (runs_into) return t;
       const bool closes_from_behind = s_ob < s - 0.5 * spec.ego_length && !(v > ob.s_dot);
-      const double half_l = 0.5 * spec.ego_length * std::abs(std::sin(ego.heading)) +
-                            0.5 * spec.ego_width * std::abs(std::cos(ego.heading));
+      double half_s = 0.0, half_l = 0.0;
+      box_half_extents(ego, half_s, half_l);
       if (!closes_from_behind && !spec.road->inside_one_lane(s, ego.cy - half_l, ego.cy + half_l)) {
         return t;
       }

@@ -8,6 +8,7 @@
 
 #include "core/commonroad/importer.h"
 #include "core/sim/simulator.h"
+#include "tests/common/commonroad_scenario.h"
 #include "tests/common/commonroad_xml.h"
 
 namespace apfplan {
@@ -21,11 +22,7 @@ Scenario one_lane_behind_a_car() {
       cr::lanelet(2, 1200, 1300, 0.0, 3.5, cr::ref("predecessor", 1)) + cr::speed_sign(50, 20.0) +
       cr::car(7, 0, 300, 80.0, 1.75, 10.0) +
       cr::problem(20.0, 1.75, 15.0, cr::ref("lanelet", 2), 0, 300);
-  auto imported = import_commonroad(cr::document(body), "follow.xml");
-  EXPECT_TRUE(imported.ok()) << (imported ? "" : imported.error().message);
-  auto scenario = load_imported(*imported, "follow.xml");
-  EXPECT_TRUE(scenario.ok()) << (scenario ? "" : scenario.error().message);
-  return std::move(scenario).value();
+  return testing::imported_scenario(body, "follow.xml");
 }
 
 struct Following {

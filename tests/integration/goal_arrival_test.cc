@@ -8,6 +8,7 @@
 #include "core/commonroad/importer.h"
 #include "core/eval/metrics.h"
 #include "core/sim/simulator.h"
+#include "tests/common/commonroad_scenario.h"
 #include "tests/common/commonroad_xml.h"
 #include "tests/common/shared_data.h"
 
@@ -26,11 +27,7 @@ Scenario goal_road(double speed, int first, int last, const std::string& goal_sp
                      cr::lanelet(3, 230, 600, 0.0, 3.5, cr::ref("predecessor", 2)) + sign +
                      cr::problem(20.0, 1.75, speed, cr::ref("lanelet", 2), first, last);
   if (!goal_speed.empty()) body.replace(body.find("<time><intervalStart>"), 0, goal_speed);
-  auto imported = import_commonroad(cr::document(body), "goal.xml");
-  EXPECT_TRUE(imported.ok()) << (imported ? "" : imported.error().message);
-  auto scenario = load_imported(*imported, "goal.xml");
-  EXPECT_TRUE(scenario.ok()) << (scenario ? "" : scenario.error().message);
-  return std::move(scenario).value();
+  return testing::imported_scenario(body, "goal.xml");
 }
 
 RunMetrics run(const Scenario& sc, GuideKind guide) {

@@ -10,6 +10,7 @@
 #include "core/commonroad/importer.h"
 #include "core/eval/metrics.h"
 #include "core/sim/simulator.h"
+#include "tests/common/commonroad_scenario.h"
 #include "tests/common/commonroad_xml.h"
 
 namespace apfplan {
@@ -29,11 +30,7 @@ Scenario two_lanes(const std::string& cars, double ego_speed = 15.0, double limi
       cr::lanelet(1, 0, length, 0.0, 3.5, cr::ref("adjacentLeft", 2, "same") + cr::ref("trafficSignRef", 50)) +
       cr::lanelet(2, 0, length, 3.5, 7.0, cr::ref("adjacentRight", 1, "same")) + sign + cars +
       cr::problem(20.0, 1.75, ego_speed, goal, 0, 400);
-  auto imported = import_commonroad(cr::document(body), "lanes.xml");
-  EXPECT_TRUE(imported.ok()) << (imported ? "" : imported.error().message);
-  auto scenario = load_imported(*imported, "lanes.xml");
-  EXPECT_TRUE(scenario.ok()) << (scenario ? "" : scenario.error().message);
-  return std::move(scenario).value();
+  return testing::imported_scenario(body, "lanes.xml");
 }
 
 struct LaneRun {

@@ -13,6 +13,7 @@
 #include "core/eval/metrics.h"
 #include "core/eval/run_files.h"
 #include "core/sim/simulator.h"
+#include "tests/common/commonroad_scenario.h"
 #include "tests/common/commonroad_xml.h"
 
 namespace apfplan {
@@ -27,11 +28,7 @@ Scenario lifetime_scenario() {
                            cr::lanelet(3, 0, 400, 3.5, 7.0, cr::ref("adjacentRight", 1, "same")) +
                            cr::car(20, 0, 30, 28.5, 1.75, 10.0) + cr::car(21, 40, 80, 100.0, 1.75, 10.0) +
                            cr::problem(20.0, 1.75, 10.0, cr::ref("lanelet", 1), 0, 80);
-  auto imported = import_commonroad(cr::document(body), "lifetime.xml");
-  EXPECT_TRUE(imported.ok()) << (imported ? "" : imported.error().message);
-  auto scenario = load_imported(*imported, "lifetime.xml");
-  EXPECT_TRUE(scenario.ok()) << (scenario ? "" : scenario.error().message);
-  return std::move(scenario).value();
+  return testing::imported_scenario(body, "lifetime.xml");
 }
 
 bool sees(const std::vector<ObstacleState>& obstacles, const std::string& id) {
