@@ -58,10 +58,18 @@ double box_radius_squared(const StandardForm& sf) {
 }  // namespace
 
 // min sum t + sum (e+ + e-) + proximal ||x||^2 over [x; t; e+; e-] with E x + e+ - e- = b,
-// sigma_k (g_k(x) - beta_k) + t_k >= 0, t, e+, e- >= 0.
+// sigma_k (g_k(x) - beta_k) + t_k >= 0 for the constraints of the A_in rows, t, e+, e- >= 0,
+// and the variables' own bounds kept as bounds. Those bounds are consistent (QpSolver's
+// input check refuses a crossed box), so the LP is feasible, and the original problem is
+// feasible exactly when the LP's least violation is 0. Kept hard, the bounds need no elastic
+// variable and no row: on a piecewise-jerk problem, whose constraints are mostly bounds, the
+// LP's KKT system is then less than half the size.
 QpProblem elastic_problem(const StandardForm& sf) {
   const Index n = sf.n, mk = sf.mk(), me = sf.me(), mc = sf.mc();
-  const Index total = n + mk + 2 * me;
+  // The constraints of A_in rows come first in k (add_inequality_rows before the bounds).
+  Index mt = 0;
+  while (mt < mk && sf.k_row[static_cast<size_t>(mt)] < mc) ++mt;
+  const Index total = n + mt + 2 * me;
   QpProblem lp;
   std::vector<Eigen::Triplet<double>> t;
   t.reserve(static_cast<size_t>(n));
@@ -75,34 +83,39 @@ QpProblem elastic_problem(const StandardForm& sf) {
     for (Index a = sf.e_ptr[e]; a < sf.e_ptr[e + 1]; ++a) {
       t.emplace_back(e, sf.e_idx[a], sf.e_val[a]);
     }
-    t.emplace_back(e, n + mk + e, 1.0);
-    t.emplace_back(e, n + mk + me + e, -1.0);
+    t.emplace_back(e, n + mt + e, 1.0);
+    t.emplace_back(e, n + mt + me + e, -1.0);
   }
   lp.A_eq.resize(me, total);
   lp.A_eq.setFromTriplets(t.begin(), t.end());
   lp.b_eq = Eigen::Map<const Eigen::VectorXd>(sf.e_rhs.data(), me);
   t.clear();
-  lp.in_lower.resize(mk);
-  lp.in_upper = Eigen::VectorXd::Constant(mk, HUGE_VAL);
+  lp.in_lower.resize(mt);
+  lp.in_upper = Eigen::VectorXd::Constant(mt, HUGE_VAL);
+  lp.x_lower = Eigen::VectorXd::Zero(total);
+  lp.x_lower.head(n).setConstant(-HUGE_VAL);
+  lp.x_upper = Eigen::VectorXd::Constant(total, HUGE_VAL);
   for (Index k = 0; k < mk; ++k) {
     const auto kk = static_cast<size_t>(k);
     const Index row = sf.k_row[kk];
     const double sigma = sf.k_sigma[kk];
-    if (row < mc) {
-      for (Index a = sf.c_ptr[row]; a < sf.c_ptr[row + 1]; ++a) {
-        t.emplace_back(k, sf.c_idx[a], sigma * sf.c_val[a]);
+    if (row >= mc) {  // a bound of variable j
+      const Index j = sf.bvar[static_cast<size_t>(row - mc)];
+      if (sigma > 0.0) {
+        lp.x_lower[j] = sf.k_beta[kk];
+      } else {
+        lp.x_upper[j] = sf.k_beta[kk];
       }
-    } else {
-      t.emplace_back(k, sf.bvar[row - mc], sigma);
+      continue;
+    }
+    for (Index a = sf.c_ptr[row]; a < sf.c_ptr[row + 1]; ++a) {
+      t.emplace_back(k, sf.c_idx[a], sigma * sf.c_val[a]);
     }
     t.emplace_back(k, n + k, 1.0);
     lp.in_lower[k] = sigma * sf.k_beta[kk];
   }
-  lp.A_in.resize(mk, total);
+  lp.A_in.resize(mt, total);
   lp.A_in.setFromTriplets(t.begin(), t.end());
-  lp.x_lower = Eigen::VectorXd::Zero(total);
-  lp.x_lower.head(n).setConstant(-HUGE_VAL);
-  lp.x_upper = Eigen::VectorXd::Constant(total, HUGE_VAL);
   return lp;
 }
 

@@ -234,11 +234,13 @@ TEST(IpmQpSolver, ContradictoryRowsAndBoundsAreInfeasible) {
   // Every variable boxed in [0, 1] and a violation of 1, far beyond the 1e-8 the proximal term
   // can add within the box: decided by one elastic LP, without a re-centring.
   EXPECT_EQ(solver.stats().phase_one_solves, 1);
-  // The returned point is one of least l1 violation: the row short by 3 - x0 - x1 plus the
-  // bounds exceeded by (x0 - 1)+ + (x1 - 1)+, at least 1 in total.
-  const double shortfall = std::max(0.0, 3.0 - sol.x[0] - sol.x[1]);
-  const double excess = std::max(0.0, sol.x[0] - 1.0) + std::max(0.0, sol.x[1] - 1.0);
-  EXPECT_NEAR(shortfall + excess, 1.0, 1e-5);
+  // The returned point is one of least l1 violation of the rows within the bounds (the
+  // elastic LP keeps the variables' bounds hard): inside the box, the row short by 1.
+  for (int j = 0; j < 2; ++j) {
+    EXPECT_GE(sol.x[j], -1e-9);
+    EXPECT_LE(sol.x[j], 1.0 + 1e-9);
+  }
+  EXPECT_NEAR(3.0 - sol.x[0] - sol.x[1], 1.0, 1e-5);
 }
 
 TEST(IpmQpSolver, UnboundedProblemEndsWithoutNaN) {
