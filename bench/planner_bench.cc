@@ -351,7 +351,8 @@ void BM_TrafficCycle(benchmark::State& state, int n) {
   auto& inputs = inputs_of[n];
   if (inputs.empty()) Simulator(sc, sc.params, config).run(&inputs);
   constexpr std::pair<const char*, double StageTimings::*> kStages[] = {
-      {"total", &StageTimings::total},       {"sampling", &StageTimings::sampling},
+      {"total", &StageTimings::total},       {"predict", &StageTimings::predict},
+      {"sampling", &StageTimings::sampling},
       {"dp_path", &StageTimings::dp_path},   {"corridor", &StageTimings::corridor},
       {"guide", &StageTimings::guide},       {"qp_path", &StageTimings::qp_path},
       {"st_graph", &StageTimings::st_graph}, {"dp_speed", &StageTimings::dp_speed},

@@ -40,7 +40,7 @@ def wall_and_rss(path):
     return wall_s, rss and int(rss.group(1)) / 1024
 
 
-STAGES = ("sampling", "dp_path", "corridor", "guide", "qp_path", "st_graph", "dp_speed", "qp_speed")
+STAGES = ("predict", "sampling", "dp_path", "corridor", "guide", "qp_path", "st_graph", "dp_speed", "qp_speed")
 
 
 def slope(points):

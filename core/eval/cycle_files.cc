@@ -11,7 +11,8 @@ namespace apfplan {
 namespace {
 
 nlohmann::json timings_json(const StageTimings& ms) {
-  return {{"plan_ms", ms.total},         {"sampling_ms", ms.sampling}, {"dp_path_ms", ms.dp_path},
+  return {{"plan_ms", ms.total},         {"predict_ms", ms.predict},   {"sampling_ms", ms.sampling},
+          {"dp_path_ms", ms.dp_path},
           {"corridor_ms", ms.corridor},  {"guide_ms", ms.guide},       {"qp_path_ms", ms.qp_path},
           {"st_graph_ms", ms.st_graph},  {"dp_speed_ms", ms.dp_speed}, {"qp_speed_ms", ms.qp_speed}};
 }

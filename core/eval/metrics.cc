@@ -306,10 +306,11 @@ void count_cycles(const std::vector<EgoRecord>& ego, RunMetrics& m) {
 }
 
 TimingMetrics timing_metrics(const std::vector<EgoRecord>& ego) {
-  std::vector<double> plan, sampling_ms, dp_path, corridor, guide, qp_path, st_graph, dp_speed,
+  std::vector<double> plan, predict, sampling_ms, dp_path, corridor, guide, qp_path, st_graph, dp_speed,
       qp_speed, kept, total, st_kept, st_total;
   for (const auto& e : ego) {
     plan.push_back(e.ms.total);
+    predict.push_back(e.ms.predict);
     sampling_ms.push_back(e.ms.sampling);
     dp_path.push_back(e.ms.dp_path);
     corridor.push_back(e.ms.corridor);
@@ -330,7 +331,8 @@ TimingMetrics timing_metrics(const std::vector<EgoRecord>& ego) {
   tm.plan_max = quantile(plan, 1.0);
   tm.plan_mean = mean(plan);
   const std::pair<const char*, const std::vector<double>*> stages[] = {
-      {"sampling", &sampling_ms}, {"dp_path", &dp_path},  {"corridor", &corridor},
+      {"predict", &predict},      {"sampling", &sampling_ms}, {"dp_path", &dp_path},
+      {"corridor", &corridor},
       {"guide", &guide},          {"qp_path", &qp_path},  {"st_graph", &st_graph},
       {"dp_speed", &dp_speed},    {"qp_speed", &qp_speed}};
   for (const auto& [name, values] : stages) {

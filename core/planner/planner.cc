@@ -304,8 +304,11 @@ PlanningResult Planner::plan(const PlanningInput& input) {
     out.replanned = start.replanned;
     std::vector<PredictedObstacle> predicted;
     {
-      const StageTimer timer(out.ms.sampling);
+      const StageTimer timer(out.ms.predict);
       predicted = predict(input.obstacles, start.state.s);
+    }
+    {
+      const StageTimer timer(out.ms.sampling);
       choose_lane(start, predicted);
     }
     out.lane = start.lane;

@@ -125,7 +125,8 @@ std::string_view to_string(SpeedSource source);
 /// Wall time of each stage of one cycle [ms].
 struct StageTimings {
   double total = 0.0;
-  double sampling = 0.0;   ///< field + SL grid
+  double predict = 0.0;    ///< the obstacles' predicted motion
+  double sampling = 0.0;   ///< lane choice, field and SL grid
   double dp_path = 0.0;
   double corridor = 0.0;
   double guide = 0.0;

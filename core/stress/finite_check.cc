@@ -98,6 +98,7 @@ std::optional<std::string> find_non_finite(const SimulationResult& result) {
                               {"l", e.l},
                               {"steer", e.steer},
                               {"plan_ms", ms.total},
+                              {"predict_ms", ms.predict},
                               {"sampling_ms", ms.sampling},
                               {"dp_path_ms", ms.dp_path},
                               {"corridor_ms", ms.corridor},

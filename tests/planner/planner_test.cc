@@ -112,6 +112,22 @@ TEST(Planner, TrajectoryHasNoNaNAndStartsAtTheStitchedState) {
   EXPECT_NEAR(r.trajectory.points.front().v, sc.ego.target_speed, 1e-6);
 }
 
+TEST(Planner, EveryStageIsTimedApartAndTheStagesFitInTheCycle) {
+  // Prediction has its own column (it was counted in sampling); the stages are disjoint parts
+  // of the cycle, so their sum cannot exceed it. paper_dynamic has a moving obstacle to predict.
+  const Scenario sc = shipped("paper_dynamic");
+  Planner planner(sc, sc.params, PlannerConfig{GuideKind::kApf, SamplingMode::kAdaptive, false});
+  const PlanningResult r = planner.plan(input_at(sc, 30.0));
+  const StageTimings& ms = r.ms;
+  for (const double stage : {ms.predict, ms.sampling, ms.dp_path, ms.corridor, ms.guide, ms.qp_path,
+                             ms.st_graph, ms.dp_speed, ms.qp_speed}) {
+    EXPECT_GT(stage, 0.0);
+  }
+  EXPECT_LE(ms.predict + ms.sampling + ms.dp_path + ms.corridor + ms.guide + ms.qp_path +
+                ms.st_graph + ms.dp_speed + ms.qp_speed,
+            ms.total);
+}
+
 TEST(Planner, StitchedTrajectoriesAreContinuousAcrossCycles) {
   // The ego follows each plan exactly (ideal tracking); each new plan must start where the
   // last one is at that time, in position, speed and acceleration.
