@@ -246,7 +246,7 @@ int run_sweep(const std::vector<std::string>& argv) {
     print_progress(spec->name, p0);
   }
   install_interrupt_handlers();
-  const RunnerResult result = run_plan(*plan, indices, *db, options);
+  const RunnerResult result = run_sweep_plan(*plan, indices, *db, options);
   if (tty) std::fprintf(stderr, "\n");
   if (const int sig = interrupt_signal()) {
     const SweepProgress& q = result.progress;

@@ -155,7 +155,7 @@ struct SafetyParams {        // the safe lateral gap band, Eq. 4 and Section 2.2
   double band_min_width{};   // the band [e(v), gap_max] keeps at least this width [m]
   double pass_gap_min{};     // least footprint gap at which a pedestrian or cyclist is passed [m]
   double crossing_time_gap{};  // the ego reaches a crossing one's conflict zone this long after it [s]
-  int yield_to_crossing{};     // 1: the ego never passes ahead of a crossing pedestrian or cyclist
+  bool yield_to_crossing{};    // the ego never passes ahead of a crossing pedestrian or cyclist
   double side_contact_horizon{};  // side contacts across a lane line count this far ahead [s]
 };
 

@@ -662,7 +662,7 @@ Planner::SpeedPlan Planner::plan_speed(const CycleStart& start, const Sampled& s
       // Eq. 4 read for speed, for pedestrians and cyclists (StGraphSpec).
       gspec.vru_gap_min = p.safety.pass_gap_min;
       gspec.crossing_time_gap = p.safety.crossing_time_gap;
-      gspec.yield_to_crossing = p.safety.yield_to_crossing != 0;
+      gspec.yield_to_crossing = p.safety.yield_to_crossing;
       gspec.cap_gap_max = eq4_margin(std::max(v_top(), start.v0));
       // Regions come from the planned path only: beyond its end the straight continuation
       // would run into obstacles that the next cycles' paths go around. Unless the road is

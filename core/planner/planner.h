@@ -179,14 +179,18 @@ struct PlannerConfig {
 /// The next cycle's PlanningInput::previous from this cycle's result.
 PreviousCycle handover(const PlanningResult& result);
 
-/// One planning cycle, top to bottom (DESIGN.md "One planning cycle"), as five stages:
+/// One planning cycle, top to bottom (DESIGN.md "One planning cycle"), in eight steps:
 ///   stitch (start state from PlanningInput::previous, or the measured state) ->
-///   sample (field + SL grid) -> plan_path (DP path, corridor, guide line, path QP) ->
-///   plan_speed (ST graph, ST grid, DP speed, speed QP) -> check_contact (comfortable or
-///   emergency stop) -> assemble (trajectory, reason, status).
-/// A Planner belongs to one run and one thread: besides its input it keeps only caches (the
-/// QP warm starts, the DP speed tables, the ST grid's storage) and the cycle count (which
-/// seeds the RRT guide line).
+///   predict (the obstacles in the Frenet frame over the horizon) -> choose_lane (the lane
+///   kept or changed to, J_ref's target) -> sample (field + SL grid) -> plan_path (DP path,
+///   corridor, guide line, path QP; once more without the followers when it finds no path)
+///   -> plan_speed (ST graph, ST grid, DP speed, speed QP) -> check_contact (comfortable or
+///   emergency stop) -> assemble (trajectory, reason, status). Each has its StageTimings
+///   column but choose_lane (in sampling) and stitch and assemble (in total only).
+/// A Planner belongs to one run and one thread: besides its input it keeps caches (the QP
+/// warm starts, the DP speed tables, the ST grid's storage), the lane decision carried from
+/// cycle to cycle (LaneKeeper, the goal gate) and the cycle count (which seeds the RRT guide
+/// line).
 class Planner {
  public:
   Planner(const Scenario& scenario, const Params& params, const PlannerConfig& config);

@@ -12,8 +12,8 @@
 
 namespace apfplan::sweep {
 
-RunnerResult run_plan(const SweepPlan& plan, const std::vector<std::size_t>& indices,
-                      SweepDb& db, const RunnerOptions& options) {
+RunnerResult run_sweep_plan(const SweepPlan& plan, const std::vector<std::size_t>& indices,
+                            SweepDb& db, const RunnerOptions& options) {
   RunnerResult result;
   SweepProgress& progress = result.progress;
   progress.total = indices.size();

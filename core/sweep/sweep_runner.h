@@ -46,7 +46,7 @@ struct RunnerResult {
 
 /// Runs plan.runs[i] for each i in `indices` whose id `db` does not hold yet, skipping the
 /// others. Blocks until every started run is committed.
-RunnerResult run_plan(const SweepPlan& plan, const std::vector<std::size_t>& indices,
-                      SweepDb& db, const RunnerOptions& options);
+RunnerResult run_sweep_plan(const SweepPlan& plan, const std::vector<std::size_t>& indices,
+                            SweepDb& db, const RunnerOptions& options);
 
 }  // namespace apfplan::sweep

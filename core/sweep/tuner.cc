@@ -268,7 +268,7 @@ Result<TuneResult> run_tune(const TuneSpec& spec, SweepDb& db, int jobs,
     const std::vector<std::size_t> indices = add_evaluation_runs(spec, plan, e);
     RunnerOptions options;
     options.jobs = jobs;
-    const RunnerResult ran = run_plan(plan, indices, db, options);
+    const RunnerResult ran = run_sweep_plan(plan, indices, db, options);
     if (!ran.written) {
       failure = ran.written;
       throw nlopt::forced_stop();

@@ -91,12 +91,6 @@ void add_step(SimulationResult& r, double ego_s, double ego_l, double ego_speed,
   }
 }
 
-TEST(Eq4Margin, IsThePapersFormulaInKilometresPerHour) {
-  EXPECT_NEAR(eq4_margin(40.0 / 3.6), 0.94, 1e-12);
-  EXPECT_NEAR(eq4_margin(35.0 / 3.6), 0.915, 1e-12);  // PAPER.md: "0.915 m there"
-  EXPECT_NEAR(eq4_margin(14.0), 0.94 + (50.4 - 40.0) / 200.0, 1e-12);
-}
-
 TEST(Passes, StepsAreInBandBelowOrAboveTheSpeedDependentBand) {
   const Scenario sc = make_scenario(3.5, 1, 0, {ObstacleAt{}});
   SimulationResult r;

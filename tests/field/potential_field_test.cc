@@ -1,13 +1,15 @@
 // The improved APF against the paper's formulas (PAPER.md Eqs. 6-10) and the properties a
 // potential field must have.
+#include "core/field/potential_field.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <limits>
 #include <numbers>
 
-#include "core/field/potential_field.h"
 #include "core/params/registry.h"
+#include "tests/common/predicted_car.h"
 
 namespace apfplan {
 namespace {
@@ -15,17 +17,7 @@ namespace {
 constexpr double kPi = std::numbers::pi;
 
 PredictedObstacle car(double s, double l, double s_dot = 0.0, double l_dot = 0.0) {
-  PredictedObstacle ob;
-  ob.id = "car";
-  ob.length = 4.8;
-  ob.width = 1.9;
-  ob.mass = 1500.0;
-  ob.s = s;
-  ob.l = l;
-  ob.s_dot = s_dot;
-  ob.l_dot = l_dot;
-  ob.dynamic = std::hypot(s_dot, l_dot) > 0.1;
-  return ob;
+  return testing::car("car", s, l, s_dot, l_dot);
 }
 
 PotentialField field_with(std::vector<PredictedObstacle> obstacles, double l_lb = -1.75,

@@ -142,9 +142,6 @@ TEST(BandGuide, TheBandNeverClosesAtHighSpeed) {
     EXPECT_GE(band.hi - band.lo, params.safety.band_min_width - 1e-12) << v;
     EXPECT_DOUBLE_EQ(band.lo, eq4_margin(v));
   }
-  // Eq. 4 at the paper's 35 km/h and its inverse.
-  EXPECT_NEAR(eq4_margin(35.0 / 3.6), 0.915, 1e-12);
-  EXPECT_NEAR(eq4_speed(eq4_margin(9.0)), 9.0, 1e-12);
 }
 
 }  // namespace

@@ -27,11 +27,14 @@ CorridorSpec corridor_spec(const World& w) {
   return spec;
 }
 
-Planned plan(const World& w, const PotentialField& f) {
+// The DP path from the ego's start and the corridor `spec` builds around it.
+Planned plan_with(const World& w, const PotentialField& f, const CorridorSpec& spec) {
   const auto dp = DpPathSearch(w.params.dp_path, 4.8).search(f, w.grid(f), PathStart{});
   EXPECT_EQ(dp.status, DpPathStatus::kOk);
-  return {dp.path, build_corridor(f, dp.path, corridor_spec(w))};
+  return {dp.path, build_corridor(f, dp.path, spec)};
 }
+
+Planned plan(const World& w, const PotentialField& f) { return plan_with(w, f, corridor_spec(w)); }
 
 TEST(Corridor, EmptyRoadIsTheEgoLaneShrunkByHalfTheEgoWidth) {
   World w;
@@ -94,13 +97,11 @@ TEST(Corridor, ObstacleCutsTheBandWhereTheEgoFootprintOverlapsIt) {
 // the side the DP chose, within band_lead of the overlap, as far as the road goes.
 Planned plan_with_band(const World& w, const PotentialField& f, std::vector<double> edges,
                        double lead) {
-  const auto dp = DpPathSearch(w.params.dp_path, 4.8).search(f, w.grid(f), PathStart{});
-  EXPECT_EQ(dp.status, DpPathStatus::kOk);
   CorridorSpec spec = corridor_spec(w);
   spec.lane_edges = std::move(edges);
   spec.band = safe_band(w.speed, w.params.safety.gap_max, w.params.safety.band_min_width);
   spec.band_lead = lead;
-  return {dp.path, build_corridor(f, dp.path, spec)};
+  return plan_with(w, f, spec);
 }
 
 TEST(Corridor, AdmitsTheSafeBandBesideAnObstacleInTheWay) {

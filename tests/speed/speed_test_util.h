@@ -14,6 +14,7 @@
 #include "core/speed/dp_speed.h"
 #include "core/speed/speed_qp.h"
 #include "core/speed/st_graph.h"
+#include "tests/common/predicted_car.h"
 
 namespace apfplan::testing {
 
@@ -44,21 +45,6 @@ inline LateralPath ramp_path(double s_a, double s_b, double l_b, double s_end = 
     p.ddl.push_back(0.0);
   }
   return p;
-}
-
-inline PredictedObstacle car(const std::string& id, double s, double l, double s_dot) {
-  PredictedObstacle ob;
-  ob.id = id;
-  ob.kind = ObstacleKind::kVehicle;
-  ob.length = 4.8;
-  ob.width = 1.9;
-  ob.mass = 1500.0;
-  ob.s = s;
-  ob.l = l;
-  ob.s_dot = s_dot;
-  ob.heading = s_dot < 0.0 ? std::numbers::pi : 0.0;
-  ob.dynamic = s_dot != 0.0;
-  return ob;
 }
 
 /// Walks across the road (+l) at l_dot; 0.6 m along its heading and across it.

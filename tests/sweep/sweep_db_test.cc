@@ -257,13 +257,13 @@ TEST(RunPlan, ResultsDoNotDependOnThreadsAndRecordedRunsAreSkipped) {
   ASSERT_TRUE(one && three);
   std::size_t commits = 0;
   RunnerOptions o1{1, [&](const RunRecord&, const SweepProgress&) { ++commits; }};
-  const RunnerResult r1 = run_plan(plan, all, *one, o1);
+  const RunnerResult r1 = run_sweep_plan(plan, all, *one, o1);
   ASSERT_TRUE(r1.written);
   EXPECT_EQ(r1.progress.done, 4u);
   EXPECT_EQ(commits, 4u);
   // Half of it first, then all: the second call skips the two recorded runs.
-  const RunnerResult r3a = run_plan(plan, {0, 3}, *three, RunnerOptions{3, {}});
-  const RunnerResult r3b = run_plan(plan, all, *three, RunnerOptions{3, {}});
+  const RunnerResult r3a = run_sweep_plan(plan, {0, 3}, *three, RunnerOptions{3, {}});
+  const RunnerResult r3b = run_sweep_plan(plan, all, *three, RunnerOptions{3, {}});
   ASSERT_TRUE(r3a.written && r3b.written);
   EXPECT_EQ(r3b.progress.skipped, 2u);
   EXPECT_EQ(r3b.progress.done, 4u);
