@@ -7,7 +7,7 @@
 #include <vector>
 
 #include "core/common/result.h"
-#include "core/eval/batch.h"
+#include "core/experiment/batch.h"
 #include "core/field/sampling_grid.h"
 #include "core/path/guide_line.h"
 #include "core/scenario/scenario.h"

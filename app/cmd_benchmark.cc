@@ -12,7 +12,7 @@
 #include "core/benchmark/benchmark.h"
 #include "core/common/file_io.h"
 #include "core/common/interrupt.h"
-#include "core/eval/manifest.h"
+#include "core/experiment/manifest.h"
 #include "core/params/registry.h"
 
 namespace apfplan::cli {

@@ -10,7 +10,7 @@
 #include "app/cli_util.h"
 #include "app/commands.h"
 #include "core/common/interrupt.h"
-#include "core/eval/manifest.h"
+#include "core/experiment/manifest.h"
 #include "core/suite/evaluate.h"
 
 namespace apfplan::cli {

@@ -3,7 +3,7 @@
 #include "app/args.h"
 #include "app/cli_util.h"
 #include "app/commands.h"
-#include "core/eval/cycle_files.h"
+#include "core/experiment/cycle_files.h"
 #include "core/sim/simulator.h"
 
 namespace apfplan::cli {

@@ -3,8 +3,8 @@
 #include <cmath>
 #include <cstdio>
 #include <iostream>
-#include <optional>
 #include <nlohmann/json.hpp>
+#include <optional>
 
 #include "app/args.h"
 #include "app/cli_util.h"
@@ -12,13 +12,13 @@
 #include "core/common/csv.h"
 #include "core/common/file_io.h"
 #include "core/common/interrupt.h"
-#include "core/eval/batch.h"
-#include "core/eval/cycle_files.h"
-#include "core/eval/manifest.h"
-#include "core/eval/paper_tables.h"
-#include "core/eval/run_files.h"
-#include "core/eval/tables.h"
-#include "core/eval/timing_study.h"
+#include "core/experiment/batch.h"
+#include "core/experiment/cycle_files.h"
+#include "core/experiment/manifest.h"
+#include "core/experiment/paper_tables.h"
+#include "core/experiment/run_files.h"
+#include "core/experiment/tables.h"
+#include "core/experiment/timing_study.h"
 #include "core/render/paper_figures.h"
 #include "core/sim/simulator.h"
 #include "core/suite/evaluate.h"

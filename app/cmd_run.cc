@@ -8,11 +8,11 @@
 #include "app/commands.h"
 #include "core/common/file_io.h"
 #include "core/commonroad/solution.h"
-#include "core/eval/run_files.h"
-#include "core/eval/batch.h"
 #include "core/eval/feasibility.h"
-#include "core/eval/manifest.h"
-#include "core/eval/tables.h"
+#include "core/experiment/batch.h"
+#include "core/experiment/manifest.h"
+#include "core/experiment/run_files.h"
+#include "core/experiment/tables.h"
 #include "core/render/paper_figures.h"
 
 namespace apfplan::cli {

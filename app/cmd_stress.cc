@@ -7,7 +7,7 @@
 
 #include "app/args.h"
 #include "app/commands.h"
-#include "core/eval/batch.h"
+#include "core/experiment/batch.h"
 #include "core/stress/random_scenario.h"
 #include "core/stress/stress_report.h"
 #include "core/stress/stress_runner.h"

@@ -13,7 +13,7 @@
 #include "app/commands.h"
 #include "core/common/file_io.h"
 #include "core/common/interrupt.h"
-#include "core/eval/batch.h"
+#include "core/experiment/batch.h"
 #include "core/sweep/sweep_db.h"
 #include "core/sweep/sweep_report.h"
 #include "core/sweep/sweep_runner.h"

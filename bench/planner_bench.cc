@@ -9,18 +9,18 @@
 // closed-loop apf run with adaptive sampling (calibrated grid) replayed on the dense grid of
 // eval.density_* with adaptive and with uniform sampling, the same inputs for both.
 #include <benchmark/benchmark.h>
-#include <nlohmann/json.hpp>
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <map>
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <utility>
 
 #include "core/eval/metrics.h"
-#include "core/eval/timing_study.h"
+#include "core/experiment/timing_study.h"
 #include "core/path/corridor.h"
 #include "core/path/dp_path.h"
 #include "core/path/guide_line.h"

@@ -44,6 +44,8 @@ foreach(_dir ${_test_dirs})
 endforeach()
 # The solver cross-check runs at the registry's defaults (solver.tolerance, max_iterations).
 target_link_libraries(apfplan_solver_tests PRIVATE apfplan_params)
+# The paper figures' tests draw from runs made by the experiment layer's batch.
+target_link_libraries(apfplan_render_tests PRIVATE apfplan_experiment)
 
 # Every table between copy markers in README.md and docs/ is its committed source's copy
 # (tools/readme_results.py names the sources); it fails when either side is edited alone.

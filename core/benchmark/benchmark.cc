@@ -9,8 +9,8 @@
 #include "core/common/interrupt.h"
 #include "core/commonroad/importer.h"
 #include "core/commonroad/solution.h"
-#include "core/eval/batch.h"
-#include "core/eval/run_files.h"
+#include "core/experiment/batch.h"
+#include "core/experiment/run_files.h"
 #include "core/params/registry.h"
 #include "core/stress/finite_check.h"
 

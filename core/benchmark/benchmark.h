@@ -19,7 +19,7 @@
 #include "core/common/result.h"
 #include "core/eval/feasibility.h"
 #include "core/eval/solved.h"
-#include "core/eval/tables.h"
+#include "core/experiment/tables.h"
 #include "core/path/guide_line.h"
 #include "core/sweep/sweep_spec.h"
 

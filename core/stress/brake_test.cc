@@ -4,7 +4,7 @@
 #include <cmath>
 
 #include "core/eval/safety_metrics.h"
-#include "core/eval/tables.h"
+#include "core/experiment/tables.h"
 #include "core/geometry/frenet.h"
 #include "core/sim/obstacle_motion.h"
 #include "core/sim/obstacle_record.h"

@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "core/common/result.h"
-#include "core/eval/tables.h"
+#include "core/experiment/tables.h"
 #include "core/stress/stress_runner.h"
 
 namespace apfplan::stress {

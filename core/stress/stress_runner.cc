@@ -7,9 +7,9 @@
 #include <nlohmann/json.hpp>
 #include <utility>
 
-#include "core/eval/batch.h"
 #include "core/eval/metrics.h"
-#include "core/eval/tables.h"
+#include "core/experiment/batch.h"
+#include "core/experiment/tables.h"
 #include "core/stress/finite_check.h"
 #include "core/stress/random_scenario.h"
 

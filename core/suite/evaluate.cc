@@ -10,8 +10,8 @@
 #include "core/common/csv.h"
 #include "core/common/file_io.h"
 #include "core/common/interrupt.h"
-#include "core/eval/manifest.h"
-#include "core/eval/run_files.h"
+#include "core/experiment/manifest.h"
+#include "core/experiment/run_files.h"
 #include "core/params/registry.h"
 #include "core/render/generalisation_figures.h"
 

@@ -3,7 +3,7 @@
 // `apfplan evaluate`: a suite's generated scenarios (core/sweep/suite_spec.h) x guide-line
 // variants x sampling modes, closed loop through run_jobs (so the results do not depend on the
 // job count), measured against the band of Eq. 4 pass by pass (core/eval/passes.h) and
-// aggregated into the generalisation table (core/eval/generalisation.h). Also the hooks for
+// aggregated into the generalisation table (core/experiment/generalisation.h). Also the hooks for
 // `apfplan reproduce`: the same tables under tables/, and the check the Reproduce test runs
 // against committed ones without re-running the whole suite.
 
@@ -13,8 +13,8 @@
 #include <vector>
 
 #include "core/common/result.h"
-#include "core/eval/batch.h"
-#include "core/eval/generalisation.h"
+#include "core/experiment/batch.h"
+#include "core/experiment/generalisation.h"
 #include "core/sweep/suite_spec.h"
 
 namespace apfplan::suite {

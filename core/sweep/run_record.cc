@@ -6,8 +6,8 @@
 #include <limits>
 #include <nlohmann/json.hpp>
 
-#include "core/eval/batch.h"
-#include "core/eval/manifest.h"
+#include "core/experiment/batch.h"
+#include "core/experiment/manifest.h"
 
 namespace apfplan::sweep {
 

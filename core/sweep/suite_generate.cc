@@ -1,7 +1,7 @@
 // Generating a suite's scenarios (suite_spec.h), apart from the parser.
 #include <algorithm>
 
-#include "core/eval/batch.h"
+#include "core/experiment/batch.h"
 #include "core/stress/passing_scenario.h"
 #include "core/sweep/suite_spec.h"
 

@@ -9,7 +9,7 @@
 #include "core/common/build_info.h"
 #include "core/common/csv.h"
 #include "core/common/file_io.h"
-#include "core/eval/manifest.h"
+#include "core/experiment/manifest.h"
 
 namespace apfplan::sweep {
 

@@ -7,7 +7,7 @@
 #include <numeric>
 
 #include "core/common/file_io.h"
-#include "core/eval/tables.h"
+#include "core/experiment/tables.h"
 #include "core/render/figure.h"
 
 namespace apfplan::sweep {

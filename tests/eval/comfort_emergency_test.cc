@@ -1,41 +1,17 @@
 // Comfort with and without the emergency cycles, and the status and reason of every cycle in
-// ego.csv and summary.json (issue 15).
+// summary.json (issue 15; ego.csv: tests/experiment/run_files_test.cc).
 #include <gtest/gtest.h>
 
 #include <nlohmann/json.hpp>
 
 #include "core/eval/metrics.h"
-#include "core/eval/run_files.h"
+#include "tests/common/braking_run.h"
 #include "tests/common/shipped_scenario.h"
 
 namespace apfplan {
 namespace {
 
-// 50 steps along paper_static's straight reference line at 10 m/s; cycle 20 is an emergency
-// whose braking (-8 m/s^2) shows at step 21.
-SimulationResult braking_once() {
-  SimulationResult r;
-  for (int k = 0; k < 50; ++k) {
-    EgoRecord e;
-    e.t = 0.1 * k;
-    e.s = 10.0 + 1.0 * k;
-    e.x = e.s;
-    e.speed = 10.0;
-    e.status = PlanStatus::kOk;
-    e.reason = PlanReason::kNone;
-    if (k == 20) {
-      e.status = PlanStatus::kEmergency;
-      e.reason = PlanReason::kEmergency;
-    }
-    if (k == 21) e.accel = -8.0;
-    if (k == 30) {
-      e.status = PlanStatus::kFallback;
-      e.reason = PlanReason::kRrtUnsolved;
-    }
-    r.ego.push_back(e);
-  }
-  return r;
-}
+using testing::braking_once;
 
 TEST(EmergencyMotion, StepsWhoseAccelerationOrJerkAnEmergencyCycleMadeAreMarked) {
   const SimulationResult r = braking_once();
@@ -68,20 +44,6 @@ TEST(EmergencyMotion, ComfortIsReportedWithAndWithoutTheEmergencyCycles) {
   EXPECT_EQ(back.comfort_steps_without_emergency, 47);
   EXPECT_NEAR(back.comfort_without_emergency.all, 1.0, 1e-12);
   EXPECT_EQ(back.reason_cycles, m.reason_cycles);
-}
-
-TEST(EgoCsv, EveryCycleHasAStatusAndAOneWordReason) {
-  const CsvTable t = ego_table(braking_once());
-  const CsvData d = parse_csv(t.text());
-  const int status = d.column("status"), reason = d.column("reason");
-  ASSERT_GE(status, 0);
-  ASSERT_EQ(reason, status + 1);
-  ASSERT_EQ(d.rows.size(), 50u);
-  EXPECT_EQ(d.rows[0][static_cast<std::size_t>(reason)], "none");
-  EXPECT_EQ(d.rows[20][static_cast<std::size_t>(status)], "emergency");
-  EXPECT_EQ(d.rows[20][static_cast<std::size_t>(reason)], "emergency");
-  EXPECT_EQ(d.rows[30][static_cast<std::size_t>(status)], "fallback");
-  EXPECT_EQ(d.rows[30][static_cast<std::size_t>(reason)], "rrt_unsolved");
 }
 
 }  // namespace

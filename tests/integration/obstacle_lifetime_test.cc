@@ -11,7 +11,7 @@
 
 #include "core/commonroad/importer.h"
 #include "core/eval/metrics.h"
-#include "core/eval/run_files.h"
+#include "core/experiment/run_files.h"
 #include "core/sim/simulator.h"
 #include "tests/common/commonroad_scenario.h"
 #include "tests/common/commonroad_xml.h"

@@ -6,7 +6,7 @@
 //
 // Compared: every cell of every table except the measured times, and every verdict of
 // paper_vs_ours except those decided from timing data. Measured times are the cells of a
-// column whose name holds "[ms]" or "[x]" or ends with "(timed)" (core/eval/paper_tables.h),
+// column whose name holds "[ms]" or "[x]" or ends with "(timed)" (core/experiment/paper_tables.h),
 // the "ours", "agrees" and "why they differ" cells of the paper_vs_ours rows whose "decided
 // from" is "timing", and the whole of sampling_density (every number in it comes from the
 // density experiment). The reproduction runs with --timing-repeats 0, which skips the timing
@@ -26,7 +26,7 @@
 #include "../common/run_binary.h"
 #include "../common/workload.h"
 #include "core/common/csv.h"
-#include "core/eval/paper_tables.h"
+#include "core/experiment/paper_tables.h"
 #include "core/suite/evaluate.h"
 
 namespace apfplan {

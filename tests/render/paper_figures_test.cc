@@ -19,9 +19,9 @@
 
 #include "core/common/csv.h"
 #include "core/common/file_io.h"
-#include "core/eval/batch.h"
-#include "core/eval/cycle_files.h"
-#include "core/eval/run_files.h"
+#include "core/experiment/batch.h"
+#include "core/experiment/cycle_files.h"
+#include "core/experiment/run_files.h"
 #include "core/render/image_stats.h"
 #include "core/scenario/scenario.h"
 #include "core/sim/simulator.h"

@@ -6,8 +6,8 @@
 
 #include <limits>
 
-#include "core/eval/batch.h"
 #include "core/eval/metrics.h"
+#include "core/experiment/batch.h"
 #include "core/stress/random_scenario.h"
 #include "core/stress/stress_runner.h"
 

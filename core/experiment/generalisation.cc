@@ -1,4 +1,4 @@
-#include "core/eval/generalisation.h"
+#include "core/experiment/generalisation.h"
 
 #include <algorithm>
 #include <charconv>
@@ -7,7 +7,7 @@
 #include <set>
 
 #include "core/common/csv.h"
-#include "core/eval/run_files.h"
+#include "core/experiment/run_files.h"
 
 namespace apfplan {
 

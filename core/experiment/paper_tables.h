@@ -3,10 +3,10 @@
 #include <string>
 #include <vector>
 
-#include "core/eval/generalisation.h"
 #include "core/eval/metrics.h"
-#include "core/eval/tables.h"
-#include "core/eval/timing_study.h"
+#include "core/experiment/generalisation.h"
+#include "core/experiment/tables.h"
+#include "core/experiment/timing_study.h"
 
 namespace apfplan {
 
@@ -81,8 +81,8 @@ struct PaperComparison {
   std::string difference;
 };
 
-/// Every statement of the paper's Section 4 that we compare, in table order; each row is one small function
-/// of the evidence (paper_tables.cc), so a statement is added by adding a function.
+/// Every statement of the paper's Section 4 that we compare, in table order; each row is one small
+/// function of the evidence (paper_tables.cc), so a statement is added by adding a function.
 std::vector<PaperComparison> paper_comparisons(const PaperEvidence& evidence);
 /// The comparisons as a table, with a "decided from" column (runs | timing | test suite).
 Table paper_vs_ours_table(const PaperEvidence& evidence);

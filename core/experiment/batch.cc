@@ -1,4 +1,4 @@
-#include "core/eval/batch.h"
+#include "core/experiment/batch.h"
 
 #include <algorithm>
 #include <atomic>
@@ -9,7 +9,7 @@
 
 #include "core/common/file_io.h"
 #include "core/common/interrupt.h"
-#include "core/eval/run_files.h"
+#include "core/experiment/run_files.h"
 #include "core/sim/simulator.h"
 
 namespace apfplan {

@@ -1,4 +1,4 @@
-#include "core/eval/cycle_files.h"
+#include "core/experiment/cycle_files.h"
 
 #include <cmath>
 #include <nlohmann/json.hpp>
@@ -11,10 +11,10 @@ namespace apfplan {
 namespace {
 
 nlohmann::json timings_json(const StageTimings& ms) {
-  return {{"plan_ms", ms.total},         {"predict_ms", ms.predict},   {"sampling_ms", ms.sampling},
-          {"dp_path_ms", ms.dp_path},
-          {"corridor_ms", ms.corridor},  {"guide_ms", ms.guide},       {"qp_path_ms", ms.qp_path},
-          {"st_graph_ms", ms.st_graph},  {"dp_speed_ms", ms.dp_speed}, {"qp_speed_ms", ms.qp_speed}};
+  return {{"plan_ms", ms.total},       {"predict_ms", ms.predict},   {"sampling_ms", ms.sampling},
+          {"dp_path_ms", ms.dp_path},  {"corridor_ms", ms.corridor}, {"guide_ms", ms.guide},
+          {"qp_path_ms", ms.qp_path},  {"st_graph_ms", ms.st_graph}, {"dp_speed_ms", ms.dp_speed},
+          {"qp_speed_ms", ms.qp_speed}};
 }
 
 CsvTable lateral_table(const LateralPath& path, const ReferenceLine* line) {
@@ -25,8 +25,8 @@ CsvTable lateral_table(const LateralPath& path, const ReferenceLine* line) {
     csv.add(path.s[i]).add(path.l[i]).add(path.dl[i]).add(path.ddl[i]);
     if (line) {
       // Geometry of the path only: unit longitudinal rate.
-      const CartesianState c =
-          frenet_to_cartesian(line->at(path.s[i]), {path.s[i], 1.0, 0.0, path.l[i], path.dl[i], path.ddl[i]});
+      const CartesianState c = frenet_to_cartesian(
+          line->at(path.s[i]), {path.s[i], 1.0, 0.0, path.l[i], path.dl[i], path.ddl[i]});
       csv.add(c.x).add(c.y).add(c.heading).add(c.kappa);
     }
     csv.end_row();
@@ -47,24 +47,37 @@ nlohmann::json cycle_json(const Scenario& scenario, const PlanningResult& result
       {"path_qp_status", to_string(result.path_qp_status)},
       {"speed_qp_status", to_string(result.speed_qp_status)},
       {"replanned", result.replanned},
-      {"start", {{"s_m", result.start.s}, {"s_dot_mps", result.start.s_dot},
-                 {"s_ddot_mps2", result.start.s_ddot}, {"l_m", result.start.l},
-                 {"dl", result.start.dl}, {"ddl_per_m", result.start.ddl}}},
+      {"start",
+       {{"s_m", result.start.s},
+        {"s_dot_mps", result.start.s_dot},
+        {"s_ddot_mps2", result.start.s_ddot},
+        {"l_m", result.start.l},
+        {"dl", result.start.dl},
+        {"ddl_per_m", result.start.ddl}}},
       {"timings", timings_json(result.ms)},
       {"samples_total", result.samples_total},
       {"samples_kept", result.samples_kept},
       {"st_samples_total", result.st_samples_total},
       {"st_samples_kept", result.st_samples_kept},
       {"dp_edges", result.dp_edges},
-      {"road", {{"l_lb_m", scenario.road.l_lb()}, {"l_ub_m", scenario.road.l_ub()},
-                {"lane_lines_m", scenario.road.lane_lines()}}},
+      {"road",
+       {{"l_lb_m", scenario.road.l_lb()},
+        {"l_ub_m", scenario.road.l_ub()},
+        {"lane_lines_m", scenario.road.lane_lines()}}},
       {"ego", {{"length_m", scenario.ego.length}, {"width_m", scenario.ego.width}}},
   };
   nlohmann::json obstacles = nlohmann::json::array();
   for (const auto& o : d.obstacles) {
-    obstacles.push_back({{"id", o.id}, {"kind", to_string(o.kind)}, {"s_m", o.s}, {"l_m", o.l},
-                         {"heading_rad", o.heading}, {"length_m", o.length}, {"width_m", o.width},
-                         {"s_dot_mps", o.s_dot}, {"l_dot_mps", o.l_dot}, {"dynamic", o.dynamic}});
+    obstacles.push_back({{"id", o.id},
+                         {"kind", to_string(o.kind)},
+                         {"s_m", o.s},
+                         {"l_m", o.l},
+                         {"heading_rad", o.heading},
+                         {"length_m", o.length},
+                         {"width_m", o.width},
+                         {"s_dot_mps", o.s_dot},
+                         {"l_dot_mps", o.l_dot},
+                         {"dynamic", o.dynamic}});
   }
   cycle["obstacles"] = obstacles;
   return cycle;

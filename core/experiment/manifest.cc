@@ -1,4 +1,4 @@
-#include "core/eval/manifest.h"
+#include "core/experiment/manifest.h"
 
 #include <chrono>
 #include <ctime>

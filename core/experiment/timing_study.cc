@@ -1,11 +1,11 @@
-#include "core/eval/timing_study.h"
+#include "core/experiment/timing_study.h"
 
 #include <algorithm>
 #include <cmath>
 #include <sstream>
 
 #include "core/common/interrupt.h"
-#include "core/eval/tables.h"
+#include "core/experiment/tables.h"
 
 namespace apfplan {
 
@@ -22,7 +22,9 @@ double median_of(std::vector<double> v) { return quantile(std::move(v), 0.5); }
 
 }  // namespace
 
-double RepeatedTiming::median(double TimingRepeat::*field) const { return median_of(values(field)); }
+double RepeatedTiming::median(double TimingRepeat::*field) const {
+  return median_of(values(field));
+}
 
 std::vector<double> RepeatedTiming::values(double TimingRepeat::*field) const {
   std::vector<double> out;

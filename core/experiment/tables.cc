@@ -1,4 +1,4 @@
-#include "core/eval/tables.h"
+#include "core/experiment/tables.h"
 
 #include <cmath>
 #include <cstdio>
@@ -51,22 +51,34 @@ std::string Table::markdown() const {
 Table runs_table(const std::vector<RunMetrics>& runs) {
   Table t;
   t.title = "Runs";
-  t.columns = {"scenario", "variant", "sampling", "progress [m]", "collision steps", "ok", "fallback",
-               "stop", "emergency", "yaw rate RMS [rad/s]", "yaw-rate sign changes",
-               "peak lat. acc. [m/s^2]", "comfort (all) [%]", "comfort without emergency (all) [%]",
-               "plan median [ms]", "plan p95 [ms]", "plan max [ms]", "SL samples kept / total"};
+  t.columns = {"scenario",
+               "variant",
+               "sampling",
+               "progress [m]",
+               "collision steps",
+               "ok",
+               "fallback",
+               "stop",
+               "emergency",
+               "yaw rate RMS [rad/s]",
+               "yaw-rate sign changes",
+               "peak lat. acc. [m/s^2]",
+               "comfort (all) [%]",
+               "comfort without emergency (all) [%]",
+               "plan median [ms]",
+               "plan p95 [ms]",
+               "plan max [ms]",
+               "SL samples kept / total"};
   for (const RunMetrics& m : runs) {
-    t.rows.push_back({m.scenario, m.variant, m.sampling, fixed(m.progress, 2),
-                      std::to_string(m.collision_steps), std::to_string(m.status_ok),
-                      std::to_string(m.status_fallback), std::to_string(m.status_stop),
-                      std::to_string(m.status_emergency), fixed(m.smoothness.yaw_rate_rms, 4),
-                      std::to_string(m.smoothness.yaw_rate_sign_changes),
-                      fixed(m.smoothness.lat_acc_peak, 3), fixed(100.0 * m.comfort.all, 1),
-                      fixed(100.0 * m.comfort_without_emergency.all, 1),
-                      fixed(m.timing.plan_median, 3), fixed(m.timing.plan_p95, 3),
-                      fixed(m.timing.plan_max, 3),
-                      fixed(m.timing.samples_kept_mean, 1) + " / " +
-                          fixed(m.timing.samples_total_mean, 1)});
+    t.rows.push_back(
+        {m.scenario, m.variant, m.sampling, fixed(m.progress, 2), std::to_string(m.collision_steps),
+         std::to_string(m.status_ok), std::to_string(m.status_fallback),
+         std::to_string(m.status_stop), std::to_string(m.status_emergency),
+         fixed(m.smoothness.yaw_rate_rms, 4), std::to_string(m.smoothness.yaw_rate_sign_changes),
+         fixed(m.smoothness.lat_acc_peak, 3), fixed(100.0 * m.comfort.all, 1),
+         fixed(100.0 * m.comfort_without_emergency.all, 1), fixed(m.timing.plan_median, 3),
+         fixed(m.timing.plan_p95, 3), fixed(m.timing.plan_max, 3),
+         fixed(m.timing.samples_kept_mean, 1) + " / " + fixed(m.timing.samples_total_mean, 1)});
   }
   return t;
 }
@@ -82,9 +94,10 @@ Table clearance_table(const std::vector<RunMetrics>& runs, double gap_min, doubl
   t.note =
       "Passing window: the steps where the longitudinal extents of ego and obstacle overlap. " +
       lateral_gap_note(gap_min, gap_max);
-  t.columns = {"scenario", "variant", "sampling", "obstacle", "window [s]", "gap min [m]",
-               "gap max [m]", "gap mean [m]", "in band [%]", "max lateral offset [m]",
-               "min distance [m]", "collision steps"};
+  t.columns = {
+      "scenario",         "variant",        "sampling",     "obstacle",    "window [s]",
+      "gap min [m]",      "gap max [m]",    "gap mean [m]", "in band [%]", "max lateral offset [m]",
+      "min distance [m]", "collision steps"};
   for (const RunMetrics& m : runs) {
     for (const ClearanceMetrics& c : m.obstacles) {
       const std::string window = c.passing_steps > 0

@@ -31,7 +31,7 @@
 #include "core/common/result.h"
 #include "core/eval/metrics.h"
 #include "core/eval/passes.h"
-#include "core/eval/tables.h"
+#include "core/experiment/tables.h"
 #include "core/scenario/scenario.h"
 
 namespace apfplan {

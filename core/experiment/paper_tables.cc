@@ -1,10 +1,10 @@
-#include "core/eval/paper_tables.h"
+#include "core/experiment/paper_tables.h"
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
 
-#include "core/eval/paper_lookup.h"
+#include "core/experiment/paper_lookup.h"
 
 namespace apfplan {
 
@@ -27,8 +27,15 @@ Table paper_clearance_table(const std::vector<RunMetrics>& runs, double gap_min,
   t.note = "Passing window: steps where the longitudinal extents of ego and obstacle overlap. " +
            lateral_gap_note(gap_min, gap_max) +
            " Max lateral offset: largest |l| of the ego in the window.";
-  t.columns = {"scenario", "obstacle", "variant", "gap range [m]", "gap mean [m]", "in band [%]",
-               "max lateral offset [m]", "min distance [m]", "collision steps"};
+  t.columns = {"scenario",
+               "obstacle",
+               "variant",
+               "gap range [m]",
+               "gap mean [m]",
+               "in band [%]",
+               "max lateral offset [m]",
+               "min distance [m]",
+               "collision steps"};
   for (const std::string& scenario : scenarios_of(runs)) {
     const RunMetrics* first = find_run(runs, scenario, "apf", "adaptive");
     if (!first) continue;
@@ -48,21 +55,30 @@ Table paper_clearance_table(const std::vector<RunMetrics>& runs, double gap_min,
 Table paper_smoothness_table(const std::vector<RunMetrics>& runs) {
   Table t;
   t.title = "Heading smoothness and comfort (adaptive sampling)";
-  t.note = "Yaw rate from the heading of consecutive steps; sign changes counted beyond the "
-           "eval.yaw_rate_deadband. Comfort: share of steps within nuPlan's limits "
-           "(a_lon in [-4.05, 2.40] m/s^2, |a_lat| <= 4.89 m/s^2, |yaw rate| <= 0.95 rad/s, "
-           "|yaw acc| <= 1.93 rad/s^2, |jerk_lon| <= 4.13 m/s^3, |jerk| <= 8.37 m/s^3).";
-  t.columns = {"scenario", "variant", "yaw rate RMS [rad/s]", "yaw rate max [rad/s]",
-               "yaw-rate sign changes", "heading range [rad]", "peak lat. acc. [m/s^2]",
-               "lat. jerk RMS [m/s^3]", "max curvature [1/m]", "comfort, all limits [%]"};
+  t.note =
+      "Yaw rate from the heading of consecutive steps; sign changes counted beyond the "
+      "eval.yaw_rate_deadband. Comfort: share of steps within nuPlan's limits "
+      "(a_lon in [-4.05, 2.40] m/s^2, |a_lat| <= 4.89 m/s^2, |yaw rate| <= 0.95 rad/s, "
+      "|yaw acc| <= 1.93 rad/s^2, |jerk_lon| <= 4.13 m/s^3, |jerk| <= 8.37 m/s^3).";
+  t.columns = {"scenario",
+               "variant",
+               "yaw rate RMS [rad/s]",
+               "yaw rate max [rad/s]",
+               "yaw-rate sign changes",
+               "heading range [rad]",
+               "peak lat. acc. [m/s^2]",
+               "lat. jerk RMS [m/s^3]",
+               "max curvature [1/m]",
+               "comfort, all limits [%]"};
   for (const std::string& scenario : scenarios_of(runs)) {
     for (const std::string& v : kVariants) {
       const RunMetrics* m = find_run(runs, scenario, v, "adaptive");
       if (!m) continue;
       const auto& s = m->smoothness;
-      t.rows.push_back({scenario, variant_title(v), fixed(s.yaw_rate_rms, 4), fixed(s.yaw_rate_max, 4),
-                        std::to_string(s.yaw_rate_sign_changes), fixed(s.heading_range, 3),
-                        fixed(s.lat_acc_peak, 3), fixed(s.lat_jerk_rms, 3), fixed(s.curvature_max, 4),
+      t.rows.push_back({scenario, variant_title(v), fixed(s.yaw_rate_rms, 4),
+                        fixed(s.yaw_rate_max, 4), std::to_string(s.yaw_rate_sign_changes),
+                        fixed(s.heading_range, 3), fixed(s.lat_acc_peak, 3),
+                        fixed(s.lat_jerk_rms, 3), fixed(s.curvature_max, 4),
                         percent(m->comfort.all)});
     }
   }
@@ -71,8 +87,9 @@ Table paper_smoothness_table(const std::vector<RunMetrics>& runs) {
 Table paper_gains_table(const std::vector<RunMetrics>& runs) {
   Table t;
   t.title = "Mean-gap gain of improved APF over each baseline (adaptive sampling)";
-  t.note = "Gain = (mean_apf - mean_base) / mean_base of the mean lateral gap over the passing "
-           "window; 'all' averages the per-obstacle means over the obstacles both passed.";
+  t.note =
+      "Gain = (mean_apf - mean_base) / mean_base of the mean lateral gap over the passing "
+      "window; 'all' averages the per-obstacle means over the obstacles both passed.";
   t.columns = {"scenario", "obstacle", "mean gap APF [m]", "vs traditional", "vs DP", "vs RRT"};
   for (const std::string& scenario : scenarios_of(runs)) {
     const RunMetrics* apf = find_run(runs, scenario, "apf", "adaptive");
@@ -82,7 +99,9 @@ Table paper_gains_table(const std::vector<RunMetrics>& runs) {
       std::vector<std::string> row = {scenario, c.id, fixed(c.gap_mean, 3)};
       for (const char* base : {"traditional", "dp", "rrt"}) {
         const ClearanceMetrics* b = find_obstacle(find_run(runs, scenario, base, "adaptive"), c.id);
-        row.push_back(b && b->passing_steps > 0 ? signed_percent((c.gap_mean - b->gap_mean) / b->gap_mean) : "-");
+        row.push_back(b && b->passing_steps > 0
+                          ? signed_percent((c.gap_mean - b->gap_mean) / b->gap_mean)
+                          : "-");
       }
       t.rows.push_back(row);
     }
@@ -124,7 +143,8 @@ namespace {
 const std::string kStatic = "paper_static", kDynamic = "paper_dynamic";
 const std::vector<std::string> kBaselines = {"traditional", "dp", "rrt"};
 const std::string kLost =
-    "the paper's Tables 1 and 3 (sizes, positions, speeds) are lost; ours are in the scenario files";
+    "the paper's Tables 1 and 3 (sizes, positions, speeds) are lost; ours are in the scenario "
+    "files";
 
 const RunMetrics* run_of(const PaperEvidence& e, const std::string& scenario,
                          const std::string& variant, const std::string& sampling = "adaptive") {
@@ -216,7 +236,10 @@ struct PaperRange {
 std::string band_position(const PaperEvidence& e, double lo, double hi) {
   const auto where = [&](double g) { return g < e.gap_min ? 0 : g <= e.gap_max ? 1 : 2; };
   const int a = where(lo), b = where(hi);
-  if (a == b) return a == 0 ? "entirely below the band" : a == 1 ? "inside the band" : "entirely above the band";
+  if (a == b)
+    return a == 0   ? "entirely below the band"
+           : a == 1 ? "inside the band"
+                    : "entirely above the band";
   if (a == 0 && b == 1) return "from below the band into it";
   if (a == 1 && b == 2) return "from inside the band to above it";
   return "across the band";
@@ -248,8 +271,12 @@ PaperComparison static_offset(const PaperEvidence& e, const std::string& id, dou
       verdict_of(p.apf->max_lateral_offset > others_max));
 }
 
-PaperComparison static_offset_obs_1(const PaperEvidence& e) { return static_offset(e, "obs_1", 3.48, 3.40); }
-PaperComparison static_offset_obs_2(const PaperEvidence& e) { return static_offset(e, "obs_2", 3.62, 3.50); }
+PaperComparison static_offset_obs_1(const PaperEvidence& e) {
+  return static_offset(e, "obs_1", 3.48, 3.40);
+}
+PaperComparison static_offset_obs_2(const PaperEvidence& e) {
+  return static_offset(e, "obs_2", 3.62, 3.50);
+}
 
 PaperComparison static_gap_obs_1_apf(const PaperEvidence& e) {
   const PaperRange paper{0.89, 1.06};
@@ -401,7 +428,8 @@ PaperComparison dynamic_gains(const PaperEvidence& e) {
     if (!b) return no_data(c, "the " + variant_title(base) + " run");
     const double ma = pooled_mean_gap(*a, *b, true), mb = pooled_mean_gap(*a, *b, false);
     const double g = (ma - mb) / mb;
-    if (!std::isfinite(g)) return no_data(c, "an obstacle passed by both improved APF and " + variant_title(base));
+    if (!std::isfinite(g))
+      return no_data(c, "an obstacle passed by both improved APF and " + variant_title(base));
     all_positive = all_positive && g > 0.0;
     c.ours += (c.ours.empty() ? "" : ", ") + signed_percent(g);
   }
@@ -444,7 +472,8 @@ PaperComparison planning_time(const PaperEvidence& e) {
     adaptive_max = std::max(adaptive_max, a->median(&TimingRepeat::plan_max));
     uniform_mean += 0.5 * u->median(&TimingRepeat::plan_mean);
   }
-  const TimeRatio r = time_ratio(sum_by_repeat(uniform), sum_by_repeat(adaptive), e.time_margin_min);
+  const TimeRatio r =
+      time_ratio(sum_by_repeat(uniform), sum_by_repeat(adaptive), e.time_margin_min);
   return decided(std::move(c),
                  "max " + fixed(adaptive_max, 2) + " ms / mean " + fixed(uniform_mean, 2) +
                      " ms; uniform/adaptive " + format_ratio(r) + " (cycle medians, " +
@@ -464,7 +493,8 @@ PaperComparison time_reduction(const PaperEvidence& e) {
   const TimeRatio r = a && u ? time_ratio(u->values(&TimingRepeat::plan_median),
                                           a->values(&TimingRepeat::plan_median), e.time_margin_min)
                              : TimeRatio{};
-  if (!r.enough()) return no_data(c, "timed repeats of the static improved-APF runs (reproduce --timing-repeats)");
+  if (!r.enough())
+    return no_data(c, "timed repeats of the static improved-APF runs (reproduce --timing-repeats)");
   const double red = 1.0 - 1.0 / r.median;  // (uniform - adaptive) / uniform
   const RunMetrics* ra = run_of(e, kStatic, "apf");
   const RunMetrics* rt = run_of(e, kStatic, "traditional");
@@ -488,8 +518,10 @@ PaperComparison dense_planning_time(const PaperEvidence& e) {
       "and both QPs cost the same with either sampling; see the sampling-density table");
   c.timed = true;
   const DensityPair p = density_pair(e.density, {kStatic, kDynamic});
-  const TimeRatio cycle = p.complete ? time_ratio(p.plan_u, p.plan_a, e.time_margin_min) : TimeRatio{};
-  if (!cycle.enough()) return no_data(c, "the sampling-density experiment (reproduce --timing-repeats)");
+  const TimeRatio cycle =
+      p.complete ? time_ratio(p.plan_u, p.plan_a, e.time_margin_min) : TimeRatio{};
+  if (!cycle.enough())
+    return no_data(c, "the sampling-density experiment (reproduce --timing-repeats)");
   const TimeRatio dp = time_ratio(p.dp_u, p.dp_a, e.time_margin_min);
   const TimeRatio dp_path = time_ratio(p.dp_path_u, p.dp_path_a, e.time_margin_min);
   return decided(std::move(c),
@@ -506,9 +538,11 @@ PaperComparison generalisation(const PaperEvidence& e) {
   PaperComparison c;
   c.id = "generalisation";
   c.suite = true;
-  c.result = "the APF gap stays inside the band on scenarios nobody tuned for (the held-out test suite)";
+  c.result =
+      "the APF gap stays inside the band on scenarios nobody tuned for (the held-out test suite)";
   c.paper = "0.87-1.25 m at obs_1, obs_2, obs_6 (two hand-made scenarios)";
-  const auto find = [&](const std::string& variant, const std::string& group) -> const GroupAggregate* {
+  const auto find = [&](const std::string& variant,
+                        const std::string& group) -> const GroupAggregate* {
     for (const GroupAggregate& g : e.generalisation) {
       if (g.variant == variant && g.group == group) return &g;
     }
@@ -516,7 +550,8 @@ PaperComparison generalisation(const PaperEvidence& e) {
   };
   const GroupAggregate* a = find("apf", "all");
   if (!a || a->counted_steps == 0) {
-    return no_data(c, "the improved APF on a held-out suite with counted passes (reproduce --suite)");
+    return no_data(c,
+                   "the improved APF on a held-out suite with counted passes (reproduce --suite)");
   }
   const auto pct = [](double share) { return fixed(100.0 * share, 1) + " %"; };
   bool groups_ok = true;
@@ -534,15 +569,18 @@ PaperComparison generalisation(const PaperEvidence& e) {
   }
   const bool slope_ok = a->fit.n >= 2 && std::isfinite(a->fit.slope) &&
                         std::abs(a->fit.slope) <= kGeneralisationSlopeMax;
-  c.ours = "suite " + e.generalisation_suite + "; improved APF: " + pct(a->in_band_share()) + " of " + std::to_string(a->counted_steps) +
-           " counted passing steps in band (below " + pct(a->below_share()) + ", above " +
-           pct(a->above_share()) + "); by group " + groups + "; steps below e - 0.05 m " +
-           std::to_string(a->below_5cm) + "; slope of gap vs lane-centre gap " +
+  c.ours = "suite " + e.generalisation_suite + "; improved APF: " + pct(a->in_band_share()) +
+           " of " + std::to_string(a->counted_steps) + " counted passing steps in band (below " +
+           pct(a->below_share()) + ", above " + pct(a->above_share()) + "); by group " + groups +
+           "; steps below e - 0.05 m " + std::to_string(a->below_5cm) +
+           "; slope of gap vs lane-centre gap " +
            (a->fit.n >= 2 ? fixed(a->fit.slope, 3) : std::string("-")) + "; baselines " +
            (baselines.empty() ? "none" : baselines);
-  c.reason = "needs >= " + pct(kGeneralisationInBand) + " in band, >= " +
-             pct(kGeneralisationInBandPerGroup) + " per obstacle group, no step below e - 0.05 m, "
-             "|slope| <= " + fixed(kGeneralisationSlopeMax, 2);
+  c.reason = "needs >= " + pct(kGeneralisationInBand) +
+             " in band, >= " + pct(kGeneralisationInBandPerGroup) +
+             " per obstacle group, no step below e - 0.05 m, "
+             "|slope| <= " +
+             fixed(kGeneralisationSlopeMax, 2);
   c.verdict = verdict_of(a->in_band_share() >= kGeneralisationInBand && groups_ok &&
                          a->below_5cm == 0 && slope_ok);
   return c;
@@ -552,9 +590,12 @@ using ComparisonRow = PaperComparison (*)(const PaperEvidence&);
 
 // The table's rows, in order. A new statement is one function above and one line here.
 constexpr ComparisonRow kComparisonRows[] = {
-    static_offset_obs_1,  static_offset_obs_2, static_gap_obs_1_apf, static_gap_obs_1_traditional_dp,
-    static_gap_obs_1_rrt, static_gap_obs_2,    static_heading,       dynamic_behaviour,
-    dynamic_gap_obs_6,    dynamic_gains,       planning_time,        time_reduction,
+    static_offset_obs_1,  static_offset_obs_2,
+    static_gap_obs_1_apf, static_gap_obs_1_traditional_dp,
+    static_gap_obs_1_rrt, static_gap_obs_2,
+    static_heading,       dynamic_behaviour,
+    dynamic_gap_obs_6,    dynamic_gains,
+    planning_time,        time_reduction,
     dense_planning_time,  generalisation,
 };
 
@@ -572,18 +613,21 @@ Table paper_vs_ours_table(const PaperEvidence& evidence) {
   for (const PaperComparison& c : rows) ++counts[static_cast<int>(c.verdict)];
   Table t;
   t.title = "The paper's numbers beside ours";
-  t.note = "Paper: Gao et al. 2026, Section 4. Ours: this reproduction. "
-           "'agrees': yes when the paper's statement holds for our numbers, no when it does not, "
-           "'no difference measured' for a time difference inside the margin of the repeats, "
-           "'no data' when the runs or repeats it needs are missing. 'decided from': the "
-           "closed-loop runs, the timed replays, or the held-out test suite's evaluation. Of " + std::to_string(rows.size()) +
-           " statements: " + std::to_string(counts[0]) + " yes, " + std::to_string(counts[1]) +
-           " no, " + std::to_string(counts[2]) + " no difference measured, " +
-           std::to_string(counts[3]) + " no data.";
+  t.note =
+      "Paper: Gao et al. 2026, Section 4. Ours: this reproduction. "
+      "'agrees': yes when the paper's statement holds for our numbers, no when it does not, "
+      "'no difference measured' for a time difference inside the margin of the repeats, "
+      "'no data' when the runs or repeats it needs are missing. 'decided from': the "
+      "closed-loop runs, the timed replays, or the held-out test suite's evaluation. Of " +
+      std::to_string(rows.size()) + " statements: " + std::to_string(counts[0]) + " yes, " +
+      std::to_string(counts[1]) + " no, " + std::to_string(counts[2]) +
+      " no difference measured, " + std::to_string(counts[3]) + " no data.";
   t.columns = {"result", "paper", "ours", "agrees", "decided from", "why they differ"};
   for (const PaperComparison& c : rows) {
     t.rows.push_back({c.result, c.paper, c.ours, std::string(to_string(c.verdict)),
-                      c.timed ? "timing" : c.suite ? "test suite" : "runs",
+                      c.timed   ? "timing"
+                      : c.suite ? "test suite"
+                                : "runs",
                       joined(c.difference, c.verdict == Verdict::kYes ? "" : c.reason)});
   }
   return t;

@@ -11,9 +11,9 @@ namespace apfplan {
 
 /// A table of text cells written both as CSV and as Markdown (tables/NAME.csv, NAME.md).
 struct Table {
-  std::string title;                  ///< Markdown heading
-  std::string note;                   ///< Markdown paragraph under the heading (may be empty)
-  std::vector<std::string> columns;   ///< with units, e.g. "gap min [m]"
+  std::string title;                 ///< Markdown heading
+  std::string note;                  ///< Markdown paragraph under the heading (may be empty)
+  std::vector<std::string> columns;  ///< with units, e.g. "gap min [m]"
   std::vector<std::vector<std::string>> rows;
 
   std::string csv() const;

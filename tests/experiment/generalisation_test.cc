@@ -1,6 +1,6 @@
-// The generalisation aggregate (core/eval/generalisation.h) on constructed pass rows: pooled
+// The generalisation aggregate (core/experiment/generalisation.h) on constructed pass rows: pooled
 // shares, the filters, least gaps, run-level means, the slope; the passes CSV round trip.
-#include "core/eval/generalisation.h"
+#include "core/experiment/generalisation.h"
 
 #include <gtest/gtest.h>
 

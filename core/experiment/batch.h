@@ -26,9 +26,9 @@ struct RunJob {
 struct RunOutcome {
   RunJob job;
   RunMetrics metrics;
-  double wall_s = 0.0;  ///< wall time of the simulation [s]
-  Status written;       ///< writing its files (ok when nothing was to be written)
-  bool completed = false;  ///< false for a job run_jobs did not start (interrupted)
+  double wall_s = 0.0;                ///< wall time of the simulation [s]
+  Status written;                     ///< writing its files (ok when nothing was to be written)
+  bool completed = false;             ///< false for a job run_jobs did not start (interrupted)
   std::vector<PlanningInput> inputs;  ///< every step's planning input, when job.keep_inputs
 };
 
@@ -44,9 +44,9 @@ RunOutcome run_one(const RunJob& job, const std::filesystem::path& out_dir,
 /// job order. `progress` (optional) is called from the workers, serialised, after each job.
 /// After a SIGINT or SIGTERM (core/common/interrupt.h) the workers start no further job: the
 /// jobs in flight finish and are written, the others come back with completed = false.
-std::vector<RunOutcome> run_jobs(const std::vector<RunJob>& jobs, int threads,
-                                 const std::filesystem::path& out_dir,
-                                 const std::function<void(const RunOutcome&, int done)>& progress = {});
+std::vector<RunOutcome> run_jobs(
+    const std::vector<RunJob>& jobs, int threads, const std::filesystem::path& out_dir,
+    const std::function<void(const RunOutcome&, int done)>& progress = {});
 
 /// Calls body(i) for every i in [0, count) on `threads` worker threads (the calling thread is
 /// one of them), each index once, and returns when all are done. body must not throw.

@@ -4,15 +4,16 @@
 #include <string>
 #include <vector>
 
-#include "core/eval/batch.h"
+#include "core/experiment/batch.h"
 #include "core/scenario/scenario.h"
 
 namespace apfplan {
 
 /// manifest.json of an output folder: what ran, with what, where and when, so that anyone can
-/// repeat it: tool version, git revision and whether the tree was clean at build time, build type, compiler, CPU model, command line,
-/// start time (UTC), each scenario's path, sha256 and full resolved parameters (and so its
-/// seeds), the variants and sampling modes, the job count, and each run's wall time.
+/// repeat it: tool version, git revision and whether the tree was clean at build time, build type,
+/// compiler, CPU model, command line, start time (UTC), each scenario's path, sha256 and full
+/// resolved parameters (and so its seeds), the variants and sampling modes, the job count, and each
+/// run's wall time.
 nlohmann::json make_manifest(const std::vector<const Scenario*>& scenarios,
                              const std::vector<RunOutcome>& outcomes,
                              const std::vector<std::string>& command_line,

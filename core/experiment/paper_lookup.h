@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "core/eval/metrics.h"
-#include "core/eval/timing_study.h"
+#include "core/experiment/timing_study.h"
 
 namespace apfplan::paper_lookup {
 

@@ -1,9 +1,9 @@
-#include "core/eval/paper_lookup.h"
+#include "core/experiment/paper_lookup.h"
 
 #include <algorithm>
 #include <cmath>
 
-#include "core/eval/tables.h"
+#include "core/experiment/tables.h"
 
 namespace apfplan::paper_lookup {
 
@@ -77,7 +77,8 @@ DensityPair density_pair(const std::vector<RepeatedTiming>& density,
       {&DensityPair::dp_speed_u, &TimingRepeat::dp_speed_median},
       {&DensityPair::dp_u, &TimingRepeat::dp_stages_median},
       {&DensityPair::plan_u, &TimingRepeat::plan_median}};
-  for (const auto& [mode, fields] : {std::pair{"adaptive", &adaptive}, std::pair{"uniform", &uniform}}) {
+  for (const auto& [mode, fields] :
+       {std::pair{"adaptive", &adaptive}, std::pair{"uniform", &uniform}}) {
     for (const auto& [member, field] : *fields) {
       std::vector<std::vector<double>> parts;
       for (const std::string& s : scenarios) {

@@ -2,14 +2,15 @@
 // repeats for which every statement holds, then, row by row, numbers that break it (the
 // verdict must turn to "no", or "no difference measured" for a time inside its margin) and
 // evidence that lacks what the row needs (the verdict must turn to "no data").
+#include "core/experiment/paper_tables.h"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <functional>
 #include <string>
 
-#include "core/eval/paper_tables.h"
-#include "core/eval/timing_study.h"
+#include "core/experiment/timing_study.h"
 
 namespace apfplan {
 namespace {
@@ -74,10 +75,10 @@ PaperEvidence agreeing() {
     RunMetrics m = run("paper_static", v);
     const bool apf = v == "apf";
     // The RRT's obs_1 range like the paper's: from below the band into it.
-    m.obstacles.push_back(apf             ? passing("obs_1", 1.0, 1.2, 3.7)
-                          : v == "rrt"    ? passing("obs_1", 0.75, 0.93, 3.2)
-                          : v == "dp"     ? passing("obs_1", 0.6, 0.77, 3.2)
-                                          : passing("obs_1", 0.35, 0.5, 3.2));
+    m.obstacles.push_back(apf          ? passing("obs_1", 1.0, 1.2, 3.7)
+                          : v == "rrt" ? passing("obs_1", 0.75, 0.93, 3.2)
+                          : v == "dp"  ? passing("obs_1", 0.6, 0.77, 3.2)
+                                       : passing("obs_1", 0.35, 0.5, 3.2));
     m.obstacles.push_back(apf ? passing("obs_2", 0.9, 1.0, 3.7) : passing("obs_2", 0.45, 0.8, 3.5));
     m.smoothness.yaw_rate_sign_changes = apf ? 2 : (v == "rrt" ? 3 : 6);
     m.smoothness.yaw_rate_rms = v == "traditional" ? 0.09 : (apf ? 0.05 : 0.04);
@@ -112,7 +113,8 @@ PaperEvidence agreeing() {
     g.fit.slope = 0.05;
     return g;
   };
-  e.generalisation = {aggregate("apf", "all", 950, 10, 40), aggregate("traditional", "all", 300, 600, 100),
+  e.generalisation = {aggregate("apf", "all", 950, 10, 40),
+                      aggregate("traditional", "all", 300, 600, 100),
                       aggregate("apf", "car", 470, 5, 25), aggregate("apf", "cyclist", 480, 5, 15)};
   e.generalisation_suite = "test, seed 1, 300 scenarios";
   return e;
@@ -125,8 +127,8 @@ RunMetrics& run_of(PaperEvidence& e, const std::string& scenario, const std::str
   throw std::runtime_error("no run " + scenario + " " + variant);
 }
 
-ClearanceMetrics& obstacle(PaperEvidence& e, const std::string& scenario, const std::string& variant,
-                           const std::string& id) {
+ClearanceMetrics& obstacle(PaperEvidence& e, const std::string& scenario,
+                           const std::string& variant, const std::string& id) {
   for (ClearanceMetrics& c : run_of(e, scenario, variant).obstacles) {
     if (c.id == id) return c;
   }
@@ -134,7 +136,8 @@ ClearanceMetrics& obstacle(PaperEvidence& e, const std::string& scenario, const 
 }
 
 void remove_run(PaperEvidence& e, const std::string& scenario, const std::string& variant) {
-  std::erase_if(e.runs, [&](const RunMetrics& m) { return m.scenario == scenario && m.variant == variant; });
+  std::erase_if(
+      e.runs, [&](const RunMetrics& m) { return m.scenario == scenario && m.variant == variant; });
 }
 
 const PaperComparison& row(const std::vector<PaperComparison>& rows, const std::string& id) {
@@ -188,39 +191,53 @@ TEST(PaperVsOurs, EveryRowSaysNoDataWithoutEvidence) {
 
 TEST(PaperVsOurs, StaticOffsetRowsFlip) {
   expect_row(
-      "static_offset_obs_1", [](PaperEvidence& e) { obstacle(e, "paper_static", "apf", "obs_1").max_lateral_offset = 3.1; },
+      "static_offset_obs_1",
+      [](PaperEvidence& e) {
+        obstacle(e, "paper_static", "apf", "obs_1").max_lateral_offset = 3.1;
+      },
       Verdict::kNo, [](PaperEvidence& e) { remove_run(e, "paper_static", "apf"); });
   expect_row(
-      "static_offset_obs_2", [](PaperEvidence& e) { obstacle(e, "paper_static", "rrt", "obs_2").max_lateral_offset = 3.9; },
+      "static_offset_obs_2",
+      [](PaperEvidence& e) {
+        obstacle(e, "paper_static", "rrt", "obs_2").max_lateral_offset = 3.9;
+      },
       Verdict::kNo, [](PaperEvidence& e) { remove_run(e, "paper_static", "dp"); });
 }
 
 TEST(PaperVsOurs, StaticGapRowsFlip) {
   expect_row(
-      "static_gap_obs_1_apf", [](PaperEvidence& e) { obstacle(e, "paper_static", "apf", "obs_1").gap_max = 1.3; },
-      Verdict::kNo, [](PaperEvidence& e) { obstacle(e, "paper_static", "apf", "obs_1").passing_steps = 0; });
+      "static_gap_obs_1_apf",
+      [](PaperEvidence& e) { obstacle(e, "paper_static", "apf", "obs_1").gap_max = 1.3; },
+      Verdict::kNo,
+      [](PaperEvidence& e) { obstacle(e, "paper_static", "apf", "obs_1").passing_steps = 0; });
   expect_row(
-      "static_gap_obs_1_apf", [](PaperEvidence& e) { obstacle(e, "paper_static", "apf", "obs_1").gap_min = 0.8; },
+      "static_gap_obs_1_apf",
+      [](PaperEvidence& e) { obstacle(e, "paper_static", "apf", "obs_1").gap_min = 0.8; },
       Verdict::kNo, [](PaperEvidence& e) { remove_run(e, "paper_static", "apf"); });
   expect_row(
       "static_gap_obs_1_traditional_dp",
-      [](PaperEvidence& e) { obstacle(e, "paper_static", "dp", "obs_1").gap_max = 0.9; }, Verdict::kNo,
-      [](PaperEvidence& e) { remove_run(e, "paper_static", "traditional"); });
+      [](PaperEvidence& e) { obstacle(e, "paper_static", "dp", "obs_1").gap_max = 0.9; },
+      Verdict::kNo, [](PaperEvidence& e) { remove_run(e, "paper_static", "traditional"); });
   // The paper's RRT range runs from below the band into it; entirely below, or entirely
   // inside, is another range.
   expect_row(
-      "static_gap_obs_1_rrt", [](PaperEvidence& e) { obstacle(e, "paper_static", "rrt", "obs_1").gap_min = 0.9; },
+      "static_gap_obs_1_rrt",
+      [](PaperEvidence& e) { obstacle(e, "paper_static", "rrt", "obs_1").gap_min = 0.9; },
       Verdict::kNo, [](PaperEvidence& e) { remove_run(e, "paper_static", "rrt"); });
   expect_row(
-      "static_gap_obs_1_rrt", [](PaperEvidence& e) { obstacle(e, "paper_static", "rrt", "obs_1").gap_max = 0.47; },
-      Verdict::kNo, [](PaperEvidence& e) { obstacle(e, "paper_static", "rrt", "obs_1").passing_steps = 0; });
+      "static_gap_obs_1_rrt",
+      [](PaperEvidence& e) { obstacle(e, "paper_static", "rrt", "obs_1").gap_max = 0.47; },
+      Verdict::kNo,
+      [](PaperEvidence& e) { obstacle(e, "paper_static", "rrt", "obs_1").passing_steps = 0; });
   expect_row(
       "static_gap_obs_2",
       [](PaperEvidence& e) { obstacle(e, "paper_static", "traditional", "obs_2").gap_max = 0.9; },
       Verdict::kNo, [](PaperEvidence& e) { remove_run(e, "paper_static", "rrt"); });
   expect_row(
-      "static_gap_obs_2", [](PaperEvidence& e) { obstacle(e, "paper_static", "apf", "obs_2").gap_max = 1.3; },
-      Verdict::kNo, [](PaperEvidence& e) { obstacle(e, "paper_static", "apf", "obs_2").passing_steps = 0; });
+      "static_gap_obs_2",
+      [](PaperEvidence& e) { obstacle(e, "paper_static", "apf", "obs_2").gap_max = 1.3; },
+      Verdict::kNo,
+      [](PaperEvidence& e) { obstacle(e, "paper_static", "apf", "obs_2").passing_steps = 0; });
 }
 
 // "why they differ" of a gap row names the ranges that do not overlap the paper's, whatever
@@ -235,60 +252,80 @@ TEST(PaperVsOurs, GapRowsSayWhereOurRangeMissesThePapers) {
     throw std::runtime_error("no row " + id);
   };
   const PaperEvidence base = agreeing();
-  for (const char* id : {"static_gap_obs_1_apf", "static_gap_obs_1_rrt", "static_gap_obs_2", "dynamic_gap_obs_6"}) {
+  for (const char* id :
+       {"static_gap_obs_1_apf", "static_gap_obs_1_rrt", "static_gap_obs_2", "dynamic_gap_obs_6"}) {
     EXPECT_EQ(why(base, id), "") << id;
   }
   PaperEvidence rrt = agreeing();
   obstacle(rrt, "paper_static", "rrt", "obs_1").gap_min = 0.27;
   obstacle(rrt, "paper_static", "rrt", "obs_1").gap_max = 0.47;
   EXPECT_EQ(verdict(rrt, "static_gap_obs_1_rrt"), Verdict::kNo);
-  EXPECT_EQ(why(rrt, "static_gap_obs_1_rrt").rfind("ours 0.27-0.47 m and the paper's 0.75-0.93 m do not overlap; RRT is random", 0), 0u)
+  EXPECT_EQ(
+      why(rrt, "static_gap_obs_1_rrt")
+          .rfind("ours 0.27-0.47 m and the paper's 0.75-0.93 m do not overlap; RRT is random", 0),
+      0u)
       << why(rrt, "static_gap_obs_1_rrt");
   PaperEvidence apf = agreeing();
   obstacle(apf, "paper_static", "apf", "obs_2").gap_min = 1.03;
   obstacle(apf, "paper_static", "apf", "obs_2").gap_max = 1.04;
   EXPECT_EQ(verdict(apf, "static_gap_obs_2"), Verdict::kYes);
-  EXPECT_EQ(why(apf, "static_gap_obs_2"), "improved APF: ours 1.03-1.04 m and the paper's 0.88-0.91 m do not overlap");
+  EXPECT_EQ(why(apf, "static_gap_obs_2"),
+            "improved APF: ours 1.03-1.04 m and the paper's 0.88-0.91 m do not overlap");
   PaperEvidence others = agreeing();
   for (const char* v : {"traditional", "dp", "rrt"}) {
     obstacle(others, "paper_dynamic", v, "obs_6").gap_min = 0.3;
     obstacle(others, "paper_dynamic", v, "obs_6").gap_max = 0.5;
   }
-  EXPECT_EQ(why(others, "dynamic_gap_obs_6"), "others: ours 0.30-0.50 m and the paper's 0.52-0.92 m do not overlap");
+  EXPECT_EQ(why(others, "dynamic_gap_obs_6"),
+            "others: ours 0.30-0.50 m and the paper's 0.52-0.92 m do not overlap");
 }
 
 TEST(PaperVsOurs, HeadingRowFlips) {
   expect_row(
-      "static_heading", [](PaperEvidence& e) { run_of(e, "paper_static", "apf").smoothness.yaw_rate_sign_changes = 3; },
+      "static_heading",
+      [](PaperEvidence& e) {
+        run_of(e, "paper_static", "apf").smoothness.yaw_rate_sign_changes = 3;
+      },
       Verdict::kNo, [](PaperEvidence& e) { remove_run(e, "paper_static", "traditional"); });
   expect_row(
-      "static_heading", [](PaperEvidence& e) { run_of(e, "paper_static", "dp").smoothness.yaw_rate_rms = 0.1; },
+      "static_heading",
+      [](PaperEvidence& e) { run_of(e, "paper_static", "dp").smoothness.yaw_rate_rms = 0.1; },
       Verdict::kNo, [](PaperEvidence& e) { remove_run(e, "paper_static", "dp"); });
 }
 
 TEST(PaperVsOurs, DynamicRowsFlip) {
   expect_row(
-      "dynamic_behaviour", [](PaperEvidence& e) { run_of(e, "paper_dynamic", "apf").collision_steps = 1; },
-      Verdict::kNo, [](PaperEvidence& e) { remove_run(e, "paper_dynamic", "apf"); });
+      "dynamic_behaviour",
+      [](PaperEvidence& e) { run_of(e, "paper_dynamic", "apf").collision_steps = 1; }, Verdict::kNo,
+      [](PaperEvidence& e) { remove_run(e, "paper_dynamic", "apf"); });
   expect_row(
       "dynamic_behaviour",
-      [](PaperEvidence& e) { obstacle(e, "paper_dynamic", "apf", "obs_3").ego_speed_min_near = 9.5; },
-      Verdict::kNo, [](PaperEvidence& e) {
+      [](PaperEvidence& e) {
+        obstacle(e, "paper_dynamic", "apf", "obs_3").ego_speed_min_near = 9.5;
+      },
+      Verdict::kNo,
+      [](PaperEvidence& e) {
         std::erase_if(run_of(e, "paper_dynamic", "apf").obstacles,
                       [](const ClearanceMetrics& c) { return c.id == "obs_5"; });
       });
   expect_row(
-      "dynamic_behaviour", [](PaperEvidence& e) { obstacle(e, "paper_dynamic", "apf", "obs_6").overtaken = false; },
+      "dynamic_behaviour",
+      [](PaperEvidence& e) { obstacle(e, "paper_dynamic", "apf", "obs_6").overtaken = false; },
       Verdict::kNo, [](PaperEvidence& e) { remove_run(e, "paper_dynamic", "apf"); });
   expect_row(
-      "dynamic_gap_obs_6", [](PaperEvidence& e) { obstacle(e, "paper_dynamic", "apf", "obs_6").gap_min = 0.5; },
-      Verdict::kNo, [](PaperEvidence& e) { obstacle(e, "paper_dynamic", "apf", "obs_6").passing_steps = 0; });
+      "dynamic_gap_obs_6",
+      [](PaperEvidence& e) { obstacle(e, "paper_dynamic", "apf", "obs_6").gap_min = 0.5; },
+      Verdict::kNo,
+      [](PaperEvidence& e) { obstacle(e, "paper_dynamic", "apf", "obs_6").passing_steps = 0; });
   expect_row(
-      "dynamic_gains", [](PaperEvidence& e) { obstacle(e, "paper_dynamic", "rrt", "obs_4").gap_mean = 5.0; },
+      "dynamic_gains",
+      [](PaperEvidence& e) { obstacle(e, "paper_dynamic", "rrt", "obs_4").gap_mean = 5.0; },
       Verdict::kNo, [](PaperEvidence& e) { remove_run(e, "paper_dynamic", "dp"); });
   expect_row(
-      "dynamic_gains", [](PaperEvidence& e) { obstacle(e, "paper_dynamic", "traditional", "obs_3").gap_mean = 5.0; },
-      Verdict::kNo, [](PaperEvidence& e) {
+      "dynamic_gains",
+      [](PaperEvidence& e) { obstacle(e, "paper_dynamic", "traditional", "obs_3").gap_mean = 5.0; },
+      Verdict::kNo,
+      [](PaperEvidence& e) {
         for (ClearanceMetrics& c : run_of(e, "paper_dynamic", "rrt").obstacles) c.passing_steps = 0;
       });
 }
@@ -296,23 +333,30 @@ TEST(PaperVsOurs, DynamicRowsFlip) {
 TEST(PaperVsOurs, TimingRowsFlipWithTheMeasuredRatio) {
   // Calibrated grid, both scenarios: 4x >= 3.66x is yes, 2x is measured but short of the
   // paper's ratio, 1.02x lies inside the 5 % margin.
-  expect_row("planning_time", [](PaperEvidence& e) { set_timing(e.timing, 10.0, 20.0); }, Verdict::kNo,
-             [](PaperEvidence& e) { e.timing.clear(); });
-  expect_row("planning_time", [](PaperEvidence& e) { set_timing(e.timing, 10.0, 10.2); },
-             Verdict::kNoDifference, [](PaperEvidence& e) { e.timing.pop_back(); });
-  expect_row("planning_time", [](PaperEvidence& e) { set_timing(e.timing, 20.0, 10.0); }, Verdict::kNo,
-             [](PaperEvidence& e) {
-               for (RepeatedTiming& t : e.timing) t.repeats.resize(kMinTimingRepeats - 1);
-             });
+  expect_row(
+      "planning_time", [](PaperEvidence& e) { set_timing(e.timing, 10.0, 20.0); }, Verdict::kNo,
+      [](PaperEvidence& e) { e.timing.clear(); });
+  expect_row(
+      "planning_time", [](PaperEvidence& e) { set_timing(e.timing, 10.0, 10.2); },
+      Verdict::kNoDifference, [](PaperEvidence& e) { e.timing.pop_back(); });
+  expect_row(
+      "planning_time", [](PaperEvidence& e) { set_timing(e.timing, 20.0, 10.0); }, Verdict::kNo,
+      [](PaperEvidence& e) {
+        for (RepeatedTiming& t : e.timing) t.repeats.resize(kMinTimingRepeats - 1);
+      });
   // Static only: a reduction is yes, adaptive measurably slower is no.
-  expect_row("time_reduction", [](PaperEvidence& e) { set_timing(e.timing, 20.0, 10.0); }, Verdict::kNo,
-             [](PaperEvidence& e) { e.timing.erase(e.timing.begin()); });
-  expect_row("time_reduction", [](PaperEvidence& e) { set_timing(e.timing, 10.0, 10.4); },
-             Verdict::kNoDifference, [](PaperEvidence& e) { e.timing.clear(); });
-  expect_row("dense_planning_time", [](PaperEvidence& e) { set_timing(e.density, 10.0, 30.0); }, Verdict::kNo,
-             [](PaperEvidence& e) { e.density.clear(); });
-  expect_row("dense_planning_time", [](PaperEvidence& e) { set_timing(e.density, 10.0, 9.7); },
-             Verdict::kNoDifference, [](PaperEvidence& e) { e.density.resize(3); });
+  expect_row(
+      "time_reduction", [](PaperEvidence& e) { set_timing(e.timing, 20.0, 10.0); }, Verdict::kNo,
+      [](PaperEvidence& e) { e.timing.erase(e.timing.begin()); });
+  expect_row(
+      "time_reduction", [](PaperEvidence& e) { set_timing(e.timing, 10.0, 10.4); },
+      Verdict::kNoDifference, [](PaperEvidence& e) { e.timing.clear(); });
+  expect_row(
+      "dense_planning_time", [](PaperEvidence& e) { set_timing(e.density, 10.0, 30.0); },
+      Verdict::kNo, [](PaperEvidence& e) { e.density.clear(); });
+  expect_row(
+      "dense_planning_time", [](PaperEvidence& e) { set_timing(e.density, 10.0, 9.7); },
+      Verdict::kNoDifference, [](PaperEvidence& e) { e.density.resize(3); });
 }
 
 TEST(PaperVsOurs, ATimeDifferenceInsideTheSpreadOfTheRepeatsIsNotMeasured) {
@@ -336,11 +380,14 @@ TEST(PaperVsOurs, TableSaysWhatEachVerdictWasDecidedFrom) {
   int timed = 0;
   for (const auto& r : t.rows) timed += r[4] == "timing";
   EXPECT_EQ(timed, 3);
-  EXPECT_EQ(std::count_if(t.rows.begin(), t.rows.end(), [](const auto& r) { return r[4] == "test suite"; }), 1);
+  EXPECT_EQ(std::count_if(t.rows.begin(), t.rows.end(),
+                          [](const auto& r) { return r[4] == "test suite"; }),
+            1);
   EXPECT_NE(t.note.find("14 yes, 0 no, 0 no difference measured, 0 no data"), std::string::npos);
 }
 
-GroupAggregate& aggregate_of(PaperEvidence& e, const std::string& variant, const std::string& group) {
+GroupAggregate& aggregate_of(PaperEvidence& e, const std::string& variant,
+                             const std::string& group) {
   for (GroupAggregate& g : e.generalisation) {
     if (g.variant == variant && g.group == group) return g;
   }
@@ -350,21 +397,29 @@ GroupAggregate& aggregate_of(PaperEvidence& e, const std::string& variant, const
 // Issue 14's four conditions, each alone.
 TEST(PaperVsOurs, GeneralisationRowFlipsWithEachOfItsConditions) {
   const auto starve = [](PaperEvidence& e) { e.generalisation.clear(); };
-  expect_row("generalisation", [](PaperEvidence& e) {
-    GroupAggregate& a = aggregate_of(e, "apf", "all");  // 89 % in band
-    a.in_band = 890;
-    a.above = 100;
-  }, Verdict::kNo, starve);
-  expect_row("generalisation", [](PaperEvidence& e) {
-    GroupAggregate& g = aggregate_of(e, "apf", "cyclist");  // one group at 79 %
-    g.in_band = 395;
-    g.above = 100;
-    g.counted_steps = 500;
-  }, Verdict::kNo, starve);
-  expect_row("generalisation", [](PaperEvidence& e) { aggregate_of(e, "apf", "all").below_5cm = 1; },
-             Verdict::kNo, starve);
-  expect_row("generalisation", [](PaperEvidence& e) { aggregate_of(e, "apf", "all").fit.slope = -0.16; },
-             Verdict::kNo, [](PaperEvidence& e) { aggregate_of(e, "apf", "all").counted_steps = 0; });
+  expect_row(
+      "generalisation",
+      [](PaperEvidence& e) {
+        GroupAggregate& a = aggregate_of(e, "apf", "all");  // 89 % in band
+        a.in_band = 890;
+        a.above = 100;
+      },
+      Verdict::kNo, starve);
+  expect_row(
+      "generalisation",
+      [](PaperEvidence& e) {
+        GroupAggregate& g = aggregate_of(e, "apf", "cyclist");  // one group at 79 %
+        g.in_band = 395;
+        g.above = 100;
+        g.counted_steps = 500;
+      },
+      Verdict::kNo, starve);
+  expect_row(
+      "generalisation", [](PaperEvidence& e) { aggregate_of(e, "apf", "all").below_5cm = 1; },
+      Verdict::kNo, starve);
+  expect_row(
+      "generalisation", [](PaperEvidence& e) { aggregate_of(e, "apf", "all").fit.slope = -0.16; },
+      Verdict::kNo, [](PaperEvidence& e) { aggregate_of(e, "apf", "all").counted_steps = 0; });
   // A group without counted passes does not decide; the baselines are shown, not judged.
   PaperEvidence e = agreeing();
   GroupAggregate empty;
@@ -372,7 +427,8 @@ TEST(PaperVsOurs, GeneralisationRowFlipsWithEachOfItsConditions) {
   empty.group = "truck";
   e.generalisation.push_back(empty);
   aggregate_of(e, "traditional", "all").in_band = 0;
-  const PaperComparison c = row(paper_comparisons(e), "generalisation");  // a copy: the rows are a temporary
+  const PaperComparison c =
+      row(paper_comparisons(e), "generalisation");  // a copy: the rows are a temporary
   EXPECT_EQ(c.verdict, Verdict::kYes);
   EXPECT_NE(c.ours.find("95.0 %"), std::string::npos) << c.ours;
   EXPECT_NE(c.ours.find("traditional"), std::string::npos) << c.ours;
@@ -401,7 +457,8 @@ TEST(PaperTables, DensityTableShowsTheRatiosBesideThePapers) {
   const Table t = paper_sampling_density_table(e.density, e.density_grid, 0.05);
   ASSERT_EQ(t.rows.size(), 3u);  // both scenarios and their sum
   EXPECT_EQ(t.rows[2][0], "both (sum)");
-  const auto col = std::find(t.columns.begin(), t.columns.end(), "cycle uniform/adaptive [x]") - t.columns.begin();
+  const auto col = std::find(t.columns.begin(), t.columns.end(), "cycle uniform/adaptive [x]") -
+                   t.columns.begin();
   EXPECT_EQ(t.rows[2][static_cast<std::size_t>(col)], "4.00x +/- 0.05");
   EXPECT_EQ(t.rows[0].back(), ">= 3.66");
   EXPECT_TRUE(paper_sampling_density_table({}, "", 0.05).rows.empty());
