@@ -5,6 +5,7 @@
 #include <cmath>
 #include <limits>
 
+#include "core/path/path_fallbacks.h"
 #include "core/speed/follow_gap.h"
 
 namespace apfplan {
@@ -15,55 +16,6 @@ using Clock = std::chrono::steady_clock;
 
 double ms_since(Clock::time_point start) {
   return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
-}
-
-// A path that holds the start's lateral position: what the ego follows when no path is found.
-LateralPath hold_lane(double s0, double l, double length) {
-  LateralPath p;
-  p.s = {s0, s0 + length};
-  p.l = {l, l};
-  p.dl = {0.0, 0.0};
-  p.ddl = {0.0, 0.0};
-  return p;
-}
-
-// The rest of `last` from the start (s0, l0, dl0, ddl0) on, when the start lies on it (within
-// `tolerance` laterally) and it goes on beyond: what a stop follows when this cycle finds no
-// path, so that braking keeps to the way the last cycles found around an obstacle instead of
-// straightening into it. Empty otherwise.
-LateralPath rest_of(const LateralPath& last, double s0, double l0, double dl0, double ddl0,
-                    double tolerance) {
-  LateralPath p;
-  if (last.empty() || s0 < last.s.front() || s0 >= last.s.back() ||
-      !(std::abs(last.eval(s0) - l0) <= tolerance)) {
-    return p;
-  }
-  p.s = {s0};
-  p.l = {l0};
-  p.dl = {dl0};
-  p.ddl = {ddl0};
-  for (std::size_t i = 0; i < last.s.size(); ++i) {
-    if (last.s[i] <= s0 + 1e-6) continue;
-    p.s.push_back(last.s[i]);
-    p.l.push_back(last.l[i]);
-    p.dl.push_back(last.dl[i]);
-    p.ddl.push_back(last.ddl[i]);
-  }
-  return p;
-}
-
-// The path continued straight beyond its last station up to `s_end`, so that the speed
-// planner is not held back by the end of the path horizon when nothing blocks the road.
-LateralPath extend_path(LateralPath path, double s_end, double ds) {
-  if (path.empty()) return path;
-  const double l = path.l.back();
-  for (double s = path.s.back() + ds; s <= s_end + 1e-9; s += ds) {
-    path.s.push_back(s);
-    path.l.push_back(l);
-    path.dl.push_back(0.0);
-    path.ddl.push_back(0.0);
-  }
-  return path;
 }
 
 // Adds the wall time from its construction to its destruction to one StageTimings field.
@@ -78,35 +30,6 @@ class StageTimer {
   double& ms_;
   Clock::time_point start_;
 };
-
-// The obstacles without the moving ones behind the ego in its lane (the lane of its centre,
-// and theirs), for a second try of the path stages (field, SL grid, DP path, corridor) when
-// the first finds no path: the time mapping places a follower faster than a slow or stopped
-// ego at the ego's own stations ahead, which can shut the ego's lane. On a development suite
-// (passing_52001_0243, 0558) the ego, stopped for a crossing cyclist or pedestrian, stood on
-// no_path with the road clear until the slow car behind ran into it. Where a path exists they
-// stay in (on ZAM_Tutorial-1_2 the improved APF moves aside from a car closing in at 23 m/s
-// that changes into its lane; left out always, it was hit from behind; left out only below
-// planner.time_speed_min, the ego of 0558 crept at 1.2-1.4 m/s between no_path cycles and
-// was hit). The speed stage and the contact check always keep them: their ST regions rise
-// from below and keep the ego ahead of them (left out there too, the cars closing in from
-// behind on dense_traffic ran into the traditional and DP runs). Standing ones are kept
-// (they cannot come into the way), and so is one behind in another lane, which a lane change
-// must still leave room for.
-std::vector<PredictedObstacle> without_followers(std::vector<PredictedObstacle> obstacles,
-                                                 const FrenetState& ego, double ego_length,
-                                                 const std::vector<double>& lane_edges) {
-  for (std::size_t k = 0; k + 1 < lane_edges.size(); ++k) {
-    const double lo = lane_edges[k], hi = lane_edges[k + 1];
-    if (!(ego.l >= lo && ego.l <= hi)) continue;
-    const double rear = ego.s - 0.5 * ego_length;
-    std::erase_if(obstacles, [&](const PredictedObstacle& o) {
-      return o.dynamic && !o.crossing && o.l >= lo && o.l <= hi && o.s + 0.5 * o.length <= rear;
-    });
-    break;
-  }
-  return obstacles;
-}
 
 bool same_shape(const QpWarmStart& w, const PiecewiseJerkSpec& spec) {
   return w.x.size() == 3 * static_cast<Eigen::Index>(spec.n);
@@ -165,36 +88,13 @@ Planner::~Planner() = default;
 
 std::vector<PredictedObstacle> Planner::predict(const std::vector<ObstacleState>& obstacles,
                                                 double ego_s) const {
-  std::vector<PredictedObstacle> out;
-  const double behind = params_.apf.d0;
-  const double ahead = std::max(params_.sampling.horizon, v_top() * params_.st.horizon) + params_.apf.d0;
-  for (const ObstacleState& o : obstacles) {
-    double s = 0.0, l = 0.0;
-    xy_to_frenet(line_, o.x, o.y, s, l);
-    // Anything that can reach the horizon within it stays: a fast car from behind matters.
-    const double reach = o.speed * params_.st.horizon;
-    if (s < ego_s - behind - reach || s > ego_s + ahead + reach) continue;
-    const RefPoint r = line_.at(s);
-    const double dtheta = normalize_angle(o.heading - r.heading);
-    const double one_minus_kl = std::max(1.0 - r.kappa * l, 1e-3);
-    PredictedObstacle p;
-    p.id = o.id;
-    p.kind = o.kind;
-    p.length = o.length;
-    p.width = o.width;
-    p.mass = o.mass;
-    p.s = s;
-    p.l = l;
-    p.heading = dtheta;
-    p.s_dot = o.speed * std::cos(dtheta) / one_minus_kl;
-    p.l_dot = o.speed * std::sin(dtheta);
-    p.s_ddot = o.accel * std::cos(dtheta) / one_minus_kl;
-    p.l_ddot = o.accel * std::sin(dtheta);
-    p.dynamic = o.speed > params_.apf.moving_speed;
-    p.crossing = std::abs(p.l_dot) > params_.planner.crossing_speed;
-    out.push_back(std::move(p));
-  }
-  return out;
+  PredictionSpec spec;
+  spec.behind = params_.apf.d0;
+  spec.ahead = std::max(params_.sampling.horizon, v_top() * params_.st.horizon) + params_.apf.d0;
+  spec.horizon = params_.st.horizon;
+  spec.moving_speed = params_.apf.moving_speed;
+  spec.crossing_speed = params_.planner.crossing_speed;
+  return predict_obstacles(obstacles, line_, ego_s, spec);
 }
 
 struct Planner::CycleStart {

@@ -8,6 +8,7 @@
 #include <string_view>
 #include <vector>
 
+#include "core/field/prediction.h"
 #include "core/field/sampling_grid.h"
 #include "core/path/corridor.h"
 #include "core/path/dp_path.h"
@@ -25,15 +26,6 @@
 #include "core/speed/st_graph.h"
 
 namespace apfplan {
-
-/// What the planner is told about an obstacle at the current time: its state, no future.
-struct ObstacleState {
-  std::string id;
-  ObstacleKind kind = ObstacleKind::kVehicle;
-  double x = 0.0, y = 0.0, heading = 0.0;  ///< [m], [rad]
-  double speed = 0.0, accel = 0.0;         ///< along its heading [m/s], [m/s^2]
-  double length = 0.0, width = 0.0, mass = 0.0;
-};
 
 /// What one cycle hands to the next (DESIGN.md: PlanningInput's "previous trajectory"); empty
 /// before a run's first cycle. handover() makes it from a PlanningResult.
@@ -227,7 +219,8 @@ class Planner {
   PathPlan plan_path(const CycleStart& start, Sampled& sampled, const PreviousCycle& previous,
                      PlanningResult& out);
   /// After a cycle without a path: the path stages once more without the followers
-  /// (without_followers, planner.cc); sampled and path become that try's when it has one.
+  /// (without_followers, core/field/prediction.h); sampled and path become that try's when it has
+  /// one.
   void retry_without_followers(const CycleStart& start, const PreviousCycle& previous,
                                Sampled& sampled, PathPlan& path, PlanningResult& out);
   SpeedPlan plan_speed(const CycleStart& start, const Sampled& sampled, const PathPlan& path,
