@@ -10,15 +10,13 @@
 namespace apfplan {
 namespace {
 
-constexpr double kPi = std::numbers::pi;
-
-ReferenceLine line_of(double length, double curvature) {
+ReferenceLine prediction_line(double length, double curvature) {
   auto line = ReferenceLine::build({}, {RoadSegmentSpec{length, curvature, curvature}});
   EXPECT_TRUE(line.ok());
   return std::move(line).value();
 }
 
-PredictionSpec spec() {
+PredictionSpec prediction_spec() {
   PredictionSpec p;
   p.behind = 20.0;
   p.ahead = 100.0;
@@ -28,8 +26,8 @@ PredictionSpec spec() {
   return p;
 }
 
-ObstacleState at(const ReferenceLine& line, double s, double l, double heading_to_road,
-                 double speed, double accel = 0.0) {
+ObstacleState state_at(const ReferenceLine& line, double s, double l, double heading_to_road,
+                       double speed, double accel = 0.0) {
   ObstacleState o;
   o.id = "o";
   o.length = 4.8;
@@ -43,8 +41,9 @@ ObstacleState at(const ReferenceLine& line, double s, double l, double heading_t
 }
 
 TEST(Prediction, OnAStraightRoadTheFrenetStateIsTheCartesianOne) {
-  const ReferenceLine line = line_of(300.0, 0.0);
-  const auto out = predict_obstacles({at(line, 60.0, 2.0, 0.3, 10.0, 1.0)}, line, 50.0, spec());
+  const ReferenceLine line = prediction_line(300.0, 0.0);
+  const auto out =
+      predict_obstacles({state_at(line, 60.0, 2.0, 0.3, 10.0, 1.0)}, line, 50.0, prediction_spec());
   ASSERT_EQ(out.size(), 1u);
   const PredictedObstacle& p = out[0];
   EXPECT_NEAR(p.s, 60.0, 1e-9);
@@ -61,8 +60,9 @@ TEST(Prediction, OnACircleAlongTheLaneSdotIsVOverOneMinusKappaL) {
   // Radius 100 m, a car 3 m left of the line driving along it: its path is the circle of
   // radius 97 m, so s_dot = v R / (R - l) = v / (1 - kappa l).
   const double kappa = 0.01, l = 3.0, v = 12.0;
-  const ReferenceLine line = line_of(300.0, kappa);
-  const auto out = predict_obstacles({at(line, 80.0, l, 0.0, v)}, line, 50.0, spec());
+  const ReferenceLine line = prediction_line(300.0, kappa);
+  const auto out =
+      predict_obstacles({state_at(line, 80.0, l, 0.0, v)}, line, 50.0, prediction_spec());
   ASSERT_EQ(out.size(), 1u);
   EXPECT_NEAR(out[0].s_dot, v / (1.0 - kappa * l), 1e-6);
   EXPECT_NEAR(out[0].l_dot, 0.0, 1e-6);
@@ -70,14 +70,15 @@ TEST(Prediction, OnACircleAlongTheLaneSdotIsVOverOneMinusKappaL) {
 }
 
 TEST(Prediction, KeepsWhatCanReachTheStationsWithinTheHorizonAndClassifiesStandingOnes) {
-  const ReferenceLine line = line_of(400.0, 0.0);
+  const ReferenceLine line = prediction_line(400.0, 0.0);
   // Ego at 100 m: kept [80, 200] m, widened by speed x 8 s.
-  const auto out = predict_obstacles({at(line, 75.0, 0.0, 0.0, 0.0),     // behind, standing: out
-                                      at(line, 75.0, 0.0, 0.0, 1.0),     // 8 m reach: in
-                                      at(line, 210.0, 0.0, kPi, 0.0),    // ahead, standing: out
-                                      at(line, 205.0, 0.0, 0.0, 0.05),   // 0.4 m reach: out
-                                      at(line, 150.0, 0.0, 0.0, 0.05)},  // in, standing
-                                     line, 100.0, spec());
+  const auto out =
+      predict_obstacles({state_at(line, 75.0, 0.0, 0.0, 0.0),  // behind, standing: out
+                         state_at(line, 75.0, 0.0, 0.0, 1.0),  // 8 m reach: in
+                         state_at(line, 210.0, 0.0, std::numbers::pi, 0.0),  // ahead, standing: out
+                         state_at(line, 205.0, 0.0, 0.0, 0.05),              // 0.4 m reach: out
+                         state_at(line, 150.0, 0.0, 0.0, 0.05)},             // in, standing
+                        line, 100.0, prediction_spec());
   ASSERT_EQ(out.size(), 2u);
   EXPECT_NEAR(out[0].s, 75.0, 1e-9);
   EXPECT_TRUE(out[0].dynamic);
@@ -86,15 +87,15 @@ TEST(Prediction, KeepsWhatCanReachTheStationsWithinTheHorizonAndClassifiesStandi
 }
 
 TEST(Prediction, WithoutFollowersLeavesOutOnlyMovingCarsBehindInTheEgosLane) {
-  const ReferenceLine line = line_of(300.0, 0.0);
+  const ReferenceLine line = prediction_line(300.0, 0.0);
   std::vector<ObstacleState> obstacles = {
-      at(line, 80.0, 0.2, 0.0, 12.0),      // behind in the ego's lane, moving: left out
-      at(line, 82.0, 0.0, 0.0, 0.0),       // behind, standing: kept
-      at(line, 80.0, 3.5, 0.0, 12.0),      // behind in the next lane: kept
-      at(line, 120.0, 0.0, 0.0, 5.0),      // ahead: kept
-      at(line, 85.0, 0.0, kPi / 2, 1.4)};  // crossing behind: kept
+      state_at(line, 80.0, 0.2, 0.0, 12.0),  // behind in the ego's lane, moving: left out
+      state_at(line, 82.0, 0.0, 0.0, 0.0),   // behind, standing: kept
+      state_at(line, 80.0, 3.5, 0.0, 12.0),  // behind in the next lane: kept
+      state_at(line, 120.0, 0.0, 0.0, 5.0),  // ahead: kept
+      state_at(line, 85.0, 0.0, std::numbers::pi / 2, 1.4)};  // crossing behind: kept
   obstacles[0].id = "follower";
-  const auto predicted = predict_obstacles(obstacles, line, 100.0, spec());
+  const auto predicted = predict_obstacles(obstacles, line, 100.0, prediction_spec());
   ASSERT_EQ(predicted.size(), 5u);
   FrenetState ego;
   ego.s = 100.0;

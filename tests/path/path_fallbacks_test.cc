@@ -6,7 +6,7 @@
 namespace apfplan {
 namespace {
 
-LateralPath ramp() {  // l = 0.1 s on [0, 20] m, stations every 2 m
+LateralPath last_path() {  // l = 0.1 s on [0, 20] m, stations every 2 m
   LateralPath p;
   for (int i = 0; i <= 10; ++i) {
     p.s.push_back(2.0 * i);
@@ -27,7 +27,7 @@ TEST(PathFallbacks, HoldLaneKeepsTheLateralOffset) {
 }
 
 TEST(PathFallbacks, RestOfStartsAtTheStartAndFollowsTheLastPathBeyondIt) {
-  const LateralPath rest = rest_of(ramp(), 5.0, 0.52, 0.1, 0.0, 0.1);
+  const LateralPath rest = rest_of(last_path(), 5.0, 0.52, 0.1, 0.0, 0.1);
   ASSERT_FALSE(rest.empty());
   EXPECT_EQ(rest.s.front(), 5.0);
   EXPECT_EQ(rest.l.front(), 0.52);  // the start itself, then the last path's stations
@@ -37,14 +37,14 @@ TEST(PathFallbacks, RestOfStartsAtTheStartAndFollowsTheLastPathBeyondIt) {
 }
 
 TEST(PathFallbacks, RestOfIsEmptyOffThePathOrPastItsEnd) {
-  EXPECT_TRUE(rest_of(ramp(), 5.0, 0.8, 0.0, 0.0, 0.1).empty());   // 0.3 m beside it
-  EXPECT_TRUE(rest_of(ramp(), 20.0, 2.0, 0.0, 0.0, 0.1).empty());  // at its end
-  EXPECT_TRUE(rest_of(ramp(), -1.0, 0.0, 0.0, 0.0, 0.1).empty());  // before it
+  EXPECT_TRUE(rest_of(last_path(), 5.0, 0.8, 0.0, 0.0, 0.1).empty());   // 0.3 m beside it
+  EXPECT_TRUE(rest_of(last_path(), 20.0, 2.0, 0.0, 0.0, 0.1).empty());  // at its end
+  EXPECT_TRUE(rest_of(last_path(), -1.0, 0.0, 0.0, 0.0, 0.1).empty());  // before it
   EXPECT_TRUE(rest_of(LateralPath{}, 5.0, 0.5, 0.0, 0.0, 0.1).empty());
 }
 
 TEST(PathFallbacks, ExtendPathContinuesStraightAtTheLastOffset) {
-  const LateralPath p = extend_path(ramp(), 30.0, 2.5);
+  const LateralPath p = extend_path(last_path(), 30.0, 2.5);
   EXPECT_EQ(p.s.size(), 11u + 4u);  // 22.5, 25, 27.5, 30
   EXPECT_NEAR(p.s.back(), 30.0, 1e-9);
   EXPECT_EQ(p.l.back(), 2.0);
