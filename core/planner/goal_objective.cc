@@ -1,11 +1,43 @@
 #include "core/planner/goal_objective.h"
 
 #include <algorithm>
+#include <cmath>
 #include <limits>
 
+#include "core/geometry/frenet.h"
 #include "core/planner/lane_change.h"
 
 namespace apfplan {
+
+std::optional<GoalWindow> goal_window(const std::optional<GoalSpec>& goal,
+                                      const ReferenceLine& line) {
+  if (!goal || goal->areas.empty()) return std::nullopt;
+  GoalWindow g;
+  g.s_lo = HUGE_VAL;
+  g.s_hi = -HUGE_VAL;
+  GoalAreaSl area;
+  const auto extend = [&](double x, double y, double pad) {
+    double s = 0.0, l = 0.0;
+    xy_to_frenet(line, x, y, s, l);
+    g.s_lo = std::min(g.s_lo, s - pad);
+    g.s_hi = std::max(g.s_hi, s + pad);
+    area.s_lo = std::min(area.s_lo, s - pad);
+    area.s_hi = std::max(area.s_hi, s + pad);
+    area.l_lo = std::min(area.l_lo, l - pad);
+    area.l_hi = std::max(area.l_hi, l + pad);
+  };
+  for (const GoalArea& a : goal->areas) {
+    area = {HUGE_VAL, -HUGE_VAL, HUGE_VAL, -HUGE_VAL};
+    if (a.polygon.empty()) extend(a.cx, a.cy, a.radius);
+    for (const auto& v : a.polygon) extend(v[0], v[1], 0.0);
+    g.areas.push_back(area);
+  }
+  g.t_from = goal->t_from;
+  g.t_to = goal->t_to;
+  g.speed = goal->speed;
+  if (g.s_hi > g.s_lo) return g;
+  return std::nullopt;
+}
 
 GoalObjective goal_objective(const std::vector<GoalAreaSl>& areas,
                              const std::vector<double>& lane_edges, const GoalObjectiveInput& in) {

@@ -4,10 +4,14 @@
 // the lane the planner keeps, where J_ref (Eq. 17) pulls and how much it weighs, and whether the
 // corridor passes through the area. Plain data in and out.
 
+#include <array>
+#include <optional>
 #include <vector>
 
+#include "core/geometry/reference_line.h"
 #include "core/path/corridor.h"
 #include "core/path/dp_path.h"
+#include "core/scenario/scenario.h"
 
 namespace apfplan {
 
@@ -15,6 +19,20 @@ namespace apfplan {
 struct GoalAreaSl {
   double s_lo = 0.0, s_hi = 0.0, l_lo = 0.0, l_hi = 0.0;
 };
+
+/// The goal as stations and times: its areas' extent along and across the reference line.
+struct GoalWindow {
+  double s_lo = 0.0, s_hi = 0.0;               ///< [m]
+  double t_from = 0.0, t_to = 0.0;             ///< [s]
+  std::optional<std::array<double, 2>> speed;  ///< [m/s]
+  std::vector<GoalAreaSl> areas;  ///< each area's extent along and across the reference line
+};
+
+/// The goal's areas in the Frenet frame of `line`: each area's box in s and l (a polygon's
+/// vertices, or a circle's centre padded by its radius), and their span along s. nullopt
+/// without a goal, without areas, or when the areas span no stations.
+std::optional<GoalWindow> goal_window(const std::optional<GoalSpec>& goal,
+                                      const ReferenceLine& line);
 
 struct GoalObjectiveInput {
   double s = 0.0, l = 0.0, v = 0.0;  ///< the ego's start [m], [m], [m/s]

@@ -56,32 +56,7 @@ Planner::Planner(const Scenario& scenario, const Params& params, const PlannerCo
   lane_edges_.push_back(road_.l_lb());
   for (const double l : road_.lane_lines()) lane_edges_.push_back(l);
   lane_edges_.push_back(road_.l_ub());
-  if (scenario.goal && !scenario.goal->areas.empty()) {
-    GoalWindow g;
-    g.s_lo = HUGE_VAL;
-    g.s_hi = -HUGE_VAL;
-    GoalAreaSl area;
-    const auto extend = [&](double x, double y, double pad) {
-      double s = 0.0, l = 0.0;
-      xy_to_frenet(line_, x, y, s, l);
-      g.s_lo = std::min(g.s_lo, s - pad);
-      g.s_hi = std::max(g.s_hi, s + pad);
-      area.s_lo = std::min(area.s_lo, s - pad);
-      area.s_hi = std::max(area.s_hi, s + pad);
-      area.l_lo = std::min(area.l_lo, l - pad);
-      area.l_hi = std::max(area.l_hi, l + pad);
-    };
-    for (const GoalArea& a : scenario.goal->areas) {
-      area = {HUGE_VAL, -HUGE_VAL, HUGE_VAL, -HUGE_VAL};
-      if (a.polygon.empty()) extend(a.cx, a.cy, a.radius);
-      for (const auto& v : a.polygon) extend(v[0], v[1], 0.0);
-      g.areas.push_back(area);
-    }
-    g.t_from = scenario.goal->t_from;
-    g.t_to = scenario.goal->t_to;
-    g.speed = scenario.goal->speed;
-    if (g.s_hi > g.s_lo) goal_ = g;
-  }
+  goal_ = goal_window(scenario.goal, line_);
 }
 
 Planner::~Planner() = default;

@@ -255,13 +255,6 @@ class Planner {
 
   RoadSpec road_;
   std::vector<double> lane_edges_;  ///< road edges and lane lines, increasing [m]
-  /// The goal as stations and times: its areas' extent along the reference line.
-  struct GoalWindow {
-    double s_lo = 0.0, s_hi = 0.0;    ///< [m]
-    double t_from = 0.0, t_to = 0.0;  ///< [s]
-    std::optional<std::array<double, 2>> speed;  ///< [m/s]
-    std::vector<GoalAreaSl> areas;  ///< each area's extent along and across the reference line
-  };
   std::optional<GoalWindow> goal_;
   ReferenceLine line_;
   EgoSpec ego_;

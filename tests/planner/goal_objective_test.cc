@@ -23,6 +23,36 @@ GoalObjectiveInput goal_input(double s, double l, double v) {
   return in;
 }
 
+TEST(GoalWindow, IsEachAreasBoxInTheFrenetFrameAndTheirSpanAlongTheLine) {
+  auto line = ReferenceLine::build({}, {RoadSegmentSpec{300.0, 0.0, 0.0}});
+  ASSERT_TRUE(line.ok());
+  GoalSpec goal;
+  goal.t_from = 7.0;
+  goal.t_to = 8.0;
+  goal.speed = std::array<double, 2>{5.0, 10.0};
+  GoalArea circle;
+  circle.cx = 100.0;
+  circle.cy = 3.5;
+  circle.radius = 2.0;
+  GoalArea polygon;
+  polygon.polygon = {{140.0, -1.0}, {150.0, -1.0}, {150.0, 1.5}, {140.0, 1.5}};
+  goal.areas = {circle, polygon};
+  const std::optional<GoalWindow> w = goal_window(goal, line.value());
+  ASSERT_TRUE(w);
+  EXPECT_NEAR(w->s_lo, 98.0, 1e-9);
+  EXPECT_NEAR(w->s_hi, 150.0, 1e-9);
+  ASSERT_EQ(w->areas.size(), 2u);
+  EXPECT_NEAR(w->areas[0].l_lo, 1.5, 1e-9);
+  EXPECT_NEAR(w->areas[0].l_hi, 5.5, 1e-9);
+  EXPECT_NEAR(w->areas[1].s_lo, 140.0, 1e-9);
+  EXPECT_NEAR(w->areas[1].l_lo, -1.0, 1e-9);
+  EXPECT_EQ(w->t_from, 7.0);
+  EXPECT_EQ((*w->speed)[1], 10.0);
+  EXPECT_FALSE(goal_window(std::nullopt, line.value()));
+  goal.areas.clear();  // a goal without areas has no window: it is reached anywhere
+  EXPECT_FALSE(goal_window(goal, line.value()));
+}
+
 TEST(GoalObjective, WithoutAnAreaInTheKeptLaneJRefIsTheLanesAlone) {
   // No area; an area in the other lane; an area already passed.
   for (const std::vector<GoalAreaSl>& areas :
