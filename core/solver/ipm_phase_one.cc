@@ -66,9 +66,9 @@ double box_radius_squared(const StandardForm& sf) {
 // LP's KKT system is then less than half the size.
 QpProblem elastic_problem(const StandardForm& sf) {
   const Index n = sf.n, mk = sf.mk(), me = sf.me(), mc = sf.mc();
-  // The constraints of A_in rows come first in k (add_inequality_rows before the bounds).
-  Index mt = 0;
-  while (mt < mk && sf.k_row[static_cast<size_t>(mt)] < mc) ++mt;
+  // One elastic variable and one LP row per constraint of an A_in row (k_row < mc).
+  const auto mt = static_cast<Index>(
+      std::count_if(sf.k_row.begin(), sf.k_row.end(), [mc](Index row) { return row < mc; }));
   const Index total = n + mt + 2 * me;
   QpProblem lp;
   std::vector<Eigen::Triplet<double>> t;
@@ -95,6 +95,7 @@ QpProblem elastic_problem(const StandardForm& sf) {
   lp.x_lower = Eigen::VectorXd::Zero(total);
   lp.x_lower.head(n).setConstant(-HUGE_VAL);
   lp.x_upper = Eigen::VectorXd::Constant(total, HUGE_VAL);
+  Index r = 0;  // the LP row (and elastic variable) of the next A_in constraint
   for (Index k = 0; k < mk; ++k) {
     const auto kk = static_cast<size_t>(k);
     const Index row = sf.k_row[kk];
@@ -109,10 +110,11 @@ QpProblem elastic_problem(const StandardForm& sf) {
       continue;
     }
     for (Index a = sf.c_ptr[row]; a < sf.c_ptr[row + 1]; ++a) {
-      t.emplace_back(k, sf.c_idx[a], sigma * sf.c_val[a]);
+      t.emplace_back(r, sf.c_idx[a], sigma * sf.c_val[a]);
     }
-    t.emplace_back(k, n + k, 1.0);
-    lp.in_lower[k] = sigma * sf.k_beta[kk];
+    t.emplace_back(r, n + r, 1.0);
+    lp.in_lower[r] = sigma * sf.k_beta[kk];
+    ++r;
   }
   lp.A_in.resize(mt, total);
   lp.A_in.setFromTriplets(t.begin(), t.end());
