@@ -15,7 +15,14 @@ namespace {
 // Fraction of the step to the boundary of s, z >= 0 that is taken.
 constexpr double kStepFraction = 0.995;
 // Not converged after this many iterations: check feasibility with the elastic LP once.
-constexpr int kPhaseOneIteration = 30;
+// Calibrated on the real training split (../shared/commonroad/real, 4 guide lines, 7,332
+// solves): 97 % of the solves that converge need fewer than 20 iterations, while an infeasible
+// problem that the Farkas test misses iterates until this check. At 20 (30 before) such a
+// solve is spared 10 iterations, and the LP runs on the other 3 % of slow solves, if their
+// iterate is not yet feasible (total plan time on that split +0.6 %). The LP decides: a
+// borderline problem that the iterations would have solved between 20 and 30 can be called
+// infeasible (one cycle in 28,766 of a 40-scenario stress sample).
+constexpr int kPhaseOneIteration = 20;
 // |x| beyond this (relative to the data) means the iterates diverge.
 constexpr double kDivergence = 1e14;
 
