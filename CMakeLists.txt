@@ -122,12 +122,13 @@ apfplan_module(speed DEPS apfplan_path)
 apfplan_module(planner DEPS apfplan_speed)
 apfplan_module(sim DEPS apfplan_planner)
 apfplan_module(eval DEPS apfplan_sim)
-apfplan_module(experiment DEPS apfplan_eval)
+apfplan_module(experiment DEPS apfplan_eval apfplan_commonroad)
 apfplan_module(render DEPS apfplan_eval OpenCVParts::OpenCVParts)
 apfplan_module(sweep DEPS apfplan_experiment apfplan_render apfplan_stress NLopt::nlopt
                SQLite::SQLite3)
 apfplan_module(stress DEPS apfplan_experiment)
 apfplan_module(suite DEPS apfplan_sweep apfplan_render)
+apfplan_module(reproduce DEPS apfplan_suite apfplan_render)
 apfplan_module(commonroad DEPS apfplan_eval pugixml::pugixml)
 apfplan_module(benchmark DEPS apfplan_commonroad apfplan_sweep)
 
@@ -150,7 +151,7 @@ target_link_libraries(apfplan_core INTERFACE apfplan_common apfplan_params apfpl
                       apfplan_scenario apfplan_solver apfplan_field apfplan_path apfplan_speed
                       apfplan_planner apfplan_sim apfplan_eval apfplan_experiment apfplan_render
                       apfplan_sweep
-                      apfplan_stress apfplan_suite apfplan_commonroad apfplan_benchmark)
+                      apfplan_stress apfplan_suite apfplan_reproduce apfplan_commonroad apfplan_benchmark)
 
 # ---- the command ----
 file(GLOB APFPLAN_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/app/*.cc)

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <iostream>
+#include <variant>
 
 #include "app/args.h"
 #include "app/cli_util.h"
@@ -49,6 +50,67 @@ const char* const kEvaluateHelp =
     "Exit codes: 0 written, 1 a file could not be written or the generator failed, 2 bad\n"
     "arguments or a bad suite file, 130 / 143 interrupted.\n";
 
+namespace {
+
+// The guide lines, sampling modes and jobs of the arguments, or nullopt after one line on
+// stderr.
+std::optional<suite::EvaluateOptions> parse_options(const Args& args) {
+  suite::EvaluateOptions options;
+  auto variants = parse_variants(args.value("variants").value_or("all"));
+  auto sampling = parse_sampling(args.value("sampling").value_or("adaptive"));
+  if (!variants || !sampling) {
+    std::cerr << "apfplan evaluate: " << (!variants ? variants.error() : sampling.error()).message
+              << "\n";
+    return std::nullopt;
+  }
+  options.variants = *variants;
+  options.sampling = *sampling;
+  const std::optional<int> jobs = jobs_option(args.value("jobs"), "evaluate");
+  if (!jobs) return std::nullopt;
+  options.jobs = *jobs;
+  return options;
+}
+
+using Generated = std::vector<stress::GeneratedScenario>;
+
+// The suite's generated scenarios with the --set overrides; the exit code when they fail.
+std::variant<Generated, int> suite_scenarios(const sweep::SuiteSpec& spec, int jobs,
+                                             const std::vector<std::string>& overrides) {
+  auto scenarios = sweep::generate_suite(spec, jobs);
+  if (!scenarios) {
+    std::cerr << "apfplan evaluate: " << scenarios.error().message << "\n";
+    return kExitFailure;
+  }
+  if (Status st = suite::apply_overrides(*scenarios, overrides); !st) {
+    std::cerr << "apfplan evaluate: " << st.error().message << "\n";
+    return kExitUsage;
+  }
+  return std::move(scenarios).value();
+}
+
+// The progress line on a terminal, rewritten after each run.
+void print_progress(const RunOutcome& o, int done, int total) {
+  std::fprintf(stderr, "\r%d/%d runs done (last: %s %s %s)   ", done, total,
+               o.job.scenario->name.c_str(), std::string(to_string(o.job.variant)).c_str(),
+               std::string(to_string(o.job.sampling)).c_str());
+  if (done == total) std::fprintf(stderr, "\n");
+}
+
+// The per-variant rows of the generalisation table on stdout, the count and wall time on stderr.
+void print_summary(const suite::Evaluation& e, const std::filesystem::path& out,
+                   std::size_t scenarios, const suite::EvaluateOptions& options, double wall_s) {
+  Table variants_only = generalisation_table(e.aggregates);
+  variants_only.rows.erase(std::remove_if(variants_only.rows.begin(), variants_only.rows.end(),
+                                          [](const auto& row) { return row[1] != "all"; }),
+                           variants_only.rows.end());
+  std::cout << variants_only.markdown() << "\nwritten to " << out.string() << "\n";
+  std::fprintf(stderr,
+               "%zu scenarios x %zu variant(s) x %zu sampling mode(s) in %.1f s with %d jobs\n",
+               scenarios, options.variants.size(), options.sampling.size(), wall_s, options.jobs);
+}
+
+}  // namespace
+
 int run_evaluate(const std::vector<std::string>& argv) {
   Args args({"out", "variants", "sampling", "set", "jobs"}, {"keep-runs"});
   if (!args.parse(argv)) {
@@ -59,19 +121,8 @@ int run_evaluate(const std::vector<std::string>& argv) {
     std::cerr << "apfplan evaluate: need one SUITE.json and --out DIR (apfplan evaluate --help)\n";
     return kExitUsage;
   }
-  suite::EvaluateOptions options;
-  auto variants = parse_variants(args.value("variants").value_or("all"));
-  auto sampling = parse_sampling(args.value("sampling").value_or("adaptive"));
-  if (!variants || !sampling) {
-    std::cerr << "apfplan evaluate: " << (!variants ? variants.error() : sampling.error()).message
-              << "\n";
-    return kExitUsage;
-  }
-  options.variants = *variants;
-  options.sampling = *sampling;
-  const std::optional<int> jobs = jobs_option(args.value("jobs"), "evaluate");
-  if (!jobs) return kExitUsage;
-  options.jobs = *jobs;
+  std::optional<suite::EvaluateOptions> options = parse_options(args);
+  if (!options) return kExitUsage;
   auto spec = sweep::load_suite(args.positional().front());
   if (!spec) {
     std::cerr << spec.error().message << "\n";
@@ -79,55 +130,32 @@ int run_evaluate(const std::vector<std::string>& argv) {
   }
   const std::string start = utc_now_iso8601();
   const auto t0 = std::chrono::steady_clock::now();
-  auto scenarios = sweep::generate_suite(*spec, options.jobs);
-  if (!scenarios) {
-    std::cerr << "apfplan evaluate: " << scenarios.error().message << "\n";
-    return kExitFailure;
-  }
   const std::vector<std::string> overrides = args.values("set");
-  if (Status st = suite::apply_overrides(*scenarios, overrides); !st) {
-    std::cerr << "apfplan evaluate: " << st.error().message << "\n";
-    return kExitUsage;
-  }
+  auto generated = suite_scenarios(*spec, options->jobs, overrides);
+  if (const int* rc = std::get_if<int>(&generated)) return *rc;
+  const auto& scenarios = std::get<Generated>(generated);
   const std::filesystem::path out = *args.value("out");
-  if (args.flag("keep-runs")) options.runs_dir = out / "runs";
+  if (args.flag("keep-runs")) options->runs_dir = out / "runs";
   const bool tty = ::isatty(STDERR_FILENO) != 0;
-  options.progress = [&](const RunOutcome& o, int done, int total) {
-    if (!tty) return;
-    std::fprintf(stderr, "\r%d/%d runs done (last: %s %s %s)   ", done, total,
-                 o.job.scenario->name.c_str(), std::string(to_string(o.job.variant)).c_str(),
-                 std::string(to_string(o.job.sampling)).c_str());
-    if (done == total) std::fprintf(stderr, "\n");
-  };
+  if (tty) options->progress = print_progress;
   install_interrupt_handlers();
-  const suite::Evaluation e = suite::evaluate(*scenarios, options);
+  const suite::Evaluation e = suite::evaluate(scenarios, *options);
   if (const int rc = report_interrupt("evaluate", e.outcomes)) {
     if (tty) std::fprintf(stderr, "\n");
     return rc;
   }
-  int rc = kExitOk;
-  if (!e.written) {
-    std::cerr << "apfplan evaluate: " << e.written.error().message << "\n";
-    rc = kExitFailure;
-  }
+  const int rc = e.written ? kExitOk : kExitFailure;
+  if (!e.written) std::cerr << "apfplan evaluate: " << e.written.error().message << "\n";
   std::vector<std::string> command = {"apfplan", "evaluate"};
   command.insert(command.end(), argv.begin(), argv.end());
   if (Status st =
-          suite::write_evaluation(out, *spec, *scenarios, options, overrides, e, command, start);
+          suite::write_evaluation(out, *spec, scenarios, *options, overrides, e, command, start);
       !st) {
     std::cerr << "apfplan evaluate: " << st.error().message << "\n";
     return kExitFailure;
   }
-  Table variants_only = generalisation_table(e.aggregates);
-  variants_only.rows.erase(std::remove_if(variants_only.rows.begin(), variants_only.rows.end(),
-                                          [](const auto& row) { return row[1] != "all"; }),
-                           variants_only.rows.end());
-  std::cout << variants_only.markdown() << "\nwritten to " << out.string() << "\n";
-  const double wall_s =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  std::fprintf(
-      stderr, "%zu scenarios x %zu variant(s) x %zu sampling mode(s) in %.1f s with %d jobs\n",
-      scenarios->size(), options.variants.size(), options.sampling.size(), wall_s, options.jobs);
+  print_summary(e, out, scenarios.size(), *options,
+                std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
   return rc;
 }
 

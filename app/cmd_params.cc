@@ -38,45 +38,38 @@ std::string range_of(const ParamSpec& spec) {
   return out;
 }
 
-}  // namespace
-
-int run_params(const std::vector<std::string>& argv) {
-  Args args({}, {"json"});
-  if (!args.parse(argv) || !args.positional().empty()) {
-    std::cerr << "apfplan params: "
-              << (args.error().empty() ? "takes no positional arguments" : args.error()) << "\n";
-    return kExitUsage;
-  }
-  const Params defaults = default_params();
-  if (args.flag("json")) {
-    nlohmann::json out = nlohmann::json::array();
-    for (const auto& spec : param_registry()) {
-      nlohmann::json row = {{"name", spec.name}, {"unit", spec.unit}, {"doc", spec.doc}};
-      switch (spec.type) {
-        case ParamType::kReal:
-          row["type"] = "real";
-          row["default"] = spec.default_value;
-          row["min"] = spec.min_value;
-          row["max"] = spec.max_value;
-          break;
-        case ParamType::kInteger:
-          row["type"] = "integer";
-          row["default"] = static_cast<long long>(spec.default_value);
-          row["min"] = static_cast<long long>(spec.min_value);
-          row["max"] = static_cast<long long>(spec.max_value);
-          break;
-        case ParamType::kChoice:
-          row["type"] = "choice";
-          row["default"] = format_param(spec, defaults);
-          row["choices"] = nlohmann::json::array();
-          for (const auto& c : spec.choices) row["choices"].push_back(std::string(c));
-          break;
-      }
-      out.push_back(row);
+// The registry as JSON rows: name, unit, doc, type, default and range or choices.
+nlohmann::json registry_json(const Params& defaults) {
+  nlohmann::json out = nlohmann::json::array();
+  for (const auto& spec : param_registry()) {
+    nlohmann::json row = {{"name", spec.name}, {"unit", spec.unit}, {"doc", spec.doc}};
+    switch (spec.type) {
+      case ParamType::kReal:
+        row["type"] = "real";
+        row["default"] = spec.default_value;
+        row["min"] = spec.min_value;
+        row["max"] = spec.max_value;
+        break;
+      case ParamType::kInteger:
+        row["type"] = "integer";
+        row["default"] = static_cast<long long>(spec.default_value);
+        row["min"] = static_cast<long long>(spec.min_value);
+        row["max"] = static_cast<long long>(spec.max_value);
+        break;
+      case ParamType::kChoice:
+        row["type"] = "choice";
+        row["default"] = format_param(spec, defaults);
+        row["choices"] = nlohmann::json::array();
+        for (const auto& c : spec.choices) row["choices"].push_back(std::string(c));
+        break;
     }
-    std::cout << out.dump(2) << "\n";
-    return kExitOk;
+    out.push_back(row);
   }
+  return out;
+}
+
+// The registry as an aligned text table on stdout.
+void print_registry(const Params& defaults) {
   std::size_t w_name = 4, w_unit = 4, w_def = 7, w_range = 5;
   for (const auto& spec : param_registry()) {
     w_name = std::max(w_name, spec.name.size());
@@ -94,6 +87,23 @@ int run_params(const std::vector<std::string>& argv) {
     std::cout << pad(std::string(spec.name), w_name) << "  " << pad(std::string(spec.unit), w_unit)
               << "  " << pad(format_param(spec, defaults), w_def) << "  "
               << pad(range_of(spec), w_range) << "  " << spec.doc << "\n";
+  }
+}
+
+}  // namespace
+
+int run_params(const std::vector<std::string>& argv) {
+  Args args({}, {"json"});
+  if (!args.parse(argv) || !args.positional().empty()) {
+    std::cerr << "apfplan params: "
+              << (args.error().empty() ? "takes no positional arguments" : args.error()) << "\n";
+    return kExitUsage;
+  }
+  const Params defaults = default_params();
+  if (args.flag("json")) {
+    std::cout << registry_json(defaults).dump(2) << "\n";
+  } else {
+    print_registry(defaults);
   }
   return kExitOk;
 }

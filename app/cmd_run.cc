@@ -1,3 +1,5 @@
+#include <unistd.h>
+
 #include <cstdio>
 #include <iostream>
 #include <nlohmann/json.hpp>
@@ -6,12 +8,9 @@
 #include "app/args.h"
 #include "app/cli_util.h"
 #include "app/commands.h"
-#include "core/common/file_io.h"
-#include "core/commonroad/solution.h"
+#include "core/common/interrupt.h"
 #include "core/eval/feasibility.h"
-#include "core/experiment/batch.h"
-#include "core/experiment/manifest.h"
-#include "core/experiment/run_files.h"
+#include "core/experiment/run_experiment.h"
 #include "core/experiment/tables.h"
 #include "core/render/paper_figures.h"
 
@@ -57,6 +56,102 @@ const char* const kRunHelp =
     "Exit codes: 0 all runs written, 1 a file could not be written, 2 bad arguments or input,\n"
     "130 / 143 interrupted.\n";
 
+namespace {
+
+struct LoadedScenarios {
+  std::vector<Scenario> scenarios;
+  std::vector<std::string> texts;  // what scenario.json of each scenario folder holds
+};
+
+// Every SCENARIO argument with the --set overrides, no two with one name (their output folders
+// would clash), each from CommonRoad when --commonroad-solution asks for solutions; nullopt
+// after one line on stderr.
+std::optional<LoadedScenarios> load_scenarios(const Args& args) {
+  LoadedScenarios loaded;
+  std::set<std::string> names;
+  for (const std::string& path : args.positional()) {
+    std::string text;
+    auto s = load_with_overrides(path, args.values("set"), args.value("planning-problem").value_or(""),
+                                 &text);
+    if (!s) {
+      std::cerr << s.error().message << "\n";
+      return std::nullopt;
+    }
+    if (!names.insert(s->name).second) {
+      std::cerr << path << ": /name: '" << s->name
+                << "' is the name of another scenario of this run (output folders would clash)\n";
+      return std::nullopt;
+    }
+    loaded.scenarios.push_back(std::move(s).value());
+    loaded.texts.push_back(std::move(text));
+  }
+  for (const Scenario& s : loaded.scenarios) {
+    if (args.flag("commonroad-solution") && !s.commonroad) {
+      std::cerr << s.source_path
+                << ": /: --commonroad-solution needs CommonRoad input (an .xml "
+                   "file, or a scenario from apfplan import, with a /commonroad block)\n";
+      return std::nullopt;
+    }
+  }
+  return loaded;
+}
+
+// The experiment's spec from the arguments, or nullopt after one line on stderr.
+std::optional<RunExperimentSpec> parse_run(const Args& args, const std::vector<std::string>& argv) {
+  auto variants = parse_variants(args.value("variants").value_or("all"));
+  auto sampling = parse_sampling(args.value("sampling").value_or("adaptive"));
+  if (!variants || !sampling) {
+    std::cerr << "apfplan run: " << (!variants ? variants.error() : sampling.error()).message
+              << "\n";
+    return std::nullopt;
+  }
+  const std::optional<int> jobs = jobs_option(args.value("jobs"), "run");
+  if (!jobs) return std::nullopt;
+  std::optional<LoadedScenarios> loaded = load_scenarios(args);
+  if (!loaded) return std::nullopt;
+  RunExperimentSpec spec;
+  spec.scenarios = std::move(loaded->scenarios);
+  spec.scenario_texts = std::move(loaded->texts);
+  spec.guides = *variants;
+  spec.sampling = *sampling;
+  spec.jobs = *jobs;
+  spec.solutions = args.flag("commonroad-solution");
+  spec.out = *args.value("out");
+  spec.command = {"apfplan", "run"};
+  spec.command.insert(spec.command.end(), argv.begin(), argv.end());
+  return spec;
+}
+
+// One line per run on stdout.
+void print_run_line(const RunOutcome& o) {
+  const RunMetrics& m = o.metrics;
+  std::cout << m.scenario << " " << m.variant << " " << m.sampling << ": progress "
+            << fixed(m.progress, 1) << " m, collisions " << m.collision_steps << " steps ("
+            << m.safety.at_fault_collisions << " of " << m.safety.collision_events
+            << " events at fault), ok/fallback/stop/emergency " << m.status_ok << "/"
+            << m.status_fallback << "/" << m.status_stop << "/" << m.status_emergency
+            << ", plan median " << fixed(m.timing.plan_median, 2) << " ms"
+            << (m.goal_reached < 0 ? ""
+                : m.goal_reached   ? ", goal reached"
+                                   : ", goal not reached");
+  if (o.job.scenario->commonroad) std::cout << ", " << ks2_verdict(m.feasibility);
+  std::cout << "\n";
+}
+
+// --render: the figures of the folder just written; the exit code.
+int render_figures(const std::filesystem::path& out) {
+  auto figures = render::render_run(out, {});
+  if (!figures) {
+    std::cerr << "apfplan run: " << figures.error().message << "\n";
+    return kExitFailure;
+  }
+  for (const std::string& path : figures->written) std::cout << path << "\n";
+  for (const std::string& skipped : figures->skipped) std::cerr << "skipped " << skipped << "\n";
+  return kExitOk;
+}
+
+}  // namespace
+
 int run_run(const std::vector<std::string>& argv) {
   Args args({"out", "variants", "sampling", "set", "jobs", "planning-problem"},
             {"render", "commonroad-solution"});
@@ -68,126 +163,28 @@ int run_run(const std::vector<std::string>& argv) {
     std::cerr << "apfplan run: need at least one SCENARIO and --out DIR (apfplan run --help)\n";
     return kExitUsage;
   }
-  auto variants = parse_variants(args.value("variants").value_or("all"));
-  auto sampling = parse_sampling(args.value("sampling").value_or("adaptive"));
-  if (!variants || !sampling) {
-    std::cerr << "apfplan run: " << (!variants ? variants.error() : sampling.error()).message << "\n";
-    return kExitUsage;
-  }
-  const std::optional<int> jobs_arg = jobs_option(args.value("jobs"), "run");
-  if (!jobs_arg) return kExitUsage;
-  const int jobs = *jobs_arg;
-  std::vector<Scenario> scenarios;
-  std::vector<std::string> texts;  // what scenario.json of each scenario folder holds
-  std::set<std::string> names;
-  for (const std::string& path : args.positional()) {
-    std::string text;
-    auto s = load_with_overrides(path, args.values("set"), args.value("planning-problem").value_or(""),
-                                 &text);
-    if (!s) {
-      std::cerr << s.error().message << "\n";
-      return kExitUsage;
-    }
-    if (!names.insert(s->name).second) {
-      std::cerr << path << ": /name: '" << s->name
-                << "' is the name of another scenario of this run (output folders would clash)\n";
-      return kExitUsage;
-    }
-    scenarios.push_back(std::move(s).value());
-    texts.push_back(std::move(text));
-  }
-  const bool solutions = args.flag("commonroad-solution");
-  if (solutions) {
-    for (const Scenario& s : scenarios) {
-      if (!s.commonroad) {
-        std::cerr << s.source_path << ": /: --commonroad-solution needs CommonRoad input (an .xml "
-                     "file, or a scenario from apfplan import, with a /commonroad block)\n";
-        return kExitUsage;
-      }
-    }
-  }
-  const std::string start = utc_now_iso8601();
-  std::vector<RunJob> list;
-  std::vector<const Scenario*> scenario_ptrs;
-  for (const Scenario& s : scenarios) {
-    scenario_ptrs.push_back(&s);
-    for (const GuideKind v : *variants) {
-      for (const SamplingMode m : *sampling) list.push_back({&s, v, m});
-    }
-  }
-  const std::filesystem::path out = *args.value("out");
-  // Each scenario file is copied next to its runs, so figures and re-runs need nothing else.
-  for (std::size_t i = 0; i < scenarios.size(); ++i) {
-    Status st = write_file_atomic(out / scenarios[i].name / "scenario.json", texts[i]);
-    if (!st) {
-      std::cerr << "apfplan run: " << st.error().message << "\n";
-      return kExitFailure;
-    }
-  }
-  const Batch batch = run_batch("run", list, jobs, out, [&](const RunOutcome& o, int done) {
-    std::fprintf(stderr, "\r%d/%zu runs done (last: %s %s %s, %.1f s)   ", done, list.size(),
+  std::optional<RunExperimentSpec> spec = parse_run(args, argv);
+  if (!spec) return kExitUsage;
+  const bool tty = ::isatty(STDERR_FILENO) != 0;
+  spec->progress = [tty](const RunOutcome& o, int done, std::size_t total) {
+    if (!tty) return;
+    std::fprintf(stderr, "\r%d/%zu runs done (last: %s %s %s, %.1f s)   ", done, total,
                  o.job.scenario->name.c_str(), std::string(to_string(o.job.variant)).c_str(),
                  std::string(to_string(o.job.sampling)).c_str(), o.wall_s);
-  });
-  if (batch.exit_code != 0) return batch.exit_code;
-  const std::vector<RunOutcome>& outcomes = batch.outcomes;
-  int rc = kExitOk;
-  std::vector<RunMetrics> metrics;
-  for (const RunOutcome& o : outcomes) {
-    if (!o.written) {
-      std::cerr << "apfplan run: " << o.written.error().message << "\n";
-      rc = kExitFailure;
-    }
-    metrics.push_back(o.metrics);
-    if (solutions && o.written) {
-      const auto dir = out / o.job.scenario->name /
-                       variant_folder(to_string(o.job.variant), to_string(o.job.sampling));
-      if (Status st = write_solution(dir, *o.job.scenario); !st) {
-        std::cerr << "apfplan run: " << st.error().message << "\n";
-        rc = kExitFailure;
-      }
-    }
+    if (static_cast<std::size_t>(done) == total) std::fprintf(stderr, "\n");
+  };
+  install_interrupt_handlers();
+  const ExperimentResult result = run_experiment(*spec);
+  if (result.interrupted) {
+    const int rc = report_interrupt("run", result.outcomes);
+    if (tty) std::fprintf(stderr, "\n");
+    return rc;
   }
-  const Params& p0 = scenarios.front().params;
-  for (const auto& [name, table] :
-       {std::pair{std::string("runs"), runs_table(metrics)},
-        std::pair{std::string("clearance"), clearance_table(metrics, p0.safety.gap_min, p0.safety.gap_max)},
-        std::pair{std::string("safety"), safety_table(metrics)},
-        std::pair{std::string("collisions"), collisions_table(metrics)}}) {
-    if (Status st = write_table(out / "tables", name, table); !st) {
-      std::cerr << "apfplan run: " << st.error().message << "\n";
-      rc = kExitFailure;
-    }
-  }
-  std::vector<std::string> command = {"apfplan", "run"};
-  command.insert(command.end(), argv.begin(), argv.end());
-  const auto manifest = make_manifest(scenario_ptrs, outcomes, command, start, jobs);
-  if (Status st = write_file_atomic(out / "manifest.json", manifest.dump(2) + "\n"); !st) {
-    std::cerr << "apfplan run: " << st.error().message << "\n";
-    rc = kExitFailure;
-  }
-  for (std::size_t i = 0; i < metrics.size(); ++i) {
-    const RunMetrics& m = metrics[i];
-    std::cout << m.scenario << " " << m.variant << " " << m.sampling << ": progress "
-              << fixed(m.progress, 1) << " m, collisions " << m.collision_steps << " steps ("
-              << m.safety.at_fault_collisions << " of " << m.safety.collision_events
-              << " events at fault), ok/fallback/stop/emergency "
-              << m.status_ok << "/" << m.status_fallback << "/" << m.status_stop << "/"
-              << m.status_emergency
-              << ", plan median " << fixed(m.timing.plan_median, 2) << " ms"
-              << (m.goal_reached < 0 ? "" : m.goal_reached ? ", goal reached" : ", goal not reached");
-    if (outcomes[i].job.scenario->commonroad) std::cout << ", " << ks2_verdict(m.feasibility);
-    std::cout << "\n";
-  }
-  if (args.flag("render")) {
-    auto figures = render::render_run(out, {});
-    if (!figures) {
-      std::cerr << "apfplan run: " << figures.error().message << "\n";
-      return kExitFailure;
-    }
-    for (const std::string& path : figures->written) std::cout << path << "\n";
-    for (const std::string& skipped : figures->skipped) std::cerr << "skipped " << skipped << "\n";
-  }
+  for (const std::string& e : result.errors) std::cerr << "apfplan run: " << e << "\n";
+  if (result.outcomes.empty() && !result.errors.empty()) return kExitFailure;
+  for (const RunOutcome& o : result.outcomes) print_run_line(o);
+  int rc = result.errors.empty() ? kExitOk : kExitFailure;
+  if (args.flag("render") && render_figures(spec->out) != kExitOk) rc = kExitFailure;
   return rc;
 }
 

@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cstdio>
 #include <iostream>
+#include <optional>
 
 #include "app/args.h"
 #include "app/commands.h"
@@ -57,31 +58,21 @@ bool parse_integer(const std::string& text, T& value) {
   return ec == std::errc() && ptr == text.data() + text.size();
 }
 
-}  // namespace
-
-int run_stress(const std::vector<std::string>& argv) {
-  Args args({"out", "count", "seed", "jobs", "duration"}, {});
-  if (!args.parse(argv)) {
-    std::cerr << "apfplan stress: " << args.error() << "\n";
-    return kExitUsage;
-  }
-  if (!args.positional().empty() || !args.value("out")) {
-    std::cerr << "apfplan stress: need --out DIR and no other arguments (apfplan stress --help)\n";
-    return kExitUsage;
-  }
+// --count, --seed, --jobs and --duration, or nullopt after one line on stderr.
+std::optional<stress::StressOptions> parse_options(const Args& args) {
   stress::StressOptions options;
   options.jobs = default_jobs();
   if (auto v = args.value("count"); v && (!parse_integer(*v, options.count) || options.count < 1)) {
     std::cerr << "apfplan stress: --count: expected a positive integer, got '" << *v << "'\n";
-    return kExitUsage;
+    return std::nullopt;
   }
   if (auto v = args.value("seed"); v && !parse_integer(*v, options.seed)) {
     std::cerr << "apfplan stress: --seed: expected an integer 0 to 2^64 - 1, got '" << *v << "'\n";
-    return kExitUsage;
+    return std::nullopt;
   }
   if (auto v = args.value("jobs"); v && (!parse_integer(*v, options.jobs) || options.jobs < 1)) {
     std::cerr << "apfplan stress: --jobs: expected a positive integer, got '" << *v << "'\n";
-    return kExitUsage;
+    return std::nullopt;
   }
   if (auto v = args.value("duration")) {
     const auto [ptr, ec] = std::from_chars(v->data(), v->data() + v->size(), options.duration_s);
@@ -89,24 +80,14 @@ int run_stress(const std::vector<std::string>& argv) {
         !(options.duration_s <= 3600.0)) {
       std::cerr << "apfplan stress: --duration: expected seconds in [0.1, 3600], got '" << *v
                 << "'\n";
-      return kExitUsage;
+      return std::nullopt;
     }
   }
-  const std::filesystem::path out = *args.value("out");
-  const bool tty = ::isatty(STDERR_FILENO) != 0;
-  const auto start = std::chrono::steady_clock::now();
-  const stress::StressResult result = stress::run_stress(options, [&](int done) {
-    if (!tty) return;
-    std::fprintf(stderr, "\r%d/%d scenarios done   ", done, options.count);
-    if (done == options.count) std::fprintf(stderr, "\n");
-  });
-  const double wall_s =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  int rc = stress::passed(result) ? kExitOk : kExitFailure;
-  if (Status st = stress::write_stress_outputs(result, out); !st) {
-    std::cerr << "apfplan stress: " << st.error().message << "\n";
-    rc = kExitFailure;
-  }
+  return options;
+}
+
+// The stress table, where each kind of failure was kept, and the verdict, on stdout.
+void print_summary(const stress::StressResult& result, const std::filesystem::path& out) {
   std::cout << stress::stress_table(result).markdown();
   const Table failures = stress::failures_table(result);
   for (const stress::FailureKind kind : stress::kAllFailureKinds) {
@@ -124,8 +105,41 @@ int run_stress(const std::vector<std::string>& argv) {
   std::cout << "\n"
             << (out / "stress.md").string() << ": "
             << (stress::passed(result) ? "passed" : "FAILED") << "\n";
-  std::fprintf(stderr, "%d scenarios x 4 guide lines in %.1f s with %d jobs\n", options.count,
-               wall_s, options.jobs);
+}
+
+}  // namespace
+
+int run_stress(const std::vector<std::string>& argv) {
+  Args args({"out", "count", "seed", "jobs", "duration"}, {});
+  if (!args.parse(argv)) {
+    std::cerr << "apfplan stress: " << args.error() << "\n";
+    return kExitUsage;
+  }
+  if (!args.positional().empty() || !args.value("out")) {
+    std::cerr << "apfplan stress: need --out DIR and no other arguments (apfplan stress --help)\n";
+    return kExitUsage;
+  }
+  const std::optional<stress::StressOptions> options = parse_options(args);
+  if (!options) return kExitUsage;
+  const std::filesystem::path out = *args.value("out");
+  const bool tty = ::isatty(STDERR_FILENO) != 0;
+  const auto start = std::chrono::steady_clock::now();
+  const int count = options->count;
+  const stress::StressResult result = stress::run_stress(*options, [&](int done) {
+    if (!tty) return;
+    std::fprintf(stderr, "\r%d/%d scenarios done   ", done, count);
+    if (done == count) std::fprintf(stderr, "\n");
+  });
+  const double wall_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  int rc = stress::passed(result) ? kExitOk : kExitFailure;
+  if (Status st = stress::write_stress_outputs(result, out); !st) {
+    std::cerr << "apfplan stress: " << st.error().message << "\n";
+    rc = kExitFailure;
+  }
+  print_summary(result, out);
+  std::fprintf(stderr, "%d scenarios x 4 guide lines in %.1f s with %d jobs\n", options->count,
+               wall_s, options->jobs);
   return rc;
 }
 

@@ -7,6 +7,7 @@
 #include <iostream>
 #include <nlohmann/json.hpp>
 #include <set>
+#include <variant>
 
 #include "app/args.h"
 #include "app/cli_util.h"
@@ -151,63 +152,71 @@ void print_progress(const std::string& name, const SweepProgress& p) {
 
 }  // namespace
 
-int run_sweep(const std::vector<std::string>& argv) {
-  Args args({"out", "jobs", "shard"}, {"verbose", "dry-run"});
-  if (!args.parse(argv)) {
-    std::cerr << "apfplan sweep: " << args.error() << "\n";
-    return kExitUsage;
-  }
-  const bool dry_run = args.flag("dry-run");
-  if (args.positional().size() != 1 || (!args.value("out") && !dry_run)) {
-    std::cerr << "apfplan sweep: need one SWEEP.json and --out DIR (apfplan sweep --help)\n";
-    return kExitUsage;
-  }
+namespace {
+
+// A sweep file expanded, with the indices of this shard's runs.
+struct SweepInvocation {
+  SweepSpec spec;
+  SweepPlan plan;
+  Shard shard;
+  std::vector<std::size_t> indices;
+  int jobs = 1;
+};
+
+// The sweep of the arguments, or nullopt after one line on stderr.
+std::optional<SweepInvocation> parse_sweep(const Args& args) {
+  SweepInvocation inv;
   auto jobs = parse_jobs(args);
   if (!jobs) {
     std::cerr << "apfplan sweep: " << jobs.error().message << "\n";
-    return kExitUsage;
+    return std::nullopt;
   }
-  Shard shard;
+  inv.jobs = *jobs;
   if (const auto s = args.value("shard")) {
     auto parsed = parse_shard(*s);
     if (!parsed) {
       std::cerr << "apfplan sweep: " << parsed.error().message << "\n";
-      return kExitUsage;
+      return std::nullopt;
     }
-    shard = *parsed;
+    inv.shard = *parsed;
   }
   auto spec = load_sweep(args.positional().front());
-  if (!spec) {
-    std::cerr << spec.error().message << "\n";
-    return kExitUsage;
-  }
-  auto plan = expand_sweep(*spec);
+  auto plan = spec ? expand_sweep(*spec) : Result<SweepPlan>(spec.error());
   if (!plan) {
     std::cerr << plan.error().message << "\n";
-    return kExitUsage;
+    return std::nullopt;
   }
-  std::vector<std::size_t> indices;
-  for (const SweepRun& run : plan->runs) {
-    if (shard.contains(run.index)) indices.push_back(run.index);
+  inv.spec = std::move(spec).value();
+  inv.plan = std::move(plan).value();
+  for (const SweepRun& run : inv.plan.runs) {
+    if (inv.shard.contains(run.index)) inv.indices.push_back(run.index);
   }
-  if (dry_run) {
-    std::cout << "index\trun_id\tscenario\tvariant\tsampling\tseed";
-    for (const ParamSpec* p : plan->params) std::cout << "\t" << p->name;
-    std::cout << "\n";
-    for (const std::size_t i : indices) {
-      const SweepRun& r = plan->runs[i];
-      std::cout << r.index << "\t" << r.id << "\t" << plan->scenarios[r.scenario].name << "\t"
-                << to_string(r.variant) << "\t" << to_string(r.sampling) << "\t" << r.seed;
-      for (std::size_t j = 0; j < plan->params.size(); ++j) {
-        std::cout << "\t" << canonical_value(*plan->params[j], r.values[j]);
-      }
-      std::cout << "\n";
+  return inv;
+}
+
+// --dry-run: the runs of this shard, one line each.
+void print_runs(const SweepInvocation& inv) {
+  const SweepPlan& plan = inv.plan;
+  std::cout << "index\trun_id\tscenario\tvariant\tsampling\tseed";
+  for (const ParamSpec* p : plan.params) std::cout << "\t" << p->name;
+  std::cout << "\n";
+  for (const std::size_t i : inv.indices) {
+    const SweepRun& r = plan.runs[i];
+    std::cout << r.index << "\t" << r.id << "\t" << plan.scenarios[r.scenario].name << "\t"
+              << to_string(r.variant) << "\t" << to_string(r.sampling) << "\t" << r.seed;
+    for (std::size_t j = 0; j < plan.params.size(); ++j) {
+      std::cout << "\t" << canonical_value(*plan.params[j], r.values[j]);
     }
-    return kExitOk;
+    std::cout << "\n";
   }
-  const fs::path db_file = fs::path(*args.value("out")) / kDbFileName;
+}
+
+// The sweep's database, warning about runs the expansion no longer has; the exit code on
+// failure.
+std::variant<SweepDb, int> open_sweep_db(const SweepInvocation& inv, const fs::path& db_file) {
   auto db = SweepDb::open_for_writing(
-      db_file, spec_db_info("sweep", *spec, plan->runs.size(), plan->params), plan->params);
+      db_file, spec_db_info("sweep", inv.spec, inv.plan.runs.size(), inv.plan.params),
+      inv.plan.params);
   if (!db) {
     std::cerr << "apfplan sweep: " << db.error().message << "\n";
     return db.error().message.find("holds the results of") != std::string::npos ||
@@ -218,7 +227,7 @@ int run_sweep(const std::vector<std::string>& argv) {
   // Runs of this sweep file whose id is not in the expansion: a scenario file changed since.
   if (auto recorded = db->run_ids()) {
     std::set<std::string> ids;
-    for (const SweepRun& r : plan->runs) ids.insert(r.id);
+    for (const SweepRun& r : inv.plan.runs) ids.insert(r.id);
     const auto stale = static_cast<std::size_t>(std::count_if(
         recorded->begin(), recorded->end(), [&](const std::string& id) { return !ids.count(id); }));
     if (stale > 0) {
@@ -227,46 +236,38 @@ int run_sweep(const std::vector<std::string>& argv) {
                    "ran?); they are kept, and reports include them\n";
     }
   }
-  const bool tty = ::isatty(STDERR_FILENO) != 0;
-  const bool verbose = args.flag("verbose");
-  RunnerOptions options;
-  options.jobs = *jobs;
-  options.on_commit = [&](const RunRecord& r, const SweepProgress& p) {
+  return std::move(db).value();
+}
+
+// After each committed run: with --verbose its line on stdout, on a terminal the progress.
+std::function<void(const RunRecord&, const SweepProgress&)> commit_printer(std::string name,
+                                                                           bool verbose, bool tty) {
+  return [name = std::move(name), verbose, tty](const RunRecord& r, const SweepProgress& p) {
     if (verbose) {
       std::printf("%s %s %s %s %s %.2f s\n", r.run_id.c_str(),
                   std::string(to_string(r.status)).c_str(), r.scenario.c_str(), r.variant.c_str(),
                   r.sampling.c_str(), r.wall_s);
       std::fflush(stdout);
     }
-    if (tty) print_progress(spec->name, p);
+    if (tty) print_progress(name, p);
   };
-  if (tty) {
-    SweepProgress p0;
-    p0.total = indices.size();
-    print_progress(spec->name, p0);
-  }
-  install_interrupt_handlers();
-  const RunnerResult result = run_sweep_plan(*plan, indices, *db, options);
-  if (tty) std::fprintf(stderr, "\n");
-  if (const int sig = interrupt_signal()) {
-    const SweepProgress& q = result.progress;
-    std::cerr << "apfplan sweep: interrupted by " << signal_name(sig) << " after " << q.done - q.skipped
-              << " of " << q.total - q.skipped
-              << " runs; each finished run is committed, rerun the same command to continue\n";
-    return interrupted_exit_code(sig);
-  }
+}
+
+// The summary line on stdout and the exit code, once the runs are done.
+int report_sweep(const SweepInvocation& inv, SweepDb& db, const RunnerResult& result,
+                 const fs::path& db_file) {
   const SweepProgress& p = result.progress;
   // Errors recorded by an earlier invocation count too: the sweep is not clean until they
   // are removed from the database and rerun.
   std::size_t errors_before = 0;
-  if (auto errors = db->runs_with_status("error")) {
-    for (const std::size_t i : *errors) errors_before += shard.contains(i) ? 1 : 0;
+  if (auto errors = db.runs_with_status("error")) {
+    for (const std::size_t i : *errors) errors_before += inv.shard.contains(i) ? 1 : 0;
   }
   std::printf(
       "sweep %s: %zu runs (shard %zu/%zu of %zu), %zu already recorded, %zu run now (%zu ok, "
       "%zu collision, %zu error) in %.1f s, %.2f runs/s -> %s\n",
-      spec->name.c_str(), p.total, shard.index, shard.count, plan->runs.size(), p.skipped,
-      p.done - p.skipped, p.ok, p.collisions, p.errors, p.elapsed_s, p.runs_per_s(),
+      inv.spec.name.c_str(), p.total, inv.shard.index, inv.shard.count, inv.plan.runs.size(),
+      p.skipped, p.done - p.skipped, p.ok, p.collisions, p.errors, p.elapsed_s, p.runs_per_s(),
       db_file.c_str());
   if (!result.written) {
     std::cerr << "apfplan sweep: " << result.written.error().message << "\n";
@@ -278,6 +279,52 @@ int run_sweep(const std::vector<std::string>& argv) {
     return kExitFailure;
   }
   return kExitOk;
+}
+
+}  // namespace
+
+int run_sweep(const std::vector<std::string>& argv) {
+  Args args({"out", "jobs", "shard"}, {"verbose", "dry-run"});
+  if (!args.parse(argv)) {
+    std::cerr << "apfplan sweep: " << args.error() << "\n";
+    return kExitUsage;
+  }
+  const bool dry_run = args.flag("dry-run");
+  if (args.positional().size() != 1 || (!args.value("out") && !dry_run)) {
+    std::cerr << "apfplan sweep: need one SWEEP.json and --out DIR (apfplan sweep --help)\n";
+    return kExitUsage;
+  }
+  std::optional<SweepInvocation> inv = parse_sweep(args);
+  if (!inv) return kExitUsage;
+  if (dry_run) {
+    print_runs(*inv);
+    return kExitOk;
+  }
+  const fs::path db_file = fs::path(*args.value("out")) / kDbFileName;
+  auto opened = open_sweep_db(*inv, db_file);
+  if (const int* rc = std::get_if<int>(&opened)) return *rc;
+  SweepDb& db = std::get<SweepDb>(opened);
+  const bool tty = ::isatty(STDERR_FILENO) != 0;
+  RunnerOptions options;
+  options.jobs = inv->jobs;
+  options.on_commit = commit_printer(inv->spec.name, args.flag("verbose"), tty);
+  const std::string& name = inv->spec.name;
+  if (tty) {
+    SweepProgress p0;
+    p0.total = inv->indices.size();
+    print_progress(name, p0);
+  }
+  install_interrupt_handlers();
+  const RunnerResult result = run_sweep_plan(inv->plan, inv->indices, db, options);
+  if (tty) std::fprintf(stderr, "\n");
+  if (const int sig = interrupt_signal()) {
+    const SweepProgress& q = result.progress;
+    std::cerr << "apfplan sweep: interrupted by " << signal_name(sig) << " after "
+              << q.done - q.skipped << " of " << q.total - q.skipped
+              << " runs; each finished run is committed, rerun the same command to continue\n";
+    return interrupted_exit_code(sig);
+  }
+  return report_sweep(*inv, db, result, db_file);
 }
 
 int run_merge(const std::vector<std::string>& argv) {
@@ -382,6 +429,59 @@ int run_sweep_report(const std::vector<std::string>& argv) {
   return kExitOk;
 }
 
+namespace {
+
+// One line per evaluation on stderr.
+void print_evaluation(const TuneSpec& spec, const TuneEvaluation& e) {
+  std::fprintf(stderr, "tune %s: evaluation %d: objective %.6f (", spec.name.c_str(), e.index + 1,
+               e.objective);
+  for (std::size_t j = 0; j < e.values.size(); ++j) {
+    std::fprintf(stderr, "%s%s=%s", j == 0 ? "" : ", ",
+                 std::string(spec.params[j].spec->name).c_str(),
+                 canonical_value(*spec.params[j].spec, e.values[j]).c_str());
+  }
+  std::fprintf(stderr, ")%s\n", e.ran == 0 ? " [from the database]" : "");
+}
+
+// best_planner.json and tune_summary.json, the block on stdout; the exit code.
+int write_tune_results(const TuneSpec& spec, const TuneResult& result, SweepDb& db,
+                       const fs::path& out) {
+  const TuneEvaluation& best = result.evaluations.at(result.best);
+  nlohmann::json summary = {
+      {"tune", spec.name},
+      {"source", spec.source_path},
+      {"sha256", spec.sha256},
+      {"algorithm", std::string(to_string(spec.algorithm))},
+      {"evaluations", result.evaluations.size()},
+      {"stop_reason", result.stop_reason},
+      {"best_evaluation", best.index + 1},
+      {"best_objective", best.objective},
+      {"best_run_ids", best.run_ids},
+      {"planner", result.planner_block["planner"]},
+  };
+  const std::string block = result.planner_block.dump(2) + "\n";
+  Status st = write_file_atomic(out / "best_planner.json", block);
+  if (st) st = write_file_atomic(out / "tune_summary.json", summary.dump(2) + "\n");
+  std::cout << block;
+  std::fprintf(stderr, "tune %s: best objective %.6f at evaluation %d of %zu (%s)\n",
+               spec.name.c_str(), best.objective, best.index + 1, result.evaluations.size(),
+               result.stop_reason.c_str());
+  if (!st) {
+    std::cerr << "apfplan tune: " << st.error().message << "\n";
+    return kExitFailure;
+  }
+  // An evaluation whose run failed with an error counted as a collision; say so.
+  if (auto errors = db.runs_with_status("error"); errors && !errors->empty()) {
+    std::cerr << "apfplan tune: " << errors->size()
+              << " run(s) failed with an error (see the runs table's error column); they "
+                 "counted as collisions\n";
+    return kExitFailure;
+  }
+  return kExitOk;
+}
+
+}  // namespace
+
 int run_tune(const std::vector<std::string>& argv) {
   Args args({"out", "jobs"}, {});
   if (!args.parse(argv)) {
@@ -398,12 +498,9 @@ int run_tune(const std::vector<std::string>& argv) {
     return kExitUsage;
   }
   auto spec = load_tune(args.positional().front());
-  if (!spec) {
-    std::cerr << spec.error().message << "\n";
-    return kExitUsage;
-  }
   // Load the scenarios first, so that a bad one is a usage error before any database exists.
-  auto scenarios = tune_scenarios(*spec, *jobs);
+  auto scenarios =
+      spec ? tune_scenarios(*spec, *jobs) : Result<std::vector<Scenario>>(spec.error());
   if (!scenarios) {
     std::cerr << scenarios.error().message << "\n";
     return kExitUsage;
@@ -417,52 +514,13 @@ int run_tune(const std::vector<std::string>& argv) {
                                                                                  : kExitFailure;
   }
   install_interrupt_handlers();
-  auto result = sweep::run_tune(*spec, *db, *jobs, [&](const TuneEvaluation& e) {
-    std::fprintf(stderr, "tune %s: evaluation %d: objective %.6f (", spec->name.c_str(),
-                 e.index + 1, e.objective);
-    for (std::size_t j = 0; j < e.values.size(); ++j) {
-      std::fprintf(stderr, "%s%s=%s", j == 0 ? "" : ", ",
-                   std::string(spec->params[j].spec->name).c_str(),
-                   canonical_value(*spec->params[j].spec, e.values[j]).c_str());
-    }
-    std::fprintf(stderr, ")%s\n", e.ran == 0 ? " [from the database]" : "");
-  });
+  auto result = sweep::run_tune(*spec, *db, *jobs,
+                                [&](const TuneEvaluation& e) { print_evaluation(*spec, e); });
   if (!result) {
     std::cerr << "apfplan tune: " << result.error().message << "\n";
     return interrupted() ? interrupted_exit_code(interrupt_signal()) : kExitFailure;
   }
-  const TuneEvaluation& best = result->evaluations.at(result->best);
-  nlohmann::json summary = {
-      {"tune", spec->name},
-      {"source", spec->source_path},
-      {"sha256", spec->sha256},
-      {"algorithm", std::string(to_string(spec->algorithm))},
-      {"evaluations", result->evaluations.size()},
-      {"stop_reason", result->stop_reason},
-      {"best_evaluation", best.index + 1},
-      {"best_objective", best.objective},
-      {"best_run_ids", best.run_ids},
-      {"planner", result->planner_block["planner"]},
-  };
-  const std::string block = result->planner_block.dump(2) + "\n";
-  Status st = write_file_atomic(out / "best_planner.json", block);
-  if (st) st = write_file_atomic(out / "tune_summary.json", summary.dump(2) + "\n");
-  std::cout << block;
-  std::fprintf(stderr, "tune %s: best objective %.6f at evaluation %d of %zu (%s)\n",
-               spec->name.c_str(), best.objective, best.index + 1, result->evaluations.size(),
-               result->stop_reason.c_str());
-  if (!st) {
-    std::cerr << "apfplan tune: " << st.error().message << "\n";
-    return kExitFailure;
-  }
-  // An evaluation whose run failed with an error counted as a collision; say so.
-  if (auto errors = db->runs_with_status("error"); errors && !errors->empty()) {
-    std::cerr << "apfplan tune: " << errors->size()
-              << " run(s) failed with an error (see the runs table's error column); they "
-                 "counted as collisions\n";
-    return kExitFailure;
-  }
-  return kExitOk;
+  return write_tune_results(*spec, *result, *db, out);
 }
 
 }  // namespace apfplan::cli
