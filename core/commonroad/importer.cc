@@ -73,12 +73,57 @@ nlohmann::json lanelet_shapes(const Lanelets& lanelets, const Route& route) {
   return shapes;
 }
 
+// The imported scenario's description: the file, the route, the lanes, the speed limit.
+std::string describe_import(const FileHeader& header, const std::string& problem_id,
+                            const Route& route, const RoadSpeedLimits& limits) {
+  const std::string& benchmark = header.benchmark;
+  const std::string& version = header.version;
+  std::string route_names;
+  for (const RouteStep& step : route.steps) {
+    route_names += step.move == LaneMove::kStart       ? ""
+                   : step.move == LaneMove::kSuccessor ? " -> "
+                   : step.move == LaneMove::kLeft      ? " -> (lane change left) "
+                                                       : " -> (lane change right) ";
+    route_names += step.lanelet->id;
+  }
+  std::string spine_names;
+  for (const Lanelet* l : route.spine) spine_names += (spine_names.empty() ? "" : ", ") + l->id;
+  const std::size_t lanes_left = route.lanes_left(), lanes_right = route.lanes_right();
+
+  return "Imported from CommonRoad " + benchmark + " (format " + version + "), planning problem " +
+         problem_id + ": route " + route_names + "; reference line along lanelets " + spine_names +
+         "; " + std::to_string(lanes_right) + " lanes right (" +
+         std::to_string(route.oncoming_right) + " oncoming) and " + std::to_string(lanes_left) +
+         " left (" + std::to_string(route.oncoming_left) + " oncoming) of the reference lane" +
+         (route.goal_offset != 0
+              ? "; the goal's lane is " + std::to_string(std::abs(route.goal_offset)) +
+                    (route.goal_offset > 0 ? " left" : " right") + " of it"
+              : "") +
+         "; speed limit " + (limits.source.empty() ? "none given" : "from the " + limits.source) +
+         ".";
+}
+
 struct Importer {
   std::string source;
   std::vector<std::string> warnings;
   std::vector<std::pair<std::string, std::string>> origins;
 
   nlohmann::json run(const pugi::xml_node root, const std::string& wanted_problem);
+
+  // The road's stations along each spine lanelet: /road/lane_edges/K and the line come from it.
+  void note_lane_edge_origins(const Route& route, const ReferenceLine& line,
+                              const nlohmann::json& edges) {
+    for (const Lanelet* l : route.spine) {
+      double s_from = 0.0, s_to = 0.0, unused = 0.0;
+      xy_to_frenet(line, l->centre.front()[0], l->centre.front()[1], s_from, unused);
+      xy_to_frenet(line, l->centre.back()[0], l->centre.back()[1], s_to, unused);
+      for (std::size_t k = 0; k < edges.size(); ++k) {
+        const double s = edges[k]["s"].get<double>();
+        if (s >= s_from - 0.5 && s <= s_to + 0.5)
+          origins.emplace_back("/road/lane_edges/" + std::to_string(k), path_of(l->node));
+      }
+    }
+  }
 };
 
 // The steps in the order the file is checked (the first error is the one reported, and the
@@ -113,16 +158,7 @@ nlohmann::json Importer::run(const pugi::xml_node root, const std::string& wante
   for (std::size_t i = 0; i < obstacle_paths.size(); ++i) {
     origins.emplace_back("/obstacles/" + std::to_string(i), obstacle_paths[i]);
   }
-  // The road's stations along each spine lanelet: /road/lane_edges/K and the line come from it.
-  for (const Lanelet* l : route.spine) {
-    double s_from = 0.0, s_to = 0.0, unused = 0.0;
-    xy_to_frenet(line, l->centre.front()[0], l->centre.front()[1], s_from, unused);
-    xy_to_frenet(line, l->centre.back()[0], l->centre.back()[1], s_to, unused);
-    for (std::size_t k = 0; k < edges.size(); ++k) {
-      const double s = edges[k]["s"].get<double>();
-      if (s >= s_from - 0.5 && s <= s_to + 0.5) origins.emplace_back("/road/lane_edges/" + std::to_string(k), path_of(l->node));
-    }
-  }
+  note_lane_edge_origins(route, line, edges);
   origins.emplace_back("/road", path_of(route.spine.front()->node));
   origins.emplace_back("/ego", path_of(problem.initial));
   origins.emplace_back("/goal", path_of(child(problem.node, "goalState")));
@@ -132,30 +168,11 @@ nlohmann::json Importer::run(const pugi::xml_node root, const std::string& wante
   // when the scenario gives no limit.
   const double target = std::max(limits.samples.empty() ? ego.speed : limits.top, 0.5);
 
-  std::string route_names;
-  for (const RouteStep& step : route.steps) {
-    route_names += step.move == LaneMove::kStart       ? ""
-                   : step.move == LaneMove::kSuccessor ? " -> "
-                   : step.move == LaneMove::kLeft      ? " -> (lane change left) "
-                                                       : " -> (lane change right) ";
-    route_names += step.lanelet->id;
-  }
-  std::string spine_names;
-  for (const Lanelet* l : route.spine) spine_names += (spine_names.empty() ? "" : ", ") + l->id;
   const std::size_t lanes_left = route.lanes_left(), lanes_right = route.lanes_right();
-
   nlohmann::json doc;
   doc["schema"] = "apfplan.scenario/1";
   doc["name"] = benchmark;
-  doc["description"] =
-      "Imported from CommonRoad " + benchmark + " (format " + version + "), planning problem " + problem.id +
-      ": route " + route_names + "; reference line along lanelets " + spine_names + "; " +
-      std::to_string(lanes_right) + " lanes right (" + std::to_string(route.oncoming_right) + " oncoming) and " +
-      std::to_string(lanes_left) + " left (" + std::to_string(route.oncoming_left) + " oncoming) of the reference lane" +
-      (route.goal_offset != 0 ? "; the goal's lane is " + std::to_string(std::abs(route.goal_offset)) +
-                                    (route.goal_offset > 0 ? " left" : " right") + " of it"
-                              : "") +
-      "; speed limit " + (limits.source.empty() ? "none given" : "from the " + limits.source) + ".";
+  doc["description"] = describe_import(header, problem.id, route, limits);
   doc["road"] = {{"reference_points", xy_array(road.reference)},
                  {"lane_edges", edges},
                  {"lanes_left", lanes_left},

@@ -104,6 +104,71 @@ bool crossing_at(const ObstacleRecord& o, const ReferenceLine& line, double cros
   return std::abs(o.speed * std::sin(relative)) > crossing_speed;
 }
 
+// The records of one run, obstacle by obstacle, with which of them cross the road.
+struct PassRecords {
+  const SimulationResult& result;
+  std::size_t n;               // obstacles
+  std::vector<char> crossing;  // per record
+
+  const ObstacleRecord& at(std::size_t k, std::size_t i) const {
+    return result.obstacles[k * n + i];
+  }
+  bool crosses(std::size_t k, std::size_t i) const { return crossing[k * n + i] != 0; }
+};
+
+// Each passing step's gap against the band [e(v), gap_max] of Eq. 4; the side of the pass and
+// the gap to the lane's centre at the least gap.
+void classify_steps(const PassRecords& r, std::size_t i, const std::vector<std::size_t>& window,
+                    const Scenario& scenario, double gap_max, PassMetrics& p) {
+  std::size_t least = window.front();
+  for (const std::size_t k : window) {
+    const double gap = r.at(k, i).lateral_gap;
+    const double e = eq4_margin(r.result.ego[k].speed);
+    p.step_gap_m.push_back(gap);
+    p.step_margin_m.push_back(e);
+    p.margin_min_m = std::isnan(p.margin_min_m) ? e : std::min(p.margin_min_m, e);
+    p.margin_max_m = std::isnan(p.margin_max_m) ? e : std::max(p.margin_max_m, e);
+    if (gap < e) {
+      ++p.below;
+      if (gap < e - kDeepBelowMargin_m) ++p.below_5cm;
+    } else if (gap > gap_max) {
+      ++p.above;
+    } else {
+      ++p.in_band;
+    }
+    if (gap < r.at(least, i).lateral_gap) least = k;
+  }
+  const ObstacleRecord& at_least = r.at(least, i);
+  p.side = r.result.ego[least].l >= at_least.l ? 1 : -1;
+  p.lane_centre_gap_m =
+      lane_centre_gap_m(scenario.road, scenario.ego.width, at_least.l, at_least.width, p.side);
+}
+
+// The least centre gap over the pass, and the room the band leaves on the pass's side.
+void measure_room(const PassRecords& r, std::size_t i, const std::vector<std::size_t>& window,
+                  const Scenario& scenario, PassMetrics& p) {
+  const double w_ego = scenario.ego.width;
+  const double band_lo = scenario.road.l_lb(), band_hi = scenario.road.l_ub();
+  for (std::size_t w = 0; w < window.size(); ++w) {
+    const std::size_t k = window[w];
+    const ObstacleRecord& o = r.at(k, i);
+    const double centre_gap = std::abs(o.l) - 0.5 * (w_ego + o.width);
+    p.centre_gap_m = std::isnan(p.centre_gap_m) ? centre_gap : std::min(p.centre_gap_m, centre_gap);
+    std::vector<LateralExtent> others;
+    for (std::size_t j = 0; j < r.n; ++j) {
+      const ObstacleRecord& q = r.at(k, j);
+      if (j == i || !q.overlap || r.crosses(k, j)) continue;
+      others.push_back({q.l - 0.5 * q.width, q.l + 0.5 * q.width});
+    }
+    const double room =
+        free_room_m(band_lo, band_hi, {o.l - 0.5 * o.width, o.l + 0.5 * o.width}, p.side, others);
+    const double excess = room - (w_ego + p.step_margin_m[w]);
+    p.room_min_m = std::isnan(p.room_min_m) ? room : std::min(p.room_min_m, room);
+    p.room_excess_min_m =
+        std::isnan(p.room_excess_min_m) ? excess : std::min(p.room_excess_min_m, excess);
+  }
+}
+
 }  // namespace
 
 std::vector<PassMetrics> compute_passes(const Scenario& scenario, const Params& params,
@@ -112,26 +177,21 @@ std::vector<PassMetrics> compute_passes(const Scenario& scenario, const Params& 
   std::vector<PassMetrics> out(n);
   const std::size_t steps = result.ego.size();
   if (n == 0 || steps == 0 || result.obstacles.size() != steps * n) return out;
-  const auto record = [&](std::size_t k, std::size_t i) -> const ObstacleRecord& {
-    return result.obstacles[k * n + i];
-  };
-  std::vector<char> crossing(result.obstacles.size());
-  for (std::size_t r = 0; r < result.obstacles.size(); ++r) {
-    crossing[r] = result.obstacles[r].present &&
-                  crossing_at(result.obstacles[r], scenario.reference_line, params.planner.crossing_speed);
+  PassRecords r{result, n, std::vector<char>(result.obstacles.size())};
+  for (std::size_t k = 0; k < result.obstacles.size(); ++k) {
+    r.crossing[k] =
+        result.obstacles[k].present &&
+        crossing_at(result.obstacles[k], scenario.reference_line, params.planner.crossing_speed);
   }
-  const double w_ego = scenario.ego.width;
   const double gap_max = params.safety.gap_max;
-  const double band_lo = scenario.road.l_lb(), band_hi = scenario.road.l_ub();
-
   for (std::size_t i = 0; i < n; ++i) {
     PassMetrics& p = out[i];
     std::vector<std::size_t> window;
     bool crosses = false;
     for (std::size_t k = 0; k < steps; ++k) {
-      if (!record(k, i).overlap) continue;
+      if (!r.at(k, i).overlap) continue;
       window.push_back(k);
-      crosses = crosses || crossing[k * n + i] != 0;
+      crosses = crosses || r.crosses(k, i);
     }
     if (window.empty()) continue;
     if (crosses) {
@@ -140,48 +200,8 @@ std::vector<PassMetrics> compute_passes(const Scenario& scenario, const Params& 
     }
     p.kind = PassKind::kPass;
     p.steps = static_cast<int>(window.size());
-    std::size_t least = window.front();
-    for (const std::size_t k : window) {
-      const double gap = record(k, i).lateral_gap;
-      const double e = eq4_margin(result.ego[k].speed);
-      p.step_gap_m.push_back(gap);
-      p.step_margin_m.push_back(e);
-      p.margin_min_m = std::isnan(p.margin_min_m) ? e : std::min(p.margin_min_m, e);
-      p.margin_max_m = std::isnan(p.margin_max_m) ? e : std::max(p.margin_max_m, e);
-      if (gap < e) {
-        ++p.below;
-        if (gap < e - kDeepBelowMargin_m) ++p.below_5cm;
-      } else if (gap > gap_max) {
-        ++p.above;
-      } else {
-        ++p.in_band;
-      }
-      if (gap < record(least, i).lateral_gap) least = k;
-    }
-    const ObstacleRecord& at_least = record(least, i);
-    p.side = result.ego[least].l >= at_least.l ? 1 : -1;
-    p.lane_centre_gap_m =
-        lane_centre_gap_m(scenario.road, w_ego, at_least.l, at_least.width, p.side);
-
-    for (std::size_t w = 0; w < window.size(); ++w) {
-      const std::size_t k = window[w];
-      const ObstacleRecord& o = record(k, i);
-      const double centre_gap = std::abs(o.l) - 0.5 * (w_ego + o.width);
-      p.centre_gap_m =
-          std::isnan(p.centre_gap_m) ? centre_gap : std::min(p.centre_gap_m, centre_gap);
-      std::vector<LateralExtent> others;
-      for (std::size_t j = 0; j < n; ++j) {
-        const ObstacleRecord& q = record(k, j);
-        if (j == i || !q.overlap || crossing[k * n + j] != 0) continue;
-        others.push_back({q.l - 0.5 * q.width, q.l + 0.5 * q.width});
-      }
-      const double room =
-          free_room_m(band_lo, band_hi, {o.l - 0.5 * o.width, o.l + 0.5 * o.width}, p.side, others);
-      const double excess = room - (w_ego + p.step_margin_m[w]);
-      p.room_min_m = std::isnan(p.room_min_m) ? room : std::min(p.room_min_m, room);
-      p.room_excess_min_m =
-          std::isnan(p.room_excess_min_m) ? excess : std::min(p.room_excess_min_m, excess);
-    }
+    classify_steps(r, i, window, scenario, gap_max, p);
+    measure_room(r, i, window, scenario, p);
     if (!(p.centre_gap_m < gap_max)) {
       p.filter = PassFilter::kNotInWay;
     } else if (!(p.room_excess_min_m >= 0.0)) {

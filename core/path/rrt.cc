@@ -149,6 +149,39 @@ std::vector<Vec2> shortcut(const RrtProblem& problem, const std::vector<Vec2>& p
   return kept;
 }
 
+// The (s, L) plane OMPL plans in, with its seeded sampler, the validity checker and the
+// checking resolution.
+std::shared_ptr<ob::SpaceInformation> space_information(const RrtProblem& problem,
+                                                        const SlBounds& box, double l_scale,
+                                                        double resolution_m) {
+  // OMPL plans in (s, L) with L = l * l_scale: its Euclidean metric (the nearest-node choice
+  // and the extension length `range`) then weighs lateral offsets l_scale times more than
+  // progress along s.
+  auto space = std::make_shared<ob::RealVectorStateSpace>(2);
+  ob::RealVectorBounds bounds(2);
+  bounds.setLow(0, box.s_lo);
+  bounds.setHigh(0, box.s_hi);
+  bounds.setLow(1, box.l_lo * l_scale);
+  bounds.setHigh(1, box.l_hi * l_scale);
+  space->setBounds(bounds);
+  const std::uint32_t sampler_seed = derive_seed(problem.seed, kSamplerStream);
+  space->setStateSamplerAllocator([sampler_seed](const ob::StateSpace* s) {
+    return std::make_shared<SeededSampler>(s, sampler_seed);
+  });
+
+  auto si = std::make_shared<ob::SpaceInformation>(space);
+  si->setStateValidityChecker([&problem, l_scale](const ob::State* st) {
+    const auto* v = st->as<ob::RealVectorStateSpace::StateType>()->values;
+    return problem.is_free(v[0], v[1] / l_scale);
+  });
+  // A step of length d in (s, L) is at most d / min(1, l_scale) long in (s, l).
+  const double step_scaled = resolution_m * std::min(1.0, l_scale);
+  si->setStateValidityCheckingResolution(
+      std::clamp(step_scaled / space->getMaximumExtent(), 1e-9, 0.5));
+  si->setup();
+  return si;
+}
+
 }  // namespace
 
 RrtResult plan_rrt(const RrtProblem& problem) {
@@ -181,31 +214,8 @@ RrtResult plan_rrt(const RrtProblem& problem) {
 
   silence_ompl();
   try {
-    // OMPL plans in (s, L) with L = l * l_scale: its Euclidean metric (the nearest-node choice
-    // and the extension length `range`) then weighs lateral offsets l_scale times more than
-    // progress along s.
-    auto space = std::make_shared<ob::RealVectorStateSpace>(2);
-    ob::RealVectorBounds bounds(2);
-    bounds.setLow(0, box.s_lo);
-    bounds.setHigh(0, box.s_hi);
-    bounds.setLow(1, box.l_lo * l_scale);
-    bounds.setHigh(1, box.l_hi * l_scale);
-    space->setBounds(bounds);
-    const std::uint32_t sampler_seed = derive_seed(problem.seed, kSamplerStream);
-    space->setStateSamplerAllocator([sampler_seed](const ob::StateSpace* s) {
-      return std::make_shared<SeededSampler>(s, sampler_seed);
-    });
-
-    auto si = std::make_shared<ob::SpaceInformation>(space);
-    si->setStateValidityChecker([&problem, l_scale](const ob::State* st) {
-      const auto* v = st->as<ob::RealVectorStateSpace::StateType>()->values;
-      return problem.is_free(v[0], v[1] / l_scale);
-    });
-    // A step of length d in (s, L) is at most d / min(1, l_scale) long in (s, l).
-    const double step_scaled = resolution_m * std::min(1.0, l_scale);
-    si->setStateValidityCheckingResolution(
-        std::clamp(step_scaled / space->getMaximumExtent(), 1e-9, 0.5));
-    si->setup();
+    const auto si = space_information(problem, box, l_scale, resolution_m);
+    const auto& space = si->getStateSpace();
 
     auto pdef = std::make_shared<ob::ProblemDefinition>(si);
     ob::ScopedState<ob::RealVectorStateSpace> start_state(space);

@@ -51,17 +51,13 @@ VariantLook look_of(const std::string& folder) {
   return look;
 }
 
-}  // namespace
+// The gap axis shown: the data's, within [kGapLo, kGapHi], on whole bins; and the range of
+// e(v) over the steps.
+struct GapRange {
+  double lo, hi, e_lo, e_hi;
+};
 
-Figure gap_distribution_figure(const std::string& suite, const std::vector<VariantGapSteps>& runs,
-                               double gap_max_m, const RenderOptions& options) {
-  const int panels = std::max<int>(1, static_cast<int>(runs.size()));
-  FigureOptions fo{.width_px = options.width,
-                   .height_px = std::max(options.height, 260 * panels),
-                   .scale = options.scale,
-                   .title = "Lateral gap on the counted passing steps, suite " + suite};
-  Figure fig(fo);
-  // The range shown: the data's, within [kGapLo, kGapHi], on whole bins.
+GapRange gap_range(const std::vector<VariantGapSteps>& runs, double gap_max_m) {
   double lo = std::numeric_limits<double>::infinity(), hi = -lo;
   double e_lo = lo, e_hi = -lo;
   for (const VariantGapSteps& r : runs) {
@@ -78,6 +74,21 @@ Figure gap_distribution_figure(const std::string& suite, const std::vector<Varia
   if (!(e_hi >= e_lo)) e_lo = e_hi = 0.87;
   lo = std::floor(std::max(kGapLo, std::min(lo, e_lo - 0.1)) / kBin) * kBin;
   hi = std::ceil(std::min(kGapHi, std::max(hi, gap_max_m + 0.1)) / kBin) * kBin;
+  return {lo, hi, e_lo, e_hi};
+}
+
+}  // namespace
+
+Figure gap_distribution_figure(const std::string& suite, const std::vector<VariantGapSteps>& runs,
+                               double gap_max_m, const RenderOptions& options) {
+  const int panels = std::max<int>(1, static_cast<int>(runs.size()));
+  FigureOptions fo{.width_px = options.width,
+                   .height_px = std::max(options.height, 260 * panels),
+                   .scale = options.scale,
+                   .title = "Lateral gap on the counted passing steps, suite " + suite};
+  Figure fig(fo);
+  const GapRange range = gap_range(runs, gap_max_m);
+  const double lo = range.lo, hi = range.hi, e_lo = range.e_lo, e_hi = range.e_hi;
   const int bins = std::max(1, static_cast<int>(std::lround((hi - lo) / kBin)));
 
   for (int p = 0; p < panels; ++p) {

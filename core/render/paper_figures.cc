@@ -91,6 +91,44 @@ class FigureWriter {
   RenderReport& report_;
 };
 
+// The figures of the planning cycles in run_dir/cycles/<scenario>/: SL and ST sampling, each
+// cycle's layers, the speed planning of one cycle.
+Status render_cycle_figures(const fs::path& run_dir, const ScenarioRuns& sr,
+                            const std::optional<double>& v_ref, const RenderOptions& options,
+                            FigureWriter& out) {
+  const std::string& name = sr.name;
+  Status st;
+  const fs::path cycles = run_dir / "cycles" / name;
+  const auto missing_cycle = [&](const std::string& folder) {
+    return sr.cycle(folder) ? std::string() : "no " + (cycles / folder / "cycle.json").string();
+  };
+  const std::string no_pair =
+      !missing_cycle("apf-uniform").empty() ? missing_cycle("apf-uniform") : missing_cycle("apf");
+  st = out.add("sl_sampling_" + name + ".png", no_pair, [&] {
+    return sl_sampling_figure(name, *sr.cycle("apf-uniform"), *sr.cycle("apf"), options);
+  });
+  if (!st) return st;
+  st = out.add("st_sampling_" + name + ".png", no_pair, [&] {
+    return st_sampling_figure(name, *sr.cycle("apf-uniform"), *sr.cycle("apf"), options);
+  });
+  if (!st) return st;
+  if (sr.cycles.empty()) out.skip("cycle_" + name + "_*.png", "no " + cycles.string());
+  for (const CycleLayers& c : sr.cycles) {
+    st = out.add("cycle_" + name + "_" + c.folder + ".png", "", [&] {
+      return cycle_figure(name, c, options, sr.scenario ? &*sr.scenario : nullptr);
+    });
+    if (!st) return st;
+  }
+  // The improved APF cycle, else the first adaptive one, else any.
+  const CycleLayers* speed_cycle = sr.cycle("apf");
+  for (const CycleLayers& c : sr.cycles) {
+    if (speed_cycle == nullptr && !c.uniform) speed_cycle = &c;
+  }
+  if (speed_cycle == nullptr && !sr.cycles.empty()) speed_cycle = &sr.cycles.front();
+  return out.add("speed_st_" + name + ".png", speed_cycle ? "" : "no " + cycles.string(),
+                 [&] { return speed_st_figure(name, *speed_cycle, v_ref, options); });
+}
+
 Status render_scenario(const ScenarioRuns& sr, const fs::path& run_dir,
                        const RenderOptions& options, FigureWriter& out) {
   const std::string& name = sr.name;
@@ -144,35 +182,7 @@ Status render_scenario(const ScenarioRuns& sr, const fs::path& run_dir,
                [&] { return speed_figure(name, adaptive, v_ref, options); });
   if (!st) return st;
 
-  // ---- cycle layers
-  const fs::path cycles = run_dir / "cycles" / name;
-  const auto missing_cycle = [&](const std::string& folder) {
-    return sr.cycle(folder) ? std::string() : "no " + (cycles / folder / "cycle.json").string();
-  };
-  const std::string no_pair =
-      !missing_cycle("apf-uniform").empty() ? missing_cycle("apf-uniform") : missing_cycle("apf");
-  st = out.add("sl_sampling_" + name + ".png", no_pair, [&] {
-    return sl_sampling_figure(name, *sr.cycle("apf-uniform"), *sr.cycle("apf"), options);
-  });
-  if (!st) return st;
-  st = out.add("st_sampling_" + name + ".png", no_pair, [&] {
-    return st_sampling_figure(name, *sr.cycle("apf-uniform"), *sr.cycle("apf"), options);
-  });
-  if (!st) return st;
-  if (sr.cycles.empty()) out.skip("cycle_" + name + "_*.png", "no " + cycles.string());
-  for (const CycleLayers& c : sr.cycles) {
-    st = out.add("cycle_" + name + "_" + c.folder + ".png", "",
-                 [&] { return cycle_figure(name, c, options, sr.scenario ? &*sr.scenario : nullptr); });
-    if (!st) return st;
-  }
-  // The improved APF cycle, else the first adaptive one, else any.
-  const CycleLayers* speed_cycle = sr.cycle("apf");
-  for (const CycleLayers& c : sr.cycles) {
-    if (speed_cycle == nullptr && !c.uniform) speed_cycle = &c;
-  }
-  if (speed_cycle == nullptr && !sr.cycles.empty()) speed_cycle = &sr.cycles.front();
-  return out.add("speed_st_" + name + ".png", speed_cycle ? "" : "no " + cycles.string(),
-                 [&] { return speed_st_figure(name, *speed_cycle, v_ref, options); });
+  return render_cycle_figures(run_dir, sr, v_ref, options, out);
 }
 
 }  // namespace

@@ -230,6 +230,69 @@ std::optional<RunSeries> read_run(const fs::path& dir) {
   return run;
 }
 
+namespace {
+
+// cycle.json's obstacles.
+void read_cycle_obstacles(const nlohmann::json& j, CycleLayers& c) {
+  if (const auto it = j.find("obstacles"); it != j.end() && it->is_array()) {
+    for (const auto& o : *it) {
+      if (!o.is_object()) continue;
+      CycleObstacle co;
+      if (o.contains("id") && o["id"].is_string()) co.id = o["id"].get<std::string>();
+      if (o.contains("kind") && o["kind"].is_string()) co.kind = o["kind"].get<std::string>();
+      co.s = json_number(o, "s_m", 0.0);
+      co.l = json_number(o, "l_m", 0.0);
+      co.heading_rad = json_number(o, "heading_rad", 0.0);
+      co.length_m = json_number(o, "length_m", 0.0);
+      co.width_m = json_number(o, "width_m", 0.0);
+      co.s_dot_mps = json_number(o, "s_dot_mps", 0.0);
+      co.l_dot_mps = json_number(o, "l_dot_mps", 0.0);
+      co.dynamic = o.contains("dynamic") && o["dynamic"].is_boolean() && o["dynamic"].get<bool>();
+      c.obstacles.push_back(std::move(co));
+    }
+  }
+}
+
+// st_graph.csv: each obstacle's ST region, its rows in time order.
+void read_st_regions(const fs::path& dir, CycleLayers& c) {
+  if (const auto st = read_csv(dir / "st_graph.csv"); st && st->column("id") >= 0) {
+    const std::vector<std::string> ids = strings(*st, "id");
+    const std::vector<double> t = numbers(*st, "t"), lo = numbers(*st, "s_lo"),
+                              hi = numbers(*st, "s_hi");
+    for (std::size_t i = 0; i < ids.size(); ++i) {
+      auto it = std::find_if(c.st_regions.begin(), c.st_regions.end(),
+                             [&](const StRegion& r) { return r.id == ids[i]; });
+      if (it == c.st_regions.end()) {
+        c.st_regions.push_back({ids[i], {}, {}, {}});
+        it = c.st_regions.end() - 1;
+      }
+      it->t.push_back(t[i]);
+      it->s_lo.push_back(lo[i]);
+      it->s_hi.push_back(hi[i]);
+    }
+  }
+}
+
+// speed.csv: the DP and the QP speed profiles.
+void read_speed_profiles(const fs::path& dir, CycleLayers& c) {
+  if (const auto speed = read_csv(dir / "speed.csv"); speed && speed->column("t") >= 0) {
+    const std::vector<std::string> source = strings(*speed, "source");
+    const std::vector<double> t = numbers(*speed, "t"), s = numbers(*speed, "s"),
+                              v = numbers(*speed, "v");
+    for (std::size_t i = 0; i < source.size(); ++i) {
+      SpeedSeries* target = source[i] == "dp"   ? &c.dp_speed
+                            : source[i] == "qp" ? &c.qp_speed
+                                                : nullptr;
+      if (target == nullptr) continue;
+      target->t.push_back(t[i]);
+      target->s.push_back(s[i]);
+      target->v.push_back(v[i]);
+    }
+  }
+}
+
+}  // namespace
+
 std::optional<CycleLayers> read_cycle(const fs::path& dir) {
   auto text = read_file(dir / "cycle.json", std::size_t{16} << 20);
   if (!text) return std::nullopt;
@@ -262,23 +325,7 @@ std::optional<CycleLayers> read_cycle(const fs::path& dir) {
   c.samples_kept = static_cast<int>(json_number(j, "samples_kept", 0.0));
   c.st_samples_total = static_cast<int>(json_number(j, "st_samples_total", 0.0));
   c.st_samples_kept = static_cast<int>(json_number(j, "st_samples_kept", 0.0));
-  if (const auto it = j.find("obstacles"); it != j.end() && it->is_array()) {
-    for (const auto& o : *it) {
-      if (!o.is_object()) continue;
-      CycleObstacle co;
-      if (o.contains("id") && o["id"].is_string()) co.id = o["id"].get<std::string>();
-      if (o.contains("kind") && o["kind"].is_string()) co.kind = o["kind"].get<std::string>();
-      co.s = json_number(o, "s_m", 0.0);
-      co.l = json_number(o, "l_m", 0.0);
-      co.heading_rad = json_number(o, "heading_rad", 0.0);
-      co.length_m = json_number(o, "length_m", 0.0);
-      co.width_m = json_number(o, "width_m", 0.0);
-      co.s_dot_mps = json_number(o, "s_dot_mps", 0.0);
-      co.l_dot_mps = json_number(o, "l_dot_mps", 0.0);
-      co.dynamic = o.contains("dynamic") && o["dynamic"].is_boolean() && o["dynamic"].get<bool>();
-      c.obstacles.push_back(std::move(co));
-    }
-  }
+  read_cycle_obstacles(j, c);
   c.path = path_of(read_csv(dir / "path.csv"), "station", "l");
   c.dp_path = path_of(read_csv(dir / "dp_path.csv"), "station", "l");
   c.guide = path_of(read_csv(dir / "guide.csv"), "station", "ref");
@@ -292,36 +339,8 @@ std::optional<CycleLayers> read_cycle(const fs::path& dir) {
   c.samples = samples_of(read_csv(dir / "samples.csv"), "s", "l");
   c.st_samples = samples_of(read_csv(dir / "st_samples.csv"), "t", "s");
   c.field = field_of(read_csv(dir / "field.csv"));
-  if (const auto st = read_csv(dir / "st_graph.csv"); st && st->column("id") >= 0) {
-    const std::vector<std::string> ids = strings(*st, "id");
-    const std::vector<double> t = numbers(*st, "t"), lo = numbers(*st, "s_lo"),
-                              hi = numbers(*st, "s_hi");
-    for (std::size_t i = 0; i < ids.size(); ++i) {
-      auto it = std::find_if(c.st_regions.begin(), c.st_regions.end(),
-                             [&](const StRegion& r) { return r.id == ids[i]; });
-      if (it == c.st_regions.end()) {
-        c.st_regions.push_back({ids[i], {}, {}, {}});
-        it = c.st_regions.end() - 1;
-      }
-      it->t.push_back(t[i]);
-      it->s_lo.push_back(lo[i]);
-      it->s_hi.push_back(hi[i]);
-    }
-  }
-  if (const auto speed = read_csv(dir / "speed.csv"); speed && speed->column("t") >= 0) {
-    const std::vector<std::string> source = strings(*speed, "source");
-    const std::vector<double> t = numbers(*speed, "t"), s = numbers(*speed, "s"),
-                              v = numbers(*speed, "v");
-    for (std::size_t i = 0; i < source.size(); ++i) {
-      SpeedSeries* target = source[i] == "dp"   ? &c.dp_speed
-                            : source[i] == "qp" ? &c.qp_speed
-                                                : nullptr;
-      if (target == nullptr) continue;
-      target->t.push_back(t[i]);
-      target->s.push_back(s[i]);
-      target->v.push_back(v[i]);
-    }
-  }
+  read_st_regions(dir, c);
+  read_speed_profiles(dir, c);
   return c;
 }
 

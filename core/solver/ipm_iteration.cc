@@ -270,6 +270,42 @@ bool IpmCore::take_step(const Residuals& r, double& alpha) {
   return true;
 }
 
+namespace {
+
+// Non-finite residuals, or |x| beyond the divergence limit.
+bool diverged(const IpmCore::Residuals& r, const std::vector<double>& x, double x_limit) {
+  return !std::isfinite(r.dual) || !std::isfinite(r.primal_eq) || !std::isfinite(r.primal_in) ||
+         !std::isfinite(r.gap) || inf_norm(x) > x_limit;
+}
+
+// The optimality test (ipm_qp_solver.h): primal and dual residuals and every s_k z_k within
+// the tolerance.
+bool converged(const IpmCore::Residuals& r, double tol) {
+  return r.primal_eq <= tol * r.scale_eq && r.primal_in <= tol * r.scale_in &&
+         r.dual <= tol * r.scale_dual && r.max_complementarity <= tol;
+}
+
+// The solution in the problem's own terms (the point of least l1 violation for an infeasible
+// problem), its objective; a zero x and kNumericalError rather than anything non-finite.
+void finish_solution(const QpProblem& problem, const IpmCore& core,
+                     const Eigen::VectorXd& least_violation_x, QpSolution& out) {
+  write_solution(problem, core,
+                 out.status == QpStatus::kInfeasible && least_violation_x.size() == core.sf.n
+                     ? least_violation_x.data()
+                     : core.ws.x.data(),
+                 out);
+  if (!out.x.allFinite() || !out.y_eq.allFinite() || !out.y_in.allFinite() ||
+      !out.z_box.allFinite()) {
+    out.status = QpStatus::kNumericalError;
+    out.x.setZero();
+    out.y_eq.setZero();
+    out.y_in.setZero();
+    out.z_box.setZero();
+  }
+  out.objective = problem.objective(out.x);
+}
+
+}  // namespace
 }  // namespace ipm_detail
 
 QpSolution IpmQpSolver::Impl::run(ipm_detail::IpmCore& core, const QpProblem& problem,
@@ -305,13 +341,11 @@ QpSolution IpmQpSolver::Impl::run(ipm_detail::IpmCore& core, const QpProblem& pr
   const double x_limit = kDivergence * data_scale(sf) * (1.0 + inf_norm(sf.q));
   for (; started && iteration <= params.max_iterations; ++iteration) {
     const IpmCore::Residuals r = core.evaluate();
-    if (!std::isfinite(r.dual) || !std::isfinite(r.primal_eq) || !std::isfinite(r.primal_in) ||
-        !std::isfinite(r.gap) || inf_norm(w.x) > x_limit) {
+    if (diverged(r, w.x, x_limit)) {
       status = QpStatus::kNumericalError;
       break;
     }
-    if (r.primal_eq <= tol * r.scale_eq && r.primal_in <= tol * r.scale_in &&
-        r.dual <= tol * r.scale_dual && r.max_complementarity <= tol) {
+    if (converged(r, tol)) {
       status = QpStatus::kOptimal;
       break;
     }
@@ -352,20 +386,7 @@ QpSolution IpmQpSolver::Impl::run(ipm_detail::IpmCore& core, const QpProblem& pr
 
   out.status = status;
   out.iterations = std::min(iteration, params.max_iterations);
-  write_solution(problem, core,
-                 status == QpStatus::kInfeasible && least_violation_x.size() == sf.n
-                     ? least_violation_x.data()  // the point of least l1 violation
-                     : w.x.data(),
-                 out);
-  if (!out.x.allFinite() || !out.y_eq.allFinite() || !out.y_in.allFinite() ||
-      !out.z_box.allFinite()) {
-    out.status = QpStatus::kNumericalError;
-    out.x.setZero();
-    out.y_eq.setZero();
-    out.y_in.setZero();
-    out.z_box.setZero();
-  }
-  out.objective = problem.objective(out.x);
+  finish_solution(problem, core, least_violation_x, out);
   return out;
 }
 

@@ -92,12 +92,10 @@ std::vector<Index> fill_reducing_order(const std::vector<Entry>& entries, Index 
   return new_of_old;
 }
 
-}  // namespace
-
-void build_kkt_structure(const StandardForm& sf, Kkt& kkt) {
+// The KKT matrix's contributions as (row, col) in original numbering, upper triangle: every
+// diagonal, then P's strict upper part, C', E' (P's diagonal entries marked -2 in p_slot).
+std::vector<Entry> kkt_entries(const StandardForm& sf, Kkt& kkt) {
   const Index n = sf.n, mc = sf.mc(), me = sf.me();
-  kkt.dim = n + mc + me;
-  // Contributions as (row, col) in original numbering, upper triangle.
   std::vector<Entry> entries;
   entries.reserve(static_cast<size_t>(kkt.dim) + sf.p_idx.size() + sf.e_idx.size() +
                   sf.c_idx.size());
@@ -120,11 +118,14 @@ void build_kkt_structure(const StandardForm& sf, Kkt& kkt) {
       entries.push_back({sf.e_idx[a], n + mc + e});
     }
   }
-  const auto dim = static_cast<size_t>(kkt.dim);
-  kkt.new_of_old = fill_reducing_order(entries, kkt.dim);
+  return entries;
+}
 
-  // Permuted upper triangle, each column's rows ascending and unique; every contribution
-  // mapped to its slot (a counting sort by column, then each column sorted by row).
+// The permuted upper triangle into kkt.col_ptr / row_idx, each column's rows ascending and
+// unique; the slot of every contribution (a counting sort by column, then each column sorted by
+// row).
+std::vector<Index> permuted_pattern(const std::vector<Entry>& entries, Kkt& kkt) {
+  const auto dim = static_cast<size_t>(kkt.dim);
   struct Keyed {
     Index row, entry;
   };
@@ -158,6 +159,20 @@ void build_kkt_structure(const StandardForm& sf, Kkt& kkt) {
     }
     kkt.col_ptr[c + 1] = static_cast<Index>(kkt.row_idx.size());
   }
+
+  return slot_of_entry;
+}
+
+}  // namespace
+
+void build_kkt_structure(const StandardForm& sf, Kkt& kkt) {
+  const Index n = sf.n, mc = sf.mc(), me = sf.me();
+  kkt.dim = n + mc + me;
+  const std::vector<Entry> entries = kkt_entries(sf, kkt);
+  const auto dim = static_cast<size_t>(kkt.dim);
+  kkt.new_of_old = fill_reducing_order(entries, kkt.dim);
+
+  const std::vector<Index> slot_of_entry = permuted_pattern(entries, kkt);
 
   size_t t = 0;
   kkt.diag_slot.resize(dim);

@@ -142,6 +142,41 @@ bool piecewise_jerk_reachable(const PiecewiseJerkSpec& spec) {
   return true;
 }
 
+namespace {
+
+// Equality rows: the start state (3 rows), then per interval the velocity and the position
+// continuity of a constant-jerk segment.
+void add_equality_rows(const PiecewiseJerkSpec& spec, QpProblem& qp) {
+  using Triplet = Eigen::Triplet<double>;
+  const int n = spec.n;
+  const double d = spec.delta;
+  const Eigen::Index num_eq = 3 + 2 * static_cast<Eigen::Index>(n - 1);
+  std::vector<Triplet> eq_entries;
+  eq_entries.reserve(static_cast<size_t>(3 + 9 * (n - 1)));
+  qp.b_eq = Eigen::VectorXd::Zero(num_eq);
+  for (int k = 0; k < 3; ++k) {
+    eq_entries.emplace_back(k, var(0, k), 1.0);
+    qp.b_eq[k] = spec.init[static_cast<size_t>(k)];
+  }
+  for (int i = 0; i + 1 < n; ++i) {
+    const Eigen::Index velocity_row = 3 + 2 * static_cast<Eigen::Index>(i);
+    eq_entries.emplace_back(velocity_row, var(i + 1, 1), 1.0);
+    eq_entries.emplace_back(velocity_row, var(i, 1), -1.0);
+    eq_entries.emplace_back(velocity_row, var(i, 2), -0.5 * d);
+    eq_entries.emplace_back(velocity_row, var(i + 1, 2), -0.5 * d);
+    const Eigen::Index position_row = velocity_row + 1;
+    eq_entries.emplace_back(position_row, var(i + 1, 0), 1.0);
+    eq_entries.emplace_back(position_row, var(i, 0), -1.0);
+    eq_entries.emplace_back(position_row, var(i, 1), -d);
+    eq_entries.emplace_back(position_row, var(i, 2), -d * d / 3.0);
+    eq_entries.emplace_back(position_row, var(i + 1, 2), -d * d / 6.0);
+  }
+  qp.A_eq.resize(num_eq, 3 * static_cast<Eigen::Index>(n));
+  qp.A_eq.setFromTriplets(eq_entries.begin(), eq_entries.end());
+}
+
+}  // namespace
+
 QpProblem build_piecewise_jerk_qp(const PiecewiseJerkSpec& spec) {
   if (!check_piecewise_jerk_spec(spec).ok()) return QpProblem{};
   const int n = spec.n;
@@ -171,31 +206,7 @@ QpProblem build_piecewise_jerk_qp(const PiecewiseJerkSpec& spec) {
   qp.P.resize(num_vars, num_vars);
   qp.P.setFromTriplets(p_entries.begin(), p_entries.end());
 
-  // Equality rows: the start state (3 rows), then per interval the velocity and the position
-  // continuity of a constant-jerk segment.
-  const Eigen::Index num_eq = 3 + 2 * static_cast<Eigen::Index>(n - 1);
-  std::vector<Triplet> eq_entries;
-  eq_entries.reserve(static_cast<size_t>(3 + 9 * (n - 1)));
-  qp.b_eq = Eigen::VectorXd::Zero(num_eq);
-  for (int k = 0; k < 3; ++k) {
-    eq_entries.emplace_back(k, var(0, k), 1.0);
-    qp.b_eq[k] = spec.init[static_cast<size_t>(k)];
-  }
-  for (int i = 0; i + 1 < n; ++i) {
-    const Eigen::Index velocity_row = 3 + 2 * static_cast<Eigen::Index>(i);
-    eq_entries.emplace_back(velocity_row, var(i + 1, 1), 1.0);
-    eq_entries.emplace_back(velocity_row, var(i, 1), -1.0);
-    eq_entries.emplace_back(velocity_row, var(i, 2), -0.5 * d);
-    eq_entries.emplace_back(velocity_row, var(i + 1, 2), -0.5 * d);
-    const Eigen::Index position_row = velocity_row + 1;
-    eq_entries.emplace_back(position_row, var(i + 1, 0), 1.0);
-    eq_entries.emplace_back(position_row, var(i, 0), -1.0);
-    eq_entries.emplace_back(position_row, var(i, 1), -d);
-    eq_entries.emplace_back(position_row, var(i, 2), -d * d / 3.0);
-    eq_entries.emplace_back(position_row, var(i + 1, 2), -d * d / 6.0);
-  }
-  qp.A_eq.resize(num_eq, num_vars);
-  qp.A_eq.setFromTriplets(eq_entries.begin(), eq_entries.end());
+  add_equality_rows(spec, qp);
 
   // Jerk rows: |x''_{i+1} - x''_i| <= dddx_max delta.
   const Eigen::Index num_in = n - 1;

@@ -96,6 +96,58 @@ PiecewiseJerkSpec SpeedQp::make_spec(const DpSpeedResult& dp, const StGraph& gra
   return spec_and_stop(dp, graph, start, limits, relaxed, stop);
 }
 
+namespace {
+
+// The DP's side of each region at each step: below it (an upper bound) where the DP's s is
+// at or below the region, above it (a lower bound) where the DP's s is at or above it. The
+// DP keeps outside every region at every graph step, so this is its decision wherever the
+// region is one piece in time, and stays right where a region comes and goes (a car the
+// path passes beside, then meets again). Where the DP's own s is inside (a start inside a
+// region, the DP's stop extension) the bound on the decision's side is moved to that s: a
+// relaxation. Every upper bound is then kept at or above the hardest stop. Returns which
+// bounds were relaxed.
+RelaxedBounds bound_by_regions(const DpSpeedResult& dp, const StGraph& graph, double dt,
+                               const SpeedProfile& stop, double v_margin, PiecewiseJerkSpec& spec) {
+  const auto count = static_cast<std::size_t>(spec.n);
+  constexpr double kRelaxEps = 1e-6;  // [m] below this a moved bound is rounding, not relaxing
+  RelaxedBounds moved;
+  // yield_bound[i]: the lowest upper region bound at step i before relaxation.
+  std::vector<double> yield_bound(count, kInfinity);
+  for (std::size_t b = 0; b < graph.boundaries.size(); ++b) {
+    const StBoundary& boundary = graph.boundaries[b];
+    const StDecision decision = b < dp.decisions.size() ? dp.decisions[b] : StDecision::kYield;
+    for (std::size_t i = 0; i < count; ++i) {
+      const auto iv = boundary.interval_at(dt * static_cast<double>(i));
+      if (!iv) continue;
+      const double ref = spec.x_ref[i];
+      const bool below = ref <= iv->lo + kRelaxEps, above = ref >= iv->hi - kRelaxEps;
+      // i = 0 is the fixed start: a start inside a region is where it is, not a relaxation.
+      if (below || (!above && decision == StDecision::kYield)) {
+        yield_bound[i] = std::min(yield_bound[i], iv->lo);
+        if (i > 0 && !below) moved.yield = true;
+        // A leader's time gap (StBoundary::s_follow), which the DP keeps to as well.
+        const double hi = i < boundary.s_follow.size() && boundary.occupied[i]
+                              ? std::min(iv->lo, boundary.s_follow[i])
+                              : iv->lo;
+        spec.x_upper[i] = std::min(spec.x_upper[i], std::max(hi, ref));
+      } else {
+        if (i > 0 && !above) moved.overtake = true;
+        spec.x_lower[i] = std::max(spec.x_lower[i], std::min(iv->hi, ref));
+      }
+    }
+  }
+  for (std::size_t i = 0; i < count; ++i) {
+    const double t = dt * static_cast<double>(i);
+    // The margin is the sampling slack above; only the stop itself beyond a bound relaxes it.
+    if (i > 0 && stop.s[i] > yield_bound[i] + kRelaxEps) moved.yield = true;
+    spec.x_upper[i] = std::max(spec.x_upper[i], stop.s[i] + v_margin * (t + dt));
+    spec.x_lower[i] = std::min(spec.x_lower[i], spec.x_upper[i]);
+  }
+  return moved;
+}
+
+}  // namespace
+
 PiecewiseJerkSpec SpeedQp::spec_and_stop(const DpSpeedResult& dp, const StGraph& graph,
                                          const SpeedStart& start, const SpeedLimits& limits,
                                          RelaxedBounds* relaxed, SpeedProfile& stop) const {
@@ -140,46 +192,7 @@ PiecewiseJerkSpec SpeedQp::spec_and_stop(const DpSpeedResult& dp, const StGraph&
   }
   spec.dddx_max = jerk_needed;
 
-  // The DP's side of each region at each step: below it (an upper bound) where the DP's s is
-  // at or below the region, above it (a lower bound) where the DP's s is at or above it. The
-  // DP keeps outside every region at every graph step, so this is its decision wherever the
-  // region is one piece in time, and stays right where a region comes and goes (a car the
-  // path passes beside, then meets again). Where the DP's own s is inside (a start inside a
-  // region, the DP's stop extension) the bound on the decision's side is moved to that s: a
-  // relaxation. yield_bound[i]: the lowest upper region bound at step i before relaxation.
-  constexpr double kRelaxEps = 1e-6;  // [m] below this a moved bound is rounding, not relaxing
-  RelaxedBounds moved;
-  std::vector<double> yield_bound(count, kInfinity);
-  for (std::size_t b = 0; b < graph.boundaries.size(); ++b) {
-    const StBoundary& boundary = graph.boundaries[b];
-    const StDecision decision = b < dp.decisions.size() ? dp.decisions[b] : StDecision::kYield;
-    for (std::size_t i = 0; i < count; ++i) {
-      const auto iv = boundary.interval_at(dt * static_cast<double>(i));
-      if (!iv) continue;
-      const double ref = spec.x_ref[i];
-      const bool below = ref <= iv->lo + kRelaxEps, above = ref >= iv->hi - kRelaxEps;
-      // i = 0 is the fixed start: a start inside a region is where it is, not a relaxation.
-      if (below || (!above && decision == StDecision::kYield)) {
-        yield_bound[i] = std::min(yield_bound[i], iv->lo);
-        if (i > 0 && !below) moved.yield = true;
-        // A leader's time gap (StBoundary::s_follow), which the DP keeps to as well.
-        const double hi = i < boundary.s_follow.size() && boundary.occupied[i]
-                              ? std::min(iv->lo, boundary.s_follow[i])
-                              : iv->lo;
-        spec.x_upper[i] = std::min(spec.x_upper[i], std::max(hi, ref));
-      } else {
-        if (i > 0 && !above) moved.overtake = true;
-        spec.x_lower[i] = std::max(spec.x_lower[i], std::min(iv->hi, ref));
-      }
-    }
-  }
-  for (std::size_t i = 0; i < count; ++i) {
-    const double t = dt * static_cast<double>(i);
-    // The margin is the sampling slack above; only the stop itself beyond a bound relaxes it.
-    if (i > 0 && stop.s[i] > yield_bound[i] + kRelaxEps) moved.yield = true;
-    spec.x_upper[i] = std::max(spec.x_upper[i], stop.s[i] + v_margin * (t + dt));
-    spec.x_lower[i] = std::min(spec.x_lower[i], spec.x_upper[i]);
-  }
+  const RelaxedBounds moved = bound_by_regions(dp, graph, dt, stop, v_margin, spec);
   if (relaxed) *relaxed = moved;
   return spec;
 }

@@ -325,48 +325,42 @@ Result<Evaluation> write_suite_tables(const sweep::SuiteSpec& suite,
   return e;
 }
 
-Result<SuiteTablesCheck> check_suite_tables(const sweep::SuiteSpec& suite,
-                                            const std::vector<std::string>& overrides,
-                                            const fs::path& tables_dir, const std::string& base,
-                                            int first_k, int jobs) {
-  const fs::path passes_path = tables_dir / (base + "_passes.csv");
-  const fs::path table_path = tables_dir / (base + ".csv");
-  auto passes_text = read_file(passes_path, kMaxTableBytes);
-  if (!passes_text) return passes_text.error();
-  auto table_text = read_file(table_path, kMaxTableBytes);
-  if (!table_text) return table_text.error();
-  auto committed = parse_pass_rows(*passes_text, passes_path.string());
-  if (!committed) return committed.error();
+namespace {
 
-  SuiteTablesCheck check;
-  // ---- the aggregate, recomputed from the committed passes
-  const CsvData want = parse_csv(*table_text);
-  const CsvData got = parse_csv(generalisation_table(aggregate_passes(*committed)).csv());
+// The committed aggregate table against the one its committed passes give, cell by cell.
+void compare_aggregate(const std::string& table_text, const std::vector<PassRow>& committed,
+                       const fs::path& table_path, SuiteTablesCheck& check) {
+  const CsvData want = parse_csv(table_text);
+  const CsvData got = parse_csv(generalisation_table(aggregate_passes(committed)).csv());
   if (want.header != got.header) {
     check.mismatches.push_back(table_path.string() + ": the header differs from the table's");
-  } else if (want.rows.size() != got.rows.size()) {
+    return;
+  }
+  if (want.rows.size() != got.rows.size()) {
     check.mismatches.push_back(table_path.string() + ": " + std::to_string(want.rows.size()) +
                                " rows, the passes give " + std::to_string(got.rows.size()));
-  } else {
-    for (std::size_t i = 0; i < want.rows.size(); ++i) {
-      for (std::size_t c = 0; c < want.header.size() && c < want.rows[i].size(); ++c) {
-        ++check.cells_compared;
-        if (c < got.rows[i].size() && want.rows[i][c] == got.rows[i][c]) continue;
-        check.mismatches.push_back(table_path.string() + ": row " + std::to_string(i + 2) + " (" +
-                                   want.rows[i][0] + " / " + want.rows[i][1] + ") column '" +
-                                   want.header[c] + "': committed " + want.rows[i][c] +
-                                   ", recomputed from the passes " +
-                                   (c < got.rows[i].size() ? got.rows[i][c] : "(none)"));
-      }
+    return;
+  }
+  for (std::size_t i = 0; i < want.rows.size(); ++i) {
+    for (std::size_t c = 0; c < want.header.size() && c < want.rows[i].size(); ++c) {
+      ++check.cells_compared;
+      if (c < got.rows[i].size() && want.rows[i][c] == got.rows[i][c]) continue;
+      check.mismatches.push_back(
+          table_path.string() + ": row " + std::to_string(i + 2) + " (" + want.rows[i][0] + " / " +
+          want.rows[i][1] + ") column '" + want.header[c] + "': committed " + want.rows[i][c] +
+          ", recomputed from the passes " + (c < got.rows[i].size() ? got.rows[i][c] : "(none)"));
     }
   }
+}
 
-  // ---- the first K scenarios, re-run with the committed variants
+// The guide lines and sampling modes of the committed passes, in their usual order.
+Result<EvaluateOptions> committed_options(const std::vector<PassRow>& committed,
+                                          const fs::path& passes_path, int jobs) {
   EvaluateOptions options;
   options.jobs = jobs;
   options.variants.clear();
   options.sampling.clear();
-  for (const PassRow& r : *committed) {
+  for (const PassRow& r : committed) {
     GuideKind v{};
     SamplingMode m{};
     if (!parse_folder(r.variant, v, m)) {
@@ -389,20 +383,15 @@ Result<SuiteTablesCheck> check_suite_tables(const sweep::SuiteSpec& suite,
   std::sort(options.sampling.begin(), options.sampling.end(), [](SamplingMode a, SamplingMode b) {
     return a == SamplingMode::kAdaptive && b == SamplingMode::kUniform;
   });
-  auto scenarios = sweep::generate_suite(suite, jobs, 0, first_k);
-  if (!scenarios) return scenarios.error();
-  if (Status st = apply_overrides(*scenarios, overrides); !st) return st.error();
-  const Evaluation fresh = evaluate(*scenarios, options);
-  if (fresh.interrupted) return Error{"interrupted while re-running " + suite.source_path};
-  std::set<std::string> names;
-  for (const auto& g : *scenarios) names.insert(g.name);
-  std::vector<PassRow> subset;
-  for (const PassRow& r : *committed) {
-    if (names.count(r.scenario) > 0) subset.push_back(r);
-  }
-  // Row order: scenario-major in both (the passes file lists runs in job order).
+  return options;
+}
+
+// The committed pass rows of the re-run scenarios against the fresh run's, line by line
+// (scenario-major in both: the passes file lists runs in job order).
+void compare_rerun(const std::vector<PassRow>& subset, const std::string& fresh_csv,
+                   const fs::path& passes_path, int first_k, SuiteTablesCheck& check) {
   const auto want_lines = lines_of(pass_rows_csv(subset));
-  const auto got_lines = lines_of(fresh.passes_csv);
+  const auto got_lines = lines_of(fresh_csv);
   check.rows_rerun = static_cast<int>(want_lines.size()) - 1;
   if (want_lines.size() != got_lines.size()) {
     check.mismatches.push_back(passes_path.string() + ": the first " + std::to_string(first_k) +
@@ -415,6 +404,39 @@ Result<SuiteTablesCheck> check_suite_tables(const sweep::SuiteSpec& suite,
     check.mismatches.push_back(passes_path.string() + ": committed row '" + want_lines[i] +
                                "', a fresh run gives '" + got_lines[i] + "'");
   }
+}
+
+}  // namespace
+
+Result<SuiteTablesCheck> check_suite_tables(const sweep::SuiteSpec& suite,
+                                            const std::vector<std::string>& overrides,
+                                            const fs::path& tables_dir, const std::string& base,
+                                            int first_k, int jobs) {
+  const fs::path passes_path = tables_dir / (base + "_passes.csv");
+  const fs::path table_path = tables_dir / (base + ".csv");
+  auto passes_text = read_file(passes_path, kMaxTableBytes);
+  if (!passes_text) return passes_text.error();
+  auto table_text = read_file(table_path, kMaxTableBytes);
+  if (!table_text) return table_text.error();
+  auto committed = parse_pass_rows(*passes_text, passes_path.string());
+  if (!committed) return committed.error();
+  SuiteTablesCheck check;
+  compare_aggregate(*table_text, *committed, table_path, check);
+  // The first K scenarios, re-run with the committed variants.
+  auto options = committed_options(*committed, passes_path, jobs);
+  if (!options) return options.error();
+  auto scenarios = sweep::generate_suite(suite, jobs, 0, first_k);
+  if (!scenarios) return scenarios.error();
+  if (Status st = apply_overrides(*scenarios, overrides); !st) return st.error();
+  const Evaluation fresh = evaluate(*scenarios, *options);
+  if (fresh.interrupted) return Error{"interrupted while re-running " + suite.source_path};
+  std::set<std::string> names;
+  for (const auto& g : *scenarios) names.insert(g.name);
+  std::vector<PassRow> subset;
+  for (const PassRow& r : *committed) {
+    if (names.count(r.scenario) > 0) subset.push_back(r);
+  }
+  compare_rerun(subset, fresh.passes_csv, passes_path, first_k, check);
   return check;
 }
 

@@ -10,103 +10,19 @@
 #include "core/common/csv.h"
 #include "core/common/file_io.h"
 #include "core/experiment/manifest.h"
+#include "core/sweep/sqlite_util.h"
 
 namespace apfplan::sweep {
 
 namespace fs = std::filesystem;
+using namespace sqlite;  // NOLINT: the SQLite helpers of this module
 
 namespace {
-
-std::string quote_identifier(std::string_view name) {
-  std::string out = "\"";
-  for (const char c : name) {
-    if (c == '"') out += '"';
-    out += c;
-  }
-  return out + "\"";
-}
-
-std::string quote_literal(std::string_view text) {
-  std::string out = "'";
-  for (const char c : text) {
-    if (c == '\'') out += '\'';
-    out += c;
-  }
-  return out + "'";
-}
 
 std::string shortest(double v) {
   char buf[64];
   const auto res = std::to_chars(buf, buf + sizeof buf, v);
   return std::string(buf, res.ptr);
-}
-
-/// A prepared statement, finalized on scope exit.
-class Statement {
- public:
-  Statement(sqlite3* db, const std::string& sql) {
-    rc_ = sqlite3_prepare_v2(db, sql.c_str(), static_cast<int>(sql.size()), &stmt_, nullptr);
-  }
-  ~Statement() { sqlite3_finalize(stmt_); }
-  Statement(const Statement&) = delete;
-  Statement& operator=(const Statement&) = delete;
-
-  bool ok() const { return rc_ == SQLITE_OK && stmt_ != nullptr; }
-  sqlite3_stmt* get() const { return stmt_; }
-  void bind(int i, std::string_view text) const {
-    sqlite3_bind_text(stmt_, i, text.data(), static_cast<int>(text.size()), SQLITE_TRANSIENT);
-  }
-  void bind(int i, double v) const {
-    if (std::isfinite(v)) {
-      sqlite3_bind_double(stmt_, i, v);
-    } else {
-      sqlite3_bind_null(stmt_, i);
-    }
-  }
-  void bind_int(int i, long long v) const { sqlite3_bind_int64(stmt_, i, v); }
-  void bind_null(int i) const { sqlite3_bind_null(stmt_, i); }
-  int step() const { return sqlite3_step(stmt_); }
-  void reset() const {
-    sqlite3_reset(stmt_);
-    sqlite3_clear_bindings(stmt_);
-  }
-  std::string text(int col) const {
-    const auto* p = sqlite3_column_text(stmt_, col);
-    return p == nullptr ? std::string() : std::string(reinterpret_cast<const char*>(p));
-  }
-  double real(int col) const {
-    return sqlite3_column_type(stmt_, col) == SQLITE_NULL
-               ? std::numeric_limits<double>::quiet_NaN()
-               : sqlite3_column_double(stmt_, col);
-  }
-  long long integer(int col) const { return sqlite3_column_int64(stmt_, col); }
-
- private:
-  sqlite3_stmt* stmt_ = nullptr;
-  int rc_ = SQLITE_ERROR;
-};
-
-std::string db_error(sqlite3* db, const fs::path& path, std::string_view what) {
-  const int code = db == nullptr ? SQLITE_NOMEM : sqlite3_errcode(db);
-  std::string reason = db == nullptr ? "out of memory" : sqlite3_errmsg(db);
-  if (code == SQLITE_BUSY || code == SQLITE_LOCKED) {
-    reason = "in use by another process (database is locked)";
-  }
-  return path.string() + ": " + std::string(what) + ": " + reason;
-}
-
-Status exec_sql(sqlite3* db, const fs::path& path, const std::string& sql) {
-  char* message = nullptr;
-  if (sqlite3_exec(db, sql.c_str(), nullptr, nullptr, &message) != SQLITE_OK) {
-    std::string reason = message != nullptr ? message : "unknown error";
-    sqlite3_free(message);
-    const int code = sqlite3_errcode(db);
-    if (code == SQLITE_BUSY || code == SQLITE_LOCKED) {
-      reason = "in use by another process (database is locked)";
-    }
-    return Error{path.string() + ": " + reason};
-  }
-  return {};
 }
 
 const char* column_type(const ParamSpec& spec) {
@@ -138,31 +54,6 @@ std::string schema_sql(const std::vector<const ParamSpec*>& params) {
          "CREATE INDEX runs_by_index ON runs (run_index);\n";
 }
 
-struct Connection {
-  sqlite3* db = nullptr;
-  ~Connection() {
-    if (db != nullptr) sqlite3_close_v2(db);
-  }
-};
-
-// locking_mode before the first access (see the header), then WAL and FULL sync.
-Status configure(sqlite3* db, const fs::path& path) {
-  if (Status st = exec_sql(db, path, "PRAGMA locking_mode=EXCLUSIVE;"); !st) return st;
-  Statement wal(db, "PRAGMA journal_mode=WAL;");
-  if (!wal.ok() || wal.step() != SQLITE_ROW) return Error{db_error(db, path, "cannot open")};
-  if (wal.text(0) != "wal") {
-    return Error{path.string() + ": cannot switch to WAL journal mode (got '" + wal.text(0) +
-                 "')"};
-  }
-  return exec_sql(db, path, "PRAGMA synchronous=FULL; PRAGMA foreign_keys=ON;");
-}
-
-bool table_exists(sqlite3* db, std::string_view name) {
-  Statement st(db, "SELECT 1 FROM sqlite_master WHERE type = 'table' AND name = ?");
-  st.bind(1, name);
-  return st.ok() && st.step() == SQLITE_ROW;
-}
-
 Result<std::map<std::string, std::string>> read_info(sqlite3* db, const fs::path& path) {
   std::map<std::string, std::string> out;
   Statement st(db, "SELECT key, value FROM sweep");
@@ -171,15 +62,6 @@ Result<std::map<std::string, std::string>> read_info(sqlite3* db, const fs::path
   while ((rc = st.step()) == SQLITE_ROW) out[st.text(0)] = st.text(1);
   if (rc != SQLITE_DONE) return Error{db_error(db, path, "cannot read the sweep table")};
   return out;
-}
-
-std::string describe_info(const std::map<std::string, std::string>& info) {
-  const auto get = [&](const char* k) {
-    const auto it = info.find(k);
-    return it == info.end() ? std::string("?") : it->second;
-  };
-  return get("kind") + " '" + get("name") + "' (" + get("source") + ", sha256 " +
-         get("sha256").substr(0, 12) + ")";
 }
 
 Status check_format(const std::map<std::string, std::string>& info, const fs::path& path) {
@@ -504,130 +386,6 @@ Result<SweepResults> read_results(const SweepDb& db, const std::vector<std::stri
     if (it != by_id.end()) out.runs[it->second].metrics[m.text(1)] = m.real(2);
   }
   return out;
-}
-
-Status check_mergeable(const fs::path& out_arg, const std::vector<fs::path>& inputs) {
-  if (inputs.empty()) return Error{"no shard database given"};
-  const fs::path out = database_path(out_arg);
-  std::map<std::string, std::string> first_info;
-  fs::path first;
-  std::error_code ec;
-  for (const fs::path& in : inputs) {
-    const fs::path file = database_path(in);
-    if (fs::exists(out, ec) && fs::equivalent(file, out, ec)) {
-      return Error{file.string() + ": is the output database itself"};
-    }
-    auto db = SweepDb::open_existing(file);
-    if (!db) return db.error();
-    auto info = db->info();
-    if (!info) return info.error();
-    if (first.empty()) {
-      first_info = *info;
-      first = file;
-    } else if ((*info)["sha256"] != first_info["sha256"] || (*info)["kind"] != first_info["kind"]) {
-      return Error{file.string() + ": holds " + describe_info(*info) + ", but " +
-                   first.string() + " holds " + describe_info(first_info)};
-    }
-  }
-  if (fs::exists(out, ec)) {
-    auto db = SweepDb::open_existing(out);
-    if (!db) return db.error();
-    auto info = db->info();
-    if (!info) return info.error();
-    if ((*info)["sha256"] != first_info["sha256"] || (*info)["kind"] != first_info["kind"]) {
-      return Error{out.string() + ": holds " + describe_info(*info) + ", but " + first.string() +
-                   " holds " + describe_info(first_info)};
-    }
-  }
-  return {};
-}
-
-Result<MergeStats> merge_databases(const fs::path& out_arg, const std::vector<fs::path>& inputs) {
-  if (Status st = check_mergeable(out_arg, inputs); !st) return st.error();
-  const fs::path out = database_path(out_arg);
-  std::vector<fs::path> files;
-  for (const fs::path& in : inputs) files.push_back(database_path(in));
-  std::error_code ec;
-  const bool create = !fs::exists(out, ec);
-  if (create && out.has_parent_path()) fs::create_directories(out.parent_path(), ec);
-  Connection conn;
-  const int rc = sqlite3_open_v2(
-      out.c_str(), &conn.db, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE | SQLITE_OPEN_FULLMUTEX,
-      nullptr);
-  if (rc != SQLITE_OK) return Error{db_error(conn.db, out, "cannot open")};
-  sqlite3* db = conn.db;
-  if (Status st = configure(db, out); !st) return st.error();
-  if (Status st = exec_sql(db, out, "BEGIN IMMEDIATE;"); !st) return st.error();
-  if (!table_exists(db, "sweep")) {
-    // The schema of the first shard (the same sweep file gives the same columns everywhere).
-    if (Status st = exec_sql(db, out, "ATTACH DATABASE " + quote_literal(files.front().string()) +
-                                          " AS src;");
-        !st) {
-      return st.error();
-    }
-    std::vector<std::string> ddl;
-    {
-      Statement st(db,
-                   "SELECT sql FROM src.sqlite_master WHERE sql IS NOT NULL AND name NOT LIKE "
-                   "'sqlite_%' ORDER BY type = 'index', rowid");
-      if (!st.ok()) return Error{db_error(db, files.front(), "cannot read the schema")};
-      while (st.step() == SQLITE_ROW) ddl.push_back(st.text(0) + ";");
-    }
-    for (const auto& sql : ddl) {
-      if (Status st = exec_sql(db, out, sql); !st) return st.error();
-    }
-    if (Status st = exec_sql(db, out, "INSERT INTO main.sweep SELECT * FROM src.sweep;"); !st) {
-      return st.error();
-    }
-    if (Status st = exec_sql(db, out, "COMMIT; DETACH DATABASE src;"); !st) return st.error();
-    if (Status st = exec_sql(db, out, "BEGIN IMMEDIATE;"); !st) return st.error();
-  }
-  if (Status st = exec_sql(db, out, "COMMIT;"); !st) return st.error();
-  const bool has_evaluations = table_exists(db, "evaluations");
-
-  MergeStats stats;
-  for (const fs::path& file : files) {
-    if (Status st = exec_sql(db, out, "ATTACH DATABASE " + quote_literal(file.string()) + " AS src;");
-        !st) {
-      return st.error();
-    }
-    std::size_t in_shard = 0;
-    {
-      Statement count(db, "SELECT count(*) FROM src.runs");
-      if (count.ok() && count.step() == SQLITE_ROW) in_shard = static_cast<std::size_t>(count.integer(0));
-    }
-    // The runs main does not have yet, then their metrics (the foreign key wants the run first).
-    std::string sql =
-        "BEGIN IMMEDIATE;"
-        "CREATE TEMP TABLE new_runs AS SELECT run_id FROM src.runs WHERE run_id NOT IN (SELECT "
-        "run_id FROM main.runs);"
-        "INSERT INTO main.runs SELECT * FROM src.runs WHERE run_id IN (SELECT run_id FROM "
-        "new_runs);"
-        "INSERT INTO main.metrics SELECT * FROM src.metrics WHERE run_id IN (SELECT run_id FROM "
-        "new_runs);"
-        "DROP TABLE new_runs;";
-    if (has_evaluations) {
-      sql += "INSERT OR IGNORE INTO main.evaluations SELECT * FROM src.evaluations;";
-    }
-    const long long before = [&] {
-      Statement count(db, "SELECT count(*) FROM main.runs");
-      return count.ok() && count.step() == SQLITE_ROW ? count.integer(0) : 0LL;
-    }();
-    if (Status st = exec_sql(db, out, sql); !st) {
-      sqlite3_exec(db, "ROLLBACK; DROP TABLE IF EXISTS temp.new_runs; DETACH DATABASE src;",
-                   nullptr, nullptr, nullptr);
-      return Error{file.string() + ": cannot merge: " + st.error().message};
-    }
-    if (Status st = exec_sql(db, out, "COMMIT; DETACH DATABASE src;"); !st) return st.error();
-    const long long after = [&] {
-      Statement count(db, "SELECT count(*) FROM main.runs");
-      return count.ok() && count.step() == SQLITE_ROW ? count.integer(0) : 0LL;
-    }();
-    const auto added = static_cast<std::size_t>(after - before);
-    stats.runs_added += added;
-    stats.runs_duplicate += in_shard - added;
-  }
-  return stats;
 }
 
 namespace {

@@ -6,11 +6,48 @@
 #include <condition_variable>
 #include <deque>
 #include <mutex>
+#include <set>
+#include <string>
 #include <thread>
 
 #include "core/common/interrupt.h"
 
 namespace apfplan::sweep {
+namespace {
+
+// The indices whose runs the database does not hold yet; the others count as skipped.
+std::vector<std::size_t> runs_to_do(const SweepPlan& plan, const std::vector<std::size_t>& indices,
+                                    const std::set<std::string>& done_ids,
+                                    SweepProgress& progress) {
+  std::vector<std::size_t> todo;
+  for (const std::size_t i : indices) {
+    if (done_ids.count(plan.runs.at(i).id) > 0) {
+      ++progress.skipped;
+    } else {
+      todo.push_back(i);
+    }
+  }
+  progress.done = progress.skipped;
+  return todo;
+}
+
+// A committed run in the progress counts.
+void count_commit(RunStatus status, SweepProgress& progress) {
+  ++progress.done;
+  switch (status) {
+    case RunStatus::kOk:
+      ++progress.ok;
+      break;
+    case RunStatus::kCollision:
+      ++progress.collisions;
+      break;
+    case RunStatus::kError:
+      ++progress.errors;
+      break;
+  }
+}
+
+}  // namespace
 
 RunnerResult run_sweep_plan(const SweepPlan& plan, const std::vector<std::size_t>& indices,
                             SweepDb& db, const RunnerOptions& options) {
@@ -22,15 +59,7 @@ RunnerResult run_sweep_plan(const SweepPlan& plan, const std::vector<std::size_t
     result.written = done_ids.error();
     return result;
   }
-  std::vector<std::size_t> todo;
-  for (const std::size_t i : indices) {
-    if (done_ids->count(plan.runs.at(i).id) > 0) {
-      ++progress.skipped;
-    } else {
-      todo.push_back(i);
-    }
-  }
-  progress.done = progress.skipped;
+  const std::vector<std::size_t> todo = runs_to_do(plan, indices, *done_ids, progress);
   if (todo.empty()) return result;
 
   std::mutex mutex;
@@ -71,18 +100,7 @@ RunnerResult run_sweep_plan(const SweepPlan& plan, const std::vector<std::size_t
         stop = true;
         continue;
       }
-      ++progress.done;
-      switch (record.status) {
-        case RunStatus::kOk:
-          ++progress.ok;
-          break;
-        case RunStatus::kCollision:
-          ++progress.collisions;
-          break;
-        case RunStatus::kError:
-          ++progress.errors;
-          break;
-      }
+      count_commit(record.status, progress);
       progress.elapsed_s =
           std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
       if (options.on_commit) options.on_commit(record, progress);

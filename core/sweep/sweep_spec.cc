@@ -302,45 +302,80 @@ Result<std::vector<Scenario>> load_scenarios(const std::vector<ScenarioEntry>& e
   return out;
 }
 
+namespace {
+
+// The drawn parameters' values (registry order within a sample): one row per sample.
+std::vector<std::vector<double>> draw_values(const SweepSpec& spec,
+                                             const std::vector<std::size_t>& drawn) {
+  const std::size_t samples = spec.draw ? spec.draw->samples : 1;
+  const std::vector<double> unit =
+      spec.draw ? unit_design(spec.draw->method, samples, drawn.size(), spec.draw->seed)
+                : std::vector<double>{};
+  std::vector<std::vector<double>> values(samples, std::vector<double>(drawn.size()));
+  for (std::size_t k = 0; k < samples && spec.draw; ++k) {
+    for (std::size_t d = 0; d < drawn.size(); ++d) {
+      const SweepParam& p = spec.params[drawn[d]];
+      double v = map_unit(unit[k * drawn.size() + d], p.from, p.to, p.scale);
+      v = p.spec->type == ParamType::kInteger ? std::round(v) : round_significant(v, 10);
+      values[k][d] = std::clamp(v, p.from, p.to);
+    }
+  }
+  return values;
+}
+
+// Appends the run with these values, or the error that its parameters give.
+Status add_run(const SweepSpec& spec, std::size_t s, GuideKind variant, SamplingMode mode, int seed,
+               const std::vector<double>& values, SweepPlan& plan) {
+  const Scenario& scenario = plan.scenarios[s];
+  SweepRun run;
+  run.index = plan.runs.size();
+  run.scenario = s;
+  run.variant = variant;
+  run.sampling = mode;
+  run.seed = seed;
+  run.values = values;
+  Params params = scenario.params;
+  if (Status st = apply_run(params, plan, run); !st) {
+    const std::string message = st.error().message;
+    const std::string name = message.substr(0, message.find(": "));
+    const bool swept = std::any_of(plan.params.begin(), plan.params.end(),
+                                   [&](const ParamSpec* p) { return p->name == name; });
+    const std::string pointer =
+        swept ? "/parameters/" + name : "/scenarios/" + std::to_string(spec.scenarios[s].entry);
+    return make_error(
+        spec.source_path, pointer,
+        message + " in run " + std::to_string(run.index) + " (scenario " + scenario.name + ")");
+  }
+  run.id = run_id(scenario.sha256, variant, mode, seed, plan.params, values);
+  plan.runs.push_back(std::move(run));
+  return {};
+}
+
+}  // namespace
+
 Result<SweepPlan> expand_sweep(const SweepSpec& spec) {
   SweepPlan plan;
   auto scenarios = load_scenarios(spec.scenarios, spec.source_path);
   if (!scenarios) return scenarios.error();
   plan.scenarios = std::move(scenarios).value();
   for (const SweepParam& p : spec.params) plan.params.push_back(p.spec);
-
-  // The draw: one unit point per sample over the drawn parameters (registry order).
-  std::vector<std::size_t> drawn;
-  for (std::size_t j = 0; j < spec.params.size(); ++j) {
-    if (spec.params[j].drawn) drawn.push_back(j);
-  }
-  const std::size_t samples = spec.draw ? spec.draw->samples : 1;
-  const std::vector<double> unit =
-      spec.draw ? unit_design(spec.draw->method, samples, drawn.size(), spec.draw->seed)
-                : std::vector<double>{};
-  std::vector<std::vector<double>> draw_values(samples, std::vector<double>(drawn.size()));
-  for (std::size_t k = 0; k < samples && spec.draw; ++k) {
-    for (std::size_t d = 0; d < drawn.size(); ++d) {
-      const SweepParam& p = spec.params[drawn[d]];
-      double v = map_unit(unit[k * drawn.size() + d], p.from, p.to, p.scale);
-      v = p.spec->type == ParamType::kInteger ? std::round(v) : round_significant(v, 10);
-      v = std::clamp(v, p.from, p.to);
-      draw_values[k][d] = v;
-    }
-  }
-  std::vector<std::size_t> grid;
+  // The draw: one unit point per sample over the drawn parameters (registry order); the grid:
+  // every combination of the others' values.
+  std::vector<std::size_t> drawn, grid;
   std::size_t combinations = 1;
   for (std::size_t j = 0; j < spec.params.size(); ++j) {
-    if (!spec.params[j].drawn) {
+    if (spec.params[j].drawn) {
+      drawn.push_back(j);
+    } else {
       grid.push_back(j);
       combinations *= spec.params[j].values.size();
     }
   }
-
+  const std::vector<std::vector<double>> drawn_values = draw_values(spec, drawn);
   for (std::size_t s = 0; s < plan.scenarios.size(); ++s) {
-    const Scenario& scenario = plan.scenarios[s];
-    const std::vector<int> seeds =
-        spec.seeds.empty() ? std::vector<int>{scenario.params.simulation.seed} : spec.seeds;
+    const std::vector<int> seeds = spec.seeds.empty()
+                                       ? std::vector<int>{plan.scenarios[s].params.simulation.seed}
+                                       : spec.seeds;
     for (const GuideKind variant : spec.variants) {
       for (const SamplingMode mode : spec.sampling) {
         for (const int seed : seeds) {
@@ -352,30 +387,11 @@ Result<SweepPlan> expand_sweep(const SweepSpec& spec) {
               values[grid[g]] = vs[rest % vs.size()];
               rest /= vs.size();
             }
-            for (std::size_t k = 0; k < samples; ++k) {
-              for (std::size_t d = 0; d < drawn.size(); ++d) values[drawn[d]] = draw_values[k][d];
-              SweepRun run;
-              run.index = plan.runs.size();
-              run.scenario = s;
-              run.variant = variant;
-              run.sampling = mode;
-              run.seed = seed;
-              run.values = values;
-              Params params = scenario.params;
-              if (Status st = apply_run(params, plan, run); !st) {
-                const std::string message = st.error().message;
-                const std::string name = message.substr(0, message.find(": "));
-                const bool swept = std::any_of(plan.params.begin(), plan.params.end(),
-                                               [&](const ParamSpec* p) { return p->name == name; });
-                const std::string pointer =
-                    swept ? "/parameters/" + name
-                          : "/scenarios/" + std::to_string(spec.scenarios[s].entry);
-                return make_error(spec.source_path, pointer,
-                                  message + " in run " + std::to_string(run.index) +
-                                      " (scenario " + scenario.name + ")");
+            for (const std::vector<double>& sample : drawn_values) {
+              for (std::size_t d = 0; d < drawn.size(); ++d) values[drawn[d]] = sample[d];
+              if (Status st = add_run(spec, s, variant, mode, seed, values, plan); !st) {
+                return st.error();
               }
-              run.id = run_id(scenario.sha256, variant, mode, seed, plan.params, values);
-              plan.runs.push_back(std::move(run));
             }
           }
         }
