@@ -54,7 +54,7 @@ namespace {
 
 // The guide lines, sampling modes and jobs of the arguments, or nullopt after one line on
 // stderr.
-std::optional<suite::EvaluateOptions> parse_options(const Args& args) {
+std::optional<suite::EvaluateOptions> parse_evaluate_options(const Args& args) {
   suite::EvaluateOptions options;
   auto variants = parse_variants(args.value("variants").value_or("all"));
   auto sampling = parse_sampling(args.value("sampling").value_or("adaptive"));
@@ -89,7 +89,7 @@ std::variant<Generated, int> suite_scenarios(const sweep::SuiteSpec& spec, int j
 }
 
 // The progress line on a terminal, rewritten after each run.
-void print_progress(const RunOutcome& o, int done, int total) {
+void print_evaluate_progress(const RunOutcome& o, int done, int total) {
   std::fprintf(stderr, "\r%d/%d runs done (last: %s %s %s)   ", done, total,
                o.job.scenario->name.c_str(), std::string(to_string(o.job.variant)).c_str(),
                std::string(to_string(o.job.sampling)).c_str());
@@ -97,7 +97,7 @@ void print_progress(const RunOutcome& o, int done, int total) {
 }
 
 // The per-variant rows of the generalisation table on stdout, the count and wall time on stderr.
-void print_summary(const suite::Evaluation& e, const std::filesystem::path& out,
+void print_evaluate_summary(const suite::Evaluation& e, const std::filesystem::path& out,
                    std::size_t scenarios, const suite::EvaluateOptions& options, double wall_s) {
   Table variants_only = generalisation_table(e.aggregates);
   variants_only.rows.erase(std::remove_if(variants_only.rows.begin(), variants_only.rows.end(),
@@ -121,7 +121,7 @@ int run_evaluate(const std::vector<std::string>& argv) {
     std::cerr << "apfplan evaluate: need one SUITE.json and --out DIR (apfplan evaluate --help)\n";
     return kExitUsage;
   }
-  std::optional<suite::EvaluateOptions> options = parse_options(args);
+  std::optional<suite::EvaluateOptions> options = parse_evaluate_options(args);
   if (!options) return kExitUsage;
   auto spec = sweep::load_suite(args.positional().front());
   if (!spec) {
@@ -137,7 +137,7 @@ int run_evaluate(const std::vector<std::string>& argv) {
   const std::filesystem::path out = *args.value("out");
   if (args.flag("keep-runs")) options->runs_dir = out / "runs";
   const bool tty = ::isatty(STDERR_FILENO) != 0;
-  if (tty) options->progress = print_progress;
+  if (tty) options->progress = print_evaluate_progress;
   install_interrupt_handlers();
   const suite::Evaluation e = suite::evaluate(scenarios, *options);
   if (const int rc = report_interrupt("evaluate", e.outcomes)) {
@@ -154,7 +154,7 @@ int run_evaluate(const std::vector<std::string>& argv) {
     std::cerr << "apfplan evaluate: " << st.error().message << "\n";
     return kExitFailure;
   }
-  print_summary(e, out, scenarios.size(), *options,
+  print_evaluate_summary(e, out, scenarios.size(), *options,
                 std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
   return rc;
 }

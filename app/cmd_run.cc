@@ -139,7 +139,7 @@ void print_run_line(const RunOutcome& o) {
 }
 
 // --render: the figures of the folder just written; the exit code.
-int render_figures(const std::filesystem::path& out) {
+int render_run_figures(const std::filesystem::path& out) {
   auto figures = render::render_run(out, {});
   if (!figures) {
     std::cerr << "apfplan run: " << figures.error().message << "\n";
@@ -184,7 +184,7 @@ int run_run(const std::vector<std::string>& argv) {
   if (result.outcomes.empty() && !result.errors.empty()) return kExitFailure;
   for (const RunOutcome& o : result.outcomes) print_run_line(o);
   int rc = result.errors.empty() ? kExitOk : kExitFailure;
-  if (args.flag("render") && render_figures(spec->out) != kExitOk) rc = kExitFailure;
+  if (args.flag("render") && render_run_figures(spec->out) != kExitOk) rc = kExitFailure;
   return rc;
 }
 

@@ -59,7 +59,7 @@ bool parse_integer(const std::string& text, T& value) {
 }
 
 // --count, --seed, --jobs and --duration, or nullopt after one line on stderr.
-std::optional<stress::StressOptions> parse_options(const Args& args) {
+std::optional<stress::StressOptions> parse_stress_options(const Args& args) {
   stress::StressOptions options;
   options.jobs = default_jobs();
   if (auto v = args.value("count"); v && (!parse_integer(*v, options.count) || options.count < 1)) {
@@ -87,7 +87,7 @@ std::optional<stress::StressOptions> parse_options(const Args& args) {
 }
 
 // The stress table, where each kind of failure was kept, and the verdict, on stdout.
-void print_summary(const stress::StressResult& result, const std::filesystem::path& out) {
+void print_stress_summary(const stress::StressResult& result, const std::filesystem::path& out) {
   std::cout << stress::stress_table(result).markdown();
   const Table failures = stress::failures_table(result);
   for (const stress::FailureKind kind : stress::kAllFailureKinds) {
@@ -119,7 +119,7 @@ int run_stress(const std::vector<std::string>& argv) {
     std::cerr << "apfplan stress: need --out DIR and no other arguments (apfplan stress --help)\n";
     return kExitUsage;
   }
-  const std::optional<stress::StressOptions> options = parse_options(args);
+  const std::optional<stress::StressOptions> options = parse_stress_options(args);
   if (!options) return kExitUsage;
   const std::filesystem::path out = *args.value("out");
   const bool tty = ::isatty(STDERR_FILENO) != 0;
@@ -137,7 +137,7 @@ int run_stress(const std::vector<std::string>& argv) {
     std::cerr << "apfplan stress: " << st.error().message << "\n";
     rc = kExitFailure;
   }
-  print_summary(result, out);
+  print_stress_summary(result, out);
   std::fprintf(stderr, "%d scenarios x 4 guide lines in %.1f s with %d jobs\n", options->count,
                wall_s, options->jobs);
   return rc;

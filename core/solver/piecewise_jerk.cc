@@ -146,7 +146,7 @@ namespace {
 
 // Equality rows: the start state (3 rows), then per interval the velocity and the position
 // continuity of a constant-jerk segment.
-void add_equality_rows(const PiecewiseJerkSpec& spec, QpProblem& qp) {
+void add_continuity_rows(const PiecewiseJerkSpec& spec, QpProblem& qp) {
   using Triplet = Eigen::Triplet<double>;
   const int n = spec.n;
   const double d = spec.delta;
@@ -206,7 +206,7 @@ QpProblem build_piecewise_jerk_qp(const PiecewiseJerkSpec& spec) {
   qp.P.resize(num_vars, num_vars);
   qp.P.setFromTriplets(p_entries.begin(), p_entries.end());
 
-  add_equality_rows(spec, qp);
+  add_continuity_rows(spec, qp);
 
   // Jerk rows: |x''_{i+1} - x''_i| <= dddx_max delta.
   const Eigen::Index num_in = n - 1;
