@@ -5,31 +5,13 @@
 #include <cmath>
 #include <limits>
 
+#include "core/common/stage_timer.h"
 #include "core/path/path_fallbacks.h"
 #include "core/speed/follow_gap.h"
 
 namespace apfplan {
 
 namespace {
-
-using Clock = std::chrono::steady_clock;
-
-double ms_since(Clock::time_point start) {
-  return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
-}
-
-// Adds the wall time from its construction to its destruction to one StageTimings field.
-class StageTimer {
- public:
-  explicit StageTimer(double& ms) : ms_(ms), start_(Clock::now()) {}
-  ~StageTimer() { ms_ += ms_since(start_); }
-  StageTimer(const StageTimer&) = delete;
-  StageTimer& operator=(const StageTimer&) = delete;
-
- private:
-  double& ms_;
-  Clock::time_point start_;
-};
 
 bool same_shape(const QpWarmStart& w, const PiecewiseJerkSpec& spec) {
   return w.x.size() == 3 * static_cast<Eigen::Index>(spec.n);
@@ -44,19 +26,28 @@ std::uint64_t cycle_seed(std::uint64_t run_seed, std::uint64_t cycle) {
   return z ^ (z >> 31);
 }
 
+namespace {
+
+std::optional<GoalTiming> goal_timing(const std::optional<GoalWindow>& goal) {
+  if (!goal) return std::nullopt;
+  return GoalTiming{goal->s_lo, goal->s_hi, goal->t_from, goal->t_to, goal->speed};
+}
+
+}  // namespace
+
 Planner::Planner(const Scenario& scenario, const Params& params, const PlannerConfig& config)
     : road_(scenario.road),
+      goal_(goal_window(scenario.goal, scenario.reference_line)),
       line_(scenario.reference_line),
       ego_(scenario.ego),
       params_(params),
       config_(config),
       path_solver_(make_qp_solver(params.solver.backend, params.solver)),
-      speed_solver_(make_qp_solver(params.solver.backend, params.solver)),
-      dp_speed_search_(params.dp_speed) {
+      speed_stage_(speed_stage_spec(params, config.sampling, scenario.ego, scenario.road,
+                                    scenario.reference_line, goal_timing(goal_))) {
   lane_edges_.push_back(road_.l_lb());
   for (const double l : road_.lane_lines()) lane_edges_.push_back(l);
   lane_edges_.push_back(road_.l_ub());
-  goal_ = goal_window(scenario.goal, line_);
 }
 
 Planner::~Planner() = default;
@@ -198,7 +189,7 @@ PlanningResult Planner::plan(const PlanningInput& input) {
     if (config_.keep_debug) {
       keep_debug(sampled, path, speed, out);
     } else if (speed.st_grid) {
-      st_grid_spare_ = std::move(*speed.st_grid);
+      speed_stage_.recycle(std::move(*speed.st_grid));
     }
   }
   ++cycle_;
@@ -441,171 +432,38 @@ Planner::PathPlan Planner::plan_path(const CycleStart& start, Sampled& sampled,
   return plan;
 }
 
-StSamplingParams Planner::st_sampling() const {
-  // The DP resolves speed in steps of ds/dt: the row spacing is narrowed (never widened) so
-  // that V_ref is a whole number of rows per column and free-road cruising is exact. Never
-  // widened, because the DP's accelerations are whole multiples of ds/dt^2: a spacing 2 %
-  // wider than 0.25 m at 0.5 s made 2 m/s^2 two steps of 1.02 and so out of reach, and the DP
-  // accelerated at half of speed_qp.a_max and braked at -3.07 instead of -4 m/s^2.
-  StSamplingParams st_sampling = params_.st_sampling;
-  const double rows_per_column = ego_.target_speed * st_sampling.dt / st_sampling.ds;
-  if (rows_per_column >= 1.0) {
-    st_sampling.ds = ego_.target_speed * st_sampling.dt / std::ceil(rows_per_column - 1e-9);
-  }
-  return st_sampling;
-}
-
-double Planner::goal_v_ref(double t, double s, double v_ref, double v_max, double v_follower) const {
-  if (!goal_ || s >= goal_->s_hi) return v_ref;
-  const GoalWindow& g = *goal_;
-  // Reading: aim a quarter of the way into the goal's stations and times, not at their edges.
-  const double s_margin = 0.25 * (g.s_hi - g.s_lo);
-  const double t_margin = 0.25 * (g.t_to - g.t_from);
-  double v = v_ref;
-  // Not too late: in the goal's first stations before the interval's last quarter.
-  if (s < g.s_lo + s_margin && g.t_to - t_margin > t + 1e-6) {
-    v = std::max(v, std::min(v_max, (g.s_lo + s_margin - s) / (g.t_to - t_margin - t)));
-  }
-  // Not too early: no further than its last stations when the interval's first quarter is over.
-  // Reading: never by holding back below the car behind in the ego's path (a recorded car does
-  // not react: it would run into the ego, which CommonRoad counts as unsolved as well).
-  if (g.t_from + t_margin > t + 1e-6) {
-    const double early = std::max(0.0, (g.s_hi - s_margin - s) / (g.t_from + t_margin - t));
-    v = std::min(v, std::max(early, std::min(v, v_follower)));
-  }
-  // The goal's speed: slow into its interval before its stations (at half of speed_qp.a_min,
-  // a comfortable braking), and keep within it inside them.
-  if (g.speed) {
-    const double brake = 0.5 * std::abs(params_.speed_qp.a_min);
-    const double ahead = std::max(0.0, g.s_lo - s);
-    v = std::min(v, std::sqrt((*g.speed)[1] * (*g.speed)[1] + 2.0 * brake * ahead));
-    if (ahead == 0.0) v = std::max(v, (*g.speed)[0]);
-  }
-  return std::clamp(v, 0.0, v_max);
-}
-
-SpeedLimits Planner::speed_limits(const LateralPath& path, double t, double v_follower) const {
-  std::vector<double> kappa(path.s.size());
-  for (std::size_t i = 0; i < path.s.size(); ++i) {
-    // kappa ~ kappa_ref + l'' for small l and l'.
-    kappa[i] = line_.at(path.s[i]).kappa + path.ddl[i];
-  }
-  SpeedLimits limits = make_speed_limits(params_.speed_qp, ego_.target_speed, path.s, kappa);
-  // The comfortable a_max within what the vehicle can do at the highest speed the road allows
-  // (above v_switch its engine gives a_max v_switch / v; binds only above 42 m/s by default).
-  const VehicleParams& vehicle = params_.vehicle;
-  limits.a_max = std::min(limits.a_max, vehicle.accel_max * vehicle.accel_switch_speed / std::max(v_top(), vehicle.accel_switch_speed));
-  const double s0 = path.s.empty() ? 0.0 : path.s.front();
-  if (road_.speed_limits.empty()) {
-    limits.v_ref = goal_v_ref(t, s0, limits.v_ref, limits.v_max, v_follower);
-    return limits;
-  }
-  // The road's speed limits stand for speed_qp.v_max, station by station (SpeedLimits::limit_at
-  // takes the least of v_max and these), and cap V_ref where the cycle starts.
-  limits.v_max = v_top();
-  limits.v_ref = goal_v_ref(t, s0, limits_target(s0), limits.v_max, v_follower);
-  for (std::size_t i = 0; i < path.s.size(); ++i) {
-    const double road = road_.speed_limit_at(path.s[i], limits.v_max);
-    limits.v_max_at[i] = std::abs(kappa[i]) > kStraightCurvature ? std::min(road, limits.v_max_at[i]) : road;
-  }
-  return limits;
-}
-
 SpeedProfile Planner::stop(const SpeedStart& start, double a_min, double jerk_max) const {
   return stop_profile(start, a_min, jerk_max, params_.st.horizon, params_.st.dt);
 }
 
 Planner::SpeedPlan Planner::plan_speed(const CycleStart& start, const Sampled& sampled,
                                        const PathPlan& path, PlanningResult& out) {
-  const Params& p = params_;
+  SpeedStageInput in;
+  in.start = start.speed_start();
+  in.l = start.state.l;
+  in.v0 = start.v0;
+  in.clock = start.clock;
+  in.obstacles = &sampled.obstacles;
+  in.field = &sampled.field;
+  in.path = &path.path;
+  in.have_path = path.have_path;
+  in.blocked = path.blocked;
+  SpeedStageOutput made = speed_stage_.plan(in);
+  out.ms.st_graph += made.st_graph_ms;
+  out.ms.dp_speed += made.dp_speed_ms;
+  out.ms.qp_speed += made.qp_speed_ms;
+  out.st_samples_total = made.st_samples_total;
+  out.st_samples_kept = made.st_samples_kept;
+  out.speed_qp_status = made.qp_status;
+  out.speed_source = made.source;
   SpeedPlan plan;
-  const double reach = std::max(p.sampling.horizon, v_top() * p.st.horizon);
-  plan.path = path.have_path && !path.blocked
-                  ? extend_path(path.path, start.state.s + reach, p.path_qp.ds)
-                  : path.path;
-  const SpeedStart speed_start = start.speed_start();
-  if (path.have_path) {
-    {
-      const StageTimer timer(out.ms.st_graph);
-      StGraphSpec gspec;
-      gspec.horizon = p.st.horizon;
-      gspec.dt = p.st.dt;
-      gspec.buffer = p.st.buffer;
-      gspec.ego_length = ego_.length;
-      gspec.ego_width = ego_.width;
-      gspec.path_step = p.st.path_step;
-      // Eq. 4 read for speed, for pedestrians and cyclists (StGraphSpec).
-      gspec.vru_gap_min = p.safety.pass_gap_min;
-      gspec.crossing_time_gap = p.safety.crossing_time_gap;
-      gspec.yield_to_crossing = p.safety.yield_to_crossing;
-      gspec.cap_gap_max = eq4_margin(std::max(v_top(), start.v0));
-      // Regions come from the planned path only: beyond its end the straight continuation
-      // would run into obstacles that the next cycles' paths go around. Unless the road is
-      // blocked, the speed planner may still go past the end (the continuation sets the rows
-      // and the bound).
-      plan.graph = build_st_graph(sampled.obstacles, path.path, gspec);
-      plan.graph.s_end = std::max(plan.graph.s_end, plan.path.s.back());
-      plan.st_grid = StSamplingGrid::build(plan.graph, sampled.field, plan.path, st_sampling(),
-                                           config_.sampling, std::move(st_grid_spare_));
-      out.st_samples_total = plan.st_grid->total_count();
-      out.st_samples_kept = plan.st_grid->kept_count();
-    }
-    // The nearest car behind in the ego's path, within d0: with a goal, holding back for the
-    // goal's interval must not go below its speed along the road; and the time gap to a car
-    // ahead asks for no more than the middle of the space between the two (FollowSpec).
-    double v_follower = 0.0, gap = HUGE_VAL;
-    const PredictedObstacle* follower = nullptr;
-    for (const PredictedObstacle& o : sampled.obstacles) {
-      const double behind = start.state.s - o.s;
-      const bool in_path = std::abs(o.l - start.state.l) < 0.5 * (ego_.width + o.width);
-      if (in_path && behind > 0.0 && behind < std::min(gap, p.apf.d0)) {
-        gap = behind;
-        follower = &o;
-      }
-    }
-    if (goal_ && follower) v_follower = std::max(0.0, follower->s_dot);
-    {
-      FollowSpec follow;
-      follow.time_gap = p.st.follow_time_gap;
-      follow.a_comfort = -p.st.follow_decel;
-      follow.jerk_max = p.speed_qp.jerk_max;
-      if (follower) {
-        follow.rear_s = follower->s + 0.5 * (follower->length + ego_.length) + p.st.buffer;
-        follow.rear_v = std::max(0.0, follower->s_dot);
-      }
-      add_follow_bounds(plan.graph, sampled.obstacles, speed_start, follow);
-    }
-    const SpeedLimits limits = speed_limits(plan.path, start.clock, v_follower);
-    {
-      const StageTimer timer(out.ms.dp_speed);
-      plan.dp = dp_speed_search_.search(*plan.st_grid, plan.graph, speed_start, limits);
-    }
-    const StageTimer timer(out.ms.qp_speed);
-    if (plan.dp.ok) {
-      const SpeedQp sqp(p.speed_qp, p.st);
-      const PiecewiseJerkSpec shape = sqp.make_spec(plan.dp, plan.graph, speed_start, limits);
-      const QpWarmStart* warm =
-          speed_warm_ && same_shape(*speed_warm_, shape) ? &*speed_warm_ : nullptr;
-      SpeedQpResult qp_result =
-          sqp.solve(*speed_solver_, plan.dp, plan.graph, speed_start, limits, warm);
-      out.speed_qp_status = qp_result.status;
-      if (qp_result.status == QpStatus::kOptimal) {
-        plan.profile = std::move(qp_result.profile);
-        speed_warm_ = std::move(qp_result.warm_start);
-        out.speed_source = SpeedSource::kQp;
-        plan.relaxed = {qp_result.yield_bounds_relaxed, qp_result.overtake_bounds_relaxed};
-        plan.limit_excess = qp_result.speed_limit_excess;
-      } else {
-        plan.profile = plan.dp.profile;
-        speed_warm_.reset();
-        out.speed_source = SpeedSource::kDp;
-      }
-    }
-  }
-  if (plan.profile.empty()) {
-    plan.profile = stop(speed_start, p.speed_qp.a_min, p.speed_qp.jerk_max);
-    out.speed_source = SpeedSource::kStop;
-  }
+  plan.path = std::move(made.path);
+  plan.graph = std::move(made.graph);
+  plan.st_grid = std::move(made.st_grid);
+  plan.dp = std::move(made.dp);
+  plan.profile = std::move(made.profile);
+  plan.relaxed = made.relaxed;
+  plan.limit_excess = made.limit_excess;
   return plan;
 }
 

@@ -23,6 +23,7 @@
 #include "core/speed/contact.h"
 #include "core/speed/dp_speed.h"
 #include "core/speed/speed_qp.h"
+#include "core/speed/speed_stage.h"
 #include "core/speed/st_graph.h"
 
 namespace apfplan {
@@ -176,11 +177,11 @@ PreviousCycle handover(const PlanningResult& result);
 ///   predict (the obstacles in the Frenet frame over the horizon) -> choose_lane (the lane
 ///   kept or changed to, J_ref's target) -> sample (field + SL grid) -> plan_path (DP path,
 ///   corridor, guide line, path QP; once more without the followers when it finds no path)
-///   -> plan_speed (ST graph, ST grid, DP speed, speed QP) -> check_contact (comfortable or
-///   emergency stop) -> assemble (trajectory, reason, status). Each has its StageTimings
-///   column but choose_lane (in sampling) and stitch and assemble (in total only).
-/// A Planner belongs to one run and one thread: besides its input it keeps caches (the QP
-/// warm starts, the DP speed tables, the ST grid's storage), the lane decision carried from
+///   -> plan_speed (SpeedStage: ST graph, ST grid, DP speed, speed QP) -> check_contact
+///   (comfortable or emergency stop) -> assemble (trajectory, reason, status). Each has its
+///   StageTimings column but choose_lane (in sampling) and stitch and assemble (in total only).
+/// A Planner belongs to one run and one thread: besides its input it keeps caches (the path
+/// QP's warm start; the speed stage keeps its own), the lane decision carried from
 /// cycle to cycle (LaneKeeper, the goal gate) and the cycle count (which seeds the RRT guide
 /// line).
 class Planner {
@@ -235,23 +236,11 @@ class Planner {
 
   DpPathResult search_dp_path(const CycleStart& start, Sampled& sampled, bool& retried,
                               PlanningResult& out) const;
-  /// The row spacing of this run's DP speed grid (narrowed so V_ref is whole rows).
-  StSamplingParams st_sampling() const;
-  /// The speed limits along `path`: speed_qp's and the curvature's; V_ref as the goal asks at
-  /// cycle time t (goal_v_ref; v_follower: the speed of the car behind in the ego's path).
-  SpeedLimits speed_limits(const LateralPath& path, double t, double v_follower) const;
-  /// V_ref kept so that the ego, driving at it from station s at time t, is in the goal's
-  /// stations during the goal's time interval (holding back no lower than v_follower), and
-  /// slows into the goal's speed interval (no change without a goal with areas, or once past it).
-  double goal_v_ref(double t, double s, double v_ref, double v_max, double v_follower) const;
   SpeedProfile stop(const SpeedStart& start, double a_min, double jerk_max) const;
-  /// The highest speed the road allows anywhere: its speed limits where it gives them, else
-  /// speed_qp.v_max.
-  double v_top() const { return road_.speed_limit_max(params_.speed_qp.v_max); }
-  /// V_ref at station s: the ego's target speed, kept to the road's limit there.
-  double limits_target(double s) const {
-    return std::min(ego_.target_speed, road_.speed_limit_at(s, ego_.target_speed));
-  }
+  /// The highest speed the road allows anywhere (SpeedStage::v_top).
+  double v_top() const { return speed_stage_.v_top(); }
+  /// V_ref at station s (SpeedStage::limits_target).
+  double limits_target(double s) const { return speed_stage_.limits_target(s); }
 
   RoadSpec road_;
   std::vector<double> lane_edges_;  ///< road edges and lane lines, increasing [m]
@@ -260,10 +249,9 @@ class Planner {
   EgoSpec ego_;
   Params params_;
   PlannerConfig config_;
-  std::unique_ptr<QpSolver> path_solver_, speed_solver_;
-  std::optional<QpWarmStart> path_warm_, speed_warm_;
-  DpSpeedSearch dp_speed_search_;  ///< keeps its tables from cycle to cycle
-  StSamplingGrid st_grid_spare_;   ///< the last cycle's ST grid, whose storage the next one takes
+  std::unique_ptr<QpSolver> path_solver_;
+  std::optional<QpWarmStart> path_warm_;
+  SpeedStage speed_stage_;  ///< ST graph, DP and QP speed, with what they keep between cycles
   LaneKeeper lane_keeper_;  ///< the lane kept, and a lane change towards the goal's
   bool goal_gated_ = false;  ///< the last cycle's corridor passed through a goal area
   std::uint64_t cycle_ = 0;

@@ -50,7 +50,7 @@ inline constexpr double kStraightCurvature = 1e-6;
 /// The limits from the speed-QP parameters (v_max, a_max, a_min, jerk_max) and the target
 /// speed; with kappa[k] the path's curvature at stations[k], v_max_at[k] = sqrt(lat_acc_max /
 /// |kappa[k]|) (v_max where |kappa[k]| <= kStraightCurvature). The planner's speed stage
-/// builds its limits with it (Planner::speed_limits).
+/// builds its limits with it (SpeedStage::speed_limits).
 SpeedLimits make_speed_limits(const SpeedQpParams& params, double v_ref,
                               const std::vector<double>& stations,
                               const std::vector<double>& kappa);

@@ -1,4 +1,4 @@
-// Arriving inside the goal's time interval is part of the speed objective (Planner::goal_v_ref):
+// Arriving inside the goal's time interval is part of the speed objective (SpeedStage::goal_v_ref):
 // too early is as wrong as too late. Hand-made CommonRoad roads: one lane along x with a
 // 20 m/s speed limit sign, the goal a short lanelet (x 200-230) further on, nothing else.
 #include <gtest/gtest.h>
