@@ -333,6 +333,37 @@ DpPathResult Planner::search_dp_path(const CycleStart& start, Sampled& sampled, 
   return dp;
 }
 
+CorridorSpec Planner::corridor_spec(const CycleStart& start, const DpPath& dp) const {
+  const Params& p = params_;
+  const FrenetState& s0 = start.state;
+  CorridorSpec cspec;
+  const int n = static_cast<int>(std::floor((dp.end_s() - s0.s) / p.path_qp.ds + 1e-9));
+  for (int i = 0; i <= n; ++i) cspec.stations.push_back(s0.s + i * p.path_qp.ds);
+  cspec.ego_length = ego_.length;
+  cspec.ego_width = ego_.width;
+  // The corridor keeps the measured ego clear, not only the planned one: a cycle that
+  // continues the last trajectory while the vehicle runs beside it (pure pursuit cutting a
+  // swerve's corner) widens the buffer by that lateral error (0 with ideal tracking).
+  cspec.buffer = p.corridor.buffer + start.tracking_error;
+  cspec.lane_edges = start.lane_edges;
+  cspec.lane_window = std::max(ego_.length, p.corridor.lane_window_stations * p.sampling.ds);
+  cspec.time = start.time;
+  cspec.band = safe_band(start.v0, p.safety.gap_max, p.safety.band_min_width);
+  cspec.band_lead = p.apf.band_lead + p.apf.band_ramp;
+  cspec.home_l = start.l_ref.l;
+  cspec.leaving_l = start.lane.leaving_l;
+  if (start.lane.changing) {
+    // The lane left stays open as far from where the change started as a lateral move
+    // into the new lane takes within the path QP's l'' and l''' bounds
+    // (lateral_move_distance), d the distance between the two lanes' centres.
+    const double d = std::abs(start.lane.l_ref - start.lane.leaving_l);
+    cspec.leaving_open = start.lane.started_s - s0.s +
+                         lateral_move_distance(d, start.ddl_comfort, start.dddl_max);
+  }
+  cspec.goal = start.goal_gate;
+  return cspec;
+}
+
 Planner::PathPlan Planner::plan_path(const CycleStart& start, Sampled& sampled,
                                      const PreviousCycle& previous, PlanningResult& out) {
   const Params& p = params_;
@@ -346,30 +377,7 @@ Planner::PathPlan Planner::plan_path(const CycleStart& start, Sampled& sampled,
     CorridorSpec cspec;
     {
       const StageTimer timer(out.ms.corridor);
-      const int n = static_cast<int>(std::floor((dp.end_s() - s0.s) / p.path_qp.ds + 1e-9));
-      for (int i = 0; i <= n; ++i) cspec.stations.push_back(s0.s + i * p.path_qp.ds);
-      cspec.ego_length = ego_.length;
-      cspec.ego_width = ego_.width;
-      // The corridor keeps the measured ego clear, not only the planned one: a cycle that
-      // continues the last trajectory while the vehicle runs beside it (pure pursuit cutting a
-      // swerve's corner) widens the buffer by that lateral error (0 with ideal tracking).
-      cspec.buffer = p.corridor.buffer + start.tracking_error;
-      cspec.lane_edges = start.lane_edges;
-      cspec.lane_window = std::max(ego_.length, p.corridor.lane_window_stations * p.sampling.ds);
-      cspec.time = start.time;
-      cspec.band = safe_band(start.v0, p.safety.gap_max, p.safety.band_min_width);
-      cspec.band_lead = p.apf.band_lead + p.apf.band_ramp;
-      cspec.home_l = start.l_ref.l;
-      cspec.leaving_l = start.lane.leaving_l;
-      if (start.lane.changing) {
-        // The lane left stays open as far from where the change started as a lateral move
-        // into the new lane takes within the path QP's l'' and l''' bounds
-        // (lateral_move_distance), d the distance between the two lanes' centres.
-        const double d = std::abs(start.lane.l_ref - start.lane.leaving_l);
-        cspec.leaving_open = start.lane.started_s - s0.s +
-                             lateral_move_distance(d, start.ddl_comfort, start.dddl_max);
-      }
-      cspec.goal = start.goal_gate;
+      cspec = corridor_spec(start, dp);
       plan.corridor = build_corridor(field, dp, cspec);
       keep_vulnerable_gap(plan.corridor, field.obstacles(), dp, cspec, p.safety.pass_gap_min,
                           eq4_margin(ego_.target_speed));

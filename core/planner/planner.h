@@ -219,6 +219,9 @@ class Planner {
                  std::vector<PredictedObstacle> path_obstacles, PlanningResult& out) const;
   PathPlan plan_path(const CycleStart& start, Sampled& sampled, const PreviousCycle& previous,
                      PlanningResult& out);
+  /// The corridor's spec this cycle: stations along the DP path, the ego, the band, the lanes
+  /// kept and left, the goal gate.
+  CorridorSpec corridor_spec(const CycleStart& start, const DpPath& dp) const;
   /// After a cycle without a path: the path stages once more without the followers
   /// (without_followers, core/field/prediction.h); sampled and path become that try's when it has
   /// one.
