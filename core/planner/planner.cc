@@ -1,7 +1,6 @@
 #include "core/planner/planner.h"
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <limits>
 
@@ -449,7 +448,6 @@ Planner::SpeedPlan Planner::plan_speed(const CycleStart& start, const Sampled& s
   SpeedStageInput in;
   in.start = start.speed_start();
   in.l = start.state.l;
-  in.v0 = start.v0;
   in.clock = start.clock;
   in.obstacles = &sampled.obstacles;
   in.field = &sampled.field;

@@ -130,7 +130,7 @@ void SpeedStage::build_graph(const SpeedStageInput& in, SpeedStageOutput& out) {
   gspec.vru_gap_min = spec_.safety.pass_gap_min;
   gspec.crossing_time_gap = spec_.safety.crossing_time_gap;
   gspec.yield_to_crossing = spec_.safety.yield_to_crossing;
-  gspec.cap_gap_max = eq4_margin(std::max(v_top(), in.v0));
+  gspec.cap_gap_max = eq4_margin(std::max(v_top(), in.start.v));
   // Regions come from the planned path only: beyond its end the straight continuation
   // would run into obstacles that the next cycles' paths go around. Unless the road is
   // blocked, the speed planner may still go past the end (the continuation sets the rows

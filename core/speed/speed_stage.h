@@ -64,7 +64,6 @@ SpeedStageSpec speed_stage_spec(const Params& p, SamplingMode sampling, const Eg
 struct SpeedStageInput {
   SpeedStart start;    ///< s, v (at least 0), a at the cycle's start
   double l = 0.0;      ///< the ego's lateral offset [m]
-  double v0 = 0.0;     ///< the start speed, at least 0 [m/s]
   double clock = 0.0;  ///< the cycle's simulation time [s]
   const std::vector<PredictedObstacle>* obstacles = nullptr;  ///< every predicted one
   const PotentialField* field = nullptr;                      ///< the path stages' field

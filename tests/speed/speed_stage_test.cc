@@ -39,7 +39,6 @@ struct StageCase {
   SpeedStageInput input(bool have_path) const {
     SpeedStageInput in;
     in.start = {0.0, 10.0, 0.0};
-    in.v0 = 10.0;
     in.obstacles = &obstacles;
     in.field = &field;
     in.path = &path;
