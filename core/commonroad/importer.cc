@@ -14,6 +14,7 @@
 #include "core/common/file_io.h"
 #include "core/commonroad/importer_detail.h"
 #include "core/geometry/frenet.h"
+#include "core/scenario/point_road.h"
 
 namespace apfplan {
 
@@ -174,6 +175,7 @@ nlohmann::json Importer::run(const pugi::xml_node root, const std::string& wante
   doc["name"] = benchmark;
   doc["description"] = describe_import(header, problem.id, route, limits);
   doc["road"] = {{"reference_points", xy_array(road.reference)},
+                 {"reference_tolerance", kMapReferenceTolerance},
                  {"lane_edges", edges},
                  {"lanes_left", lanes_left},
                  {"lanes_right", lanes_right}};

@@ -124,7 +124,7 @@ RouteLine route_line(const Route& route) {
     }
   }
   Polyline reference = thin(centre);
-  auto line_result = smooth_reference_points(reference);
+  auto line_result = smooth_reference_points(reference, kMapReferenceTolerance);
   if (!line_result) fail(route.spine.front()->node, "the route's centre line: " + line_result.error().message);
   return {std::move(reference), std::move(line_result).value()};
 }

@@ -44,6 +44,8 @@ std::string_view to_string(PlanReason reason) {
       return "yield_bounds_relaxed";
     case PlanReason::kOvertakeBoundsRelaxed:
       return "overtake_bounds_relaxed";
+    case PlanReason::kFollowersDropped:
+      return "followers_dropped";
     case PlanReason::kSpeedLimitExceeded:
       return "speed_limit_exceeded";
     case PlanReason::kSamplingRetry:

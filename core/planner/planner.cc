@@ -113,6 +113,7 @@ struct Planner::SpeedPlan {
   SpeedProfile profile;
   RelaxedBounds relaxed;  // of the speed QP whose profile the cycle uses
   double limit_excess = 0.0;  ///< that QP's SpeedQpResult::speed_limit_excess [m/s]
+  bool followers_dropped = false;  ///< SpeedStageOutput::followers_dropped
   bool contact_stop = false;  ///< a comfortable stop replaced a profile that touched an obstacle
 };
 
@@ -470,6 +471,7 @@ Planner::SpeedPlan Planner::plan_speed(const CycleStart& start, const Sampled& s
   plan.profile = std::move(made.profile);
   plan.relaxed = made.relaxed;
   plan.limit_excess = made.limit_excess;
+  plan.followers_dropped = made.followers_dropped;
   return plan;
 }
 
@@ -557,6 +559,7 @@ void Planner::assemble(const PlanningInput& input, const PathPlan& path, SpeedPl
   }
   if (speed.relaxed.yield) note(PlanReason::kYieldBoundsRelaxed);
   if (speed.relaxed.overtake) note(PlanReason::kOvertakeBoundsRelaxed);
+  if (speed.followers_dropped) note(PlanReason::kFollowersDropped);
   if (out.speed_source == SpeedSource::kQp && speed.limit_excess > kSpeedLimitTolerance) {
     note(PlanReason::kSpeedLimitExceeded);
   }

@@ -71,6 +71,9 @@ std::string_view to_string(PlanStatus status);
 ///   yield_bounds_relaxed     the speed QP moved a yield bound up to the hardest comfortable
 ///                            stop (or to the DP's own s): the profile may enter that region
 ///   overtake_bounds_relaxed  likewise for an overtaken region's lower bound
+///   followers_dropped  the speed search found no profile with the regions of the cars
+///                      behind the ego in its path and plans without them (reading 50): such
+///                      a car may run into the ego
 ///   speed_limit_exceeded     the speed QP's profile is faster than v_max, the curvature limit
 ///                            or an Eq. 4 cap at its own station by more than
 ///                            kSpeedLimitTolerance (no comfortable stop gets below it in time)
@@ -90,6 +93,7 @@ enum class PlanReason {
   kRrtUnsolved,
   kYieldBoundsRelaxed,
   kOvertakeBoundsRelaxed,
+  kFollowersDropped,
   kSpeedLimitExceeded,
   kSamplingRetry,
   kNone,
@@ -105,8 +109,8 @@ inline constexpr PlanReason kAllPlanReasons[] = {
     PlanReason::kQpNumerical,        PlanReason::kQpInvalidInput,
     PlanReason::kGuideFailed,        PlanReason::kRrtUnsolved,
     PlanReason::kYieldBoundsRelaxed, PlanReason::kOvertakeBoundsRelaxed,
-    PlanReason::kSpeedLimitExceeded, PlanReason::kSamplingRetry,
-    PlanReason::kNone};
+    PlanReason::kFollowersDropped,   PlanReason::kSpeedLimitExceeded,
+    PlanReason::kSamplingRetry,      PlanReason::kNone};
 
 /// Where a cycle's path comes from: the path QP; the DP path (the QP failed and the ego is not
 /// on a drivable last path); the rest of the last cycle's drivable path (the QP failed);

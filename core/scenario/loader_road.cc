@@ -219,8 +219,9 @@ std::array<double, 2> read_xy(const JsonReader& w) {
 }
 
 RoadSpec read_road(const JsonReader& r, ReferenceLine& line) {
-  r.check_keys({"origin", "segments", "reference_points", "lane_width", "lane_edges", "lanes_left",
-                "lanes_right", "oncoming_left", "oncoming_right", "speed_limits"});
+  r.check_keys({"origin", "segments", "reference_points", "reference_tolerance", "lane_width",
+                "lane_edges", "lanes_left", "lanes_right", "oncoming_left", "oncoming_right",
+                "speed_limits"});
   RoadSpec road;
   const bool by_points = r.has("reference_points");
   if (by_points && r.has("segments")) {
@@ -228,6 +229,9 @@ RoadSpec read_road(const JsonReader& r, ReferenceLine& line) {
   }
   if (by_points && r.has("origin")) {
     r.fail_at("origin", "only with segments: reference_points are absolute positions");
+  }
+  if (!by_points && r.has("reference_tolerance")) {
+    r.fail_at("reference_tolerance", "only with reference_points");
   }
   if (!by_points && !r.has("segments")) {
     r.fail("missing required key 'segments' (or 'reference_points', a polyline of [x, y])");
@@ -240,7 +244,10 @@ RoadSpec read_road(const JsonReader& r, ReferenceLine& line) {
   if (by_points) {
     const JsonReader points = r.required("reference_points");
     road.reference_points = read_reference_points(points);
-    auto built = smooth_reference_points(road.reference_points);
+    road.reference_tolerance = r.optional_number(
+        "reference_tolerance", Bound::closed(kMinReferenceTolerance, kMaxReferenceTolerance, "m"),
+        kPointRoadMaxDeviation);
+    auto built = smooth_reference_points(road.reference_points, road.reference_tolerance);
     if (!built) points.fail(built.error().message);
     line = std::move(built).value();
   } else {

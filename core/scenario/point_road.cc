@@ -6,6 +6,7 @@
 #include <limits>
 #include <string>
 
+#include "core/common/csv.h"
 #include "core/params/registry.h"
 #include "core/solver/piecewise_jerk.h"
 
@@ -41,7 +42,7 @@ std::array<double, 3> fit_start(const std::vector<double>& u, const std::vector<
 }
 
 Result<std::vector<double>> smooth_axis(const std::vector<double>& u, const std::vector<double>& v,
-                                        double du, QpSolver& solver) {
+                                        double du, double tolerance, QpSolver& solver) {
   PiecewiseJerkSpec spec;
   spec.n = static_cast<int>(u.size());
   spec.delta = du;
@@ -50,8 +51,8 @@ Result<std::vector<double>> smooth_axis(const std::vector<double>& u, const std:
   spec.x_lower.resize(u.size());
   spec.x_upper.resize(u.size());
   for (std::size_t i = 0; i < u.size(); ++i) {
-    spec.x_lower[i] = v[i] - kPointRoadMaxDeviation;
-    spec.x_upper[i] = v[i] + kPointRoadMaxDeviation;
+    spec.x_lower[i] = v[i] - tolerance;
+    spec.x_upper[i] = v[i] + tolerance;
   }
   spec.dx_lower.assign(u.size(), -inf);
   spec.dx_upper.assign(u.size(), inf);
@@ -66,7 +67,7 @@ Result<std::vector<double>> smooth_axis(const std::vector<double>& u, const std:
   if (sol.status != QpStatus::kOptimal) {
     return Error{"smoothing the reference points failed (QP " + std::string(to_string(sol.status)) +
                  "): the points bend too sharply to be followed within " +
-                 std::to_string(kPointRoadMaxDeviation) + " m"};
+                 format_number(tolerance) + " m"};
   }
   const PiecewiseJerkSolution out = unpack_piecewise_jerk(spec, sol.x);
   std::vector<double> result = out.ddx;
@@ -85,7 +86,8 @@ double segment_distance(double px, double py, const std::array<double, 2>& a,
 
 }  // namespace
 
-Result<ReferenceLine> smooth_reference_points(const std::vector<std::array<double, 2>>& points) {
+Result<ReferenceLine> smooth_reference_points(const std::vector<std::array<double, 2>>& points,
+                                              double tolerance) {
   if (points.size() < 2) return Error{"needs at least 2 points"};
   // Chord length along the polyline, in a frame at the first point (the QP works near 0).
   const double ox = points.front()[0], oy = points.front()[1];
@@ -109,9 +111,9 @@ Result<ReferenceLine> smooth_reference_points(const std::vector<std::array<doubl
     y[k] = points[seg][1] - oy + f * (points[seg + 1][1] - points[seg][1]);
   }
   const auto solver = make_qp_solver(QpBackend::kIpm, default_params().solver);
-  auto sx = smooth_axis(u, x, du, *solver);
+  auto sx = smooth_axis(u, x, du, tolerance, *solver);
   if (!sx) return sx.error();
-  auto sy = smooth_axis(u, y, du, *solver);
+  auto sy = smooth_axis(u, y, du, tolerance, *solver);
   if (!sy) return sy.error();
   CubicCurve curve;
   curve.du = du;

@@ -35,6 +35,9 @@ struct RoadSpec {
   Pose2 origin;
   std::vector<RoadSegmentSpec> segments;                ///< empty for a point road
   std::vector<std::array<double, 2>> reference_points;  ///< empty for a segment road
+  /// How far the smoothed line may leave reference_points, per axis (`road.reference_tolerance`,
+  /// default kPointRoadMaxDeviation of core/scenario/point_road.h) [m].
+  double reference_tolerance = 0.02;
   /// The one lane width; with lane_edges, the narrowest lane anywhere on the road.
   double lane_width = 3.75;  ///< [m]
   int lanes_left = 1;        ///< lanes left of the ego lane

@@ -1,5 +1,6 @@
 #include "core/speed/speed_stage.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "core/common/stage_timer.h"
@@ -157,6 +158,35 @@ const PredictedObstacle* SpeedStage::follower(const SpeedStageInput& in) const {
   return follower;
 }
 
+void SpeedStage::drop_followers(const SpeedStageInput& in, const SpeedLimits& limits,
+                                SpeedStageOutput& out) {
+  // Reading 50: a car behind the ego in its path (its centre behind the ego's at the cycle's
+  // start) that the ego cannot stay ahead of, fast as it closes or with a car ahead to brake
+  // for, leaves no profile; the comfortable stop that would follow is the worst answer to
+  // it. The ego plans for what is ahead as if the car were not there: that car's to avoid
+  // (nuPlan does not count a rear contact against the ego).
+  StGraph graph = out.graph;
+  const auto behind = [&](const StBoundary& b) {
+    if (b.obstacle < 0 || b.yield_only) return false;
+    const PredictedObstacle& o = (*in.obstacles)[static_cast<std::size_t>(b.obstacle)];
+    const bool in_path = std::abs(o.l - in.l) < 0.5 * (spec_.ego_width + o.width);
+    return in_path && o.s < in.start.s;
+  };
+  const auto kept = std::remove_if(graph.boundaries.begin(), graph.boundaries.end(), behind);
+  if (kept == graph.boundaries.end()) return;
+  graph.boundaries.erase(kept, graph.boundaries.end());
+  StSamplingGrid grid =
+      StSamplingGrid::build(graph, *in.field, out.path, st_sampling(), spec_.sampling);
+  DpSpeedResult dp = dp_search_.search(grid, graph, in.start, limits);
+  if (!dp.ok) return;
+  out.graph = std::move(graph);
+  out.st_samples_total = grid.total_count();
+  out.st_samples_kept = grid.kept_count();
+  out.st_grid = std::move(grid);
+  out.dp = std::move(dp);
+  out.followers_dropped = true;
+}
+
 void SpeedStage::solve_qp(const SpeedStageInput& in, const SpeedLimits& limits,
                           SpeedStageOutput& out) {
   const SpeedQp sqp(spec_.speed_qp, spec_.st);
@@ -203,6 +233,7 @@ SpeedStageOutput SpeedStage::plan(const SpeedStageInput& in) {
     {
       const StageTimer timer(out.dp_speed_ms);
       out.dp = dp_search_.search(*out.st_grid, out.graph, in.start, limits);
+      if (!out.dp.ok) drop_followers(in, limits, out);
     }
     const StageTimer timer(out.qp_speed_ms);
     if (out.dp.ok) solve_qp(in, limits, out);

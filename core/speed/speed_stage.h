@@ -83,6 +83,10 @@ struct SpeedStageOutput {
   double limit_excess = 0.0;  ///< that QP's SpeedQpResult::speed_limit_excess [m/s]
   SpeedSource source = SpeedSource::kStop;
   QpStatus qp_status = QpStatus::kNotRun;
+  /// The DP found no profile with the regions of the cars behind the ego in its path, and
+  /// found one without them (SpeedStage::drop_followers): graph, st_grid and dp are those
+  /// of the search without them.
+  bool followers_dropped = false;
   int st_samples_total = 0, st_samples_kept = 0;
   double st_graph_ms = 0.0, dp_speed_ms = 0.0, qp_speed_ms = 0.0;  ///< wall time [ms]
 };
@@ -117,6 +121,10 @@ class SpeedStage {
   void build_graph(const SpeedStageInput& in, SpeedStageOutput& out);
   /// The nearest car behind in the ego's path, within follower_reach (nullptr: none).
   const PredictedObstacle* follower(const SpeedStageInput& in) const;
+  /// When the DP found no profile: the regions of the cars behind the ego in its path taken
+  /// out of out.graph and the search run again (reading 50); out unchanged when there are
+  /// none or the search fails without them as well.
+  void drop_followers(const SpeedStageInput& in, const SpeedLimits& limits, SpeedStageOutput& out);
   /// The speed QP on the DP's profile; the DP's profile when it fails.
   void solve_qp(const SpeedStageInput& in, const SpeedLimits& limits, SpeedStageOutput& out);
 

@@ -90,14 +90,16 @@ TEST(CommonRoadImport, ReferenceLineFollowsTheRouteCentre) {
     const auto doc = parse(file);
     const Polyline centre = route_centre(sc, doc);
     ASSERT_GE(centre.size(), 2u) << file;
+    // Within the map's tolerance (reading 49) in x and y, and the distance between samples.
+    const double near = std::sqrt(2.0) * kMapReferenceTolerance + 0.01;
     const double worst = max_distance_to_polyline(sc.reference_line, centre, 0.1);
-    EXPECT_LT(worst, 0.05) << file;
+    EXPECT_LT(worst, near) << file;
     // And the other way: every centre vertex the line spans lies near it.
     for (const auto& p : centre) {
       double s = 0.0, l = 0.0;
       xy_to_frenet(sc.reference_line, p[0], p[1], s, l);
       if (s > 0.0 && s < sc.reference_line.length()) {
-        EXPECT_LT(std::abs(l), 0.05) << file;
+        EXPECT_LT(std::abs(l), near) << file;
       }
     }
   }

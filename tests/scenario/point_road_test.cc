@@ -2,16 +2,17 @@
 // geometry known in closed form (a straight line, a circle of known curvature, an S-curve of
 // two arcs), Frenet round trips on it, and the line's own consistency (heading = direction of
 // motion, curvature = d heading / ds, dkappa = d kappa / ds).
+#include "core/scenario/point_road.h"
+
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <nlohmann/json.hpp>
 #include <numbers>
 
 #include "core/geometry/frenet.h"
-#include "core/scenario/point_road.h"
 #include "core/scenario/scenario.h"
-
-#include <nlohmann/json.hpp>
 
 namespace apfplan {
 namespace {
@@ -135,6 +136,47 @@ TEST(PointRoad, SCurveChangesSign) {
   expect_consistent(line);
 }
 
+// A map's centre line: a straight line digitised every 2 m with a wiggle of 5 cm every 8 m
+// (NGSIM US-101's lanelets carry about that) and a few centimetres of deterministic jitter.
+Points noisy_straight_points() {
+  Points p;
+  for (int i = 0; i <= 100; ++i) {
+    const double x = 2.0 * i;
+    const double jitter = 0.02 * std::sin(12.9898 * i) * std::cos(78.233 * i);
+    p.push_back({x, 0.05 * std::sin(2.0 * kPi * x / 16.0) + jitter});
+  }
+  return p;
+}
+
+TEST(PointRoad, TheToleranceDecidesWhetherTheLineFollowsAMapsNoise) {
+  const Points p = noisy_straight_points();
+  // Held within the default 0.02 m the line follows the wiggle: its curvature swings as a
+  // 0.03 m sine of wavelength 16 m bends, 0.03 (2 pi / 16)^2 = 0.0046 1/m or more.
+  const ReferenceLine tight = smooth(p);
+  double tight_interior = 0.0;
+  for (double s = 10.0; s <= tight.length() - 10.0; s += 0.25) {
+    tight_interior = std::max(tight_interior, std::abs(tight.at(s).kappa));
+  }
+  EXPECT_GT(tight_interior, 0.004);
+  EXPECT_LT(max_distance_to_polyline(tight, p), std::sqrt(2.0) * kPointRoadMaxDeviation + 1e-3);
+  // Within a map's tolerance it is the straight road: the speed limit of Eq. 27 at
+  // speed_qp.lat_acc_max = 2.5 m/s^2 is then above sqrt(2.5 / 0.0025) = 31.6 m/s. Not in the
+  // first metres: the start state is a parabola fitted to the first 5 m of points, noise and
+  // all (0.005 1/m here).
+  auto loose = smooth_reference_points(p, kMapReferenceTolerance);
+  ASSERT_TRUE(loose.ok()) << loose.error().message;
+  double interior = 0.0;
+  for (double s = 10.0; s <= loose->length() - 10.0; s += 0.25) {
+    interior = std::max(interior, std::abs(loose->at(s).kappa));
+  }
+  EXPECT_LT(interior, 0.0025);
+  EXPECT_LT(loose->max_abs_curvature(), 0.006);
+  EXPECT_LT(max_distance_to_polyline(*loose, p), std::sqrt(2.0) * kMapReferenceTolerance + 1e-3);
+  EXPECT_NEAR(loose->length(), 200.0, 0.05);
+  expect_round_trips(*loose, 7.0);
+  expect_consistent(*loose);
+}
+
 TEST(PointRoad, RejectsTooFewAndRepeatedPoints) {
   EXPECT_FALSE(smooth_reference_points({{0.0, 0.0}}).ok());
   EXPECT_FALSE(smooth_reference_points({{0.0, 0.0}, {1.0, 0.0}, {1.0, 0.0}}).ok());
@@ -212,6 +254,20 @@ TEST(PointRoadLoader, LaneEdgesVaryAlongTheRoad) {
   // A constant-width road gives the one band everywhere, exactly the formula's.
   const Scenario plain = load_doc(point_doc(straight));
   EXPECT_EQ(plain.road.edges_over(0.0, 80.0), std::vector<double>({-1.75, 1.75, 5.25}));
+}
+
+TEST(PointRoadLoader, ReferenceToleranceIsTheFilesOwn) {
+  const Points p = noisy_straight_points();
+  const Scenario tight = load_doc(point_doc(p));
+  EXPECT_DOUBLE_EQ(tight.road.reference_tolerance, kPointRoadMaxDeviation);
+  const Scenario loose = load_doc(point_doc(p, {{"reference_tolerance", kMapReferenceTolerance}}));
+  EXPECT_DOUBLE_EQ(loose.road.reference_tolerance, kMapReferenceTolerance);
+  EXPECT_LT(loose.reference_line.max_abs_curvature(), tight.reference_line.max_abs_curvature());
+  const auto out_of_range =
+      parse_scenario(point_doc(p, {{"reference_tolerance", 0.0}}).dump(), "t.json");
+  ASSERT_FALSE(out_of_range.ok());
+  EXPECT_EQ(out_of_range.error().message.rfind("t.json: /road/reference_tolerance", 0), 0u)
+      << out_of_range.error().message;
 }
 
 TEST(PointRoadLoader, BandTooWideForTheCurvatureIsRefused) {

@@ -87,6 +87,30 @@ TEST(SpeedStage, ACarStandingAheadIsYieldedTo) {
   }
 }
 
+TEST(SpeedStage, ACarClosingFromBehindThatCannotBeOutrunIsLeftToAvoidTheEgo) {
+  // 8 m behind at 16 m/s against the ego's 10: no comfortable acceleration keeps the ego ahead
+  // of its region, so the search with it finds nothing; without it the ego drives on
+  // (reading 50) instead of the comfortable stop that would let the car run into it.
+  SpeedStage stage(stage_spec(10.0));
+  const StageCase c({car("closing", -8.0, 0.0, 16.0)});
+  const SpeedStageOutput out = stage.plan(c.input(true));
+  EXPECT_TRUE(out.followers_dropped);
+  ASSERT_TRUE(out.dp.ok);
+  EXPECT_NE(out.source, SpeedSource::kStop);
+  EXPECT_TRUE(out.graph.boundaries.empty());
+  EXPECT_GT(out.profile.v.back(), 9.0);
+  // A car behind that the ego stays ahead of keeps its region, and nothing is dropped.
+  SpeedStage slow_stage(stage_spec(10.0));
+  const StageCase slow({car("following", -12.0, 0.0, 10.0)});
+  const SpeedStageOutput kept = slow_stage.plan(slow.input(true));
+  EXPECT_FALSE(kept.followers_dropped);
+  EXPECT_TRUE(kept.dp.ok);
+  // A car closing in the next lane is not in the ego's path: never dropped, never a region.
+  SpeedStage side_stage(stage_spec(10.0));
+  const StageCase side({car("beside", -8.0, 3.75, 16.0)});
+  EXPECT_FALSE(side_stage.plan(side.input(true)).followers_dropped);
+}
+
 TEST(SpeedStage, GoalVRefKeepsToTheGoalSpeedIntervalAndLeavesAFreeRoadAlone) {
   const SpeedStage free_road(stage_spec(10.0));
   EXPECT_EQ(free_road.goal_v_ref(0.0, 0.0, 10.0, 16.7, 0.0), 10.0);
