@@ -162,11 +162,18 @@ void BM_GuideLine(benchmark::State& state, std::string name, GuideKind kind, Apf
   std::vector<double> edges = {c.scenario->road.l_lb()};
   for (const double l : c.scenario->road.lane_lines()) edges.push_back(l);
   edges.push_back(c.scenario->road.l_ub());
-  const GuideLineInput in{d.corridor, d.dp_path, *d.field, path_start(c),
-                          TimeMapping{c.result.start.s, c.result.start.s_dot, p.st.horizon,
-                                      p.planner.time_speed_min},
-                          p, cycle_seed(1, 40), edges, p.corridor.lane_window_stations * p.sampling.ds,
-                          c.result.start.s_dot};
+  const GuideParams gp = guide_params(p);
+  const GuideLineInput in{
+      d.corridor,
+      d.dp_path,
+      *d.field,
+      path_start(c),
+      TimeMapping{c.result.start.s, c.result.start.s_dot, p.st.horizon, p.planner.time_speed_min},
+      gp,
+      cycle_seed(1, 40),
+      edges,
+      p.corridor.lane_window_stations * p.sampling.ds,
+      c.result.start.s_dot};
   const auto guide = make_guide_line(kind);
   for (auto _ : state) benchmark::DoNotOptimize(guide->build(in).ref.data());
 }

@@ -45,8 +45,9 @@ std::vector<PredictedObstacle> predict_obstacles(const std::vector<ObstacleState
 /// stay in (on ZAM_Tutorial-1_2 the improved APF moves aside from a car closing in at 23 m/s
 /// that changes into its lane; left out always, it was hit from behind; left out only below
 /// planner.time_speed_min, the ego of 0558 crept at 1.2-1.4 m/s between no_path cycles and
-/// was hit). The speed stage and the contact check always keep them: their ST regions rise
-/// from below and keep the ego ahead of them (left out there too, the cars closing in from
+/// was hit). The speed stage and the contact check keep them: their ST regions rise
+/// from below and keep the ego ahead of them (unless no profile stays ahead of them:
+/// SpeedStage::drop_followers, reading 50) (left out there too, the cars closing in from
 /// behind on dense_traffic ran into the traditional and DP runs). Standing ones are kept
 /// (they cannot come into the way), and so is one behind in another lane, which a lane change
 /// must still leave room for.

@@ -9,6 +9,10 @@
 
 namespace apfplan {
 
+GuideParams guide_params(const Params& p) {
+  return GuideParams{p.apf, p.corridor, p.path_qp, p.rrt, p.safety};
+}
+
 std::string_view to_string(GuideKind kind) {
   switch (kind) {
     case GuideKind::kTraditional:
@@ -194,7 +198,7 @@ class ApfGuide final : public GuideLine {
   static GuideReference build_band(const GuideLineInput& in) {
     const Corridor& c = in.corridor;
     const auto& q = in.params.path_qp;
-    const Params& params = in.params;
+    const GuideParams& params = in.params;
     GuideReference g;
     g.ref.resize(c.s.size());
     g.weight.resize(c.s.size());

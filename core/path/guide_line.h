@@ -22,6 +22,16 @@ std::optional<GuideKind> parse_guide_kind(std::string_view name);
 inline constexpr GuideKind kAllGuideKinds[] = {GuideKind::kTraditional, GuideKind::kDp,
                                                GuideKind::kRrt, GuideKind::kApf};
 
+/// The parameter groups the guide lines read.
+struct GuideParams {
+  ApfParams apf;
+  CorridorParams corridor;
+  PathQpParams path_qp;
+  RrtParams rrt;
+  SafetyParams safety;
+};
+GuideParams guide_params(const Params& p);
+
 /// What a guide line may look at: the corridor (whose stations it follows), the DP path, the
 /// field, and the start.
 struct GuideLineInput {
@@ -30,7 +40,7 @@ struct GuideLineInput {
   const PotentialField& field;
   PathStart start;
   TimeMapping time;
-  const Params& params;
+  const GuideParams& params;
   std::uint64_t seed = 0;  ///< for rrt: the scenario seed mixed with the cycle index
   /// Lane boundaries from the right road edge to the left one, increasing (for apf: the lane
   /// whose centre attracts the line).

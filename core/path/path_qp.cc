@@ -123,4 +123,17 @@ LateralPath sample_dp_path(const DpPath& dp, const std::vector<double>& stations
   return path;
 }
 
+double lateral_move_distance(double d, double ddl_max, double dddl_max) {
+  d = std::abs(d);
+  const double bang_bang = std::cbrt(32.0 * d / dddl_max);
+  // Bang-bang jerk over D peaks at l'' = J D / 4; where that is within A it is the answer.
+  if (!(ddl_max < dddl_max * bang_bang / 4.0)) return bang_bang;
+  // Otherwise l'' ramps up over tau = A / J, is held, and ramps down while l' grows to its
+  // peak A u (u = tau + hold), over u + tau; the second half mirrors the first. The move is
+  // that peak times the time at it on average: d = A u (u + tau).
+  const double tau = ddl_max / dddl_max;
+  const double u = 0.5 * (std::sqrt(tau * tau + 4.0 * d / ddl_max) - tau);
+  return 2.0 * (u + tau);
+}
+
 }  // namespace apfplan

@@ -65,4 +65,10 @@ bool corridor_traversable(const Corridor& corridor, double start_l, double dl_ma
 /// The DP path sampled at the given stations: the fallback when the QP fails.
 LateralPath sample_dp_path(const DpPath& dp, const std::vector<double>& stations);
 
+/// The shortest distance along s in which a lateral move of d [m] from rest to rest fits with
+/// |l''| <= ddl_max [1/m] and |l'''| <= dddl_max [1/m^2] (time-optimal in s: jerk at its
+/// bound, l'' held at its bound while it binds). Without the l'' bound it is the bang-bang
+/// (32 d / J)^(1/3); with it, 2 (u + A/J), u = (sqrt((A/J)^2 + 4 d / A) - A/J) / 2 [m].
+double lateral_move_distance(double d, double ddl_max, double dddl_max);
+
 }  // namespace apfplan

@@ -11,19 +11,6 @@ double required_gap(double v_follower, double v_leader, const GapSpec& spec) {
   return spec.gap_min + vf * spec.time_gap + std::max(0.0, vf * vf - vl * vl) / (2.0 * spec.decel);
 }
 
-double lateral_move_distance(double d, double ddl_max, double dddl_max) {
-  d = std::abs(d);
-  const double bang_bang = std::cbrt(32.0 * d / dddl_max);
-  // Bang-bang jerk over D peaks at l'' = J D / 4; where that is within A it is the answer.
-  if (!(ddl_max < dddl_max * bang_bang / 4.0)) return bang_bang;
-  // Otherwise l'' ramps up over tau = A / J, is held, and ramps down while l' grows to its
-  // peak A u (u = tau + hold), over u + tau; the second half mirrors the first. The move is
-  // that peak times the time at it on average: d = A u (u + tau).
-  const double tau = ddl_max / dddl_max;
-  const double u = 0.5 * (std::sqrt(tau * tau + 4.0 * d / ddl_max) - tau);
-  return 2.0 * (u + tau);
-}
-
 GapCheck check_gap(const std::vector<PredictedObstacle>& obstacles, double s, double v,
                    double lane_lo, double lane_hi, const GapSpec& spec) {
   GapCheck out;

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "core/field/predicted_obstacle.h"
+#include "core/path/path_qp.h"
 
 namespace apfplan {
 
@@ -52,12 +53,6 @@ inline constexpr double kLaneOverlap = 0.3;  // [m]
 /// Index of the lane of `edges` (increasing: road edge, lane lines, road edge) holding l;
 /// -1 off the road.
 int lane_of(const std::vector<double>& edges, double l);
-
-/// The shortest distance along s in which a lateral move of d [m] from rest to rest fits with
-/// |l''| <= ddl_max [1/m] and |l'''| <= dddl_max [1/m^2] (time-optimal in s: jerk at its
-/// bound, l'' held at its bound while it binds). Without the l'' bound it is the bang-bang
-/// (32 d / J)^(1/3); with it, 2 (u + A/J), u = (sqrt((A/J)^2 + 4 d / A) - A/J) / 2 [m].
-double lateral_move_distance(double d, double ddl_max, double dddl_max);
 
 /// One cycle's lane decision.
 struct LaneDecision {

@@ -1,5 +1,8 @@
 // The words a cycle's status, reason and sources are written as (ego.csv's status, reason,
-// path_source and speed_source columns), and the reason a failed QP gives.
+// path_source and speed_source columns), the reason a failed QP gives, and the rule that gives
+// a cycle its reason and status.
+#include <algorithm>
+
 #include "core/planner/planner.h"
 
 namespace apfplan {
@@ -73,22 +76,6 @@ PlanReason qp_reason(QpStatus status) {
   return PlanReason::kNone;
 }
 
-std::string_view to_string(PathSource source) {
-  switch (source) {
-    case PathSource::kQp:
-      return "qp";
-    case PathSource::kDp:
-      return "dp";
-    case PathSource::kLast:
-      return "last";
-    case PathSource::kHold:
-      return "hold";
-    case PathSource::kNone:
-      return "none";
-  }
-  return "?";
-}
-
 std::string_view to_string(SpeedSource source) {
   switch (source) {
     case SpeedSource::kQp:
@@ -99,6 +86,40 @@ std::string_view to_string(SpeedSource source) {
       return "stop";
   }
   return "?";
+}
+
+void note_reason_and_status(const PathStageOutput& path, const SpeedStageOutput& speed,
+                            bool contact_stop, bool emergency, GuideKind guide,
+                            PlanningResult& out) {
+  // The reason: the most severe, PlanReason's order.
+  const auto note = [&out](PlanReason r) { out.reason = std::min(out.reason, r); };
+  if (emergency) note(PlanReason::kEmergency);
+  if (contact_stop) note(PlanReason::kContactPredicted);
+  if (out.path_source == PathSource::kNone) note(PlanReason::kNoPath);
+  if (path.have_path && !speed.dp.ok) note(PlanReason::kNoSpeedProfile);
+  note(qp_reason(out.path_qp_status));
+  note(qp_reason(out.speed_qp_status));
+  const bool guided = path.corridor.size() >= 2;
+  if (guided && !path.guide.ok) note(PlanReason::kGuideFailed);
+  if (guide == GuideKind::kRrt && guided && path.guide.ok && !path.guide.rrt_solved) {
+    note(PlanReason::kRrtUnsolved);
+  }
+  if (speed.relaxed.yield) note(PlanReason::kYieldBoundsRelaxed);
+  if (speed.relaxed.overtake) note(PlanReason::kOvertakeBoundsRelaxed);
+  if (speed.followers_dropped) note(PlanReason::kFollowersDropped);
+  if (out.speed_source == SpeedSource::kQp && speed.limit_excess > kSpeedLimitTolerance) {
+    note(PlanReason::kSpeedLimitExceeded);
+  }
+  if (path.sampling_retry) note(PlanReason::kSamplingRetry);
+  if (emergency) {
+    out.status = PlanStatus::kEmergency;
+  } else if (out.path_source == PathSource::kNone || out.speed_source == SpeedSource::kStop) {
+    out.status = PlanStatus::kStop;
+  } else if (out.reason == PlanReason::kNone) {
+    out.status = PlanStatus::kOk;
+  } else {
+    out.status = PlanStatus::kFallback;
+  }
 }
 
 }  // namespace apfplan

@@ -14,13 +14,16 @@
 #include "core/path/dp_path.h"
 #include "core/path/guide_line.h"
 #include "core/path/path_qp.h"
+#include "core/path/path_stage.h"
 #include "core/path/vulnerable_gap.h"
 #include "core/planner/goal_objective.h"
 #include "core/planner/lane_change.h"
+#include "core/planner/lane_choice.h"
 #include "core/planner/trajectory.h"
 #include "core/scenario/scenario.h"
 #include "core/solver/qp_solver.h"
 #include "core/speed/contact.h"
+#include "core/speed/contact_check.h"
 #include "core/speed/dp_speed.h"
 #include "core/speed/speed_qp.h"
 #include "core/speed/speed_stage.h"
@@ -112,11 +115,6 @@ inline constexpr PlanReason kAllPlanReasons[] = {
     PlanReason::kFollowersDropped,   PlanReason::kSpeedLimitExceeded,
     PlanReason::kSamplingRetry,      PlanReason::kNone};
 
-/// Where a cycle's path comes from: the path QP; the DP path (the QP failed and the ego is not
-/// on a drivable last path); the rest of the last cycle's drivable path (the QP failed);
-/// a hold of the lateral offset (an emergency stop whose path leads into the contact); none.
-enum class PathSource { kQp, kDp, kLast, kHold, kNone };
-std::string_view to_string(PathSource source);
 std::string_view to_string(SpeedSource source);
 
 /// Wall time of each stage of one cycle [ms].
@@ -173,21 +171,29 @@ struct PlannerConfig {
   bool keep_debug = false;
 };
 
+/// The cycle's reason (the most severe of what the stages report, PlanReason's order) and
+/// status, from the stages' outputs and out's path_source, speed_source and QP statuses.
+void note_reason_and_status(const PathStageOutput& path, const SpeedStageOutput& speed,
+                            bool contact_stop, bool emergency, GuideKind guide,
+                            PlanningResult& out);
+
 /// The next cycle's PlanningInput::previous from this cycle's result.
 PreviousCycle handover(const PlanningResult& result);
 
-/// One planning cycle, top to bottom (DESIGN.md "One planning cycle"), in eight steps:
+/// One planning cycle, top to bottom (DESIGN.md "One planning cycle"), in seven steps, each
+/// a unit with plain data in and out in its own folder; Planner::plan composes them and hands
+/// each its inputs:
 ///   stitch (start state from PlanningInput::previous, or the measured state) ->
-///   predict (the obstacles in the Frenet frame over the horizon) -> choose_lane (the lane
-///   kept or changed to, J_ref's target) -> sample (field + SL grid) -> plan_path (DP path,
-///   corridor, guide line, path QP; once more without the followers when it finds no path)
-///   -> plan_speed (SpeedStage: ST graph, ST grid, DP speed, speed QP) -> check_contact
-///   (comfortable or emergency stop) -> assemble (trajectory, reason, status). Each has its
-///   StageTimings column but choose_lane (in sampling) and stitch and assemble (in total only).
-/// A Planner belongs to one run and one thread: besides its input it keeps caches (the path
-/// QP's warm start; the speed stage keeps its own), the lane decision carried from
-/// cycle to cycle (LaneKeeper, the goal gate) and the cycle count (which seeds the RRT guide
-/// line).
+///   predict (predict_obstacles: the obstacles in the Frenet frame over the horizon) ->
+///   choose_lane (LaneChooser: the lane kept or changed to, J_ref's target, the goal gate) ->
+///   plan_path (PathStage: field, SL grid, DP path, corridor, guide line, path QP; once more
+///   without the followers when it finds no path) -> plan_speed (SpeedStage: ST graph, ST
+///   grid, DP speed, speed QP) -> check_contact (comfortable or emergency stop) -> assemble
+///   (trajectory, and note_reason_and_status). Each has its StageTimings column but
+///   choose_lane (in sampling) and stitch and assemble (in total only).
+/// A Planner belongs to one run and one thread: its stages keep their caches (the QPs' warm
+/// starts, the DP tables), the lane chooser the lane decision carried from cycle to cycle,
+/// and the planner the cycle count (which seeds the RRT guide line).
 class Planner {
  public:
   Planner(const Scenario& scenario, const Params& params, const PlannerConfig& config);
@@ -206,65 +212,41 @@ class Planner {
 
  private:
   struct CycleStart;  // the stitched start and what every stage derives from it
-  struct Sampled;     // the field and the SL grid
-  struct PathPlan;    // DP path, corridor, guide line, path
+  using PathPlan = PathStageOutput;  // field, SL grid, DP path, corridor, guide line, path
   struct SpeedPlan;   // the speed stage's path, ST graph, ST grid, DP speed, profile
 
   CycleStart stitch(const PlanningInput& input) const;
-  /// The lane this cycle keeps (LaneKeeper, towards the goal's lanes): start.l_ref.
-  void choose_lane(CycleStart& start, const std::vector<PredictedObstacle>& predicted);
-  GapSpec gap_spec(double v) const;  ///< a lane change's gap check at ego speed v
-  /// The path QP's bound on |l'''| this cycle (reading 38).
-  double path_dddl_max(const CycleStart& start) const;
-  /// The speed the path is driven at: the start's, or the target speed when higher (>= 1 m/s).
-  double path_speed(const CycleStart& start) const;
-  /// The field and SL grid of path_obstacles; Sampled::obstacles holds all of predicted.
-  Sampled sample(const CycleStart& start, std::vector<PredictedObstacle> predicted,
-                 std::vector<PredictedObstacle> path_obstacles, PlanningResult& out) const;
-  PathPlan plan_path(const CycleStart& start, Sampled& sampled, const PreviousCycle& previous,
-                     PlanningResult& out);
-  /// The corridor's spec this cycle: stations along the DP path, the ego, the band, the lanes
-  /// kept and left, the goal gate.
-  CorridorSpec corridor_spec(const CycleStart& start, const DpPath& dp) const;
-  /// After a cycle without a path: the path stages once more without the followers
-  /// (without_followers, core/field/prediction.h); sampled and path become that try's when it has
-  /// one.
-  void retry_without_followers(const CycleStart& start, const PreviousCycle& previous,
-                               Sampled& sampled, PathPlan& path, PlanningResult& out);
-  SpeedPlan plan_speed(const CycleStart& start, const Sampled& sampled, const PathPlan& path,
-                       PlanningResult& out);
+  /// The path stage (PathStage) on this cycle's start, lane and goal gate.
+  PathPlan plan_path(const CycleStart& start, const std::vector<PredictedObstacle>& predicted,
+                     const PreviousCycle& previous, PlanningResult& out);
+  SpeedPlan plan_speed(const CycleStart& start, const std::vector<PredictedObstacle>& predicted,
+                       const PathPlan& path, PlanningResult& out);
   /// The profile, else a comfortable stop, else an emergency stop; true: an emergency stop.
   bool check_contact(const CycleStart& start, const std::vector<PredictedObstacle>& obstacles,
                      const PathPlan& path, const PreviousCycle& previous, SpeedPlan& speed,
                      PlanningResult& out) const;
   void assemble(const PlanningInput& input, const PathPlan& path, SpeedPlan& speed,
                 bool emergency, PlanningResult& out) const;
-  void keep_debug(Sampled& sampled, PathPlan& path, SpeedPlan& speed, PlanningResult& out);
+  void keep_debug(const std::vector<PredictedObstacle>& predicted, PathPlan& path, SpeedPlan& speed,
+                  PlanningResult& out);
 
-  DpPathResult search_dp_path(const CycleStart& start, Sampled& sampled, bool& retried,
-                              PlanningResult& out) const;
-  SpeedProfile stop(const SpeedStart& start, double a_min, double jerk_max) const;
   /// The highest speed the road allows anywhere (SpeedStage::v_top).
   double v_top() const { return speed_stage_.v_top(); }
   /// V_ref at station s (SpeedStage::limits_target).
   double limits_target(double s) const { return speed_stage_.limits_target(s); }
 
   RoadSpec road_;
+  ContactCheckSpec contact_spec_;   ///< the contact check's (it points at road_)
   std::vector<double> lane_edges_;  ///< road edges and lane lines, increasing [m]
   std::optional<GoalWindow> goal_;
   ReferenceLine line_;
   EgoSpec ego_;
   Params params_;
   PlannerConfig config_;
-  std::unique_ptr<QpSolver> path_solver_;
-  std::optional<QpWarmStart> path_warm_;
+  PathStage path_stage_;    ///< field, SL grid, DP path, corridor, guide line, path QP
   SpeedStage speed_stage_;  ///< ST graph, DP and QP speed, with what they keep between cycles
-  LaneKeeper lane_keeper_;  ///< the lane kept, and a lane change towards the goal's
-  bool goal_gated_ = false;  ///< the last cycle's corridor passed through a goal area
+  LaneChooser lane_chooser_;  ///< the lane kept, and a lane change towards the goal's
   std::uint64_t cycle_ = 0;
 };
-
-/// splitmix64 of the run seed and the cycle index: the RRT seed of one cycle.
-std::uint64_t cycle_seed(std::uint64_t run_seed, std::uint64_t cycle);
 
 }  // namespace apfplan

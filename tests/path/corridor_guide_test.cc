@@ -161,8 +161,9 @@ TEST(GuideLine, ApfBandLineSitsInsideTheBandBesideTheObstacleAndOnTheLaneCentreE
   const auto f = w.field();
   const double lead = w.params.apf.band_lead, ramp = w.params.apf.band_ramp;
   const auto p = plan_with_band(w, f, {w.l_lb, 1.75, w.l_ub}, lead + ramp);
-  const GuideLineInput in{p.corridor, p.dp, f, PathStart{}, w.time(), w.params, 1,
-                          {w.l_lb, 1.75, w.l_ub}, 4.8, w.speed};
+  const GuideParams gp = guide_params(w.params);
+  const GuideLineInput in{
+      p.corridor, p.dp, f, PathStart{}, w.time(), gp, 1, {w.l_lb, 1.75, w.l_ub}, 4.8, w.speed};
   const auto apf = make_guide_line(GuideKind::kApf)->build(in);
   const SafeBand band = safe_band(w.speed, 1.25, 0.1);
   const auto& q = w.params.path_qp;
@@ -252,8 +253,9 @@ TEST(GuideLine, TraditionalIsTheMidlineAndDpIsTheDpPath) {
   w.obstacles = {parked_car(40.0, 0.3)};
   const auto f = w.field();
   const auto p = plan(w, f);
-  const GuideLineInput in{p.corridor, p.dp, f, PathStart{}, w.time(), w.params, 1,
-                          {w.l_lb, 1.75, w.l_ub}};
+  const GuideParams gp = guide_params(w.params);
+  const GuideLineInput in{p.corridor, p.dp, f, PathStart{},
+                          w.time(),   gp,   1, {w.l_lb, 1.75, w.l_ub}};
   const auto trad = make_guide_line(GuideKind::kTraditional)->build(in);
   const auto dp = make_guide_line(GuideKind::kDp)->build(in);
   for (int i = 0; i < p.corridor.size(); ++i) {
@@ -267,8 +269,9 @@ TEST(GuideLine, ApfLineIsTheLaneCentreWhereNoObstacleActs) {
   World w;
   const auto f = w.field();
   const auto p = plan(w, f);
-  const GuideLineInput in{p.corridor, p.dp, f, PathStart{}, w.time(), w.params, 1,
-                          {w.l_lb, 1.75, w.l_ub}};
+  const GuideParams gp = guide_params(w.params);
+  const GuideLineInput in{p.corridor, p.dp, f, PathStart{},
+                          w.time(),   gp,   1, {w.l_lb, 1.75, w.l_ub}};
   const auto apf = make_guide_line(GuideKind::kApf)->build(in);
   for (int i = 0; i < p.corridor.size(); ++i) {
     EXPECT_NEAR(apf.ref[i], 0.0, 1e-3);
@@ -284,8 +287,8 @@ TEST(GuideLine, ApfLineHeadsForTheLaneBeingChangedToFromTheFirstStation) {
   std::fill(p.corridor.l_max.begin(), p.corridor.l_max.end(), 5.25 - 0.95);
   for (ApfGuideForm form : {ApfGuideForm::kBand, ApfGuideForm::kField}) {
     w.params.apf.guide = form;
-    GuideLineInput in{p.corridor, p.dp, f, PathStart{}, w.time(), w.params, 1,
-                      {w.l_lb, 1.75, w.l_ub}};
+    const GuideParams gp = guide_params(w.params);
+    GuideLineInput in{p.corridor, p.dp, f, PathStart{}, w.time(), gp, 1, {w.l_lb, 1.75, w.l_ub}};
     const auto keeping = make_guide_line(GuideKind::kApf)->build(in);
     in.changing_to = 3.5;
     const auto changing = make_guide_line(GuideKind::kApf)->build(in);
@@ -302,8 +305,9 @@ TEST(GuideLine, ApfFieldLineBesideAnObstacleBalancesAttractionAndRepulsion) {
   w.obstacles = {parked_car(40.0, 0.3)};
   const auto f = w.field();
   const auto p = plan(w, f);
-  const GuideLineInput in{p.corridor, p.dp, f, PathStart{}, w.time(), w.params, 1,
-                          {w.l_lb, 1.75, w.l_ub}};
+  const GuideParams gp = guide_params(w.params);
+  const GuideLineInput in{p.corridor, p.dp, f, PathStart{},
+                          w.time(),   gp,   1, {w.l_lb, 1.75, w.l_ub}};
   const auto apf = make_guide_line(GuideKind::kApf)->build(in);
   const auto i = static_cast<std::size_t>(40.0 / w.params.path_qp.ds);
   ASSERT_NEAR(p.corridor.s[i], 40.0, 1e-9);
