@@ -270,6 +270,8 @@ mutated("point_road_and_segments.json", "/road/segments", "give either segments 
 mutated("point_road_with_origin.json", "/road/origin", "only with segments",
         "reference_points with an origin",
         point_road(STRAIGHT, origin={"x": 0.0, "y": 0.0, "heading": 0.0}))
+mutated("point_road_tolerance_zero.json", "/road/reference_tolerance", "must be >= 0.001 m",
+        "a point road's reference tolerance of 0 m", point_road(STRAIGHT, reference_tolerance=0.0))
 # A quarter circle of radius 8 m under a band reaching 8.75 m (two lanes left): the first
 # station where 1 - |kappa| reach < 0.2 lies where the smoothed line starts to bend, nearest
 # to the third point.
