@@ -12,10 +12,6 @@
 namespace apfplan {
 namespace {
 
-bool same_shape(const QpWarmStart& w, const PiecewiseJerkSpec& spec) {
-  return w.x.size() == 3 * static_cast<Eigen::Index>(spec.n);
-}
-
 PathStart path_start(const FrenetState& s) { return {s.s, s.l, s.dl, s.ddl}; }
 
 // The timings of a try that was not kept, added to the one that is.
@@ -96,24 +92,26 @@ PathStageOutput PathStage::plan(const PathStageInput& in) {
 PathStageOutput PathStage::sample(const PathStageInput& in,
                                   std::vector<PredictedObstacle> obstacles) const {
   double ms = 0.0;
-  const StageTimer timer(ms);
-  PotentialField field(spec_.shared.apf, in.lane_edges.front(), in.lane_edges.back(),
-                       FieldEgo{in.v0, in.state.s_ddot, spec_.ego_width}, std::move(obstacles),
-                       in.lane_edges);
-  SlGridSpec grid_spec;
-  grid_spec.s0 = in.state.s;
-  grid_spec.horizon = spec_.sampling.horizon;
-  grid_spec.ds = spec_.sampling.ds;
-  grid_spec.dl = spec_.sampling.dl;
-  grid_spec.u_max = spec_.sampling.u_max;
-  grid_spec.mode = spec_.mode;
-  grid_spec.time = in.time;
-  grid_spec.margin = eq4_margin(in.v0);
-  SamplingGrid grid = SamplingGrid::build(field, grid_spec);
-  PathStageOutput out{std::move(field), grid_spec, std::move(grid)};
+  PathStageOutput out = [&] {
+    const StageTimer timer(ms);
+    PotentialField field(spec_.shared.apf, in.lane_edges.front(), in.lane_edges.back(),
+                         FieldEgo{in.v0, in.state.s_ddot, spec_.ego_width}, std::move(obstacles),
+                         in.lane_edges);
+    SlGridSpec grid_spec;
+    grid_spec.s0 = in.state.s;
+    grid_spec.horizon = spec_.sampling.horizon;
+    grid_spec.ds = spec_.sampling.ds;
+    grid_spec.dl = spec_.sampling.dl;
+    grid_spec.u_max = spec_.sampling.u_max;
+    grid_spec.mode = spec_.mode;
+    grid_spec.time = in.time;
+    grid_spec.margin = eq4_margin(in.v0);
+    SamplingGrid grid = SamplingGrid::build(field, grid_spec);
+    return PathStageOutput{std::move(field), grid_spec, std::move(grid)};
+  }();
+  out.sampling_ms = ms;  // the timer has added the field's and the grid's time by now
   out.samples_total = out.grid.total_count();
   out.samples_kept = out.grid.kept_count();
-  out.sampling_ms = ms;  // the field and the grid; the copy into out is not counted
   return out;
 }
 
@@ -233,7 +231,7 @@ void PathStage::solve_qp(const PathStageInput& in, PathStageOutput& out) {
   qp_params.dddl_max = in.dddl_max;
   const PathQp qp(qp_params, in.ddl_comfort);
   const PiecewiseJerkSpec shape = qp.make_spec(corridor, out.guide, path_start(s0), kappa_ref);
-  const QpWarmStart* warm = warm_ && same_shape(*warm_, shape) ? &*warm_ : nullptr;
+  const QpWarmStart* warm = warm_ && warm_start_fits(*warm_, shape) ? &*warm_ : nullptr;
   PathQpResult qp_result =
       out.guide.ok ? qp.solve(*solver_, corridor, out.guide, path_start(s0), kappa_ref, warm)
                    : PathQpResult{};

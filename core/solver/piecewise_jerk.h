@@ -34,6 +34,11 @@ struct PiecewiseJerkSpec {
   double dx_ref = 0.0, w_dx_ref = 0.0;
 };
 
+/// Whether a warm start (of an earlier cycle's solve) has the shape of `spec`'s QP: 3 n values.
+inline bool warm_start_fits(const QpWarmStart& w, const PiecewiseJerkSpec& spec) {
+  return w.x.size() == 3 * static_cast<Eigen::Index>(spec.n);
+}
+
 /// Ok, or one line naming the first thing wrong with the spec (sizes, n < 2, delta <= 0,
 /// negative or non-finite weights, non-finite init). Bounds may be infinite; dddx_max may be +inf.
 Status check_piecewise_jerk_spec(const PiecewiseJerkSpec& spec);

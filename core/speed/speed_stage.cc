@@ -9,14 +9,6 @@
 #include "core/speed/follow_gap.h"
 
 namespace apfplan {
-namespace {
-
-bool same_shape(const QpWarmStart& w, const PiecewiseJerkSpec& spec) {
-  return w.x.size() == 3 * static_cast<Eigen::Index>(spec.n);
-}
-
-}  // namespace
-
 SpeedStageSpec speed_stage_spec(const Params& p, SamplingMode sampling, const EgoSpec& ego,
                                 RoadSpec road, ReferenceLine line, std::optional<GoalTiming> goal) {
   SpeedStageSpec spec;
@@ -144,13 +136,16 @@ void SpeedStage::build_graph(const SpeedStageInput& in, SpeedStageOutput& out) {
   out.st_samples_kept = out.st_grid->kept_count();
 }
 
+bool SpeedStage::in_path(const PredictedObstacle& o, double l) const {
+  return std::abs(o.l - l) < 0.5 * (spec_.ego_width + o.width);
+}
+
 const PredictedObstacle* SpeedStage::follower(const SpeedStageInput& in) const {
   double gap = HUGE_VAL;
   const PredictedObstacle* follower = nullptr;
   for (const PredictedObstacle& o : *in.obstacles) {
     const double behind = in.start.s - o.s;
-    const bool in_path = std::abs(o.l - in.l) < 0.5 * (spec_.ego_width + o.width);
-    if (in_path && behind > 0.0 && behind < std::min(gap, spec_.follower_reach)) {
+    if (in_path(o, in.l) && behind > 0.0 && behind < std::min(gap, spec_.follower_reach)) {
       gap = behind;
       follower = &o;
     }
@@ -165,16 +160,16 @@ void SpeedStage::drop_followers(const SpeedStageInput& in, const SpeedLimits& li
   // for, leaves no profile; the comfortable stop that would follow is the worst answer to
   // it. The ego plans for what is ahead as if the car were not there: that car's to avoid
   // (nuPlan does not count a rear contact against the ego).
-  StGraph graph = out.graph;
   const auto behind = [&](const StBoundary& b) {
     if (b.obstacle < 0 || b.yield_only) return false;
     const PredictedObstacle& o = (*in.obstacles)[static_cast<std::size_t>(b.obstacle)];
-    const bool in_path = std::abs(o.l - in.l) < 0.5 * (spec_.ego_width + o.width);
-    return in_path && o.s < in.start.s;
+    return in_path(o, in.l) && o.s < in.start.s;
   };
-  const auto kept = std::remove_if(graph.boundaries.begin(), graph.boundaries.end(), behind);
-  if (kept == graph.boundaries.end()) return;
-  graph.boundaries.erase(kept, graph.boundaries.end());
+  const auto& all = out.graph.boundaries;
+  if (std::none_of(all.begin(), all.end(), behind)) return;
+  StGraph graph = out.graph;
+  graph.boundaries.erase(std::remove_if(graph.boundaries.begin(), graph.boundaries.end(), behind),
+                         graph.boundaries.end());
   StSamplingGrid grid =
       StSamplingGrid::build(graph, *in.field, out.path, st_sampling(), spec_.sampling);
   DpSpeedResult dp = dp_search_.search(grid, graph, in.start, limits);
@@ -191,7 +186,7 @@ void SpeedStage::solve_qp(const SpeedStageInput& in, const SpeedLimits& limits,
                           SpeedStageOutput& out) {
   const SpeedQp sqp(spec_.speed_qp, spec_.st);
   const PiecewiseJerkSpec shape = sqp.make_spec(out.dp, out.graph, in.start, limits);
-  const QpWarmStart* warm = warm_ && same_shape(*warm_, shape) ? &*warm_ : nullptr;
+  const QpWarmStart* warm = warm_ && warm_start_fits(*warm_, shape) ? &*warm_ : nullptr;
   SpeedQpResult qp_result = sqp.solve(*solver_, out.dp, out.graph, in.start, limits, warm);
   out.qp_status = qp_result.status;
   if (qp_result.status == QpStatus::kOptimal) {

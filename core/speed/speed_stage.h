@@ -119,6 +119,8 @@ class SpeedStage {
  private:
   /// The ST graph of the obstacles along in.path (with the followers' time gap) and its grid.
   void build_graph(const SpeedStageInput& in, SpeedStageOutput& out);
+  /// Whether `o` overlaps the ego's width laterally, the ego at lateral offset l.
+  bool in_path(const PredictedObstacle& o, double l) const;
   /// The nearest car behind in the ego's path, within follower_reach (nullptr: none).
   const PredictedObstacle* follower(const SpeedStageInput& in) const;
   /// When the DP found no profile: the regions of the cars behind the ego in its path taken

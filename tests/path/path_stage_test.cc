@@ -56,6 +56,10 @@ TEST(PathStage, OnAFreeRoadTheQpPathKeepsTheLane) {
     EXPECT_FALSE(out.blocked);
     EXPECT_FALSE(out.sampling_retry);
     EXPECT_GT(out.samples_total, 0);
+    // Each step's timing column is filled (the field and grid take microseconds at least).
+    EXPECT_GT(out.sampling_ms, 0.0);
+    EXPECT_GT(out.dp_path_ms, 0.0);
+    EXPECT_GT(out.qp_path_ms, 0.0);
     EXPECT_GE(out.path.s.back(), 10.0 + default_params().sampling.horizon - 1e-6);
     // The RRT's sampled line wanders inside the lane; the others hold its centre.
     const double tolerance = g == GuideKind::kRrt ? 1.75 - 0.5 * 1.9 : 0.05;
