@@ -171,13 +171,40 @@ double PotentialField::u_dyn_of(double s, double l, double t, const char* only) 
   for (std::size_t i = 0; i < obstacles_.size(); ++i) {
     const auto& ob = obstacles_[i];
     if (!ob.dynamic || (only != nullptr && !only[i])) continue;
-    const auto& src = sources_[i];
-    const double so = ob.s_at(t), lo = ob.l_at(t);
-    if (std::abs(s - so) > src.reach_s) continue;
-    const double d = grown_distance(src, so, lo, s, l);
-    if (d > params_.d0) continue;
-    u += distance_term(k_mi(src, so, lo, s, l), d);
-    if (d > 0.0) u += risk_terms(src, so, lo, s, l);
+    add_dynamic(i, ob.s_at(t), ob.l_at(t), s, l, u);
+  }
+  return u;
+}
+
+void PotentialField::add_dynamic(std::size_t i, double so, double lo, double s, double l,
+                                 double& u) const {
+  const auto& src = sources_[i];
+  if (std::abs(s - so) > src.reach_s) return;
+  const double d = grown_distance(src, so, lo, s, l);
+  if (d > params_.d0) return;
+  u += distance_term(k_mi(src, so, lo, s, l), d);
+  if (d > 0.0) u += risk_terms(src, so, lo, s, l);
+}
+
+void PotentialField::dynamic_slice(double t, const std::vector<char>& only,
+                                   DynamicSlice& out) const {
+  const bool all = only.size() != obstacles_.size();
+  out.index.clear();
+  out.so.clear();
+  out.lo.clear();
+  for (std::size_t i = 0; i < obstacles_.size(); ++i) {
+    const auto& ob = obstacles_[i];
+    if (!ob.dynamic || (!all && !only[i])) continue;
+    out.index.push_back(i);
+    out.so.push_back(ob.s_at(t));
+    out.lo.push_back(ob.l_at(t));
+  }
+}
+
+double PotentialField::u_dyn(double s, double l, const DynamicSlice& slice) const {
+  double u = 0.0;
+  for (std::size_t k = 0; k < slice.index.size(); ++k) {
+    add_dynamic(slice.index[k], slice.so[k], slice.lo[k], s, l, u);
   }
   return u;
 }

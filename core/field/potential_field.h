@@ -64,6 +64,16 @@ class PotentialField {
   /// Eq. 10 of the moving obstacles i with only[i] (field order) alone (all when only has not
   /// one entry per obstacle).
   double u_dyn(double s, double l, double t, const std::vector<char>& only) const;
+  /// The moving obstacles that u_dyn(s, l, t, only) sums, at one time t: their field order
+  /// and centres, found once for the many points of that time (a column of the ST sampling
+  /// grid) instead of at each.
+  struct DynamicSlice {
+    std::vector<std::size_t> index;
+    std::vector<double> so, lo;
+  };
+  void dynamic_slice(double t, const std::vector<char>& only, DynamicSlice& out) const;
+  /// u_dyn(s, l, t, only) of the slice's t and only, the same number bit for bit.
+  double u_dyn(double s, double l, const DynamicSlice& slice) const;
   double u_apf(double s, double l, double t) const;   ///< the sum
   /// U_rep + U_dyn: what the obstacles alone contribute.
   double u_obstacles(double s, double l, double t) const;
@@ -109,6 +119,8 @@ class PotentialField {
   double risk_terms(const Source& src, double so, double lo, double s, double l) const;
   /// u_dyn over the obstacles i with only[i] (every one when only is null).
   double u_dyn_of(double s, double l, double t, const char* only) const;
+  /// Adds moving obstacle i's U_dyn at (s, l) to u, the obstacle centred at (so, lo).
+  void add_dynamic(std::size_t i, double so, double lo, double s, double l, double& u) const;
 
   ApfParams params_;
   /// The boundaries U_b is measured to for a point at l.

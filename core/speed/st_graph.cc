@@ -32,19 +32,38 @@ double refine_edge(const BoxFrame& box, const LateralPath& path, double s_out, d
 // The path sampled every `step` from s_start (the points the obstacles are tested against).
 struct PathPoints {
   std::vector<double> s, l;
+  double l_min = 0.0, l_max = 0.0;  // of l
   double step = 0.0;
   double last_index() const { return static_cast<double>(s.size() - 1); }
 };
 
+// One obstacle's box grown by one margin at the graph's times: its heading's cosine and sine
+// and its half extents, the same at every time (a prediction keeps its heading), found once.
+struct GrownBox {
+  GrownBox(const PredictedObstacle& ob, double inflate)
+      : ob(ob), inflate(inflate), frame(ob.sl_box(0.0, inflate)) {
+    box_half_extents(frame, half_s, half_l);
+  }
+  BoxFrame at(double t) const { return BoxFrame(ob.sl_box(t, inflate), frame.cos_h, frame.sin_h); }
+  const PredictedObstacle& ob;
+  double inflate;
+  BoxFrame frame;
+  double half_s = 0.0, half_l = 0.0;
+};
+
 // The region of one (grown) box on the path: the hull of the centre stations at which the
 // ego's centre line is inside it, widened by half the ego length; nothing when it misses.
-std::optional<StInterval> path_region(const OrientedBox& box, const PathPoints& pts,
+std::optional<StInterval> path_region(const GrownBox& grown, double t, const PathPoints& pts,
                                       const LateralPath& path, double half_length) {
-  const BoxFrame frame(box);
-  double half_s = 0.0, half_l = 0.0;
-  box_half_extents(frame, half_s, half_l);
+  const double half_s = grown.half_s, half_l = grown.half_l;
+  // Cheap filters before the exact point tests: across (with 1 nm to spare for the rounding
+  // of the point test below, which would reject every point) and along the path.
+  constexpr double kSpare = 1e-9;  // [m]
+  const double cy = grown.ob.l_at(t);
+  if (cy - half_l > pts.l_max + kSpare || cy + half_l < pts.l_min - kSpare) return std::nullopt;
+  const BoxFrame frame = grown.at(t);
+  const OrientedBox& box = frame.box;
   const double s_start = pts.s.front(), s_end = pts.s.back();
-  // Cheap longitudinal filter before the exact point tests.
   if (!(box.cx + half_s >= s_start) || !(box.cx - half_s <= s_end)) return std::nullopt;
   const double lo_f = pts.step > 0.0 ? std::ceil((box.cx - half_s - s_start) / pts.step) : 0.0;
   const double hi_f =
@@ -207,6 +226,9 @@ StGraph build_st_graph(const std::vector<PredictedObstacle>& obstacles, const La
     pts.s[i] = graph.s_start + pts.step * static_cast<double>(i);
     pts.l[i] = path.eval(pts.s[i]);
   }
+  const auto [l_min, l_max] = std::minmax_element(pts.l.begin(), pts.l.end());
+  pts.l_min = *l_min;
+  pts.l_max = *l_max;
   const double half_length = 0.5 * spec.ego_length;
   const auto count = static_cast<std::size_t>(steps) + 1;
 
@@ -223,12 +245,13 @@ StGraph build_st_graph(const std::vector<PredictedObstacle>& obstacles, const La
         vulnerable && ob.crossing && spec.crossing_time_gap > 0.0
             ? static_cast<std::size_t>(std::lround(spec.crossing_time_gap / spec.dt))
             : 0;
-    const double conflict = 0.5 * spec.ego_width + spec.buffer;
+    const GrownBox conflict(ob, 0.5 * spec.ego_width + spec.buffer);
     std::vector<std::optional<StInterval>> zone(back > 0 ? count + back : 0);
     for (std::size_t r = 0; r < zone.size(); ++r) {
       const double t = spec.dt * (static_cast<double>(r) - static_cast<double>(back));
-      zone[r] = path_region(ob.sl_box(t, conflict), pts, path, half_length);
+      zone[r] = path_region(conflict, t, pts, path, half_length);
     }
+    const GrownBox grown(ob, inflate);
     StBoundary b;
     b.obstacle = static_cast<int>(j);
     b.id = ob.id;
@@ -245,7 +268,7 @@ StGraph build_st_graph(const std::vector<PredictedObstacle>& obstacles, const La
     };
     for (std::size_t k = 0; k < count; ++k) {
       b.t[k] = spec.dt * static_cast<double>(k);
-      merge(k, path_region(ob.sl_box(b.t[k], inflate), pts, path, half_length));
+      merge(k, path_region(grown, b.t[k], pts, path, half_length));
       for (std::size_t r = k; r < k + back; ++r) merge(k, zone[r]);  // zone[k + back]: t[k]
     }
     if (!b.empty()) graph.boundaries.push_back(std::move(b));
@@ -300,8 +323,10 @@ StSamplingGrid StSamplingGrid::build(const StGraph& graph, const PotentialField&
                              [&](const StBoundary& b) { return b.id == id; });
   }
   std::vector<StInterval> regions;
+  PotentialField::DynamicSlice slice;
   for (std::size_t c = 0; c < grid.times_.size(); ++c) {
     const double t = grid.times_[c];
+    field.dynamic_slice(t, on_path, slice);
     regions.clear();
     for (const StBoundary& b : graph.boundaries) {
       if (const auto iv = b.interval_at(t)) regions.push_back(*iv);
@@ -317,7 +342,7 @@ StSamplingGrid StSamplingGrid::build(const StGraph& graph, const PotentialField&
         p.state = SampleState::kInObstacle;
         p.u = kInf;
       } else {
-        p.u = field.u_dyn(p.s, row_l[r], t, on_path);
+        p.u = field.u_dyn(p.s, row_l[r], slice);
         if (mode == SamplingMode::kAdaptive && !(p.u <= params.u_max)) {
           p.state = SampleState::kHighPotential;
         }
