@@ -7,6 +7,7 @@
 #include <cmath>
 #include <limits>
 #include <numbers>
+#include <random>
 
 #include "core/params/registry.h"
 #include "tests/common/predicted_car.h"
@@ -194,6 +195,47 @@ TEST(PotentialField, RepulsionAheadAndOffTheAxisUsesSinAlphaPlusMd) {
                    f.distance_factor(std::atan2(2.5, 20.0));
   const double d = point_box_distance(ob.sl_box(0.0, 0.95), s, l);
   EXPECT_NEAR(f.u_rep(s, l), 0.5 * p.apf.k_rep * std::pow(k / d - 1.0 / p.apf.d0, 2), 1e-12);
+}
+
+}  // namespace
+}  // namespace apfplan
+
+namespace apfplan {
+namespace {
+
+TEST(PotentialField, ADynamicSliceSumsWhatUDynSumsBitForBit) {
+  // Random moving and standing cars, a random subset of them, at random times and points: the
+  // slice of one time gives u_dyn's number exactly (the ST sampling grid relies on it).
+  std::mt19937 rng(20261224);
+  std::uniform_real_distribution<double> along(0.0, 80.0), across(-1.5, 5.0), speed(-3.0, 15.0);
+  std::vector<PredictedObstacle> cars;
+  for (int i = 0; i < 30; ++i) {
+    cars.push_back(car(along(rng), across(rng), i % 5 == 0 ? 0.0 : speed(rng), 0.1 * (i % 3 - 1)));
+    cars.back().dynamic = i % 5 != 0;
+  }
+  const auto f = field_with(cars);
+  std::vector<char> only(cars.size());
+  for (std::size_t i = 0; i < only.size(); ++i) only[i] = static_cast<char>(rng() % 2);
+  PotentialField::DynamicSlice slice;
+  int nonzero = 0;
+  for (int k = 0; k < 20; ++k) {
+    const double t = 0.4 * k;
+    for (const std::vector<char>& subset : {only, std::vector<char>{}}) {
+      f.dynamic_slice(t, subset, slice);
+      for (int j = 0; j < 200; ++j) {
+        const double s = along(rng), l = across(rng);
+        const double want = subset.empty() ? f.u_dyn(s, l, t) : f.u_dyn(s, l, t, subset);
+        const double got = f.u_dyn(s, l, slice);
+        if (std::isnan(want)) {
+          EXPECT_TRUE(std::isnan(got));
+        } else {
+          EXPECT_EQ(got, want) << "t " << t << " s " << s << " l " << l;
+        }
+        nonzero += want > 0.0;
+      }
+    }
+  }
+  EXPECT_GT(nonzero, 1000);  // the points do meet the fields
 }
 
 }  // namespace
