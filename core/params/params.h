@@ -124,6 +124,7 @@ struct PlannerParams {
   double hold_length{};          // length of the lateral-hold path of a stop without a path [m]
   bool use_oncoming{};           // the path stages may use the oncoming lanes
   bool goal_lane_change{};       // change lanes towards the goal's lane
+  bool stop_in_lane{};           // a stop across a lane line plans once more inside one lane
   double lane_change_time_gap{}; // time gap a lane change leaves to the cars in the new lane [s]
   double lane_change_gap_min{};  // standstill gap it leaves to them [m]
   double goal_weight{};          // J_ref's weight along a goal area in the kept lane, times w5

@@ -27,6 +27,8 @@ std::string_view to_string(PlanReason reason) {
       return "emergency";
     case PlanReason::kNoPath:
       return "no_path";
+    case PlanReason::kStopAcrossLine:
+      return "stop_across_line";
     case PlanReason::kNoSpeedProfile:
       return "no_speed_profile";
     case PlanReason::kContactPredicted:
@@ -89,13 +91,14 @@ std::string_view to_string(SpeedSource source) {
 }
 
 void note_reason_and_status(const PathStageOutput& path, const SpeedStageOutput& speed,
-                            bool contact_stop, bool emergency, GuideKind guide,
+                            bool contact_stop, bool emergency, bool across_line, GuideKind guide,
                             PlanningResult& out) {
   // The reason: the most severe, PlanReason's order.
   const auto note = [&out](PlanReason r) { out.reason = std::min(out.reason, r); };
   if (emergency) note(PlanReason::kEmergency);
   if (contact_stop) note(PlanReason::kContactPredicted);
   if (out.path_source == PathSource::kNone) note(PlanReason::kNoPath);
+  if (across_line && !emergency) note(PlanReason::kStopAcrossLine);
   if (path.have_path && !speed.dp.ok) note(PlanReason::kNoSpeedProfile);
   note(qp_reason(out.path_qp_status));
   note(qp_reason(out.speed_qp_status));

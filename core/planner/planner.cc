@@ -6,6 +6,7 @@
 
 #include "core/common/stage_timer.h"
 #include "core/path/path_fallbacks.h"
+#include "core/planner/stop_settle.h"
 #include "core/speed/follow_gap.h"
 
 namespace apfplan {
@@ -131,10 +132,15 @@ PlanningResult Planner::plan(const PlanningInput& input) {
           lane_chooser_.choose({start.state, start.v0, v_path, start.lane_edges, &predicted});
     }
     out.lane = start.lane.lane;
-    PathPlan path = plan_path(start, predicted, input.previous, out);
-    SpeedPlan speed = plan_speed(start, predicted, path, out);
+    // A stop held inside one lane keeps its gate while the ego comes to rest there.
+    const bool held = settle_ && params_.planner.stop_in_lane && !gated(start.lane.goal_gate);
+    CycleStart first = start;
+    if (held) first.lane.goal_gate = *settle_;
+    PathPlan path = plan_path(first, predicted, input.previous, out);
+    SpeedPlan speed = plan_speed(first, predicted, path, out);
+    settle_stop(start, held, predicted, input.previous, path, speed, out);
     const bool emergency = check_contact(start, predicted, path, input.previous, speed, out);
-    assemble(input, path, speed, emergency, out);
+    assemble(input, start, path, speed, emergency, out);
     if (config_.keep_debug) {
       keep_debug(predicted, path, speed, out);
     } else if (speed.st_grid) {
@@ -203,6 +209,63 @@ Planner::SpeedPlan Planner::plan_speed(const CycleStart& start,
   return plan;
 }
 
+bool Planner::rests_in_lane(const CycleStart& start, const PathPlan& path,
+                            const SpeedPlan& speed) const {
+  return path.source == PathSource::kQp && speed.dp.ok &&
+         !rests_across_line(speed.profile, speed.path, start.lane_edges, ego_.length, ego_.width);
+}
+
+bool Planner::replan(const CycleStart& start, bool must_rest_in_lane,
+                     const std::vector<PredictedObstacle>& predicted, const PreviousCycle& previous,
+                     PathPlan& path, SpeedPlan& speed, PlanningResult& out) {
+  // The try writes its stage times into out (the cycle took them); the rest of out is the
+  // try's only when it is taken.
+  const PlanningResult before = out;
+  PathPlan path2 = plan_path(start, predicted, previous, out);
+  SpeedPlan speed2 = plan_speed(start, predicted, path2, out);
+  if (!must_rest_in_lane || rests_in_lane(start, path2, speed2)) {
+    if (speed.st_grid) speed_stage_.recycle(std::move(*speed.st_grid));
+    path = std::move(path2);
+    speed = std::move(speed2);
+    return true;
+  }
+  const StageTimings ms = out.ms;
+  out = before;
+  out.ms = ms;
+  return false;
+}
+
+void Planner::settle_stop(const CycleStart& start, bool held,
+                          const std::vector<PredictedObstacle>& predicted,
+                          const PreviousCycle& previous, PathPlan& path, SpeedPlan& speed,
+                          PlanningResult& out) {
+  if (held) {
+    if (rests_in_lane(start, path, speed)) {
+      if (!rest_station(speed.profile)) settle_.reset();  // it drives on: the hold is over
+      return;
+    }
+    // The held lane no longer gives a plan that rests in it: plan as without it.
+    settle_.reset();
+    replan(start, false, predicted, previous, path, speed, out);
+    return;
+  }
+  if (!params_.planner.stop_in_lane || gated(start.lane.goal_gate) || !path.have_path) return;
+  StopSettleInput in;
+  in.s = start.state.s;
+  in.l = start.state.l;
+  in.profile = &speed.profile;
+  in.path = &speed.path;
+  in.lane_edges = start.lane_edges;
+  in.ego_length = ego_.length;
+  in.ego_width = ego_.width;
+  in.dddl_max = start.lane.dddl_max;
+  const std::optional<CorridorSpec::GoalGate> gate = stop_gate(in);
+  if (!gate) return;
+  CycleStart gated_start = start;
+  gated_start.lane.goal_gate = *gate;
+  if (replan(gated_start, true, predicted, previous, path, speed, out)) settle_ = gate;
+}
+
 bool Planner::check_contact(const CycleStart& start,
                             const std::vector<PredictedObstacle>& obstacles,
                             const PathPlan& path, const PreviousCycle& previous,
@@ -223,11 +286,16 @@ bool Planner::check_contact(const CycleStart& start,
   return made.emergency;
 }
 
-void Planner::assemble(const PlanningInput& input, const PathPlan& path, SpeedPlan& speed,
-                       bool emergency, PlanningResult& out) const {
+void Planner::assemble(const PlanningInput& input, const CycleStart& start, const PathPlan& path,
+                       SpeedPlan& speed, bool emergency, PlanningResult& out) const {
   out.trajectory = combine_trajectory(line_, speed.path, speed.profile, input.time);
   out.path = std::move(speed.path);  // the speed stage is done with it
-  note_reason_and_status(path, speed, speed.contact_stop, emergency, config_.guide, out);
+  // The ego stands across a lane line at the start, or the profile comes to rest so.
+  const bool across =
+      stands_across_line(out.path, start.state.s, start.v0, start.lane_edges, ego_.length,
+                         ego_.width) ||
+      rests_across_line(speed.profile, out.path, start.lane_edges, ego_.length, ego_.width);
+  note_reason_and_status(path, speed, speed.contact_stop, emergency, across, config_.guide, out);
 }
 
 void Planner::keep_debug(const std::vector<PredictedObstacle>& predicted, PathPlan& path,

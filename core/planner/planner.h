@@ -62,6 +62,9 @@ std::string_view to_string(PlanStatus status);
 /// several reasons reports the first of this list, most severe first (the enum's order):
 ///   emergency          no comfortable profile avoids a predicted contact (status emergency)
 ///   no_path            the DP found no path, or the corridor is shorter than two stations
+///   stop_across_line   the ego stands with its footprint across a lane line, or the profile
+///                      comes to rest so (not an emergency stop): no path the path QP allows
+///                      brings it inside one lane before the stop (planner.stop_in_lane)
 ///   no_speed_profile   the DP speed reached no node (status stop)
 ///   contact_predicted  the planned profile touches an obstacle, a comfortable stop does not
 ///   qp_infeasible      a QP (path or speed) is infeasible; the DP result was used
@@ -86,6 +89,7 @@ std::string_view to_string(PlanStatus status);
 enum class PlanReason {
   kEmergency,
   kNoPath,
+  kStopAcrossLine,
   kNoSpeedProfile,
   kContactPredicted,
   kQpInfeasible,
@@ -105,15 +109,23 @@ std::string_view to_string(PlanReason reason);
 /// The reason a failed QP gives (kNone for kOptimal and kNotRun).
 PlanReason qp_reason(QpStatus status);
 /// Every reason, in priority order (kNone last).
-inline constexpr PlanReason kAllPlanReasons[] = {
-    PlanReason::kEmergency,          PlanReason::kNoPath,
-    PlanReason::kNoSpeedProfile,     PlanReason::kContactPredicted,
-    PlanReason::kQpInfeasible,       PlanReason::kQpIterationCap,
-    PlanReason::kQpNumerical,        PlanReason::kQpInvalidInput,
-    PlanReason::kGuideFailed,        PlanReason::kRrtUnsolved,
-    PlanReason::kYieldBoundsRelaxed, PlanReason::kOvertakeBoundsRelaxed,
-    PlanReason::kFollowersDropped,   PlanReason::kSpeedLimitExceeded,
-    PlanReason::kSamplingRetry,      PlanReason::kNone};
+inline constexpr PlanReason kAllPlanReasons[] = {PlanReason::kEmergency,
+                                                 PlanReason::kNoPath,
+                                                 PlanReason::kStopAcrossLine,
+                                                 PlanReason::kNoSpeedProfile,
+                                                 PlanReason::kContactPredicted,
+                                                 PlanReason::kQpInfeasible,
+                                                 PlanReason::kQpIterationCap,
+                                                 PlanReason::kQpNumerical,
+                                                 PlanReason::kQpInvalidInput,
+                                                 PlanReason::kGuideFailed,
+                                                 PlanReason::kRrtUnsolved,
+                                                 PlanReason::kYieldBoundsRelaxed,
+                                                 PlanReason::kOvertakeBoundsRelaxed,
+                                                 PlanReason::kFollowersDropped,
+                                                 PlanReason::kSpeedLimitExceeded,
+                                                 PlanReason::kSamplingRetry,
+                                                 PlanReason::kNone};
 
 std::string_view to_string(SpeedSource source);
 
@@ -173,8 +185,9 @@ struct PlannerConfig {
 
 /// The cycle's reason (the most severe of what the stages report, PlanReason's order) and
 /// status, from the stages' outputs and out's path_source, speed_source and QP statuses.
+/// across_line: the final profile rests with the ego across a lane line.
 void note_reason_and_status(const PathStageOutput& path, const SpeedStageOutput& speed,
-                            bool contact_stop, bool emergency, GuideKind guide,
+                            bool contact_stop, bool emergency, bool across_line, GuideKind guide,
                             PlanningResult& out);
 
 /// The next cycle's PlanningInput::previous from this cycle's result.
@@ -221,12 +234,29 @@ class Planner {
                      const PreviousCycle& previous, PlanningResult& out);
   SpeedPlan plan_speed(const CycleStart& start, const std::vector<PredictedObstacle>& predicted,
                        const PathPlan& path, PlanningResult& out);
+  /// A stop inside one lane (core/planner/stop_settle.h): when the plan comes to rest with the
+  /// ego across a lane line, the path and speed stages once more with the corridor held
+  /// inside the lane at the stop (stop_gate); that plan replaces path and speed when it rests
+  /// inside one lane, and its gate is kept (settle_) while the ego comes to rest there. held:
+  /// this cycle's plan was made with the kept gate (it ends when the plan no longer rests,
+  /// or plans once more without it when it no longer rests inside the lane).
+  void settle_stop(const CycleStart& start, bool held,
+                   const std::vector<PredictedObstacle>& predicted, const PreviousCycle& previous,
+                   PathPlan& path, SpeedPlan& speed, PlanningResult& out);
+  /// The path QP's path and a speed profile that does not rest across a lane line.
+  bool rests_in_lane(const CycleStart& start, const PathPlan& path, const SpeedPlan& speed) const;
+  /// The path and speed stages once more from `start`; their plan replaces path and speed
+  /// (true) unless must_rest_in_lane and it does not (out is then as before, but its times).
+  bool replan(const CycleStart& start, bool must_rest_in_lane,
+              const std::vector<PredictedObstacle>& predicted, const PreviousCycle& previous,
+              PathPlan& path, SpeedPlan& speed, PlanningResult& out);
+  static bool gated(const CorridorSpec::GoalGate& g) { return g.s_lo <= g.s_hi; }
   /// The profile, else a comfortable stop, else an emergency stop; true: an emergency stop.
   bool check_contact(const CycleStart& start, const std::vector<PredictedObstacle>& obstacles,
                      const PathPlan& path, const PreviousCycle& previous, SpeedPlan& speed,
                      PlanningResult& out) const;
-  void assemble(const PlanningInput& input, const PathPlan& path, SpeedPlan& speed,
-                bool emergency, PlanningResult& out) const;
+  void assemble(const PlanningInput& input, const CycleStart& start, const PathPlan& path,
+                SpeedPlan& speed, bool emergency, PlanningResult& out) const;
   void keep_debug(const std::vector<PredictedObstacle>& predicted, PathPlan& path, SpeedPlan& speed,
                   PlanningResult& out);
 
@@ -247,6 +277,7 @@ class Planner {
   SpeedStage speed_stage_;  ///< ST graph, DP and QP speed, with what they keep between cycles
   LaneChooser lane_chooser_;  ///< the lane kept, and a lane change towards the goal's
   std::uint64_t cycle_ = 0;
+  std::optional<CorridorSpec::GoalGate> settle_;  ///< the lane a stop is held inside
 };
 
 }  // namespace apfplan
