@@ -17,7 +17,7 @@ namespace {
 // Steps at rest (below 0.05 m/s) whose footprint, at the ego's heading, crosses a lane line
 // of the scenario's road; with `unexplained`, only those whose cycle's reason is neither
 // emergency nor stop_across_line.
-int rests_across_line(const Scenario& sc, const SimulationResult& r, bool unexplained = false) {
+int rest_steps_across(const Scenario& sc, const SimulationResult& r, bool unexplained = false) {
   const double half_w = 0.5 * sc.ego.width, half_len = 0.5 * sc.ego.length;
   int across = 0;
   for (const EgoRecord& e : r.ego) {
@@ -42,20 +42,20 @@ TEST(StopInLane, AYieldDuringAnOvertakeStopsInsideOneLaneOrSaysWhy) {
     const SimulationResult r = testing::simulate(*sc, g);
     EXPECT_EQ(r.collisions, 0) << to_string(g);
     // A rest across a lane line is an emergency stop's, or its cycles say so.
-    EXPECT_EQ(rests_across_line(*sc, r, true), 0) << to_string(g);
+    EXPECT_EQ(rest_steps_across(*sc, r, true), 0) << to_string(g);
     // The RRT's path has drifted to 1.2 m short of the left lane's room when the pedestrian
     // starts, 9.7 m before where it must stop: less than the 13 m the path QP's |l'''| bound
     // needs for that move, so it rests across the line (stop_across_line). Every other guide
     // line rests inside one lane or does not stop.
-    if (g != GuideKind::kRrt) EXPECT_EQ(rests_across_line(*sc, r), 0) << to_string(g);
+    if (g != GuideKind::kRrt) EXPECT_EQ(rest_steps_across(*sc, r), 0) << to_string(g);
   }
   // Without planner.stop_in_lane the corridor midline (traditional) comes to rest across it
   // (1 cm over the line at its heading; held, 2.5 cm inside the left lane).
   Scenario without = *sc;
   without.params.planner.stop_in_lane = false;
   const SimulationResult r = testing::simulate(without, GuideKind::kTraditional);
-  EXPECT_GT(rests_across_line(without, r), 0);
-  EXPECT_EQ(rests_across_line(without, r, true), 0);  // and says so
+  EXPECT_GT(rest_steps_across(without, r), 0);
+  EXPECT_EQ(rest_steps_across(without, r, true), 0);  // and says so
 }
 
 }  // namespace

@@ -9,11 +9,11 @@
 namespace apfplan {
 namespace {
 
-const std::vector<double> kTwoLanes = {-1.75, 1.75, 5.25};
-constexpr double kLength = 4.8, kWidth = 1.9;
+const std::vector<double> kSettleEdges = {-1.75, 1.75, 5.25};
+constexpr double kEgoLength = 4.8, kEgoWidth = 1.9;
 
 // A straight path at offset l, from s = 0 to 100 m, stations every 1 m.
-LateralPath flat_path(double l) {
+LateralPath flat_line(double l) {
   LateralPath p;
   for (int i = 0; i <= 100; ++i) {
     p.s.push_back(i);
@@ -25,7 +25,7 @@ LateralPath flat_path(double l) {
 }
 
 // Braking at 2 m/s^2 from v0 at s0, sampled every 0.1 s for 8 s.
-SpeedProfile braking(double s0, double v0) {
+SpeedProfile braking_from(double s0, double v0) {
   SpeedProfile p;
   for (int k = 0; k <= 80; ++k) {
     const double t = 0.1 * k, tt = std::min(t, v0 / 2.0);
@@ -39,9 +39,9 @@ SpeedProfile braking(double s0, double v0) {
 
 TEST(StopSettle, TheRestStationIsWhereTheProfileStopsForGood) {
   // From 8 m/s at 2 m/s^2: at rest after 4 s, 16 m on.
-  EXPECT_NEAR(rest_station(braking(10.0, 8.0)).value(), 26.0, 1e-9);
+  EXPECT_NEAR(rest_station(braking_from(10.0, 8.0)).value(), 26.0, 1e-9);
   // A profile that starts at rest and drives off does not rest.
-  SpeedProfile off = braking(0.0, 0.0);
+  SpeedProfile off = braking_from(0.0, 0.0);
   for (std::size_t k = 10; k < off.v.size(); ++k) off.v[k] = 1.0;
   EXPECT_FALSE(rest_station(off).has_value());
   EXPECT_FALSE(rest_station(SpeedProfile{}).has_value());
@@ -52,44 +52,44 @@ TEST(StopSettle, AFootprintCrossesALaneLineButNotARoadEdge) {
   // (tested 1 cm inside those limits and beyond them); over the road edges (-1.75, 5.25) it
   // crosses no lane line.
   for (const double l : {0.81, 1.75, 2.3, 2.69}) {
-    EXPECT_TRUE(footprint_across_line(flat_path(l), 50.0, kTwoLanes, kLength, kWidth, 0.0)) << l;
+    EXPECT_TRUE(footprint_across_line(flat_line(l), 50.0, kSettleEdges, kEgoLength, kEgoWidth, 0.0)) << l;
   }
   for (const double l : {0.0, 0.79, 2.71, 3.5, 4.29, 4.31, -0.81, 6.0}) {
-    EXPECT_FALSE(footprint_across_line(flat_path(l), 50.0, kTwoLanes, kLength, kWidth, 0.0)) << l;
+    EXPECT_FALSE(footprint_across_line(flat_line(l), 50.0, kSettleEdges, kEgoLength, kEgoWidth, 0.0)) << l;
   }
   // The spare: 2 cm over the line is across with 1 cm to spare, not with 3 cm.
-  EXPECT_TRUE(footprint_across_line(flat_path(2.68), 50.0, kTwoLanes, kLength, kWidth, 0.01));
-  EXPECT_FALSE(footprint_across_line(flat_path(2.68), 50.0, kTwoLanes, kLength, kWidth, 0.03));
+  EXPECT_TRUE(footprint_across_line(flat_line(2.68), 50.0, kSettleEdges, kEgoLength, kEgoWidth, 0.01));
+  EXPECT_FALSE(footprint_across_line(flat_line(2.68), 50.0, kSettleEdges, kEgoLength, kEgoWidth, 0.03));
   // At a heading the rectangle's corners reach further: at atan(0.1) the half extent across is
   // 0.95 cos + 2.4 sin = 1.184 m, so l = 2.9 is across the line and 2.95 is not.
-  LateralPath slanted = flat_path(2.9);
+  LateralPath slanted = flat_line(2.9);
   for (double& d : slanted.dl) d = 0.1;
-  EXPECT_TRUE(footprint_across_line(slanted, 50.0, kTwoLanes, kLength, kWidth, 0.0));
+  EXPECT_TRUE(footprint_across_line(slanted, 50.0, kSettleEdges, kEgoLength, kEgoWidth, 0.0));
   slanted.l.assign(slanted.l.size(), 2.95);
-  EXPECT_FALSE(footprint_across_line(slanted, 50.0, kTwoLanes, kLength, kWidth, 0.0));
+  EXPECT_FALSE(footprint_across_line(slanted, 50.0, kSettleEdges, kEgoLength, kEgoWidth, 0.0));
 }
 
 TEST(StopSettle, AStandingOrRestingEgoIsAcrossOnlyWhenSlowAndOverTheLine) {
-  const LateralPath across = flat_path(2.3), inside = flat_path(3.5);
-  EXPECT_TRUE(stands_across_line(across, 50.0, 0.0, kTwoLanes, kLength, kWidth));
-  EXPECT_FALSE(stands_across_line(across, 50.0, 1.0, kTwoLanes, kLength, kWidth));
-  EXPECT_FALSE(stands_across_line(inside, 50.0, 0.0, kTwoLanes, kLength, kWidth));
-  EXPECT_TRUE(rests_across_line(braking(10.0, 8.0), across, kTwoLanes, kLength, kWidth));
-  EXPECT_FALSE(rests_across_line(braking(10.0, 8.0), inside, kTwoLanes, kLength, kWidth));
-  EXPECT_FALSE(rests_across_line(braking(10.0, 30.0), across, kTwoLanes, kLength, kWidth));
+  const LateralPath across = flat_line(2.3), inside = flat_line(3.5);
+  EXPECT_TRUE(stands_across_line(across, 50.0, 0.0, kSettleEdges, kEgoLength, kEgoWidth));
+  EXPECT_FALSE(stands_across_line(across, 50.0, 1.0, kSettleEdges, kEgoLength, kEgoWidth));
+  EXPECT_FALSE(stands_across_line(inside, 50.0, 0.0, kSettleEdges, kEgoLength, kEgoWidth));
+  EXPECT_TRUE(rests_across_line(braking_from(10.0, 8.0), across, kSettleEdges, kEgoLength, kEgoWidth));
+  EXPECT_FALSE(rests_across_line(braking_from(10.0, 8.0), inside, kSettleEdges, kEgoLength, kEgoWidth));
+  EXPECT_FALSE(rests_across_line(braking_from(10.0, 30.0), across, kSettleEdges, kEgoLength, kEgoWidth));
 }
 
 TEST(StopSettle, AStopAcrossTheLineGatesTheLaneOfTheEgosCentre) {
   StopSettleInput in;
   in.s = 10.0;
   in.l = 2.3;
-  const SpeedProfile profile = braking(10.0, 8.0);  // rests at s = 26
-  const LateralPath path = flat_path(2.3);
+  const SpeedProfile profile = braking_from(10.0, 8.0);  // rests at s = 26
+  const LateralPath path = flat_line(2.3);
   in.profile = &profile;
   in.path = &path;
-  in.lane_edges = kTwoLanes;
-  in.ego_length = kLength;
-  in.ego_width = kWidth;
+  in.lane_edges = kSettleEdges;
+  in.ego_length = kEgoLength;
+  in.ego_width = kEgoWidth;
   in.dddl_max = 0.01;
   const auto gate = stop_gate(in);
   ASSERT_TRUE(gate.has_value());
@@ -101,11 +101,11 @@ TEST(StopSettle, AStopAcrossTheLineGatesTheLaneOfTheEgosCentre) {
   EXPECT_NEAR(gate->taper, 26.0 - 2.4 - 10.0, 1e-9);
 
   // Inside one lane at the stop: no gate; nor when the profile ends moving.
-  const LateralPath centred = flat_path(3.5);
+  const LateralPath centred = flat_line(3.5);
   in.path = &centred;
   EXPECT_FALSE(stop_gate(in).has_value());
   in.path = &path;
-  const SpeedProfile moving = braking(10.0, 30.0);
+  const SpeedProfile moving = braking_from(10.0, 30.0);
   in.profile = &moving;
   EXPECT_FALSE(stop_gate(in).has_value());
   // A move of 0.5 m at |l'''| <= 1e-4 takes (32 * 0.5 / 1e-4)^(1/3) = 54 m, more than the
