@@ -134,10 +134,15 @@ PlanningResult Planner::plan(const PlanningInput& input) {
     out.lane = start.lane.lane;
     // A stop held inside one lane keeps its gate while the ego comes to rest there.
     const bool held = settle_ && params_.planner.stop_in_lane && !gated(start.lane.goal_gate);
-    CycleStart first = start;
-    if (held) first.lane.goal_gate = *settle_;
-    PathPlan path = plan_path(first, predicted, input.previous, out);
-    SpeedPlan speed = plan_speed(first, predicted, path, out);
+    const CycleStart* first = &start;
+    std::optional<CycleStart> held_start;  // a copy only while a stop is held
+    if (held) {
+      held_start = start;
+      held_start->lane.goal_gate = *settle_;
+      first = &*held_start;
+    }
+    PathPlan path = plan_path(*first, predicted, input.previous, out);
+    SpeedPlan speed = plan_speed(*first, predicted, path, out);
     settle_stop(start, held, predicted, input.previous, path, speed, out);
     const bool emergency = check_contact(start, predicted, path, input.previous, speed, out);
     assemble(input, start, path, speed, emergency, out);

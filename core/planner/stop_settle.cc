@@ -53,11 +53,12 @@ bool stands_across_line(const LateralPath& path, double s, double v,
 }
 
 std::optional<CorridorSpec::GoalGate> stop_gate(const StopSettleInput& in) {
-  if (in.profile == nullptr || in.path == nullptr ||
-      !rests_across_line(*in.profile, *in.path, in.lane_edges, in.ego_length, in.ego_width)) {
+  if (in.profile == nullptr || in.path == nullptr || in.path->empty()) return std::nullopt;
+  const std::optional<double> rest = rest_station(*in.profile);
+  if (!rest || !footprint_across_line(*in.path, *rest, in.lane_edges, in.ego_length, in.ego_width,
+                                      kLineSpare)) {
     return std::nullopt;
   }
-  const std::optional<double> rest = rest_station(*in.profile);
   const int lane = lane_of(in.lane_edges, in.path->eval(*rest));
   if (lane < 0) return std::nullopt;
   const auto k = static_cast<std::size_t>(lane);
