@@ -53,3 +53,9 @@ find_package(Python3 REQUIRED COMPONENTS Interpreter)
 add_test(NAME Docs.TablesAreCopiesOfTheirCommittedSources
          COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tools/readme_results.py --check
          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+# The structure limits (issue 28: file and function lengths, planner.cc, no stage below the
+# planner including it); skipped when Universal Ctags is absent.
+add_test(NAME Structure.FileAndFunctionLengthsAndLayersHold
+         COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tools/structure_check.py ${PROJECT_SOURCE_DIR}
+         WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(Structure.FileAndFunctionLengthsAndLayersHold PROPERTIES SKIP_RETURN_CODE 77)

@@ -32,11 +32,8 @@ Planner::Planner(const Scenario& scenario, const Params& params, const PlannerCo
                                   scenario.reference_line)),
       speed_stage_(speed_stage_spec(params, config.sampling, scenario.ego, scenario.road,
                                     scenario.reference_line, goal_timing(goal_))),
-      lane_chooser_(lane_choice_spec(params, scenario.ego, goal_)) {
-  lane_edges_.push_back(road_.l_lb());
-  for (const double l : road_.lane_lines()) lane_edges_.push_back(l);
-  lane_edges_.push_back(road_.l_ub());
-}
+      lane_chooser_(lane_choice_spec(params, scenario.ego, goal_)),
+      stitch_spec_(stitch_spec(params, ego_, line_, road_)) {}
 
 Planner::~Planner() = default;
 
@@ -50,20 +47,6 @@ std::vector<PredictedObstacle> Planner::predict(const std::vector<ObstacleState>
   spec.crossing_speed = params_.planner.crossing_speed;
   return predict_obstacles(obstacles, line_, ego_s, spec);
 }
-
-struct Planner::CycleStart {
-  FrenetState state;
-  bool replanned = true;
-  /// The measured ego's lateral distance from the previous trajectory when the cycle
-  /// continues it (0 when it replans from the measured state).
-  double tracking_error = 0.0;
-  double v0 = 0.0;                 ///< the start speed, at least 0
-  std::vector<double> lane_edges;  ///< this cycle's road edges and lane lines
-  TimeMapping time;
-  double clock = 0.0;  ///< the cycle's simulation time [s]
-  LaneChoice lane;     ///< the lane kept, J_ref's target, the goal gate, the lateral bounds
-  SpeedStart speed_start() const { return {state.s, v0, state.s_ddot}; }
-};
 
 // The speed stage's products, and whether the contact check replaced its profile.
 struct Planner::SpeedPlan : SpeedStageOutput {
@@ -80,44 +63,11 @@ PreviousCycle handover(const PlanningResult& result) {
   return next;
 }
 
-Planner::CycleStart Planner::stitch(const PlanningInput& input) const {
-  CycleStart c;
-  const Trajectory& last = input.previous.trajectory;
-  if (!last.empty() && input.time >= last.start_time() && input.time <= last.end_time()) {
-    // Apollo's trajectory stitcher: continue the last plan where the ego should be now, unless
-    // the ego has drifted too far from it.
-    const TrajectoryPoint p = last.at(input.time);
-    const double dx = input.ego.x - p.x, dy = input.ego.y - p.y;
-    const double cs = std::cos(p.heading), sn = std::sin(p.heading);
-    const double lon = dx * cs + dy * sn, lat = -dx * sn + dy * cs;
-    if (std::abs(lat) <= params_.planner.stitch_lateral &&
-        std::abs(lon) <= params_.planner.stitch_longitudinal) {
-      c.replanned = false;
-      c.tracking_error = std::abs(lat);
-      c.state = p.frenet();
-    }
-  }
-  if (c.replanned) c.state = to_frenet(line_, input.ego);
-  c.v0 = std::max(c.state.s_dot, 0.0);
-  // A road whose lanes vary in width, or with oncoming lanes: this cycle's band over its horizon
-  // (RoadSpec::planning_edges). A lane narrower than the ego plus kLaneMargin there is the road's
-  // edge (reading: a lane that begins or ends along the road is a lane where it fits the ego).
-  constexpr double kLaneMargin = 0.2;  // [m]
-  const bool oncoming = road_.oncoming_left > 0 || road_.oncoming_right > 0;
-  c.lane_edges = road_.varying_width() || oncoming
-                     ? road_.planning_edges(c.state.s, c.state.s + params_.sampling.horizon,
-                                            ego_.width + kLaneMargin, params_.planner.use_oncoming)
-                     : lane_edges_;
-  c.time = TimeMapping{c.state.s, c.v0, params_.st.horizon, params_.planner.time_speed_min};
-  c.clock = input.time;
-  return c;
-}
-
 PlanningResult Planner::plan(const PlanningInput& input) {
   PlanningResult out;
   {
     const StageTimer cycle_timer(out.ms.total);
-    CycleStart start = stitch(input);
+    CycleStart start = stitch(stitch_spec_, input.previous.trajectory, input.time, input.ego);
     out.start = start.state;
     out.replanned = start.replanned;
     std::vector<PredictedObstacle> predicted;
@@ -147,7 +97,7 @@ PlanningResult Planner::plan(const PlanningInput& input) {
     const bool emergency = check_contact(start, predicted, path, input.previous, speed, out);
     assemble(input, start, path, speed, emergency, out);
     if (config_.keep_debug) {
-      keep_debug(predicted, path, speed, out);
+      out.debug = planning_debug(predicted, path, speed, out.speed_source);
     } else if (speed.st_grid) {
       speed_stage_.recycle(std::move(*speed.st_grid));
     }
@@ -159,58 +109,17 @@ PlanningResult Planner::plan(const PlanningInput& input) {
 Planner::PathPlan Planner::plan_path(const CycleStart& start,
                                      const std::vector<PredictedObstacle>& predicted,
                                      const PreviousCycle& previous, PlanningResult& out) {
-  PathStageInput in;
-  in.state = start.state;
-  in.v0 = start.v0;
-  in.tracking_error = start.tracking_error;
-  in.lane_edges = start.lane_edges;
-  in.time = start.time;
-  in.l_ref = start.lane.l_ref;
-  in.changing = start.lane.lane.changing;
-  in.lane_l_ref = start.lane.lane.l_ref;
-  in.leaving_l = start.lane.lane.leaving_l;
-  in.change_started_s = start.lane.lane.started_s;
-  in.goal_gate = start.lane.goal_gate;
-  in.dddl_max = start.lane.dddl_max;
-  in.ddl_comfort = start.lane.ddl_comfort;
-  in.cycle = cycle_;
-  in.obstacles = &predicted;
-  in.previous_path = &previous.path;
-  in.previous_drivable = previous.path_drivable;
-  PathPlan made = path_stage_.plan(in);
-  out.ms.sampling += made.sampling_ms;
-  out.ms.dp_path += made.dp_path_ms;
-  out.ms.corridor += made.corridor_ms;
-  out.ms.guide += made.guide_ms;
-  out.ms.qp_path += made.qp_path_ms;
-  out.samples_total = made.samples_total;
-  out.samples_kept = made.samples_kept;
-  out.dp_edges = made.dp_edges;
-  out.path_qp_status = made.qp_status;
-  out.path_source = made.source;
+  PathPlan made = path_stage_.plan(
+      path_stage_input(start, predicted, previous.path, previous.path_drivable, cycle_));
+  note_path_stage(made, out);
   return made;
 }
 
 Planner::SpeedPlan Planner::plan_speed(const CycleStart& start,
                                        const std::vector<PredictedObstacle>& predicted,
                                        const PathPlan& path, PlanningResult& out) {
-  SpeedStageInput in;
-  in.start = start.speed_start();
-  in.l = start.state.l;
-  in.clock = start.clock;
-  in.obstacles = &predicted;
-  in.field = &path.field;
-  in.path = &path.path;
-  in.have_path = path.have_path;
-  in.blocked = path.blocked;
-  SpeedPlan plan{speed_stage_.plan(in)};
-  out.ms.st_graph += plan.st_graph_ms;
-  out.ms.dp_speed += plan.dp_speed_ms;
-  out.ms.qp_speed += plan.qp_speed_ms;
-  out.st_samples_total = plan.st_samples_total;
-  out.st_samples_kept = plan.st_samples_kept;
-  out.speed_qp_status = plan.qp_status;
-  out.speed_source = plan.source;
+  SpeedPlan plan{speed_stage_.plan(speed_stage_input(start, predicted, path))};
+  note_speed_stage(plan, out);
   return plan;
 }
 
@@ -301,23 +210,6 @@ void Planner::assemble(const PlanningInput& input, const CycleStart& start, cons
                          ego_.width) ||
       rests_across_line(speed.profile, out.path, start.lane_edges, ego_.length, ego_.width);
   note_reason_and_status(path, speed, speed.contact_stop, emergency, across, config_.guide, out);
-}
-
-void Planner::keep_debug(const std::vector<PredictedObstacle>& predicted, PathPlan& path,
-                         SpeedPlan& speed, PlanningResult& out) {
-  auto debug = std::make_shared<PlanningDebug>();
-  debug->obstacles = predicted;
-  debug->grid = std::move(path.grid);
-  debug->dp_path = std::move(path.dp.path);
-  debug->corridor = std::move(path.corridor);
-  debug->guide = std::move(path.guide);
-  debug->path = path.path;
-  debug->st_graph = std::move(speed.graph);
-  debug->st_grid = std::move(speed.st_grid);
-  debug->dp_speed = std::move(speed.dp);
-  if (out.speed_source == SpeedSource::kQp) debug->qp_speed = speed.profile;
-  debug->field.emplace(std::move(path.field));
-  out.debug = std::move(debug);
 }
 
 }  // namespace apfplan

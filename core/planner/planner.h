@@ -16,6 +16,7 @@
 #include "core/path/path_qp.h"
 #include "core/path/path_stage.h"
 #include "core/path/vulnerable_gap.h"
+#include "core/planner/cycle_start.h"
 #include "core/planner/goal_objective.h"
 #include "core/planner/lane_change.h"
 #include "core/planner/lane_choice.h"
@@ -190,23 +191,37 @@ void note_reason_and_status(const PathStageOutput& path, const SpeedStageOutput&
                             bool contact_stop, bool emergency, bool across_line, GuideKind guide,
                             PlanningResult& out);
 
+/// The path stage's timings (added: a cycle may run the stage twice), sample counts, QP status
+/// and path source into out (core/planner/plan_result.cc).
+void note_path_stage(const PathStageOutput& path, PlanningResult& out);
+/// Likewise for the speed stage: its timings, ST sample counts, QP status and speed source.
+void note_speed_stage(const SpeedStageOutput& speed, PlanningResult& out);
+/// What a figure of the cycle draws, moved out of the stages' products (keep_debug);
+/// speed_source: the cycle's (a QP profile is kept only when the cycle drives it).
+std::shared_ptr<PlanningDebug> planning_debug(const std::vector<PredictedObstacle>& predicted,
+                                              PathStageOutput& path, SpeedStageOutput& speed,
+                                              SpeedSource speed_source);
+
 /// The next cycle's PlanningInput::previous from this cycle's result.
 PreviousCycle handover(const PlanningResult& result);
 
-/// One planning cycle, top to bottom (DESIGN.md "One planning cycle"), in seven steps, each
+/// One planning cycle, top to bottom (DESIGN.md "One planning cycle"), in eight steps, each
 /// a unit with plain data in and out in its own folder; Planner::plan composes them and hands
 /// each its inputs:
-///   stitch (start state from PlanningInput::previous, or the measured state) ->
-///   predict (predict_obstacles: the obstacles in the Frenet frame over the horizon) ->
-///   choose_lane (LaneChooser: the lane kept or changed to, J_ref's target, the goal gate) ->
-///   plan_path (PathStage: field, SL grid, DP path, corridor, guide line, path QP; once more
-///   without the followers when it finds no path) -> plan_speed (SpeedStage: ST graph, ST
-///   grid, DP speed, speed QP) -> check_contact (comfortable or emergency stop) -> assemble
-///   (trajectory, and note_reason_and_status). Each has its StageTimings column but
-///   choose_lane (in sampling) and stitch and assemble (in total only).
+///   stitch (core/planner/cycle_start.h: the start state from PlanningInput::previous, or the
+///   measured state) -> predict (predict_obstacles: the obstacles in the Frenet frame over the
+///   horizon) -> choose_lane (LaneChooser: the lane kept or changed to, J_ref's target, the
+///   goal gate) -> plan_path (PathStage: field, SL grid, DP path, corridor, guide line, path
+///   QP; once more without the followers when it finds no path) -> plan_speed (SpeedStage: ST
+///   graph, ST grid, DP speed, speed QP) -> settle_stop (core/planner/stop_settle.h: the path
+///   and speed stages once more when the plan rests across a lane line) -> check_contact
+///   (comfortable or emergency stop) -> assemble (trajectory, and note_reason_and_status).
+///   Each has its StageTimings column but choose_lane (in sampling) and stitch and assemble
+///   (in total only).
 /// A Planner belongs to one run and one thread: its stages keep their caches (the QPs' warm
 /// starts, the DP tables), the lane chooser the lane decision carried from cycle to cycle,
-/// and the planner the cycle count (which seeds the RRT guide line).
+/// and the planner the cycle count (which seeds the RRT guide line) and the lane a stop is
+/// held inside.
 class Planner {
  public:
   Planner(const Scenario& scenario, const Params& params, const PlannerConfig& config);
@@ -224,11 +239,9 @@ class Planner {
                                          double ego_s) const;
 
  private:
-  struct CycleStart;  // the stitched start and what every stage derives from it
   using PathPlan = PathStageOutput;  // field, SL grid, DP path, corridor, guide line, path
   struct SpeedPlan;   // the speed stage's path, ST graph, ST grid, DP speed, profile
 
-  CycleStart stitch(const PlanningInput& input) const;
   /// The path stage (PathStage) on this cycle's start, lane and goal gate.
   PathPlan plan_path(const CycleStart& start, const std::vector<PredictedObstacle>& predicted,
                      const PreviousCycle& previous, PlanningResult& out);
@@ -257,8 +270,6 @@ class Planner {
                      PlanningResult& out) const;
   void assemble(const PlanningInput& input, const CycleStart& start, const PathPlan& path,
                 SpeedPlan& speed, bool emergency, PlanningResult& out) const;
-  void keep_debug(const std::vector<PredictedObstacle>& predicted, PathPlan& path, SpeedPlan& speed,
-                  PlanningResult& out);
 
   /// The highest speed the road allows anywhere (SpeedStage::v_top).
   double v_top() const { return speed_stage_.v_top(); }
@@ -266,8 +277,7 @@ class Planner {
   double limits_target(double s) const { return speed_stage_.limits_target(s); }
 
   RoadSpec road_;
-  ContactCheckSpec contact_spec_;   ///< the contact check's (it points at road_)
-  std::vector<double> lane_edges_;  ///< road edges and lane lines, increasing [m]
+  ContactCheckSpec contact_spec_;  ///< the contact check's (it points at road_)
   std::optional<GoalWindow> goal_;
   ReferenceLine line_;
   EgoSpec ego_;
@@ -276,6 +286,7 @@ class Planner {
   PathStage path_stage_;    ///< field, SL grid, DP path, corridor, guide line, path QP
   SpeedStage speed_stage_;  ///< ST graph, DP and QP speed, with what they keep between cycles
   LaneChooser lane_chooser_;  ///< the lane kept, and a lane change towards the goal's
+  StitchSpec stitch_spec_;    ///< points at road_ and line_
   std::uint64_t cycle_ = 0;
   std::optional<CorridorSpec::GoalGate> settle_;  ///< the lane a stop is held inside
 };

@@ -324,8 +324,6 @@ QpSolution IpmQpSolver::Impl::run(ipm_detail::IpmCore& core, const QpProblem& pr
     out.objective = problem.objective(out.x);
     return out;
   }
-  const double tol = tolerance;
-
   bool started = true;
   if (warm_start_fits(problem, warm)) {
     core.initialize_warm(*warm);
@@ -345,7 +343,7 @@ QpSolution IpmQpSolver::Impl::run(ipm_detail::IpmCore& core, const QpProblem& pr
       status = QpStatus::kNumericalError;
       break;
     }
-    if (converged(r, tol)) {
+    if (converged(r, tolerance)) {
       status = QpStatus::kOptimal;
       break;
     }
