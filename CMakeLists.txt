@@ -113,8 +113,9 @@ apfplan_module(solver DEPS apfplan_common PkgConfig::IPOPT)
 apfplan_module(field DEPS apfplan_scenario)
 apfplan_module(path DEPS apfplan_field apfplan_solver apfplan_ompl)
 if(APFPLAN_FUZZ)
-  # The loaders' fuzz targets need the modules up to path (the guide-line names) and four
-  # sources of core/sweep; none of the rest, nor the command, tests or benchmarks.
+  # The loaders' fuzz targets need the modules up to path (the guide-line names) and the loader
+  # sources of core/sweep, core/suite and core/experiment (fuzz/CMakeLists.txt); none of the
+  # rest, nor the command, tests or benchmarks.
   add_subdirectory(fuzz)
   return()
 endif()
@@ -124,18 +125,19 @@ apfplan_module(sim DEPS apfplan_planner)
 apfplan_module(eval DEPS apfplan_sim)
 apfplan_module(experiment DEPS apfplan_eval apfplan_commonroad)
 apfplan_module(render DEPS apfplan_eval OpenCVParts::OpenCVParts)
-apfplan_module(sweep DEPS apfplan_experiment apfplan_render apfplan_stress NLopt::nlopt
-               SQLite::SQLite3)
 apfplan_module(stress DEPS apfplan_experiment)
-apfplan_module(suite DEPS apfplan_sweep apfplan_render)
+apfplan_module(suite DEPS apfplan_experiment apfplan_render apfplan_stress)
+apfplan_module(sweep DEPS apfplan_suite apfplan_experiment apfplan_render NLopt::nlopt
+               SQLite::SQLite3)
 apfplan_module(reproduce DEPS apfplan_suite apfplan_render)
 apfplan_module(commonroad DEPS apfplan_eval pugixml::pugixml)
 apfplan_module(benchmark DEPS apfplan_commonroad apfplan_sweep)
 
 # The asan preset builds in unity mode (CMAKE_UNITY_BUILD: one translation unit per target,
 # which almost halves the instrumented build's time). These files compile on their own: the
-# first three and passing_scenario.cc (random_scenario.cc's kPi, kBrakeDecel, clothoid) define file-local
-# helpers under the same names as a sibling's (kNan, px, kInf, ...), the last one gives a
+# first three define file-local helpers under the same names as a sibling's (kNan, px, kInf,
+# ...), core/suite/passing_scenario.cc under those of core/stress/random_scenario.cc (kPi,
+# kBrakeDecel, clothoid), its sibling before it moved to core/suite, and the last one gives a
 # named struct members of file-local types, which g++ flags (-Wsubobject-linkage) once the
 # file is included into another. A new clash shows as a redefinition error or that warning in
 # the asan build. The paper figures keep their helpers in render::paper, the parts of Axes
@@ -143,7 +145,7 @@ apfplan_module(benchmark DEPS apfplan_commonroad apfplan_sweep)
 # ipm_detail, and so build in the unity file.
 set_source_files_properties(
   core/render/figure.cc core/render/run_data.cc
-  core/speed/st_graph.cc core/stress/passing_scenario.cc core/sweep/sweep_db.cc
+  core/speed/st_graph.cc core/suite/passing_scenario.cc core/sweep/sweep_db.cc
   DIRECTORY ${PROJECT_SOURCE_DIR} PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
 
 add_library(apfplan_core INTERFACE)

@@ -10,7 +10,7 @@
 #include "core/common/interrupt.h"
 #include "core/experiment/timing_study.h"
 #include "core/reproduce/paper_reproduction.h"
-#include "core/sweep/suite_spec.h"
+#include "core/suite/suite_spec.h"
 
 namespace apfplan::cli {
 

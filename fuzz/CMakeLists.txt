@@ -13,13 +13,15 @@ if(NOT APFPLAN_HAVE_LIBFUZZER)
                       "(Debian: libclang-rt-14-dev, which tools/setup.sh installs)")
 endif()
 
-# The sweep, tune and suite loaders without what else core/sweep holds (runner, database, report,
-# NLopt): those need the whole planner, SQLite and OpenCV.
+# The sweep, tune and suite loaders (with the helpers they share, core/experiment/spec_json.cc)
+# without what else core/sweep and core/suite hold (runner, database, report, NLopt, the suite's
+# generator and evaluation): those need the whole planner, SQLite and OpenCV.
 add_library(apfplan_sweep_spec STATIC
+  ${PROJECT_SOURCE_DIR}/core/experiment/spec_json.cc
   ${PROJECT_SOURCE_DIR}/core/sweep/spec_json.cc
   ${PROJECT_SOURCE_DIR}/core/sweep/sweep_design.cc
   ${PROJECT_SOURCE_DIR}/core/sweep/sweep_spec.cc
-  ${PROJECT_SOURCE_DIR}/core/sweep/suite_spec.cc
+  ${PROJECT_SOURCE_DIR}/core/suite/suite_spec.cc
   ${PROJECT_SOURCE_DIR}/core/sweep/tune_spec.cc)
 target_link_libraries(apfplan_sweep_spec PUBLIC apfplan_path PRIVATE apfplan_warnings)
 

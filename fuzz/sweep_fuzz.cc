@@ -16,8 +16,8 @@
 #include <string>
 #include <string_view>
 
+#include "core/suite/suite_spec.h"
 #include "core/sweep/spec_json.h"
-#include "core/sweep/suite_spec.h"
 #include "core/sweep/sweep_spec.h"
 #include "core/sweep/tuner.h"
 #include "fuzz/invariants.h"

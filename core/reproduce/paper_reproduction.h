@@ -9,7 +9,7 @@
 
 #include "core/experiment/batch.h"
 #include "core/scenario/scenario.h"
-#include "core/sweep/suite_spec.h"
+#include "core/suite/suite_spec.h"
 
 namespace apfplan {
 

@@ -1,6 +1,6 @@
 #pragma once
 
-// `apfplan evaluate`: a suite's generated scenarios (core/sweep/suite_spec.h) x guide-line
+// `apfplan evaluate`: a suite's generated scenarios (core/suite/suite_spec.h) x guide-line
 // variants x sampling modes, closed loop through run_jobs (so the results do not depend on the
 // job count), measured against the band of Eq. 4 pass by pass (core/eval/passes.h) and
 // aggregated into the generalisation table (core/experiment/generalisation.h). Also the hooks for
@@ -15,7 +15,7 @@
 #include "core/common/result.h"
 #include "core/experiment/batch.h"
 #include "core/experiment/generalisation.h"
-#include "core/sweep/suite_spec.h"
+#include "core/suite/suite_spec.h"
 
 namespace apfplan::suite {
 

@@ -58,8 +58,6 @@
 namespace apfplan::sweep {
 
 inline constexpr std::string_view kSweepSchema = "apfplan.sweep/1";
-/// Sweep and tune files larger than this are rejected before parsing.
-inline constexpr std::size_t kMaxSpecBytes = 1u << 20;
 /// A sweep expanding to more runs than this is rejected (a typo in "steps", most likely).
 inline constexpr std::size_t kMaxRuns = 2'000'000;
 

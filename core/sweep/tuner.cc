@@ -7,8 +7,8 @@
 #include <sqlite3.h>
 
 #include "core/common/interrupt.h"
+#include "core/suite/suite_spec.h"
 #include "core/sweep/spec_json.h"
-#include "core/sweep/suite_spec.h"
 #include "core/sweep/sweep_runner.h"
 
 namespace apfplan::sweep {

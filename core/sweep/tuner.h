@@ -7,9 +7,10 @@
 //     "name": "apf_band",
 //     "description": "...",                                   optional
 //     "scenarios": ["../paper_static.json"],                  as in sweep files (globs), or
-//     "suite": "../suites/train.json",                        a suite file (suite_spec.h):
-//                                                             its generated scenarios; never
-//                                                             one of role test
+//     "suite": "../suites/train.json",                        a suite file
+//                                                             (core/suite/suite_spec.h): its
+//                                                             generated scenarios; never one
+//                                                             of role test
 //     "variant": "apf",                                       one guide line
 //     "sampling": "adaptive",                                 optional (default adaptive)
 //     "seed": 1,                                              optional (default: each

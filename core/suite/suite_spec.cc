@@ -1,9 +1,9 @@
-#include "core/sweep/suite_spec.h"
+#include "core/suite/suite_spec.h"
 
 // The parser only: generation is in suite_generate.cc, so that the fuzz build (the loaders
 // without the planner) can take this file.
+#include "core/experiment/spec_json.h"
 #include "core/scenario/json_reader.h"
-#include "core/sweep/spec_json.h"
 
 namespace apfplan::sweep {
 

@@ -2,8 +2,8 @@
 #include <algorithm>
 
 #include "core/experiment/batch.h"
-#include "core/stress/passing_scenario.h"
-#include "core/sweep/suite_spec.h"
+#include "core/suite/passing_scenario.h"
+#include "core/suite/suite_spec.h"
 
 namespace apfplan::sweep {
 

@@ -1,7 +1,7 @@
-// The passing profile of the generator (core/stress/passing_scenario.h): deterministic from
+// The passing profile of the generator (core/suite/passing_scenario.h): deterministic from
 // (seed, index), accepted by the loader, and covering the distribution it promises, with the
 // spacing rules checked on the ego's nominal timeline recomputed from the documents.
-#include "core/stress/passing_scenario.h"
+#include "core/suite/passing_scenario.h"
 
 #include <gtest/gtest.h>
 

@@ -8,7 +8,7 @@
 //     "schema": "apfplan.suite/1",
 //     "name": "test",                 1-64 of [A-Za-z0-9_-]
 //     "description": "...",           optional
-//     "generator": "passing",         the profile: passing (core/stress/passing_scenario.h)
+//     "generator": "passing",         the profile: passing (core/suite/passing_scenario.h)
 //     "seed": 20260002,               0 to 2147483647
 //     "count": 300,                   1 to 100000 scenarios
 //     "duration": 14.0,               simulated seconds per run, 5 to 120

@@ -1,4 +1,4 @@
-#include "core/stress/passing_scenario.h"
+#include "core/suite/passing_scenario.h"
 
 #include <algorithm>
 #include <cmath>

@@ -1,12 +1,12 @@
-// Suite files (core/sweep/suite_spec.h): the shipped train and test suites, strictness (one line
+// Suite files (core/suite/suite_spec.h): the shipped train and test suites, strictness (one line
 // with the file and the JSON pointer), and generation that does not depend on the job count.
-#include "core/sweep/suite_spec.h"
+#include "core/suite/suite_spec.h"
 
 #include <gtest/gtest.h>
 
 #include <set>
 
-#include "core/stress/passing_scenario.h"
+#include "core/suite/passing_scenario.h"
 #include "tests/sweep/sweep_test_util.h"
 
 namespace apfplan::sweep {

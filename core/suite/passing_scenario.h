@@ -1,10 +1,10 @@
 #pragma once
 
-// The "passing" profile of the scenario generator (random_scenario.h): scenarios in which the
-// ego has to pass obstacles in its own lane, for the generalisation suites of issue 14
-// (`apfplan evaluate`, suite files). The same determinism rules as the stress generator: each
-// document is a pure function of (seed, index, attempt, duration), drawn with StressRng from
-// derived_seed(seed, index, attempt), and one the loader rejects is redrawn.
+// The "passing" profile of the scenario generator (core/stress/random_scenario.h): scenarios in
+// which the ego has to pass obstacles in its own lane, for the generalisation suites of issue
+// 14 (`apfplan evaluate`, suite files). The same determinism rules as the stress generator:
+// each document is a pure function of (seed, index, attempt, duration), drawn with StressRng
+// from derived_seed(seed, index, attempt), and one the loader rejects is redrawn.
 //
 // The distribution:
 // - Road: straight (40 %) or curved (60 %): arcs and clothoids with |curvature| <= 0.005 1/m
