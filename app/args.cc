@@ -2,6 +2,18 @@
 
 namespace apfplan::cli {
 
+namespace {
+
+// An option's older name, read as its current one (issue 28: `guide` names the guide-line
+// choice everywhere; scripts that say --variants or --variant keep working).
+std::string current_name(const std::string& name) {
+  if (name == "variants") return "guides";
+  if (name == "variant") return "guide";
+  return name;
+}
+
+}  // namespace
+
 Args::Args(std::set<std::string> value_options, std::set<std::string> flags)
     : value_options_(std::move(value_options)), flags_(std::move(flags)) {
   flags_.insert("help");
@@ -34,6 +46,7 @@ bool Args::parse(const std::vector<std::string>& argv) {
       value = name.substr(eq + 1);
       name = name.substr(0, eq);
     }
+    if (const std::string c = current_name(name); value_options_.count(c)) name = c;
     if (flags_.count(name)) {
       if (inline_value) {
         error_ = "option --" + name + " takes no value";

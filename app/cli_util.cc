@@ -34,20 +34,20 @@ Result<Scenario> load_with_overrides(const std::string& path,
   return scenario;
 }
 
-Result<std::vector<GuideKind>> parse_variants(const std::string& text) {
+Result<std::vector<Guide>> parse_guides(const std::string& text) {
   if (text.empty() || text == "all") {
-    return std::vector<GuideKind>(std::begin(kAllGuideKinds), std::end(kAllGuideKinds));
+    return std::vector<Guide>(std::begin(kAllGuides), std::end(kAllGuides));
   }
-  std::vector<GuideKind> out;
+  std::vector<Guide> out;
   for (const std::string& name : split_list(text)) {
-    const auto kind = parse_guide_kind(name);
+    const auto kind = parse_guide(name);
     if (!kind) {
-      return Error{"--variants: unknown variant '" + name +
+      return Error{"--guides: unknown guide '" + name +
                    "' (expected traditional, dp, rrt, apf or all)"};
     }
     out.push_back(*kind);
   }
-  if (out.empty()) return Error{"--variants: empty list"};
+  if (out.empty()) return Error{"--guides: empty list"};
   return out;
 }
 

@@ -25,7 +25,7 @@ Result<Scenario> load_with_overrides(const std::string& path,
                                      std::string* json_text = nullptr);
 
 /// "traditional,dp" -> kinds; "all" or empty -> all four. Error names the bad entry.
-Result<std::vector<GuideKind>> parse_variants(const std::string& text);
+Result<std::vector<Guide>> parse_guides(const std::string& text);
 
 /// "adaptive,uniform" -> modes; "both" -> both. Error names the bad entry.
 Result<std::vector<SamplingMode>> parse_sampling(const std::string& text);

@@ -18,32 +18,33 @@
 namespace apfplan::cli {
 
 const char* const kBenchmarkHelp =
-    "usage: apfplan benchmark DIR_OR_FILE... --out DIR [--jobs N] [--variants LIST]\n"
+    "usage: apfplan benchmark DIR_OR_FILE... --out DIR [--jobs N] [--guides LIST]\n"
     "                         [--set KEY=VALUE]... [--shard I/N] [--recursive] [--dry-run]\n"
     "       apfplan benchmark --merge SHARD_DIR... --out DIR\n\n"
     "Runs every CommonRoad file given (a folder: its *.xml files; with --recursive also those\n"
-    "in its subfolders) with each guide-line variant, closed loop (adaptive sampling), and\n"
+    "in its subfolders) with each guide line, closed loop (adaptive sampling), and\n"
     "judges each run as CommonRoad does: solved = the goal reached inside its time interval, no\n"
     "collision with anything, the ego inside the drivable area at every step, and kinematically\n"
     "feasible for the KS model of vehicle 2. A file the importer refuses is a row with its\n"
     "one-line refusal, not an error. Writes into DIR:\n"
-    "  benchmark.md   per variant: files solved / imported / given, goal reached, at-fault and\n"
-    "      not-at-fault runs, feasible and ok share, plan times; then per file and variant:\n"
+    "  benchmark.md   per guide: files solved / imported / given, goal reached, at-fault and\n"
+    "      not-at-fault runs, feasible and ok share, plan times; then per file and guide:\n"
     "      imported or the refusal, solved, goal reached (and when), collision steps and\n"
     "      events, at-fault and not-at-fault collisions, rear contacts, drivable-area share,\n"
     "      feasible (or the first limit broken), least TTC, ok cycles and share, the reasons of\n"
     "      the non-ok cycles, plan median and p99 [ms], wall time\n"
-    "  benchmark.csv (per file and variant), benchmark_summary.csv (per variant),\n"
-    "  benchmark_reasons.csv / .md (per file, variant and reason: non-ok cycles)\n"
+    "  benchmark.csv (per file and guide), benchmark_summary.csv (per guide),\n"
+    "  benchmark_reasons.csv / .md (per file, guide and reason: non-ok cycles)\n"
     "  benchmark.json  the rows at full precision (what --merge reads), manifest.json\n"
-    "  runs/<file stem>/<variant>/ego.csv, obstacles.csv, summary.json, solution.xml\n"
+    "  runs/<file stem>/<guide>/ego.csv, obstacles.csv, summary.json, solution.xml\n"
     "      (solution.xml: the ego's states as a CommonRoad KS2 solution, ready to submit)\n"
     "Files are taken in sorted path order; two inputs with the same file stem are refused.\n"
     "Results do not depend on --jobs or --shard: only the plan-time and wall-time columns\n"
     "change. When stderr is a terminal a progress bar shows files and runs done and the ETA;\n"
-    "otherwise one line per finished file goes to stderr. At the end the per-variant table\n"
+    "otherwise one line per finished file goes to stderr. At the end the per-guide table\n"
     "goes to stdout.\n\n"
-    "  --variants LIST   comma-separated: traditional,dp,rrt,apf (default: all four)\n"
+    "  --guides LIST     comma-separated: traditional,dp,rrt,apf (default: all four;\n"
+    "                    --variants, its older name, is read the same)\n"
     "  --set KEY=VALUE   override a registered parameter for every file (repeatable; apfplan\n"
     "                    params lists them), e.g. --set simulation.duration=5\n"
     "  --jobs N          parallel runs (default: the number of hardware threads)\n"
@@ -53,7 +54,7 @@ const char* const kBenchmarkHelp =
     "  --dry-run         print the files of this shard, one per line, and exit without running\n"
     "                    (--out is not needed)\n"
     "  --merge           the positional arguments are output folders of shards of one\n"
-    "                    benchmark (same files, variants and --set); their rows are joined,\n"
+    "                    benchmark (same files, guides and --set); their rows are joined,\n"
     "                    each file once, and the tables of the whole set written into DIR\n"
     "  --out DIR         output folder\n\n"
     "SIGINT or SIGTERM: the runs in flight finish and are written, no further run starts, no\n"
@@ -80,8 +81,8 @@ std::optional<Invocation> parse_invocation(const Args& args, const std::vector<s
     return std::nullopt;
   };
   Invocation inv;
-  auto variants = parse_variants(args.value("variants").value_or("all"));
-  if (!variants) return fail(variants.error().message);
+  auto guides = parse_guides(args.value("guides").value_or("all"));
+  if (!guides) return fail(guides.error().message);
   Params defaults = default_params();
   for (const std::string& o : args.values("set")) {
     if (Status st = apply_override(defaults, o); !st)
@@ -97,7 +98,7 @@ std::optional<Invocation> parse_invocation(const Args& args, const std::vector<s
   auto files = collect_files(args.positional(), args.flag("recursive"));
   if (!files) return fail(files.error().message);
   inv.head.files_total = files->size();
-  inv.spec = {shard_files(*files, inv.head.shard), *variants, args.values("set"), *jobs,
+  inv.spec = {shard_files(*files, inv.head.shard), *guides, args.values("set"), *jobs,
               args.value("out").value_or(""),      {}};
   inv.command = {"apfplan", "benchmark"};
   inv.command.insert(inv.command.end(), argv.begin(), argv.end());
@@ -110,7 +111,7 @@ void print_progress(const BenchmarkProgress& p, bool tty) {
     const auto& rows = *p.file_rows;
     std::string solved_by;
     for (const BenchmarkRow& r : rows)
-      solved_by += r.solved ? (solved_by.empty() ? "" : ", ") + r.variant : "";
+      solved_by += r.solved ? (solved_by.empty() ? "" : ", ") + r.guide : "";
     std::fprintf(stderr, "benchmark %zu/%zu: %s\n", p.files_done, p.files_total,
                  !rows.front().imported() ? rows.front().refusal.c_str()
                                           : (rows.front().file + ": solved by " +
@@ -132,10 +133,10 @@ void print_progress(const BenchmarkProgress& p, bool tty) {
   std::fflush(stderr);
 }
 
-/// benchmark.* and manifest.json into `out`, the per-variant table on stdout; the exit code.
+/// benchmark.* and manifest.json into `out`, the per-guide table on stdout; the exit code.
 int finish(const fs::path& out, const BenchmarkRecord& record, nlohmann::json manifest) {
   manifest["benchmark"] = {
-      {"variants", record.variants},
+      {"guides", record.guides},
       {"overrides", record.overrides},
       {"shard", std::to_string(record.shard.index) + "/" + std::to_string(record.shard.count)},
       {"files_total", record.files_total},
@@ -146,13 +147,13 @@ int finish(const fs::path& out, const BenchmarkRecord& record, nlohmann::json ma
     std::cerr << "apfplan benchmark: " << st.error().message << "\n";
     return kExitFailure;
   }
-  std::cout << variants_table(record).markdown() << "\n" << (out / "benchmark.md").string() << "\n";
+  std::cout << guides_table(record).markdown() << "\n" << (out / "benchmark.md").string() << "\n";
   return kExitOk;
 }
 
 int merge_shards(const Args& args, const std::vector<std::string>& argv) {
   // What the shards ran with is in their records; an option here would be silently ignored.
-  for (const char* option : {"jobs", "variants", "set", "shard"}) {
+  for (const char* option : {"jobs", "guides", "set", "shard"}) {
     if (args.value(option)) {
       std::cerr << "apfplan benchmark: --merge takes SHARD_DIR... and --out only (got --" << option
                 << ")\n";
@@ -184,7 +185,7 @@ int run_files(Invocation& inv) {
   if (tty) {  // the bar from the start: a first run may take a while
     BenchmarkProgress none;
     none.files_total = inv.spec.files.size();
-    none.runs_total = none.files_total * inv.spec.variants.size();
+    none.runs_total = none.files_total * inv.spec.guides.size();
     print_progress(none, tty);
   }
   const std::string start = utc_now_iso8601();
@@ -209,7 +210,7 @@ int run_files(Invocation& inv) {
 }  // namespace
 
 int run_benchmark(const std::vector<std::string>& argv) {
-  Args args({"out", "jobs", "variants", "set", "shard"}, {"recursive", "merge", "dry-run"});
+  Args args({"out", "jobs", "guides", "set", "shard"}, {"recursive", "merge", "dry-run"});
   if (!args.parse(argv)) {
     std::cerr << "apfplan benchmark: " << args.error() << "\n";
     return kExitUsage;

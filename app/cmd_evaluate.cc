@@ -17,28 +17,29 @@
 namespace apfplan::cli {
 
 const char* const kEvaluateHelp =
-    "usage: apfplan evaluate SUITE.json --out DIR [--jobs N] [--variants LIST]\n"
+    "usage: apfplan evaluate SUITE.json --out DIR [--jobs N] [--guides LIST]\n"
     "                        [--sampling LIST] [--set KEY=VALUE]... [--keep-runs]\n\n"
     "Generates the scenarios of an apfplan.suite/1 file (generator, seed, count, duration;\n"
-    "each scenario the same bytes on every machine), runs each closed-loop with each variant\n"
+    "each scenario the same bytes on every machine), runs each closed-loop with each guide\n"
     "and sampling mode, measures every obstacle pass against the safe band of Eq. 4 (e(v) =\n"
     "0.94 + (3.6 v - 40)/200 m to safety.gap_max) and writes:\n"
-    "  DIR/generalisation.md         the definitions, then per variant and per variant x\n"
+    "  DIR/generalisation.md         the definitions, then per guide and per guide x\n"
     "      obstacle group: counted passes (the road has room for the band), the shares of\n"
     "      their passing steps in band / below / above, windows >= 80 % in band, least gaps,\n"
     "      steps below e - 0.05 m, runs with a collision, yaw-rate RMS, progress, and the slope\n"
     "      of a pass's mean gap against its lane-centre gap\n"
     "  DIR/generalisation.csv        the same table\n"
-    "  DIR/generalisation_passes.csv one row per scenario x variant x obstacle with every\n"
+    "  DIR/generalisation_passes.csv one row per scenario x guide x obstacle with every\n"
     "      number the table is computed from (the table is a function of this file alone)\n"
     "  DIR/figures/generalisation_gap_distribution.png, generalisation_gap_vs_lane_centre_gap.png\n"
     "  DIR/manifest.json             version, git revision, build, CPU, command line, the suite\n"
     "      (path, sha256), each scenario's name, sha256 and parameters, each run's wall time\n"
     "  DIR/runs/<scenario>/          with --keep-runs: scenario.json (replayable with apfplan\n"
-    "      run) and <variant>/ego.csv, obstacles.csv, summary.json of each run\n"
+    "      run) and <guide>/ego.csv, obstacles.csv, summary.json of each run\n"
     "Every file is written to a temporary name and renamed. Results do not depend on --jobs\n"
     "(only the manifest's wall times do).\n\n"
-    "  --variants LIST   comma-separated: traditional,dp,rrt,apf (default: all four)\n"
+    "  --guides LIST     comma-separated: traditional,dp,rrt,apf (default: all four;\n"
+    "                    --variants, its older name, is read the same)\n"
     "  --sampling LIST   adaptive (default), uniform, or adaptive,uniform (= both)\n"
     "  --set KEY=VALUE   override a registered parameter for every scenario (repeatable)\n"
     "  --jobs N          parallel runs (default: the number of hardware threads)\n"
@@ -56,14 +57,14 @@ namespace {
 // stderr.
 std::optional<suite::EvaluateOptions> parse_evaluate_options(const Args& args) {
   suite::EvaluateOptions options;
-  auto variants = parse_variants(args.value("variants").value_or("all"));
+  auto guides = parse_guides(args.value("guides").value_or("all"));
   auto sampling = parse_sampling(args.value("sampling").value_or("adaptive"));
-  if (!variants || !sampling) {
-    std::cerr << "apfplan evaluate: " << (!variants ? variants.error() : sampling.error()).message
+  if (!guides || !sampling) {
+    std::cerr << "apfplan evaluate: " << (!guides ? guides.error() : sampling.error()).message
               << "\n";
     return std::nullopt;
   }
-  options.variants = *variants;
+  options.guides = *guides;
   options.sampling = *sampling;
   const std::optional<int> jobs = jobs_option(args.value("jobs"), "evaluate");
   if (!jobs) return std::nullopt;
@@ -91,28 +92,28 @@ std::variant<Generated, int> suite_scenarios(const sweep::SuiteSpec& spec, int j
 // The progress line on a terminal, rewritten after each run.
 void print_evaluate_progress(const RunOutcome& o, int done, int total) {
   std::fprintf(stderr, "\r%d/%d runs done (last: %s %s %s)   ", done, total,
-               o.job.scenario->name.c_str(), std::string(to_string(o.job.variant)).c_str(),
+               o.job.scenario->name.c_str(), std::string(to_string(o.job.guide)).c_str(),
                std::string(to_string(o.job.sampling)).c_str());
   if (done == total) std::fprintf(stderr, "\n");
 }
 
-// The per-variant rows of the generalisation table on stdout, the count and wall time on stderr.
+// The per-guide rows of the generalisation table on stdout, the count and wall time on stderr.
 void print_evaluate_summary(const suite::Evaluation& e, const std::filesystem::path& out,
                    std::size_t scenarios, const suite::EvaluateOptions& options, double wall_s) {
-  Table variants_only = generalisation_table(e.aggregates);
-  variants_only.rows.erase(std::remove_if(variants_only.rows.begin(), variants_only.rows.end(),
-                                          [](const auto& row) { return row[1] != "all"; }),
-                           variants_only.rows.end());
-  std::cout << variants_only.markdown() << "\nwritten to " << out.string() << "\n";
+  Table guides_only = generalisation_table(e.aggregates);
+  guides_only.rows.erase(std::remove_if(guides_only.rows.begin(), guides_only.rows.end(),
+                                        [](const auto& row) { return row[1] != "all"; }),
+                         guides_only.rows.end());
+  std::cout << guides_only.markdown() << "\nwritten to " << out.string() << "\n";
   std::fprintf(stderr,
-               "%zu scenarios x %zu variant(s) x %zu sampling mode(s) in %.1f s with %d jobs\n",
-               scenarios, options.variants.size(), options.sampling.size(), wall_s, options.jobs);
+               "%zu scenarios x %zu guide(s) x %zu sampling mode(s) in %.1f s with %d jobs\n",
+               scenarios, options.guides.size(), options.sampling.size(), wall_s, options.jobs);
 }
 
 }  // namespace
 
 int run_evaluate(const std::vector<std::string>& argv) {
-  Args args({"out", "variants", "sampling", "set", "jobs"}, {"keep-runs"});
+  Args args({"out", "guides", "sampling", "set", "jobs"}, {"keep-runs"});
   if (!args.parse(argv)) {
     std::cerr << "apfplan evaluate: " << args.error() << "\n";
     return kExitUsage;

@@ -9,14 +9,15 @@
 namespace apfplan::cli {
 
 const char* const kPlanHelp =
-    "usage: apfplan plan SCENARIO --out DIR [--variant V] [--sampling MODE] [--at T]\n"
+    "usage: apfplan plan SCENARIO --out DIR [--guide V] [--sampling MODE] [--at T]\n"
     "                    [--set KEY=VALUE]...\n\n"
     "Runs one planning cycle and writes its layers into DIR: the QP path, the DP path and its\n"
     "knots, the corridor, the guide line (and the RRT tree path), the SL samples kept and\n"
     "dropped with their potential, the field on a fine grid, the ST graph and ST samples, the\n"
     "DP and QP speed profiles, the trajectory, and cycle.json with status and stage timings.\n"
     "Column units are listed in README.md (\"Output files\").\n\n"
-    "  --variant V      guide line: traditional | dp | rrt | apf (default apf)\n"
+    "  --guide V        guide line: traditional | dp | rrt | apf (default apf; --variant,\n"
+    "                   its older name, is read the same)\n"
     "  --sampling MODE  adaptive (default) | uniform\n"
     "  --at T           the cycle at simulation time T [s] of the closed loop (default 0: the\n"
     "                   scenario's initial state)\n"
@@ -25,7 +26,7 @@ const char* const kPlanHelp =
     "Exit codes: 0 written, 2 bad arguments or scenario.\n";
 
 int run_plan(const std::vector<std::string>& argv) {
-  Args args({"out", "variant", "sampling", "at", "set"}, {});
+  Args args({"out", "guide", "sampling", "at", "set"}, {});
   if (!args.parse(argv)) {
     std::cerr << "apfplan plan: " << args.error() << "\n";
     return kExitUsage;
@@ -34,18 +35,18 @@ int run_plan(const std::vector<std::string>& argv) {
     std::cerr << "apfplan plan: need exactly one SCENARIO and --out DIR (apfplan plan --help)\n";
     return kExitUsage;
   }
-  auto variants = parse_variants(args.value("variant").value_or("apf"));
+  auto guides = parse_guides(args.value("guide").value_or("apf"));
   auto sampling = parse_sampling(args.value("sampling").value_or("adaptive"));
   Result<double> at = parse_number("at", args.value("at").value_or("0"));
-  for (const Error* e : {variants ? nullptr : &variants.error(), sampling ? nullptr : &sampling.error(),
+  for (const Error* e : {guides ? nullptr : &guides.error(), sampling ? nullptr : &sampling.error(),
                          at ? nullptr : &at.error()}) {
     if (e) {
       std::cerr << "apfplan plan: " << e->message << "\n";
       return kExitUsage;
     }
   }
-  if (variants->size() != 1 || sampling->size() != 1) {
-    std::cerr << "apfplan plan: --variant and --sampling take one value each\n";
+  if (guides->size() != 1 || sampling->size() != 1) {
+    std::cerr << "apfplan plan: --guide and --sampling take one value each\n";
     return kExitUsage;
   }
   auto scenario = load_with_overrides(args.positional()[0], args.values("set"));
@@ -54,7 +55,7 @@ int run_plan(const std::vector<std::string>& argv) {
     return kExitUsage;
   }
   PlannerConfig config;
-  config.guide = variants->front();
+  config.guide = guides->front();
   config.sampling = sampling->front();
   config.keep_debug = true;
   Simulator sim(*scenario, scenario->params, config);

@@ -10,7 +10,7 @@ namespace apfplan::cli {
 const char* const kRenderHelp =
     "usage: apfplan render RUN_DIR [--only NAME] [--width W] [--height H] [--scale S]\n\n"
     "Draws the paper's figures from the files of a run folder (apfplan run, reproduce; the\n"
-    "cycle figures from RUN_DIR/cycles/<scenario>/<variant>[-uniform]/ as apfplan plan writes\n"
+    "cycle figures from RUN_DIR/cycles/<scenario>/<guide>[-uniform]/ as apfplan plan writes\n"
     "them) into RUN_DIR/figures/, one PNG each, and prints the path of each one written. Per\n"
     "scenario: xy_, heading_, gap_<scenario>_<obstacle>, plan_time_, longitudinal_, speed_;\n"
     "with cycles: sl_sampling_, st_sampling_, cycle_<scenario>_<folder>, speed_st_. A figure\n"

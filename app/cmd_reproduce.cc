@@ -29,8 +29,8 @@ const char* const kReproduceHelp =
     "guide lines, as `apfplan evaluate` runs them, for the generalisation table and the\n"
     "paper_vs_ours row that asks whether the APF's band holds where nobody tuned it.\n"
     "Writes into DIR (default results/paper):\n"
-    "  <scenario>/<variant>[-uniform]/  ego.csv, obstacles.csv, summary.json of each run\n"
-    "  cycles/<scenario>/<variant>[-uniform]/  the layers of one planning cycle (the first at\n"
+    "  <scenario>/<guide>[-uniform]/  ego.csv, obstacles.csv, summary.json of each run\n"
+    "  cycles/<scenario>/<guide>[-uniform]/  the layers of one planning cycle (the first at\n"
     "      which obs_1, resp. obs_3, is 20 m ahead of the ego) for figures\n"
     "  tables/  clearance, smoothness, timing, sampling_density, gains and paper_vs_ours (.md\n"
     "      and .csv), and the runs and clearance tables of `apfplan run`; with a suite\n"
@@ -38,7 +38,8 @@ const char* const kReproduceHelp =
     "  figures/  the paper's figures (see apfplan render --help)\n"
     "  manifest.json  what ran, with what parameters, on what machine\n\n"
     "  --out DIR        output folder (default results/paper)\n"
-    "  --scenarios DIR  folder holding paper_static.json and paper_dynamic.json (default scenarios)\n"
+    "  --scenarios DIR  folder holding paper_static.json and paper_dynamic.json (default "
+    "scenarios)\n"
     "  --jobs N         parallel closed-loop runs (default: the number of hardware threads);\n"
     "                   the timing always runs on one thread\n"
     "  --timing-repeats N  timed replays per configuration (default 5; a timing verdict needs\n"
@@ -143,7 +144,7 @@ int run_reproduce(const std::vector<std::string>& argv) {
   spec->progress = [tty](const RunOutcome& o, int done, std::size_t total) {
     if (!tty) return;
     std::fprintf(stderr, "\rreproduce: %d/%zu runs (last: %s %s %s)      ", done, total,
-                 o.job.scenario->name.c_str(), std::string(to_string(o.job.variant)).c_str(),
+                 o.job.scenario->name.c_str(), std::string(to_string(o.job.guide)).c_str(),
                  std::string(to_string(o.job.sampling)).c_str());
     if (static_cast<std::size_t>(done) == total) std::fprintf(stderr, "\n");
   };

@@ -17,15 +17,15 @@
 namespace apfplan::cli {
 
 const char* const kRunHelp =
-    "usage: apfplan run SCENARIO... --out DIR [--variants LIST] [--sampling LIST]\n"
+    "usage: apfplan run SCENARIO... --out DIR [--guides LIST] [--sampling LIST]\n"
     "                   [--set KEY=VALUE]... [--jobs N] [--render]\n"
     "                   [--planning-problem ID] [--commonroad-solution]\n\n"
     "Simulates each scenario closed-loop (simulation.duration at simulation.dt) with each\n"
-    "guide-line variant and sampling mode, and writes:\n"
+    "guide line and sampling mode, and writes:\n"
     "  DIR/<scenario>/scenario.json  a copy of the scenario file (for a CommonRoad file, the\n"
     "      imported scenario)\n"
-    "  DIR/<scenario>/<variant>/ego.csv, obstacles.csv, summary.json  (uniform sampling:\n"
-    "      folder <variant>-uniform)\n"
+    "  DIR/<scenario>/<guide>/ego.csv, obstacles.csv, summary.json  (uniform sampling:\n"
+    "      folder <guide>-uniform)\n"
     "  DIR/tables/runs, clearance, safety, collisions (.csv and .md)   all runs side by\n"
     "      side; safety: at-fault collisions, least time to collision, drivable-area and\n"
     "      speed-limit compliance; collisions: every collision event and its class\n"
@@ -38,14 +38,15 @@ const char* const kRunHelp =
     "not feasible has not solved the problem).\n"
     "Every file is written to a temporary name and renamed, so an interrupted run leaves no\n"
     "half-written file. Results do not depend on --jobs.\n\n"
-    "  --variants LIST   comma-separated: traditional,dp,rrt,apf (default: all four)\n"
+    "  --guides LIST     comma-separated: traditional,dp,rrt,apf (default: all four;\n"
+    "                    --variants, its older name, is read the same)\n"
     "  --sampling LIST   adaptive (default), uniform, or adaptive,uniform (= both)\n"
     "  --set KEY=VALUE   override a registered parameter for every scenario (repeatable;\n"
     "                    apfplan params lists them)\n"
     "  --jobs N          parallel runs (default: the number of hardware threads)\n"
     "  --render          then draw the figures into DIR/figures/ (as apfplan render DIR)\n"
     "  --planning-problem ID  for CommonRoad files: the planning problem (default: the first)\n"
-    "  --commonroad-solution  also write DIR/<scenario>/<variant>/solution.xml for each run of\n"
+    "  --commonroad-solution  also write DIR/<scenario>/<guide>/solution.xml for each run of\n"
     "                    a scenario from CommonRoad: the ego's states as a CommonRoad solution\n"
     "                    (KS states x, y, steering angle, velocity, orientation, time step;\n"
     "                    benchmark id KS2:SM1:<scenario id>:<version>)\n"
@@ -98,11 +99,10 @@ std::optional<LoadedScenarios> load_scenarios(const Args& args) {
 
 // The experiment's spec from the arguments, or nullopt after one line on stderr.
 std::optional<RunExperimentSpec> parse_run(const Args& args, const std::vector<std::string>& argv) {
-  auto variants = parse_variants(args.value("variants").value_or("all"));
+  auto guides = parse_guides(args.value("guides").value_or("all"));
   auto sampling = parse_sampling(args.value("sampling").value_or("adaptive"));
-  if (!variants || !sampling) {
-    std::cerr << "apfplan run: " << (!variants ? variants.error() : sampling.error()).message
-              << "\n";
+  if (!guides || !sampling) {
+    std::cerr << "apfplan run: " << (!guides ? guides.error() : sampling.error()).message << "\n";
     return std::nullopt;
   }
   const std::optional<int> jobs = jobs_option(args.value("jobs"), "run");
@@ -112,7 +112,7 @@ std::optional<RunExperimentSpec> parse_run(const Args& args, const std::vector<s
   RunExperimentSpec spec;
   spec.scenarios = std::move(loaded->scenarios);
   spec.scenario_texts = std::move(loaded->texts);
-  spec.guides = *variants;
+  spec.guides = *guides;
   spec.sampling = *sampling;
   spec.jobs = *jobs;
   spec.solutions = args.flag("commonroad-solution");
@@ -125,7 +125,7 @@ std::optional<RunExperimentSpec> parse_run(const Args& args, const std::vector<s
 // One line per run on stdout.
 void print_run_line(const RunOutcome& o) {
   const RunMetrics& m = o.metrics;
-  std::cout << m.scenario << " " << m.variant << " " << m.sampling << ": progress "
+  std::cout << m.scenario << " " << m.guide << " " << m.sampling << ": progress "
             << fixed(m.progress, 1) << " m, collisions " << m.collision_steps << " steps ("
             << m.safety.at_fault_collisions << " of " << m.safety.collision_events
             << " events at fault), ok/fallback/stop/emergency " << m.status_ok << "/"
@@ -153,7 +153,7 @@ int render_run_figures(const std::filesystem::path& out) {
 }  // namespace
 
 int run_run(const std::vector<std::string>& argv) {
-  Args args({"out", "variants", "sampling", "set", "jobs", "planning-problem"},
+  Args args({"out", "guides", "sampling", "set", "jobs", "planning-problem"},
             {"render", "commonroad-solution"});
   if (!args.parse(argv)) {
     std::cerr << "apfplan run: " << args.error() << "\n";
@@ -169,7 +169,7 @@ int run_run(const std::vector<std::string>& argv) {
   spec->progress = [tty](const RunOutcome& o, int done, std::size_t total) {
     if (!tty) return;
     std::fprintf(stderr, "\r%d/%zu runs done (last: %s %s %s, %.1f s)   ", done, total,
-                 o.job.scenario->name.c_str(), std::string(to_string(o.job.variant)).c_str(),
+                 o.job.scenario->name.c_str(), std::string(to_string(o.job.guide)).c_str(),
                  std::string(to_string(o.job.sampling)).c_str(), o.wall_s);
     if (static_cast<std::size_t>(done) == total) std::fprintf(stderr, "\n");
   };

@@ -29,19 +29,19 @@ using namespace apfplan::sweep;
 const char* const kSweepHelp =
     "usage: apfplan sweep SWEEP.json --out DIR [--jobs N] [--shard I/N] [--verbose]\n"
     "                     [--dry-run]\n\n"
-    "Runs every run of a sweep file (apfplan.sweep/1: scenarios or globs, variants, sampling\n"
+    "Runs every run of a sweep file (apfplan.sweep/1: scenarios or globs, guides, sampling\n"
     "modes, seeds, and registry parameters as value lists, {\"from\", \"to\", \"steps\"} ranges\n"
     "or a seeded uniform / latin_hypercube draw; see the README) and records each in\n"
     "DIR/sweep.sqlite (SQLite):\n"
     "  sweep    what the database holds: the sweep file's path, sha256 and text, the number of\n"
     "           runs of the expansion, the swept parameters, apfplan version and git revision\n"
-    "  runs     run_id, run_index, scenario, scenario_sha256, variant, sampling, seed, one\n"
+    "  runs     run_id, run_index, scenario, scenario_sha256, guide, sampling, seed, one\n"
     "           column per swept parameter, status (ok | collision | error), error, wall_s,\n"
     "           finished_utc\n"
     "  metrics  run_id, metric, value: every summary metric of the run (summary.json\n"
     "           flattened, e.g. obstacles.obs_1.gap_min_m), plus summary.gap_min_m,\n"
     "           summary.in_band_share and summary.obstacles_passed over the passed obstacles\n"
-    "The run id is a hash of the scenario file's content, variant, sampling, seed and the\n"
+    "The run id is a hash of the scenario file's content, guide, sampling, seed and the\n"
     "swept values, so the same run has the same id in every sweep and on every machine.\n\n"
     "Runs go on N worker threads; one writer thread commits each finished run in its own\n"
     "transaction (WAL, synchronous=FULL). Rerunning the same command skips the runs already\n"
@@ -53,8 +53,8 @@ const char* const kSweepHelp =
     "  --shard I/N    run only the runs whose index is I-1 modulo N (1 <= I <= N), e.g. as\n"
     "                 one task of a cluster array job; merge the shards with apfplan merge\n"
     "  --verbose      print a line per committed run on stdout (run id, status, scenario,\n"
-    "                 variant, sampling, wall time)\n"
-    "  --dry-run      print the runs of this shard (index, run id, scenario, variant,\n"
+    "                 guide, sampling, wall time)\n"
+    "  --dry-run      print the runs of this shard (index, run id, scenario, guide,\n"
     "                 sampling, seed, parameter values) and exit without running\n\n"
     "When stderr is a terminal, a progress line shows done / total, failures (collisions and\n"
     "errors), runs/s and the ETA. At the end a summary line goes to stdout.\n\n"
@@ -91,7 +91,7 @@ const char* const kSweepReportHelp =
     "Summarises DIR/sweep.sqlite (of a sweep or a tune) into REPORT_DIR (default\n"
     "DIR/report): report.md with, for the least lateral gap, the in-band share, the yaw-rate\n"
     "RMS and the median planning time, the N best and N worst runs (default 5); for each\n"
-    "factor with more than one value (variant, sampling, each swept parameter) the mean of\n"
+    "factor with more than one value (guide, sampling, each swept parameter) the mean of\n"
     "the four per value (parameters with more than 12 values, as from a random draw, in 6\n"
     "bins) and the spread of those means; and the runs that collided or failed. Figures\n"
     "(PNG): each metric against each swept parameter (effect_PARAM.png) and heat maps of the\n"
@@ -106,7 +106,7 @@ const char* const kTuneHelp =
     "usage: apfplan tune TUNE.json --out DIR [--jobs N]\n\n"
     "Tunes planner parameters with NLopt's derivative-free local optimisers (apfplan.tune/1\n"
     "file: scenarios, or a suite file of role train whose generated scenarios are tuned, one\n"
-    "variant, the parameters with optional bounds inside their registry ranges, the algorithm\n"
+    "guide, the parameters with optional bounds inside their registry ranges, the algorithm\n"
     "bobyqa | cobyla | neldermead, max_evaluations, the objective and weights; see the\n"
     "README). Maximises the mean over the scenarios of\n"
     "  w_in_band * in-band share - w_yaw_rate_rms * yaw-rate RMS [rad/s] - w_collision * C\n"
@@ -197,13 +197,13 @@ std::optional<SweepInvocation> parse_sweep(const Args& args) {
 // --dry-run: the runs of this shard, one line each.
 void print_runs(const SweepInvocation& inv) {
   const SweepPlan& plan = inv.plan;
-  std::cout << "index\trun_id\tscenario\tvariant\tsampling\tseed";
+  std::cout << "index\trun_id\tscenario\tguide\tsampling\tseed";
   for (const ParamSpec* p : plan.params) std::cout << "\t" << p->name;
   std::cout << "\n";
   for (const std::size_t i : inv.indices) {
     const SweepRun& r = plan.runs[i];
     std::cout << r.index << "\t" << r.id << "\t" << plan.scenarios[r.scenario].name << "\t"
-              << to_string(r.variant) << "\t" << to_string(r.sampling) << "\t" << r.seed;
+              << to_string(r.guide) << "\t" << to_string(r.sampling) << "\t" << r.seed;
     for (std::size_t j = 0; j < plan.params.size(); ++j) {
       std::cout << "\t" << canonical_value(*plan.params[j], r.values[j]);
     }
@@ -245,7 +245,7 @@ std::function<void(const RunRecord&, const SweepProgress&)> commit_printer(std::
   return [name = std::move(name), verbose, tty](const RunRecord& r, const SweepProgress& p) {
     if (verbose) {
       std::printf("%s %s %s %s %s %.2f s\n", r.run_id.c_str(),
-                  std::string(to_string(r.status)).c_str(), r.scenario.c_str(), r.variant.c_str(),
+                  std::string(to_string(r.status)).c_str(), r.scenario.c_str(), r.guide.c_str(),
                   r.sampling.c_str(), r.wall_s);
       std::fflush(stdout);
     }

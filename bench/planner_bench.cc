@@ -62,7 +62,7 @@ const FixedCycle& fixed_cycle(const std::string& name, SamplingMode sampling) {
     slot->scenario = &scenario(name);
     const double t = name == "paper_static" ? 4.0 : 2.5;  // obs_1 / obs_3 about 20 m ahead
     PlannerConfig config;
-    config.guide = GuideKind::kApf;
+    config.guide = Guide::kApf;
     config.sampling = sampling;
     Simulator sim(*slot->scenario, slot->scenario->params, config);
     slot->result = sim.run_until(t, slot->input);
@@ -154,7 +154,7 @@ void BM_Corridor(benchmark::State& state, std::string name) {
 }
 
 // form: the APF guide line's (apf.guide), for kind apf.
-void BM_GuideLine(benchmark::State& state, std::string name, GuideKind kind, ApfGuideForm form) {
+void BM_GuideLine(benchmark::State& state, std::string name, Guide kind, ApfGuideForm form) {
   const FixedCycle& c = fixed_cycle(name, SamplingMode::kAdaptive);
   const PlanningDebug& d = *c.result.debug;
   Params p = c.scenario->params;
@@ -245,7 +245,8 @@ void BM_SpeedQpCycle(benchmark::State& state, std::string name, QpBackend backen
 }
 
 // The inputs of every cycle of a closed-loop run (ideal tracking), replayed in order.
-const std::vector<PlanningInput>& run_inputs(const std::string& name, GuideKind kind, SamplingMode mode) {
+const std::vector<PlanningInput>& run_inputs(const std::string& name, Guide kind,
+                                             SamplingMode mode) {
   static std::map<std::tuple<std::string, int, int>, std::vector<PlanningInput>> cache;
   auto& inputs = cache[{name, static_cast<int>(kind), static_cast<int>(mode)}];
   if (inputs.empty()) {
@@ -279,7 +280,7 @@ void replay(benchmark::State& state, const Scenario& sc, const Params& params, c
   }
 }
 
-void BM_Cycle(benchmark::State& state, std::string name, GuideKind kind, SamplingMode mode) {
+void BM_Cycle(benchmark::State& state, std::string name, Guide kind, SamplingMode mode) {
   const Scenario& sc = scenario(name);
   PlannerConfig config;
   config.guide = kind;
@@ -297,10 +298,10 @@ void BM_DenseCycle(benchmark::State& state, std::string name, SamplingMode mode)
   const Scenario& sc = scenario(name);
   const Params dense = density_params(sc.params);
   PlannerConfig config;
-  config.guide = GuideKind::kApf;
+  config.guide = Guide::kApf;
   config.sampling = mode;
   std::vector<double> ms, dp_path, dp_speed;
-  replay(state, sc, dense, config, run_inputs(name, GuideKind::kApf, SamplingMode::kAdaptive),
+  replay(state, sc, dense, config, run_inputs(name, Guide::kApf, SamplingMode::kAdaptive),
          [&](const PlanningResult& r, double) {
            ms.push_back(r.ms.total);
            dp_path.push_back(r.ms.dp_path);
@@ -353,7 +354,7 @@ void BM_TrafficCycle(benchmark::State& state, int n) {
   const Scenario& sc = traffic_scenario(n);
   static std::map<int, std::vector<PlanningInput>> inputs_of;
   PlannerConfig config;
-  config.guide = GuideKind::kApf;
+  config.guide = Guide::kApf;
   config.sampling = SamplingMode::kAdaptive;
   auto& inputs = inputs_of[n];
   if (inputs.empty()) Simulator(sc, sc.params, config).run(&inputs);
@@ -393,21 +394,22 @@ void register_all() {
       benchmark::RegisterBenchmark(("dp_speed/" + n + mode).c_str(), BM_DpSpeed, name, m)->Unit(benchmark::kMicrosecond);
     }
     benchmark::RegisterBenchmark(("corridor/" + n).c_str(), BM_Corridor, name)->Unit(benchmark::kMicrosecond);
-    for (const GuideKind g : kAllGuideKinds) {
+    for (const Guide g : kAllGuides) {
       benchmark::RegisterBenchmark(("guide/" + n + std::string(to_string(g))).c_str(), BM_GuideLine, name, g,
                                    ApfGuideForm::kBand)->Unit(benchmark::kMicrosecond);
     }
-    benchmark::RegisterBenchmark(("guide/" + n + "apf_field").c_str(), BM_GuideLine, name, GuideKind::kApf,
-                                 ApfGuideForm::kField)->Unit(benchmark::kMicrosecond);
+    benchmark::RegisterBenchmark(("guide/" + n + "apf_field").c_str(), BM_GuideLine, name,
+                                 Guide::kApf, ApfGuideForm::kField)
+        ->Unit(benchmark::kMicrosecond);
     for (const QpBackend b : {QpBackend::kIpm, QpBackend::kIpopt}) {
       const std::string back = b == QpBackend::kIpm ? "ipm" : "ipopt";
       benchmark::RegisterBenchmark(("path_qp/" + n + back).c_str(), BM_PathQpCycle, name, b)->Unit(benchmark::kMicrosecond);
       benchmark::RegisterBenchmark(("speed_qp/" + n + back).c_str(), BM_SpeedQpCycle, name, b)->Unit(benchmark::kMicrosecond);
     }
     benchmark::RegisterBenchmark(("st_graph/" + n).c_str(), BM_StGraph, name)->Unit(benchmark::kMicrosecond);
-    for (const GuideKind g : kAllGuideKinds) {
+    for (const Guide g : kAllGuides) {
       for (const SamplingMode m : {SamplingMode::kAdaptive, SamplingMode::kUniform}) {
-        if (m == SamplingMode::kUniform && g != GuideKind::kApf) continue;
+        if (m == SamplingMode::kUniform && g != Guide::kApf) continue;
         benchmark::RegisterBenchmark(("cycle/" + n + std::string(to_string(g)) + "/" + std::string(to_string(m))).c_str(),
                                      BM_Cycle, name, g, m)
             ->Unit(benchmark::kMillisecond)

@@ -108,7 +108,7 @@ double check_sweep(const sweep::SweepSpec& spec) {
   require(spec.source_path == kSweepSource, "source_path is not the source given");
   require(apfplan::fuzz::is_hex(spec.sha256, 64), "sha256 not 64 hex digits");
   check_entries(spec.scenarios);
-  require(!spec.variants.empty() && all_distinct(spec.variants), "variants empty or repeated");
+  require(!spec.guides.empty() && all_distinct(spec.guides), "guides empty or repeated");
   require(!spec.sampling.empty() && all_distinct(spec.sampling), "sampling empty or repeated");
   require(all_distinct(spec.seeds), "repeated seeds");
   for (const int seed : spec.seeds) require(seed >= 0, "negative seed");
@@ -116,7 +116,7 @@ double check_sweep(const sweep::SweepSpec& spec) {
   std::vector<const apfplan::ParamSpec*> specs;
   bool any_drawn = false;
   double runs =
-      static_cast<double>(spec.scenarios.size() * spec.variants.size() * spec.sampling.size() *
+      static_cast<double>(spec.scenarios.size() * spec.guides.size() * spec.sampling.size() *
                           std::max<std::size_t>(1, spec.seeds.size()));
   for (const sweep::SweepParam& p : spec.params) {
     require(p.spec != nullptr, "parameter without a registry entry");

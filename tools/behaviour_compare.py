@@ -4,7 +4,9 @@
 CSV columns whose name ends in _ms (or holds "[ms]"), JSON keys ending in _ms and the manifest's
 time, revision and command fields are dropped; PNGs and everything else are compared as bytes.
 Prints each differing file; exit 1 if any differ.
-  tools/behaviour_compare.py A B
+--rename OLD=NEW (repeatable) first replaces the word OLD by NEW in A's text files (CSV, JSON,
+Markdown, text): a change that renames a column, key or word and nothing else compares equal.
+  tools/behaviour_compare.py A B [--rename OLD=NEW]...
 """
 import csv, io, json, pathlib, re, sys
 
@@ -48,8 +50,25 @@ def strip_md(text):
     return out
 
 
-def normal(path):
+RENAMES = []  # (compiled word pattern, replacement), applied to A's text files
+
+
+def renamed(data):
+    if not RENAMES:
+        return data
+    try:
+        text = data.decode()
+    except UnicodeDecodeError:
+        return data
+    for pattern, new in RENAMES:
+        text = pattern.sub(new, text)
+    return text.encode()
+
+
+def normal(path, rename=False):
     data = path.read_bytes()
+    if rename and path.suffix in (".csv", ".json", ".md", ".txt"):
+        data = renamed(data)
     if path.name == "manifest.json" or path.suffix == ".json":
         try:
             return strip_json(json.loads(data))
@@ -59,18 +78,26 @@ def normal(path):
         return strip_csv(data.decode())
     if path.suffix == ".md":
         return strip_md(data.decode())
+    if rename and path.suffix == ".txt":
+        return data
     return data
 
 
 def main():
-    a, b = map(pathlib.Path, sys.argv[1:3])
+    args = sys.argv[1:]
+    while "--rename" in args:
+        i = args.index("--rename")
+        old, new = args[i + 1].split("=", 1)
+        RENAMES.append((re.compile(r"(?<![A-Za-z0-9_])" + re.escape(old) + r"(?![A-Za-z0-9_])"), new))
+        del args[i:i + 2]
+    a, b = map(pathlib.Path, args[:2])
     fa = {p.relative_to(a) for p in a.rglob("*") if p.is_file() and not SKIP_FILES.match(p.name)}
     fb = {p.relative_to(b) for p in b.rglob("*") if p.is_file() and not SKIP_FILES.match(p.name)}
     bad = 0
     for p in sorted(fa ^ fb):
         print(f"only in {'A' if p in fa else 'B'}: {p}"); bad += 1
     for p in sorted(fa & fb):
-        if normal(a / p) != normal(b / p):
+        if normal(a / p, rename=True) != normal(b / p):
             print(f"differs: {p}"); bad += 1
     print(f"{len(fa & fb)} files compared, {bad} differences")
     return 1 if bad else 0

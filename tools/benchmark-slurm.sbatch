@@ -11,8 +11,8 @@
 # Submit from a login node; the script submits itself twice:
 #   tools/benchmark-slurm.sbatch OUT_DIR SHARDS [SBATCH_OPTION...] -- DIR_OR_FILE... [OPTION...]
 #   e.g. tools/benchmark-slurm.sbatch /scratch/$USER/cr 32 --partition=short -- \
-#            /scratch/$USER/commonroad-scenarios/scenarios --recursive --variants dp,apf
-# OPTION: what apfplan benchmark takes besides --out, --shard and --jobs (--variants,
+#            /scratch/$USER/commonroad-scenarios/scenarios --recursive --guides dp,apf
+# OPTION: what apfplan benchmark takes besides --out, --shard and --jobs (--guides,
 # --set KEY=VALUE, --recursive). This does
 #   sbatch --parsable [SBATCH_OPTION...] --array=1-SHARDS[%LIMIT] THIS OUT_DIR SHARDS -- ARGS
 #   sbatch --parsable [SBATCH_OPTION...] --dependency=afterok:ARRAY_JOB --cpus-per-task=1
@@ -97,4 +97,4 @@ merge_job="$(sbatch --parsable "${sbatch_options[@]}" --dependency="afterok:$arr
   --export="ALL,APFPLAN=$apfplan,APFPLAN_SLURM_ROLE=merge" "$self" "$out" "$shards" -- "${args[@]}")"
 merge_job="${merge_job%%;*}"
 echo "submitted shards as array job $array_job (tasks $array) and the merge as job $merge_job"
-echo "results: $out/benchmark.md (per variant and per file), $out/benchmark.csv"
+echo "results: $out/benchmark.md (per guide and per file), $out/benchmark.csv"

@@ -28,7 +28,7 @@ tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 name=USA_US101-15_1_T-1
 mkdir -p results/commonroad/real/figures
-"$bin" run "$shared/real/$name.xml" --variants apf --out "$tmp" --jobs 1 >/dev/null 2>&1
+"$bin" run "$shared/real/$name.xml" --guides apf --out "$tmp" --jobs 1 >/dev/null 2>&1
 "$bin" plan "$shared/real/$name.xml" --at 1.5 --out "$tmp/cycles/$name/apf" >/dev/null
 "$bin" render "$tmp" --only cycle_ --width 1900 >/dev/null
 mv "$tmp/figures/cycle_${name}_apf.png" results/commonroad/real/figures/lane_change_USA_US101-15_1.png

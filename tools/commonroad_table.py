@@ -2,7 +2,7 @@
 """The table of docs/real-traffic.md from a run folder of the CommonRoad scenarios
 (apfplan run ../shared/commonroad/*.xml --out DIR --commonroad-solution):
   tools/commonroad_table.py DIR
-prints one Markdown row per scenario and variant, every number read from the runs'
+prints one Markdown row per scenario and guide, every number read from the runs'
 summary.json (nothing typed in)."""
 
 import json
@@ -10,7 +10,7 @@ import math
 import os
 import sys
 
-VARIANTS = [("traditional", "traditional"), ("dp", "DP"), ("rrt", "RRT"), ("apf", "improved APF")]
+GUIDES = [("traditional", "traditional"), ("dp", "DP"), ("rrt", "RRT"), ("apf", "improved APF")]
 
 
 def finite(values):
@@ -33,12 +33,12 @@ def ks2(summary):
 
 
 def main(run_dir):
-    print("| scenario | variant | goal reached | KS2 feasible | least lateral gap [m] | least distance [m] "
+    print("| scenario | guide | goal reached | KS2 feasible | least lateral gap [m] | least distance [m] "
           "| collision steps | collision events (at fault) | least TTC [s] "
           "| ok / fallback / stop / emergency [cycles] | plan median [ms] | plan max [ms] |")
     print("|---|---|---|---|---:|---:|---:|---:|---:|---:|---:|---:|")
     for scenario in sorted(os.listdir(run_dir)):
-        for folder, label in VARIANTS:
+        for folder, label in GUIDES:
             path = os.path.join(run_dir, scenario, folder, "summary.json")
             if not os.path.exists(path):
                 continue

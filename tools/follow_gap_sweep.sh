@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The calibration of the speed planner's time gap behind a car ahead (st.follow_time_gap, with
 # st.follow_decel) on the real training split, ../shared/commonroad/real: `apfplan benchmark`
-# once per value pair, the per-variant rows gathered into results/commonroad/follow_gap/
+# once per value pair, the per-guide rows gathered into results/commonroad/follow_gap/
 # sweep.csv and sweep.md. About 9 minutes with 2 jobs (13 benchmarks of about 40 s).
 #   tools/follow_gap_sweep.sh [BIN]   BIN: the apfplan binary (default build/release/apfplan)
 set -euo pipefail
@@ -32,7 +32,7 @@ rows = []
 for gap, decel in runs:
     for r in csv.DictReader(open(f"{tmp}/{gap}-{decel}/benchmark_summary.csv")):
         rows.append({"follow_time_gap [s]": gap, "follow_decel [m/s^2]": decel,
-                     "variant": r["variant"], **{k: r[k] for k in keep}})
+                     "guide": r["guide"], **{k: r[k] for k in keep}})
 cols = list(rows[0])
 with open(f"{out}/sweep.csv", "w", newline="") as f:
     w = csv.DictWriter(f, cols)

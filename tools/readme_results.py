@@ -30,19 +30,19 @@ def tables(*paths):
 
 
 def generalisation_rows(path):
-    """The per-variant table and the improved APF's per-group rows of a generalisation.md."""
+    """The per-guide table and the improved APF's per-group rows of a generalisation.md."""
     text = read(path)
-    variant = text.split("## Per variant (all counted passes)\n", 1)[1].split("\n## ", 1)[0].strip()
-    groups = text.split("## Per variant and obstacle group\n", 1)[1].strip().splitlines()
-    head = [l for l in groups if l.startswith("| variant") or l.startswith("|---")]
+    guide = text.split("## Per guide (all counted passes)\n", 1)[1].split("\n## ", 1)[0].strip()
+    groups = text.split("## Per guide and obstacle group\n", 1)[1].strip().splitlines()
+    head = [l for l in groups if l.startswith("| guide") or l.startswith("|---")]
     apf = [l for l in groups if l.startswith("| apf |")]
-    return variant + "\n\nThe improved APF per obstacle group:\n\n" + "\n".join(head + apf) + "\n"
+    return guide + "\n\nThe improved APF per obstacle group:\n\n" + "\n".join(head + apf) + "\n"
 
 
 def stress_rows(path):
     """The per-guide-line table of an `apfplan stress` report (stress.md)."""
     lines = read(path).splitlines()
-    start = next((i for i, l in enumerate(lines) if l.startswith("| variant | runs |")), None)
+    start = next((i for i, l in enumerate(lines) if l.startswith("| guide | runs |")), None)
     if start is None:
         raise ValueError(f"{path} has no table per guide line")
     rows = []
@@ -57,9 +57,9 @@ def whole(path):
     return read(path)
 
 
-def benchmark_variants(path):
-    """The per-variant table of an `apfplan benchmark` benchmark.md (its first table)."""
-    return read(path).split("## Per variant\n", 1)[1].split("\n## ", 1)[0].strip() + "\n"
+def benchmark_guides(path):
+    """The per-guide table of an `apfplan benchmark` benchmark.md (its first table)."""
+    return read(path).split("## Per guide\n", 1)[1].split("\n## ", 1)[0].strip() + "\n"
 
 
 PAPER = "results/paper/tables/"
@@ -81,8 +81,8 @@ BLOCKS = [
     ("docs/reliability.md", "stress", [STRESS_1], lambda: stress_rows(STRESS_1)),
     ("docs/reliability.md", "stress-91817", [STRESS_91817], lambda: stress_rows(STRESS_91817)),
     ("docs/performance.md", "bench", ["results/bench/bench.md"], lambda: whole("results/bench/bench.md")),
-    ("README.md", "commonroad-real", [REAL], lambda: benchmark_variants(REAL)),
-    ("docs/real-traffic.md", "commonroad-real", [REAL], lambda: benchmark_variants(REAL)),
+    ("README.md", "commonroad-real", [REAL], lambda: benchmark_guides(REAL)),
+    ("docs/real-traffic.md", "commonroad-real", [REAL], lambda: benchmark_guides(REAL)),
 ]
 
 MARKER = re.compile(r"<!-- ([\w-]+):begin -->\n(.*?)<!-- \1:end -->", re.S)

@@ -144,16 +144,16 @@ BenchmarkRow run_row(const RunOutcome& o, const Scenario& scenario) {
   return row;
 }
 
-/// Runs one variant on an imported file and writes its folder with solution.xml; the status
+/// Runs one guide on an imported file and writes its folder with solution.xml; the status
 /// is that of the first file that could not be written.
-BenchmarkRow run_variant(const Scenario& scenario, GuideKind variant, const fs::path& runs_dir,
-                         Status& written) {
+BenchmarkRow run_guide(const Scenario& scenario, Guide guide, const fs::path& runs_dir,
+                       Status& written) {
   SimulationResult records;
-  const RunOutcome o = run_one({&scenario, variant, SamplingMode::kAdaptive}, runs_dir, &records);
+  const RunOutcome o = run_one({&scenario, guide, SamplingMode::kAdaptive}, runs_dir, &records);
   written = o.written;
   if (written && !runs_dir.empty()) {
-    const std::string name(to_string(variant));
-    written = write_solution(runs_dir / scenario.name / variant_folder(name, "adaptive"), scenario);
+    const std::string name(to_string(guide));
+    written = write_solution(runs_dir / scenario.name / guide_folder(name, "adaptive"), scenario);
   }
   BenchmarkRow row = run_row(o, scenario);
   auto bad = stress::find_non_finite(records);
@@ -166,12 +166,12 @@ BenchmarkRow run_variant(const Scenario& scenario, GuideKind variant, const fs::
 
 namespace {
 
-/// The state of one run_benchmark while its workers take the (file, variant) items.
+/// The state of one run_benchmark while its workers take the (file, guide) items.
 class Runner {
  public:
   explicit Runner(const BenchmarkSpec& spec)
       : spec_(spec),
-        nv_(spec.variants.size()),
+        nv_(spec.guides.size()),
         slots_(spec.files.size()),
         rows_(spec.files.size() * nv_),
         written_(rows_.size()),
@@ -190,12 +190,12 @@ class Runner {
     started_[i] = 1;
     FileSlot& slot = slots_[i / nv_];
     const std::string& file = spec_.files[i / nv_];
-    const GuideKind variant = spec_.variants[i % nv_];
+    const Guide guide = spec_.guides[i % nv_];
     std::call_once(slot.loaded, [&] { load_slot(slot, file, spec_.overrides); });
     BenchmarkRow& row = rows_[i];
-    if (slot.scenario) row = run_variant(*slot.scenario, variant, runs_dir_, written_[i]);
+    if (slot.scenario) row = run_guide(*slot.scenario, guide, runs_dir_, written_[i]);
     row.file = file;
-    row.variant = std::string(to_string(variant));
+    row.guide = std::string(to_string(guide));
     row.refusal = slot.refusal;
     row.import_warnings = slot.warnings;
     report(i, slot);
@@ -207,7 +207,7 @@ class Runner {
     const auto failed =
         std::find_if(written_.begin(), written_.end(), [](const Status& st) { return !st; });
     if (failed != written_.end()) r.written = *failed;
-    for (const GuideKind v : spec_.variants) r.record.variants.emplace_back(to_string(v));
+    for (const Guide v : spec_.guides) r.record.guides.emplace_back(to_string(v));
     r.record.overrides = spec_.overrides;
     r.record.files_total = spec_.files.size();
     r.record.rows = std::move(rows_);
@@ -250,7 +250,7 @@ class Runner {
 
 BenchmarkResult run_benchmark(const BenchmarkSpec& spec) {
   Runner runner(spec);
-  // Items are (file, variant) in file order, so a file's runs are taken together and at most
+  // Items are (file, guide) in file order, so a file's runs are taken together and at most
   // about `jobs` files are held in memory at once.
   parallel_for(runner.items(), spec.jobs, [&](std::size_t i) { runner.run_item(i); });
   return std::move(runner).result();

@@ -1,8 +1,8 @@
 #pragma once
 
-// `apfplan benchmark`: every CommonRoad file of a folder (or a list) x guide-line variants,
+// `apfplan benchmark`: every CommonRoad file of a folder (or a list) x guide lines,
 // closed loop, judged as CommonRoad judges a solution (core/eval/solved.h), into one row per
-// file and variant and a summary per variant. A file the importer refuses is a row with the
+// file and guide and a summary per guide. A file the importer refuses is a row with the
 // refusal, not a failure. The files can be split into shards (as `apfplan sweep --shard`) whose
 // records merge into the tables of the whole set.
 
@@ -37,10 +37,10 @@ Result<std::vector<std::string>> collect_files(const std::vector<std::string>& i
 std::vector<std::string> shard_files(const std::vector<std::string>& files,
                                      const sweep::Shard& shard);
 
-/// One file and variant: the import, and the evidence of the closed-loop run.
+/// One file and guide: the import, and the evidence of the closed-loop run.
 struct BenchmarkRow {
   std::string file;     ///< the path as collect_files gave it
-  std::string variant;  ///< to_string(GuideKind)
+  std::string guide;    ///< to_string(Guide)
   /// The importer's one-line error (or that of --set on this file's parameters); empty when
   /// the file was imported and the run made.
   std::string refusal;
@@ -67,17 +67,17 @@ struct BenchmarkProgress {
   std::size_t runs_done = 0, runs_total = 0;  ///< a refused file's runs count as done
   std::size_t refused = 0;                    ///< files refused so far
   double elapsed_s = 0.0;
-  /// When this report finishes a file: its rows (one per variant), else nullptr.
+  /// When this report finishes a file: its rows (one per guide), else nullptr.
   const std::vector<BenchmarkRow>* file_rows = nullptr;
 };
 
 struct BenchmarkSpec {
   std::vector<std::string> files;      ///< CommonRoad files, in collect_files' order
-  std::vector<GuideKind> variants;     ///< run on every file, in this order
+  std::vector<Guide> guides;           ///< run on every file, in this order
   std::vector<std::string> overrides;  ///< --set KEY=VALUE on every file's parameters
   int jobs = 1;                        ///< worker threads; changes nothing but the times
   /// Not empty: each run writes ego.csv, obstacles.csv, summary.json and solution.xml into
-  /// out/runs/<file stem>/<variant>/ (the scenario takes the file's stem as its name).
+  /// out/runs/<file stem>/<guide>/ (the scenario takes the file's stem as its name).
   std::filesystem::path out;
   /// Called serialised, from the workers.
   std::function<void(const BenchmarkProgress&)> progress;
@@ -85,11 +85,11 @@ struct BenchmarkSpec {
 
 /// What benchmark.json holds: enough to write the tables again and to merge shards.
 struct BenchmarkRecord {
-  std::vector<std::string> variants;
+  std::vector<std::string> guides;
   std::vector<std::string> overrides;
   sweep::Shard shard;              ///< 1/1 for the whole set
   std::size_t files_total = 0;     ///< files of the whole set, before sharding
-  std::vector<BenchmarkRow> rows;  ///< by file (sorted), then in the order of `variants`
+  std::vector<BenchmarkRow> rows;  ///< by file (sorted), then in the order of `guides`
 };
 
 struct BenchmarkResult {
@@ -98,19 +98,19 @@ struct BenchmarkResult {
   bool interrupted = false;  ///< SIGINT / SIGTERM: some runs did not start, rows incomplete
 };
 
-/// Runs every file with every variant on spec.jobs threads; each file is imported once, by
+/// Runs every file with every guide on spec.jobs threads; each file is imported once, by
 /// the first of its runs, and dropped after its last. record.shard and files_total are left
 /// for the caller.
 BenchmarkResult run_benchmark(const BenchmarkSpec& spec);
 
-/// benchmark.csv (and the second table of benchmark.md): one row per file and variant.
+/// benchmark.csv (and the second table of benchmark.md): one row per file and guide.
 Table files_table(const std::vector<BenchmarkRow>& rows);
-/// benchmark_summary.csv (and the first table of benchmark.md): one row per variant.
-Table variants_table(const BenchmarkRecord& record);
-/// benchmark_reasons.csv / .md: one row per file, variant and reason of non-ok cycles.
+/// benchmark_summary.csv (and the first table of benchmark.md): one row per guide.
+Table guides_table(const BenchmarkRecord& record);
+/// benchmark_reasons.csv / .md: one row per file, guide and reason of non-ok cycles.
 Table reasons_table(const std::vector<BenchmarkRow>& rows);
 
-/// The columns of files_table and variants_table that hold wall-clock times: the only ones
+/// The columns of files_table and guides_table that hold wall-clock times: the only ones
 /// that may differ between two runs of the same files (another --jobs, another shard split).
 bool is_timing_column(const std::string& column);
 
@@ -125,7 +125,7 @@ Status write_benchmark(const std::filesystem::path& dir, const BenchmarkRecord& 
 /// The records of shards of one benchmark (DIR/benchmark.json each) joined: the rows of every
 /// file once (from the first record that has it), sorted as the unsharded run sorts them.
 /// Errors (one line, naming the file): a missing or unreadable record, records of other
-/// variants, overrides or shard counts. `notes` (optional) receives warnings: shards missing,
+/// guides, overrides or shard counts. `notes` (optional) receives warnings: shards missing,
 /// files found in several shards.
 Result<BenchmarkRecord> merge_records(const std::vector<std::filesystem::path>& dirs,
                                       std::vector<std::string>* notes = nullptr);

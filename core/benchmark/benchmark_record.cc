@@ -19,7 +19,7 @@ using scenario_json::JsonReader;
 
 namespace {
 
-constexpr const char* kFormat = "apfplan.benchmark/1";
+constexpr const char* kFormat = "apfplan.benchmark/2";
 constexpr const char* kRecordFile = "benchmark.json";
 constexpr std::size_t kMaxRecordBytes = std::size_t{1} << 30;
 
@@ -28,7 +28,7 @@ constexpr std::size_t kMaxRecordBytes = std::size_t{1} << 30;
 template <class Row, class Visit>
 void visit_row_fields(Row& r, Visit&& visit) {
   visit("file", r.file);
-  visit("variant", r.variant);
+  visit("guide", r.guide);
   visit("refusal", r.refusal);
   visit("import_warnings", r.import_warnings);
   visit("solved", r.solved);
@@ -138,7 +138,7 @@ BenchmarkRecord read_record(const JsonReader& root) {
     root.required("format").fail(std::string("expected \"") + kFormat + "\"");
   }
   BenchmarkRecord record;
-  record.variants = strings(root, "variants");
+  record.guides = strings(root, "guides");
   record.overrides = strings(root, "overrides");
   const JsonReader shard = root.required("shard");
   record.shard.count = static_cast<std::size_t>(shard.required_integer("count", 1, INT_MAX));
@@ -190,9 +190,9 @@ std::string benchmark_markdown(const BenchmarkRecord& record) {
     out += " (shard " + std::to_string(record.shard.index) + "/" +
            std::to_string(record.shard.count) + " of " + std::to_string(record.files_total) + ")";
   }
-  out += "; variants " + join(record.variants) + "; overrides " + join(record.overrides) +
+  out += "; guides " + join(record.guides) + "; overrides " + join(record.overrides) +
          "; adaptive sampling. Reasons of the non-ok cycles: benchmark_reasons.md.\n\n";
-  return out + markdown(variants_table(record)) + "\n" + markdown(files_table(record.rows));
+  return out + markdown(guides_table(record)) + "\n" + markdown(files_table(record.rows));
 }
 
 }  // namespace
@@ -201,7 +201,7 @@ nlohmann::json record_to_json(const BenchmarkRecord& record) {
   nlohmann::json rows = nlohmann::json::array();
   for (const BenchmarkRow& r : record.rows) rows.push_back(row_json(r));
   return {{"format", kFormat},
-          {"variants", record.variants},
+          {"guides", record.guides},
           {"overrides", record.overrides},
           {"shard", {{"index", record.shard.index}, {"count", record.shard.count}}},
           {"files_total", record.files_total},
@@ -219,7 +219,7 @@ Status write_benchmark(const fs::path& dir, const BenchmarkRecord& record) {
       {kRecordFile, record_to_json(record).dump(2) + "\n"},
       {"benchmark.md", benchmark_markdown(record)},
       {"benchmark.csv", files_table(record.rows).csv()},
-      {"benchmark_summary.csv", variants_table(record).csv()},
+      {"benchmark_summary.csv", guides_table(record).csv()},
       {"benchmark_reasons.csv", reasons.csv()},
       {"benchmark_reasons.md", markdown(reasons)}};
   for (const auto& [name, text] : files) {
@@ -236,7 +236,7 @@ Status check_same(const BenchmarkRecord& a, const BenchmarkRecord& b, const std:
     return Error{b_name + ": " + what + " " + y + ", but " + x + " in " + a_name +
                  " (not shards of one benchmark)"};
   };
-  if (a.variants != b.variants) return differs("variants", join(a.variants), join(b.variants));
+  if (a.guides != b.guides) return differs("guides", join(a.guides), join(b.guides));
   if (a.overrides != b.overrides) return differs("overrides", join(a.overrides), join(b.overrides));
   if (a.shard.count != b.shard.count || a.files_total != b.files_total) {
     return differs("shards of",

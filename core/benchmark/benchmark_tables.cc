@@ -1,4 +1,4 @@
-// The benchmark's tables: per file and variant, per variant, and the reasons of non-ok cycles.
+// The benchmark's tables: per file and guide, per guide, and the reasons of non-ok cycles.
 #include <algorithm>
 #include <cmath>
 
@@ -68,7 +68,7 @@ std::vector<std::string> run_cells(const BenchmarkRow& r) {
 
 const std::vector<std::string>& files_columns() {
   static const std::vector<std::string> columns = {"file",
-                                                   "variant",
+                                                   "guide",
                                                    "imported",
                                                    "import warnings",
                                                    "solved",
@@ -107,12 +107,12 @@ bool is_timing_column(const std::string& column) {
 }
 
 Table files_table(const std::vector<BenchmarkRow>& rows) {
-  Table t{.title = "Per file and variant",
+  Table t{.title = "Per file and guide",
           .note =
               "Solved (CommonRoad's meaning): the goal reached inside its time interval, no "
               "collision step, the ego inside the drivable area at every step, and feasible "
               "for the KS model of vehicle 2 (KS2). A file the importer refuses is one row "
-              "per variant with the refusal. Not-at-fault collisions: rear contacts (a "
+              "per guide with the refusal. Not-at-fault collisions: rear contacts (a "
               "recorded car that does not react to the ego closed on it from behind), a "
               "moving obstacle meeting the side of an ego keeping its lane, or any contact "
               "while the ego stands. TTC min: least time to collision (- : never within "
@@ -120,7 +120,7 @@ Table files_table(const std::vector<BenchmarkRow>& rows) {
           .columns = files_columns(),
           .rows = {}};
   for (const BenchmarkRow& r : rows) {
-    std::vector<std::string> cells = {r.file, r.variant, r.imported() ? "yes" : r.refusal,
+    std::vector<std::string> cells = {r.file, r.guide, r.imported() ? "yes" : r.refusal,
                                       std::to_string(r.import_warnings)};
     if (r.imported()) {
       const auto run = run_cells(r);
@@ -133,8 +133,8 @@ Table files_table(const std::vector<BenchmarkRow>& rows) {
   return t;
 }
 
-Table variants_table(const BenchmarkRecord& record) {
-  Table t{.title = "Per variant",
+Table guides_table(const BenchmarkRecord& record) {
+  Table t{.title = "Per guide",
           .note =
               "Files solved / imported / given, over the files of this table. At-fault runs: "
               "with at least one at-fault collision; not-at-fault runs: with collisions, none "
@@ -142,17 +142,18 @@ Table variants_table(const BenchmarkRecord& record) {
               "cycles, pooled). Non-finite runs: with a NaN or infinity in their records or "
               "summary. Plan median and p99: the median over the imported runs of each run's "
               "median and p99; p99 max: the largest run's p99.",
-          .columns = {"variant", "files solved", "files imported", "files given", "goal reached",
+          .columns = {"guide", "files solved", "files imported", "files given", "goal reached",
                       "at-fault runs", "not-at-fault runs", "non-finite runs", "feasible [%]",
-                      "ok share [%]", "plan median [ms]", "plan p99 [ms]", "plan p99 max [ms]", "wall [s]"},
+                      "ok share [%]", "plan median [ms]", "plan p99 [ms]", "plan p99 max [ms]",
+                      "wall [s]"},
           .rows = {}};
-  for (const std::string& variant : record.variants) {
+  for (const std::string& guide : record.guides) {
     std::size_t given = 0, imported = 0, solved_n = 0, goal = 0, at_fault = 0, not_at_fault = 0,
                 non_finite = 0, feasible = 0, ok = 0, cycles = 0;
     std::vector<double> medians, p99s;
     double wall = 0.0;
     for (const BenchmarkRow& r : record.rows) {
-      if (r.variant != variant) continue;
+      if (r.guide != guide) continue;
       ++given;
       if (!r.imported()) continue;
       ++imported;
@@ -168,10 +169,11 @@ Table variants_table(const BenchmarkRecord& record) {
       p99s.push_back(r.plan_p99_ms);
       wall += r.wall_s;
     }
-    t.rows.push_back({variant, std::to_string(solved_n), std::to_string(imported),
+    t.rows.push_back({guide, std::to_string(solved_n), std::to_string(imported),
                       std::to_string(given), std::to_string(goal), std::to_string(at_fault),
-                      std::to_string(not_at_fault), std::to_string(non_finite), share_of(feasible, imported),
-                      share_of(ok, cycles), fixed(median_of(medians), 3), fixed(median_of(p99s), 3),
+                      std::to_string(not_at_fault), std::to_string(non_finite),
+                      share_of(feasible, imported), share_of(ok, cycles),
+                      fixed(median_of(medians), 3), fixed(median_of(p99s), 3),
                       fixed(p99s.empty() ? kNaN : *std::max_element(p99s.begin(), p99s.end()), 3),
                       fixed(wall, 1)});
   }
@@ -183,14 +185,14 @@ Table reasons_table(const std::vector<BenchmarkRow>& rows) {
           .note =
               "ego.csv's reason column counted per run (PlanReason, most severe first); the "
               "share is of the run's cycles.",
-          .columns = {"file", "variant", "reason", "cycles", "share of cycles [%]"},
+          .columns = {"file", "guide", "reason", "cycles", "share of cycles [%]"},
           .rows = {}};
   for (const BenchmarkRow& r : rows) {
     for (const PlanReason reason : kAllPlanReasons) {
       const auto it = r.non_ok_reasons.find(std::string(to_string(reason)));
       if (it == r.non_ok_reasons.end()) continue;
       t.rows.push_back(
-          {r.file, r.variant, it->first, std::to_string(it->second),
+          {r.file, r.guide, it->first, std::to_string(it->second),
            share_of(static_cast<std::size_t>(it->second), static_cast<std::size_t>(r.cycles))});
     }
   }

@@ -29,7 +29,7 @@ std::vector<KsState> ks_states(const std::vector<double>& t, const std::vector<d
 /// shortest text that reads back exactly; no date or computation time (the file is a function of the run).
 std::string solution_xml(const CommonRoadSource& source, const std::vector<KsState>& states);
 
-/// Reads RUN_DIR/<scenario>/<variant folder>/ego.csv and writes solution.xml beside it (to a
+/// Reads RUN_DIR/<scenario>/<guide folder>/ego.csv and writes solution.xml beside it (to a
 /// temporary name, then renamed).
 Status write_solution(const std::filesystem::path& run_folder, const Scenario& scenario);
 

@@ -5,7 +5,7 @@
 #include <numeric>
 
 #include "core/common/nan.h"
-#include "core/eval/goal.h"
+#include "core/eval/goal_reached.h"
 #include "core/geometry/frenet.h"
 
 namespace apfplan {
@@ -307,11 +307,11 @@ TimingMetrics timing_metrics(const std::vector<EgoRecord>& ego) {
 }  // namespace
 
 RunMetrics compute_metrics(const Scenario& scenario, const Params& params,
-                           const SimulationResult& result, std::string variant,
+                           const SimulationResult& result, std::string guide,
                            std::string sampling) {
   RunMetrics m;
   m.scenario = scenario.name;
-  m.variant = std::move(variant);
+  m.guide = std::move(guide);
   m.sampling = std::move(sampling);
   m.steps = static_cast<int>(result.ego.size());
   if (result.ego.empty()) return m;

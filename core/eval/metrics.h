@@ -79,7 +79,7 @@ struct TimingMetrics {
 };
 
 struct RunMetrics {
-  std::string scenario, variant, sampling;
+  std::string scenario, guide, sampling;
   std::vector<ClearanceMetrics> obstacles;  ///< in scenario order
   BandEq4Summary band_eq4;
   SmoothnessMetrics smoothness;
@@ -100,7 +100,7 @@ struct RunMetrics {
   int collision_steps = 0;
   int steps = 0;
   SafetyMetrics safety;  ///< nuPlan-style safety metrics (safety_metrics.h)
-  /// The scenario's goal (CommonRoad input, core/eval/goal.h): -1 none, 0 not reached, 1
+  /// The scenario's goal (CommonRoad input, core/eval/goal_reached.h): -1 none, 0 not reached, 1
   /// reached (first at goal_reached_time [s]).
   int goal_reached = -1;
   double goal_reached_time = kNaN;
@@ -114,10 +114,9 @@ struct RunMetrics {
 /// was an emergency (true entries).
 std::vector<bool> emergency_motion_steps(const std::vector<EgoRecord>& ego);
 
-/// Every metric of one run (one scenario, variant and sampling mode), from its records.
+/// Every metric of one run (one scenario, guide and sampling mode), from its records.
 RunMetrics compute_metrics(const Scenario& scenario, const Params& params,
-                           const SimulationResult& result, std::string variant,
-                           std::string sampling);
+                           const SimulationResult& result, std::string guide, std::string sampling);
 
 /// summary.json: the metrics with units in every key (e.g. "gap_min_m").
 nlohmann::json metrics_to_json(const RunMetrics& metrics);

@@ -204,7 +204,7 @@ nlohmann::json metrics_to_json(const RunMetrics& m) {
   for (const auto& [k, v] : tm.stage_mean) stage_mean[k + "_ms"] = v;
   nlohmann::json out = {
       {"scenario", m.scenario},
-      {"variant", m.variant},
+      {"guide", m.guide},
       {"sampling", m.sampling},
       {"steps", m.steps},
       {"obstacles", obstacles},
@@ -259,7 +259,7 @@ nlohmann::json metrics_to_json(const RunMetrics& m) {
 RunMetrics metrics_from_json(const nlohmann::json& j) {
   RunMetrics m;
   m.scenario = j.value("scenario", "");
-  m.variant = j.value("variant", "");
+  m.guide = j.value("guide", j.value("variant", ""));  // "variant": its older name
   m.sampling = j.value("sampling", "");
   m.steps = j.value("steps", 0);
   for (const auto& o : j.value("obstacles", nlohmann::json::array())) {

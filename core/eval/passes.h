@@ -28,7 +28,7 @@
 // - The *lane-centre gap* of a pass: among the lane centres (l = j lane_width, j from
 //   -lanes_right to lanes_left) on the passing side of the obstacle (at its l and width at
 //   the step of least gap) at which an ego would clear it (gap >= 0), the smallest such gap;
-//   NaN when no lane centre clears. Geometry only: the same for every variant that passes on
+//   NaN when no lane centre clears. Geometry only: the same for every guide that passes on
 //   that side of an obstacle that keeps its l.
 
 #include <limits>

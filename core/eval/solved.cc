@@ -1,6 +1,6 @@
 #include "core/eval/solved.h"
 
-#include "core/eval/goal.h"
+#include "core/eval/goal_reached.h"
 
 namespace apfplan {
 

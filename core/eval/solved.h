@@ -4,7 +4,7 @@
 // time interval, no collision with anything, the ego inside the drivable area at every step,
 // and the trajectory kinematically feasible for the benchmark's vehicle model (KS2). This is
 // what CommonRoad's solution checker asks of a submitted solution; `apfplan benchmark`
-// reports it per file and variant.
+// reports it per file and guide.
 
 #include <optional>
 

@@ -22,16 +22,16 @@ RunOutcome run_one(const RunJob& job, const std::filesystem::path& out_dir,
   out.job = job;
   const Scenario& scenario = *job.scenario;
   PlannerConfig config;
-  config.guide = job.variant;
+  config.guide = job.guide;
   config.sampling = job.sampling;
   const auto start = std::chrono::steady_clock::now();
   Simulator sim(scenario, scenario.params, config);
   SimulationResult result = sim.run(job.keep_inputs ? &out.inputs : nullptr);
   out.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  const std::string variant(to_string(job.variant)), sampling(to_string(job.sampling));
-  out.metrics = compute_metrics(scenario, scenario.params, result, variant, sampling);
+  const std::string guide(to_string(job.guide)), sampling(to_string(job.sampling));
+  out.metrics = compute_metrics(scenario, scenario.params, result, guide, sampling);
   if (!out_dir.empty()) {
-    const auto dir = out_dir / scenario.name / variant_folder(variant, sampling);
+    const auto dir = out_dir / scenario.name / guide_folder(guide, sampling);
     out.written = write_run_csv(dir, result);
     if (out.written) {
       out.written =

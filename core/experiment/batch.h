@@ -18,7 +18,7 @@ namespace apfplan {
 /// mode.
 struct RunJob {
   const Scenario* scenario = nullptr;
-  GuideKind variant = GuideKind::kApf;
+  Guide guide = Guide::kApf;
   SamplingMode sampling = SamplingMode::kAdaptive;
   bool keep_inputs = false;  ///< keep the planner's input of every step (for timed replays)
 };
@@ -40,7 +40,7 @@ RunOutcome run_one(const RunJob& job, const std::filesystem::path& out_dir,
 
 /// Runs the jobs on `threads` worker threads (each job alone on one thread, so the results do
 /// not depend on the thread count) and, when out_dir is not empty, writes each run's ego.csv,
-/// obstacles.csv and summary.json into out_dir/<scenario>/<variant folder>/. Outcomes are in
+/// obstacles.csv and summary.json into out_dir/<scenario>/<guide folder>/. Outcomes are in
 /// job order. `progress` (optional) is called from the workers, serialised, after each job.
 /// After a SIGINT or SIGTERM (core/common/interrupt.h) the workers start no further job: the
 /// jobs in flight finish and are written, the others come back with completed = false.

@@ -24,7 +24,7 @@ struct Column {
 const std::vector<Column>& columns() {
   static const std::vector<Column> table = {
       {"scenario", &PassRow::scenario},
-      {"variant", &PassRow::variant},
+      {"guide", &PassRow::guide},
       {"obstacle", &PassRow::obstacle},
       {"group", &PassRow::group},
       {"kind", &PassRow::kind},
@@ -78,11 +78,11 @@ double min_or(double current, double value) {
   return std::isfinite(current) ? std::min(current, value) : value;
 }
 
-// The aggregate of `rows` (all of one variant, and of one group unless group is "all").
-GroupAggregate aggregate(const std::string& variant, const std::string& group,
+// The aggregate of `rows` (all of one guide, and of one group unless group is "all").
+GroupAggregate aggregate(const std::string& guide, const std::string& group,
                          const std::vector<const PassRow*>& rows) {
   GroupAggregate a;
-  a.variant = variant;
+  a.guide = guide;
   a.group = group;
   std::map<std::string, const PassRow*> runs;  // scenario -> a row of that run
   std::set<std::string> collided;
@@ -141,14 +141,14 @@ double GroupAggregate::mostly_in_band_share() const { return ratio(mostly_in_ban
 
 std::vector<PassRow> pass_rows(const Scenario& scenario, const RunMetrics& m) {
   std::vector<PassRow> out;
-  const std::string variant = variant_folder(m.variant, m.sampling);
+  const std::string guide = guide_folder(m.guide, m.sampling);
   for (std::size_t i = 0; i < m.obstacles.size() && i < scenario.obstacles.size(); ++i) {
     const ClearanceMetrics& c = m.obstacles[i];
     const ObstacleSpec& spec = scenario.obstacles[i];
     const PassMetrics& p = c.pass;
     PassRow r;
     r.scenario = m.scenario;
-    r.variant = variant;
+    r.guide = guide;
     r.obstacle = c.id;
     r.group = std::string(to_string(obstacle_group(spec)));
     r.kind = std::string(to_string(spec.kind));
@@ -210,8 +210,7 @@ Result<std::vector<PassRow>> parse_pass_rows(std::string_view csv_text, std::str
   const std::string where(source);
   if (data.header != pass_row_columns()) {
     return Error{where + ": the header is not that of generalisation_passes.csv (expected " +
-                 std::to_string(pass_row_columns().size()) +
-                 " columns starting 'scenario,variant')"};
+                 std::to_string(pass_row_columns().size()) + " columns starting 'scenario,guide')"};
   }
   std::vector<PassRow> out;
   for (std::size_t i = 0; i < data.rows.size(); ++i) {
@@ -244,25 +243,25 @@ Result<std::vector<PassRow>> parse_pass_rows(std::string_view csv_text, std::str
 }
 
 std::vector<GroupAggregate> aggregate_passes(const std::vector<PassRow>& rows) {
-  std::vector<std::string> variants;
+  std::vector<std::string> guides;
   for (const PassRow& r : rows) {
-    if (std::find(variants.begin(), variants.end(), r.variant) == variants.end()) {
-      variants.push_back(r.variant);
+    if (std::find(guides.begin(), guides.end(), r.guide) == guides.end()) {
+      guides.push_back(r.guide);
     }
   }
   std::vector<GroupAggregate> out;
-  for (const std::string& v : variants) {
+  for (const std::string& v : guides) {
     std::vector<const PassRow*> of;
     for (const PassRow& r : rows) {
-      if (r.variant == v) of.push_back(&r);
+      if (r.guide == v) of.push_back(&r);
     }
     out.push_back(aggregate(v, "all", of));
   }
-  for (const std::string& v : variants) {
+  for (const std::string& v : guides) {
     for (const ObstacleGroup g : kAllObstacleGroups) {
       std::vector<const PassRow*> of;
       for (const PassRow& r : rows) {
-        if (r.variant == v && r.group == to_string(g)) of.push_back(&r);
+        if (r.guide == v && r.group == to_string(g)) of.push_back(&r);
       }
       if (!of.empty()) out.push_back(aggregate(v, std::string(to_string(g)), of));
     }
@@ -273,7 +272,7 @@ std::vector<GroupAggregate> aggregate_passes(const std::vector<PassRow>& rows) {
 Table generalisation_table(const std::vector<GroupAggregate>& aggregates) {
   Table t;
   t.title = "Lateral gap against the band of Eq. 4 over the suite";
-  t.columns = {"variant",
+  t.columns = {"guide",
                "group",
                "runs",
                "obstacles",
@@ -298,7 +297,7 @@ Table generalisation_table(const std::vector<GroupAggregate>& aggregates) {
                "slope SE",
                "slope points"};
   for (const GroupAggregate& a : aggregates) {
-    t.rows.push_back({a.variant,
+    t.rows.push_back({a.guide,
                       a.group,
                       integer(a.runs),
                       integer(a.obstacles),
@@ -373,14 +372,14 @@ std::string generalisation_markdown(const std::string& heading,
                                     const std::vector<GroupAggregate>& aggregates, double gap_max_m,
                                     double crossing_speed_mps) {
   const Table all = generalisation_table(aggregates);
-  Table variants = all, groups = all;
-  variants.rows.clear();
+  Table guides = all, groups = all;
+  guides.rows.clear();
   groups.rows.clear();
-  for (const auto& row : all.rows) (row[1] == "all" ? variants : groups).rows.push_back(row);
-  variants.title = "Per variant (all counted passes)";
-  groups.title = "Per variant and obstacle group";
+  for (const auto& row : all.rows) (row[1] == "all" ? guides : groups).rows.push_back(row);
+  guides.title = "Per guide (all counted passes)";
+  groups.title = "Per guide and obstacle group";
   return heading + "\n" + generalisation_definitions(gap_max_m, crossing_speed_mps) + "\n" +
-         variants.markdown() + "\n" + groups.markdown();
+         guides.markdown() + "\n" + groups.markdown();
 }
 
 }  // namespace apfplan

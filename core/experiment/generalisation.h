@@ -2,14 +2,14 @@
 
 // The generalisation table of `apfplan evaluate` (issue 14) from per-pass rows.
 //
-// generalisation_passes.csv holds one PassRow per scenario x variant x obstacle (passes,
+// generalisation_passes.csv holds one PassRow per scenario x guide x obstacle (passes,
 // crossing and not passed obstacles alike, so that every run of a suite appears: a generated
 // scenario has at least one obstacle), with every number the aggregate uses. The aggregate is
 // computed from the rows as they read back from that CSV text (aggregate_passes over
 // parse_pass_rows), so anyone can recompute generalisation.csv from the passes file alone,
 // and a test does.
 //
-// Aggregates, per variant (group "all") and per variant x obstacle group (passes.h):
+// Aggregates, per guide (group "all") and per guide x obstacle group (passes.h):
 //   runs                 distinct scenarios with a row (of that group)
 //   obstacles, passes, crossing, not passed   rows by PassKind
 //   counted passes, not counted: not in the way / no room
@@ -17,7 +17,7 @@
 //   windows >= 80 % in band: share of the counted passes with in_band >= 0.8 steps
 //   least gap over the counted passes and over all passes [m]
 //   steps below e - 0.05 m (counted passes)
-//   runs with a collision: runs of the variant with a collision step (group rows: runs in
+//   runs with a collision: runs of the guide with a collision step (group rows: runs in
 //       which the ego touched an obstacle of that group)
 //   yaw-rate RMS and progress: means over the runs (group rows: over the runs holding an
 //       obstacle of that group)
@@ -36,9 +36,9 @@
 
 namespace apfplan {
 
-/// One scenario x variant x obstacle of a suite evaluation.
+/// One scenario x guide x obstacle of a suite evaluation.
 struct PassRow {
-  std::string scenario, variant;  ///< variant: its folder name ("apf", "apf-uniform")
+  std::string scenario, guide;  ///< guide: its folder name ("apf", "apf-uniform")
   std::string obstacle, group, kind, motion;
   std::string pass;    ///< PassKind: pass | crossing | not_passed
   std::string filter;  ///< PassFilter: counted | not_in_way | no_room | not_a_pass
@@ -64,7 +64,7 @@ std::string pass_rows_csv(const std::vector<PassRow>& rows);
 Result<std::vector<PassRow>> parse_pass_rows(std::string_view csv_text, std::string_view source);
 
 struct GroupAggregate {
-  std::string variant, group;  ///< group "all" for the variant rows
+  std::string guide, group;  ///< group "all" for the guide rows
   int runs = 0, obstacles = 0, passes = 0, crossing = 0, not_passed = 0;
   int counted = 0, not_in_way = 0, no_room = 0;
   long long counted_steps = 0, in_band = 0, below = 0, above = 0, below_5cm = 0;
@@ -80,7 +80,7 @@ struct GroupAggregate {
   double mostly_in_band_share() const;
 };
 
-/// The variant rows (in the order variants first appear in `rows`), then the variant x group
+/// The guide rows (in the order guides first appear in `rows`), then the guide x group
 /// rows (groups in kAllObstacleGroups order, only those with a row).
 std::vector<GroupAggregate> aggregate_passes(const std::vector<PassRow>& rows);
 
@@ -92,7 +92,7 @@ Table generalisation_table(const std::vector<GroupAggregate>& aggregates);
 std::string generalisation_definitions(double gap_max_m, double crossing_speed_mps);
 
 /// generalisation.md: `heading` (Markdown: what was run), the definitions, the table of the
-/// variant rows and the table of the variant x group rows.
+/// guide rows and the table of the guide x group rows.
 std::string generalisation_markdown(const std::string& heading,
                                     const std::vector<GroupAggregate>& aggregates, double gap_max_m,
                                     double crossing_speed_mps);

@@ -50,7 +50,7 @@ nlohmann::json run_walls(const std::vector<RunOutcome>& outcomes) {
   nlohmann::json runs = nlohmann::json::array();
   for (const RunOutcome& o : outcomes) {
     runs.push_back({{"scenario", o.job.scenario->name},
-                    {"variant", to_string(o.job.variant)},
+                    {"guide", to_string(o.job.guide)},
                     {"sampling", to_string(o.job.sampling)},
                     {"wall_s", o.wall_s}});
   }

@@ -4,21 +4,21 @@
 #include <cmath>
 #include <limits>
 
-#include "core/experiment/paper_lookup.h"
+#include "core/experiment/paper_evidence.h"
 
 namespace apfplan {
 
 namespace {
 
-using namespace paper_lookup;
+using namespace paper_evidence;
 
 }  // namespace
 
-std::string variant_title(const std::string& variant) {
-  if (variant == "apf") return "improved APF";
-  if (variant == "dp") return "DP";
-  if (variant == "rrt") return "RRT";
-  return variant;
+std::string guide_title(const std::string& guide) {
+  if (guide == "apf") return "improved APF";
+  if (guide == "dp") return "DP";
+  if (guide == "rrt") return "RRT";
+  return guide;
 }
 
 Table paper_clearance_table(const std::vector<RunMetrics>& runs, double gap_min, double gap_max) {
@@ -29,7 +29,7 @@ Table paper_clearance_table(const std::vector<RunMetrics>& runs, double gap_min,
            " Max lateral offset: largest |l| of the ego in the window.";
   t.columns = {"scenario",
                "obstacle",
-               "variant",
+               "guide",
                "gap range [m]",
                "gap mean [m]",
                "in band [%]",
@@ -40,10 +40,10 @@ Table paper_clearance_table(const std::vector<RunMetrics>& runs, double gap_min,
     const RunMetrics* first = find_run(runs, scenario, "apf", "adaptive");
     if (!first) continue;
     for (const ClearanceMetrics& ref : first->obstacles) {
-      for (const std::string& v : kVariants) {
+      for (const std::string& v : kGuides) {
         const ClearanceMetrics* c = find_obstacle(find_run(runs, scenario, v, "adaptive"), ref.id);
         if (!c) continue;
-        t.rows.push_back({scenario, ref.id, variant_title(v), range(c, 3), fixed(c->gap_mean, 3),
+        t.rows.push_back({scenario, ref.id, guide_title(v), range(c, 3), fixed(c->gap_mean, 3),
                           percent(c->in_band_share), fixed(c->max_lateral_offset, 2),
                           fixed(c->min_distance, 2), std::to_string(c->collision_steps)});
       }
@@ -61,7 +61,7 @@ Table paper_smoothness_table(const std::vector<RunMetrics>& runs) {
       "(a_lon in [-4.05, 2.40] m/s^2, |a_lat| <= 4.89 m/s^2, |yaw rate| <= 0.95 rad/s, "
       "|yaw acc| <= 1.93 rad/s^2, |jerk_lon| <= 4.13 m/s^3, |jerk| <= 8.37 m/s^3).";
   t.columns = {"scenario",
-               "variant",
+               "guide",
                "yaw rate RMS [rad/s]",
                "yaw rate max [rad/s]",
                "yaw-rate sign changes",
@@ -71,11 +71,11 @@ Table paper_smoothness_table(const std::vector<RunMetrics>& runs) {
                "max curvature [1/m]",
                "comfort, all limits [%]"};
   for (const std::string& scenario : scenarios_of(runs)) {
-    for (const std::string& v : kVariants) {
+    for (const std::string& v : kGuides) {
       const RunMetrics* m = find_run(runs, scenario, v, "adaptive");
       if (!m) continue;
       const auto& s = m->smoothness;
-      t.rows.push_back({scenario, variant_title(v), fixed(s.yaw_rate_rms, 4),
+      t.rows.push_back({scenario, guide_title(v), fixed(s.yaw_rate_rms, 4),
                         fixed(s.yaw_rate_max, 4), std::to_string(s.yaw_rate_sign_changes),
                         fixed(s.heading_range, 3), fixed(s.lat_acc_peak, 3),
                         fixed(s.lat_jerk_rms, 3), fixed(s.curvature_max, 4),

@@ -11,15 +11,15 @@
 namespace apfplan {
 
 /// The tables of `apfplan reproduce`, computed from the runs' metrics (adaptive and uniform
-/// sampling of every variant on the paper scenarios). Nothing in them is typed in except the
+/// sampling of every guide on the paper scenarios). Nothing in them is typed in except the
 /// paper's own numbers in paper_vs_ours, which stand beside ours.
 
-/// Table 2 analogue: per obstacle and variant (adaptive sampling), gap range, mean, share in
+/// Table 2 analogue: per obstacle and guide (adaptive sampling), gap range, mean, share in
 /// the safe band, max lateral offset, collisions.
 Table paper_clearance_table(const std::vector<RunMetrics>& runs, double gap_min, double gap_max);
-/// Heading smoothness and nuPlan comfort per scenario and variant (adaptive sampling).
+/// Heading smoothness and nuPlan comfort per scenario and guide (adaptive sampling).
 Table paper_smoothness_table(const std::vector<RunMetrics>& runs);
-/// Adaptive vs uniform sampling per scenario and variant: samples kept (from the runs), and
+/// Adaptive vs uniform sampling per scenario and guide: samples kept (from the runs), and
 /// from the timed replays (`timing`, one job, repeated) plan time, DP path time, their
 /// uniform / adaptive ratios with the margin of TimeRatio and whether a difference was
 /// measured. Without timed replays of a pair its time cells are "-".
@@ -39,7 +39,7 @@ Table paper_sampling_density_table(const std::vector<RepeatedTiming>& density,
 Table paper_gains_table(const std::vector<RunMetrics>& runs);
 /// What paper_vs_ours decides from.
 struct PaperEvidence {
-  std::vector<RunMetrics> runs;         ///< the closed-loop runs (variants x sampling x scenarios)
+  std::vector<RunMetrics> runs;         ///< the closed-loop runs (guides x sampling x scenarios)
   std::vector<RepeatedTiming> timing;   ///< timed replays of the runs' inputs, one job
   std::vector<RepeatedTiming> density;  ///< the sampling-density experiment
   std::string density_grid;             ///< its grid, e.g. "SL 2 m x 0.25 m, ST 0.25 s x 0.0625 m"
@@ -87,7 +87,7 @@ std::vector<PaperComparison> paper_comparisons(const PaperEvidence& evidence);
 /// The comparisons as a table, with a "decided from" column (runs | timing | test suite).
 Table paper_vs_ours_table(const PaperEvidence& evidence);
 
-/// The display name of a variant ("improved APF" for apf).
-std::string variant_title(const std::string& variant);
+/// The display name of a guide ("improved APF" for apf).
+std::string guide_title(const std::string& guide);
 
 }  // namespace apfplan

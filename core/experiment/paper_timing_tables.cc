@@ -4,14 +4,14 @@
 #include <algorithm>
 #include <cmath>
 
-#include "core/experiment/paper_lookup.h"
+#include "core/experiment/paper_evidence.h"
 #include "core/experiment/paper_tables.h"
 
 namespace apfplan {
 
 namespace {
 
-using namespace paper_lookup;
+using namespace paper_evidence;
 
 double reduction(double adaptive, double uniform) {
   return uniform > 0.0 ? (uniform - adaptive) / uniform : kNaN;
@@ -65,7 +65,7 @@ Table paper_timing_table(const std::vector<RunMetrics>& runs,
       "of a replay's ratio from that median) and eval.time_margin_min = " +
       fixed(margin_floor, 2) + "; a ratio within its margin of 1 is 'no difference measured'.";
   t.columns = {"scenario",
-               "variant",
+               "guide",
                "SL kept adaptive",
                "SL kept uniform",
                "kept reduction [%]",
@@ -81,7 +81,7 @@ Table paper_timing_table(const std::vector<RunMetrics>& runs,
                "plan max uniform [ms]",
                "plan time (timed)"};
   for (const std::string& scenario : scenarios_of(runs)) {
-    for (const std::string& v : kVariants) {
+    for (const std::string& v : kGuides) {
       const RunMetrics* a = find_run(runs, scenario, v, "adaptive");
       const RunMetrics* u = find_run(runs, scenario, v, "uniform");
       if (!a || !u) continue;
@@ -93,7 +93,7 @@ Table paper_timing_table(const std::vector<RunMetrics>& runs,
         return fixed(median_or_nan(r, field), decimals);
       };
       t.rows.push_back(
-          {scenario, variant_title(v),
+          {scenario, guide_title(v),
            kept_text(a->timing.samples_kept_mean, a->timing.samples_total_mean),
            kept_text(u->timing.samples_kept_mean, u->timing.samples_total_mean),
            percent(reduction(a->timing.samples_kept_mean, u->timing.samples_kept_mean)),

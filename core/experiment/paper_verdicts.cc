@@ -4,14 +4,14 @@
 #include <cmath>
 #include <limits>
 
-#include "core/experiment/paper_lookup.h"
+#include "core/experiment/paper_evidence.h"
 #include "core/experiment/paper_tables.h"
 
 namespace apfplan {
 
 namespace {
 
-using namespace paper_lookup;
+using namespace paper_evidence;
 
 }  // namespace
 
@@ -42,14 +42,14 @@ const std::string kLost =
     "files";
 
 const RunMetrics* run_of(const PaperEvidence& e, const std::string& scenario,
-                         const std::string& variant, const std::string& sampling = "adaptive") {
-  return find_run(e.runs, scenario, variant, sampling);
+                         const std::string& guide, const std::string& sampling = "adaptive") {
+  return find_run(e.runs, scenario, guide, sampling);
 }
 
 // The obstacle's clearance in the adaptive run, when the ego passed it.
 const ClearanceMetrics* passed(const PaperEvidence& e, const std::string& scenario,
-                               const std::string& variant, const std::string& id) {
-  const ClearanceMetrics* c = find_obstacle(run_of(e, scenario, variant), id);
+                               const std::string& guide, const std::string& id) {
+  const ClearanceMetrics* c = find_obstacle(run_of(e, scenario, guide), id);
   return c && c->passing_steps > 0 ? c : nullptr;
 }
 
@@ -247,17 +247,17 @@ PaperComparison static_heading(const PaperEvidence& e) {
   PaperComparison c =
       statement("static_heading", "static: heading",
                 "improved APF smooth; traditional largest swings; DP and RRT oscillate",
-                "the yaw-rate RMS also grows with how far a variant moves out: a wider berth costs "
+                "the yaw-rate RMS also grows with how far a guide moves out: a wider berth costs "
                 "heading change");
-  for (const std::string& v : kVariants) {
-    if (!run_of(e, kStatic, v)) return no_data(c, "the " + variant_title(v) + " run");
+  for (const std::string& v : kGuides) {
+    if (!run_of(e, kStatic, v)) return no_data(c, "the " + guide_title(v) + " run");
   }
   int fewest_changes = std::numeric_limits<int>::max();
   std::string smoothest;
   double trad_rms = 0.0, max_other = 0.0;
-  for (const std::string& v : kVariants) {
+  for (const std::string& v : kGuides) {
     const SmoothnessMetrics& s = run_of(e, kStatic, v)->smoothness;
-    c.ours += (c.ours.empty() ? "" : "; ") + variant_title(v) + " RMS " + fixed(s.yaw_rate_rms, 3) +
+    c.ours += (c.ours.empty() ? "" : "; ") + guide_title(v) + " RMS " + fixed(s.yaw_rate_rms, 3) +
               " rad/s, " + std::to_string(s.yaw_rate_sign_changes) + " sign changes";
     if (s.yaw_rate_sign_changes < fewest_changes) {
       fewest_changes = s.yaw_rate_sign_changes;
@@ -269,7 +269,7 @@ PaperComparison static_heading(const PaperEvidence& e) {
       max_other = std::max(max_other, s.yaw_rate_rms);
     }
   }
-  // Smooth: the fewest yaw-rate sign changes (a tie goes to the variant listed first, so the
+  // Smooth: the fewest yaw-rate sign changes (a tie goes to the guide listed first, so the
   // APF must have strictly fewer than traditional, DP and RRT); largest swings: the largest RMS.
   c.verdict = verdict_of(smoothest == "apf" && trad_rms >= max_other);
   return c;
@@ -320,11 +320,11 @@ PaperComparison dynamic_gains(const PaperEvidence& e) {
   bool all_positive = true;
   for (const std::string& base : kBaselines) {
     const RunMetrics* b = run_of(e, kDynamic, base);
-    if (!b) return no_data(c, "the " + variant_title(base) + " run");
+    if (!b) return no_data(c, "the " + guide_title(base) + " run");
     const double ma = pooled_mean_gap(*a, *b, true), mb = pooled_mean_gap(*a, *b, false);
     const double g = (ma - mb) / mb;
     if (!std::isfinite(g))
-      return no_data(c, "an obstacle passed by both improved APF and " + variant_title(base));
+      return no_data(c, "an obstacle passed by both improved APF and " + guide_title(base));
     all_positive = all_positive && g > 0.0;
     c.ours += (c.ours.empty() ? "" : ", ") + signed_percent(g);
   }
@@ -436,10 +436,10 @@ PaperComparison generalisation(const PaperEvidence& e) {
   c.result =
       "the APF gap stays inside the band on scenarios nobody tuned for (the held-out test suite)";
   c.paper = "0.87-1.25 m at obs_1, obs_2, obs_6 (two hand-made scenarios)";
-  const auto find = [&](const std::string& variant,
+  const auto find = [&](const std::string& guide,
                         const std::string& group) -> const GroupAggregate* {
     for (const GroupAggregate& g : e.generalisation) {
-      if (g.variant == variant && g.group == group) return &g;
+      if (g.guide == guide && g.group == group) return &g;
     }
     return nullptr;
   };
@@ -452,7 +452,7 @@ PaperComparison generalisation(const PaperEvidence& e) {
   bool groups_ok = true;
   std::string groups;
   for (const GroupAggregate& g : e.generalisation) {
-    if (g.variant != "apf" || g.group == "all" || g.counted_steps == 0) continue;
+    if (g.guide != "apf" || g.group == "all" || g.counted_steps == 0) continue;
     groups_ok = groups_ok && g.in_band_share() >= kGeneralisationInBandPerGroup;
     groups += (groups.empty() ? "" : ", ") + g.group + " " + pct(g.in_band_share());
   }

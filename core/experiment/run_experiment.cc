@@ -16,7 +16,7 @@ namespace {
 std::vector<RunJob> run_list(const RunExperimentSpec& spec) {
   std::vector<RunJob> list;
   for (const Scenario& s : spec.scenarios) {
-    for (const GuideKind v : spec.guides) {
+    for (const Guide v : spec.guides) {
       for (const SamplingMode m : spec.sampling) list.push_back({&s, v, m});
     }
   }
@@ -29,7 +29,7 @@ void check_runs(const RunExperimentSpec& spec, ExperimentResult& result) {
     if (!o.written) result.errors.push_back(o.written.error().message);
     if (spec.solutions && o.written) {
       const auto dir = spec.out / o.job.scenario->name /
-                       variant_folder(to_string(o.job.variant), to_string(o.job.sampling));
+                       guide_folder(to_string(o.job.guide), to_string(o.job.sampling));
       if (Status st = write_solution(dir, *o.job.scenario); !st) {
         result.errors.push_back(st.error().message);
       }

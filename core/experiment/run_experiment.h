@@ -15,7 +15,7 @@ namespace apfplan {
 struct RunExperimentSpec {
   std::vector<Scenario> scenarios;
   std::vector<std::string> scenario_texts;  ///< what each scenario folder's scenario.json holds
-  std::vector<GuideKind> guides;
+  std::vector<Guide> guides;
   std::vector<SamplingMode> sampling;
   int jobs = 1;
   bool solutions = false;  ///< solution.xml beside each run (every scenario from CommonRoad)
@@ -34,7 +34,7 @@ struct ExperimentResult {
   bool interrupted = false;
 };
 
-/// Writes into spec.out: <scenario>/scenario.json, <scenario>/<variant folder>/ego.csv,
+/// Writes into spec.out: <scenario>/scenario.json, <scenario>/<guide folder>/ego.csv,
 /// obstacles.csv, summary.json (and solution.xml when spec.solutions), tables/runs, clearance,
 /// safety and collisions (.csv and .md) over all runs, and manifest.json. A scenario.json that
 /// cannot be written stops it before any run (errors holds why, outcomes is empty).

@@ -88,8 +88,8 @@ Status write_run_csv(const std::filesystem::path& dir, const SimulationResult& r
   return write_file_atomic(dir / "obstacles.csv", obstacle_table(result).text());
 }
 
-std::string variant_folder(std::string_view variant, std::string_view sampling) {
-  std::string out(variant);
+std::string guide_folder(std::string_view guide, std::string_view sampling) {
+  std::string out(guide);
   if (sampling == "uniform") out += "-uniform";
   return out;
 }

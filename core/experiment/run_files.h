@@ -23,8 +23,8 @@ CsvTable obstacle_table(const SimulationResult& result);
 /// Writes ego.csv and obstacles.csv into `dir` (each whole or not at all).
 Status write_run_csv(const std::filesystem::path& dir, const SimulationResult& result);
 
-/// The folder of one scenario x variant x sampling run: "<variant>" for adaptive sampling,
-/// "<variant>-uniform" for uniform (DESIGN.md "Outputs of a run").
-std::string variant_folder(std::string_view variant, std::string_view sampling);
+/// The folder of one scenario x guide x sampling run: "<guide>" for adaptive sampling,
+/// "<guide>-uniform" for uniform (DESIGN.md "Outputs of a run").
+std::string guide_folder(std::string_view guide, std::string_view sampling);
 
 }  // namespace apfplan

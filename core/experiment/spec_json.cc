@@ -38,4 +38,18 @@ void check_schema(const JsonReader& root, std::string_view schema) {
   }
 }
 
+std::optional<JsonReader> optional_renamed(const JsonReader& root, std::string_view key,
+                                           std::string_view old_key) {
+  if (root.has(key) && root.has(old_key)) {
+    root.fail_at(old_key, "is the older name of '" + std::string(key) + "': give one of them");
+  }
+  return root.optional(root.has(old_key) ? old_key : key);
+}
+
+JsonReader required_renamed(const JsonReader& root, std::string_view key,
+                            std::string_view old_key) {
+  if (auto value = optional_renamed(root, key, old_key)) return *value;
+  return root.required(key);
+}
+
 }  // namespace apfplan::sweep::spec_json

@@ -8,6 +8,7 @@
 
 #include <cstddef>
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <string_view>
 
@@ -35,6 +36,15 @@ std::string read_name(const scenario_json::JsonReader& root);
 
 /// The "schema" key must be exactly `schema`.
 void check_schema(const scenario_json::JsonReader& root, std::string_view schema);
+
+/// The value at `key`, or at its older name `old_key`, read the same (issue 28: "guides" and
+/// "guide" were "variants" and "variant"); none when neither is there; both is an error.
+std::optional<scenario_json::JsonReader> optional_renamed(const scenario_json::JsonReader& root,
+                                                          std::string_view key,
+                                                          std::string_view old_key);
+/// Likewise for a key that must be there ("missing required key 'KEY'" names the new one).
+scenario_json::JsonReader required_renamed(const scenario_json::JsonReader& root,
+                                           std::string_view key, std::string_view old_key);
 
 /// Runs parse(text) and turns an InputError (or another exception) into a one-line error.
 template <class T, class Parse>

@@ -52,7 +52,7 @@ Table runs_table(const std::vector<RunMetrics>& runs) {
   Table t;
   t.title = "Runs";
   t.columns = {"scenario",
-               "variant",
+               "guide",
                "sampling",
                "progress [m]",
                "collision steps",
@@ -71,7 +71,7 @@ Table runs_table(const std::vector<RunMetrics>& runs) {
                "SL samples kept / total"};
   for (const RunMetrics& m : runs) {
     t.rows.push_back(
-        {m.scenario, m.variant, m.sampling, fixed(m.progress, 2), std::to_string(m.collision_steps),
+        {m.scenario, m.guide, m.sampling, fixed(m.progress, 2), std::to_string(m.collision_steps),
          std::to_string(m.status_ok), std::to_string(m.status_fallback),
          std::to_string(m.status_stop), std::to_string(m.status_emergency),
          fixed(m.smoothness.yaw_rate_rms, 4), std::to_string(m.smoothness.yaw_rate_sign_changes),
@@ -95,7 +95,7 @@ Table clearance_table(const std::vector<RunMetrics>& runs, double gap_min, doubl
       "Passing window: the steps where the longitudinal extents of ego and obstacle overlap. " +
       lateral_gap_note(gap_min, gap_max);
   t.columns = {
-      "scenario",         "variant",        "sampling",     "obstacle",    "window [s]",
+      "scenario",         "guide",          "sampling",     "obstacle",    "window [s]",
       "gap min [m]",      "gap max [m]",    "gap mean [m]", "in band [%]", "max lateral offset [m]",
       "min distance [m]", "collision steps"};
   for (const RunMetrics& m : runs) {
@@ -103,7 +103,7 @@ Table clearance_table(const std::vector<RunMetrics>& runs, double gap_min, doubl
       const std::string window = c.passing_steps > 0
                                      ? fixed(c.passing_start, 1) + "-" + fixed(c.passing_end, 1)
                                      : "not passed";
-      t.rows.push_back({m.scenario, m.variant, m.sampling, c.id, window, fixed(c.gap_min, 3),
+      t.rows.push_back({m.scenario, m.guide, m.sampling, c.id, window, fixed(c.gap_min, 3),
                         fixed(c.gap_max, 3), fixed(c.gap_mean, 3), percent(c.in_band_share),
                         fixed(c.max_lateral_offset, 3), fixed(c.min_distance, 3),
                         std::to_string(c.collision_steps)});
@@ -124,7 +124,7 @@ Table safety_table(const std::vector<RunMetrics>& runs) {
       "never within eval.ttc_horizon; 0 at an at-fault contact). Drivable area: steps with "
       "the ego's footprint inside the road. Speed limit: steps at or below speed_qp.v_max.";
   t.columns = {"scenario",
-               "variant",
+               "guide",
                "sampling",
                "collision events",
                "at-fault collisions",
@@ -141,7 +141,7 @@ Table safety_table(const std::vector<RunMetrics>& runs) {
     const SafetyMetrics& s = m.safety;
     std::string ids;
     for (const std::string& id : s.at_fault_obstacles) ids += (ids.empty() ? "" : " ") + id;
-    t.rows.push_back({m.scenario, m.variant, m.sampling, std::to_string(s.collision_events),
+    t.rows.push_back({m.scenario, m.guide, m.sampling, std::to_string(s.collision_events),
                       std::to_string(s.at_fault_collisions),
                       std::to_string(s.at_fault_static_collisions), ids.empty() ? "-" : ids,
                       fixed(s.ttc_min, 1), fixed(s.ttc_min_t, 1), percent(s.drivable_area_share),
@@ -158,7 +158,7 @@ Table collisions_table(const std::vector<RunMetrics>& runs) {
       "Class: static (the obstacle stands), or the ego's side it came in through (front, "
       "side, rear). In lane: the ego's footprint inside one lane at the first contact.";
   t.columns = {"scenario",
-               "variant",
+               "guide",
                "sampling",
                "obstacle",
                "kind",
@@ -173,12 +173,11 @@ Table collisions_table(const std::vector<RunMetrics>& runs) {
                "obstacle speed [m/s]"};
   for (const RunMetrics& m : runs) {
     for (const CollisionEvent& c : m.safety.collisions) {
-      t.rows.push_back({m.scenario, m.variant, m.sampling, c.obstacle,
-                        std::string(to_string(c.kind)), fixed(c.t_start, 1), fixed(c.t_end, 1),
-                        std::to_string(c.steps), std::string(to_string(c.contact)),
-                        c.at_fault ? "yes" : "no", c.ego_stopped ? "yes" : "no",
-                        c.ego_in_lane ? "yes" : "no", fixed(c.ego_speed, 2),
-                        fixed(c.obstacle_speed, 2)});
+      t.rows.push_back({m.scenario, m.guide, m.sampling, c.obstacle, std::string(to_string(c.kind)),
+                        fixed(c.t_start, 1), fixed(c.t_end, 1), std::to_string(c.steps),
+                        std::string(to_string(c.contact)), c.at_fault ? "yes" : "no",
+                        c.ego_stopped ? "yes" : "no", c.ego_in_lane ? "yes" : "no",
+                        fixed(c.ego_speed, 2), fixed(c.obstacle_speed, 2)});
     }
   }
   return t;

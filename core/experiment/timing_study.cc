@@ -69,7 +69,7 @@ std::vector<RepeatedTiming> time_replays(const std::vector<ReplayJob>& jobs, int
   std::vector<RepeatedTiming> out(jobs.size());
   for (std::size_t j = 0; j < jobs.size(); ++j) {
     out[j].scenario = jobs[j].scenario->name;
-    out[j].variant = std::string(to_string(jobs[j].config.guide));
+    out[j].guide = std::string(to_string(jobs[j].config.guide));
     out[j].sampling = std::string(to_string(jobs[j].config.sampling));
   }
   for (int k = 0; k < repeats; ++k) {

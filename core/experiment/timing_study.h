@@ -33,7 +33,7 @@ struct TimingRepeat {
 };
 
 /// What to replay: a scenario's recorded inputs through a planner with these parameters and
-/// this configuration. `scenario`, `sampling` and `variant` label the result.
+/// this configuration. `scenario`, `sampling` and `guide` label the result.
 struct ReplayJob {
   const Scenario* scenario = nullptr;
   Params params;
@@ -43,7 +43,7 @@ struct ReplayJob {
 
 /// The repeats of one configuration, and its (deterministic) sample counts.
 struct RepeatedTiming {
-  std::string scenario, variant, sampling;
+  std::string scenario, guide, sampling;
   std::vector<TimingRepeat> repeats;
   int cycles = 0;
   double samples_total_mean = kNaN, samples_kept_mean = kNaN;        ///< SL grid, per cycle

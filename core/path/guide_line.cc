@@ -13,22 +13,22 @@ GuideParams guide_params(const Params& p) {
   return GuideParams{p.apf, p.corridor, p.path_qp, p.rrt, p.safety};
 }
 
-std::string_view to_string(GuideKind kind) {
+std::string_view to_string(Guide kind) {
   switch (kind) {
-    case GuideKind::kTraditional:
+    case Guide::kTraditional:
       return "traditional";
-    case GuideKind::kDp:
+    case Guide::kDp:
       return "dp";
-    case GuideKind::kRrt:
+    case Guide::kRrt:
       return "rrt";
-    case GuideKind::kApf:
+    case Guide::kApf:
       return "apf";
   }
   return "?";
 }
 
-std::optional<GuideKind> parse_guide_kind(std::string_view name) {
-  for (const GuideKind kind : kAllGuideKinds) {
+std::optional<Guide> parse_guide(std::string_view name) {
+  for (const Guide kind : kAllGuides) {
     if (to_string(kind) == name) return kind;
   }
   return std::nullopt;
@@ -108,7 +108,7 @@ GuideReference constant_weight(std::vector<double> ref, double weight) {
 
 class TraditionalGuide final : public GuideLine {
  public:
-  GuideKind kind() const override { return GuideKind::kTraditional; }
+  Guide kind() const override { return Guide::kTraditional; }
   GuideReference build(const GuideLineInput& in) const override {
     // Eq. 18: the corridor midline with the constant weight w9.
     const Corridor& c = in.corridor;
@@ -120,7 +120,7 @@ class TraditionalGuide final : public GuideLine {
 
 class DpGuide final : public GuideLine {
  public:
-  GuideKind kind() const override { return GuideKind::kDp; }
+  Guide kind() const override { return Guide::kDp; }
   GuideReference build(const GuideLineInput& in) const override {
     std::vector<double> ref(in.corridor.s.size());
     for (std::size_t i = 0; i < ref.size(); ++i) ref[i] = in.dp.eval(in.corridor.s[i]);
@@ -130,7 +130,7 @@ class DpGuide final : public GuideLine {
 
 class RrtGuide final : public GuideLine {
  public:
-  GuideKind kind() const override { return GuideKind::kRrt; }
+  Guide kind() const override { return Guide::kRrt; }
   GuideReference build(const GuideLineInput& in) const override {
     const Corridor& c = in.corridor;
     GuideReference g;
@@ -182,7 +182,7 @@ class RrtGuide final : public GuideLine {
 
 class ApfGuide final : public GuideLine {
  public:
-  GuideKind kind() const override { return GuideKind::kApf; }
+  Guide kind() const override { return Guide::kApf; }
   GuideReference build(const GuideLineInput& in) const override {
     return in.params.apf.guide == ApfGuideForm::kBand ? build_band(in) : build_field(in);
   }
@@ -307,15 +307,15 @@ class ApfGuide final : public GuideLine {
 
 }  // namespace
 
-std::unique_ptr<GuideLine> make_guide_line(GuideKind kind) {
+std::unique_ptr<GuideLine> make_guide_line(Guide kind) {
   switch (kind) {
-    case GuideKind::kTraditional:
+    case Guide::kTraditional:
       return std::make_unique<TraditionalGuide>();
-    case GuideKind::kDp:
+    case Guide::kDp:
       return std::make_unique<DpGuide>();
-    case GuideKind::kRrt:
+    case Guide::kRrt:
       return std::make_unique<RrtGuide>();
-    case GuideKind::kApf:
+    case Guide::kApf:
       return std::make_unique<ApfGuide>();
   }
   return nullptr;

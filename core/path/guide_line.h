@@ -16,11 +16,10 @@
 namespace apfplan {
 
 /// The four guide lines the paper compares through the same path QP (Section 4).
-enum class GuideKind { kTraditional, kDp, kRrt, kApf };
-std::string_view to_string(GuideKind kind);
-std::optional<GuideKind> parse_guide_kind(std::string_view name);
-inline constexpr GuideKind kAllGuideKinds[] = {GuideKind::kTraditional, GuideKind::kDp,
-                                               GuideKind::kRrt, GuideKind::kApf};
+enum class Guide { kTraditional, kDp, kRrt, kApf };
+std::string_view to_string(Guide kind);
+std::optional<Guide> parse_guide(std::string_view name);
+inline constexpr Guide kAllGuides[] = {Guide::kTraditional, Guide::kDp, Guide::kRrt, Guide::kApf};
 
 /// The parameter groups the guide lines read.
 struct GuideParams {
@@ -66,11 +65,11 @@ struct GuideReference {
 class GuideLine {
  public:
   virtual ~GuideLine() = default;
-  virtual GuideKind kind() const = 0;
+  virtual Guide kind() const = 0;
   virtual GuideReference build(const GuideLineInput& input) const = 0;
 };
 
-std::unique_ptr<GuideLine> make_guide_line(GuideKind kind);
+std::unique_ptr<GuideLine> make_guide_line(Guide kind);
 
 /// The APF guide line at one station (reading, PAPER.md "QP path"): the l in [l_min, l_max]
 /// minimising U_att(l) + U_rep(s, l) + U_dyn(s, l, t) with U_att = k_att (l - l_att)^2 / 2,

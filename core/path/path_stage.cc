@@ -7,7 +7,7 @@
 #include "core/field/prediction.h"
 #include "core/field/safety_margin.h"
 #include "core/path/path_fallbacks.h"
-#include "core/path/vulnerable_gap.h"
+#include "core/path/pedestrian_cyclist_gap.h"
 
 namespace apfplan {
 namespace {
@@ -48,8 +48,8 @@ std::string_view to_string(PathSource source) {
   return "?";
 }
 
-PathStageSpec path_stage_spec(const Params& p, SamplingMode mode, GuideKind guide,
-                              const EgoSpec& ego, ReferenceLine line) {
+PathStageSpec path_stage_spec(const Params& p, SamplingMode mode, Guide guide, const EgoSpec& ego,
+                              ReferenceLine line) {
   PathStageSpec spec;
   spec.shared = guide_params(p);
   spec.sampling = p.sampling;
@@ -186,8 +186,8 @@ void PathStage::plan_on(const PathStageInput& in, PathStageOutput& out) {
       const StageTimer timer(out.corridor_ms);
       cspec = corridor_spec(in, dp);
       out.corridor = build_corridor(out.field, dp, cspec);
-      keep_vulnerable_gap(out.corridor, out.field.obstacles(), dp, cspec, p.safety.pass_gap_min,
-                          eq4_margin(spec_.target_speed));
+      keep_pedestrian_cyclist_gap(out.corridor, out.field.obstacles(), dp, cspec,
+                                  p.safety.pass_gap_min, eq4_margin(spec_.target_speed));
       out.blocked = out.corridor.blocked_at >= 0 ||
                     dp.end_s() < s0.s + spec_.sampling.horizon - 0.5 * spec_.sampling.ds;
     }

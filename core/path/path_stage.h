@@ -50,7 +50,7 @@ struct PathStageSpec {
   double hold_length = 1.0;     ///< planner.hold_length [m]
   std::uint64_t seed = 0;       ///< simulation.seed (the RRT's, mixed with the cycle index)
   SamplingMode mode = SamplingMode::kAdaptive;
-  GuideKind guide = GuideKind::kApf;
+  Guide guide = Guide::kApf;
   double ego_length = 0.0, ego_width = 0.0, target_speed = 0.0;
   ReferenceLine line;
 };
@@ -58,8 +58,8 @@ struct PathStageSpec {
 /// The spec of a run: the parameter groups of `p` the stage uses (apf, corridor, path_qp, rrt,
 /// safety, sampling, dp_path, solver, planner.stitch_lateral and hold_length, simulation.seed),
 /// the sampling mode and guide line, the ego and the reference line.
-PathStageSpec path_stage_spec(const Params& p, SamplingMode mode, GuideKind guide,
-                              const EgoSpec& ego, ReferenceLine line);
+PathStageSpec path_stage_spec(const Params& p, SamplingMode mode, Guide guide, const EgoSpec& ego,
+                              ReferenceLine line);
 
 /// One cycle's input.
 struct PathStageInput {

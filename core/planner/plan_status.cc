@@ -91,7 +91,7 @@ std::string_view to_string(SpeedSource source) {
 }
 
 void note_reason_and_status(const PathStageOutput& path, const SpeedStageOutput& speed,
-                            bool contact_stop, bool emergency, bool across_line, GuideKind guide,
+                            bool contact_stop, bool emergency, bool across_line, Guide guide,
                             PlanningResult& out) {
   // The reason: the most severe, PlanReason's order.
   const auto note = [&out](PlanReason r) { out.reason = std::min(out.reason, r); };
@@ -104,7 +104,7 @@ void note_reason_and_status(const PathStageOutput& path, const SpeedStageOutput&
   note(qp_reason(out.speed_qp_status));
   const bool guided = path.corridor.size() >= 2;
   if (guided && !path.guide.ok) note(PlanReason::kGuideFailed);
-  if (guide == GuideKind::kRrt && guided && path.guide.ok && !path.guide.rrt_solved) {
+  if (guide == Guide::kRrt && guided && path.guide.ok && !path.guide.rrt_solved) {
     note(PlanReason::kRrtUnsolved);
   }
   if (speed.relaxed.yield) note(PlanReason::kYieldBoundsRelaxed);

@@ -15,7 +15,7 @@
 #include "core/path/guide_line.h"
 #include "core/path/path_qp.h"
 #include "core/path/path_stage.h"
-#include "core/path/vulnerable_gap.h"
+#include "core/path/pedestrian_cyclist_gap.h"
 #include "core/planner/cycle_start.h"
 #include "core/planner/goal_objective.h"
 #include "core/planner/lane_change.h"
@@ -179,7 +179,7 @@ struct PlanningResult {
 };
 
 struct PlannerConfig {
-  GuideKind guide = GuideKind::kApf;
+  Guide guide = Guide::kApf;
   SamplingMode sampling = SamplingMode::kAdaptive;
   bool keep_debug = false;
 };
@@ -188,7 +188,7 @@ struct PlannerConfig {
 /// status, from the stages' outputs and out's path_source, speed_source and QP statuses.
 /// across_line: the final profile rests with the ego across a lane line.
 void note_reason_and_status(const PathStageOutput& path, const SpeedStageOutput& speed,
-                            bool contact_stop, bool emergency, bool across_line, GuideKind guide,
+                            bool contact_stop, bool emergency, bool across_line, Guide guide,
                             PlanningResult& out);
 
 /// The path stage's timings (added: a cycle may run the stage twice), sample counts, QP status

@@ -31,7 +31,7 @@ inline constexpr Color kReddishPurple{204, 121, 167};
 }  // namespace colors
 
 /// The eight Okabe-Ito colours, ordered so that the first four (the usual number of planner
-/// variants in one plot) contrast most on white paper; yellow, weakest on white, is last.
+/// guides in one plot) contrast most on white paper; yellow, weakest on white, is last.
 const std::array<Color, 8>& palette();
 
 /// Perceptually ordered colour maps (lightness monotone, so they survive greyscale printing).

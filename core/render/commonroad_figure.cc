@@ -132,15 +132,15 @@ void draw_recorded_obstacles(Axes& ax, const std::vector<RunSeries>& runs, const
   }
 }
 
-// The variants' ego trajectories; the improved APF ego's footprints at the same times.
+// The guides' ego trajectories; the improved APF ego's footprints at the same times.
 void draw_ego(Axes& ax, const std::vector<RunSeries>& runs, const EgoSpec& ego,
               double footprint_every_s) {
   for (const RunSeries& r : runs) {
-    const VariantLook look = variant_look(r.variant);
+    const GuideLook look = guide_look(r.guide);
     ax.plot(r.ego.x, r.ego.y, look.label, look.line);
   }
   for (const RunSeries& r : runs) {
-    if (r.variant != "apf" || r.ego.t.empty()) continue;
+    if (r.guide != "apf" || r.ego.t.empty()) continue;
     bool labelled = false;
     for (const std::size_t i : footprint_steps(r.ego.t, footprint_every_s)) {
       ax.box({r.ego.x[i], r.ego.y[i], ego.length, ego.width, r.ego.heading_rad[i]},

@@ -15,7 +15,7 @@ namespace apfplan::render {
 /// The XY figure of a run from CommonRoad input (xy_<scenario>.png in place of Fig. 8's): the
 /// map's lanelets (bounds drawn, the route's lanelets shaded), the goal's areas, the recorded
 /// obstacles' footprints every `footprint_every_s` (fading from light at t = 0 to dark at the
-/// end, with their tracks dotted and their ids at the last footprint), and the variants' ego
+/// end, with their tracks dotted and their ids at the last footprint), and the guides' ego
 /// trajectories with the improved-APF ego footprint at the same times. runs: the adaptive
 /// runs; obstacles come from the improved APF run (or the first that has them).
 Figure commonroad_xy_figure(const std::string& scenario, const Scenario& sc,

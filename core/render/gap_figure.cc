@@ -67,7 +67,7 @@ Figure gap_figure(const std::string& scenario, const std::string& obstacle_id,
       sum += g;
       least = std::min(least, g);
     }
-    VariantLook look = variant_look(r.variant);
+    GuideLook look = guide_look(r.guide);
     look.line.marker_every_px = 0.0;  // passing windows are short: a marker on every step
     look.line.marker_px = 9.0;
     ax.plot(t, gap,

@@ -43,10 +43,10 @@ LineStyle line_style(Color color, Dash dash, double width = 2.0) {
   return s;
 }
 
-// The variant's legend name and colour; a "-uniform" folder keeps its suffix.
-VariantLook look_of(const std::string& folder) {
+// The guide's legend name and colour; a "-uniform" folder keeps its suffix.
+GuideLook look_of(const std::string& folder) {
   const auto dash = folder.find('-');
-  VariantLook look = variant_look(folder.substr(0, dash));
+  GuideLook look = guide_look(folder.substr(0, dash));
   if (dash != std::string::npos) look.label += " (" + folder.substr(dash + 1) + ")";
   return look;
 }
@@ -57,10 +57,10 @@ struct GapRange {
   double lo, hi, e_lo, e_hi;
 };
 
-GapRange gap_range(const std::vector<VariantGapSteps>& runs, double gap_max_m) {
+GapRange gap_range(const std::vector<GuideGapSteps>& runs, double gap_max_m) {
   double lo = std::numeric_limits<double>::infinity(), hi = -lo;
   double e_lo = lo, e_hi = -lo;
-  for (const VariantGapSteps& r : runs) {
+  for (const GuideGapSteps& r : runs) {
     for (const double g : r.gap_m) {
       lo = std::min(lo, g);
       hi = std::max(hi, g);
@@ -79,7 +79,7 @@ GapRange gap_range(const std::vector<VariantGapSteps>& runs, double gap_max_m) {
 
 }  // namespace
 
-Figure gap_distribution_figure(const std::string& suite, const std::vector<VariantGapSteps>& runs,
+Figure gap_distribution_figure(const std::string& suite, const std::vector<GuideGapSteps>& runs,
                                double gap_max_m, const RenderOptions& options) {
   const int panels = std::max<int>(1, static_cast<int>(runs.size()));
   FigureOptions fo{.width_px = options.width,
@@ -97,7 +97,7 @@ Figure gap_distribution_figure(const std::string& suite, const std::vector<Varia
       ax.title("no counted passing steps");
       continue;
     }
-    const VariantGapSteps& r = runs[static_cast<std::size_t>(p)];
+    const GuideGapSteps& r = runs[static_cast<std::size_t>(p)];
     std::vector<double> count(static_cast<std::size_t>(bins), 0.0);
     long long in = 0, below = 0, above = 0;
     for (std::size_t k = 0; k < r.gap_m.size(); ++k) {
@@ -126,7 +126,7 @@ Figure gap_distribution_figure(const std::string& suite, const std::vector<Varia
       }
     }
     top *= 1.15;
-    const VariantLook look = look_of(r.variant);
+    const GuideLook look = look_of(r.guide);
     ax.x_limits(lo, hi).y_limits(0.0, top);
     ax.fill_between({e_lo, gap_max_m}, {0.0, 0.0}, {top, top}, fill_style(kBandColor, 0.18),
                     "band [e(v), " + fixed2(gap_max_m, 2) + " m]");
@@ -149,9 +149,9 @@ Figure gap_distribution_figure(const std::string& suite, const std::vector<Varia
 }
 
 Figure gap_vs_lane_centre_figure(const std::string& suite,
-                                 const std::vector<VariantGapPoints>& variants, double margin_lo_m,
+                                 const std::vector<GuideGapPoints>& guides, double margin_lo_m,
                                  double gap_max_m, const RenderOptions& options) {
-  const int n = std::max<int>(1, static_cast<int>(variants.size()));
+  const int n = std::max<int>(1, static_cast<int>(guides.size()));
   const int cols = n >= 2 ? 2 : 1, rows = (n + cols - 1) / cols;
   FigureOptions fo{.width_px = options.width,
                    .height_px = std::max(options.height, 520 * rows),
@@ -160,7 +160,7 @@ Figure gap_vs_lane_centre_figure(const std::string& suite,
   Figure fig(fo);
   double x_lo = 0.0, x_hi = 1.0, y_lo = 0.0, y_hi = gap_max_m + 0.2;
   bool any = false;
-  for (const VariantGapPoints& v : variants) {
+  for (const GuideGapPoints& v : guides) {
     for (std::size_t i = 0; i < v.lane_centre_gap_m.size(); ++i) {
       const double x = v.lane_centre_gap_m[i], y = v.mean_gap_m[i];
       if (!std::isfinite(x) || !std::isfinite(y)) continue;
@@ -179,12 +179,12 @@ Figure gap_vs_lane_centre_figure(const std::string& suite,
     // Head room above the data for the legend, so that it covers no point.
     ax.x_limits(x_lo - x_pad, x_hi + x_pad).y_limits(y_lo - y_pad, y_hi + 1.0 * (y_hi - y_lo));
     ax.x_label("lane-centre gap [m]").y_label("mean gap over the pass [m]");
-    if (variants.empty()) {
+    if (guides.empty()) {
       ax.title("no counted passes with a lane-centre gap");
       continue;
     }
-    const VariantGapPoints& v = variants[static_cast<std::size_t>(i)];
-    const VariantLook look = look_of(v.variant);
+    const GuideGapPoints& v = guides[static_cast<std::size_t>(i)];
+    const GuideLook look = look_of(v.guide);
     ax.band(margin_lo_m, gap_max_m, fill_style(kBandColor, 0.18, kBandColor),
             "band " + fixed2(margin_lo_m, 2) + "-" + fixed2(gap_max_m, 2) + " m (lowest e(v))");
     ax.plot({x_lo - x_pad, x_hi + x_pad}, {x_lo - x_pad, x_hi + x_pad}, "gap = lane-centre gap",

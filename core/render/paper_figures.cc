@@ -15,28 +15,28 @@ namespace fs = std::filesystem;
 
 }  // namespace
 
-VariantLook variant_look(std::string_view variant) {
+GuideLook guide_look(std::string_view guide) {
   LineStyle s;
   s.width_px = 2.5;
   s.marker_px = 11.0;
   s.marker_every_px = 120.0;
-  std::string label(variant);
-  if (variant == "traditional") {
+  std::string label(guide);
+  if (guide == "traditional") {
     s.color = colors::kBlue;
     s.dash = Dash::Dashed;
     s.marker = Marker::Square;
-  } else if (variant == "dp") {
+  } else if (guide == "dp") {
     label = "DP";
     s.color = colors::kOrange;
     s.dash = Dash::DashDot;
     s.marker = Marker::Triangle;
-  } else if (variant == "rrt") {
+  } else if (guide == "rrt") {
     label = "RRT";
     s.color = colors::kReddishPurple;
     s.dash = Dash::Dotted;
     s.marker = Marker::Diamond;
     s.width_px = 3.0;  // dots of a thin line fade out
-  } else if (variant == "apf") {
+  } else if (guide == "apf") {
     label = "improved APF";
     s.color = colors::kVermillion;
     s.dash = Dash::Solid;
@@ -159,7 +159,7 @@ Status render_scenario(const ScenarioRuns& sr, const fs::path& run_dir,
              !sr.scenario ? sr.scenario_error : "no obstacles.csv in the adaptive runs");
   } else {
     const std::vector<std::string> passed = passed_obstacles(adaptive);
-    if (passed.empty()) out.skip("gap_" + name + "_*.png", "no variant passes an obstacle");
+    if (passed.empty()) out.skip("gap_" + name + "_*.png", "no guide passes an obstacle");
     for (const std::string& id : passed) {
       st = out.add("gap_" + name + "_" + id + ".png", "", [&] {
         return gap_figure(name, id, adaptive, sr.scenario->params.safety.gap_min,
@@ -170,7 +170,7 @@ Status render_scenario(const ScenarioRuns& sr, const fs::path& run_dir,
   }
   st = out.add(
       "plan_time_" + name + ".png",
-      paired_variants(sr.runs).empty() ? "no variant has both an adaptive and a uniform run" : "",
+      paired_guides(sr.runs).empty() ? "no guide has both an adaptive and a uniform run" : "",
       [&] { return plan_time_figure(name, sr.runs, options); });
   if (!st) return st;
   st = out.add("longitudinal_" + name + ".png", no_adaptive,
@@ -207,7 +207,7 @@ Result<RenderReport> render_run(const fs::path& run_dir, const RenderOptions& op
   const std::vector<ScenarioRuns> scenarios = read_run_dir(run_dir);
   if (scenarios.empty()) {
     return Error{run_dir.string() +
-                 ": no scenario folders (expected RUN_DIR/<scenario>/<variant>/ego.csv)"};
+                 ": no scenario folders (expected RUN_DIR/<scenario>/<guide>/ego.csv)"};
   }
   RenderReport report;
   FigureWriter out(run_dir / "figures", only, report);

@@ -48,14 +48,14 @@ struct RenderReport {
 Result<RenderReport> render_run(const std::filesystem::path& run_dir, const RenderOptions& options,
                                 const std::string& only = "");
 
-/// How a planner variant is drawn in every figure: its legend name ("traditional", "DP",
-/// "RRT", "improved APF") and a colour, dash and marker of its own. Unknown variants are grey
+/// How a planner guide is drawn in every figure: its legend name ("traditional", "DP",
+/// "RRT", "improved APF") and a colour, dash and marker of its own. Unknown guides are grey
 /// and keep their folder name.
-struct VariantLook {
+struct GuideLook {
   std::string label;
   LineStyle line;
 };
-VariantLook variant_look(std::string_view variant);
+GuideLook guide_look(std::string_view guide);
 
 /// The planning period the plan time is measured against [ms] (the 0.1 s cycle).
 inline constexpr double kRealTimeLimitMs = 100.0;
@@ -85,10 +85,10 @@ Figure gap_figure(const std::string& scenario, const std::string& obstacle_id,
                   const std::vector<RunSeries>& runs, double gap_min_m, double gap_max_m,
                   const RenderOptions& options);
 
-/// Variants that have both an adaptive and a uniform run, in variant order.
-std::vector<std::string> paired_variants(const std::vector<RunSeries>& runs);
+/// Guides that have both an adaptive and a uniform run, in guide order.
+std::vector<std::string> paired_guides(const std::vector<RunSeries>& runs);
 
-/// Fig. 13: one panel per paired variant (adaptive vs uniform plan_ms, log axis) with the
+/// Fig. 13: one panel per paired guide (adaptive vs uniform plan_ms, log axis) with the
 /// kRealTimeLimitMs line. runs: all runs of the scenario.
 Figure plan_time_figure(const std::string& scenario, const std::vector<RunSeries>& runs,
                         const RenderOptions& options);
@@ -126,7 +126,7 @@ using paper::cycle_figure;
 using paper::gap_figure;
 using paper::heading_figure;
 using paper::longitudinal_figure;
-using paper::paired_variants;
+using paper::paired_guides;
 using paper::passed_obstacles;
 using paper::plan_time_figure;
 using paper::sl_sampling_figure;

@@ -24,7 +24,7 @@ const RunSeries* obstacle_run(const std::vector<RunSeries>& runs) {
   const RunSeries* best = nullptr;
   for (const RunSeries& r : runs) {
     if (r.obstacles.empty()) continue;
-    if (r.variant == "apf") return &r;
+    if (r.guide == "apf") return &r;
     if (best == nullptr) best = &r;
   }
   return best;

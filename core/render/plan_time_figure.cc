@@ -20,13 +20,13 @@ double median(std::vector<double> v) {
 
 }  // namespace
 
-std::vector<std::string> paired_variants(const std::vector<RunSeries>& runs) {
+std::vector<std::string> paired_guides(const std::vector<RunSeries>& runs) {
   std::vector<std::string> out;
   for (const RunSeries& a : runs) {
     if (a.uniform) continue;
     for (const RunSeries& b : runs) {
-      if (b.uniform && b.variant == a.variant) {
-        out.push_back(a.variant);
+      if (b.uniform && b.guide == a.guide) {
+        out.push_back(a.guide);
         break;
       }
     }
@@ -38,8 +38,8 @@ Figure plan_time_figure(const std::string& scenario, const std::vector<RunSeries
                         const RenderOptions& options) {
   Figure fig(figure_options(
       options, "Plan time per cycle (points) and its 1 s running mean (" + scenario + ")"));
-  const std::vector<std::string> variants = paired_variants(runs);
-  const int n = static_cast<int>(variants.size());
+  const std::vector<std::string> guides = paired_guides(runs);
+  const int n = static_cast<int>(guides.size());
   const int cols = n <= 1 ? 1 : 2, rows = (n + cols - 1) / cols;
   double lo = std::numeric_limits<double>::infinity();
   for (const RunSeries& r : runs) {
@@ -52,14 +52,14 @@ Figure plan_time_figure(const std::string& scenario, const std::vector<RunSeries
   const double y_lo = std::isfinite(lo) ? std::pow(10.0, std::floor(std::log10(lo * 0.8))) : 0.1;
   for (int k = 0; k < n; ++k) {
     Axes& ax = fig.add_subplot(rows, cols, k / cols, k % cols);
-    const VariantLook look = variant_look(variants[std::size_t(k)]);
+    const GuideLook look = guide_look(guides[std::size_t(k)]);
     ax.title(look.label).x_label("t [s]").y_label("plan time [ms]");
     ax.y_scale(Scale::Log).y_limits(y_lo, 10.0 * kRealTimeLimitMs).legend(LegendLoc::UpperRight);
     ax.hline(kRealTimeLimitMs, dashed(colors::kBlack, 2.0, Dash::DashDot),
              fixed(kRealTimeLimitMs, 0) + " ms real-time limit");
     for (const bool uniform : {true, false}) {
       for (const RunSeries& r : runs) {
-        if (r.variant != variants[std::size_t(k)] || r.uniform != uniform) continue;
+        if (r.guide != guides[std::size_t(k)] || r.uniform != uniform) continue;
         const Color color = uniform ? Color{90, 90, 90} : look.line.color;
         MarkerStyle m =
             uniform ? marker(Marker::Plus, 7.0, color, false) : marker(Marker::Circle, 5.0, color);

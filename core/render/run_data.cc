@@ -48,19 +48,19 @@ std::vector<double> numbers(const CsvData& csv, std::string_view name) {
   return csv.numbers(name);
 }
 
-int variant_rank(std::string_view variant) {
+int guide_rank(std::string_view guide) {
   constexpr std::array<std::string_view, 4> kOrder = {"traditional", "dp", "rrt", "apf"};
   for (std::size_t i = 0; i < kOrder.size(); ++i) {
-    if (kOrder[i] == variant) return static_cast<int>(i);
+    if (kOrder[i] == guide) return static_cast<int>(i);
   }
   return static_cast<int>(kOrder.size());
 }
 
 constexpr std::string_view kUniformSuffix = "-uniform";
 
-void split_folder(const std::string& folder, std::string& variant, bool& uniform) {
+void split_folder(const std::string& folder, std::string& guide, bool& uniform) {
   uniform = folder.size() > kUniformSuffix.size() && folder.ends_with(kUniformSuffix);
-  variant = uniform ? folder.substr(0, folder.size() - kUniformSuffix.size()) : folder;
+  guide = uniform ? folder.substr(0, folder.size() - kUniformSuffix.size()) : folder;
 }
 
 double json_number(const nlohmann::json& j, const char* key, double fallback) {
@@ -164,12 +164,12 @@ const CycleLayers* ScenarioRuns::cycle(std::string_view folder) const {
   return nullptr;
 }
 
-bool variant_folder_less(const std::string& a, const std::string& b) {
+bool guide_folder_less(const std::string& a, const std::string& b) {
   std::string va, vb;
   bool ua = false, ub = false;
   split_folder(a, va, ua);
   split_folder(b, vb, ub);
-  const int ra = variant_rank(va), rb = variant_rank(vb);
+  const int ra = guide_rank(va), rb = guide_rank(vb);
   if (ra != rb) return ra < rb;
   if (va != vb) return va < vb;
   return !ua && ub;
@@ -180,7 +180,7 @@ std::optional<RunSeries> read_run(const fs::path& dir) {
   if (!ego_csv || ego_csv->rows.empty() || ego_csv->column("t") < 0) return std::nullopt;
   RunSeries run;
   run.folder = dir.filename().string();
-  split_folder(run.folder, run.variant, run.uniform);
+  split_folder(run.folder, run.guide, run.uniform);
   EgoSeries& e = run.ego;
   e.t = numbers(*ego_csv, "t");
   e.x = numbers(*ego_csv, "x");
@@ -300,7 +300,7 @@ std::optional<CycleLayers> read_cycle(const fs::path& dir) {
   if (!j.is_object()) return std::nullopt;
   CycleLayers c;
   c.folder = dir.filename().string();
-  split_folder(c.folder, c.variant, c.uniform);
+  split_folder(c.folder, c.guide, c.uniform);
   c.time_s = json_number(j, "time_s", 0.0);
   if (j.contains("status") && j["status"].is_string()) c.status = j["status"].get<std::string>();
   if (const auto it = j.find("start"); it != j.end() && it->is_object()) {
@@ -328,7 +328,7 @@ std::optional<CycleLayers> read_cycle(const fs::path& dir) {
   read_cycle_obstacles(j, c);
   c.path = path_of(read_csv(dir / "path.csv"), "station", "l");
   c.dp_path = path_of(read_csv(dir / "dp_path.csv"), "station", "l");
-  c.guide = path_of(read_csv(dir / "guide.csv"), "station", "ref");
+  c.guide_line = path_of(read_csv(dir / "guide.csv"), "station", "ref");
   c.rrt_path = path_of(read_csv(dir / "rrt_path.csv"), "s", "l");
   if (const auto corridor = read_csv(dir / "corridor.csv");
       corridor && corridor->column("station") >= 0) {
@@ -371,7 +371,7 @@ std::vector<ScenarioRuns> read_run_dir(const fs::path& run_dir) {
     }
     if (sr.runs.empty()) continue;
     std::sort(sr.runs.begin(), sr.runs.end(), [](const RunSeries& a, const RunSeries& b) {
-      return variant_folder_less(a.folder, b.folder);
+      return guide_folder_less(a.folder, b.folder);
     });
     const fs::path scenario_file = dir / "scenario.json";
     std::error_code ec;
@@ -387,7 +387,7 @@ std::vector<ScenarioRuns> read_run_dir(const fs::path& run_dir) {
       if (auto cycle = read_cycle(sub)) sr.cycles.push_back(std::move(*cycle));
     }
     std::sort(sr.cycles.begin(), sr.cycles.end(), [](const CycleLayers& a, const CycleLayers& b) {
-      return variant_folder_less(a.folder, b.folder);
+      return guide_folder_less(a.folder, b.folder);
     });
     out.push_back(std::move(sr));
   }

@@ -5,8 +5,8 @@
 // columns: what is absent stays empty, and the figure that needs it is skipped.
 //
 //   RUN_DIR/<scenario>/scenario.json
-//   RUN_DIR/<scenario>/<variant>[-uniform]/ego.csv, obstacles.csv
-//   RUN_DIR/cycles/<scenario>/<variant>[-uniform]/cycle.json, path.csv, ... (cycle_files.h)
+//   RUN_DIR/<scenario>/<guide>[-uniform]/ego.csv, obstacles.csv
+//   RUN_DIR/cycles/<scenario>/<guide>[-uniform]/cycle.json, path.csv, ... (cycle_files.h)
 
 #include <filesystem>
 #include <optional>
@@ -42,7 +42,7 @@ struct ObstacleTrack {
 /// One closed-loop run: RUN_DIR/<scenario>/<folder>.
 struct RunSeries {
   std::string folder;   ///< "apf", "apf-uniform", ...
-  std::string variant;  ///< folder without "-uniform"
+  std::string guide;    ///< folder without "-uniform"
   bool uniform = false;
   EgoSeries ego;
   std::vector<ObstacleTrack> obstacles;  ///< empty when obstacles.csv is missing
@@ -89,7 +89,7 @@ struct PathSeries {
 
 /// One planning cycle's layers: RUN_DIR/cycles/<scenario>/<folder>.
 struct CycleLayers {
-  std::string folder, variant;
+  std::string folder, guide;
   bool uniform = false;
   double time_s = 0.0;
   std::string status;
@@ -99,7 +99,7 @@ struct CycleLayers {
   std::vector<double> lane_lines;
   int samples_total = 0, samples_kept = 0, st_samples_total = 0, st_samples_kept = 0;
   std::vector<CycleObstacle> obstacles;
-  PathSeries path, dp_path, guide, rrt_path;
+  PathSeries path, dp_path, guide_line, rrt_path;
   std::vector<double> corridor_s, corridor_l_min, corridor_l_max;
   SampleSet samples, st_samples;
   FieldGrid field;
@@ -112,14 +112,14 @@ struct ScenarioRuns {
   std::string name;
   std::optional<Scenario> scenario;
   std::string scenario_error;       ///< why scenario is empty
-  std::vector<RunSeries> runs;      ///< variant order traditional, dp, rrt, apf, then others
+  std::vector<RunSeries> runs;      ///< guide order traditional, dp, rrt, apf, then others
   std::vector<CycleLayers> cycles;  ///< same order; empty without RUN_DIR/cycles/<name>
   const RunSeries* run(std::string_view folder) const;
   const CycleLayers* cycle(std::string_view folder) const;
 };
 
 /// "traditional" < "dp" < "rrt" < "apf" < anything else (alphabetical); adaptive before uniform.
-bool variant_folder_less(const std::string& a, const std::string& b);
+bool guide_folder_less(const std::string& a, const std::string& b);
 
 /// Reads ego.csv and obstacles.csv of one run folder; nullopt when ego.csv is missing or empty.
 std::optional<RunSeries> read_run(const std::filesystem::path& dir);
@@ -127,11 +127,11 @@ std::optional<RunSeries> read_run(const std::filesystem::path& dir);
 /// Reads the cycle files of one folder; nullopt when cycle.json is missing or unreadable.
 std::optional<CycleLayers> read_cycle(const std::filesystem::path& dir);
 
-/// Names of the scenario folders of a run (those holding at least one <variant>/ego.csv),
+/// Names of the scenario folders of a run (those holding at least one <guide>/ego.csv),
 /// sorted; empty when run_dir is not a run folder. Reads no file.
 std::vector<std::string> scenario_folders(const std::filesystem::path& run_dir);
 
-/// The scenario folders of a run (those holding at least one <variant>/ego.csv), sorted by
+/// The scenario folders of a run (those holding at least one <guide>/ego.csv), sorted by
 /// name, each with its scenario, runs and cycles. Empty when there is none.
 std::vector<ScenarioRuns> read_run_dir(const std::filesystem::path& run_dir);
 

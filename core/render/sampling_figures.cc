@@ -121,7 +121,7 @@ std::string readable(std::string state) {
 Figure sl_sampling_figure(const std::string& scenario, const CycleLayers& uniform,
                           const CycleLayers& adaptive, const RenderOptions& options) {
   Figure fig(figure_options(options, "SL samples on U_APF at t = " + fixed(adaptive.time_s, 1) +
-                                         " s, " + variant_look(adaptive.variant).label + " (" +
+                                         " s, " + guide_look(adaptive.guide).label + " (" +
                                          scenario + ")"));
   // One colour scale for both panels: log, from the least finite value to the 90th percentile.
   // U_rep and U_b grow without bound towards obstacles and edges; a few cells there would
@@ -182,8 +182,7 @@ Figure sl_sampling_figure(const std::string& scenario, const CycleLayers& unifor
 Figure st_sampling_figure(const std::string& scenario, const CycleLayers& uniform,
                           const CycleLayers& adaptive, const RenderOptions& options) {
   Figure fig(figure_options(options, "ST samples at t = " + fixed(adaptive.time_s, 1) + " s, " +
-                                         variant_look(adaptive.variant).label + " (" + scenario +
-                                         ")"));
+                                         guide_look(adaptive.guide).label + " (" + scenario + ")"));
   double s_lo = std::numeric_limits<double>::infinity(), s_hi = -s_lo, t_lo = s_lo, t_hi = s_hi;
   for (const CycleLayers* c : {&uniform, &adaptive}) {
     add_range(t_lo, t_hi, c->st_samples.x);
@@ -218,7 +217,7 @@ Figure st_sampling_figure(const std::string& scenario, const CycleLayers& unifor
 
 Figure cycle_figure(const std::string& scenario, const CycleLayers& c,
                     const RenderOptions& options, const Scenario* sc) {
-  const VariantLook look = variant_look(c.variant);
+  const GuideLook look = guide_look(c.guide);
   Figure fig(figure_options(options, "Cycle at t = " + fixed(c.time_s, 1) + " s: " + look.label +
                                          ", " + sampling_name(c.uniform) + " sampling, " +
                                          (c.status.empty() ? "?" : c.status) + " (" + scenario +
@@ -255,8 +254,8 @@ Figure cycle_figure(const std::string& scenario, const CycleLayers& c,
     rrt.marker_px = 9.0;
     ax.plot(c.rrt_path.s, c.rrt_path.l, "RRT tree path", rrt);
   }
-  if (!c.guide.empty()) {
-    ax.plot(c.guide.s, c.guide.l, "guide line (" + look.label + ")",
+  if (!c.guide_line.empty()) {
+    ax.plot(c.guide_line.s, c.guide_line.l, "guide line (" + look.label + ")",
             dashed(colors::kBluishGreen, 2.5, Dash::DashDot));
   }
   if (!c.path.empty()) ax.plot(c.path.s, c.path.l, "QP path", solid(look.line.color, 3.5));

@@ -51,7 +51,7 @@ void draw_speed_profiles(Axes& ax, const CycleLayers& c, std::vector<double> Spe
 Figure speed_st_figure(const std::string& scenario, const CycleLayers& c,
                        std::optional<double> target_speed_mps, const RenderOptions& options) {
   Figure fig(figure_options(options, "Speed planning at t = " + fixed(c.time_s, 1) + " s, " +
-                                         variant_look(c.variant).label + " (" + scenario + ")"));
+                                         guide_look(c.guide).label + " (" + scenario + ")"));
   Axes& st = fig.add_subplot(1, 2, 0, 0);
   st.title("ST graph, " + sampling_name(c.uniform) + " sampling")
       .x_label("t [s]")

@@ -114,7 +114,7 @@ std::vector<Zoom> zoom_targets(const RunSeries& ref, const std::vector<RunSeries
 
 void draw_trajectories(Axes& ax, const std::vector<RunSeries>& runs) {
   for (const RunSeries& r : runs) {
-    const VariantLook look = variant_look(r.variant);
+    const GuideLook look = guide_look(r.guide);
     ax.plot(r.ego.x, r.ego.y, look.label, look.line);
   }
 }
@@ -177,14 +177,14 @@ void draw_zoom(Axes& ax, const Zoom& z, const RunSeries& ref, const std::vector<
   if (!z.moving) {
     ax.box(obstacle_box(o, z.step), fill(kObstacleFill, 0.5, colors::kBlack));
     ax.title(o.id + ": least gap");
-    // Each variant's footprint where its gap to the obstacle is least: the gap itself.
+    // Each guide's footprint where its gap to the obstacle is least: the gap itself.
     for (const RunSeries& r : runs) {
       const ObstacleTrack* track = find_track(r, o.id);
       if (track == nullptr || track->t.size() != r.ego.t.size() || !drawable(r.ego)) continue;
       bool overlapped = false;
       const std::size_t i = closest_step(*track, overlapped);
       if (!overlapped) continue;
-      const VariantLook look = variant_look(r.variant);
+      const GuideLook look = guide_look(r.guide);
       FillStyle f = fill(look.line.color, 0.0, look.line.color, 1.8);
       f.edge_dash = look.line.dash;
       ax.box(ego_box(r.ego, i, ego_length_m, ego_width_m), f);
@@ -195,7 +195,7 @@ void draw_zoom(Axes& ax, const Zoom& z, const RunSeries& ref, const std::vector<
     const double t0 = o.t[z.step];
     const double offsets[] = {-1.0, 0.0, 1.0};
     const double keep[] = {0.3, 0.6, 1.0};
-    const VariantLook look = variant_look(ref.variant);
+    const GuideLook look = guide_look(ref.guide);
     std::size_t first = 0, last = 0;
     for (int k = 0; k < 3; ++k) {
       const std::size_t i = o.index_at(t0 + offsets[k]);
@@ -297,7 +297,7 @@ Figure heading_figure(const std::string& scenario, const std::vector<RunSeries>&
   for (const RunSeries& r : runs) {
     std::vector<double> deg = r.ego.heading_rel_rad;
     for (double& v : deg) v *= kRadToDeg;
-    const VariantLook look = variant_look(r.variant);
+    const GuideLook look = guide_look(r.guide);
     ax.plot(r.ego.t, deg, look.label, look.line);
   }
   return fig;
@@ -312,7 +312,7 @@ Figure longitudinal_figure(const std::string& scenario, const std::vector<RunSer
   ax.x_label("t [s]").y_label("s [m]").legend(LegendLoc::LowerRight);
   double t_end = -std::numeric_limits<double>::infinity();
   for (const RunSeries& r : runs) {
-    const VariantLook look = variant_look(r.variant);
+    const GuideLook look = guide_look(r.guide);
     ax.plot(r.ego.t, r.ego.s, look.label, look.line);
   }
   for (const RunSeries& r : runs) {
@@ -321,7 +321,7 @@ Figure longitudinal_figure(const std::string& scenario, const std::vector<RunSer
     }
   }
   if (!std::isfinite(t_end)) return fig;
-  // The last second, where the variants' progress differs by a few metres.
+  // The last second, where the guides' progress differs by a few metres.
   const double t_from = t_end - 1.0;
   double s_lo = std::numeric_limits<double>::infinity(), s_hi = -s_lo;
   Axes& inset = fig.add_inset(ax, {0.02, 0.02, 0.46, 0.5});
@@ -334,7 +334,7 @@ Figure longitudinal_figure(const std::string& scenario, const std::vector<RunSer
       s.push_back(r.ego.s[i]);
     }
     add_range(s_lo, s_hi, s);
-    VariantLook look = variant_look(r.variant);
+    GuideLook look = guide_look(r.guide);
     look.line.marker_every_px = 60.0;
     inset.plot(t, s, "", look.line);
   }
@@ -356,7 +356,7 @@ Figure speed_figure(const std::string& scenario, const std::vector<RunSeries>& r
              "V_ref " + fixed(*target_speed_mps, 2) + " m/s");
   }
   for (const RunSeries& r : runs) {
-    const VariantLook look = variant_look(r.variant);
+    const GuideLook look = guide_look(r.guide);
     ax.plot(r.ego.t, r.ego.speed_mps, look.label, look.line);
   }
   return fig;

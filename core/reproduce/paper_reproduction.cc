@@ -47,7 +47,7 @@ std::vector<ReplayJob> timing_jobs(const std::vector<RunOutcome>& outcomes) {
   std::vector<ReplayJob> jobs;
   for (const RunOutcome& o : outcomes) {
     PlannerConfig config;
-    config.guide = o.job.variant;
+    config.guide = o.job.guide;
     config.sampling = o.job.sampling;
     jobs.push_back({o.job.scenario, o.job.scenario->params, config, &o.inputs});
   }
@@ -60,10 +60,10 @@ std::vector<ReplayJob> timing_jobs(const std::vector<RunOutcome>& outcomes) {
 std::vector<ReplayJob> density_jobs(const std::vector<RunOutcome>& outcomes) {
   std::vector<ReplayJob> jobs;
   for (const RunOutcome& o : outcomes) {
-    if (o.job.variant != GuideKind::kApf || o.job.sampling != SamplingMode::kAdaptive) continue;
+    if (o.job.guide != Guide::kApf || o.job.sampling != SamplingMode::kAdaptive) continue;
     for (const SamplingMode m : {SamplingMode::kAdaptive, SamplingMode::kUniform}) {
       PlannerConfig config;
-      config.guide = GuideKind::kApf;
+      config.guide = Guide::kApf;
       config.sampling = m;
       jobs.push_back({o.job.scenario, density_params(o.job.scenario->params), config, &o.inputs});
     }
@@ -91,7 +91,7 @@ std::vector<RunJob> closed_loop_jobs(const ReproductionSpec& spec) {
   std::vector<RunJob> list;
   for (const Scenario& s : spec.scenarios) {
     for (const SamplingMode m : {SamplingMode::kAdaptive, SamplingMode::kUniform}) {
-      for (const GuideKind v : kAllGuideKinds) list.push_back({&s, v, m, spec.timing_repeats > 0});
+      for (const Guide v : kAllGuides) list.push_back({&s, v, m, spec.timing_repeats > 0});
     }
   }
   return list;
@@ -104,9 +104,9 @@ void write_figure_cycles(const ReproductionSpec& spec, ReproductionResult& resul
     const Scenario& s = spec.scenarios[k];
     const double t = time_obstacle_ahead(spec.out / s.name / "apf", kPaperScenarios[k].key_obstacle,
                                          kCycleDistance);
-    std::vector<std::pair<GuideKind, SamplingMode>> cycles;
-    for (const GuideKind v : kAllGuideKinds) cycles.emplace_back(v, SamplingMode::kAdaptive);
-    cycles.emplace_back(GuideKind::kApf, SamplingMode::kUniform);
+    std::vector<std::pair<Guide, SamplingMode>> cycles;
+    for (const Guide v : kAllGuides) cycles.emplace_back(v, SamplingMode::kAdaptive);
+    cycles.emplace_back(Guide::kApf, SamplingMode::kUniform);
     for (const auto& [v, m] : cycles) {
       PlannerConfig config;
       config.guide = v;
@@ -114,7 +114,7 @@ void write_figure_cycles(const ReproductionSpec& spec, ReproductionResult& resul
       Simulator sim(s, s.params, config);
       PlanningInput input;
       const PlanningResult plan = sim.run_until(t, input);
-      const auto cdir = spec.out / "cycles" / s.name / variant_folder(to_string(v), to_string(m));
+      const auto cdir = spec.out / "cycles" / s.name / guide_folder(to_string(v), to_string(m));
       if (Status st = write_cycle_files(cdir, s, plan, input); !st) {
         result.errors.push_back(st.error().message);
       }
@@ -152,7 +152,7 @@ bool evaluate_suite(const ReproductionSpec& spec, PaperEvidence& evidence,
                     ReproductionResult& result) {
   if (!spec.suite) return true;
   say(spec, "reproduce: test suite " + spec.suite->name + " (" + std::to_string(spec.suite->count) +
-                " scenarios x 4 variants)...");
+                " scenarios x 4 guides)...");
   auto evaluation =
       suite::write_suite_tables(*spec.suite, spec.overrides, spec.out / "tables",
                                 "generalisation_test", spec.jobs, spec.out / "figures");

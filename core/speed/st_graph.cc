@@ -40,8 +40,8 @@ struct PathPoints {
 // One obstacle's box grown by one margin at the graph's times: its heading's cosine and sine
 // and its half extents, the same at every time (a prediction keeps its heading), found once.
 struct GrownBox {
-  GrownBox(const PredictedObstacle& ob, double inflate)
-      : ob(ob), inflate(inflate), frame(ob.sl_box(0.0, inflate)) {
+  GrownBox(const PredictedObstacle& obstacle, double margin)
+      : ob(obstacle), inflate(margin), frame(obstacle.sl_box(0.0, margin)) {
     box_half_extents(frame, half_s, half_l);
   }
   BoxFrame at(double t) const { return BoxFrame(ob.sl_box(t, inflate), frame.cos_h, frame.sin_h); }

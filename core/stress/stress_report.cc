@@ -25,11 +25,11 @@ std::string count_of(int n, std::string_view one, std::string_view many) {
 
 // The runs of a scenario that failed in `kind`, and a line on what went wrong.
 std::pair<std::string, std::string> failing_runs(const ScenarioCheck& s, FailureKind kind) {
-  std::string variants, detail;
+  std::string guides, detail;
   for (const RunCheck& run : s.runs) {
     if (!has_failure(run, kind)) continue;
-    const std::string name(to_string(run.variant));
-    variants += (variants.empty() ? "" : ", ") + name;
+    const std::string name(to_string(run.guide));
+    guides += (guides.empty() ? "" : ", ") + name;
     if (kind == FailureKind::kCollision) {
       detail += (detail.empty() ? "" : ", ") + name + " " + std::to_string(run.collision_steps) +
                 " steps";
@@ -39,19 +39,19 @@ std::pair<std::string, std::string> failing_runs(const ScenarioCheck& s, Failure
       detail = name + ": " + (kind == FailureKind::kCrash ? run.crash : run.non_finite);
     }
   }
-  return {variants, detail};
+  return {guides, detail};
 }
 
 }  // namespace
 
-std::vector<VariantTally> tally(const StressResult& result) {
-  std::vector<VariantTally> out;
-  for (const GuideKind kind : kAllGuideKinds) out.push_back({std::string(to_string(kind))});
+std::vector<GuideTally> tally(const StressResult& result) {
+  std::vector<GuideTally> out;
+  for (const Guide kind : kAllGuides) out.push_back({std::string(to_string(kind))});
   out.push_back({"all"});
   for (const ScenarioCheck& s : result.scenarios) {
     for (std::size_t v = 0; v < s.runs.size(); ++v) {
       const RunCheck& run = s.runs[v];
-      for (VariantTally* t : {&out[v], &out.back()}) {
+      for (GuideTally* t : {&out[v], &out.back()}) {
         ++t->runs;
         t->crashes += has_failure(run, FailureKind::kCrash);
         t->non_finite += has_failure(run, FailureKind::kNonFinite);
@@ -74,7 +74,7 @@ bool passed(const StressResult& result) {
   const bool generated =
       std::all_of(result.scenarios.begin(), result.scenarios.end(),
                   [](const ScenarioCheck& s) { return s.generator_error.empty(); });
-  const VariantTally all = tally(result).back();
+  const GuideTally all = tally(result).back();
   return generated && all.crashes == 0 && all.non_finite == 0;
 }
 
@@ -90,17 +90,24 @@ Table stress_table(const StressResult& result) {
       "obstacle stands; or the ego's front hits it; or it meets the ego's side while the ego "
       "is not inside one lane), of which static: with a standing obstacle. Cycles: planning "
       "cycles by status, over all runs (emergency: braking at vehicle.a_emergency).";
-  t.columns = {"variant",           "runs",
-               "crashes [runs]",    "non-finite [runs]",
-               "collisions [runs]", "collision steps [steps]",
-               "at fault [runs]",   "at fault, static [runs]",
-               "ok [cycles]",       "fallback [cycles]",
-               "stop [cycles]",     "emergency [cycles]", "ok share [%]",
+  t.columns = {"guide",
+               "runs",
+               "crashes [runs]",
+               "non-finite [runs]",
+               "collisions [runs]",
+               "collision steps [steps]",
+               "at fault [runs]",
+               "at fault, static [runs]",
+               "ok [cycles]",
+               "fallback [cycles]",
+               "stop [cycles]",
+               "emergency [cycles]",
+               "ok share [%]",
                "progress mean [m]"};
-  for (const VariantTally& v : tally(result)) {
+  for (const GuideTally& v : tally(result)) {
     const long long cycles = v.cycles_ok + v.cycles_fallback + v.cycles_stop + v.cycles_emergency;
     t.rows.push_back(
-        {v.variant, std::to_string(v.runs), std::to_string(v.crashes), std::to_string(v.non_finite),
+        {v.guide, std::to_string(v.runs), std::to_string(v.crashes), std::to_string(v.non_finite),
          std::to_string(v.collision_runs), std::to_string(v.collision_steps),
          std::to_string(v.at_fault_runs), std::to_string(v.at_fault_static_runs),
          std::to_string(v.cycles_ok), std::to_string(v.cycles_fallback),
@@ -117,18 +124,18 @@ Table failures_table(const StressResult& result) {
   Table t;
   t.title = "Failing scenarios";
   t.note =
-      "Replay one with `apfplan run FILE --out DIR --variants VARIANT` (the file holds the "
+      "Replay one with `apfplan run FILE --out DIR --guides GUIDE` (the file holds the "
       "duration and seed of the stress run).";
-  t.columns = {"scenario", "failure", "variants", "detail", "file"};
+  t.columns = {"scenario", "failure", "guides", "detail", "file"};
   for (const ScenarioCheck& s : result.scenarios) {
     if (!s.generator_error.empty()) {
       t.rows.push_back({s.name, "generator", "-", cell(s.generator_error), "-"});
       continue;
     }
     for (const FailureKind kind : kAllFailureKinds) {
-      const auto [variants, detail] = failing_runs(s, kind);
-      if (variants.empty()) continue;
-      t.rows.push_back({s.name, std::string(to_string(kind)), variants, cell(detail),
+      const auto [guides, detail] = failing_runs(s, kind);
+      if (guides.empty()) continue;
+      t.rows.push_back({s.name, std::string(to_string(kind)), guides, cell(detail),
                         failure_file(kind, s.name).string()});
     }
   }
@@ -197,7 +204,7 @@ std::string stress_markdown(const StressResult& result) {
         "collision with an obstacle's scripted motion); " + std::to_string(generator) +
         " scenarios with no document accepted in " + std::to_string(kMaxAttempts) +
         " attempts.\n\n";
-  const VariantTally all = tally(result).back();
+  const GuideTally all = tally(result).back();
   md += "Result: " + std::string(passed(result) ? "passed" : "FAILED") + " (" +
         count_of(all.crashes, "crash", "crashes") + ", " + count_of(all.non_finite, "run", "runs") +
         " with non-finite values, " +

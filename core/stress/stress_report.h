@@ -14,8 +14,8 @@
 namespace apfplan::stress {
 
 /// The runs of one guide line, summed over the scenarios.
-struct VariantTally {
-  std::string variant;
+struct GuideTally {
+  std::string guide;
   int runs = 0;
   int crashes = 0;         ///< runs that threw or returned malformed records
   int non_finite = 0;      ///< runs with a NaN or infinity in their records or summary
@@ -27,15 +27,15 @@ struct VariantTally {
   double progress_sum_m = 0.0;
 };
 
-/// One tally per guide line (kAllGuideKinds order), then "all".
-std::vector<VariantTally> tally(const StressResult& result);
+/// One tally per guide line (kAllGuides order), then "all".
+std::vector<GuideTally> tally(const StressResult& result);
 
 /// Passed: no generator failure, no crash, no non-finite value (collisions are reported only).
 bool passed(const StressResult& result);
 
-/// The per-variant table; no timing, so it does not depend on the machine or --jobs.
+/// The per-guide table; no timing, so it does not depend on the machine or --jobs.
 Table stress_table(const StressResult& result);
-/// One row per failing scenario and kind: the variants, what went wrong, the replay file.
+/// One row per failing scenario and kind: the guides, what went wrong, the replay file.
 Table failures_table(const StressResult& result);
 
 /// failures/<kind>/<scenario>.json relative to the output folder.

@@ -35,12 +35,12 @@ std::string malformed_records(const Scenario& scenario, const SimulationResult& 
   return {};
 }
 
-RunCheck check_run(const Scenario& scenario, GuideKind variant) {
+RunCheck check_run(const Scenario& scenario, Guide guide) {
   RunCheck check;
-  check.variant = variant;
+  check.guide = guide;
   try {
     SimulationResult records;
-    const RunOutcome outcome = run_one({&scenario, variant, SamplingMode::kAdaptive}, {}, &records);
+    const RunOutcome outcome = run_one({&scenario, guide, SamplingMode::kAdaptive}, {}, &records);
     check.crash = malformed_records(scenario, records);
     if (!check.crash.empty()) return check;
     const RunMetrics& m = outcome.metrics;
@@ -95,8 +95,8 @@ ScenarioCheck check_scenario(const StressOptions& options, int index) {
     const Scenario& scenario = generated->scenario;
     describe_scenario(scenario, out);
     bool failed = false;
-    for (const GuideKind variant : kAllGuideKinds) {
-      out.runs.push_back(check_run(scenario, variant));
+    for (const Guide guide : kAllGuides) {
+      out.runs.push_back(check_run(scenario, guide));
       for (const FailureKind kind : kAllFailureKinds)
         failed = failed || has_failure(out.runs.back(), kind);
     }

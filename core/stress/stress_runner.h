@@ -26,7 +26,7 @@ struct StressOptions {
 
 /// One closed-loop run of one generated scenario with one guide line.
 struct RunCheck {
-  GuideKind variant = GuideKind::kApf;
+  Guide guide = Guide::kApf;
   std::string crash;       ///< non-empty: what went wrong (an exception, malformed records)
   std::string non_finite;  ///< non-empty: where the first NaN or infinity is
   int collision_steps = 0;
@@ -59,7 +59,7 @@ struct ScenarioCheck {
   int lanes = 0;
   std::array<int, 5> kinds{};    ///< obstacles per ObstacleKind
   std::array<int, 4> motions{};  ///< obstacles per MotionKind
-  std::vector<RunCheck> runs;    ///< one per guide line, in kAllGuideKinds order
+  std::vector<RunCheck> runs;    ///< one per guide line, in kAllGuides order
 };
 
 struct StressResult {

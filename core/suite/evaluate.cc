@@ -29,9 +29,9 @@ std::string join(const std::vector<std::string>& items, const std::string& separ
   return out;
 }
 
-std::vector<std::string> variant_names(const EvaluateOptions& options) {
+std::vector<std::string> guide_names(const EvaluateOptions& options) {
   std::vector<std::string> out;
-  for (const GuideKind v : options.variants) out.emplace_back(to_string(v));
+  for (const Guide v : options.guides) out.emplace_back(to_string(v));
   return out;
 }
 
@@ -41,11 +41,11 @@ std::vector<std::string> sampling_names(const EvaluateOptions& options) {
   return out;
 }
 
-// The figures' series: the counted passing steps and passes of each variant folder, in the
-// order the aggregates list the variants.
+// The figures' series: the counted passing steps and passes of each guide folder, in the
+// order the aggregates list the guides.
 struct FigureData {
-  std::vector<render::VariantGapSteps> steps;
-  std::vector<render::VariantGapPoints> points;
+  std::vector<render::GuideGapSteps> steps;
+  std::vector<render::GuideGapPoints> points;
   double margin_lo_m = kNaN;
 };
 
@@ -54,14 +54,14 @@ FigureData figure_data(const Evaluation& e) {
   std::map<std::string, std::size_t> index;
   for (const GroupAggregate& a : e.aggregates) {
     if (a.group != "all") continue;
-    index[a.variant] = d.steps.size();
-    d.steps.push_back({a.variant, {}, {}});
-    d.points.push_back({a.variant, {}, {}, a.fit});
+    index[a.guide] = d.steps.size();
+    d.steps.push_back({a.guide, {}, {}});
+    d.points.push_back({a.guide, {}, {}, a.fit});
   }
   for (const RunOutcome& o : e.outcomes) {
-    const auto it = index.find(variant_folder(to_string(o.job.variant), to_string(o.job.sampling)));
+    const auto it = index.find(guide_folder(to_string(o.job.guide), to_string(o.job.sampling)));
     if (it == index.end()) continue;
-    render::VariantGapSteps& s = d.steps[it->second];
+    render::GuideGapSteps& s = d.steps[it->second];
     for (const ClearanceMetrics& c : o.metrics.obstacles) {
       if (!c.pass.counted()) continue;
       s.gap_m.insert(s.gap_m.end(), c.pass.step_gap_m.begin(), c.pass.step_gap_m.end());
@@ -73,7 +73,7 @@ FigureData figure_data(const Evaluation& e) {
   }
   // The scatter from the rows as read back (the points the slope was fitted to).
   for (const PassRow& r : e.rows) {
-    const auto it = index.find(r.variant);
+    const auto it = index.find(r.guide);
     if (it == index.end() || r.filter != to_string(PassFilter::kCounted)) continue;
     if (!std::isfinite(r.lane_centre_gap_m) || !std::isfinite(r.gap_mean_m)) continue;
     d.points[it->second].lane_centre_gap_m.push_back(r.lane_centre_gap_m);
@@ -99,32 +99,31 @@ nlohmann::json manifest(const sweep::SuiteSpec& suite,
                   {"params_changed_from_defaults", params_diff_json(s.params, default_params())}});
   }
   nlohmann::json m = manifest_header(command_line, start_time_utc, options.jobs);
-  const nlohmann::json rest = {
-          {"suite",
-           {{"path", suite.source_path},
-            {"sha256", suite.sha256},
-            {"name", suite.name},
-            {"generator", suite.generator},
-            {"seed", suite.seed},
-            {"count", suite.count},
-            {"duration_s", suite.duration_s},
-            {"role", to_string(suite.role)}}},
-          {"variants", variant_names(options)},
-          {"sampling", sampling_names(options)},
-          {"overrides", overrides},
-          {"default_params", params_to_json(default_params())},
-          {"scenarios", sc},
-          {"runs", run_walls(e.outcomes)}};
+  const nlohmann::json rest = {{"suite",
+                                {{"path", suite.source_path},
+                                 {"sha256", suite.sha256},
+                                 {"name", suite.name},
+                                 {"generator", suite.generator},
+                                 {"seed", suite.seed},
+                                 {"count", suite.count},
+                                 {"duration_s", suite.duration_s},
+                                 {"role", to_string(suite.role)}}},
+                               {"guides", guide_names(options)},
+                               {"sampling", sampling_names(options)},
+                               {"overrides", overrides},
+                               {"default_params", params_to_json(default_params())},
+                               {"scenarios", sc},
+                               {"runs", run_walls(e.outcomes)}};
   m.update(rest);
   return m;
 }
 
-// A passes file's variant folder back to its job: "apf-uniform" -> apf, uniform.
-bool parse_folder(const std::string& folder, GuideKind& variant, SamplingMode& sampling) {
+// A passes file's guide folder back to its job: "apf-uniform" -> apf, uniform.
+bool parse_folder(const std::string& folder, Guide& guide, SamplingMode& sampling) {
   const auto dash = folder.find('-');
-  const auto kind = parse_guide_kind(folder.substr(0, dash));
+  const auto kind = parse_guide(folder.substr(0, dash));
   if (!kind) return false;
-  variant = *kind;
+  guide = *kind;
   if (dash == std::string::npos) {
     sampling = SamplingMode::kAdaptive;
     return true;
@@ -165,7 +164,7 @@ Evaluation evaluate(const std::vector<stress::GeneratedScenario>& scenarios,
   Evaluation e;
   std::vector<RunJob> jobs;
   for (const auto& g : scenarios) {
-    for (const GuideKind v : options.variants) {
+    for (const Guide v : options.guides) {
       for (const SamplingMode m : options.sampling) jobs.push_back({&g.scenario, v, m});
     }
   }
@@ -232,8 +231,8 @@ std::string evaluation_heading(const sweep::SuiteSpec& suite,
   return "# Generalisation over the suite " + suite.name + "\n\n" + "Suite `" + suite.source_path +
          "` (sha256 " + suite.sha256 + ", role " + std::string(to_string(suite.role)) +
          "): generator `" + suite.generator + "`, seed " + std::to_string(suite.seed) + ", " +
-         std::to_string(n) + " scenarios of " + fixed(suite.duration_s, 1) + " s. Variants " +
-         join(variant_names(options), ", ") + "; sampling " + join(sampling_names(options), ", ") +
+         std::to_string(n) + " scenarios of " + fixed(suite.duration_s, 1) + " s. Guides " +
+         join(guide_names(options), ", ") + "; sampling " + join(sampling_names(options), ", ") +
          "; overrides: " + (overrides.empty() ? "none" : "`" + join(overrides, "`, `") + "`") +
          ".\n\n" + "The scenarios: " + std::to_string(n - curved) + " straight and " +
          std::to_string(curved) + " curved roads, " + std::to_string(lanes2) + " of 2 lanes and " +
@@ -358,25 +357,24 @@ Result<EvaluateOptions> committed_options(const std::vector<PassRow>& committed,
                                           const fs::path& passes_path, int jobs) {
   EvaluateOptions options;
   options.jobs = jobs;
-  options.variants.clear();
+  options.guides.clear();
   options.sampling.clear();
   for (const PassRow& r : committed) {
-    GuideKind v{};
+    Guide v{};
     SamplingMode m{};
-    if (!parse_folder(r.variant, v, m)) {
-      return Error{passes_path.string() + ": unknown variant folder '" + r.variant + "'"};
+    if (!parse_folder(r.guide, v, m)) {
+      return Error{passes_path.string() + ": unknown guide folder '" + r.guide + "'"};
     }
-    if (std::find(options.variants.begin(), options.variants.end(), v) == options.variants.end()) {
-      options.variants.push_back(v);
+    if (std::find(options.guides.begin(), options.guides.end(), v) == options.guides.end()) {
+      options.guides.push_back(v);
     }
     if (std::find(options.sampling.begin(), options.sampling.end(), m) == options.sampling.end()) {
       options.sampling.push_back(m);
     }
   }
-  std::sort(options.variants.begin(), options.variants.end(), [](GuideKind a, GuideKind b) {
-    const auto pos = [](GuideKind k) {
-      return std::find(std::begin(kAllGuideKinds), std::end(kAllGuideKinds), k) -
-             std::begin(kAllGuideKinds);
+  std::sort(options.guides.begin(), options.guides.end(), [](Guide a, Guide b) {
+    const auto pos = [](Guide k) {
+      return std::find(std::begin(kAllGuides), std::end(kAllGuides), k) - std::begin(kAllGuides);
     };
     return pos(a) < pos(b);
   });
@@ -422,7 +420,7 @@ Result<SuiteTablesCheck> check_suite_tables(const sweep::SuiteSpec& suite,
   if (!committed) return committed.error();
   SuiteTablesCheck check;
   compare_aggregate(*table_text, *committed, table_path, check);
-  // The first K scenarios, re-run with the committed variants.
+  // The first K scenarios, re-run with the committed guides.
   auto options = committed_options(*committed, passes_path, jobs);
   if (!options) return options.error();
   auto scenarios = sweep::generate_suite(suite, jobs, 0, first_k);

@@ -1,7 +1,7 @@
 #pragma once
 
 // `apfplan evaluate`: a suite's generated scenarios (core/suite/suite_spec.h) x guide-line
-// variants x sampling modes, closed loop through run_jobs (so the results do not depend on the
+// guides x sampling modes, closed loop through run_jobs (so the results do not depend on the
 // job count), measured against the band of Eq. 4 pass by pass (core/eval/passes.h) and
 // aggregated into the generalisation table (core/experiment/generalisation.h). Also the hooks for
 // `apfplan reproduce`: the same tables under tables/, and the check the Reproduce test runs
@@ -25,11 +25,11 @@ Status apply_overrides(std::vector<stress::GeneratedScenario>& scenarios,
                        const std::vector<std::string>& overrides);
 
 struct EvaluateOptions {
-  std::vector<GuideKind> variants{std::begin(kAllGuideKinds), std::end(kAllGuideKinds)};
+  std::vector<Guide> guides{std::begin(kAllGuides), std::end(kAllGuides)};
   std::vector<SamplingMode> sampling{SamplingMode::kAdaptive};
   int jobs = 1;
   /// Not empty: each run's ego.csv, obstacles.csv and summary.json go to
-  /// runs_dir/<scenario>/<variant folder>/, and each scenario document to
+  /// runs_dir/<scenario>/<guide folder>/, and each scenario document to
   /// runs_dir/<scenario>/scenario.json.
   std::filesystem::path runs_dir;
   /// Called from the workers, serialised, after each run.
@@ -37,7 +37,7 @@ struct EvaluateOptions {
 };
 
 struct Evaluation {
-  std::vector<RunOutcome> outcomes;        ///< scenario-major, then variant, then sampling
+  std::vector<RunOutcome> outcomes;        ///< scenario-major, then guide, then sampling
   std::string passes_csv;                  ///< generalisation_passes.csv
   std::vector<PassRow> rows;               ///< as read back from passes_csv
   std::vector<GroupAggregate> aggregates;  ///< aggregate_passes(rows)
@@ -92,7 +92,7 @@ struct SuiteTablesCheck {
 };
 
 /// The Reproduce test's check of committed suite tables without running the whole suite:
-/// re-runs the first `first_k` scenarios with the variants of the committed passes file and
+/// re-runs the first `first_k` scenarios with the guides of the committed passes file and
 /// compares their rows with the committed ones, cell by cell; and recomputes the aggregate from
 /// the committed passes file and compares it with the committed <base>.csv. An error when the
 /// files cannot be read or parsed.

@@ -93,7 +93,7 @@ RunRecord execute_run(const SweepPlan& plan, const SweepRun& run) {
   const Scenario& base = plan.scenarios.at(run.scenario);
   rec.scenario = base.name;
   rec.scenario_sha256 = base.sha256;
-  rec.variant = std::string(to_string(run.variant));
+  rec.guide = std::string(to_string(run.guide));
   rec.sampling = std::string(to_string(run.sampling));
   rec.seed = run.seed;
   rec.values = run.values;
@@ -104,7 +104,7 @@ RunRecord execute_run(const SweepPlan& plan, const SweepRun& run) {
       rec.status = RunStatus::kError;
       rec.error = scenario.error().message;
     } else {
-      const RunOutcome outcome = run_one(RunJob{&*scenario, run.variant, run.sampling}, {});
+      const RunOutcome outcome = run_one(RunJob{&*scenario, run.guide, run.sampling}, {});
       rec.metrics = flatten_metrics(outcome.metrics);
       rec.status = outcome.metrics.collision_steps > 0 ? RunStatus::kCollision : RunStatus::kOk;
     }

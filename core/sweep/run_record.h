@@ -22,7 +22,7 @@ struct MetricValue {
 
 /// Every number of metrics_to_json (summary.json), keys joined with "." and obstacles named
 /// by id: "obstacles.obs_1.gap_min_m", "smoothness.yaw_rate_rms_radps",
-/// "timing.stage_median.dp_path_ms"; booleans as 0/1; the scenario/variant/sampling strings
+/// "timing.stage_median.dp_path_ms"; booleans as 0/1; the scenario/guide/sampling strings
 /// are left out (they are columns of the runs table), and so is the list of collision events
 /// (safety.collisions: what happened, not a metric; every run keeps the same metric names,
 /// safety.collision_events and safety.at_fault_collisions count them). Then three aggregates
@@ -47,7 +47,7 @@ std::string_view to_string(RunStatus status);
 struct RunRecord {
   std::string run_id;
   std::size_t run_index = 0;
-  std::string scenario, scenario_sha256, variant, sampling;
+  std::string scenario, scenario_sha256, guide, sampling;
   int seed = 0;
   std::vector<double> values;  ///< one per swept parameter (SweepPlan::params)
   RunStatus status = RunStatus::kOk;

@@ -40,7 +40,7 @@ const char* column_type(const ParamSpec& spec) {
 std::string schema_sql(const std::vector<const ParamSpec*>& params) {
   std::string runs =
       "CREATE TABLE runs (run_id TEXT PRIMARY KEY, run_index INTEGER NOT NULL, scenario TEXT NOT "
-      "NULL, scenario_sha256 TEXT NOT NULL, variant TEXT NOT NULL, sampling TEXT NOT NULL, seed "
+      "NULL, scenario_sha256 TEXT NOT NULL, guide TEXT NOT NULL, sampling TEXT NOT NULL, seed "
       "INTEGER NOT NULL";
   for (const ParamSpec* p : params) {
     runs += ", " + quote_identifier(p->name) + " " + column_type(*p);
@@ -251,7 +251,7 @@ Status SweepDb::insert(const RunRecord& r) {
                  std::to_string(params.size())};
   }
   std::string sql =
-      "INSERT INTO runs (run_id, run_index, scenario, scenario_sha256, variant, sampling, seed";
+      "INSERT INTO runs (run_id, run_index, scenario, scenario_sha256, guide, sampling, seed";
   std::string marks = "?, ?, ?, ?, ?, ?, ?";
   for (const ParamSpec* p : params) {
     sql += ", " + quote_identifier(p->name);
@@ -272,7 +272,7 @@ Status SweepDb::insert(const RunRecord& r) {
     run.bind_int(i++, static_cast<long long>(r.run_index));
     run.bind(i++, r.scenario);
     run.bind(i++, r.scenario_sha256);
-    run.bind(i++, r.variant);
+    run.bind(i++, r.guide);
     run.bind(i++, r.sampling);
     run.bind_int(i++, r.seed);
     for (std::size_t j = 0; j < params.size(); ++j, ++i) {
@@ -332,7 +332,7 @@ Result<SweepResults> read_results(const SweepDb& db, const std::vector<std::stri
   auto columns = db.parameter_columns();
   if (!columns) return columns.error();
   out.params = *columns;
-  std::string sql = "SELECT run_id, run_index, scenario, scenario_sha256, variant, sampling, seed";
+  std::string sql = "SELECT run_id, run_index, scenario, scenario_sha256, guide, sampling, seed";
   for (const auto& c : out.params) sql += ", " + quote_identifier(c);
   sql += ", status, error, wall_s, finished_utc FROM runs ORDER BY run_index, run_id";
   Statement st(db.handle(), sql);
@@ -344,7 +344,7 @@ Result<SweepResults> read_results(const SweepDb& db, const std::vector<std::stri
     row.run_index = static_cast<std::size_t>(st.integer(1));
     row.scenario = st.text(2);
     row.scenario_sha256 = st.text(3);
-    row.variant = st.text(4);
+    row.guide = st.text(4);
     row.sampling = st.text(5);
     row.seed = static_cast<int>(st.integer(6));
     int col = 7;

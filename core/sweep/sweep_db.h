@@ -3,12 +3,12 @@
 // The results database of a sweep or tune: DIR/sweep.sqlite (SQLite 3).
 //
 //   sweep(key TEXT PRIMARY KEY, value TEXT)     what the database holds: format
-//       ("apfplan.sweepdb/1"), kind (sweep | tune), name, source (the sweep file's path),
+//       ("apfplan.sweepdb/2"), kind (sweep | tune), name, source (the sweep file's path),
 //       sha256 (of its bytes), spec (its text), run_count (runs of the whole expansion),
 //       parameters (JSON list of the swept parameters), created_utc, apfplan_version,
 //       git_revision
 //   runs(run_id TEXT PRIMARY KEY, run_index INTEGER, scenario TEXT, scenario_sha256 TEXT,
-//        variant TEXT, sampling TEXT, seed INTEGER, "<param>" ... one column per swept
+//        guide TEXT, sampling TEXT, seed INTEGER, "<param>" ... one column per swept
 //        parameter named after it (REAL; INTEGER for integer, TEXT for choice parameters),
 //        status TEXT (ok | collision | error), error TEXT, wall_s REAL, finished_utc TEXT)
 //   metrics(run_id TEXT, metric TEXT, value REAL, PRIMARY KEY (run_id, metric))
@@ -47,7 +47,7 @@ struct sqlite3;
 
 namespace apfplan::sweep {
 
-inline constexpr std::string_view kDbFormat = "apfplan.sweepdb/1";
+inline constexpr std::string_view kDbFormat = "apfplan.sweepdb/2";
 inline constexpr std::string_view kDbFileName = "sweep.sqlite";
 
 /// DIR/sweep.sqlite when `path` is an existing directory, else `path` itself.
@@ -127,7 +127,7 @@ class SweepDb {
 struct ResultRow {
   std::string run_id;
   std::size_t run_index = 0;
-  std::string scenario, scenario_sha256, variant, sampling;
+  std::string scenario, scenario_sha256, guide, sampling;
   int seed = 0;
   std::vector<double> values;       ///< per parameter column (a choice's index)
   std::vector<std::string> labels;  ///< the same as text ("40", "lanes")

@@ -148,15 +148,15 @@ Factor numeric(const SweepResults& results, std::size_t column) {
 }
 
 std::vector<std::string> run_cells(const SweepResults& r, const ResultRow& row) {
-  std::vector<std::string> cells = {"`" + row.run_id + "`", row.scenario, row.variant,
-                                    row.sampling, std::to_string(row.seed)};
+  std::vector<std::string> cells = {"`" + row.run_id + "`", row.scenario, row.guide, row.sampling,
+                                    std::to_string(row.seed)};
   for (const auto& label : row.labels) cells.push_back(label);
   (void)r;
   return cells;
 }
 
 std::vector<std::string> run_header(const SweepResults& r) {
-  std::vector<std::string> cells = {"run id", "scenario", "variant", "sampling", "seed"};
+  std::vector<std::string> cells = {"run id", "scenario", "guide", "sampling", "seed"};
   for (const auto& p : r.params) cells.push_back(p);
   return cells;
 }
@@ -310,7 +310,7 @@ const std::vector<ReportMetric>& report_metrics() {
 
 std::vector<Factor> sweep_factors(const SweepResults& results) {
   std::vector<Factor> out;
-  Factor v = categorical(results, "variant", [](const ResultRow& r) { return r.variant; });
+  Factor v = categorical(results, "guide", [](const ResultRow& r) { return r.guide; });
   if (v.labels.size() > 1) out.push_back(std::move(v));
   Factor s = categorical(results, "sampling", [](const ResultRow& r) { return r.sampling; });
   if (s.labels.size() > 1) out.push_back(std::move(s));
@@ -421,7 +421,7 @@ void append_best_and_worst(std::string& out, const SweepResults& results, std::s
     std::vector<std::string> header = {"rank"};
     for (auto& c : run_header(results)) header.push_back(c);
     header.push_back(m.label);
-    table_header(out, header, 5);  // rank, run id, scenario, variant, sampling
+    table_header(out, header, 5);  // rank, run id, scenario, guide, sampling
     const auto add = [&](const std::vector<std::size_t>& idx, const std::string& tag) {
       for (std::size_t r = 0; r < idx.size(); ++r) {
         std::vector<std::string> cells = {tag + " " + std::to_string(r + 1)};

@@ -8,7 +8,7 @@
 //   smoothness.yaw_rate_rms_radps yaw-rate RMS [rad/s]                        lower is better
 //   timing.plan_ms_median         median planning time per cycle [ms]          lower is better
 // For each: the best and the worst runs. For each factor that takes more than one value
-// (variant, sampling, and every swept parameter): the mean of each headline metric per
+// (guide, sampling, and every swept parameter): the mean of each headline metric per
 // level of the factor, over all runs at that level (so over every scenario, seed and value
 // of the other factors: for a full grid these are the marginal means of the design), and a
 // summary of effect sizes (the spread of the level means). Levels are the distinct values;
@@ -42,7 +42,7 @@ const std::vector<ReportMetric>& report_metrics();
 
 /// A factor of the sweep and the level of each run.
 struct Factor {
-  std::string name;                 ///< "variant", "sampling" or a parameter name
+  std::string name;                 ///< "guide", "sampling" or a parameter name
   std::vector<std::string> labels;  ///< one per level, in increasing order
   std::vector<double> coordinates;  ///< per level: value or bin centre (NaN: categorical)
   bool log_bins = false;            ///< levels are bins in log10 of the value
@@ -50,7 +50,7 @@ struct Factor {
   bool is_parameter = false;
 };
 
-/// The factors with more than one level: variant, sampling, then the parameter columns.
+/// The factors with more than one level: guide, sampling, then the parameter columns.
 std::vector<Factor> sweep_factors(const SweepResults& results);
 
 /// Mean of `metric` over the runs at each level of the factor (finite values only; NaN when

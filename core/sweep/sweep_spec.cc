@@ -24,19 +24,19 @@ using spec_json::registry_index;
 constexpr int kMaxListValues = 100000;
 constexpr int kMaxSeed = 2147483647;
 
-std::vector<GuideKind> read_variants(const JsonReader& r) {
+std::vector<Guide> read_guides(const JsonReader& r) {
   const std::string expected = "traditional | dp | rrt | apf";
   if (r.is_string()) {
-    if (r.string() == "all") return {std::begin(kAllGuideKinds), std::end(kAllGuideKinds)};
+    if (r.string() == "all") return {std::begin(kAllGuides), std::end(kAllGuides)};
     r.fail("must be \"all\" or a list of " + expected + " (got " + sj::describe(r.json()) + ")");
   }
-  if (r.size() == 0) r.fail("must list at least one variant (" + expected + ")");
-  std::vector<GuideKind> out;
+  if (r.size() == 0) r.fail("must list at least one guide (" + expected + ")");
+  std::vector<Guide> out;
   for (std::size_t i = 0; i < r.size(); ++i) {
     const JsonReader e = r.element(i);
-    const auto kind = e.is_string() ? parse_guide_kind(e.string()) : std::nullopt;
+    const auto kind = e.is_string() ? parse_guide(e.string()) : std::nullopt;
     if (!kind) e.fail("must be one of " + expected + " (got " + sj::describe(e.json()) + ")");
-    if (std::find(out.begin(), out.end(), *kind) != out.end()) e.fail("duplicate variant");
+    if (std::find(out.begin(), out.end(), *kind) != out.end()) e.fail("duplicate guide");
     out.push_back(*kind);
   }
   return out;
@@ -180,14 +180,14 @@ DrawSpec read_draw(const JsonReader& r) {
 
 SweepSpec read_sweep(const JsonReader& root, const std::filesystem::path& base_dir) {
   spec_json::check_schema(root, kSweepSchema);  // before the keys: another schema has others
-  root.check_keys({"schema", "name", "description", "scenarios", "variants", "sampling", "seeds",
-                   "parameters", "draw"});
+  root.check_keys({"schema", "name", "description", "scenarios", "guides", "variants", "sampling",
+                   "seeds", "parameters", "draw"});
   SweepSpec spec;
   spec.name = spec_json::read_name(root);
   spec.description = root.optional_string("description", "");
   spec.scenarios = spec_json::read_scenario_entries(root.required("scenarios"), base_dir);
-  const auto variants = root.optional("variants");
-  spec.variants = variants ? read_variants(*variants) : std::vector<GuideKind>{GuideKind::kApf};
+  const auto guides = spec_json::optional_renamed(root, "guides", "variants");
+  spec.guides = guides ? read_guides(*guides) : std::vector<Guide>{Guide::kApf};
   const auto sampling = root.optional("sampling");
   spec.sampling =
       sampling ? read_sampling(*sampling) : std::vector<SamplingMode>{SamplingMode::kAdaptive};
@@ -211,9 +211,9 @@ SweepSpec read_sweep(const JsonReader& root, const std::filesystem::path& base_d
     }
   }
   // The size of the product, without overflow.
-  double runs = static_cast<double>(spec.scenarios.size() * spec.variants.size() *
-                                    spec.sampling.size()) *
-                static_cast<double>(std::max<std::size_t>(1, spec.seeds.size()));
+  double runs =
+      static_cast<double>(spec.scenarios.size() * spec.guides.size() * spec.sampling.size()) *
+      static_cast<double>(std::max<std::size_t>(1, spec.seeds.size()));
   for (const SweepParam& p : spec.params) {
     if (!p.drawn) runs *= static_cast<double>(p.values.size());
   }
@@ -248,11 +248,12 @@ std::string canonical_value(const ParamSpec& spec, double value) {
   return std::string(buf, res.ptr);
 }
 
-std::string run_id(std::string_view scenario_sha256, GuideKind variant, SamplingMode sampling,
-                   int seed, const std::vector<const ParamSpec*>& params,
-                   const std::vector<double>& values) {
+std::string run_id(std::string_view scenario_sha256, Guide guide, SamplingMode sampling, int seed,
+                   const std::vector<const ParamSpec*>& params, const std::vector<double>& values) {
+  // The id's text keeps the word it had before the guide line was called `guide` everywhere
+  // (issue 28), so that run ids, and the resumption of sweeps by them, stay as they were.
   std::string text = "apfplan.run/1\nscenario_sha256=" + std::string(scenario_sha256) +
-                     "\nvariant=" + std::string(to_string(variant)) +
+                     "\nvariant=" + std::string(to_string(guide)) +
                      "\nsampling=" + std::string(to_string(sampling)) +
                      "\nseed=" + std::to_string(seed) + "\n";
   std::vector<std::size_t> order(params.size());
@@ -324,13 +325,13 @@ std::vector<std::vector<double>> draw_values(const SweepSpec& spec,
 }
 
 // Appends the run with these values, or the error that its parameters give.
-Status add_run(const SweepSpec& spec, std::size_t s, GuideKind variant, SamplingMode mode, int seed,
+Status add_run(const SweepSpec& spec, std::size_t s, Guide guide, SamplingMode mode, int seed,
                const std::vector<double>& values, SweepPlan& plan) {
   const Scenario& scenario = plan.scenarios[s];
   SweepRun run;
   run.index = plan.runs.size();
   run.scenario = s;
-  run.variant = variant;
+  run.guide = guide;
   run.sampling = mode;
   run.seed = seed;
   run.values = values;
@@ -346,7 +347,7 @@ Status add_run(const SweepSpec& spec, std::size_t s, GuideKind variant, Sampling
         spec.source_path, pointer,
         message + " in run " + std::to_string(run.index) + " (scenario " + scenario.name + ")");
   }
-  run.id = run_id(scenario.sha256, variant, mode, seed, plan.params, values);
+  run.id = run_id(scenario.sha256, guide, mode, seed, plan.params, values);
   plan.runs.push_back(std::move(run));
   return {};
 }
@@ -376,7 +377,7 @@ Result<SweepPlan> expand_sweep(const SweepSpec& spec) {
     const std::vector<int> seeds = spec.seeds.empty()
                                        ? std::vector<int>{plan.scenarios[s].params.simulation.seed}
                                        : spec.seeds;
-    for (const GuideKind variant : spec.variants) {
+    for (const Guide guide : spec.guides) {
       for (const SamplingMode mode : spec.sampling) {
         for (const int seed : seeds) {
           for (std::size_t c = 0; c < combinations; ++c) {
@@ -389,7 +390,7 @@ Result<SweepPlan> expand_sweep(const SweepSpec& spec) {
             }
             for (const std::vector<double>& sample : drawn_values) {
               for (std::size_t d = 0; d < drawn.size(); ++d) values[drawn[d]] = sample[d];
-              if (Status st = add_run(spec, s, variant, mode, seed, values, plan); !st) {
+              if (Status st = add_run(spec, s, guide, mode, seed, values, plan); !st) {
                 return st.error();
               }
             }

@@ -7,7 +7,7 @@
 //     "name": "nightly",                          1-64 of [A-Za-z0-9_-]
 //     "description": "...",                       optional
 //     "scenarios": ["../paper_*.json", "../s_curve.json"],
-//     "variants": ["apf", "traditional"],         or "all"; default ["apf"]
+//     "guides": ["apf", "traditional"],         or "all"; default ["apf"]
 //     "sampling": ["adaptive"],                   or "both"; default ["adaptive"]
 //     "seeds": [1, 2, 3],                         or {"from": 1, "to": 10}; default: each
 //                                                 scenario's own simulation.seed
@@ -31,7 +31,7 @@
 // parameter does not change the draw) mapped onto [from, to], rounded to 10 significant
 // digits (integers to the nearest integer).
 //
-// The runs are the Cartesian product scenarios x variants x sampling x seeds x (the values
+// The runs are the Cartesian product scenarios x guides x sampling x seeds x (the values
 // of every list or range parameter) x (the draw's samples, when some parameter is drawn), in
 // that order (the first listed factor varies slowest; parameters in registry order). Each
 // run gets the scenario's parameters with the seed and the swept values applied on top, and
@@ -89,7 +89,7 @@ struct SweepSpec {
   std::string sha256;       ///< of the file's bytes
   std::string text;         ///< the file's bytes (stored in the results database)
   std::vector<ScenarioEntry> scenarios;
-  std::vector<GuideKind> variants;
+  std::vector<Guide> guides;
   std::vector<SamplingMode> sampling;
   std::vector<int> seeds;   ///< empty: each scenario's own simulation.seed
   std::vector<SweepParam> params;  ///< registry order
@@ -102,13 +102,13 @@ Result<SweepSpec> load_sweep(const std::filesystem::path& path);
 Result<SweepSpec> parse_sweep(std::string_view text, std::string_view source,
                               const std::filesystem::path& base_dir);
 
-/// One run of an expansion: which scenario, variant, sampling and seed, and one value per
+/// One run of an expansion: which scenario, guide, sampling and seed, and one value per
 /// swept parameter (SweepPlan::params order; a choice's index).
 struct SweepRun {
   std::size_t index = 0;     ///< position in the expansion
   std::string id;            ///< run_id()
   std::size_t scenario = 0;  ///< into SweepPlan::scenarios
-  GuideKind variant = GuideKind::kApf;
+  Guide guide = Guide::kApf;
   SamplingMode sampling = SamplingMode::kAdaptive;
   int seed = 0;
   std::vector<double> values;
@@ -138,11 +138,10 @@ std::string canonical_value(const ParamSpec& spec, double value);
 /// The first 16 hex digits of the sha256 of
 ///   "apfplan.run/1\nscenario_sha256=H\nvariant=V\nsampling=S\nseed=N\n" + "NAME=VALUE\n"...
 /// with one NAME=VALUE line per swept parameter in registry order (canonical_value). Equal
-/// for the same scenario bytes, variant, sampling, seed and parameter values, whatever sweep
+/// for the same scenario bytes, guide, sampling, seed and parameter values, whatever sweep
 /// or tune file asked for the run and wherever it sits in an expansion.
-std::string run_id(std::string_view scenario_sha256, GuideKind variant, SamplingMode sampling,
-                   int seed, const std::vector<const ParamSpec*>& params,
-                   const std::vector<double>& values);
+std::string run_id(std::string_view scenario_sha256, Guide guide, SamplingMode sampling, int seed,
+                   const std::vector<const ParamSpec*>& params, const std::vector<double>& values);
 
 /// The scenario of one run: a copy of the plan's scenario with simulation.seed and the swept
 /// values set (they were checked by expand_sweep, so this cannot fail for its runs).

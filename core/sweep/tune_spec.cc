@@ -49,8 +49,8 @@ TuneParam read_tune_param(const JsonReader& r, const ParamSpec& spec) {
 
 TuneSpec read_tune(const JsonReader& root, const std::filesystem::path& base_dir) {
   spec_json::check_schema(root, kTuneSchema);
-  root.check_keys({"schema", "name", "description", "scenarios", "suite", "variant", "sampling",
-                   "seed", "algorithm", "max_evaluations", "initial_step", "parameters",
+  root.check_keys({"schema", "name", "description", "scenarios", "suite", "guide", "variant",
+                   "sampling", "seed", "algorithm", "max_evaluations", "initial_step", "parameters",
                    "objective", "weights"});
   TuneSpec spec;
   spec.name = spec_json::read_name(root);
@@ -69,12 +69,12 @@ TuneSpec read_tune(const JsonReader& root, const std::filesystem::path& base_dir
     spec.scenarios = spec_json::read_scenario_entries(root.required("scenarios"), base_dir);
   }
   {
-    const JsonReader v = root.required("variant");
-    const auto kind = v.is_string() ? parse_guide_kind(v.string()) : std::nullopt;
+    const JsonReader v = spec_json::required_renamed(root, "guide", "variant");
+    const auto kind = v.is_string() ? parse_guide(v.string()) : std::nullopt;
     if (!kind) {
       v.fail("must be one of traditional | dp | rrt | apf (got " + sj::describe(v.json()) + ")");
     }
-    spec.variant = *kind;
+    spec.guide = *kind;
   }
   if (root.has("sampling")) {
     spec.sampling = root.required_choice("sampling", {"adaptive", "uniform"}) == 0

@@ -185,11 +185,11 @@ std::vector<std::size_t> add_evaluation_runs(const TuneSpec& spec, SweepPlan& pl
     SweepRun run;
     run.index = static_cast<std::size_t>(e.index) * plan.scenarios.size() + s;
     run.scenario = s;
-    run.variant = spec.variant;
+    run.guide = spec.guide;
     run.sampling = spec.sampling;
     run.seed = spec.seed ? *spec.seed : plan.scenarios[s].params.simulation.seed;
     run.values = e.values;
-    run.id = run_id(plan.scenarios[s].sha256, run.variant, run.sampling, run.seed, plan.params,
+    run.id = run_id(plan.scenarios[s].sha256, run.guide, run.sampling, run.seed, plan.params,
                     run.values);
     e.run_ids.push_back(run.id);
     indices.push_back(plan.runs.size());

@@ -64,10 +64,10 @@ TEST(BenchmarkFiles, ShardsSplitTheSortedListAsSweepDoes) {
   EXPECT_EQ(shard_files(files, {3, 7}), (std::vector<std::string>{"c"}));
 }
 
-BenchmarkRow run_row(const std::string& file, const std::string& variant, bool solved_run) {
+BenchmarkRow run_row(const std::string& file, const std::string& guide, bool solved_run) {
   BenchmarkRow r;
   r.file = file;
-  r.variant = variant;
+  r.guide = guide;
   r.evidence = {solved_run, 4.0, 3.0, 5.0, 0, 1.0, solved_run};
   r.solved = solved(r.evidence);
   r.feasibility.checked = true;
@@ -83,17 +83,17 @@ BenchmarkRow run_row(const std::string& file, const std::string& variant, bool s
   return r;
 }
 
-BenchmarkRow refused_row(const std::string& file, const std::string& variant) {
+BenchmarkRow refused_row(const std::string& file, const std::string& guide) {
   BenchmarkRow r;
   r.file = file;
-  r.variant = variant;
+  r.guide = guide;
   r.refusal = file + ": /commonRoad/lanelet[@id='3']: a junction | two successors";
   return r;
 }
 
 BenchmarkRecord sample_record() {
   BenchmarkRecord rec;
-  rec.variants = {"dp", "apf"};
+  rec.guides = {"dp", "apf"};
   rec.overrides = {"simulation.duration=3"};
   rec.files_total = 3;
   rec.rows = {run_row("a.xml", "dp", true),  run_row("a.xml", "apf", false),
@@ -117,10 +117,10 @@ std::vector<std::string> column(const Table& t, const std::string& name) {
   return out;
 }
 
-TEST(BenchmarkTables, PerVariantCountsFilesRunsAndShares) {
-  const Table t = variants_table(sample_record());
+TEST(BenchmarkTables, PerGuideCountsFilesRunsAndShares) {
+  const Table t = guides_table(sample_record());
   ASSERT_EQ(t.rows.size(), 2u);
-  EXPECT_EQ(column(t, "variant"), (std::vector<std::string>{"dp", "apf"}));
+  EXPECT_EQ(column(t, "guide"), (std::vector<std::string>{"dp", "apf"}));
   EXPECT_EQ(column(t, "files solved"), (std::vector<std::string>{"1", "0"}));
   EXPECT_EQ(column(t, "files imported"), (std::vector<std::string>{"2", "2"}));
   EXPECT_EQ(column(t, "files given"), (std::vector<std::string>{"3", "3"}));
@@ -160,7 +160,7 @@ TEST(BenchmarkRecordFile, ReadsBackToTheSameTables) {
   auto back = record_from_json(nlohmann::json::parse(text), "benchmark.json");
   ASSERT_TRUE(back) << back.error().message;
   EXPECT_EQ(files_table(back->rows).csv(), files_table(rec.rows).csv());
-  EXPECT_EQ(variants_table(*back).csv(), variants_table(rec).csv());
+  EXPECT_EQ(guides_table(*back).csv(), guides_table(rec).csv());
   EXPECT_EQ(back->rows[1].feasibility.first->what, "steering_rate");
   EXPECT_TRUE(std::isnan(back->rows[2].ttc_min_s));
   nlohmann::json broken = nlohmann::json::parse(text);
@@ -197,7 +197,7 @@ TEST(BenchmarkMerge, JoinsShardsInTheOrderOfTheWholeSet) {
   ASSERT_TRUE(merged) << merged.error().message;
   EXPECT_TRUE(notes.empty());
   EXPECT_EQ(files_table(merged->rows).csv(), files_table(whole.rows).csv());
-  EXPECT_EQ(variants_table(*merged).csv(), variants_table(whole).csv());
+  EXPECT_EQ(guides_table(*merged).csv(), guides_table(whole).csv());
   EXPECT_EQ(merged->shard.count, 1u);
   // A shard given twice: each file kept once, and said so; a missing shard is said too.
   merged = merge_records({tmp.path() / "s1", tmp.path() / "s1"}, &notes);
@@ -211,14 +211,13 @@ TEST(BenchmarkMerge, JoinsShardsInTheOrderOfTheWholeSet) {
 TEST(BenchmarkMerge, RefusesRecordsOfAnotherBenchmark) {
   TempDir tmp;
   BenchmarkRecord a = sample_record(), b = sample_record();
-  b.variants = {"dp"};
+  b.guides = {"dp"};
   ASSERT_TRUE(write_benchmark(tmp.path() / "a", a));
   ASSERT_TRUE(write_benchmark(tmp.path() / "b", b));
   auto merged = merge_records({tmp.path() / "a", tmp.path() / "b"});
   ASSERT_FALSE(merged);
   EXPECT_EQ(
-      merged.error().message.rfind((tmp.path() / "b").string() + ": variants dp, but dp, apf", 0),
-      0u)
+      merged.error().message.rfind((tmp.path() / "b").string() + ": guides dp, but dp, apf", 0), 0u)
       << merged.error().message;
   merged = merge_records({tmp.path() / "nothing"});
   ASSERT_FALSE(merged);

@@ -47,7 +47,7 @@ RunResult benchmark(std::vector<std::string> files, const fs::path& out,
                     const std::vector<std::string>& options) {
   std::vector<std::string> args = {"benchmark"};
   args.insert(args.end(), files.begin(), files.end());
-  args.insert(args.end(), {"--out", out.string(), "--variants", "dp,apf"});
+  args.insert(args.end(), {"--out", out.string(), "--guides", "dp,apf"});
   args.insert(args.end(), options.begin(), options.end());
   return run_apfplan(args);
 }
@@ -92,7 +92,7 @@ TEST(BenchmarkCli, JobsAndShardsChangeNothingButTheTimingColumns) {
   expect_same_tables(one, two);
 
   const apfplan::CsvData rows = apfplan::parse_csv(slurp(one / "benchmark.csv"));
-  ASSERT_EQ(rows.rows.size(), 6u);  // 3 files x 2 variants, in sorted path order
+  ASSERT_EQ(rows.rows.size(), 6u);  // 3 files x 2 guides, in sorted path order
   const std::size_t refused = 2 * refused_index();
   EXPECT_EQ(rows.rows[0][0], inputs()[0]);
   EXPECT_EQ(rows.rows[refused][0], inputs()[refused_index()]);
@@ -120,8 +120,8 @@ TEST(BenchmarkCli, EveryRunWritesASolutionThatValidates) {
   TempDir tmp;
   const RunResult r = benchmark({(kBenchData / "DEU_Test-1_1_T-1.xml").string()}, tmp.path(), {"--jobs", "2"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  for (const char* variant : {"dp", "apf"}) {
-    const fs::path dir = tmp.path() / "runs" / "DEU_Test-1_1_T-1" / variant;
+  for (const char* guide : {"dp", "apf"}) {
+    const fs::path dir = tmp.path() / "runs" / "DEU_Test-1_1_T-1" / guide;
     for (const char* f : {"ego.csv", "obstacles.csv", "summary.json", "solution.xml"}) {
       EXPECT_TRUE(fs::exists(dir / f)) << dir / f;
     }
@@ -146,7 +146,7 @@ TEST(BenchmarkCli, BadArgumentsExitTwoWithOneLine) {
       {"benchmark", (tmp.path() / "empty").string(), "--out", out},
       {"benchmark", inputs()[0], "--out", out, "--set", "no.such=1"},
       {"benchmark", inputs()[0], "--out", out, "--shard", "3/2"},
-      {"benchmark", inputs()[0], "--out", out, "--variants", "apf,nope"},
+      {"benchmark", inputs()[0], "--out", out, "--guides", "apf,nope"},
       {"benchmark", inputs()[0]},
       {"benchmark", "--merge", (tmp.path() / "empty").string(), "--out", out},
       {"benchmark", "--merge", (tmp.path() / "empty").string(), "--out", out, "--jobs", "2"},
@@ -181,10 +181,10 @@ TEST(BenchmarkCli, SlurmScriptSubmitsAnArrayAndADependentMergeThatRun) {
   const fs::path out = tmp.path() / "slurm";
   const std::string env = "APFPLAN='" + kBinary.string() + "' ";
   const std::string tail =
-      " '" + out.string() + "' 2 -- '" + inputs()[0] + "' '" + inputs()[2] + "' --variants apf";
+      " '" + out.string() + "' 2 -- '" + inputs()[0] + "' '" + inputs()[2] + "' --guides apf";
   ASSERT_EQ(sh("PATH='" + stub.parent_path().string() + "':\"$PATH\" " + env + "bash '" +
                    script.string() + "' '" + out.string() + "' 2 --partition=short -- '" +
-                   inputs()[0] + "' '" + inputs()[2] + "' --variants apf",
+                   inputs()[0] + "' '" + inputs()[2] + "' --guides apf",
                log),
             0)
       << slurp(log);

@@ -90,7 +90,7 @@ TEST(CommonRoadCli, ImportWritesAScenarioThatValidatesAndRuns) {
   EXPECT_EQ(r.out, "ok USA_US101-3_3_T-1\n");
 }
 
-TEST(CommonRoadCli, ShippedScenariosRunWithFourVariantsAndValidSolutions) {
+TEST(CommonRoadCli, ShippedScenariosRunWithFourGuidesAndValidSolutions) {
   APFPLAN_SKIP_WITHOUT_SHARED();
   TempDir tmp;
   std::vector<std::string> args = {"run"};
@@ -104,8 +104,8 @@ TEST(CommonRoadCli, ShippedScenariosRunWithFourVariantsAndValidSolutions) {
   for (const std::string scenario : {"USA_US101-3_3_T-1", "ZAM_Tutorial-1_1_T-1", "DEU_Test-1_1_T-1"}) {
     // The imported scenario is kept beside the runs, and loads.
     EXPECT_EQ(run_apfplan({"validate", (tmp.path() / scenario / "scenario.json").string()}).exit_code, 0);
-    for (const std::string variant : {"traditional", "dp", "rrt", "apf"}) {
-      const fs::path dir = tmp.path() / scenario / variant;
+    for (const std::string guide : {"traditional", "dp", "rrt", "apf"}) {
+      const fs::path dir = tmp.path() / scenario / guide;
       const auto summary = nlohmann::json::parse(slurp(dir / "summary.json"));
       ASSERT_TRUE(summary.contains("goal")) << dir;
       EXPECT_TRUE(summary["goal"]["reached"].is_boolean());

@@ -2,6 +2,8 @@
 // importer: the smoothed reference line follows the route's lanelet centre polyline, Frenet
 // round trips hold on it, the imported obstacles are where the file's states put them at
 // their time steps, and the lane widths are those between the lanelets' bounds.
+#include "core/commonroad/importer.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -10,8 +12,7 @@
 #include <sstream>
 #include <string>
 
-#include "core/commonroad/importer.h"
-#include "core/eval/goal.h"
+#include "core/eval/goal_reached.h"
 #include "core/geometry/frenet.h"
 #include "core/scenario/point_road.h"
 #include "core/sim/obstacle_motion.h"

@@ -289,7 +289,7 @@ TEST(FitLine, RecoversAKnownLineAndTheTextbookStandardError) {
 TEST(Passes, ARealRunsCountsAddUpAndAgreeWithTheClearanceMetrics) {
   const Scenario sc = testing::shipped("paper_static");
   PlannerConfig config;
-  config.guide = GuideKind::kApf;
+  config.guide = Guide::kApf;
   Simulator sim(sc, sc.params, config);
   const SimulationResult result = sim.run();
   const RunMetrics m = compute_metrics(sc, sc.params, result, "apf", "adaptive");

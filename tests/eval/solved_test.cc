@@ -4,7 +4,7 @@
 
 #include <gtest/gtest.h>
 
-#include "core/eval/goal.h"
+#include "core/eval/goal_reached.h"
 
 namespace apfplan {
 namespace {

@@ -9,12 +9,12 @@
 namespace apfplan {
 namespace {
 
-PassRow row(const std::string& scenario, const std::string& variant, const std::string& group,
+PassRow row(const std::string& scenario, const std::string& guide, const std::string& group,
             const std::string& pass, const std::string& filter, int steps, int in_band, int below,
             int above) {
   PassRow r;
   r.scenario = scenario;
-  r.variant = variant;
+  r.guide = guide;
   r.obstacle = group + "_1";
   r.group = group;
   r.kind = group == "cyclist" ? "bicycle" : "vehicle";
@@ -73,22 +73,22 @@ std::vector<PassRow> sample_rows() {
   return rows;
 }
 
-const GroupAggregate& find(const std::vector<GroupAggregate>& all, const std::string& variant,
+const GroupAggregate& find(const std::vector<GroupAggregate>& all, const std::string& guide,
                            const std::string& group) {
   for (const GroupAggregate& a : all) {
-    if (a.variant == variant && a.group == group) return a;
+    if (a.guide == guide && a.group == group) return a;
   }
-  ADD_FAILURE() << "no aggregate " << variant << " / " << group;
+  ADD_FAILURE() << "no aggregate " << guide << " / " << group;
   return all.front();
 }
 
 TEST(Generalisation, AggregatesPoolCountedStepsAndSayWhyPassesAreNotCounted) {
   const auto agg = aggregate_passes(sample_rows());
-  // Variant rows first (apf, dp), then groups.
+  // Guide rows first (apf, dp), then groups.
   ASSERT_GE(agg.size(), 2u);
-  EXPECT_EQ(agg[0].variant, "apf");
+  EXPECT_EQ(agg[0].guide, "apf");
   EXPECT_EQ(agg[0].group, "all");
-  EXPECT_EQ(agg[1].variant, "dp");
+  EXPECT_EQ(agg[1].guide, "dp");
   EXPECT_EQ(agg[1].group, "all");
   const GroupAggregate& apf = agg[0];
   EXPECT_EQ(apf.runs, 2);
@@ -132,7 +132,7 @@ TEST(Generalisation, AggregatesPoolCountedStepsAndSayWhyPassesAreNotCounted) {
   // Groups are listed in their fixed order, only those present.
   std::vector<std::string> apf_groups;
   for (const auto& a : agg) {
-    if (a.variant == "apf" && a.group != "all") apf_groups.push_back(a.group);
+    if (a.guide == "apf" && a.group != "all") apf_groups.push_back(a.group);
   }
   EXPECT_EQ(apf_groups, (std::vector<std::string>{"car", "truck", "cyclist", "pedestrian"}));
 }

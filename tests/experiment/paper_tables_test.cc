@@ -15,7 +15,7 @@
 namespace apfplan {
 namespace {
 
-const std::vector<std::string> kVariants = {"traditional", "dp", "rrt", "apf"};
+const std::vector<std::string> kGuides = {"traditional", "dp", "rrt", "apf"};
 
 ClearanceMetrics passing(const std::string& id, double gap_min, double gap_max, double offset) {
   ClearanceMetrics c;
@@ -29,10 +29,10 @@ ClearanceMetrics passing(const std::string& id, double gap_min, double gap_max, 
   return c;
 }
 
-RunMetrics run(const std::string& scenario, const std::string& variant) {
+RunMetrics run(const std::string& scenario, const std::string& guide) {
   RunMetrics m;
   m.scenario = scenario;
-  m.variant = variant;
+  m.guide = guide;
   m.sampling = "adaptive";
   m.target_speed = 9.72;
   m.progress = 190.0;
@@ -44,7 +44,7 @@ RepeatedTiming timed(const std::string& scenario, const std::string& sampling, d
                      const std::vector<double>& wobble = {1.0, 1.0, 1.0, 1.0, 1.0}) {
   RepeatedTiming t;
   t.scenario = scenario;
-  t.variant = "apf";
+  t.guide = "apf";
   t.sampling = sampling;
   t.cycles = 201;
   for (const double w : wobble) {
@@ -71,7 +71,7 @@ void set_timing(std::vector<RepeatedTiming>& timing, double adaptive_ms, double 
 // Every statement of the paper holds.
 PaperEvidence agreeing() {
   PaperEvidence e;
-  for (const std::string& v : kVariants) {
+  for (const std::string& v : kGuides) {
     RunMetrics m = run("paper_static", v);
     const bool apf = v == "apf";
     // The RRT's obs_1 range like the paper's: from below the band into it.
@@ -84,7 +84,7 @@ PaperEvidence agreeing() {
     m.smoothness.yaw_rate_rms = v == "traditional" ? 0.09 : (apf ? 0.05 : 0.04);
     e.runs.push_back(m);
   }
-  for (const std::string& v : kVariants) {
+  for (const std::string& v : kGuides) {
     RunMetrics m = run("paper_dynamic", v);
     const bool apf = v == "apf";
     for (const char* id : {"obs_3", "obs_4", "obs_5", "obs_6"}) {
@@ -99,10 +99,10 @@ PaperEvidence agreeing() {
   set_timing(e.density, 10.0, 40.0);
   e.density_grid = "SL 2 m x 0.25 m, ST 0.25 s x 0.1 m";
   // The held-out suite: the APF in band on 95 % of its counted steps, every group >= 85 %.
-  const auto aggregate = [](const std::string& variant, const std::string& group, long long in,
+  const auto aggregate = [](const std::string& guide, const std::string& group, long long in,
                             long long below, long long above) {
     GroupAggregate g;
-    g.variant = variant;
+    g.guide = guide;
     g.group = group;
     g.counted = 10;
     g.in_band = in;
@@ -120,24 +120,24 @@ PaperEvidence agreeing() {
   return e;
 }
 
-RunMetrics& run_of(PaperEvidence& e, const std::string& scenario, const std::string& variant) {
+RunMetrics& run_of(PaperEvidence& e, const std::string& scenario, const std::string& guide) {
   for (RunMetrics& m : e.runs) {
-    if (m.scenario == scenario && m.variant == variant) return m;
+    if (m.scenario == scenario && m.guide == guide) return m;
   }
-  throw std::runtime_error("no run " + scenario + " " + variant);
+  throw std::runtime_error("no run " + scenario + " " + guide);
 }
 
-ClearanceMetrics& obstacle(PaperEvidence& e, const std::string& scenario,
-                           const std::string& variant, const std::string& id) {
-  for (ClearanceMetrics& c : run_of(e, scenario, variant).obstacles) {
+ClearanceMetrics& obstacle(PaperEvidence& e, const std::string& scenario, const std::string& guide,
+                           const std::string& id) {
+  for (ClearanceMetrics& c : run_of(e, scenario, guide).obstacles) {
     if (c.id == id) return c;
   }
   throw std::runtime_error("no obstacle " + id);
 }
 
-void remove_run(PaperEvidence& e, const std::string& scenario, const std::string& variant) {
-  std::erase_if(
-      e.runs, [&](const RunMetrics& m) { return m.scenario == scenario && m.variant == variant; });
+void remove_run(PaperEvidence& e, const std::string& scenario, const std::string& guide) {
+  std::erase_if(e.runs,
+                [&](const RunMetrics& m) { return m.scenario == scenario && m.guide == guide; });
 }
 
 const PaperComparison& row(const std::vector<PaperComparison>& rows, const std::string& id) {
@@ -386,12 +386,11 @@ TEST(PaperVsOurs, TableSaysWhatEachVerdictWasDecidedFrom) {
   EXPECT_NE(t.note.find("14 yes, 0 no, 0 no difference measured, 0 no data"), std::string::npos);
 }
 
-GroupAggregate& aggregate_of(PaperEvidence& e, const std::string& variant,
-                             const std::string& group) {
+GroupAggregate& aggregate_of(PaperEvidence& e, const std::string& guide, const std::string& group) {
   for (GroupAggregate& g : e.generalisation) {
-    if (g.variant == variant && g.group == group) return g;
+    if (g.guide == guide && g.group == group) return g;
   }
-  throw std::runtime_error("no aggregate " + variant + " " + group);
+  throw std::runtime_error("no aggregate " + guide + " " + group);
 }
 
 // Issue 14's four conditions, each alone.
@@ -423,7 +422,7 @@ TEST(PaperVsOurs, GeneralisationRowFlipsWithEachOfItsConditions) {
   // A group without counted passes does not decide; the baselines are shown, not judged.
   PaperEvidence e = agreeing();
   GroupAggregate empty;
-  empty.variant = "apf";
+  empty.guide = "apf";
   empty.group = "truck";
   e.generalisation.push_back(empty);
   aggregate_of(e, "traditional", "all").in_band = 0;

@@ -28,7 +28,7 @@ RunExperimentSpec spec_into(const fs::path& out, int jobs) {
   RunExperimentSpec spec;
   spec.scenarios.push_back(short_paper_static());
   spec.scenario_texts.push_back("{}\n");
-  spec.guides = {GuideKind::kTraditional, GuideKind::kApf};
+  spec.guides = {Guide::kTraditional, Guide::kApf};
   spec.sampling = {SamplingMode::kAdaptive};
   spec.jobs = jobs;
   spec.out = out;
@@ -56,8 +56,8 @@ TEST(RunExperiment, WritesEveryRunItsTablesAndTheManifest) {
   ASSERT_EQ(r.outcomes.size(), 2u);
   EXPECT_EQ(calls, 2);
   // Job order: the scenario's guide lines as given, whatever finished first.
-  EXPECT_EQ(r.outcomes[0].job.variant, GuideKind::kTraditional);
-  EXPECT_EQ(r.outcomes[1].job.variant, GuideKind::kApf);
+  EXPECT_EQ(r.outcomes[0].job.guide, Guide::kTraditional);
+  EXPECT_EQ(r.outcomes[1].job.guide, Guide::kApf);
   const std::string name = spec.scenarios.front().name;
   EXPECT_EQ(*read_file(out / name / "scenario.json", 1 << 10), "{}\n");
   for (const char* run : {"traditional", "apf"}) {

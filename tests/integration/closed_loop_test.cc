@@ -22,7 +22,7 @@ using testing::simulate;
 
 TEST(ClosedLoop, PaperStaticPassesBothObstaclesAndReturnsToItsLane) {
   const Scenario s = shipped("paper_static");
-  const SimulationResult r = simulate(s, GuideKind::kApf);
+  const SimulationResult r = simulate(s, Guide::kApf);
   EXPECT_EQ(r.collisions, 0);
   const RunMetrics m = compute_metrics(s, s.params, r, "apf", "adaptive");
   for (const char* id : {"obs_1", "obs_2"}) {
@@ -88,7 +88,7 @@ std::pair<double, int> least_speed_while_crossing(const Scenario& s, const Simul
 TEST(ClosedLoop, PaperDynamicSlowsYieldsAndOvertakes) {
   const Scenario s = shipped("paper_dynamic");
   ASSERT_EQ(s.params.simulation.duration, 30.0);
-  const SimulationResult r = simulate(s, GuideKind::kApf);
+  const SimulationResult r = simulate(s, Guide::kApf);
   EXPECT_EQ(r.collisions, 0);
   const RunMetrics m = compute_metrics(s, s.params, r, "apf", "adaptive");
   const double v_ref = s.ego.target_speed;
@@ -133,7 +133,7 @@ TEST(ClosedLoop, PaperDynamicSlowsYieldsAndOvertakes) {
 
 TEST(ClosedLoop, BlockedRoadStopsBeforeTheObstruction) {
   const Scenario s = shipped("blocked_road");
-  const SimulationResult r = simulate(s, GuideKind::kApf);
+  const SimulationResult r = simulate(s, Guide::kApf);
   EXPECT_EQ(r.collisions, 0);
   double barrier_face = 1e9;
   for (const auto& o : s.obstacles) barrier_face = std::min(barrier_face, o.s - 0.5 * o.length);
@@ -144,13 +144,13 @@ TEST(ClosedLoop, BlockedRoadStopsBeforeTheObstruction) {
 }
 
 // Under the sanitizers, the first 8 s of each (tests/common/workload.h).
-TEST(ClosedLoop, EveryShippedScenarioRunsWithoutCollisionForEveryVariant) {
+TEST(ClosedLoop, EveryShippedScenarioRunsWithoutCollisionForEveryGuide) {
   for (const char* name : {"paper_static", "paper_dynamic", "curved_static", "s_curve",
                            "dense_traffic", "blocked_road"}) {
     Scenario s = shipped(name);
     if (testing::kInstrumented)
       s.params.simulation.duration = std::min(s.params.simulation.duration, 8.0);
-    for (const GuideKind g : kAllGuideKinds) {
+    for (const Guide g : kAllGuides) {
       const SimulationResult r = simulate(s, g);
       EXPECT_EQ(r.collisions, 0) << name << " " << to_string(g);
       for (const EgoRecord& e : r.ego) {
@@ -168,7 +168,7 @@ TEST(ClosedLoop, EveryShippedScenarioRunsWithoutCollisionForEveryVariant) {
 // bit on another machine, and this test does not claim otherwise (docs/reliability.md).
 TEST(ClosedLoop, IsDeterministic) {
   const Scenario s = shipped("paper_dynamic");
-  for (const GuideKind g : {GuideKind::kRrt, GuideKind::kApf}) {
+  for (const Guide g : {Guide::kRrt, Guide::kApf}) {
     const SimulationResult a = simulate(s, g), b = simulate(s, g);
     ASSERT_EQ(a.ego.size(), b.ego.size());
     for (std::size_t k = 0; k < a.ego.size(); ++k) {
@@ -184,7 +184,7 @@ TEST(ClosedLoop, IsDeterministic) {
 TEST(ClosedLoop, KinematicBicycleTracksThePlanWithoutCollision) {
   Scenario s = shipped("paper_static");
   s.params.simulation.tracking = Tracking::kKinematicBicycle;
-  const SimulationResult r = simulate(s, GuideKind::kApf);
+  const SimulationResult r = simulate(s, Guide::kApf);
   EXPECT_EQ(r.collisions, 0);
   const RunMetrics m = compute_metrics(s, s.params, r, "apf", "adaptive");
   EXPECT_TRUE(clearance_of(m, "obs_1").overtaken);

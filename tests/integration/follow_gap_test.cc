@@ -35,7 +35,7 @@ Following follow(double time_gap) {
   Scenario sc = one_lane_behind_a_car();
   sc.params.st.follow_time_gap = time_gap;
   PlannerConfig config;
-  config.guide = GuideKind::kApf;
+  config.guide = Guide::kApf;
   const SimulationResult r = Simulator(sc, sc.params, config).run();
   Following f;
   f.collisions = r.collisions;

@@ -30,7 +30,7 @@ Scenario goal_road(double speed, int first, int last, const std::string& goal_sp
   return testing::imported_scenario(body, "goal.xml");
 }
 
-RunMetrics run(const Scenario& sc, GuideKind guide) {
+RunMetrics run(const Scenario& sc, Guide guide) {
   PlannerConfig config;
   config.guide = guide;
   const SimulationResult r = Simulator(sc, sc.params, config).run();
@@ -42,7 +42,7 @@ RunMetrics run(const Scenario& sc, GuideKind guide) {
 TEST(GoalArrival, TooEarlyIsAvoidedByHoldingBack) {
   const Scenario sc = goal_road(15.0, 180, 200);
   EXPECT_DOUBLE_EQ(sc.ego.target_speed, 20.0);
-  for (const GuideKind g : {GuideKind::kTraditional, GuideKind::kDp, GuideKind::kRrt, GuideKind::kApf}) {
+  for (const Guide g : {Guide::kTraditional, Guide::kDp, Guide::kRrt, Guide::kApf}) {
     const RunMetrics m = run(sc, g);
     EXPECT_EQ(m.goal_reached, 1) << static_cast<int>(g);
     EXPECT_GE(m.goal_reached_time, 18.0 - 1e-9) << static_cast<int>(g);
@@ -56,7 +56,7 @@ TEST(GoalArrival, TooEarlyIsAvoidedByHoldingBack) {
 TEST(GoalArrival, TooLateIsAvoidedBySpeedingUpWithinTheLimit) {
   Scenario sc = goal_road(5.0, 140, 160);
   sc.ego.target_speed = 5.0;
-  const RunMetrics m = run(sc, GuideKind::kApf);
+  const RunMetrics m = run(sc, Guide::kApf);
   EXPECT_EQ(m.goal_reached, 1);
   EXPECT_GE(m.goal_reached_time, 14.0 - 1e-9);
   EXPECT_LE(m.goal_reached_time, 16.0 + 1e-9);
@@ -71,7 +71,7 @@ TEST(GoalArrival, HoldingBackStopsAtTheSpeedOfTheCarBehind) {
   auto sc = load_commonroad(testing::shared_real() / "USA_US101-5_1_T-1.xml");
   ASSERT_TRUE(sc.ok()) << sc.error().message;
   ASSERT_TRUE(sc->goal.has_value());
-  for (const GuideKind g : {GuideKind::kTraditional, GuideKind::kDp, GuideKind::kApf}) {
+  for (const Guide g : {Guide::kTraditional, Guide::kDp, Guide::kApf}) {
     EXPECT_EQ(run(*sc, g).collision_steps, 0) << static_cast<int>(g);
   }
 }
@@ -80,7 +80,7 @@ TEST(GoalArrival, HoldingBackStopsAtTheSpeedOfTheCarBehind) {
 TEST(GoalArrival, TheGoalsSpeedIsReachedBeforeItsArea) {
   const Scenario sc = goal_road(15.0, 100, 300, "<velocity><intervalStart>0.0</intervalStart><intervalEnd>5.0</intervalEnd></velocity>");
   ASSERT_TRUE(sc.goal && sc.goal->speed);
-  const RunMetrics m = run(sc, GuideKind::kApf);
+  const RunMetrics m = run(sc, Guide::kApf);
   EXPECT_EQ(m.goal_reached, 1);
 }
 

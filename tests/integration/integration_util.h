@@ -12,7 +12,7 @@
 
 namespace apfplan::testing {
 
-inline SimulationResult simulate(const Scenario& s, GuideKind guide,
+inline SimulationResult simulate(const Scenario& s, Guide guide,
                                  SamplingMode sampling = SamplingMode::kAdaptive) {
   PlannerConfig config;
   config.guide = guide;

@@ -43,9 +43,9 @@ TEST(Ks2Model, HeldSteeringDrivesTheRearAxleOnItsCircle) {
 TEST(Ks2Tracking, PaperScenariosAreFeasibleAndCloseToTheIdealRun) {
   for (const char* name : {"paper_static", "paper_dynamic"}) {
     Scenario s = shipped(name);
-    const SimulationResult ideal = simulate(s, GuideKind::kApf);
+    const SimulationResult ideal = simulate(s, Guide::kApf);
     s.params.simulation.tracking = Tracking::kKs2;
-    const SimulationResult ks = simulate(s, GuideKind::kApf);
+    const SimulationResult ks = simulate(s, Guide::kApf);
     EXPECT_EQ(ks.collisions, 0) << name;
     const FeasibilityMetrics f = check_ks2_feasibility(ks.ego, s.params.simulation.dt, Tracking::kKs2);
     EXPECT_TRUE(f.feasible) << name << ": " << ks2_verdict(f);
@@ -71,7 +71,7 @@ TEST(Ks2Tracking, PaperScenariosAreFeasibleAndCloseToTheIdealRun) {
   const Scenario s = shipped("paper_static");
   Scenario ks = s;
   ks.params.simulation.tracking = Tracking::kKs2;
-  const RunMetrics m = compute_metrics(ks, ks.params, simulate(ks, GuideKind::kApf), "apf", "adaptive");
+  const RunMetrics m = compute_metrics(ks, ks.params, simulate(ks, Guide::kApf), "apf", "adaptive");
   EXPECT_TRUE(clearance_of(m, "obs_1").overtaken);
   EXPECT_TRUE(clearance_of(m, "obs_2").overtaken);
 }
@@ -87,7 +87,7 @@ TEST(Ks2Tracking, RandomScenariosAreAlwaysFeasible) {
     ASSERT_TRUE(generated.ok()) << generated.error().message;
     Scenario s = generated->scenario;
     s.params.simulation.tracking = Tracking::kKs2;
-    for (const GuideKind g : {GuideKind::kTraditional, GuideKind::kDp, GuideKind::kRrt, GuideKind::kApf}) {
+    for (const Guide g : {Guide::kTraditional, Guide::kDp, Guide::kRrt, Guide::kApf}) {
       const SimulationResult r = simulate(s, g);
       const FeasibilityMetrics f = check_ks2_feasibility(r.ego, s.params.simulation.dt, Tracking::kKs2);
       EXPECT_TRUE(f.feasible) << s.name << " guide " << static_cast<int>(g) << ": " << ks2_verdict(f);

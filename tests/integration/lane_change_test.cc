@@ -38,7 +38,7 @@ struct LaneRun {
   RunMetrics metrics;
 };
 
-LaneRun run_lanes(const Scenario& sc, GuideKind guide) {
+LaneRun run_lanes(const Scenario& sc, Guide guide) {
   PlannerConfig config;
   config.guide = guide;
   LaneRun r{Simulator(sc, sc.params, config).run(), {}};
@@ -62,7 +62,7 @@ TEST(LaneChangeToGoal, TakenWhenTheGapOpensAndNotBefore) {
   const Scenario sc = two_lanes(cr::car(7, 0, 400, 15.0, 5.25, 18.0));
   const double gap_min = sc.params.planner.lane_change_gap_min;
   const double time_gap = sc.params.planner.lane_change_time_gap;
-  for (const GuideKind g : kAllGuideKinds) {
+  for (const Guide g : kAllGuides) {
     const LaneRun r = run_lanes(sc, g);
     const int k = first_change(r.sim);
     ASSERT_GE(k, 0) << to_string(g);
@@ -87,7 +87,7 @@ TEST(LaneChangeToGoal, TakenWhenTheGapOpensAndNotBefore) {
 TEST(LaneChangeToGoal, WithoutItTheGoalInTheOtherLaneIsMissed) {
   Scenario sc = two_lanes(cr::car(7, 0, 400, 15.0, 5.25, 18.0));
   sc.params.planner.goal_lane_change = false;
-  const LaneRun r = run_lanes(sc, GuideKind::kApf);
+  const LaneRun r = run_lanes(sc, Guide::kApf);
   EXPECT_EQ(first_change(r.sim), -1);
   EXPECT_EQ(r.metrics.goal_reached, 0);
 }
@@ -100,7 +100,7 @@ TEST(LaneChangeToGoal, WithoutItTheGoalInTheOtherLaneIsMissed) {
 // as the path QP needs to cross (reading 43): every guide line reaches the goal.
 TEST(LaneChangeToGoal, AChangeStartedAtSpeedDoesNotLockUp) {
   const Scenario sc = two_lanes(cr::car(7, 0, 400, 15.0, 5.25, 28.0), 25.0, 25.0, 470.0, 900.0);
-  for (const GuideKind g : kAllGuideKinds) {
+  for (const Guide g : kAllGuides) {
     const LaneRun r = run_lanes(sc, g);
     const int k = first_change(r.sim);
     ASSERT_GT(k, 10) << to_string(g);  // mid-run, once the car has passed
@@ -116,7 +116,7 @@ TEST(LaneChangeToGoal, AChangeStartedAtSpeedDoesNotLockUp) {
 // reaches the goal.
 TEST(LaneChangeToGoal, AbortedWhenACarClosesFromBehind) {
   const Scenario sc = two_lanes(cr::car(8, 0, 400, -95.0, 5.25, 30.0));
-  const LaneRun r = run_lanes(sc, GuideKind::kApf);
+  const LaneRun r = run_lanes(sc, Guide::kApf);
   int aborted = -1;
   for (std::size_t i = 0; i < r.sim.ego.size(); ++i) {
     if (r.sim.ego[i].lane.aborted) {
@@ -155,7 +155,7 @@ TEST(GoalArea, APathPassesThroughAGoalAreaNarrowerThanItsLane) {
   ASSERT_TRUE(imported.ok()) << imported.error().message;
   auto sc = load_imported(*imported, "area.xml");
   ASSERT_TRUE(sc.ok()) << sc.error().message;
-  for (const GuideKind g : kAllGuideKinds) {
+  for (const Guide g : kAllGuides) {
     const LaneRun r = run_lanes(*sc, g);
     EXPECT_EQ(r.metrics.goal_reached, 1) << to_string(g);
     // Far before the area the ego keeps its lane's centre (l = 0 on the reference line).

@@ -62,11 +62,11 @@ TEST(RunOutputs, GapsAndCollisionsMatchAnIndependentRecomputationFromTheRawColum
   // paper_static's road is straight along x from the origin: s = x and l = y.
   const TempDir dir;
   const auto r =
-      run_apfplan({"run", (kSourceDir / "scenarios/paper_static.json").string(), "--variants",
+      run_apfplan({"run", (kSourceDir / "scenarios/paper_static.json").string(), "--guides",
                    "traditional,apf", "--out", dir.path().string(), "--jobs", "2"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  for (const char* variant : {"traditional", "apf"}) {
-    const auto run = dir.path() / "paper_static" / variant;
+  for (const char* guide : {"traditional", "apf"}) {
+    const auto run = dir.path() / "paper_static" / guide;
     const CsvData ego = parse_csv(slurp(run / "ego.csv"));
     const CsvData obs = parse_csv(slurp(run / "obstacles.csv"));
     const auto ex = ego.numbers("x"), ey = ego.numbers("y"), eh = ego.numbers("heading"),
@@ -169,7 +169,7 @@ TEST(RunOutputs, ResultsAreByteIdenticalAcrossRepeatsAndJobCounts) {
   std::vector<std::string> common = {"run",
                                      (kSourceDir / "scenarios/paper_dynamic.json").string(),
                                      (kSourceDir / "scenarios/s_curve.json").string(),
-                                     "--variants",
+                                     "--guides",
                                      "rrt,apf",
                                      "--sampling",
                                      "adaptive,uniform"};

@@ -68,7 +68,7 @@ Scenario late_crosser(const nlohmann::json& planner = nlohmann::json::object()) 
 
 TEST(Safety, APedestrianWhoStartsToCrossLateIsMissedByEmergencyBraking) {
   const Scenario sc = late_crosser();
-  for (const GuideKind g : kAllGuideKinds) {
+  for (const Guide g : kAllGuides) {
     const SimulationResult r = simulate(sc, g);
     EXPECT_EQ(collision_steps_with(r, "ped"), 0) << to_string(g);
     int emergency = 0;
@@ -89,7 +89,7 @@ TEST(Safety, WithoutEmergencyBrakingTheLateCrosserIsHit) {
   const Scenario sc = late_crosser(
       {{"vehicle", {{"a_emergency", p.speed_qp.a_min}, {"jerk_emergency", p.speed_qp.jerk_max}}}});
   int hit = 0;
-  for (const GuideKind g : kAllGuideKinds) hit += collision_steps_with(simulate(sc, g), "ped") > 0;
+  for (const Guide g : kAllGuides) hit += collision_steps_with(simulate(sc, g), "ped") > 0;
   EXPECT_EQ(hit, 4);
 }
 
@@ -135,7 +135,7 @@ TEST(Safety, ACyclistAtTheEdgeOfAOneLaneRoadIsPassedNoFasterThanEq4AllowsOrNotAt
   // ego keeps to Eq. 4's speed at every step beside it; not passed, it came up behind the
   // cyclist (within 10 m: 2.5 s of the cyclist's travel) and was never beside it.
   const Scenario sc = one_lane(3.5, nlohmann::json::array({cyclist(45.0, -1.2, 4.0)}), 12.0);
-  for (const GuideKind g : kAllGuideKinds) {
+  for (const Guide g : kAllGuides) {
     const SimulationResult r = simulate(sc, g);
     EXPECT_EQ(r.collisions, 0) << to_string(g);
     const int beside = expect_eq4_beside(r, "bike", std::string(to_string(g)));
@@ -152,7 +152,7 @@ TEST(Safety, ASlowCyclistOnTheEdgeIsPassedSlowly) {
   // most 0.77 m left of the lane centre (the band ends 0.8 m off it) the ego keeps at most
   // 0.82 m from it, where Eq. 4 allows 4.4 m/s. The ego passes it, and no faster.
   const Scenario sc = one_lane(3.5, nlohmann::json::array({cyclist(45.0, -1.3, 1.0)}), 14.0);
-  for (const GuideKind g : kAllGuideKinds) {
+  for (const Guide g : kAllGuides) {
     const SimulationResult r = simulate(sc, g);
     EXPECT_EQ(r.collisions, 0) << to_string(g);
     const int beside = expect_eq4_beside(r, "bike", std::string(to_string(g)));

@@ -19,14 +19,14 @@ TEST(SideContact, ACutInMetAcrossALaneLineIsBrakedFor) {
   auto sc = load_scenario(std::string(APFPLAN_SOURCE_DIR) +
                           "/tests/data/scenarios/stress_91817_0534_cut_in.json");
   ASSERT_TRUE(sc.ok()) << sc.error().message;
-  for (const GuideKind g : {GuideKind::kTraditional, GuideKind::kDp, GuideKind::kApf}) {
+  for (const Guide g : {Guide::kTraditional, Guide::kDp, Guide::kApf}) {
     const SimulationResult r = testing::simulate(*sc, g);
     EXPECT_EQ(r.collisions, 0) << to_string(g);
   }
   // Without side contacts (the horizon 0) the same runs collide.
   Scenario without = *sc;
   without.params.safety.side_contact_horizon = 0.0;
-  EXPECT_GT(testing::simulate(without, GuideKind::kApf).collisions, 0);
+  EXPECT_GT(testing::simulate(without, Guide::kApf).collisions, 0);
 }
 
 }  // namespace

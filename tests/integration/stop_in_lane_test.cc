@@ -37,8 +37,7 @@ TEST(StopInLane, AYieldDuringAnOvertakeStopsInsideOneLaneOrSaysWhy) {
   auto sc = load_scenario(std::string(APFPLAN_SOURCE_DIR) +
                           "/tests/data/scenarios/overtake_pedestrian.json");
   ASSERT_TRUE(sc.ok()) << sc.error().message;
-  for (const GuideKind g :
-       {GuideKind::kTraditional, GuideKind::kDp, GuideKind::kRrt, GuideKind::kApf}) {
+  for (const Guide g : {Guide::kTraditional, Guide::kDp, Guide::kRrt, Guide::kApf}) {
     const SimulationResult r = testing::simulate(*sc, g);
     EXPECT_EQ(r.collisions, 0) << to_string(g);
     // A rest across a lane line is an emergency stop's, or its cycles say so.
@@ -47,13 +46,15 @@ TEST(StopInLane, AYieldDuringAnOvertakeStopsInsideOneLaneOrSaysWhy) {
     // starts, 9.7 m before where it must stop: less than the 13 m the path QP's |l'''| bound
     // needs for that move, so it rests across the line (stop_across_line). Every other guide
     // line rests inside one lane or does not stop.
-    if (g != GuideKind::kRrt) EXPECT_EQ(rest_steps_across(*sc, r), 0) << to_string(g);
+    if (g != Guide::kRrt) {
+      EXPECT_EQ(rest_steps_across(*sc, r), 0) << to_string(g);
+    }
   }
   // Without planner.stop_in_lane the corridor midline (traditional) comes to rest across it
   // (1 cm over the line at its heading; held, 2.5 cm inside the left lane).
   Scenario without = *sc;
   without.params.planner.stop_in_lane = false;
-  const SimulationResult r = testing::simulate(without, GuideKind::kTraditional);
+  const SimulationResult r = testing::simulate(without, Guide::kTraditional);
   EXPECT_GT(rest_steps_across(without, r), 0);
   EXPECT_EQ(rest_steps_across(without, r, true), 0);  // and says so
 }

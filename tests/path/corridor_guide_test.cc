@@ -164,7 +164,7 @@ TEST(GuideLine, ApfBandLineSitsInsideTheBandBesideTheObstacleAndOnTheLaneCentreE
   const GuideParams gp = guide_params(w.params);
   const GuideLineInput in{
       p.corridor, p.dp, f, PathStart{}, w.time(), gp, 1, {w.l_lb, 1.75, w.l_ub}, 4.8, w.speed};
-  const auto apf = make_guide_line(GuideKind::kApf)->build(in);
+  const auto apf = make_guide_line(Guide::kApf)->build(in);
   const SafeBand band = safe_band(w.speed, 1.25, 0.1);
   const auto& q = w.params.path_qp;
   int beside = 0, easing = 0;
@@ -256,8 +256,8 @@ TEST(GuideLine, TraditionalIsTheMidlineAndDpIsTheDpPath) {
   const GuideParams gp = guide_params(w.params);
   const GuideLineInput in{p.corridor, p.dp, f, PathStart{},
                           w.time(),   gp,   1, {w.l_lb, 1.75, w.l_ub}};
-  const auto trad = make_guide_line(GuideKind::kTraditional)->build(in);
-  const auto dp = make_guide_line(GuideKind::kDp)->build(in);
+  const auto trad = make_guide_line(Guide::kTraditional)->build(in);
+  const auto dp = make_guide_line(Guide::kDp)->build(in);
   for (int i = 0; i < p.corridor.size(); ++i) {
     EXPECT_DOUBLE_EQ(trad.ref[i], 0.5 * (p.corridor.l_min[i] + p.corridor.l_max[i]));
     EXPECT_DOUBLE_EQ(trad.weight[i], w.params.path_qp.w9);
@@ -272,7 +272,7 @@ TEST(GuideLine, ApfLineIsTheLaneCentreWhereNoObstacleActs) {
   const GuideParams gp = guide_params(w.params);
   const GuideLineInput in{p.corridor, p.dp, f, PathStart{},
                           w.time(),   gp,   1, {w.l_lb, 1.75, w.l_ub}};
-  const auto apf = make_guide_line(GuideKind::kApf)->build(in);
+  const auto apf = make_guide_line(Guide::kApf)->build(in);
   for (int i = 0; i < p.corridor.size(); ++i) {
     EXPECT_NEAR(apf.ref[i], 0.0, 1e-3);
     EXPECT_DOUBLE_EQ(apf.weight[i], w.params.path_qp.w10_base);
@@ -289,9 +289,9 @@ TEST(GuideLine, ApfLineHeadsForTheLaneBeingChangedToFromTheFirstStation) {
     w.params.apf.guide = form;
     const GuideParams gp = guide_params(w.params);
     GuideLineInput in{p.corridor, p.dp, f, PathStart{}, w.time(), gp, 1, {w.l_lb, 1.75, w.l_ub}};
-    const auto keeping = make_guide_line(GuideKind::kApf)->build(in);
+    const auto keeping = make_guide_line(Guide::kApf)->build(in);
     in.changing_to = 3.5;
-    const auto changing = make_guide_line(GuideKind::kApf)->build(in);
+    const auto changing = make_guide_line(Guide::kApf)->build(in);
     for (int i = 1; i < p.corridor.size(); ++i) {
       EXPECT_NEAR(keeping.ref[i], 0.0, 1e-3) << i;
       EXPECT_NEAR(changing.ref[i], 3.5, 1e-3) << i;
@@ -308,7 +308,7 @@ TEST(GuideLine, ApfFieldLineBesideAnObstacleBalancesAttractionAndRepulsion) {
   const GuideParams gp = guide_params(w.params);
   const GuideLineInput in{p.corridor, p.dp, f, PathStart{},
                           w.time(),   gp,   1, {w.l_lb, 1.75, w.l_ub}};
-  const auto apf = make_guide_line(GuideKind::kApf)->build(in);
+  const auto apf = make_guide_line(Guide::kApf)->build(in);
   const auto i = static_cast<std::size_t>(40.0 / w.params.path_qp.ds);
   ASSERT_NEAR(p.corridor.s[i], 40.0, 1e-9);
   const double l = apf.ref[i];
@@ -336,8 +336,8 @@ TEST(GuideLine, LaneCentreFollowsTheLaneEdges) {
 }
 
 TEST(GuideLine, ParsesItsNames) {
-  for (const GuideKind k : kAllGuideKinds) EXPECT_EQ(parse_guide_kind(to_string(k)), k);
-  EXPECT_FALSE(parse_guide_kind("astar").has_value());
+  for (const Guide k : kAllGuides) EXPECT_EQ(parse_guide(to_string(k)), k);
+  EXPECT_FALSE(parse_guide("astar").has_value());
 }
 
 }  // namespace

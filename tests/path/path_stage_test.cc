@@ -16,7 +16,7 @@ using testing::car;
 
 const std::vector<double> kEdges = {-1.75, 1.75, 5.25};  // the ego's lane and one to its left
 
-PathStage make_stage(GuideKind guide) {
+PathStage make_stage(Guide guide) {
   EgoSpec ego;
   ego.length = 4.8;
   ego.width = 1.9;
@@ -46,7 +46,7 @@ struct Case {
 };
 
 TEST(PathStage, OnAFreeRoadTheQpPathKeepsTheLane) {
-  for (const GuideKind g : kAllGuideKinds) {
+  for (const Guide g : kAllGuides) {
     PathStage stage = make_stage(g);
     const Case c;
     const PathStageOutput out = stage.plan(c.input());
@@ -62,13 +62,13 @@ TEST(PathStage, OnAFreeRoadTheQpPathKeepsTheLane) {
     EXPECT_GT(out.qp_path_ms, 0.0);
     EXPECT_GE(out.path.s.back(), 10.0 + default_params().sampling.horizon - 1e-6);
     // The RRT's sampled line wanders inside the lane; the others hold its centre.
-    const double tolerance = g == GuideKind::kRrt ? 1.75 - 0.5 * 1.9 : 0.05;
+    const double tolerance = g == Guide::kRrt ? 1.75 - 0.5 * 1.9 : 0.05;
     for (const double l : out.path.l) EXPECT_NEAR(l, 0.0, tolerance) << to_string(g);
   }
 }
 
 TEST(PathStage, AParkedCarInTheLaneIsPassedInTheNextLane) {
-  PathStage stage = make_stage(GuideKind::kApf);
+  PathStage stage = make_stage(Guide::kApf);
   Case c;
   c.obstacles = {car("parked", 45.0, 0.0, 0.0)};
   const PathStageOutput out = stage.plan(c.input());
@@ -82,7 +82,7 @@ TEST(PathStage, AParkedCarInTheLaneIsPassedInTheNextLane) {
 }
 
 TEST(PathStage, AWallOfCarsLeavesNoPathAndTheLateralOffsetIsHeld) {
-  PathStage stage = make_stage(GuideKind::kApf);
+  PathStage stage = make_stage(Guide::kApf);
   Case c;
   c.obstacles = {car("right", 16.0, 0.0, 0.0), car("left", 16.0, 3.5, 0.0)};
   const PathStageOutput out = stage.plan(c.input());

@@ -85,7 +85,7 @@ TEST(Fallback, BlockedRoadWithNoPathGivesAStopWithinTheDecelerationLimit) {
   // barriers, so no path exists: the cycle brakes at the deceleration limit (after the
   // jerk-limited ramp, 5.5 m in all), along the reference line, and stops short of them.
   const Scenario sc = shipped("blocked_road");
-  Planner planner(sc, sc.params, PlannerConfig{GuideKind::kApf, SamplingMode::kAdaptive, false});
+  Planner planner(sc, sc.params, PlannerConfig{Guide::kApf, SamplingMode::kAdaptive, false});
   const PlanningResult r = planner.plan(cruising_at(sc, 65.0, 5.0));
   EXPECT_EQ(r.status, PlanStatus::kStop);
   EXPECT_EQ(r.reason, PlanReason::kNoPath);
@@ -106,7 +106,7 @@ TEST(Fallback, QpsThatCannotConvergeFallBackToTheDpPathAndTheDpSpeed) {
   const Scenario sc = shipped("paper_static");
   Params p = sc.params;
   p.solver.max_iterations = 1;
-  Planner planner(sc, p, PlannerConfig{GuideKind::kApf, SamplingMode::kAdaptive, false});
+  Planner planner(sc, p, PlannerConfig{Guide::kApf, SamplingMode::kAdaptive, false});
   const PlanningResult r = planner.plan(cruising_at(sc, 150.0, sc.ego.target_speed));
   EXPECT_EQ(r.status, PlanStatus::kFallback);
   EXPECT_EQ(r.reason, PlanReason::kQpIterationCap);
@@ -125,7 +125,7 @@ TEST(Fallback, NoComfortableProfileThroughAWallJustAheadGivesAnEmergencyStop) {
   // the cycle brakes at vehicle.a_emergency and says emergency (the contact is predicted even
   // so: 6.9 m at -8 m/s^2 after the 40 m/s^3 ramp; it is as short as the vehicle allows).
   const Scenario sc = shipped("paper_static");
-  Planner planner(sc, sc.params, PlannerConfig{GuideKind::kApf, SamplingMode::kAdaptive, false});
+  Planner planner(sc, sc.params, PlannerConfig{Guide::kApf, SamplingMode::kAdaptive, false});
   PlanningInput in = cruising_at(sc, 40.0, sc.ego.target_speed);
   in.obstacles.push_back(
       obstacle_at(sc, "wall_r", 40.0 + 0.5 * sc.ego.length + 4.5, 0.0, 1.0, 3.5));
@@ -149,7 +149,7 @@ TEST(Fallback, AnObstacleAppearingInsideTheSafetyMarginStillGivesABoundedTraject
   // A car appears beside the ego's front corner, 0.2 m off its side (inside every buffer):
   // whatever the stages make of it, the trajectory is finite and kinematically bounded.
   const Scenario sc = shipped("paper_static");
-  for (const GuideKind guide : kAllGuideKinds) {
+  for (const Guide guide : kAllGuides) {
     Planner planner(sc, sc.params, PlannerConfig{guide, SamplingMode::kAdaptive, false});
     PlanningInput in = cruising_at(sc, 40.0, sc.ego.target_speed);
     in.obstacles.push_back(
@@ -180,7 +180,7 @@ TEST(Fallback, NoPathAfterAPathStopsAlongTheLastPath) {
   // keeps to the lateral path of cycle 1 (straightening out instead would drive into what
   // the last path went around) and still brakes within the limits.
   const Scenario sc = shipped("paper_static");
-  Planner planner(sc, sc.params, PlannerConfig{GuideKind::kApf, SamplingMode::kAdaptive, false});
+  Planner planner(sc, sc.params, PlannerConfig{Guide::kApf, SamplingMode::kAdaptive, false});
   const PlanningResult first = planner.plan(cruising_at(sc, 50.0, sc.ego.target_speed));
   ASSERT_EQ(first.path_source, PathSource::kQp);
   PlanningInput in = cruising_at(sc, 50.0, sc.ego.target_speed);

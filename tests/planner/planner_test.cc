@@ -38,11 +38,11 @@ PlanningInput input_at(const Scenario& sc, double s, double t = 0.0) {
   return in;
 }
 
-TEST(Planner, EachVariantPlansACollisionFreePathInsideTheCorridorWhenObs1Is20mAhead) {
+TEST(Planner, EachGuidePlansACollisionFreePathInsideTheCorridorWhenObs1Is20mAhead) {
   const Scenario sc = shipped("paper_static");
   const PlanningInput in = input_at(sc, 70.0 - 20.0);
   std::vector<LateralPath> paths;
-  for (const GuideKind g : kAllGuideKinds) {
+  for (const Guide g : kAllGuides) {
     Planner planner(sc, sc.params, PlannerConfig{g, SamplingMode::kAdaptive, true});
     const PlanningResult r = planner.plan(in);
     ASSERT_TRUE(r.debug);
@@ -67,7 +67,7 @@ TEST(Planner, EachVariantPlansACollisionFreePathInsideTheCorridorWhenObs1Is20mAh
       for (std::size_t i = 0; i < std::min(paths[a].l.size(), paths[b].l.size()); ++i) {
         diff = std::max(diff, std::abs(paths[a].l[i] - paths[b].l[i]));
       }
-      EXPECT_GT(diff, 0.05) << to_string(kAllGuideKinds[a]) << " vs " << to_string(kAllGuideKinds[b]);
+      EXPECT_GT(diff, 0.05) << to_string(kAllGuides[a]) << " vs " << to_string(kAllGuides[b]);
     }
   }
 }
@@ -76,8 +76,8 @@ TEST(Planner, AdaptiveSamplingKeepsFewerPointsThanUniformOnBothPaperScenarios) {
   for (const char* name : {"paper_static", "paper_dynamic"}) {
     const Scenario sc = shipped(name);
     const PlanningInput in = input_at(sc, 50.0);
-    Planner adaptive(sc, sc.params, PlannerConfig{GuideKind::kApf, SamplingMode::kAdaptive, true});
-    Planner uniform(sc, sc.params, PlannerConfig{GuideKind::kApf, SamplingMode::kUniform, true});
+    Planner adaptive(sc, sc.params, PlannerConfig{Guide::kApf, SamplingMode::kAdaptive, true});
+    Planner uniform(sc, sc.params, PlannerConfig{Guide::kApf, SamplingMode::kUniform, true});
     const PlanningResult a = adaptive.plan(in), u = uniform.plan(in);
     EXPECT_EQ(a.samples_total, u.samples_total) << name;
     EXPECT_LT(a.samples_kept, u.samples_kept) << name;
@@ -101,7 +101,7 @@ TEST(Planner, AdaptiveSamplingKeepsFewerPointsThanUniformOnBothPaperScenarios) {
 
 TEST(Planner, TrajectoryHasNoNaNAndStartsAtTheStitchedState) {
   const Scenario sc = shipped("paper_dynamic");
-  Planner planner(sc, sc.params, PlannerConfig{GuideKind::kApf, SamplingMode::kAdaptive, false});
+  Planner planner(sc, sc.params, PlannerConfig{Guide::kApf, SamplingMode::kAdaptive, false});
   const PlanningResult r = planner.plan(input_at(sc, 30.0));
   ASSERT_FALSE(r.trajectory.empty());
   for (const TrajectoryPoint& p : r.trajectory.points) {
@@ -116,7 +116,7 @@ TEST(Planner, EveryStageIsTimedApartAndTheStagesFitInTheCycle) {
   // Prediction has its own column (it was counted in sampling); the stages are disjoint parts
   // of the cycle, so their sum cannot exceed it. paper_dynamic has a moving obstacle to predict.
   const Scenario sc = shipped("paper_dynamic");
-  Planner planner(sc, sc.params, PlannerConfig{GuideKind::kApf, SamplingMode::kAdaptive, false});
+  Planner planner(sc, sc.params, PlannerConfig{Guide::kApf, SamplingMode::kAdaptive, false});
   const PlanningResult r = planner.plan(input_at(sc, 30.0));
   const StageTimings& ms = r.ms;
   for (const double stage : {ms.predict, ms.sampling, ms.dp_path, ms.corridor, ms.guide, ms.qp_path,
@@ -132,7 +132,7 @@ TEST(Planner, StitchedTrajectoriesAreContinuousAcrossCycles) {
   // The ego follows each plan exactly (ideal tracking); each new plan must start where the
   // last one is at that time, in position, speed and acceleration.
   const Scenario sc = shipped("paper_static");
-  Planner planner(sc, sc.params, PlannerConfig{GuideKind::kApf, SamplingMode::kAdaptive, false});
+  Planner planner(sc, sc.params, PlannerConfig{Guide::kApf, SamplingMode::kAdaptive, false});
   PlanningInput in = input_at(sc, 40.0);
   Trajectory last;
   for (int k = 0; k < 40; ++k) {
@@ -158,7 +158,7 @@ TEST(Planner, TheStartComesFromThePreviousCycleGivenAsInputNotFromHiddenState) {
   // right after a cycle whose trajectory the ego is on (it keeps no trajectory of its own);
   // handed over, that cycle is what the start stitches to.
   const Scenario sc = shipped("paper_static");
-  Planner planner(sc, sc.params, PlannerConfig{GuideKind::kApf, SamplingMode::kAdaptive, false});
+  Planner planner(sc, sc.params, PlannerConfig{Guide::kApf, SamplingMode::kAdaptive, false});
   PlanningInput in = input_at(sc, 20.0);
   const PlanningResult first = planner.plan(in);
   EXPECT_TRUE(first.replanned);
@@ -176,7 +176,7 @@ TEST(Planner, TheStartComesFromThePreviousCycleGivenAsInputNotFromHiddenState) {
 
 TEST(Planner, ReplansFromTheMeasuredStateWhenTheEgoDriftsAway) {
   const Scenario sc = shipped("paper_static");
-  Planner planner(sc, sc.params, PlannerConfig{GuideKind::kApf, SamplingMode::kAdaptive, false});
+  Planner planner(sc, sc.params, PlannerConfig{Guide::kApf, SamplingMode::kAdaptive, false});
   PlanningInput in = input_at(sc, 20.0);
   const PlanningResult first = planner.plan(in);
   in.time = 0.1;
@@ -199,7 +199,7 @@ TEST(Planner, TheDpSpeedReachesTheAccelerationLimitForAnyTargetSpeed) {
     sc.obstacles.clear();
     sc.ego.target_speed = target;
     sc.params.speed_qp.v_max = std::max(sc.params.speed_qp.v_max, target);
-    Planner planner(sc, sc.params, PlannerConfig{GuideKind::kApf, SamplingMode::kAdaptive, true});
+    Planner planner(sc, sc.params, PlannerConfig{Guide::kApf, SamplingMode::kAdaptive, true});
     PlanningInput in = input_at(sc, 20.0);
     FrenetState f;
     f.s = 20.0;
@@ -230,7 +230,7 @@ TEST(Planner, AStoppedEgoWithACarClosingFromBehindInItsLaneStillFindsItsWayAhead
   // stays in for both.
   Scenario sc = shipped("paper_static");
   sc.obstacles.clear();
-  Planner planner(sc, sc.params, PlannerConfig{GuideKind::kApf, SamplingMode::kAdaptive, true});
+  Planner planner(sc, sc.params, PlannerConfig{Guide::kApf, SamplingMode::kAdaptive, true});
   PlanningInput in;
   FrenetState f;
   f.s = 60.0;

@@ -44,7 +44,7 @@ ObstacleState walker(const Scenario& sc, double s, double l, double speed) {
 
 TEST(PlanStatus, AFreeRoadIsOkWithNoReason) {
   const Scenario sc = shipped("paper_static");
-  for (const GuideKind g : kAllGuideKinds) {
+  for (const Guide g : kAllGuides) {
     Planner planner(sc, sc.params, PlannerConfig{g, SamplingMode::kAdaptive, false});
     const PlanningResult r = planner.plan(ego_at(sc, 150.0, sc.ego.target_speed, {}));
     EXPECT_EQ(r.status, PlanStatus::kOk) << to_string(g);
@@ -64,7 +64,7 @@ TEST(PlanStatus, ACurveTooNearToSlowForIsAFallbackThatSaysTheSpeedLimitIsExceede
   sc.params.speed_qp.lat_acc_max = 0.5;
   for (const double s0 : {50.0, 0.0}) {
     SCOPED_TRACE(s0);
-    Planner planner(sc, sc.params, PlannerConfig{GuideKind::kApf, SamplingMode::kAdaptive, false});
+    Planner planner(sc, sc.params, PlannerConfig{Guide::kApf, SamplingMode::kAdaptive, false});
     const PlanningResult r = planner.plan(ego_at(sc, s0, 15.0, {}));
     EXPECT_EQ(r.speed_source, SpeedSource::kQp);
     EXPECT_EQ(r.speed_qp_status, QpStatus::kOptimal);
@@ -90,7 +90,7 @@ TEST(PlanStatus, ARelaxedYieldBoundIsAFallbackWithItsReason) {
   const Scenario sc = shipped("paper_static");
   const double s0 = 150.0, stop = 16.67;
   const double near_edge = s0 + 0.5 * sc.ego.length + stop + 1.0;
-  Planner planner(sc, sc.params, PlannerConfig{GuideKind::kApf, SamplingMode::kAdaptive, false});
+  Planner planner(sc, sc.params, PlannerConfig{Guide::kApf, SamplingMode::kAdaptive, false});
   const PlanningResult r =
       planner.plan(ego_at(sc, s0, sc.ego.target_speed, {walker(sc, near_edge + 0.3, 0.0, 0.6)}));
   EXPECT_EQ(r.status, PlanStatus::kFallback);
@@ -109,7 +109,7 @@ TEST(PlanStatus, ARelaxedYieldBoundIsAFallbackWithItsReason) {
   }
   EXPECT_LT(v_least, 3.0);
   // Half a metre nearer, the comfortable stop ends 0.5 m from it, below the least gap.
-  Planner nearer(sc, sc.params, PlannerConfig{GuideKind::kApf, SamplingMode::kAdaptive, false});
+  Planner nearer(sc, sc.params, PlannerConfig{Guide::kApf, SamplingMode::kAdaptive, false});
   const PlanningResult e = nearer.plan(
       ego_at(sc, s0, sc.ego.target_speed, {walker(sc, near_edge - 0.5 + 0.3, 0.0, 0.6)}));
   EXPECT_EQ(e.status, PlanStatus::kEmergency);
@@ -123,14 +123,14 @@ TEST(PlanStatus, AnRrtThatDoesNotReachItsGoalIsAFallbackWithItsReason) {
   const Scenario sc = shipped("paper_static");
   Params few = sc.params;
   few.rrt.max_iterations = 10;
-  Planner planner(sc, few, PlannerConfig{GuideKind::kRrt, SamplingMode::kAdaptive, true});
+  Planner planner(sc, few, PlannerConfig{Guide::kRrt, SamplingMode::kAdaptive, true});
   const PlanningResult r = planner.plan(ego_at(sc, 150.0, sc.ego.target_speed, {}));
   ASSERT_TRUE(r.debug);
   EXPECT_FALSE(r.debug->guide.rrt_solved);
   EXPECT_EQ(r.status, PlanStatus::kFallback);
   EXPECT_EQ(r.reason, PlanReason::kRrtUnsolved);
   EXPECT_EQ(r.path_source, PathSource::kQp);  // the QP still ran, on the partial guide line
-  Planner full(sc, sc.params, PlannerConfig{GuideKind::kRrt, SamplingMode::kAdaptive, true});
+  Planner full(sc, sc.params, PlannerConfig{Guide::kRrt, SamplingMode::kAdaptive, true});
   const PlanningResult ok = full.plan(ego_at(sc, 150.0, sc.ego.target_speed, {}));
   EXPECT_TRUE(ok.debug->guide.rrt_solved);
   EXPECT_EQ(ok.status, PlanStatus::kOk);
@@ -142,7 +142,7 @@ TEST(PlanStatus, ADpSpeedWithNoAnswerLeavesTheSpeedQpNotRun) {
   // node keeps 0.5 m from them, so the speed QP never runs; whatever the stop reaches, the
   // status names the worst of it.
   const Scenario sc = shipped("paper_static");
-  Planner planner(sc, sc.params, PlannerConfig{GuideKind::kApf, SamplingMode::kAdaptive, false});
+  Planner planner(sc, sc.params, PlannerConfig{Guide::kApf, SamplingMode::kAdaptive, false});
   std::vector<ObstacleState> walls;
   for (const double l : {0.0, 3.5}) {
     ObstacleState w;

@@ -24,7 +24,7 @@ TEST(CommonRoadFigure, ShadesTheRouteAndDrawsTheTraffic) {
   goal.areas = {{"lanelet 1", {{60, -1.75}, {100, -1.75}, {100, 1.75}, {60, 1.75}}, 0, 0, 0}};
   sc.goal = goal;
   RunSeries run;
-  run.folder = run.variant = "apf";
+  run.folder = run.guide = "apf";
   ObstacleTrack car;
   car.id = "7";
   car.kind = "vehicle";

@@ -372,8 +372,8 @@ TEST(Demo, GridOfPanelsAtHalfScale) {
       ms.push_back(std::pow(10.0, -1.0 + 0.7 * v + 0.3 * std::sin(0.1 * c + v)));
       heading.push_back(5.0 * std::sin(0.03 * c + 0.4 * v));
     }
-    a.plot(cycle, ms, "variant " + std::to_string(v));
-    b.plot(cycle, heading, "variant " + std::to_string(v));
+    a.plot(cycle, ms, "guide " + std::to_string(v));
+    b.plot(cycle, heading, "guide " + std::to_string(v));
   }
   a.y_scale(Scale::Log).x_label("cycle [-]").y_label("plan time [ms]");
   b.x_label("cycle [-]").y_label("heading [deg]").legend(LegendLoc::Hidden);

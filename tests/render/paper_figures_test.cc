@@ -1,7 +1,7 @@
 // The paper figures from a run folder: reading the files back (against the writers of
 // core/eval and closed forms of the road geometry), every figure written at the configured
 // size and not blank, --only, missing inputs skipped, bad folders rejected. The run folder is
-// made by the library itself: a short closed-loop run of a small scenario for two variants x
+// made by the library itself: a short closed-loop run of a small scenario for two guides x
 // two samplings (run_jobs) and two planning cycles (write_cycle_files).
 #include "core/render/paper_figures.h"
 
@@ -93,7 +93,7 @@ const fs::path& mini_run() {
     const Scenario& scenario = mini_scenario();
     EXPECT_TRUE(write_file_atomic(out / "mini" / "scenario.json", kScenario).ok());
     std::vector<RunJob> jobs;
-    for (GuideKind v : {GuideKind::kTraditional, GuideKind::kApf}) {
+    for (Guide v : {Guide::kTraditional, Guide::kApf}) {
       for (SamplingMode m : {SamplingMode::kAdaptive, SamplingMode::kUniform}) {
         jobs.push_back({&scenario, v, m});
       }
@@ -101,13 +101,13 @@ const fs::path& mini_run() {
     for (const RunOutcome& o : run_jobs(jobs, 2, out)) EXPECT_TRUE(o.written.ok());
     for (SamplingMode m : {SamplingMode::kAdaptive, SamplingMode::kUniform}) {
       PlannerConfig config;
-      config.guide = GuideKind::kApf;
+      config.guide = Guide::kApf;
       config.sampling = m;
       config.keep_debug = true;
       Simulator sim(scenario, scenario.params, config);
       PlanningInput input;
       const PlanningResult result = sim.run_until(1.0, input);
-      const fs::path cycle = out / "cycles" / "mini" / variant_folder("apf", to_string(m));
+      const fs::path cycle = out / "cycles" / "mini" / guide_folder("apf", to_string(m));
       EXPECT_TRUE(write_cycle_files(cycle, scenario, result, input).ok());
     }
     return out;
@@ -154,7 +154,7 @@ TEST(RunData, ReadsBackWhatTheRunWrote) {
   // Against an independent read of the same file.
   const CsvData ego = parse_csv(*read_file(mini_run() / "mini" / "apf" / "ego.csv", 1 << 24));
   const RunSeries& apf = *sr.run("apf");
-  EXPECT_EQ(apf.variant, "apf");
+  EXPECT_EQ(apf.guide, "apf");
   EXPECT_FALSE(apf.uniform);
   EXPECT_TRUE(sr.run("apf-uniform")->uniform);
   ASSERT_EQ(apf.ego.t.size(), ego.rows.size());
@@ -174,7 +174,7 @@ TEST(RunData, ReadsBackWhatTheRunWrote) {
   EXPECT_TRUE(apf.obstacles[1].moving());
   // The parked car is passed in 4 s; the slow one 50 m ahead is not.
   EXPECT_EQ(passed_obstacles(sr.runs), std::vector<std::string>{"parked"});
-  EXPECT_EQ(paired_variants(sr.runs), (std::vector<std::string>{"traditional", "apf"}));
+  EXPECT_EQ(paired_guides(sr.runs), (std::vector<std::string>{"traditional", "apf"}));
   // Straight road along x: heading relative to the road is the heading itself.
   ASSERT_EQ(apf.ego.heading_rel_rad.size(), apf.ego.t.size());
   for (std::size_t i = 0; i < apf.ego.t.size(); ++i) {
@@ -185,7 +185,7 @@ TEST(RunData, ReadsBackWhatTheRunWrote) {
 TEST(RunData, ReadsTheCycleLayers) {
   const auto cycle = read_cycle(mini_run() / "cycles" / "mini" / "apf");
   ASSERT_TRUE(cycle.has_value());
-  EXPECT_EQ(cycle->variant, "apf");
+  EXPECT_EQ(cycle->guide, "apf");
   EXPECT_FALSE(cycle->uniform);
   EXPECT_NEAR(cycle->time_s, 1.0, 1e-9);
   EXPECT_EQ(cycle->l_lb, -1.75);
@@ -282,14 +282,14 @@ TEST(RunData, RelativeHeadingWrapsOnAnyRoad) {
 
 // ---- looks
 
-TEST(PaperFigures, EachVariantHasItsOwnNameColourDashAndMarker) {
+TEST(PaperFigures, EachGuideHasItsOwnNameColourDashAndMarker) {
   const std::vector<std::pair<std::string, std::string>> expected = {
       {"traditional", "traditional"}, {"dp", "DP"}, {"rrt", "RRT"}, {"apf", "improved APF"}};
   std::set<std::tuple<int, int, int>> colours;
   std::set<Dash> dashes;
   std::set<Marker> markers;
-  for (const auto& [variant, label] : expected) {
-    const VariantLook look = variant_look(variant);
+  for (const auto& [guide, label] : expected) {
+    const GuideLook look = guide_look(guide);
     EXPECT_EQ(look.label, label);
     colours.insert({look.line.color.r, look.line.color.g, look.line.color.b});
     dashes.insert(look.line.dash);
@@ -298,14 +298,14 @@ TEST(PaperFigures, EachVariantHasItsOwnNameColourDashAndMarker) {
   EXPECT_EQ(colours.size(), 4u);
   EXPECT_EQ(dashes.size(), 4u);
   EXPECT_EQ(markers.size(), 4u);
-  EXPECT_EQ(variant_look("other").label, "other");
+  EXPECT_EQ(guide_look("other").label, "other");
 }
 
 TEST(PaperFigures, GapFigureFromSyntheticSeriesIsNotBlank) {
-  // A passing window of 1 s with a gap rising from 0.6 to 1.2 m, for two variants.
+  // A passing window of 1 s with a gap rising from 0.6 to 1.2 m, for two guides.
   std::vector<RunSeries> runs(2);
-  runs[0].variant = runs[0].folder = "traditional";
-  runs[1].variant = runs[1].folder = "apf";
+  runs[0].guide = runs[0].folder = "traditional";
+  runs[1].guide = runs[1].folder = "apf";
   for (std::size_t k = 0; k < runs.size(); ++k) {
     ObstacleTrack o;
     o.id = "obs";

@@ -165,10 +165,10 @@ TEST(StressFiniteCheck, FindsANonFiniteOrMissingMetric) {
 TEST(StressFiniteCheck, AGeneratedScenarioRunsCleanWithEveryGuideLine) {
   auto generated = generate_scenario(1, 3, 3.0);
   ASSERT_TRUE(generated.ok()) << generated.error().message;
-  for (const GuideKind variant : kAllGuideKinds) {
+  for (const Guide guide : kAllGuides) {
     SimulationResult records;
     const RunOutcome outcome =
-        run_one({&generated->scenario, variant, SamplingMode::kAdaptive}, {}, &records);
+        run_one({&generated->scenario, guide, SamplingMode::kAdaptive}, {}, &records);
     EXPECT_EQ(records.ego.size(), 31u);
     EXPECT_EQ(records.obstacles.size(), 31u * generated->scenario.obstacles.size());
     EXPECT_FALSE(find_non_finite(records)) << find_non_finite(records).value_or("");

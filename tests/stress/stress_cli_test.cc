@@ -51,10 +51,10 @@ TEST(StressCli, HundredScenariosRunWithoutCrashOrNonFiniteValueAndTheirFailuresR
 
   const CsvData table = parse_csv(slurp(out / "stress.csv"));
   ASSERT_EQ(table.rows.size(), 5u);  // four guide lines and all
-  const int variant = table.column("variant"), runs = table.column("runs");
+  const int guide = table.column("guide"), runs = table.column("runs");
   const int crashes = table.column("crashes [runs]"),
             non_finite = table.column("non-finite [runs]");
-  ASSERT_GE(variant, 0);
+  ASSERT_GE(guide, 0);
   ASSERT_GE(runs, 0);
   ASSERT_GE(crashes, 0);
   ASSERT_GE(non_finite, 0);
@@ -66,7 +66,7 @@ TEST(StressCli, HundredScenariosRunWithoutCrashOrNonFiniteValueAndTheirFailuresR
   const std::vector<std::string> names = {"traditional", "dp", "rrt", "apf", "all"};
   for (std::size_t i = 0; i < table.rows.size(); ++i) {
     const auto& row = table.rows[i];
-    EXPECT_EQ(row[static_cast<std::size_t>(variant)], names[i]);
+    EXPECT_EQ(row[static_cast<std::size_t>(guide)], names[i]);
     EXPECT_EQ(row[static_cast<std::size_t>(runs)],
               std::to_string(i + 1 < table.rows.size() ? count : 4 * count));
     EXPECT_EQ(row[static_cast<std::size_t>(crashes)], "0") << names[i];
@@ -74,8 +74,8 @@ TEST(StressCli, HundredScenariosRunWithoutCrashOrNonFiniteValueAndTheirFailuresR
   }
   const std::string md = slurp(out / "stress.md");
   EXPECT_NE(md.find("Result: passed"), std::string::npos) << md;
-  EXPECT_NE(md.find("| variant | runs | crashes [runs] |"), std::string::npos);
-  EXPECT_NE(run.out.find("| variant | runs | crashes [runs] |"), std::string::npos) << run.out;
+  EXPECT_NE(md.find("| guide | runs | crashes [runs] |"), std::string::npos);
+  EXPECT_NE(run.out.find("| guide | runs | crashes [runs] |"), std::string::npos) << run.out;
   EXPECT_TRUE(failure_files(out, "crash").empty());
   EXPECT_TRUE(failure_files(out, "non_finite").empty());
 
@@ -98,41 +98,40 @@ TEST(StressCli, HundredScenariosRunWithoutCrashOrNonFiniteValueAndTheirFailuresR
   const RunResult validate = run_apfplan(args);
   EXPECT_EQ(validate.exit_code, 0) << validate.err;
 
-  // The first one collides again when replayed with a variant that collided in the stress run
-  // (its row in stress.md: | scenario | collision | variants | detail | file |).
+  // The first one collides again when replayed with a guide that collided in the stress run
+  // (its row in stress.md: | scenario | collision | guides | detail | file |).
   const std::string name = fs::path(files.front()).stem().string();
   const auto line_start = md.find("| " + name + " | collision | ");
   ASSERT_NE(line_start, std::string::npos);
   const std::string line = md.substr(line_start, md.find('\n', line_start) - line_start);
-  const auto variants_start = line.find(" | collision | ") + std::string(" | collision | ").size();
+  const auto guides_start = line.find(" | collision | ") + std::string(" | collision | ").size();
   const std::string replayed =
-      line.substr(variants_start, line.find_first_of(", ", variants_start) - variants_start);
+      line.substr(guides_start, line.find_first_of(", ", guides_start) - guides_start);
   const TempDir replay;
   const RunResult rerun =
-      run_apfplan({"run", files.front(), "--variants", replayed, "--out", replay.path().string()});
+      run_apfplan({"run", files.front(), "--guides", replayed, "--out", replay.path().string()});
   ASSERT_EQ(rerun.exit_code, 0) << rerun.err;
   const auto summary =
       nlohmann::json::parse(slurp(replay.path() / name / replayed / "summary.json"));
   EXPECT_GT(summary["collision_steps"].get<int>(), 0) << name << " " << replayed;
 
-  // The first at-fault file, replayed with its first at-fault variant, has an at-fault
+  // The first at-fault file, replayed with its first at-fault guide, has an at-fault
   // collision again.
   const std::vector<std::string> at_fault = failure_files(out, "at_fault");
   if (at_fault.empty()) return;
   const std::string af_name = fs::path(at_fault.front()).stem().string();
   const auto af_start = md.find("| " + af_name + " | at_fault | ");
   ASSERT_NE(af_start, std::string::npos);
-  const auto af_variants = af_start + ("| " + af_name + " | at_fault | ").size();
-  const std::string af_variant =
-      md.substr(af_variants, md.find_first_of(", |", af_variants) - af_variants);
+  const auto af_guides = af_start + ("| " + af_name + " | at_fault | ").size();
+  const std::string af_guide = md.substr(af_guides, md.find_first_of(", |", af_guides) - af_guides);
   const TempDir af_replay;
   const RunResult af_rerun = run_apfplan(
-      {"run", at_fault.front(), "--variants", af_variant, "--out", af_replay.path().string()});
+      {"run", at_fault.front(), "--guides", af_guide, "--out", af_replay.path().string()});
   ASSERT_EQ(af_rerun.exit_code, 0) << af_rerun.err;
   const auto af_summary =
-      nlohmann::json::parse(slurp(af_replay.path() / af_name / af_variant / "summary.json"));
+      nlohmann::json::parse(slurp(af_replay.path() / af_name / af_guide / "summary.json"));
   EXPECT_GT(af_summary["safety"]["at_fault_collisions"].get<int>(), 0)
-      << af_name << " " << af_variant;
+      << af_name << " " << af_guide;
 }
 
 TEST(StressCli, OneJobGivesTheSameFilesAsTwo) {

@@ -13,9 +13,9 @@
 namespace apfplan::stress {
 namespace {
 
-RunCheck run(GuideKind variant, int collision_steps, int at_fault, int at_fault_static) {
+RunCheck run(Guide guide, int collision_steps, int at_fault, int at_fault_static) {
   RunCheck r;
-  r.variant = variant;
+  r.guide = guide;
   r.collision_steps = collision_steps;
   r.collision_events = at_fault + (collision_steps > 0 ? 1 : 0);
   r.at_fault_collisions = at_fault;
@@ -35,7 +35,7 @@ ScenarioCheck scenario(const std::string& name, std::vector<RunCheck> runs) {
 }
 
 StressResult constructed() {
-  using G = GuideKind;
+  using G = Guide;
   StressResult r;
   r.options.count = 3;
   // a: traditional and apf at fault (apf with a standing obstacle), dp rear-ended only.
@@ -56,15 +56,15 @@ StressResult constructed() {
 }
 
 TEST(StressReport, AtFaultRunsArePerGuideLineAndExcludeCrashedRuns) {
-  const std::vector<VariantTally> t = tally(constructed());
+  const std::vector<GuideTally> t = tally(constructed());
   ASSERT_EQ(t.size(), 5u);
   // traditional, dp, rrt, apf, all
   const int at_fault[] = {1, 0, 1, 1, 3}, at_fault_static[] = {0, 0, 1, 1, 2},
             collisions[] = {1, 1, 1, 1, 4};
   for (std::size_t i = 0; i < t.size(); ++i) {
-    EXPECT_EQ(t[i].at_fault_runs, at_fault[i]) << t[i].variant;
-    EXPECT_EQ(t[i].at_fault_static_runs, at_fault_static[i]) << t[i].variant;
-    EXPECT_EQ(t[i].collision_runs, collisions[i]) << t[i].variant;
+    EXPECT_EQ(t[i].at_fault_runs, at_fault[i]) << t[i].guide;
+    EXPECT_EQ(t[i].at_fault_static_runs, at_fault_static[i]) << t[i].guide;
+    EXPECT_EQ(t[i].collision_runs, collisions[i]) << t[i].guide;
   }
   EXPECT_EQ(t.back().crashes, 1);
 

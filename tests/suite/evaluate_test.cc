@@ -25,7 +25,7 @@ using apfplan::testing::slurp;
 using apfplan::testing::TempDir;
 namespace fs = std::filesystem;
 
-// Three scenarios of 6 s (one with a crossing cyclist), four variants: 12 short runs.
+// Three scenarios of 6 s (one with a crossing cyclist), four guides: 12 short runs.
 constexpr const char* kTinySuite =
     R"({"schema": "apfplan.suite/1", "name": "tiny", "description": "three short scenarios",
         "generator": "passing", "seed": 3, "count": 3, "duration": 6})";
@@ -74,7 +74,7 @@ TEST_F(EvaluateCli, WritesTheTablesPassesFiguresAndManifestTheSameForOneAndTwoJo
   auto rows = parse_pass_rows(passes, "passes");
   ASSERT_TRUE(rows) << rows.error().message;
   std::set<std::pair<std::string, std::string>> runs;
-  for (const PassRow& r : *rows) runs.insert({r.scenario, r.variant});
+  for (const PassRow& r : *rows) runs.insert({r.scenario, r.guide});
   EXPECT_EQ(runs.size(), 12u);
   // The table is a function of the passes file.
   EXPECT_EQ(slurp(a / "generalisation.csv"), generalisation_table(aggregate_passes(*rows)).csv());
@@ -88,7 +88,7 @@ TEST_F(EvaluateCli, WritesTheTablesPassesFiguresAndManifestTheSameForOneAndTwoJo
 TEST_F(EvaluateCli, KeepRunsWritesReplayableScenariosAndTheRunsFiles) {
   const fs::path out = dir_.path() / "out";
   const RunResult r = run_apfplan({"evaluate", suite().string(), "--out", out.string(), "--jobs",
-                                   "2", "--variants", "apf,dp", "--keep-runs"});
+                                   "2", "--guides", "apf,dp", "--keep-runs"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const fs::path run = out / "runs" / "passing_3_0000";
   EXPECT_TRUE(fs::exists(run / "apf" / "summary.json"));
@@ -130,7 +130,7 @@ TEST_F(EvaluateCli, BadSuitesAndArgumentsExit2WithOneLineAndWriteNothing) {
       {"evaluate", suite().string()},
       {"evaluate", "--out", x},
       {"evaluate", suite().string(), "--out", x, "--jobs", "0"},
-      {"evaluate", suite().string(), "--out", x, "--variants", "apf,magic"},
+      {"evaluate", suite().string(), "--out", x, "--guides", "apf,magic"},
       {"evaluate", suite().string(), "--out", x, "--sampling", "sometimes"},
       {"evaluate", suite().string(), "--out", x, "--set", "apf.d0=1000"},
       {"evaluate", suite().string(), "--out", x, "--set", "no.such=1"},

@@ -71,7 +71,7 @@ Snapshot snapshot(const fs::path& db_path) {
   }
   for (const ResultRow& r : results->runs) {
     std::string id = std::to_string(r.run_index) + " " + r.scenario + " " + r.scenario_sha256 +
-                     " " + r.variant + " " + r.sampling + " " + std::to_string(r.seed) + " " +
+                     " " + r.guide + " " + r.sampling + " " + std::to_string(r.seed) + " " +
                      r.status;
     for (const auto& l : r.labels) id += " " + l;
     s.identity[r.run_id] = id;
@@ -117,7 +117,7 @@ fs::path tiny_sweep(const fs::path& dir, const std::string& name = "tiny") {
   testing::write_scenario(dir / "a.json", "alpha", 1.0);
   const fs::path file = dir / (name + ".json");
   write_text(file, R"({"schema": "apfplan.sweep/1", "name": ")" + name + R"(",
-    "scenarios": ["a.json"], "variants": ["apf", "traditional"],
+    "scenarios": ["a.json"], "guides": ["apf", "traditional"],
     "parameters": {"apf.d0": [30, 50], "dp_path.w5": [0.5]}})");
   return file;
 }
@@ -221,7 +221,7 @@ TEST(SweepCli, MalformedSweepFilesGetOneLineWithTheirPointerAndExit2) {
   const std::vector<std::pair<std::string, std::string>> cases = {
       {h + R"(, "parameters": {"apf.d0": [70]}})", "/parameters/apf.d0/0"},
       {h + R"(, "parameters": {"apf.nope": [1]}})", "/parameters/apf.nope"},
-      {h + R"(, "variants": ["apf", "fast"]})", "/variants/1"},
+      {h + R"(, "guides": ["apf", "fast"]})", "/guides/1"},
       {h + R"(, "seeds": [1, 1]})", "/seeds/1"},
       {h + R"(, "parametres": {}})", "/parametres"},
       {h + R"(, "parameters": {"apf.d0": {"from": 30, "to": 60}}})", "/parameters/apf.d0"},
@@ -349,7 +349,7 @@ TEST(SweepCli, ExportReportAndTuneWriteTheirFiles) {
   EXPECT_EQ(apfplan({"export", (dir.path() / "nothing").string(), "--csv"}).exit_code, 2);
 
   write_text(dir.path() / "tune.json", R"({"schema": "apfplan.tune/1", "name": "tiny",
-    "scenarios": ["a.json"], "variant": "apf", "algorithm": "cobyla", "max_evaluations": 2,
+    "scenarios": ["a.json"], "guide": "apf", "algorithm": "cobyla", "max_evaluations": 2,
     "parameters": {"apf.d0": {"from": 35, "to": 55}}})");
   const fs::path tuned = dir.path() / "tuned";
   const RunResult tune = apfplan({"tune", (dir.path() / "tune.json").string(), "--out", tuned.string()});

@@ -41,7 +41,7 @@ RunRecord record(const std::string& id, std::size_t index, double gap) {
   r.run_index = index;
   r.scenario = "alpha";
   r.scenario_sha256 = "abc";
-  r.variant = "apf";
+  r.guide = "apf";
   r.sampling = "adaptive";
   r.seed = 1;
   r.values = {30.0 + static_cast<double>(index), 100.0, 1.0};
@@ -135,7 +135,7 @@ TEST(SweepDb, RecordsRunsAndReadsThemBack) {
   EXPECT_EQ(r.wall_s, 0.25);
   EXPECT_EQ(results->info.at("sha256"), "s1");
   EXPECT_EQ(results->info.at("spec"), info().spec_text);
-  EXPECT_EQ(results->info.at("format"), "apfplan.sweepdb/1");
+  EXPECT_EQ(results->info.at("format"), "apfplan.sweepdb/2");
 }
 
 TEST(SweepDb, RefusesAnotherSweepAndASecondWriter) {
@@ -225,7 +225,7 @@ TEST(SweepDb, ExportWritesEveryTableShortestExact) {
       EXPECT_EQ(row[2], "");
     }
   }
-  EXPECT_NE(testing::slurp(dir.path() / "csv" / "sweep.csv").find("apfplan.sweepdb/1"),
+  EXPECT_NE(testing::slurp(dir.path() / "csv" / "sweep.csv").find("apfplan.sweepdb/2"),
             std::string::npos);
 }
 
@@ -243,10 +243,10 @@ TEST(RunPlan, ResultsDoNotDependOnThreadsAndRecordedRunsAreSkipped) {
   for (std::size_t i = 0; i < 4; ++i) {
     SweepRun run;
     run.index = i;
-    run.variant = i % 2 == 0 ? GuideKind::kApf : GuideKind::kTraditional;
+    run.guide = i % 2 == 0 ? Guide::kApf : Guide::kTraditional;
     run.seed = 1;
     run.values = {30.0 + 10.0 * static_cast<double>(i / 2)};
-    run.id = run_id(scenario->sha256, run.variant, run.sampling, run.seed, plan.params, run.values);
+    run.id = run_id(scenario->sha256, run.guide, run.sampling, run.seed, plan.params, run.values);
     plan.runs.push_back(run);
     all.push_back(i);
   }

@@ -11,7 +11,7 @@
 namespace apfplan::sweep {
 namespace {
 
-// d0 in {30, 45, 60} x w5 in {0.1, 0.2} x variant in {apf, traditional}, d0 slowest:
+// d0 in {30, 45, 60} x w5 in {0.1, 0.2} x guide in {apf, traditional}, d0 slowest:
 //   gap = d0 / 100 + w5 + (apf ? 0.05 : 0),  share = 2 w5,  yaw = d0 / 1000,  plan = 1 + w5.
 SweepResults synthetic() {
   SweepResults r;
@@ -21,19 +21,19 @@ SweepResults synthetic() {
   std::size_t index = 0;
   for (const double d0 : {30.0, 45.0, 60.0}) {
     for (const double w5 : {0.1, 0.2}) {
-      for (const std::string variant : {"apf", "traditional"}) {
+      for (const std::string guide : {"apf", "traditional"}) {
         ResultRow row;
         row.run_id = "r" + std::to_string(index);
         row.run_index = index++;
         row.scenario = "alpha";
-        row.variant = variant;
+        row.guide = guide;
         row.sampling = "adaptive";
         row.seed = 1;
         row.values = {d0, w5};
         row.labels = {canonical_value(*find_param("apf.d0"), d0),
                       canonical_value(*find_param("dp_path.w5"), w5)};
         row.status = "ok";
-        row.metrics = {{"summary.gap_min_m", d0 / 100 + w5 + (variant == "apf" ? 0.05 : 0.0)},
+        row.metrics = {{"summary.gap_min_m", d0 / 100 + w5 + (guide == "apf" ? 0.05 : 0.0)},
                        {"summary.in_band_share", 2 * w5},
                        {"smoothness.yaw_rate_rms_radps", d0 / 1000},
                        {"timing.plan_ms_median", 1 + w5}};
@@ -70,8 +70,8 @@ TEST(SweepReport, BestAndWorstRuns) {
 TEST(SweepReport, LevelMeansAreTheMarginalMeans) {
   const SweepResults r = synthetic();
   const auto factors = sweep_factors(r);
-  ASSERT_EQ(factors.size(), 3u);  // variant, apf.d0, dp_path.w5 (one sampling mode)
-  EXPECT_EQ(factors[0].name, "variant");
+  ASSERT_EQ(factors.size(), 3u);  // guide, apf.d0, dp_path.w5 (one sampling mode)
+  EXPECT_EQ(factors[0].name, "guide");
   EXPECT_EQ(factors[0].labels, (std::vector<std::string>{"apf", "traditional"}));
   const Factor& d0 = factors[1];
   EXPECT_EQ(d0.labels, (std::vector<std::string>{"30", "45", "60"}));
@@ -94,7 +94,7 @@ TEST(SweepReport, ManyDistinctValuesAreBinned) {
   for (int i = 0; i < 30; ++i) {
     ResultRow row;
     row.run_index = static_cast<std::size_t>(i);
-    row.variant = "apf";
+    row.guide = "apf";
     row.sampling = "adaptive";
     row.values = {std::pow(10.0, 3.0 * i / 29.0), 30.0 + i};  // 1 .. 1000, 30 .. 59
     row.labels = {"", ""};

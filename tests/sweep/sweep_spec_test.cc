@@ -36,7 +36,7 @@ class SweepSpecTest : public ::testing::Test {
 
 TEST_F(SweepSpecTest, ExpansionIsTheCartesianProductInDocumentedOrder) {
   auto spec = parse(header(R"(["a.json", "b.json"])") + R"(,
-    "variants": ["apf", "dp"], "sampling": "both", "seeds": [1, 2],
+    "guides": ["apf", "dp"], "sampling": "both", "seeds": [1, 2],
     "parameters": {"dp_path.w5": {"from": 0.1, "to": 0.3, "steps": 3}, "apf.d0": [30, 45]}})");
   ASSERT_TRUE(spec) << spec.error().message;
   auto plan = expand_sweep(*spec);
@@ -55,14 +55,14 @@ TEST_F(SweepSpecTest, ExpansionIsTheCartesianProductInDocumentedOrder) {
   EXPECT_EQ(r[3].values, (std::vector<double>{45.0, 0.1}));
   EXPECT_EQ(r[6].seed, 2);
   EXPECT_EQ(r[12].sampling, SamplingMode::kUniform);
-  EXPECT_EQ(r[24].variant, GuideKind::kDp);
+  EXPECT_EQ(r[24].guide, Guide::kDp);
   EXPECT_EQ(r[48].scenario, 1u);
-  EXPECT_EQ(r[0].variant, GuideKind::kApf);
+  EXPECT_EQ(r[0].guide, Guide::kApf);
   EXPECT_EQ(r[0].sampling, SamplingMode::kAdaptive);
   std::set<std::string> ids;
   for (const SweepRun& run : r) {
     ids.insert(run.id);
-    EXPECT_EQ(run.id, run_id(plan->scenarios[run.scenario].sha256, run.variant, run.sampling,
+    EXPECT_EQ(run.id, run_id(plan->scenarios[run.scenario].sha256, run.guide, run.sampling,
                              run.seed, plan->params, run.values));
   }
   EXPECT_EQ(ids.size(), r.size());
@@ -74,7 +74,7 @@ TEST_F(SweepSpecTest, DefaultsAreApfAdaptiveAndTheScenarioSeed) {
   auto plan = expand_sweep(*spec);
   ASSERT_TRUE(plan);
   ASSERT_EQ(plan->runs.size(), 1u);
-  EXPECT_EQ(plan->runs[0].variant, GuideKind::kApf);
+  EXPECT_EQ(plan->runs[0].guide, Guide::kApf);
   EXPECT_EQ(plan->runs[0].sampling, SamplingMode::kAdaptive);
   EXPECT_EQ(plan->runs[0].seed, plan->scenarios[0].params.simulation.seed);
 }
@@ -163,8 +163,8 @@ TEST_F(SweepSpecTest, MalformedFilesGiveOneLineWithTheirPointer) {
       {R"({"schema": "apfplan.sweep/1", "name": "t"})", "/", "missing required key 'scenarios'"},
       {header("[]") + "}", "/scenarios", "at least one"},
       {header(R"(["z*.json"])") + "}", "/scenarios/0", "no file matches"},
-      {h + R"(, "variants": ["apf", "apf"]})", "/variants/1", "duplicate variant"},
-      {h + R"(, "variants": "some"})", "/variants", "all"},
+      {h + R"(, "guides": ["apf", "apf"]})", "/guides/1", "duplicate guide"},
+      {h + R"(, "guides": "some"})", "/guides", "all"},
       {h + R"(, "sampling": ["fast"]})", "/sampling/0", "adaptive | uniform"},
       {h + R"(, "seeds": [1, -1]})", "/seeds/1", ">= 0"},
       {h + R"(, "seeds": {"from": 3, "to": 1}})", "/seeds/to", ">= 3"},
@@ -191,8 +191,8 @@ TEST_F(SweepSpecTest, MalformedFilesGiveOneLineWithTheirPointer) {
        "integer"},
       {h + R"(, "parameters": {"rrt.max_iterations": {"from": 10, "to": 12, "steps": 4}}})",
        "/parameters/rrt.max_iterations/steps", "repeated values"},
-      {h + R"(, "parameters": {"solver.backend": ["ipm", "osqp"]}})", "/parameters/solver.backend/1",
-       "ipm | ipopt"},
+      {h + R"(, "parameters": {"solver.backend": ["ipm", "osqp"]}})",
+       "/parameters/solver.backend/1", "ipm | ipopt"},
       {h + R"(, "parameters": {"solver.backend": {"from": 0, "to": 1, "steps": 2}}})",
        "/parameters/solver.backend", "list of its names"},
       {h + R"(, "parameters": {"simulation.seed": [1]}})", "/parameters/simulation.seed", "/seeds"},
@@ -229,22 +229,21 @@ TEST(RunId, IsTheDocumentedHash) {
           "apfplan.run/1\nscenario_sha256=abc\nvariant=apf\nsampling=uniform\nseed=3\n"
           "apf.d0=40.5\nrrt.max_iterations=100\nsolver.backend=ipopt\n")
           .substr(0, 16);
-  EXPECT_EQ(run_id("abc", GuideKind::kApf, SamplingMode::kUniform, 3, params, values), expected);
+  EXPECT_EQ(run_id("abc", Guide::kApf, SamplingMode::kUniform, 3, params, values), expected);
 }
 
 TEST(RunId, ChangesWithEveryComponentAndNotWithColumnOrder) {
   const std::vector<const ParamSpec*> p = {find_param("apf.d0"), find_param("dp_path.w5")};
   const std::vector<double> v = {40.0, 0.5};
-  const std::string base = run_id("abc", GuideKind::kApf, SamplingMode::kAdaptive, 1, p, v);
+  const std::string base = run_id("abc", Guide::kApf, SamplingMode::kAdaptive, 1, p, v);
   EXPECT_EQ(base.size(), 16u);
-  EXPECT_EQ(run_id("abc", GuideKind::kApf, SamplingMode::kAdaptive, 1, {p[1], p[0]}, {0.5, 40.0}),
+  EXPECT_EQ(run_id("abc", Guide::kApf, SamplingMode::kAdaptive, 1, {p[1], p[0]}, {0.5, 40.0}),
             base);
-  EXPECT_NE(run_id("abd", GuideKind::kApf, SamplingMode::kAdaptive, 1, p, v), base);
-  EXPECT_NE(run_id("abc", GuideKind::kDp, SamplingMode::kAdaptive, 1, p, v), base);
-  EXPECT_NE(run_id("abc", GuideKind::kApf, SamplingMode::kUniform, 1, p, v), base);
-  EXPECT_NE(run_id("abc", GuideKind::kApf, SamplingMode::kAdaptive, 2, p, v), base);
-  EXPECT_NE(run_id("abc", GuideKind::kApf, SamplingMode::kAdaptive, 1, p, {40.0, 0.5000000001}),
-            base);
+  EXPECT_NE(run_id("abd", Guide::kApf, SamplingMode::kAdaptive, 1, p, v), base);
+  EXPECT_NE(run_id("abc", Guide::kDp, SamplingMode::kAdaptive, 1, p, v), base);
+  EXPECT_NE(run_id("abc", Guide::kApf, SamplingMode::kUniform, 1, p, v), base);
+  EXPECT_NE(run_id("abc", Guide::kApf, SamplingMode::kAdaptive, 2, p, v), base);
+  EXPECT_NE(run_id("abc", Guide::kApf, SamplingMode::kAdaptive, 1, p, {40.0, 0.5000000001}), base);
 }
 
 TEST(CanonicalValue, RoundTripsExactly) {

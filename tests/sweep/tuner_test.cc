@@ -110,7 +110,7 @@ class TuneFileTest : public ::testing::Test {
   void SetUp() override { testing::write_scenario(dir_.path() / "a.json", "alpha", 1.0); }
   Result<TuneSpec> parse(const std::string& body) {
     return parse_tune(R"({"schema": "apfplan.tune/1", "name": "t", "scenarios": ["a.json"],
-                          "variant": "apf", "algorithm": "bobyqa", "max_evaluations": 3)" +
+                          "guide": "apf", "algorithm": "bobyqa", "max_evaluations": 3)" +
                           body + "}",
                       "tune.json", dir_.path());
   }
@@ -155,7 +155,7 @@ TEST_F(TuneFileTest, MalformedFilesGiveOneLineWithTheirPointer) {
   }
   auto bad_algorithm =
       parse_tune(R"({"schema": "apfplan.tune/1", "name": "t", "scenarios": ["a.json"],
-                     "variant": "apf", "algorithm": "lbfgs", "max_evaluations": 3,
+                     "guide": "apf", "algorithm": "lbfgs", "max_evaluations": 3,
                      "parameters": {"apf.d0": {}}})",
                  "tune.json", dir_.path());
   ASSERT_FALSE(bad_algorithm);
@@ -172,9 +172,10 @@ TEST_F(TuneFileTest, ASuiteReplacesTheScenariosButNeverATestSuite) {
                       R"({"schema": "apfplan.suite/1", "name": "te", "generator": "passing",
                           "seed": 6, "count": 2, "duration": 5, "role": "test"})");
   const auto tune = [&](const std::string& body) {
-    return parse_tune(R"({"schema": "apfplan.tune/1", "name": "t", "variant": "apf",
+    return parse_tune(R"({"schema": "apfplan.tune/1", "name": "t", "guide": "apf",
                           "algorithm": "bobyqa", "max_evaluations": 2,
-                          "parameters": {"apf.d0": {}})" + body + "}",
+                          "parameters": {"apf.d0": {}})" +
+                          body + "}",
                       "tune.json", dir_.path());
   };
   auto spec = tune(R"(, "suite": "suites/train.json", "objective": "band_eq4")");

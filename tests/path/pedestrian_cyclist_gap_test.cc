@@ -1,8 +1,9 @@
-// keep_vulnerable_gap: the corridor keeps the ego's footprint Eq. 4's gap from a pedestrian or
-// cyclist it passes, where the corridor has room for it (issue 15).
+// keep_pedestrian_cyclist_gap: the corridor keeps the ego's footprint Eq. 4's gap from a pedestrian
+// or cyclist it passes, where the corridor has room for it (issue 15).
+#include "core/path/pedestrian_cyclist_gap.h"
+
 #include <gtest/gtest.h>
 
-#include "core/path/vulnerable_gap.h"
 #include "path_fixture.h"
 
 namespace apfplan {
@@ -39,7 +40,7 @@ TEST(VulnerableGap, TheCorridorKeepsTheWantedGapBesideAPedestrian) {
   // The corridor [-0.8, 2.0] leaves 2.35 m of room: the wanted 0.915 m is kept, l_min =
   // 0.565, wherever the footprints overlap along the road (|s - 40| <= 0.3 + 2.4).
   Straight w(-0.8, 2.0);
-  keep_vulnerable_gap(w.corridor, {walker_at(40.0, -1.6)}, w.dp, w.spec, 0.74, 0.915);
+  keep_pedestrian_cyclist_gap(w.corridor, {walker_at(40.0, -1.6)}, w.dp, w.spec, 0.74, 0.915);
   for (std::size_t i = 0; i < w.corridor.s.size(); ++i) {
     const double s = w.corridor.s[i];
     const double expected = std::abs(s - 40.0) <= 2.7 ? -1.3 + 0.95 + 0.915 : -0.8;
@@ -51,26 +52,26 @@ TEST(VulnerableGap, TheCorridorKeepsTheWantedGapBesideAPedestrian) {
 TEST(VulnerableGap, LittleRoomKeepsHalfOfItAndNoRoomKeepsTheCorridor) {
   // Room 1.0 m (l_max = 0.65): halfway from 0.74 to 1.0 is 0.87 < 0.915.
   Straight a(-0.8, 0.65);
-  keep_vulnerable_gap(a.corridor, {walker_at(40.0, -1.6)}, a.dp, a.spec, 0.74, 0.915);
+  keep_pedestrian_cyclist_gap(a.corridor, {walker_at(40.0, -1.6)}, a.dp, a.spec, 0.74, 0.915);
   EXPECT_NEAR(a.corridor.l_min[40], -0.35 + 0.87, 1e-9);
   // Room 0.5 m < 0.74: unchanged (the speed planner follows or yields instead).
   Straight b(-0.8, 0.15);
-  keep_vulnerable_gap(b.corridor, {walker_at(40.0, -1.6)}, b.dp, b.spec, 0.74, 0.915);
+  keep_pedestrian_cyclist_gap(b.corridor, {walker_at(40.0, -1.6)}, b.dp, b.spec, 0.74, 0.915);
   EXPECT_EQ(b.corridor.l_min[40], -0.8);
 }
 
 TEST(VulnerableGap, OnTheOtherSideCarsAndCrossersAsTheyAre) {
   // On the left (l = +1.6) the upper bound comes down instead.
   Straight left(-2.0, 0.8);
-  keep_vulnerable_gap(left.corridor, {walker_at(40.0, 1.6, ObstacleKind::kBicycle)}, left.dp,
-                      left.spec, 0.74, 0.915);
+  keep_pedestrian_cyclist_gap(left.corridor, {walker_at(40.0, 1.6, ObstacleKind::kBicycle)},
+                              left.dp, left.spec, 0.74, 0.915);
   EXPECT_NEAR(left.corridor.l_max[40], 0.35 - 0.915, 1e-9);
   // A car, or a pedestrian crossing (the speed planner's), leaves the corridor alone.
   PredictedObstacle crossing = walker_at(40.0, -1.6);
   crossing.crossing = true;
   for (const PredictedObstacle& ob : {walker_at(40.0, -1.6, ObstacleKind::kVehicle), crossing}) {
     Straight w(-0.8, 2.0);
-    keep_vulnerable_gap(w.corridor, {ob}, w.dp, w.spec, 0.74, 0.915);
+    keep_pedestrian_cyclist_gap(w.corridor, {ob}, w.dp, w.spec, 0.74, 0.915);
     EXPECT_EQ(w.corridor.l_min[40], -0.8);
   }
 }

@@ -1,13 +1,13 @@
-#include "core/path/vulnerable_gap.h"
+#include "core/path/pedestrian_cyclist_gap.h"
 
 #include <algorithm>
 #include <cmath>
 
 namespace apfplan {
 
-void keep_vulnerable_gap(Corridor& corridor, const std::vector<PredictedObstacle>& obstacles,
-                         const DpPath& dp, const CorridorSpec& spec, double gap_min,
-                         double gap_want) {
+void keep_pedestrian_cyclist_gap(Corridor& corridor,
+                                 const std::vector<PredictedObstacle>& obstacles, const DpPath& dp,
+                                 const CorridorSpec& spec, double gap_min, double gap_want) {
   const std::size_t n = corridor.s.size();
   if (n == 0 || dp.empty()) return;
   const double want = std::max(gap_want, gap_min);
@@ -47,12 +47,14 @@ void keep_vulnerable_gap(Corridor& corridor, const std::vector<PredictedObstacle
         const double touch = cl[i] + hl[i] + half_l_ego[i];  // l_min at which the sides touch
         const double room = corridor.l_max[i] - touch;
         if (room < gap_min) continue;
-        corridor.l_min[i] = std::max(corridor.l_min[i], touch + std::min(want, 0.5 * (room + gap_min)));
+        corridor.l_min[i] =
+            std::max(corridor.l_min[i], touch + std::min(want, 0.5 * (room + gap_min)));
       } else {
         const double touch = cl[i] - hl[i] - half_l_ego[i];
         const double room = touch - corridor.l_min[i];
         if (room < gap_min) continue;
-        corridor.l_max[i] = std::min(corridor.l_max[i], touch - std::min(want, 0.5 * (room + gap_min)));
+        corridor.l_max[i] =
+            std::min(corridor.l_max[i], touch - std::min(want, 0.5 * (room + gap_min)));
       }
     }
   }

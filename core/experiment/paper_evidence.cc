@@ -1,18 +1,18 @@
-#include "core/experiment/paper_lookup.h"
+#include "core/experiment/paper_evidence.h"
 
 #include <algorithm>
 #include <cmath>
 
 #include "core/experiment/tables.h"
 
-namespace apfplan::paper_lookup {
+namespace apfplan::paper_evidence {
 
-const std::vector<std::string> kVariants = {"traditional", "dp", "rrt", "apf"};
+const std::vector<std::string> kGuides = {"traditional", "dp", "rrt", "apf"};
 
 const RunMetrics* find_run(const std::vector<RunMetrics>& runs, const std::string& scenario,
-                           const std::string& variant, const std::string& sampling) {
+                           const std::string& guide, const std::string& sampling) {
   for (const RunMetrics& m : runs) {
-    if (m.scenario == scenario && m.variant == variant && m.sampling == sampling) return &m;
+    if (m.scenario == scenario && m.guide == guide && m.sampling == sampling) return &m;
   }
   return nullptr;
 }
@@ -56,10 +56,10 @@ double pooled_mean_gap(const RunMetrics& a, const RunMetrics& b, bool first) {
 }
 
 const RepeatedTiming* find_timing(const std::vector<RepeatedTiming>& timing,
-                                  const std::string& scenario, const std::string& variant,
+                                  const std::string& scenario, const std::string& guide,
                                   const std::string& sampling) {
   for (const RepeatedTiming& t : timing) {
-    if (t.scenario == scenario && t.variant == variant && t.sampling == sampling) return &t;
+    if (t.scenario == scenario && t.guide == guide && t.sampling == sampling) return &t;
   }
   return nullptr;
 }
@@ -95,4 +95,4 @@ DensityPair density_pair(const std::vector<RepeatedTiming>& density,
 
 double median_value(std::vector<double> v) { return quantile(std::move(v), 0.5); }
 
-}  // namespace apfplan::paper_lookup
+}  // namespace apfplan::paper_evidence

@@ -2,8 +2,8 @@
 
 // What the paper's tables and statements (paper_tables.h) look up in their evidence: a run, an
 // obstacle's clearance, a timed configuration, the dense-grid timings of both sampling modes,
-// and how a gap range and a gain are written. Internal to core/eval, in
-// apfplan::paper_lookup.
+// and how a gap range and a gain are written. Internal to core/experiment, in
+// apfplan::paper_evidence.
 
 #include <string>
 #include <vector>
@@ -11,10 +11,10 @@
 #include "core/eval/metrics.h"
 #include "core/experiment/timing_study.h"
 
-namespace apfplan::paper_lookup {
+namespace apfplan::paper_evidence {
 
-/// The variants in table order.
-extern const std::vector<std::string> kVariants;
+/// The guides in table order.
+extern const std::vector<std::string> kGuides;
 
 // The paper's computation-time numbers (Section 4): conventional sampling's mean cycle
 // against every adaptive cycle below 100 ms, so uniform / adaptive >= 3.66.
@@ -22,16 +22,16 @@ inline constexpr double kPaperUniformMeanMs = 365.7;
 inline constexpr double kPaperAdaptiveBoundMs = 100.0;
 inline constexpr double kPaperTimeRatio = kPaperUniformMeanMs / kPaperAdaptiveBoundMs;
 
-/// The run of (scenario, variant, sampling), nullptr when there is none.
+/// The run of (scenario, guide, sampling), nullptr when there is none.
 const RunMetrics* find_run(const std::vector<RunMetrics>& runs, const std::string& scenario,
-                           const std::string& variant, const std::string& sampling);
+                           const std::string& guide, const std::string& sampling);
 /// The clearance to obstacle `id` in run m (nullptr for no run or no such obstacle).
 const ClearanceMetrics* find_obstacle(const RunMetrics* m, const std::string& id);
 /// The scenarios of the runs, in the order they first appear.
 std::vector<std::string> scenarios_of(const std::vector<RunMetrics>& runs);
-/// The timed replays of (scenario, variant, sampling), nullptr when there are none.
+/// The timed replays of (scenario, guide, sampling), nullptr when there are none.
 const RepeatedTiming* find_timing(const std::vector<RepeatedTiming>& timing,
-                                  const std::string& scenario, const std::string& variant,
+                                  const std::string& scenario, const std::string& guide,
                                   const std::string& sampling);
 
 /// "0.91-1.06", or "not passed".
@@ -51,4 +51,4 @@ DensityPair density_pair(const std::vector<RepeatedTiming>& density,
                          const std::vector<std::string>& scenarios);
 double median_value(std::vector<double> v);
 
-}  // namespace apfplan::paper_lookup
+}  // namespace apfplan::paper_evidence

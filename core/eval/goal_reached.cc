@@ -1,4 +1,4 @@
-#include "core/eval/goal.h"
+#include "core/eval/goal_reached.h"
 
 #include <cmath>
 #include <numbers>

@@ -20,8 +20,8 @@ namespace apfplan {
 /// Footprints as build_corridor's: the ego's rectangle at the DP heading and the obstacle's
 /// box, each by its extents along and across the road. Stations where the footprints do not
 /// overlap along the road are left as they are.
-void keep_vulnerable_gap(Corridor& corridor, const std::vector<PredictedObstacle>& obstacles,
-                         const DpPath& dp, const CorridorSpec& spec, double gap_min,
-                         double gap_want);
+void keep_pedestrian_cyclist_gap(Corridor& corridor,
+                                 const std::vector<PredictedObstacle>& obstacles, const DpPath& dp,
+                                 const CorridorSpec& spec, double gap_min, double gap_want);
 
 }  // namespace apfplan
