@@ -107,7 +107,10 @@ PathStageOutput PathStage::sample(const PathStageInput& in,
     grid_spec.time = in.time;
     grid_spec.margin = eq4_margin(in.v0);
     SamplingGrid grid = SamplingGrid::build(field, grid_spec);
-    return PathStageOutput{std::move(field), grid_spec, std::move(grid)};
+    PathStageOutput made(std::move(field));
+    made.grid_spec = grid_spec;
+    made.grid = std::move(grid);
+    return made;
   }();
   out.sampling_ms = ms;  // the timer has added the field's and the grid's time by now
   out.samples_total = out.grid.total_count();

@@ -84,6 +84,7 @@ struct PathStageInput {
 
 /// What the stage makes.
 struct PathStageOutput {
+  explicit PathStageOutput(PotentialField f) : field(std::move(f)) {}
   PotentialField field;  ///< the path stages' obstacles (the second try's: without followers)
   SlGridSpec grid_spec;
   SamplingGrid grid;
