@@ -17,13 +17,13 @@ namespace {
 namespace fs = std::filesystem;
 using namespace apfplan::testing;  // run_apfplan, RunResult, TempDir, slurp, kSourceDir
 
-RunResult run_one(const std::string& option, const fs::path& out) {
+RunResult run_static_dp(const std::string& option, const fs::path& out) {
   return run_apfplan({"run", (kSourceDir / "scenarios" / "paper_static.json").string(), option,
                       "dp", "--set", "simulation.duration=0.5", "--out", out.string()});
 }
 
 // ego.csv without its wall-time columns (*_ms).
-std::string without_timing(const fs::path& csv_file) {
+std::string ego_without_wall_times(const fs::path& csv_file) {
   const apfplan::CsvData csv = apfplan::parse_csv(slurp(csv_file));
   std::string out;
   for (const auto& row : csv.rows) {
@@ -37,16 +37,16 @@ std::string without_timing(const fs::path& csv_file) {
 
 TEST(GuideAlias, VariantsOnTheCommandLineRunsWhatGuidesRuns) {
   const TempDir dir;
-  const RunResult guides = run_one("--guides", dir.path() / "guides");
-  const RunResult variants = run_one("--variants", dir.path() / "variants");
+  const RunResult guides = run_static_dp("--guides", dir.path() / "guides");
+  const RunResult variants = run_static_dp("--variants", dir.path() / "variants");
   ASSERT_EQ(guides.exit_code, 0) << guides.err;
   ASSERT_EQ(variants.exit_code, 0) << variants.err;
   for (const fs::path& out : {dir.path() / "guides", dir.path() / "variants"}) {
     EXPECT_TRUE(fs::exists(out / "paper_static" / "dp" / "ego.csv")) << out;
     EXPECT_FALSE(fs::exists(out / "paper_static" / "apf")) << out;
   }
-  EXPECT_EQ(without_timing(dir.path() / "guides" / "paper_static" / "dp" / "ego.csv"),
-            without_timing(dir.path() / "variants" / "paper_static" / "dp" / "ego.csv"));
+  EXPECT_EQ(ego_without_wall_times(dir.path() / "guides" / "paper_static" / "dp" / "ego.csv"),
+            ego_without_wall_times(dir.path() / "variants" / "paper_static" / "dp" / "ego.csv"));
   // A command without a guide option still refuses the older name.
   const RunResult bad = run_apfplan({"validate", "--variants", "dp", "x.json"});
   EXPECT_EQ(bad.exit_code, 2);

@@ -11,8 +11,8 @@
 namespace apfplan {
 namespace {
 
-struct StraightRoad {
-  StraightRoad() {
+struct StitchRoad {
+  StitchRoad() {
     road.lane_width = 3.5;
     road.lanes_left = 1;
     road.lanes_right = 1;
@@ -43,7 +43,7 @@ struct StraightRoad {
 };
 
 TEST(CycleStart, WithoutALastPlanTheStartIsTheMeasuredState) {
-  const StraightRoad w;
+  const StitchRoad w;
   const CartesianState ego{12.0, -0.3, 0.0, 8.0, 0.5, 0.0};
   const CycleStart c = stitch(w.spec, Trajectory{}, 1.5, ego);
   EXPECT_TRUE(c.replanned);
@@ -57,7 +57,7 @@ TEST(CycleStart, WithoutALastPlanTheStartIsTheMeasuredState) {
 }
 
 TEST(CycleStart, TheLastPlanIsContinuedWithinTheStitchLimitsAndLeftBeyondThem) {
-  const StraightRoad w;
+  const StitchRoad w;
   const Trajectory last = w.last_plan();
   // 0.1 m beside where the plan says the ego is at t = 2 s (s = 20): continued.
   const CycleStart on = stitch(w.spec, last, 2.0, {20.0, 0.6, 0.0, 10.0, 0.0, 0.0});
@@ -79,7 +79,7 @@ TEST(CycleStart, TheLastPlanIsContinuedWithinTheStitchLimitsAndLeftBeyondThem) {
 }
 
 TEST(CycleStart, TheStageInputsCarryTheStartAndTheLaneDecision) {
-  const StraightRoad w;
+  const StitchRoad w;
   CycleStart c = stitch(w.spec, Trajectory{}, 0.0, {5.0, 0.2, 0.0, 4.0, 0.0, 0.0});
   c.lane.lane.changing = true;
   c.lane.lane.l_ref = 3.5;
