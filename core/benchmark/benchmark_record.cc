@@ -134,8 +134,10 @@ BenchmarkRow read_row(const JsonReader& r) {
 
 BenchmarkRecord read_record(const JsonReader& root) {
   root.expect_object();
-  if (root.required_string("format") != kFormat) {
-    root.required("format").fail(std::string("expected \"") + kFormat + "\"");
+  if (const std::string format = root.required_string("format"); format != kFormat) {
+    // apfplan.benchmark/1 said "variant(s)" where /2 says "guide(s)" (issue 28).
+    root.required("format").fail(std::string("expected \"") + kFormat + "\" (got \"" + format +
+                                 "\"; a shard of another apfplan version: run it again)");
   }
   BenchmarkRecord record;
   record.guides = strings(root, "guides");

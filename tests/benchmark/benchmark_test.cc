@@ -169,6 +169,15 @@ TEST(BenchmarkRecordFile, ReadsBackToTheSameTables) {
   ASSERT_FALSE(bad);
   EXPECT_EQ(bad.error().message.rfind("x/benchmark.json: /rows/1/cycles: ", 0), 0u)
       << bad.error().message;
+  // A record of the format before `guide` (apfplan.benchmark/1) is refused, both named.
+  nlohmann::json older = nlohmann::json::parse(text);
+  older["format"] = "apfplan.benchmark/1";
+  auto refused = record_from_json(older, "x/benchmark.json");
+  ASSERT_FALSE(refused);
+  EXPECT_NE(refused.error().message.find("x/benchmark.json: /format: expected "
+                                         "\"apfplan.benchmark/2\" (got \"apfplan.benchmark/1\""),
+            std::string::npos)
+      << refused.error().message;
 }
 
 TEST(BenchmarkRecordFile, MarkdownEscapesABarInARefusal) {
