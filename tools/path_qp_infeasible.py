@@ -9,7 +9,9 @@ Markdown row per such cycle and the count of each kind.
   tools/path_qp_infeasible.py BENCH_DIR DATA_DIR [--guide G] [--binary BIN]
 BENCH_DIR: an `apfplan benchmark --out` folder (its runs/<stem>/<guide>/ego.csv);
 DATA_DIR: the folder of the CommonRoad files it ran (<stem>.xml)."""
-import argparse, csv, json, pathlib, subprocess, sys, tempfile
+import argparse, pathlib, tempfile
+
+from cycle_replay import cycles as pick_cycles, replan
 
 
 def main():
@@ -19,12 +21,8 @@ def main():
     ap.add_argument("--guide", default="apf")
     ap.add_argument("--binary", default="build/release/apfplan")
     a = ap.parse_args()
-    cycles = []
-    for ego in sorted(pathlib.Path(a.bench_dir).glob(f"runs/*/{a.guide}/ego.csv")):
-        stem = ego.parent.parent.name
-        for row in csv.DictReader(open(ego)):
-            if row["reason"] == "qp_infeasible" and row["path_source"] != "qp":
-                cycles.append((stem, row["t"]))
+    cycles = pick_cycles(a.bench_dir, a.guide,
+                         lambda row: row["reason"] == "qp_infeasible" and row["path_source"] != "qp")
     print(f"Path-QP-infeasible cycles of `{a.guide}` in {a.bench_dir} (reason qp_infeasible, "
           f"path_source not qp): {len(cycles)}; each replanned with `apfplan plan FILE --guide "
           f"{a.guide} --at T`.\n")
@@ -33,14 +31,9 @@ def main():
     kinds = {"outside": 0, "inside": 0}
     with tempfile.TemporaryDirectory() as tmp:
         for stem, t in cycles:
-            out = pathlib.Path(tmp) / f"{stem}_{t}"
-            done = subprocess.run([a.binary, "plan", str(pathlib.Path(a.data_dir) / f"{stem}.xml"),
-                                   "--guide", a.guide, "--at", t, "--out", str(out)],
-                                  capture_output=True, text=True)
-            if done.returncode != 0:
-                sys.exit(f"path_qp_infeasible: apfplan plan failed on {stem} at {t}: {done.stderr.strip()}")
-            l0 = json.load(open(out / "cycle.json"))["start"]["l_m"]
-            nxt = list(csv.DictReader(open(out / "corridor.csv")))[1]
+            cycle, layer = replan(a.binary, a.data_dir, stem, a.guide, t, pathlib.Path(tmp) / f"{stem}_{t}")
+            l0 = cycle["start"]["l_m"]
+            nxt = layer("corridor.csv")[1]
             lo, hi = float(nxt["l_min"]), float(nxt["l_max"])
             kind = "outside" if l0 < lo or l0 > hi else "inside"
             kinds[kind] += 1
