@@ -10,9 +10,7 @@ StitchSpec stitch_spec(const Params& p, const EgoSpec& ego, const ReferenceLine&
   StitchSpec spec;
   spec.line = &line;
   spec.road = &road;
-  spec.lane_edges.push_back(road.l_lb());
-  for (const double l : road.lane_lines()) spec.lane_edges.push_back(l);
-  spec.lane_edges.push_back(road.l_ub());
+  spec.lane_edges = road.edges_at(0.0);  // used only on a road of one width, the same all along
   spec.ego_width = ego.width;
   spec.stitch_lateral = p.planner.stitch_lateral;
   spec.stitch_longitudinal = p.planner.stitch_longitudinal;

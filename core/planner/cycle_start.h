@@ -40,7 +40,7 @@ struct CycleStart {
 struct StitchSpec {
   const ReferenceLine* line = nullptr;
   const RoadSpec* road = nullptr;
-  std::vector<double> lane_edges;  ///< the road's edges and lane lines, increasing [m]
+  std::vector<double> lane_edges;  ///< a one-width road's edges and lane lines, increasing [m]
   double ego_width = 0.0;          ///< [m]
   double stitch_lateral = 0.0, stitch_longitudinal = 0.0;  ///< planner.stitch_* [m]
   double horizon = 0.0;                                    ///< sampling.horizon [m]
