@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "core/common/stage_timer.h"
 #include "core/field/prediction.h"
@@ -223,6 +224,24 @@ void PathStage::plan_on(const PathStageInput& in, PathStageOutput& out) {
   }
 }
 
+// Reading 45: outside a lane change, the comfort bound holds only while the corridor passes no
+// obstacle within the distance that a move of the ego's width takes at that bound: a move
+// around one is the paper's evasive manoeuvre (Eq. 4's gap as soon as the field asks for it);
+// a move without one (back to the lane's centre from an offset start, a guide line's drift) is
+// the ego's own and need not brake for its curve.
+double PathStage::comfort_bound(const PathStageInput& in, const Corridor& corridor) const {
+  constexpr double kNone = std::numeric_limits<double>::infinity();
+  if (in.changing || !std::isfinite(in.ddl_comfort)) return in.ddl_comfort;
+  const double near =
+      in.state.s + lateral_move_distance(spec_.ego_width, in.ddl_comfort, in.dddl_max);
+  for (int i = 0; i < corridor.size() && corridor.s[i] <= near; ++i) {
+    if (corridor.passed_right[i].obstacle >= 0 || corridor.passed_left[i].obstacle >= 0) {
+      return kNone;
+    }
+  }
+  return in.ddl_comfort;
+}
+
 void PathStage::solve_qp(const PathStageInput& in, PathStageOutput& out) {
   const StageTimer timer(out.qp_path_ms);
   const FrenetState& s0 = in.state;
@@ -232,12 +251,21 @@ void PathStage::solve_qp(const PathStageInput& in, PathStageOutput& out) {
     kappa_ref[i] = spec_.line.at(corridor.s[i]).kappa;
   PathQpParams qp_params = spec_.shared.path_qp;
   qp_params.dddl_max = in.dddl_max;
-  const PathQp qp(qp_params, in.ddl_comfort);
+  const double ddl_comfort = comfort_bound(in, corridor);
+  const PathQp qp(qp_params, ddl_comfort);
   const PiecewiseJerkSpec shape = qp.make_spec(corridor, out.guide, path_start(s0), kappa_ref);
   const QpWarmStart* warm = warm_ && warm_start_fits(*warm_, shape) ? &*warm_ : nullptr;
   PathQpResult qp_result =
       out.guide.ok ? qp.solve(*solver_, corridor, out.guide, path_start(s0), kappa_ref, warm)
                    : PathQpResult{};
+  if (qp_result.status == QpStatus::kInfeasible && std::isfinite(ddl_comfort)) {
+    // Reading 45: the comfort bound is a preference, not a limit: where the corridor asks for
+    // a sharper move than it allows (an obstacle that cuts in), the path bends as sharply as
+    // the vehicle can, and the speed planner slows for that curve.
+    out.comfort_relaxed = true;
+    qp_result =
+        PathQp(qp_params).solve(*solver_, corridor, out.guide, path_start(s0), kappa_ref, nullptr);
+  }
   out.qp_status = qp_result.status;
   if (qp_result.status == QpStatus::kOptimal) {
     out.path = std::move(qp_result.path);

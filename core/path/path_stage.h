@@ -75,7 +75,10 @@ struct PathStageInput {
   double lane_l_ref = 0.0, leaving_l = 0.0, change_started_s = 0.0;
   CorridorSpec::GoalGate goal_gate;  ///< the goal area the corridor passes through
   double dddl_max = 0.0;             ///< the path QP's |l'''| bound this cycle
-  double ddl_comfort = std::numeric_limits<double>::infinity();  ///< PathQp's lateral bound
+  /// PathQp's bound on the lateral motion's own curvature (LaneChoice::ddl_comfort): outside a
+  /// lane change it is dropped where the corridor passes an obstacle, and it is dropped for a
+  /// second solve when the QP is infeasible within it [1/m].
+  double ddl_comfort = std::numeric_limits<double>::infinity();
   std::uint64_t cycle = 0;                                    ///< the cycle's index (seeds the RRT)
   const std::vector<PredictedObstacle>* obstacles = nullptr;  ///< every predicted one
   const LateralPath* previous_path = nullptr;  ///< the last cycle's path (may be empty)
@@ -99,6 +102,9 @@ struct PathStageOutput {
   bool blocked = true;  ///< the corridor stops before the horizon (an obstacle blocks the road)
   PathSource source = PathSource::kNone;
   QpStatus qp_status = QpStatus::kNotRun;  ///< kNotRun: no corridor or no guide line
+  /// The path QP was infeasible within the comfort bound (PathStageInput::ddl_comfort) and
+  /// was solved again without it.
+  bool comfort_relaxed = false;
   int samples_total = 0, samples_kept = 0, dp_edges = 0;
   /// Wall time [ms], over both tries when there were two.
   double sampling_ms = 0.0, dp_path_ms = 0.0, corridor_ms = 0.0, guide_ms = 0.0, qp_path_ms = 0.0;
@@ -120,6 +126,8 @@ class PathStage {
   /// The corridor's spec this cycle: stations along the DP path, the ego, the band, the lanes
   /// kept and left, the goal gate.
   CorridorSpec corridor_spec(const PathStageInput& in, const DpPath& dp) const;
+  /// The path QP's comfort bound this cycle (in.ddl_comfort, or none where an obstacle is passed).
+  double comfort_bound(const PathStageInput& in, const Corridor& corridor) const;
   /// The path QP on the corridor and guide line, its fallbacks when it fails.
   void solve_qp(const PathStageInput& in, PathStageOutput& out);
 

@@ -64,15 +64,19 @@ LaneChoice LaneChooser::choose(const LaneChoiceInput& in) {
   out.l_ref = objective.l_ref;
   out.goal_gate = objective.gate;
   goal_gated_ = objective.gated;
-  // Reading 45: a lane change is a manoeuvre of comfort, not of evasion: it bends the path no more
-  // than the speed planner allows at the path's speed, so that it never brakes for its own
-  // curve (sharper changes braked at 3 m/s^2 on US-101, and the recorded cars behind ran up);
-  // unless the goal's areas end before such a change would be done (a gap that opened late),
-  // when it may bend as sharply as the vehicle can and the speed planner slows for it.
-  if (out.lane.changing) {
-    const double comfort = spec_.speed_qp.lat_acc_max / (in.v_path * in.v_path);
+  // Reading 45: a lateral move is a manoeuvre of comfort, not of evasion: it bends the path no
+  // more than the speed planner allows at the path's speed, so that it never brakes for its own
+  // curve (sharper changes braked at 3 m/s^2 on US-101, and the recorded cars behind ran up; a
+  // return to the lane's centre from an offset start left MONAEast below its goal's speed).
+  // A lane change may bend as sharply as the vehicle can where the goal's areas end before such
+  // a change would be done (a gap that opened late); any other move where it passes an obstacle
+  // (PathStage::solve_qp), and the speed planner slows for it.
+  const double comfort = spec_.speed_qp.lat_acc_max / (in.v_path * in.v_path);
+  if (out.lane.changing && goal) {
     const double left = lateral_move_distance(out.lane.l_ref - in.state.l, comfort, out.dddl_max);
-    if (!goal || in.state.s + left <= goal->s_hi) out.ddl_comfort = comfort;
+    if (in.state.s + left <= goal->s_hi) out.ddl_comfort = comfort;
+  } else {
+    out.ddl_comfort = comfort;
   }
   return out;
 }

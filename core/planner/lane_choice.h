@@ -48,9 +48,9 @@ struct LaneChoice {
   LateralRef l_ref;
   CorridorSpec::GoalGate goal_gate;  ///< the goal area the corridor passes through (reading 44)
   double dddl_max = 0.0;             ///< the path QP's |l'''| bound this cycle (reading 38)
-  /// The path QP's bound on the lateral motion's own curvature (PathQp): during a lane change
-  /// the curvature the speed planner allows at the path's speed without braking
-  /// (speed_qp.lat_acc_max / v^2), else none [1/m].
+  /// The path QP's bound on the lateral motion's own curvature (PathQp): the curvature the
+  /// speed planner allows at the path's speed without braking (speed_qp.lat_acc_max / v^2);
+  /// none during a lane change that must be done before the goal's areas end [1/m].
   double ddl_comfort = std::numeric_limits<double>::infinity();
 };
 

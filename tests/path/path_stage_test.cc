@@ -1,10 +1,14 @@
 // The cycle's path stage as a unit (core/path/path_stage.h): the QP path on a free road, a
-// path around a parked car, and the hold when a wall of cars leaves no way.
+// path around a parked car, the hold when a wall of cars leaves no way, and the comfort bound
+// on the lateral motion's curvature (reading 45): kept on a move of the ego's own, lifted to
+// pass a car, and dropped for a second solve where the corridor cannot be kept within it.
 #include "core/path/path_stage.h"
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "core/params/registry.h"
 #include "tests/common/predicted_car.h"
@@ -90,6 +94,69 @@ TEST(PathStage, AWallOfCarsLeavesNoPathAndTheLateralOffsetIsHeld) {
   EXPECT_EQ(out.source, PathSource::kNone);
   ASSERT_FALSE(out.path.empty());  // the hold: no previous path to follow
   for (const double l : out.path.l) EXPECT_DOUBLE_EQ(l, 0.0);
+}
+
+// The largest |l''| of a path (the reference line is straight: the lateral motion's curvature).
+double max_abs_ddl(const LateralPath& path) {
+  double m = 0.0;
+  for (const double ddl : path.ddl) m = std::max(m, std::abs(ddl));
+  return m;
+}
+
+PathStageOutput plan_with_comfort(const Case& c, double l0, double dl0, double v, double comfort) {
+  PathStage stage = make_stage(Guide::kApf);
+  PathStageInput in = c.input();
+  in.state.l = l0;
+  in.state.dl = dl0;
+  in.state.s_dot = v;
+  in.v0 = v;
+  in.ddl_comfort = comfort;
+  return stage.plan(in);
+}
+
+TEST(PathStage, AMoveOfTheEgosOwnStaysWithinTheComfortBound) {
+  // Back to the lane's centre from 1.2 m left of it at 20 m/s, on a free road: with a bound of
+  // half the curvature that the unbounded path bends to, the path stays within it and still
+  // reaches the centre.
+  const Case c;
+  const PathStageOutput free =
+      plan_with_comfort(c, 1.2, 0.0, 20.0, std::numeric_limits<double>::infinity());
+  ASSERT_EQ(free.source, PathSource::kQp);
+  const double comfort = 0.5 * max_abs_ddl(free.path);
+  ASSERT_GT(comfort, 1e-4);
+  const PathStageOutput held = plan_with_comfort(c, 1.2, 0.0, 20.0, comfort);
+  ASSERT_EQ(held.source, PathSource::kQp);
+  EXPECT_FALSE(held.comfort_relaxed);
+  EXPECT_LE(max_abs_ddl(held.path), comfort * (1.0 + 1e-3));
+  EXPECT_NEAR(held.path.l.back(), 0.0, 0.05);
+}
+
+TEST(PathStage, ACarToPassNearTheStartLiftsTheComfortBound) {
+  Case c;
+  c.obstacles = {car("parked", 45.0, 0.0, 0.0)};
+  const double comfort = default_params().speed_qp.lat_acc_max / (10.0 * 10.0) / 10.0;
+  const PathStageOutput free =
+      plan_with_comfort(c, 0.0, 0.0, 10.0, std::numeric_limits<double>::infinity());
+  const PathStageOutput held = plan_with_comfort(c, 0.0, 0.0, 10.0, comfort);
+  ASSERT_EQ(free.source, PathSource::kQp);
+  ASSERT_EQ(held.source, PathSource::kQp);
+  EXPECT_FALSE(held.comfort_relaxed);
+  ASSERT_EQ(free.path.l.size(), held.path.l.size());
+  for (std::size_t i = 0; i < free.path.l.size(); ++i)
+    EXPECT_DOUBLE_EQ(held.path.l[i], free.path.l[i]);
+  EXPECT_GT(max_abs_ddl(held.path), comfort);  // the pass needs more than that bound
+}
+
+TEST(PathStage, ACorridorTheComfortBoundCannotKeepIsSolvedAgainWithoutIt) {
+  // Drifting left at l' = 0.2: within l'' <= 1e-3 the drift takes 20 m of lateral room to stop,
+  // more than the two lanes have, so the QP within the bound is infeasible.
+  const Case c;
+  const PathStageOutput out = plan_with_comfort(c, 0.5, 0.2, 10.0, 1e-3);
+  EXPECT_TRUE(out.comfort_relaxed);
+  ASSERT_EQ(out.source, PathSource::kQp);
+  EXPECT_EQ(out.qp_status, QpStatus::kOptimal);
+  EXPECT_GT(max_abs_ddl(out.path), 1e-3);
+  for (const double l : out.path.l) EXPECT_LT(l, 5.25 - 0.5 * 1.9);
 }
 
 }  // namespace

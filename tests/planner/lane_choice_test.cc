@@ -52,7 +52,9 @@ TEST(LaneChoice, WithoutAGoalTheLaneIsKeptAndTheJerkBoundIsTheSteeringRates) {
   // |l'''| <= steer_rate_max / (wheelbase v) where that is below path_qp.dddl_max (reading 38).
   EXPECT_DOUBLE_EQ(c.dddl_max, std::min(p.path_qp.dddl_max,
                                         p.vehicle.steer_rate_max / (p.tracking.wheelbase * 20.0)));
-  EXPECT_TRUE(std::isinf(c.ddl_comfort));
+  // The lane kept, the lateral motion bends no more than the speed planner allows at 20 m/s
+  // (reading 45; the path stage lifts it where the corridor passes an obstacle).
+  EXPECT_DOUBLE_EQ(c.ddl_comfort, p.speed_qp.lat_acc_max / 400.0);
 }
 
 TEST(LaneChoice, AGoalInTheNextLaneIsChangedToWhenTheGapIsFree) {
