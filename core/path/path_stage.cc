@@ -225,16 +225,21 @@ void PathStage::plan_on(const PathStageInput& in, PathStageOutput& out) {
 }
 
 // Reading 45: outside a lane change, the comfort bound holds only while the corridor passes no
-// obstacle within the distance that a move of the ego's width takes at that bound: a move
-// around one is the paper's evasive manoeuvre (Eq. 4's gap as soon as the field asks for it);
-// a move without one (back to the lane's centre from an offset start, a guide line's drift) is
-// the ego's own and need not brake for its curve.
+// obstacle near: within the distance that a move of the ego's width takes at that bound, or
+// within kComfortNearTime of the start (the time the corridor maps its stations to). A move
+// around an obstacle is the paper's evasive manoeuvre (Eq. 4's gap as soon as the field asks
+// for it); a move without one (back to the lane's centre from an offset start, a guide line's
+// drift) is the ego's own and need not brake for its curve. The time was set after stress seed
+// 91817, where the distance alone let a move around a cyclist 3.4 s ahead start at comfort and
+// a car cutting in from the left then caught the slower ego (docs/readings.md, reading 45).
 double PathStage::comfort_bound(const PathStageInput& in, const Corridor& corridor) const {
   constexpr double kNone = std::numeric_limits<double>::infinity();
+  constexpr double kComfortNearTime = 3.0;  // [s]
   if (in.changing || !std::isfinite(in.ddl_comfort)) return in.ddl_comfort;
   const double near =
       in.state.s + lateral_move_distance(spec_.ego_width, in.ddl_comfort, in.dddl_max);
-  for (int i = 0; i < corridor.size() && corridor.s[i] <= near; ++i) {
+  for (int i = 0; i < corridor.size(); ++i) {
+    if (corridor.s[i] > near && in.time.at(corridor.s[i]) > kComfortNearTime) break;
     if (corridor.passed_right[i].obstacle >= 0 || corridor.passed_left[i].obstacle >= 0) {
       return kNone;
     }
