@@ -224,18 +224,22 @@ void PathStage::plan_on(const PathStageInput& in, PathStageOutput& out) {
   }
 }
 
-// Reading 45: outside a lane change, the comfort bound holds only while the corridor passes no
-// obstacle near: within the distance that a move of the ego's width takes at that bound, or
-// within kComfortNearTime of the start (the time the corridor maps its stations to). A move
-// around an obstacle is the paper's evasive manoeuvre (Eq. 4's gap as soon as the field asks
-// for it); a move without one (back to the lane's centre from an offset start, a guide line's
-// drift) is the ego's own and need not brake for its curve. The time was set after stress seed
-// 91817, where the distance alone let a move around a cyclist 3.4 s ahead start at comfort and
-// a car cutting in from the left then caught the slower ego (docs/readings.md, reading 45).
+// Reading 45: outside a lane change, the comfort bound holds on a move of the ego's own: from a
+// start more than kOwnMoveMin off the l that J_ref pulls to (back to the lane's centre from an
+// offset start, or after a swerve), while the corridor passes no obstacle near: within the
+// distance that a move of the ego's width takes at that bound, or within kComfortNearTime of the
+// start (the time the corridor maps its stations to). A move around an obstacle is the paper's
+// evasive manoeuvre (Eq. 4's gap as soon as the field asks for it) and stays as sharp as the
+// vehicle allows. The two limits were set after stress seed 91817 (docs/readings.md, reading
+// 45): with the distance alone a move around a cyclist 3.4 s ahead started at comfort and a car
+// cutting in caught the slower ego; with the bound on a centred ego too, its small corrections
+// changed how the ego met that car (tests/integration/side_contact_test.cc).
 double PathStage::comfort_bound(const PathStageInput& in, const Corridor& corridor) const {
   constexpr double kNone = std::numeric_limits<double>::infinity();
   constexpr double kComfortNearTime = 3.0;  // [s]
+  constexpr double kOwnMoveMin = 0.3;       // [m]
   if (in.changing || !std::isfinite(in.ddl_comfort)) return in.ddl_comfort;
+  if (std::abs(in.state.l - in.l_ref.at(in.state.s)) <= kOwnMoveMin) return kNone;
   const double near =
       in.state.s + lateral_move_distance(spec_.ego_width, in.ddl_comfort, in.dddl_max);
   for (int i = 0; i < corridor.size(); ++i) {

@@ -76,8 +76,9 @@ struct PathStageInput {
   CorridorSpec::GoalGate goal_gate;  ///< the goal area the corridor passes through
   double dddl_max = 0.0;             ///< the path QP's |l'''| bound this cycle
   /// PathQp's bound on the lateral motion's own curvature (LaneChoice::ddl_comfort): outside a
-  /// lane change it is dropped where the corridor passes an obstacle, and it is dropped for a
-  /// second solve when the QP is infeasible within it [1/m].
+  /// lane change it is dropped for a start near J_ref's l and where the corridor passes an
+  /// obstacle near the start (PathStage::comfort_bound), and for a second solve when the QP is
+  /// infeasible within it [1/m].
   double ddl_comfort = std::numeric_limits<double>::infinity();
   std::uint64_t cycle = 0;                                    ///< the cycle's index (seeds the RRT)
   const std::vector<PredictedObstacle>* obstacles = nullptr;  ///< every predicted one
@@ -126,7 +127,8 @@ class PathStage {
   /// The corridor's spec this cycle: stations along the DP path, the ego, the band, the lanes
   /// kept and left, the goal gate.
   CorridorSpec corridor_spec(const PathStageInput& in, const DpPath& dp) const;
-  /// The path QP's comfort bound this cycle (in.ddl_comfort, or none where an obstacle is passed).
+  /// The path QP's comfort bound this cycle: in.ddl_comfort, or none (a start within 0.3 m of
+  /// J_ref's l, or an obstacle passed near the start; reading 45).
   double comfort_bound(const PathStageInput& in, const Corridor& corridor) const;
   /// The path QP on the corridor and guide line, its fallbacks when it fails.
   void solve_qp(const PathStageInput& in, PathStageOutput& out);

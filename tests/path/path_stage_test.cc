@@ -1,7 +1,8 @@
 // The cycle's path stage as a unit (core/path/path_stage.h): the QP path on a free road, a
 // path around a parked car, the hold when a wall of cars leaves no way, and the comfort bound
-// on the lateral motion's curvature (reading 45): kept on a move of the ego's own, lifted to
-// pass a car, and dropped for a second solve where the corridor cannot be kept within it.
+// on the lateral motion's curvature (reading 45): kept on a move of the ego's own, not applied
+// to a start near the reference, lifted to pass a car near the start, and dropped for a second
+// solve where the corridor cannot be kept within it.
 #include "core/path/path_stage.h"
 
 #include <gtest/gtest.h>
@@ -110,6 +111,7 @@ PathStageOutput plan_with_comfort(const Case& c, double l0, double dl0, double v
   in.state.dl = dl0;
   in.state.s_dot = v;
   in.v0 = v;
+  in.time.speed = v;  // the corridor's stations mapped to times at the ego's speed
   in.ddl_comfort = comfort;
   return stage.plan(in);
 }
@@ -131,13 +133,34 @@ TEST(PathStage, AMoveOfTheEgosOwnStaysWithinTheComfortBound) {
   EXPECT_NEAR(held.path.l.back(), 0.0, 0.05);
 }
 
+TEST(PathStage, AStartNearTheReferenceIsNotHeldToTheComfortBound) {
+  // 0.2 m off the lane's centre and drifting out at l' = 0.1: a correction, not a move of the
+  // ego's own (reading 45's 0.3 m), so the bound that would bend it otherwise is not applied;
+  // 0.5 m off with the same drift it is.
+  const Case c;
+  const double inf = std::numeric_limits<double>::infinity();
+  const PathStageOutput free = plan_with_comfort(c, 0.2, 0.1, 20.0, inf);
+  ASSERT_EQ(free.source, PathSource::kQp);
+  const double comfort = 0.5 * max_abs_ddl(free.path);
+  const PathStageOutput held = plan_with_comfort(c, 0.2, 0.1, 20.0, comfort);
+  EXPECT_FALSE(held.comfort_relaxed);
+  ASSERT_EQ(free.path.l.size(), held.path.l.size());
+  for (std::size_t i = 0; i < free.path.l.size(); ++i) {
+    EXPECT_DOUBLE_EQ(held.path.l[i], free.path.l[i]);
+  }
+  const PathStageOutput off = plan_with_comfort(c, 0.5, 0.1, 20.0, comfort);
+  ASSERT_EQ(off.source, PathSource::kQp);
+  EXPECT_FALSE(off.comfort_relaxed);
+  EXPECT_LE(max_abs_ddl(off.path), comfort * (1.0 + 1e-3));
+}
+
 TEST(PathStage, ACarToPassNearTheStartLiftsTheComfortBound) {
   Case c;
   c.obstacles = {car("parked", 45.0, 0.0, 0.0)};
   const double comfort = default_params().speed_qp.lat_acc_max / (10.0 * 10.0) / 10.0;
   const PathStageOutput free =
-      plan_with_comfort(c, 0.0, 0.0, 10.0, std::numeric_limits<double>::infinity());
-  const PathStageOutput held = plan_with_comfort(c, 0.0, 0.0, 10.0, comfort);
+      plan_with_comfort(c, 0.5, 0.0, 10.0, std::numeric_limits<double>::infinity());
+  const PathStageOutput held = plan_with_comfort(c, 0.5, 0.0, 10.0, comfort);
   ASSERT_EQ(free.source, PathSource::kQp);
   ASSERT_EQ(held.source, PathSource::kQp);
   EXPECT_FALSE(held.comfort_relaxed);
@@ -145,6 +168,33 @@ TEST(PathStage, ACarToPassNearTheStartLiftsTheComfortBound) {
   for (std::size_t i = 0; i < free.path.l.size(); ++i)
     EXPECT_DOUBLE_EQ(held.path.l[i], free.path.l[i]);
   EXPECT_GT(max_abs_ddl(held.path), comfort);  // the pass needs more than that bound
+}
+
+TEST(PathStage, ACarPassedWithinThreeSecondsLiftsTheComfortBoundBeyondItsDistance) {
+  // A parked car 50 m ahead at 17 m/s: its pass starts beyond the distance a move of the ego's
+  // width takes at the bound, but within 3 s of the start (both checked on the corridor).
+  Case c;
+  c.obstacles = {car("parked", 60.0, 0.0, 0.0)};
+  const PathStageOutput free =
+      plan_with_comfort(c, 0.5, 0.0, 17.0, std::numeric_limits<double>::infinity());
+  ASSERT_EQ(free.source, PathSource::kQp);
+  const double comfort = 0.5 * max_abs_ddl(free.path);  // a bound the pass would break
+  double pass_s = std::numeric_limits<double>::infinity();
+  for (int i = 0; i < free.corridor.size(); ++i) {
+    if (free.corridor.passed_left[i].obstacle >= 0 || free.corridor.passed_right[i].obstacle >= 0) {
+      pass_s = std::min(pass_s, free.corridor.s[i]);
+    }
+  }
+  const double near = lateral_move_distance(1.9, comfort, default_params().path_qp.dddl_max);
+  ASSERT_GT(pass_s - 10.0, near);
+  ASSERT_LT((pass_s - 10.0) / 17.0, 3.0);
+  const PathStageOutput held = plan_with_comfort(c, 0.5, 0.0, 17.0, comfort);
+  ASSERT_EQ(held.source, PathSource::kQp);
+  EXPECT_FALSE(held.comfort_relaxed);
+  ASSERT_EQ(free.path.l.size(), held.path.l.size());
+  for (std::size_t i = 0; i < free.path.l.size(); ++i) {
+    EXPECT_DOUBLE_EQ(held.path.l[i], free.path.l[i]);
+  }
 }
 
 TEST(PathStage, ACorridorTheComfortBoundCannotKeepIsSolvedAgainWithoutIt) {
