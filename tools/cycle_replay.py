@@ -1,7 +1,17 @@
 """Helpers of the fallback-cause tools (tools/path_qp_infeasible.py, tools/no_speed_profile.py):
 the cycles of one guide line in an `apfplan benchmark --out` folder that a test picks, and one
 cycle planned again with `apfplan plan FILE --guide G --at T` (its cycle.json and layer CSVs)."""
-import csv, json, pathlib, subprocess, sys
+import argparse, csv, json, pathlib, subprocess, sys
+
+
+def arguments():
+    """The options both tools take: the benchmark folder, the CommonRoad folder, --guide, --binary."""
+    ap = argparse.ArgumentParser()
+    ap.add_argument("bench_dir")
+    ap.add_argument("data_dir")
+    ap.add_argument("--guide", default="apf")
+    ap.add_argument("--binary", default="build/release/apfplan")
+    return ap
 
 
 def cycles(bench_dir, guide, pick):

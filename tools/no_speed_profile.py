@@ -14,9 +14,9 @@ Prints one Markdown row per such cycle and the count of each kind.
   tools/no_speed_profile.py BENCH_DIR DATA_DIR [--guide G] [--binary BIN] [--a-min A]
 BENCH_DIR: an `apfplan benchmark --out` folder; DATA_DIR: the folder of its CommonRoad files;
 A: the comfortable deceleration [m/s^2], speed_qp.a_min's default (-4) unless given."""
-import argparse, collections, pathlib, tempfile
+import collections, pathlib, tempfile
 
-from cycle_replay import cycles as pick_cycles, replan
+from cycle_replay import arguments, cycles as pick_cycles, replan
 
 
 def classify(cycle, regions, a_min):
@@ -34,11 +34,7 @@ def classify(cycle, regions, a_min):
 
 
 def main():
-    ap = argparse.ArgumentParser()
-    ap.add_argument("bench_dir")
-    ap.add_argument("data_dir")
-    ap.add_argument("--guide", default="apf")
-    ap.add_argument("--binary", default="build/release/apfplan")
+    ap = arguments()
     ap.add_argument("--a-min", type=float, default=-4.0)
     a = ap.parse_args()
     cycles = pick_cycles(a.bench_dir, a.guide, lambda row: row["reason"] == "no_speed_profile")

@@ -9,17 +9,13 @@ Markdown row per such cycle and the count of each kind.
   tools/path_qp_infeasible.py BENCH_DIR DATA_DIR [--guide G] [--binary BIN]
 BENCH_DIR: an `apfplan benchmark --out` folder (its runs/<stem>/<guide>/ego.csv);
 DATA_DIR: the folder of the CommonRoad files it ran (<stem>.xml)."""
-import argparse, pathlib, tempfile
+import pathlib, tempfile
 
-from cycle_replay import cycles as pick_cycles, replan
+from cycle_replay import arguments, cycles as pick_cycles, replan
 
 
 def main():
-    ap = argparse.ArgumentParser()
-    ap.add_argument("bench_dir")
-    ap.add_argument("data_dir")
-    ap.add_argument("--guide", default="apf")
-    ap.add_argument("--binary", default="build/release/apfplan")
+    ap = arguments()
     a = ap.parse_args()
     cycles = pick_cycles(a.bench_dir, a.guide,
                          lambda row: row["reason"] == "qp_infeasible" and row["path_source"] != "qp")
