@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <utility>
 
 #include "core/path/guide_line.h"
@@ -224,8 +225,10 @@ void admit_safe_band(const PotentialField& field, const CorridorSpec& spec,
   }
 }
 
-// The free interval [lo, hi] at station i for an ego footprint: the band shrunk by half_l,
-// cut by each overlapping obstacle grown by half_l + buffer on the side the DP chose. Static
+// The free interval [lo, hi] at station i for an ego footprint: the band shrunk by half_l (and
+// on a curve's outer side by outer_overhang: the drivable area holds the whole rectangle, its
+// outer corners included), cut by each overlapping obstacle grown by half_l + buffer on the
+// side the DP chose. Static
 // obstacles cut first; a moving one cuts only where room is left after the cut, since where
 // it fills the road the speed planner yields to it instead (it will have moved on).
 void free_interval(const std::vector<PredictedObstacle>& obstacles, const std::vector<int>& side,
@@ -233,6 +236,9 @@ void free_interval(const std::vector<PredictedObstacle>& obstacles, const std::v
                    const Footprint& fp, double& lo, double& hi) {
   lo = band.lo[i] + fp.half_l;
   hi = band.hi[i] - fp.half_l;
+  const double kappa = i < spec.kappa.size() ? spec.kappa[i] : 0.0;
+  if (kappa > 0.0) lo += outer_overhang(kappa, band.lo[i], 0.5 * spec.ego_length);
+  if (kappa < 0.0) hi -= outer_overhang(kappa, band.hi[i], 0.5 * spec.ego_length);
   for (const bool moving : {false, true}) {
     for (std::size_t k = 0; k < obstacles.size(); ++k) {
       if (obstacles[k].dynamic != moving || side[k] == 0) continue;
@@ -269,6 +275,15 @@ void stop_where_blocked(Corridor& cor) {
 }
 
 }  // namespace
+
+double outer_overhang(double kappa, double edge_l, double half_len) {
+  if (kappa == 0.0) return 0.0;
+  // The outer edge's radius: the centre of curvature is at l = 1 / kappa.
+  const double r = kappa > 0.0 ? 1.0 / kappa - edge_l : edge_l - 1.0 / kappa;
+  if (!(r > half_len)) return std::numeric_limits<double>::infinity();
+  // R - sqrt(R^2 - a^2), written so that it does not cancel on a gentle curve.
+  return half_len * half_len / (r + std::sqrt(r * r - half_len * half_len));
+}
 
 Corridor build_corridor(const PotentialField& field, const DpPath& dp, const CorridorSpec& spec) {
   Corridor cor;

@@ -37,6 +37,9 @@ struct CorridorSpec {
   std::vector<double> stations;  ///< QP stations, increasing; stations[0] is the start
   double ego_length = 4.8;       ///< [m]
   double ego_width = 1.9;        ///< [m]
+  /// The reference line's curvature at each station (empty: straight) [1/m]. On a curve the
+  /// ego's outer corners reach beyond its outer side (outer_overhang).
+  std::vector<double> kappa;
   double buffer = 0.2;           ///< [m] beyond the ego footprint
   /// Lane boundaries from the right road edge to the left one, increasing (at least the two
   /// edges). The corridor spans the lanes the DP path's footprint occupies.
@@ -87,5 +90,12 @@ struct CorridorSpec {
 /// decision per obstacle, from the DP path where they overlap most, so the corridor never
 /// flips sides). A moving obstacle that would leave no room is left to the speed planner.
 Corridor build_corridor(const PotentialField& field, const DpPath& dp, const CorridorSpec& spec);
+
+/// How far the outer corners of the ego's rectangle (half length `half_len`), straight along a
+/// road of curvature `kappa` (> 0: turning left), reach beyond the outer side of its rectangle
+/// when that side is at lateral offset `edge_l` (the outer band edge: the lower one turning
+/// left, the upper one turning right) [m]: R - sqrt(R^2 - a^2), R the edge's radius about the
+/// centre of curvature (the osculating circle's). 0 on a straight road; infinite when R <= a.
+double outer_overhang(double kappa, double edge_l, double half_len);
 
 }  // namespace apfplan

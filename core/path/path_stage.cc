@@ -153,6 +153,8 @@ CorridorSpec PathStage::corridor_spec(const PathStageInput& in, const DpPath& dp
   CorridorSpec cspec;
   const int n = static_cast<int>(std::floor((dp.end_s() - s0.s) / p.path_qp.ds + 1e-9));
   for (int i = 0; i <= n; ++i) cspec.stations.push_back(s0.s + i * p.path_qp.ds);
+  cspec.kappa.reserve(cspec.stations.size());
+  for (const double s : cspec.stations) cspec.kappa.push_back(spec_.line.at(s).kappa);
   cspec.ego_length = spec_.ego_length;
   cspec.ego_width = spec_.ego_width;
   // The corridor keeps the measured ego clear, not only the planned one: a cycle that

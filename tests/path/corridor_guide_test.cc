@@ -239,6 +239,50 @@ TEST(Corridor, AGoalGateEasesInOverItsTaperAndHoldsTheRoomInsideTheArea) {
   EXPECT_EQ(elsewhere.l_max, open.l_max);
 }
 
+// The ego's rectangle straight along a circle of radius R (turning left, centre at l = R): its
+// outer corners, at half length a ahead and behind, lie sqrt((R - l + b)^2 + a^2) from the
+// centre. With the ego centre outer_overhang + b inside the outer edge, those corners are on
+// the edge exactly; on the right-hand turn, mirrored.
+TEST(Corridor, TheOuterOverhangPutsTheOuterCornersOnTheEdgeOfACurve) {
+  const double a = 2.4, b = 0.95;
+  for (const double radius : {8.0, 20.0, 300.0}) {
+    for (const double edge : {-1.75, -3.0, 0.5}) {
+      const double l = edge + b + outer_overhang(1.0 / radius, edge, a);
+      const double corner_l = radius - std::hypot(radius - l + b, a);
+      EXPECT_NEAR(corner_l, edge, 1e-9) << radius << " " << edge;
+      // Turning right: the centre at l = -R, the outer edge the upper one.
+      const double l_right = -edge - b - outer_overhang(-1.0 / radius, -edge, a);
+      EXPECT_NEAR(-radius + std::hypot(radius + l_right + b, a), -edge, 1e-9) << radius;
+    }
+  }
+  EXPECT_EQ(outer_overhang(0.0, -1.75, a), 0.0);
+  // A gentle curve: a^2 / (2 R) to first order, without cancellation.
+  EXPECT_NEAR(outer_overhang(1e-7, 0.0, a), a * a / 2.0 * 1e-7, 1e-15);
+  // An edge nearer the centre than half the ego's length leaves no room.
+  EXPECT_TRUE(std::isinf(outer_overhang(1.0 / 2.0, 0.0, a)));
+}
+
+TEST(Corridor, OnACurveTheOuterBoundKeepsTheCornersInsideTheRoad) {
+  World w;
+  const auto f = w.field();
+  CorridorSpec spec = corridor_spec(w);
+  const double kappa = 1.0 / 20.0;
+  spec.kappa.assign(spec.stations.size(), kappa);
+  const Planned left = plan_with(w, f, spec);
+  spec.kappa.assign(spec.stations.size(), -kappa);
+  const Planned right = plan_with(w, f, spec);
+  const double overhang_left = outer_overhang(kappa, -1.75, 2.4);
+  const double overhang_right = outer_overhang(-kappa, 1.75, 2.4);
+  EXPECT_GT(overhang_left, 0.1);
+  for (int i = 0; i < left.corridor.size(); ++i) {
+    // Turning left the right side is the outer one, and only it moves in.
+    EXPECT_NEAR(left.corridor.l_min[i], -1.75 + 0.95 + overhang_left, 1e-12);
+    EXPECT_NEAR(left.corridor.l_max[i], 1.75 - 0.95, 1e-12);
+    EXPECT_NEAR(right.corridor.l_min[i], -1.75 + 0.95, 1e-12);
+    EXPECT_NEAR(right.corridor.l_max[i], 1.75 - 0.95 - overhang_right, 1e-12);
+  }
+}
+
 TEST(Corridor, StopsBeforeAFullBlock) {
   World w;
   w.obstacles = {parked_car(50.0, 0.0, 3.0, 3.5), parked_car(50.0, 3.5, 3.0, 3.5)};

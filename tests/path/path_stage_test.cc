@@ -11,6 +11,7 @@
 #include <cmath>
 #include <limits>
 
+#include "core/geometry/frenet.h"
 #include "core/params/registry.h"
 #include "tests/common/predicted_car.h"
 
@@ -83,6 +84,50 @@ TEST(PathStage, AParkedCarInTheLaneIsPassedInTheNextLane) {
     if (std::abs(out.path.s[i] - 45.0) < 0.5 * 4.8) {
       EXPECT_GT(out.path.l[i] - 0.5 * 1.9, 0.5 * 1.9) << "s = " << out.path.s[i];
     }
+  }
+}
+
+// On a left curve of radius 20 m, a car parked on the inner side of a one-lane road leaves the
+// ego room only at the outer edge: every guide line's path keeps the ego's rectangle (straight
+// along the road, as the corridor models it) inside the road, its outer corners included,
+// measured by projecting the corners back onto the reference line.
+TEST(PathStage, OnACurveTheEgosOuterCornersStayOnTheRoad) {
+  EgoSpec ego;
+  ego.length = 4.8;
+  ego.width = 1.9;
+  ego.target_speed = 5.0;
+  const double radius = 20.0;
+  auto built = ReferenceLine::build({}, {RoadSegmentSpec{100.0, 1.0 / radius, 1.0 / radius}});
+  ASSERT_TRUE(built.ok());
+  const ReferenceLine line = std::move(built).value();
+  Case c;
+  c.obstacles = {car("parked", 35.0, 1.55, 0.0)};  // its right side at l = 0.6
+  PathStageInput in = c.input();
+  in.lane_edges = {-1.75, 1.75};
+  in.state.s_dot = in.v0 = 5.0;
+  in.time =
+      TimeMapping{10.0, 5.0, default_params().st.horizon, default_params().planner.time_speed_min};
+  for (const Guide g : kAllGuides) {
+    PathStage stage(path_stage_spec(default_params(), SamplingMode::kAdaptive, g, ego, line));
+    const PathStageOutput out = stage.plan(in);
+    ASSERT_TRUE(out.have_path) << to_string(g);
+    double least = std::numeric_limits<double>::infinity();
+    for (std::size_t i = 1; i < out.path.s.size(); ++i) {
+      const RefPoint r = line.at(out.path.s[i]);
+      double x = 0.0, y = 0.0;
+      frenet_to_xy(line, out.path.s[i], out.path.l[i], x, y);
+      const double ch = std::cos(r.heading), sh = std::sin(r.heading);
+      for (const double along : {-2.4, 2.4}) {
+        for (const double across : {-0.95, 0.95}) {
+          double s = 0.0, l = 0.0;
+          xy_to_frenet(line, x + along * ch - across * sh, y + along * sh + across * ch, s, l);
+          least = std::min(least, l);
+          EXPECT_LE(l, 1.75 + 1e-6) << to_string(g) << " s = " << out.path.s[i];
+        }
+      }
+    }
+    EXPECT_GE(least, -1.75 - 1e-3) << to_string(g);
+    EXPECT_LT(least, -1.6) << to_string(g);  // it does squeeze to the outer edge
   }
 }
 
