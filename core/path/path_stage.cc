@@ -257,9 +257,8 @@ void PathStage::solve_qp(const PathStageInput& in, PathStageOutput& out) {
   const StageTimer timer(out.qp_path_ms);
   const FrenetState& s0 = in.state;
   const Corridor& corridor = out.corridor;
-  std::vector<double> kappa_ref(corridor.s.size());
-  for (std::size_t i = 0; i < corridor.s.size(); ++i)
-    kappa_ref[i] = spec_.line.at(corridor.s[i]).kappa;
+  // The corridor's curvature, station by station (corridor_spec's, from the reference line).
+  const std::vector<double>& kappa_ref = corridor.kappa;
   PathQpParams qp_params = spec_.shared.path_qp;
   qp_params.dddl_max = in.dddl_max;
   const double ddl_comfort = comfort_bound(in, corridor);
