@@ -57,8 +57,10 @@ enum class DpPathStatus { kOk, kNoPath };
 struct DpPathResult {
   DpPathStatus status = DpPathStatus::kNoPath;
   DpPath path;
-  int edges_evaluated = 0;  ///< quintic edges whose cost was computed
-  int edges_feasible = 0;   ///< ... of which neither left the band nor hit an obstacle
+  int edges_evaluated = 0;  ///< quintic edges the search considered
+  /// ... of which were costed to their end without leaving the band or hitting an obstacle (an
+  /// edge is cut as soon as its cost so far cannot beat the best one to its end point)
+  int edges_feasible = 0;
 };
 
 /// Forward DP over the kept points of a SamplingGrid (Eqs. 14-17): quintic edges from the
