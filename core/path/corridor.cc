@@ -265,7 +265,6 @@ void stop_where_blocked(Corridor& cor) {
     if (cor.l_min[i] > cor.l_max[i]) {
       cor.blocked_at = static_cast<int>(i);
       cor.s.resize(i);
-      if (!cor.kappa.empty()) cor.kappa.resize(i);
       cor.l_min.resize(i);
       cor.l_max.resize(i);
       cor.passed_right.resize(i);
@@ -306,7 +305,6 @@ Corridor build_corridor(const PotentialField& field, const DpPath& dp, const Cor
   cor.passed_left = std::move(passed.left);
 
   cor.s = spec.stations;
-  cor.kappa = spec.kappa;
   cor.l_min.resize(n);
   cor.l_max.resize(n);
   for (std::size_t i = 0; i < n; ++i) {

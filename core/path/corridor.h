@@ -15,8 +15,6 @@ namespace apfplan {
 /// interval [l_min, l_max] for the ego centre that contains the DP path.
 struct Corridor {
   std::vector<double> s, l_min, l_max;
-  /// The reference line's curvature at each station (CorridorSpec::kappa; empty when it is).
-  std::vector<double> kappa;
   /// Index of the first station where no interval is left (an obstacle blocks the road);
   /// the corridor stops before it. -1 when the corridor spans the whole horizon.
   int blocked_at = -1;

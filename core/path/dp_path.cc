@@ -9,7 +9,6 @@ namespace apfplan {
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
-constexpr double kPruned = std::numeric_limits<double>::quiet_NaN();
 
 // The ego's footprint for the edge test: half extents, and the radius beyond which the
 // footprint grown by half the ego width cannot meet the ego's rectangle.
@@ -210,18 +209,18 @@ struct EdgeCost {
   }
 
   // An edge between grid points, on the interval's shared basis, reached at cost `base`: its
-  // cost, +inf when it is infeasible, or NaN once base + its cost so far is at least `best`
+  // cost, or +inf when it is infeasible or once base + its cost so far is at least `best`
   // (every term is >= 0 and a rounded sum never decreases, so the whole edge could not beat
   // best either: the DP's choice, bit for bit, is the same as without this cut).
   double grid_edge(double l_a, double l_b, const Interval& iv, double base, double best) const {
     const double delta = l_b - l_a;
     double cost = delta * delta * iv.smooth;  // Eq. 15
-    if (base + cost >= best) return kPruned;
+    if (base + cost >= best) return kInf;
     for (std::size_t k = 0; k < iv.s.size(); ++k) {
       const double c = point(iv.near[k], iv.s[k], l_a + delta * iv.h[k], delta * iv.h1[k]);
       if (!(c < kInf)) return kInf;
       cost += c;
-      if (base + cost >= best) return kPruned;
+      if (base + cost >= best) return kInf;
     }
     return cost;
   }
@@ -264,7 +263,7 @@ void relax_column(const EdgeCost& edge_cost, const SamplingGrid& grid, int col, 
       double& best = col_cost[static_cast<std::size_t>(j)];
       const double c = edge_cost.grid_edge(laterals[static_cast<std::size_t>(i)],
                                            laterals[static_cast<std::size_t>(j)], iv, base, best);
-      if (!(c < kInf)) continue;  // infeasible, or cut (NaN)
+      if (!(c < kInf)) continue;  // infeasible, or cut
       ++result.edges_feasible;
       if (base + c < best) {
         best = base + c;

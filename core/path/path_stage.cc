@@ -214,7 +214,7 @@ void PathStage::plan_on(const PathStageInput& in, PathStageOutput& out) {
             in.changing ? in.lane_l_ref : std::numeric_limits<double>::quiet_NaN()};
         out.guide = make_guide_line(spec_.guide)->build(gin);
       }
-      solve_qp(in, out);
+      solve_qp(in, out, cspec.kappa);
     }
   }
   out.have_path = !out.path.empty();
@@ -253,12 +253,11 @@ double PathStage::comfort_bound(const PathStageInput& in, const Corridor& corrid
   return in.ddl_comfort;
 }
 
-void PathStage::solve_qp(const PathStageInput& in, PathStageOutput& out) {
+void PathStage::solve_qp(const PathStageInput& in, PathStageOutput& out,
+                         const std::vector<double>& kappa_ref) {
   const StageTimer timer(out.qp_path_ms);
   const FrenetState& s0 = in.state;
   const Corridor& corridor = out.corridor;
-  // The corridor's curvature, station by station (corridor_spec's, from the reference line).
-  const std::vector<double>& kappa_ref = corridor.kappa;
   PathQpParams qp_params = spec_.shared.path_qp;
   qp_params.dddl_max = in.dddl_max;
   const double ddl_comfort = comfort_bound(in, corridor);

@@ -131,7 +131,10 @@ class PathStage {
   /// J_ref's l, or an obstacle passed near the start; reading 45).
   double comfort_bound(const PathStageInput& in, const Corridor& corridor) const;
   /// The path QP on the corridor and guide line, its fallbacks when it fails.
-  void solve_qp(const PathStageInput& in, PathStageOutput& out);
+  /// kappa_ref: the reference line's curvature at the corridor's stations (CorridorSpec::kappa,
+  /// computed once per cycle; it may be longer than a corridor that stops where it is blocked).
+  void solve_qp(const PathStageInput& in, PathStageOutput& out,
+                const std::vector<double>& kappa_ref);
 
   PathStageSpec spec_;
   std::unique_ptr<QpSolver> solver_;
