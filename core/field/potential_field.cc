@@ -264,4 +264,54 @@ bool PotentialField::in_obstacle(double s, double l, double t, double extra) con
   return false;
 }
 
+void PotentialField::station_slice(double s, double t, double extra_max, StationSlice& out) const {
+  out.s = s;
+  out.extra_max = extra_max;
+  out.statics.clear();
+  out.dynamics.clear();
+  out.solid.clear();
+  for (std::size_t i = 0; i < obstacles_.size(); ++i) {
+    const auto& ob = obstacles_[i];
+    if (!ob.dynamic && !(std::abs(s - ob.s) > sources_[i].reach_s)) {
+      out.statics.push_back({i, ob.s, ob.l});
+    }
+    const double tt = ob.dynamic ? t : 0.0;
+    const double so = ob.s_at(tt), lo = ob.l_at(tt);
+    if (ob.dynamic && !(std::abs(s - so) > sources_[i].reach_s))
+      out.dynamics.push_back({i, so, lo});
+    if (!ob.crossing &&
+        !(std::abs(s - so) > 0.5 * (ob.length + ob.width) + half_width_ + extra_max)) {
+      out.solid.push_back({i, so, lo});
+    }
+  }
+}
+
+double PotentialField::u_obstacles(double l, const StationSlice& slice) const {
+  // As u_rep and u_dyn_of add them, in field order, without the obstacles they skip at s.
+  const double s = slice.s;
+  double rep = 0.0;
+  for (const auto& n : slice.statics) {
+    const double d = grown_distance(sources_[n.index], n.so, n.lo, s, l);
+    rep += distance_term(k_mi(sources_[n.index], n.so, n.lo, s, l), d);
+  }
+  double dyn = 0.0;
+  for (const auto& n : slice.dynamics) add_dynamic(n.index, n.so, n.lo, s, l, dyn);
+  return rep + dyn;
+}
+
+double PotentialField::u_apf(double l, const StationSlice& slice) const {
+  const double ub = u_b(l);
+  if (!std::isfinite(ub)) return ub;
+  return ub + u_obstacles(l, slice);
+}
+
+bool PotentialField::in_obstacle(double l, const StationSlice& slice, double extra) const {
+  for (const auto& n : slice.solid) {
+    const auto& ob = obstacles_[n.index];
+    if (std::abs(slice.s - n.so) > 0.5 * (ob.length + ob.width) + half_width_ + extra) continue;
+    if (grown_distance(sources_[n.index], n.so, n.lo, slice.s, l) <= extra) return true;
+  }
+  return false;
+}
+
 }  // namespace apfplan

@@ -78,6 +78,25 @@ class PotentialField {
   /// U_rep + U_dyn: what the obstacles alone contribute.
   double u_obstacles(double s, double l, double t) const;
 
+  /// The obstacles that can count at station s and time t, whatever l: those u_rep and u_dyn
+  /// do not skip at that s (within reach_s along it), and those in_obstacle does not skip with
+  /// any extra up to `extra_max`, with their centres: found once for the many laterals of one
+  /// station (a column of the SL grid) instead of at each, in field order.
+  struct StationSlice {
+    double s = 0.0, extra_max = 0.0;
+    struct Near {
+      std::size_t index;
+      double so, lo;
+    };
+    std::vector<Near> statics, dynamics, solid;  ///< U_rep's, U_dyn's and in_obstacle's
+  };
+  void station_slice(double s, double t, double extra_max, StationSlice& out) const;
+  /// u_apf(s, l, t), u_obstacles(s, l, t) and in_obstacle(s, l, t, extra) of the slice's s and
+  /// t, the same answers bit for bit (extra at most the slice's extra_max).
+  double u_apf(double l, const StationSlice& slice) const;
+  double u_obstacles(double l, const StationSlice& slice) const;
+  bool in_obstacle(double l, const StationSlice& slice, double extra = 0.0) const;
+
   /// The force -grad U_APF at (s, l, t), components along s and l. Analytic where the paper
   /// gives it (Eq. 8 for the distance terms, with k_Mi held fixed as there; the derivative of
   /// Eq. 9); the velocity and acceleration terms of U_dyn by central differences.

@@ -93,9 +93,12 @@ SamplingGrid SamplingGrid::build(const PotentialField& field, const SlGridSpec& 
 
   grid.samples_.reserve(grid.stations_.size() * grid.laterals_.size());
   grid.kept_.resize(grid.stations_.size());
+  const bool margin = spec.mode == SamplingMode::kAdaptive && spec.margin > 0.0;
+  PotentialField::StationSlice slice;  // the obstacles near each station, found once for it
   for (std::size_t i = 0; i < grid.stations_.size(); ++i) {
     const double s = grid.stations_[i];
     const double t = spec.time.at(s);
+    field.station_slice(s, t, margin ? spec.margin : 0.0, slice);
     for (std::size_t j = 0; j < grid.laterals_.size(); ++j) {
       SlSample p;
       p.s = s;
@@ -104,15 +107,14 @@ SamplingGrid SamplingGrid::build(const PotentialField& field, const SlGridSpec& 
       if (!field.in_band(p.l)) {
         p.state = SampleState::kOutsideBand;
         p.u = field.u_b(p.l);
-      } else if (field.in_obstacle(s, p.l, t)) {
+      } else if (field.in_obstacle(p.l, slice)) {
         p.state = SampleState::kInObstacle;
         p.u = std::numeric_limits<double>::infinity();
       } else {
-        p.u = field.u_apf(s, p.l, t);
+        p.u = field.u_apf(p.l, slice);
         if (spec.mode == SamplingMode::kAdaptive && !(p.u <= spec.u_max)) {
           p.state = SampleState::kHighPotential;
-        } else if (spec.mode == SamplingMode::kAdaptive && spec.margin > 0.0 &&
-                   field.in_obstacle(s, p.l, t, spec.margin)) {
+        } else if (margin && field.in_obstacle(p.l, slice, spec.margin)) {
           p.state = SampleState::kInsideMargin;
         }
       }

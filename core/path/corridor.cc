@@ -28,23 +28,57 @@ struct ObstacleSlice {
   double lo = 0.0, hi = 0.0;
 };
 
-ObstacleSlice slice(const PredictedObstacle& ob, double s, const TimeMapping& time,
-                    const Footprint& ego) {
-  const OrientedBox box = ob.sl_box(ob.dynamic ? time.at(s) : 0.0, 0.0);
-  double half_s = 0.0, half_l = 0.0;
-  box_half_extents(box, half_s, half_l);
-  ObstacleSlice out;
-  const double gap_s = std::abs(s - box.cx) - half_s - ego.half_s;
-  out.overlaps = gap_s <= 0.0;
-  out.depth = -gap_s;
-  out.lo = box.cy - half_l;
-  out.hi = box.cy + half_l;
-  return out;
-}
+// Every obstacle's footprint at every station, at the time the ego gets there (static ones at
+// t = 0): looked up once for the passes below, which test it against different ego
+// footprints (the same arithmetic as a lookup in each pass, so the same numbers bit for bit).
+class FootprintTable {
+ public:
+  FootprintTable(const std::vector<PredictedObstacle>& obstacles, const CorridorSpec& spec)
+      : n_(spec.stations.size()), stations_(spec.stations), boxes_(obstacles.size() * n_) {
+    std::vector<double> t(n_);
+    for (std::size_t i = 0; i < n_; ++i) t[i] = spec.time.at(spec.stations[i]);
+    for (std::size_t k = 0; k < obstacles.size(); ++k) {
+      const PredictedObstacle& ob = obstacles[k];
+      for (std::size_t i = 0; i < n_; ++i) {
+        // A static obstacle is where it is at every station.
+        if (!ob.dynamic && i > 0) {
+          boxes_[k * n_ + i] = boxes_[k * n_];
+          continue;
+        }
+        const OrientedBox box = ob.sl_box(ob.dynamic ? t[i] : 0.0, 0.0);
+        Box& b = boxes_[k * n_ + i];
+        b.cx = box.cx;
+        b.cy = box.cy;
+        box_half_extents(box, b.half_s, b.half_l);
+      }
+    }
+  }
+
+  // Obstacle k's footprint at station i against the ego footprint there.
+  ObstacleSlice slice(std::size_t k, std::size_t i, const Footprint& ego) const {
+    const Box& b = boxes_[k * n_ + i];
+    ObstacleSlice out;
+    const double gap_s = std::abs(stations_[i] - b.cx) - b.half_s - ego.half_s;
+    out.overlaps = gap_s <= 0.0;
+    out.depth = -gap_s;
+    out.lo = b.cy - b.half_l;
+    out.hi = b.cy + b.half_l;
+    return out;
+  }
+
+ private:
+  struct Box {
+    double cx = 0.0, cy = 0.0, half_s = 0.0, half_l = 0.0;
+  };
+  std::size_t n_;
+  const std::vector<double>& stations_;
+  std::vector<Box> boxes_;  // [obstacle * stations + station]
+};
 
 // One side per obstacle: where the DP path passes it, weighted by how deep the footprints
 // overlap, so the stations beside the obstacle decide rather than those barely touching.
-std::vector<int> obstacle_sides(const std::vector<PredictedObstacle>& obstacles, const DpPath& dp,
+std::vector<int> obstacle_sides(const std::vector<PredictedObstacle>& obstacles,
+                                const FootprintTable& table, const DpPath& dp,
                                 const CorridorSpec& spec, const std::vector<Footprint>& ego) {
   const std::size_t n = spec.stations.size();
   std::vector<int> side(obstacles.size(), 0);
@@ -53,7 +87,7 @@ std::vector<int> obstacle_sides(const std::vector<PredictedObstacle>& obstacles,
     double vote = 0.0;
     bool any = false;
     for (std::size_t i = 0; i < n; ++i) {
-      const ObstacleSlice sl = slice(obstacles[k], spec.stations[i], spec.time, ego[i]);
+      const ObstacleSlice sl = table.slice(k, i, ego[i]);
       if (!sl.overlaps) continue;
       any = true;
       vote += (dp.eval(spec.stations[i]) >= 0.5 * (sl.lo + sl.hi) ? 1.0 : -1.0) * sl.depth;
@@ -70,8 +104,8 @@ struct PassedSides {
 // The obstacles being passed at each station, within band_lead along s, that are in the way
 // of an ego at the ego-lane centre: the nearest on each side.
 PassedSides passed_obstacles(const std::vector<PredictedObstacle>& obstacles,
-                             const std::vector<int>& side, const CorridorSpec& spec,
-                             const std::vector<Footprint>& ego) {
+                             const FootprintTable& table, const std::vector<int>& side,
+                             const CorridorSpec& spec, const std::vector<Footprint>& ego) {
   const std::size_t n = spec.stations.size();
   PassedSides out;
   out.right.assign(n, {});
@@ -83,7 +117,7 @@ PassedSides passed_obstacles(const std::vector<PredictedObstacle>& obstacles,
     const Footprint lead{ego[i].half_s + spec.band_lead, ego[i].half_l};
     for (std::size_t k = 0; k < obstacles.size(); ++k) {
       if (side[k] == 0) continue;
-      const ObstacleSlice sl = slice(obstacles[k], spec.stations[i], spec.time, lead);
+      const ObstacleSlice sl = table.slice(k, i, lead);
       if (!sl.overlaps) continue;
       const double gap_ref = l_ref >= sl.hi   ? l_ref - ego[i].half_l - sl.hi
                              : l_ref <= sl.lo ? sl.lo - l_ref - ego[i].half_l
@@ -231,9 +265,9 @@ void admit_safe_band(const PotentialField& field, const CorridorSpec& spec,
 // side the DP chose. Static
 // obstacles cut first; a moving one cuts only where room is left after the cut, since where
 // it fills the road the speed planner yields to it instead (it will have moved on).
-void free_interval(const std::vector<PredictedObstacle>& obstacles, const std::vector<int>& side,
-                   const CorridorSpec& spec, const LateralBand& band, std::size_t i,
-                   const Footprint& fp, double& lo, double& hi) {
+void free_interval(const std::vector<PredictedObstacle>& obstacles, const FootprintTable& table,
+                   const std::vector<int>& side, const CorridorSpec& spec, const LateralBand& band,
+                   std::size_t i, const Footprint& fp, double& lo, double& hi) {
   lo = band.lo[i] + fp.half_l;
   hi = band.hi[i] - fp.half_l;
   const double kappa = i < spec.kappa.size() ? spec.kappa[i] : 0.0;
@@ -242,7 +276,7 @@ void free_interval(const std::vector<PredictedObstacle>& obstacles, const std::v
   for (const bool moving : {false, true}) {
     for (std::size_t k = 0; k < obstacles.size(); ++k) {
       if (obstacles[k].dynamic != moving || side[k] == 0) continue;
-      const ObstacleSlice sl = slice(obstacles[k], spec.stations[i], spec.time, fp);
+      const ObstacleSlice sl = table.slice(k, i, fp);
       if (!sl.overlaps) continue;
       const double grow = fp.half_l + spec.buffer;
       double new_lo = lo, new_hi = hi;
@@ -294,8 +328,9 @@ Corridor build_corridor(const PotentialField& field, const DpPath& dp, const Cor
   // obstacles.
   const std::vector<Footprint> ego(n, footprint_at(0.0, spec.ego_length, spec.ego_width));
 
-  cor.side = obstacle_sides(obstacles, dp, spec, ego);
-  PassedSides passed = passed_obstacles(obstacles, cor.side, spec, ego);
+  const FootprintTable table(obstacles, spec);
+  cor.side = obstacle_sides(obstacles, table, dp, spec, ego);
+  PassedSides passed = passed_obstacles(obstacles, table, cor.side, spec, ego);
   const LateralBand touched = lanes_touched(field, dp, spec, ego);
   LateralBand band = within_lane_window(spec, touched);
   shut_lane_left(spec, touched, band);
@@ -308,7 +343,7 @@ Corridor build_corridor(const PotentialField& field, const DpPath& dp, const Cor
   cor.l_min.resize(n);
   cor.l_max.resize(n);
   for (std::size_t i = 0; i < n; ++i) {
-    free_interval(obstacles, cor.side, spec, band, i, ego[i], cor.l_min[i], cor.l_max[i]);
+    free_interval(obstacles, table, cor.side, spec, band, i, ego[i], cor.l_min[i], cor.l_max[i]);
   }
   stop_where_blocked(cor);
   return cor;

@@ -209,18 +209,23 @@ struct EdgeCost {
   }
 
   // An edge between grid points, on the interval's shared basis, reached at cost `base`: its
-  // cost, or +inf when it is infeasible or once base + its cost so far is at least `best`
-  // (every term is >= 0 and a rounded sum never decreases, so the whole edge could not beat
-  // best either: the DP's choice, bit for bit, is the same as without this cut).
-  double grid_edge(double l_a, double l_b, const Interval& iv, double base, double best) const {
+  // cost, or +inf when it is infeasible or once base + its cost so far cannot beat `best`: is
+  // above it, or equal to it when the edge would not win a tie (`wins_tie`). Every term is >= 0
+  // and a rounded sum never decreases, so the whole edge could not beat best either: the DP's
+  // choice, bit for bit, is the same as without this cut.
+  double grid_edge(double l_a, double l_b, const Interval& iv, double base, double best,
+                   bool wins_tie) const {
+    const auto beaten = [&](double cost) {
+      return base + cost > best || (base + cost == best && !wins_tie);
+    };
     const double delta = l_b - l_a;
     double cost = delta * delta * iv.smooth;  // Eq. 15
-    if (base + cost >= best) return kInf;
+    if (beaten(cost)) return kInf;
     for (std::size_t k = 0; k < iv.s.size(); ++k) {
       const double c = point(iv.near[k], iv.s[k], l_a + delta * iv.h[k], delta * iv.h1[k]);
       if (!(c < kInf)) return kInf;
       cost += c;
-      if (base + cost >= best) return kInf;
+      if (beaten(cost)) return kInf;
     }
     return cost;
   }
@@ -250,24 +255,40 @@ void relax_start_column(const EdgeCost& edge_cost, const SamplingGrid& grid, con
   }
 }
 
-// Column col from column col - 1: edges between grid points (l' = l'' = 0 at both ends).
+// Column col from column col - 1: edges between grid points (l' = l'' = 0 at both ends). The
+// point reached is the one of least base + edge cost, on a tie the first in the column's order.
+// The points of the previous column are taken cheapest first, so that the best cost to each
+// point is low early and most edges are cut after a few terms (grid_edge); a tie then goes to
+// the point first in the column's order, whenever it is taken, so the result is the same as
+// taking them in order.
 void relax_column(const EdgeCost& edge_cost, const SamplingGrid& grid, int col, const Interval& iv,
                   const std::vector<double>& prev_cost, std::vector<double>& col_cost,
                   std::vector<int>& col_parent, DpPathResult& result) {
   const auto& laterals = grid.laterals();
+  std::vector<int> from;
+  from.reserve(grid.kept(col - 1).size());
   for (const int i : grid.kept(col - 1)) {
+    if (prev_cost[static_cast<std::size_t>(i)] < kInf) from.push_back(i);
+  }
+  // kept() is in increasing lateral index: a stable sort keeps that order among equal bases.
+  std::stable_sort(from.begin(), from.end(), [&](int a, int b) {
+    return prev_cost[static_cast<std::size_t>(a)] < prev_cost[static_cast<std::size_t>(b)];
+  });
+  for (const int i : from) {
     const double base = prev_cost[static_cast<std::size_t>(i)];
-    if (!(base < kInf)) continue;
     for (const int j : grid.kept(col)) {
       ++result.edges_evaluated;
       double& best = col_cost[static_cast<std::size_t>(j)];
-      const double c = edge_cost.grid_edge(laterals[static_cast<std::size_t>(i)],
-                                           laterals[static_cast<std::size_t>(j)], iv, base, best);
+      int& parent = col_parent[static_cast<std::size_t>(j)];
+      const bool wins_tie = parent < 0 || i < parent;
+      const double c =
+          edge_cost.grid_edge(laterals[static_cast<std::size_t>(i)],
+                              laterals[static_cast<std::size_t>(j)], iv, base, best, wins_tie);
       if (!(c < kInf)) continue;  // infeasible, or cut
       ++result.edges_feasible;
-      if (base + c < best) {
+      if (base + c < best || (base + c == best && wins_tie)) {
         best = base + c;
-        col_parent[static_cast<std::size_t>(j)] = i;
+        parent = i;
       }
     }
   }

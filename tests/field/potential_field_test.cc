@@ -238,5 +238,48 @@ TEST(PotentialField, ADynamicSliceSumsWhatUDynSumsBitForBit) {
   EXPECT_GT(nonzero, 1000);  // the points do meet the fields
 }
 
+TEST(PotentialField, AStationSliceAnswersAsTheFieldDoesBitForBit) {
+  // Random moving, standing and crossing cars, at random stations, times and laterals: the
+  // slice of one station and time gives u_apf's and u_obstacles' numbers and in_obstacle's
+  // answer (with and without a margin) exactly (the SL sampling grid relies on it).
+  std::mt19937 rng(20261225);
+  std::uniform_real_distribution<double> along(0.0, 80.0), across(-1.5, 5.0), speed(-3.0, 15.0);
+  std::vector<PredictedObstacle> cars;
+  for (int i = 0; i < 30; ++i) {
+    cars.push_back(car(along(rng), across(rng), i % 5 == 0 ? 0.0 : speed(rng), 0.1 * (i % 3 - 1)));
+    cars.back().dynamic = i % 5 != 0;
+    cars.back().l_dot = i % 7 == 3 ? 1.5 : 0.0;
+    cars.back().crossing = i % 7 == 3;
+  }
+  const auto f = field_with(cars);
+  PotentialField::StationSlice slice;
+  int nonzero = 0, inside = 0, inside_margin = 0;
+  constexpr double kMargin = 0.6;
+  for (int k = 0; k < 200; ++k) {
+    const double s = along(rng), t = 0.04 * (k % 100);
+    f.station_slice(s, t, kMargin, slice);
+    for (int j = 0; j < 50; ++j) {
+      const double l = across(rng);
+      const double want = f.u_apf(s, l, t);
+      if (std::isnan(want)) {
+        EXPECT_TRUE(std::isnan(f.u_apf(l, slice)));
+      } else {
+        EXPECT_EQ(f.u_apf(l, slice), want) << "t " << t << " s " << s << " l " << l;
+      }
+      const double want_ob = f.u_obstacles(s, l, t);
+      if (!std::isnan(want_ob)) EXPECT_EQ(f.u_obstacles(l, slice), want_ob);
+      EXPECT_EQ(f.in_obstacle(l, slice), f.in_obstacle(s, l, t));
+      EXPECT_EQ(f.in_obstacle(l, slice, kMargin), f.in_obstacle(s, l, t, kMargin));
+      nonzero += want_ob > 0.0;
+      inside += f.in_obstacle(s, l, t);
+      inside_margin += f.in_obstacle(s, l, t, kMargin) && !f.in_obstacle(s, l, t);
+    }
+  }
+  // The points do meet the fields, the footprints and the margins.
+  EXPECT_GT(nonzero, 1000);
+  EXPECT_GT(inside, 50);
+  EXPECT_GT(inside_margin, 50);
+}
+
 }  // namespace
 }  // namespace apfplan
