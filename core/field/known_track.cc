@@ -76,4 +76,15 @@ double FrenetTrack::component(double t, double TrackPose::*value, double TrackPo
 double FrenetTrack::s_at(double t) const { return component(t, &TrackPose::s, &TrackPose::s_dot); }
 double FrenetTrack::l_at(double t) const { return component(t, &TrackPose::l, &TrackPose::l_dot); }
 
+void FrenetTrack::s_range(double t_from, double t_to, double& lo, double& hi) const {
+  lo = std::min(s_at(t_from), s_at(t_to));
+  hi = std::max(s_at(t_from), s_at(t_to));
+  const auto first = std::upper_bound(t_.begin(), t_.end(), t_from);
+  for (auto it = first; it != t_.end() && *it < t_to; ++it) {
+    const double s = poses_[static_cast<std::size_t>(it - t_.begin())].s;
+    lo = std::min(lo, s);
+    hi = std::max(hi, s);
+  }
+}
+
 }  // namespace apfplan

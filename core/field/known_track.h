@@ -34,6 +34,10 @@ class FrenetTrack {
   /// graph ask for one of them at a time).
   double s_at(double t) const;
   double l_at(double t) const;
+  /// The least and the largest s_at(t) over t in [t_from, t_to] (t_from <= t_to): s_at is
+  /// linear between the states and beyond the last, so they are among its values at the two
+  /// ends and at the states between (up to the rounding of the interpolation).
+  void s_range(double t_from, double t_to, double& lo, double& hi) const;
 
  private:
   /// The interval [k, k + 1] holding t (t_ strictly inside the track) and the fraction f.

@@ -314,4 +314,51 @@ bool PotentialField::in_obstacle(double l, const StationSlice& slice, double ext
   return false;
 }
 
+PotentialField::ObstacleWindow::ObstacleWindow(const PotentialField& field, double t_max,
+                                               double extra_max)
+    : field_(field),
+      t_max_(t_max),
+      extra_max_(extra_max),
+      bins_(std::max(1, static_cast<int>(std::ceil(std::max(t_max, 0.0) / kBin)))) {
+  for (std::size_t i = 0; i < field.obstacles_.size(); ++i) {
+    if (!field.obstacles_[i].crossing) index_.push_back(i);
+  }
+  reach_.resize(static_cast<std::size_t>(bins_) * index_.size());
+  for (std::size_t k = 0; k < index_.size(); ++k) {
+    const auto& ob = field.obstacles_[index_[k]];
+    // in_obstacle's own filter, at the widest extra, and a micrometre for the rounding of the
+    // track's interpolation.
+    const double reach = 0.5 * (ob.length + ob.width) + field.half_width_ + extra_max + 1e-6;
+    for (int b = 0; b < bins_; ++b) {
+      double lo = 0.0, hi = 0.0;
+      if (ob.dynamic) {
+        // The bin and a nanosecond either side (t / kBin rounds), within [0, t_max].
+        const double from = std::max(0.0, b * kBin - 1e-9);
+        const double to = std::min(std::max(t_max, 0.0), (b + 1) * kBin + 1e-9);
+        ob.s_range_between(from, to, lo, hi);
+      } else {
+        lo = hi = ob.s_at(0.0);
+      }
+      reach_[static_cast<std::size_t>(b) * index_.size() + k] = {lo - reach, hi + reach};
+    }
+  }
+}
+
+bool PotentialField::ObstacleWindow::in_obstacle(double s, double l, double t, double extra) const {
+  // As PotentialField::in_obstacle, without the obstacles that cannot reach s at about t.
+  if (!(t >= 0.0 && t <= t_max_ && extra <= extra_max_)) return field_.in_obstacle(s, l, t, extra);
+  const int b = std::clamp(static_cast<int>(t / kBin), 0, bins_ - 1);
+  const Reach* row = reach_.data() + static_cast<std::size_t>(b) * index_.size();
+  for (std::size_t k = 0; k < index_.size(); ++k) {
+    if (s < row[k].s_lo || s > row[k].s_hi) continue;
+    const std::size_t i = index_[k];
+    const auto& ob = field_.obstacles_[i];
+    const double tt = ob.dynamic ? t : 0.0;
+    const double so = ob.s_at(tt);
+    if (std::abs(s - so) > 0.5 * (ob.length + ob.width) + field_.half_width_ + extra) continue;
+    if (grown_distance(field_.sources_[i], so, ob.l_at(tt), s, l) <= extra) return true;
+  }
+  return false;
+}
+
 }  // namespace apfplan

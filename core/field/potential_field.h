@@ -106,6 +106,28 @@ class PotentialField {
   /// `extra`), obstacles at time t; crossing obstacles are not path obstacles (see
   /// PredictedObstacle::crossing).
   bool in_obstacle(double s, double l, double t, double extra = 0.0) const;
+  /// in_obstacle for points whose time is within [0, t_max], with extra at most extra_max:
+  /// each obstacle's extent along s over each half second of those times
+  /// (PredictedObstacle::s_range) is found once, so that a point tests exactly only the
+  /// obstacles that can reach its s at about its time. The same answers as in_obstacle, bit
+  /// for bit (for the RRT's many validity checks); a point outside the window is tested as
+  /// in_obstacle tests it.
+  class ObstacleWindow {
+   public:
+    ObstacleWindow(const PotentialField& field, double t_max, double extra_max);
+    bool in_obstacle(double s, double l, double t, double extra = 0.0) const;
+
+   private:
+    static constexpr double kBin = 0.5;  ///< [s]
+    struct Reach {
+      double s_lo, s_hi;  ///< s beyond these: too far at any time of the bin [m]
+    };
+    const PotentialField& field_;
+    double t_max_, extra_max_;
+    std::vector<std::size_t> index_;  ///< the obstacles tested (not crossing ones)
+    int bins_ = 0;
+    std::vector<Reach> reach_;  ///< [bin * index_.size() + k]
+  };
   /// True when the ego centre at l keeps its footprint inside the band: U_b < inf.
   bool in_band(double l) const { return l > l_lb_ + half_width_ && l < l_ub_ - half_width_; }
   /// How far l lies outside the band (0 inside it) [m].

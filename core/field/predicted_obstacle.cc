@@ -7,6 +7,17 @@ namespace apfplan {
 
 double PredictedObstacle::speed() const { return std::hypot(s_dot, l_dot); }
 
+void PredictedObstacle::s_range_between(double t_from, double t_to, double& lo, double& hi) const {
+  if (track) {
+    track->s_range(track_time + t_from, track_time + t_to, lo, hi);
+    lo += track_ds;
+    hi += track_ds;
+    return;
+  }
+  lo = std::min(s_at(t_from), s_at(t_to));
+  hi = std::max(s_at(t_from), s_at(t_to));
+}
+
 OrientedBox PredictedObstacle::sl_box(double t, double inflate) const {
   if (track) {
     const TrackPose p = track->at(track_time + t);

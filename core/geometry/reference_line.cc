@@ -89,6 +89,55 @@ void ReferenceLine::sample_coarse() {
     coarse_x_[k] = p.x;
     coarse_y_[k] = p.y;
   }
+  chunks_.clear();
+  for (std::size_t first = 0; first < samples; first += kChunk) {
+    const std::size_t last = std::min(samples, first + kChunk);
+    const auto [x_lo, x_hi] = std::minmax_element(coarse_x_.begin() + static_cast<long>(first),
+                                                  coarse_x_.begin() + static_cast<long>(last));
+    const auto [y_lo, y_hi] = std::minmax_element(coarse_y_.begin() + static_cast<long>(first),
+                                                  coarse_y_.begin() + static_cast<long>(last));
+    chunks_.push_back({*x_lo, *x_hi, *y_lo, *y_hi});
+  }
+}
+
+std::size_t ReferenceLine::nearest_coarse(double x, double y) const {
+  // The first of the samples nearest to (x, y), as a scan of all of them finds it. A run whose
+  // bounding box is farther than the best so far is skipped: its box's distance, rounded, is
+  // no more than any of its samples' (rounding is monotone), so it holds no nearer sample and
+  // no tie. The run nearest by its box is measured first, for a good best early.
+  const auto box_d2 = [&](const ChunkBox& b) {
+    const double dx = x < b.x_lo ? b.x_lo - x : x > b.x_hi ? x - b.x_hi : 0.0;
+    const double dy = y < b.y_lo ? b.y_lo - y : y > b.y_hi ? y - b.y_hi : 0.0;
+    return dx * dx + dy * dy;
+  };
+  std::size_t best = 0;
+  double best_d2 = std::numeric_limits<double>::infinity();
+  const auto scan = [&](std::size_t c) {
+    const std::size_t last = std::min(coarse_x_.size(), (c + 1) * kChunk);
+    for (std::size_t k = c * kChunk; k < last; ++k) {
+      const double dx = x - coarse_x_[k], dy = y - coarse_y_[k];
+      const double d2 = dx * dx + dy * dy;
+      if (d2 < best_d2 || (d2 == best_d2 && k < best)) {
+        best_d2 = d2;
+        best = k;
+      }
+    }
+  };
+  std::size_t first = 0;
+  double first_d2 = std::numeric_limits<double>::infinity();
+  for (std::size_t c = 0; c < chunks_.size(); ++c) {
+    const double d2 = box_d2(chunks_[c]);
+    if (d2 < first_d2) {
+      first_d2 = d2;
+      first = c;
+    }
+  }
+  if (chunks_.empty()) return 0;
+  scan(first);
+  for (std::size_t c = 0; c < chunks_.size(); ++c) {
+    if (c != first && !(box_d2(chunks_[c]) > best_d2)) scan(c);
+  }
+  return best;
 }
 
 namespace {
@@ -272,16 +321,7 @@ double ReferenceLine::foot_residual(double s, double x, double y) const {
 
 double ReferenceLine::project(double x, double y) const {
   // First guess: the nearest coarse sample.
-  std::size_t best = 0;
-  double best_d2 = std::numeric_limits<double>::infinity();
-  for (std::size_t k = 0; k < coarse_x_.size(); ++k) {
-    const double dx = x - coarse_x_[k], dy = y - coarse_y_[k];
-    const double d2 = dx * dx + dy * dy;
-    if (d2 < best_d2) {
-      best_d2 = d2;
-      best = k;
-    }
-  }
+  const std::size_t best = nearest_coarse(x, y);
   const double s_guess = std::min(static_cast<double>(best) * kCoarseSpacing, length_);
   // The residual f(s) = (p - r(s)) . t(s) is decreasing through the foot (f' = -(1 - kappa l)).
   // Bracket it, growing the bracket when the guess is off (and onto the straight extensions).

@@ -97,6 +97,14 @@ class ReferenceLine {
   std::vector<CurveKnot> knots_;   // empty for a segment line
   double du_ = 0.0;
   std::vector<double> coarse_x_, coarse_y_;  // samples every kCoarseSpacing over [0, length]
+  // The coarse samples in runs of kChunk, each run's bounding box: the nearest sample is found
+  // without measuring to the runs that cannot hold it.
+  static constexpr std::size_t kChunk = 32;
+  struct ChunkBox {
+    double x_lo, x_hi, y_lo, y_hi;
+  };
+  std::vector<ChunkBox> chunks_;
+  std::size_t nearest_coarse(double x, double y) const;
   double length_ = 0.0;
   double max_abs_kappa_ = 0.0;
 };

@@ -33,23 +33,38 @@ struct ObstacleSlice {
 // footprints (the same arithmetic as a lookup in each pass, so the same numbers bit for bit).
 class FootprintTable {
  public:
-  FootprintTable(const std::vector<PredictedObstacle>& obstacles, const CorridorSpec& spec)
+  // reach_s: the largest half length along s of an ego footprint the table is asked about.
+  FootprintTable(const std::vector<PredictedObstacle>& obstacles, const CorridorSpec& spec,
+                 double reach_s)
       : n_(spec.stations.size()), stations_(spec.stations), boxes_(obstacles.size() * n_) {
     std::vector<double> t(n_);
     for (std::size_t i = 0; i < n_; ++i) t[i] = spec.time.at(spec.stations[i]);
     for (std::size_t k = 0; k < obstacles.size(); ++k) {
       const PredictedObstacle& ob = obstacles[k];
+      // The footprint's half extent along s is at most half its length plus half its width;
+      // beyond that plus reach_s (and a micrometre for the rounding) it overlaps no ego
+      // footprint asked about, and its box is not needed.
+      const double far = 0.5 * (ob.length + ob.width) + reach_s + 1e-6;
+      double heading = std::numeric_limits<double>::quiet_NaN(), c = 0.0, sn = 0.0;
       for (std::size_t i = 0; i < n_; ++i) {
+        Box& b = boxes_[k * n_ + i];
         // A static obstacle is where it is at every station.
         if (!ob.dynamic && i > 0) {
-          boxes_[k * n_ + i] = boxes_[k * n_];
+          b = boxes_[k * n_];
           continue;
         }
-        const OrientedBox box = ob.sl_box(ob.dynamic ? t[i] : 0.0, 0.0);
-        Box& b = boxes_[k * n_ + i];
+        const double tt = ob.dynamic ? t[i] : 0.0;
+        if (ob.dynamic && std::abs(stations_[i] - ob.s_at(tt)) > far) continue;  // b.far
+        const OrientedBox box = ob.sl_box(tt, 0.0);
+        if (!(box.heading == heading)) {  // the same heading: the same cosine and sine
+          heading = box.heading;
+          c = std::cos(heading);
+          sn = std::sin(heading);
+        }
+        b.far = false;
         b.cx = box.cx;
         b.cy = box.cy;
-        box_half_extents(box, b.half_s, b.half_l);
+        box_half_extents(BoxFrame(box, c, sn), b.half_s, b.half_l);
       }
     }
   }
@@ -58,6 +73,7 @@ class FootprintTable {
   ObstacleSlice slice(std::size_t k, std::size_t i, const Footprint& ego) const {
     const Box& b = boxes_[k * n_ + i];
     ObstacleSlice out;
+    if (b.far) return out;  // no overlap
     const double gap_s = std::abs(stations_[i] - b.cx) - b.half_s - ego.half_s;
     out.overlaps = gap_s <= 0.0;
     out.depth = -gap_s;
@@ -68,6 +84,7 @@ class FootprintTable {
 
  private:
   struct Box {
+    bool far = true;  // too far along s to overlap; the rest is unset
     double cx = 0.0, cy = 0.0, half_s = 0.0, half_l = 0.0;
   };
   std::size_t n_;
@@ -328,7 +345,8 @@ Corridor build_corridor(const PotentialField& field, const DpPath& dp, const Cor
   // obstacles.
   const std::vector<Footprint> ego(n, footprint_at(0.0, spec.ego_length, spec.ego_width));
 
-  const FootprintTable table(obstacles, spec);
+  const FootprintTable table(obstacles, spec,
+                             ego.empty() ? 0.0 : ego[0].half_s + std::max(0.0, spec.band_lead));
   cor.side = obstacle_sides(obstacles, table, dp, spec, ego);
   PassedSides passed = passed_obstacles(obstacles, table, cor.side, spec, ego);
   const LateralBand touched = lanes_touched(field, dp, spec, ego);

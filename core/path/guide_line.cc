@@ -148,8 +148,10 @@ class RrtGuide final : public GuideLine {
     const PotentialField& field = in.field;
     const TimeMapping time = in.time;
     const double buffer = in.params.corridor.buffer;
-    problem.is_free = [&field, time, buffer](double s, double l) {
-      return field.in_band(l) && !field.in_obstacle(s, l, time.at(s), buffer);
+    // Every point's time is time.at(s), within [0, t_max].
+    const PotentialField::ObstacleWindow window(field, time.t_max, buffer);
+    problem.is_free = [&field, &window, time, buffer](double s, double l) {
+      return field.in_band(l) && !window.in_obstacle(s, l, time.at(s), buffer);
     };
     problem.params = in.params.rrt;
     problem.seed = in.seed;

@@ -11,6 +11,10 @@ void keep_pedestrian_cyclist_gap(Corridor& corridor,
   const std::size_t n = corridor.s.size();
   if (n == 0 || dp.empty()) return;
   const double want = std::max(gap_want, gap_min);
+  const bool any = std::any_of(obstacles.begin(), obstacles.end(), [](const PredictedObstacle& ob) {
+    return is_vulnerable(ob.kind) && !ob.crossing;
+  });
+  if (!any) return;  // nothing to keep a gap to
   std::vector<double> half_s_ego(n), half_l_ego(n);
   for (std::size_t i = 0; i < n; ++i) {
     const double heading = std::atan(dp.eval(corridor.s[i], 1));

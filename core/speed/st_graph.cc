@@ -67,10 +67,13 @@ std::optional<StInterval> path_region(const GrownBox& grown, double t, const Pat
   constexpr double kSpare = 1e-9;  // [m]
   const double cy = grown.ob.l_at(t);
   if (cy - half_l > pts.l_max + kSpare || cy + half_l < pts.l_min - kSpare) return std::nullopt;
+  // s_at(t) is the box's centre station, the same arithmetic: the test along the path before the
+  // box is turned.
+  const double s_start = pts.s.front(), s_end = pts.s.back();
+  const double cx = grown.ob.s_at(t);
+  if (!(cx + half_s >= s_start) || !(cx - half_s <= s_end)) return std::nullopt;
   const BoxFrame frame = grown.at(t);
   const OrientedBox& box = frame.box;
-  const double s_start = pts.s.front(), s_end = pts.s.back();
-  if (!(box.cx + half_s >= s_start) || !(box.cx - half_s <= s_end)) return std::nullopt;
   const double lo_f = pts.step > 0.0 ? std::ceil((box.cx - half_s - s_start) / pts.step) : 0.0;
   const double hi_f =
       pts.step > 0.0 ? std::floor((box.cx + half_s - s_start) / pts.step) : pts.last_index();
@@ -78,8 +81,13 @@ std::optional<StInterval> path_region(const GrownBox& grown, double t, const Pat
   const auto i_hi = static_cast<std::size_t>(std::clamp(hi_f, 0.0, pts.last_index()));
   double first_hit = kInf, last_hit = -kInf;
   std::size_t first = 0, last = 0;
+  // Across the road, the turned box's own extent (along a known track the filters above take the
+  // circumscribed circle's), with 1 nm to spare for the rounding of the point test.
+  double box_half_s = half_s, box_half_l = half_l;
+  if (grown.ob.track) box_half_extents(frame, box_half_s, box_half_l);
+  const double across = std::min(half_l, box_half_l + kSpare);
   for (std::size_t i = i_lo; i <= i_hi; ++i) {
-    if (std::abs(pts.l[i] - box.cy) > half_l || !inside(frame, pts.s[i], pts.l[i])) continue;
+    if (std::abs(pts.l[i] - box.cy) > across || !inside(frame, pts.s[i], pts.l[i])) continue;
     if (first_hit == kInf) {
       first = i;
       first_hit = pts.s[i];

@@ -5,7 +5,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <utility>
 #include <vector>
 
 #include "core/field/prediction.h"
@@ -128,6 +130,43 @@ TEST(Prediction, AnObstacleWithAKnownTrackIsPredictedAlongItAndExactlyWhereItIsN
   EXPECT_NEAR(plain.l_at(1.0), plain.l + 0.5, 1e-9);
   EXPECT_NEAR(plain.sl_box(1.0, 0.0).heading, plain.heading, 1e-12);
   EXPECT_GT(tracked.l_at(1.0) - plain.l_at(1.0), 0.3);  // the track curves on into the lane
+}
+
+TEST(FrenetTrack, SRangeHoldsEverySAlongTheWindow) {
+  // A car that brakes to a stop and backs up a little (s goes up, then down), recorded every
+  // 0.1 s for 3 s: over windows that start before, inside and after the recording, the range
+  // holds s_at at 2,000 times inside the window and is attained at one of them.
+  const ReferenceLine line = track_line(0.0);
+  std::vector<TrajectoryState> states;
+  for (int k = 0; k <= 30; ++k) {
+    const double t = 0.1 * k;
+    const double x = 10.0 + 8.0 * t - 2.0 * t * t;  // furthest at t = 2
+    const double v = 8.0 - 4.0 * t;
+    states.push_back({t, x, 0.0, v >= 0.0 ? 0.0 : 3.141592653589793, std::abs(v)});
+  }
+  const FrenetTrack track(states, line);
+  for (const auto& [from, to] : std::vector<std::pair<double, double>>{{-1.0, 0.5},
+                                                                       {0.0, 3.0},
+                                                                       {0.37, 1.93},
+                                                                       {1.5, 2.5},
+                                                                       {2.9, 6.0},
+                                                                       {-2.0, 8.0},
+                                                                       {1.0, 1.0}}) {
+    double lo = 0.0, hi = 0.0;
+    track.s_range(from, to, lo, hi);
+    double seen_lo = 1e300, seen_hi = -1e300;
+    for (int k = 0; k <= 2000; ++k) {
+      const double s = track.s_at(from + (to - from) * k / 2000.0);
+      seen_lo = std::min(seen_lo, s);
+      seen_hi = std::max(seen_hi, s);
+    }
+    EXPECT_LE(lo, seen_lo + 1e-12) << from << " " << to;
+    EXPECT_GE(hi, seen_hi - 1e-12) << from << " " << to;
+    // Attained at the window's ends or at a state inside it (all on the dense grid: within its
+    // spacing times the speed, 8 m/s).
+    EXPECT_NEAR(lo, seen_lo, 8.0 * (to - from) / 2000.0 + 1e-9) << from << " " << to;
+    EXPECT_NEAR(hi, seen_hi, 8.0 * (to - from) / 2000.0 + 1e-9) << from << " " << to;
+  }
 }
 
 }  // namespace

@@ -6,9 +6,13 @@
 
 #include <cmath>
 #include <limits>
+#include <memory>
 #include <numbers>
 #include <random>
+#include <vector>
 
+#include "core/field/known_track.h"
+#include "core/geometry/reference_line.h"
 #include "core/params/registry.h"
 #include "tests/common/predicted_car.h"
 
@@ -279,6 +283,55 @@ TEST(PotentialField, AStationSliceAnswersAsTheFieldDoesBitForBit) {
   EXPECT_GT(nonzero, 1000);
   EXPECT_GT(inside, 50);
   EXPECT_GT(inside_margin, 50);
+}
+
+TEST(PotentialField, AnObstacleWindowAnswersAsInObstacleBitForBit) {
+  // Random moving, standing and crossing cars, a third of them along known tracks that weave
+  // and brake (beyond the track's end on at its last velocity): at random points of times in
+  // the window, with and without an extra, the window's answer is in_obstacle's.
+  const auto line = ReferenceLine::build({}, {RoadSegmentSpec{400.0, 0.0, 0.0}});
+  ASSERT_TRUE(line.ok());
+  std::mt19937 rng(20261226);
+  std::uniform_real_distribution<double> along(0.0, 80.0), across(-1.5, 5.0), speed(-3.0, 15.0);
+  std::vector<PredictedObstacle> cars;
+  for (int i = 0; i < 30; ++i) {
+    cars.push_back(car(along(rng), across(rng), i % 5 == 0 ? 0.0 : speed(rng), 0.0));
+    cars.back().dynamic = i % 5 != 0;
+    cars.back().l_dot = i % 7 == 3 ? 1.5 : 0.0;
+    cars.back().crossing = i % 7 == 3;
+    if (i % 3 == 1 && cars.back().dynamic) {
+      std::vector<TrajectoryState> states;
+      const double x0 = cars.back().s, y0 = cars.back().l, v0 = std::abs(speed(rng));
+      for (int k = 0; k <= 40; ++k) {
+        const double t = 0.1 * k, v = std::max(0.0, v0 - 2.0 * t);
+        states.push_back({t, x0 + v0 * t - std::min(t, v0 / 2.0) * (v0 - v) / 2.0,
+                          y0 + 0.8 * std::sin(t), 0.0, v});
+      }
+      cars.back().track = std::make_shared<const FrenetTrack>(states, line.value());
+      cars.back().track_time = 0.1 * (i % 4);
+    }
+  }
+  const auto f = field_with(cars);
+  constexpr double kTMax = 6.0, kExtra = 0.4;
+  const PotentialField::ObstacleWindow window(f, kTMax, kExtra);
+  std::uniform_real_distribution<double> when(0.0, kTMax);
+  int hits = 0, extra_hits = 0;
+  for (int k = 0; k < 20000; ++k) {
+    const double s = along(rng) + 10.0 * when(rng), l = across(rng), t = when(rng);
+    EXPECT_EQ(window.in_obstacle(s, l, t), f.in_obstacle(s, l, t)) << s << " " << l << " " << t;
+    EXPECT_EQ(window.in_obstacle(s, l, t, kExtra), f.in_obstacle(s, l, t, kExtra));
+    hits += f.in_obstacle(s, l, t);
+    extra_hits += f.in_obstacle(s, l, t, kExtra) && !f.in_obstacle(s, l, t);
+  }
+  EXPECT_GT(hits, 500);  // the points do meet the footprints, and the extra
+  EXPECT_GT(extra_hits, 100);
+  // Outside the window (a later time, a wider extra) it answers as in_obstacle too.
+  for (int k = 0; k < 2000; ++k) {
+    const double s = along(rng) + 10.0 * when(rng), l = across(rng), t = kTMax + when(rng);
+    EXPECT_EQ(window.in_obstacle(s, l, t), f.in_obstacle(s, l, t));
+    EXPECT_EQ(window.in_obstacle(s, l, 0.5 * t, 2.0 * kExtra),
+              f.in_obstacle(s, l, 0.5 * t, 2.0 * kExtra));
+  }
 }
 
 }  // namespace
