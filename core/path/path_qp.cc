@@ -34,9 +34,11 @@ double LateralPath::eval_near(double station, std::size_t& segment) const {
   if (s.empty() || station <= s.front() || station >= s.back()) return eval(station, 0);
   // The interval eval() would find: the i with s[i-1] <= station < s[i].
   const std::size_t i = segment;
-  if (!(i >= 1 && i < s.size() && s[i - 1] <= station && station < s[i])) {
-    segment = segment_of(s, station);
-  }
+  const auto holds = [&](std::size_t k) {
+    return k >= 1 && k < s.size() && s[k - 1] <= station && station < s[k];
+  };
+  // The interval is unique: the last one or the next (a sweep up the path), else a search.
+  if (!holds(i)) segment = holds(i + 1) ? i + 1 : segment_of(s, station);
   return interpolate(s, l, segment, station);
 }
 

@@ -236,9 +236,10 @@ StGraph build_st_graph(const std::vector<PredictedObstacle>& obstacles, const La
   pts.step = length / segments;
   pts.s.resize(static_cast<std::size_t>(segments) + 1);
   pts.l.resize(pts.s.size());
+  std::size_t segment = 0;
   for (std::size_t i = 0; i < pts.s.size(); ++i) {
     pts.s[i] = graph.s_start + pts.step * static_cast<double>(i);
-    pts.l[i] = path.eval(pts.s[i]);
+    pts.l[i] = path.eval_near(pts.s[i], segment);
   }
   const auto [l_min, l_max] = std::minmax_element(pts.l.begin(), pts.l.end());
   pts.l_min = *l_min;
@@ -321,7 +322,9 @@ StSamplingGrid StSamplingGrid::build(const StGraph& graph, const PotentialField&
   for (int r = 0; r <= rows; ++r) grid.stations_.push_back(graph.s_start + params.ds * r);
 
   std::vector<double> row_l(grid.stations_.size());
-  for (std::size_t r = 0; r < row_l.size(); ++r) row_l[r] = path.eval(grid.stations_[r]);
+  std::size_t segment = 0;
+  for (std::size_t r = 0; r < row_l.size(); ++r)
+    row_l[r] = path.eval_near(grid.stations_[r], segment);
   grid.samples_.reserve(grid.times_.size() * grid.stations_.size());
   grid.kept_.resize(grid.times_.size());
   for (auto& kept : grid.kept_) {
