@@ -25,6 +25,14 @@ struct NearBox {
   double ob_half_len, ob_half_wid;           // the footprint, grown by its least gap
   double reach;  // beyond this distance() the ego's rectangle cannot meet the grown footprint
   double ob_half_s, ob_half_l;  // the grown footprint's extents along and across the road
+  // The box grown by half the ego width: its extents along and across the road, and the
+  // distance beyond which it neither touches the ego nor adds J_safe (the larger of reach and
+  // d_safe, and a nanometre for the rounding of distance()).
+  double aabb_s, aabb_l, idle;
+  // The point is farther from the box's bounding box than `idle`: distance() would be too.
+  bool idle_at(double s, double l) const {
+    return std::abs(l - cy) - aabb_l > idle || std::abs(s - cx) - aabb_s > idle;
+  }
   double distance(double s, double l) const {
     const double ds = s - cx, dl = l - cy;
     const double eu = std::max(std::abs(ds * c + dl * sn) - half_len, 0.0);
@@ -112,11 +120,15 @@ Interval make_interval(const PotentialField& field, const TimeMapping& time, dou
       const OrientedBox at = ob.sl_box(tt, 0.0);  // one lookup along a known track
       const double c = std::cos(at.heading), sn = std::sin(at.heading);
       const double half_len = 0.5 * ob.length + gap, half_wid = 0.5 * ob.width + gap;
-      iv.near[kk].push_back({at.cx, at.cy, c, sn, 0.5 * ob.length + field.ego_half_width(),
-                             0.5 * ob.width + field.ego_half_width(), half_len, half_wid,
-                             ego.reach + std::sqrt(2.0) * gap,
-                             half_len * std::abs(c) + half_wid * std::abs(sn),
-                             half_len * std::abs(sn) + half_wid * std::abs(c)});
+      const double grown_len = 0.5 * ob.length + field.ego_half_width();
+      const double grown_wid = 0.5 * ob.width + field.ego_half_width();
+      const double box_reach = ego.reach + std::sqrt(2.0) * gap;
+      iv.near[kk].push_back({at.cx, at.cy, c, sn, grown_len, grown_wid, half_len, half_wid,
+                             box_reach, half_len * std::abs(c) + half_wid * std::abs(sn),
+                             half_len * std::abs(sn) + half_wid * std::abs(c),
+                             grown_len * std::abs(c) + grown_wid * std::abs(sn),
+                             grown_len * std::abs(sn) + grown_wid * std::abs(c),
+                             std::max(box_reach, p.d_safe) + 1e-9});
     }
   }
   return iv;
@@ -181,6 +193,9 @@ struct EdgeCost {
     }
     double d_min = kInf;
     for (const NearBox& nb : near) {
+      // Too far to touch the ego or to add J_safe (were it the nearest, d_min > d_safe): skipped
+      // without its distance.
+      if (nb.idle_at(s, l)) continue;
       const double d = nb.distance(s, l);
       if (d <= 0.0 || (d <= nb.reach && rectangle_meets(nb, ego, s, l, dl))) return kInf;
       d_min = std::min(d_min, d);
