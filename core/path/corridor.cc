@@ -193,23 +193,32 @@ LateralBand lanes_touched(const PotentialField& field, const DpPath& dp, const C
 }
 
 // The lanes touched, widened to what is touched within lane_window along s, so a lane change
-// is not squeezed at its ends.
+// is not squeezed at its ends. The window [s - w, s + w] only moves up the stations, so the
+// least lo and the largest hi in it are kept in two monotone queues (each station enters and
+// leaves once): O(n) instead of O(n w), and the same numbers (a min or max is exact).
 LateralBand within_lane_window(const CorridorSpec& spec, const LateralBand& lanes) {
   const std::size_t n = spec.stations.size();
   LateralBand band{std::vector<double>(n), std::vector<double>(n)};
+  const double window = std::max(spec.lane_window, spec.ego_length);
+  std::vector<std::size_t> lo_q, hi_q;  // station indices, their lo increasing / hi decreasing
+  std::size_t lo_head = 0, hi_head = 0, next = 0;
   for (std::size_t i = 0; i < n; ++i) {
-    band.lo[i] = lanes.lo[i];
-    band.hi[i] = lanes.hi[i];
-    const double window = std::max(spec.lane_window, spec.ego_length);
-    const auto first = std::lower_bound(spec.stations.begin(), spec.stations.end(),
-                                        spec.stations[i] - window);
-    const auto last = std::upper_bound(spec.stations.begin(), spec.stations.end(),
-                                       spec.stations[i] + window);
-    for (auto j = static_cast<std::size_t>(first - spec.stations.begin());
-         j < static_cast<std::size_t>(last - spec.stations.begin()); ++j) {
-      band.lo[i] = std::min(band.lo[i], lanes.lo[j]);
-      band.hi[i] = std::max(band.hi[i], lanes.hi[j]);
+    const auto first = static_cast<std::size_t>(
+        std::lower_bound(spec.stations.begin(), spec.stations.end(), spec.stations[i] - window) -
+        spec.stations.begin());
+    const auto last = static_cast<std::size_t>(
+        std::upper_bound(spec.stations.begin(), spec.stations.end(), spec.stations[i] + window) -
+        spec.stations.begin());
+    for (; next < last; ++next) {
+      while (lo_q.size() > lo_head && lanes.lo[lo_q.back()] >= lanes.lo[next]) lo_q.pop_back();
+      lo_q.push_back(next);
+      while (hi_q.size() > hi_head && lanes.hi[hi_q.back()] <= lanes.hi[next]) hi_q.pop_back();
+      hi_q.push_back(next);
     }
+    while (lo_q[lo_head] < first) ++lo_head;
+    while (hi_q[hi_head] < first) ++hi_head;
+    band.lo[i] = std::min(lanes.lo[i], lanes.lo[lo_q[lo_head]]);
+    band.hi[i] = std::max(lanes.hi[i], lanes.hi[hi_q[hi_head]]);
   }
   return band;
 }
