@@ -361,4 +361,52 @@ bool PotentialField::ObstacleWindow::in_obstacle(double s, double l, double t, d
   return false;
 }
 
+PotentialField::FieldWindow::FieldWindow(const PotentialField& field, double t_max)
+    : field_(field),
+      t_max_(t_max),
+      bins_(std::max(1, static_cast<int>(std::ceil(std::max(t_max, 0.0) / kBin)))) {
+  for (std::size_t i = 0; i < field.obstacles_.size(); ++i) {
+    (field.obstacles_[i].dynamic ? dynamics_ : statics_).push_back(i);
+  }
+  s_lo_.resize(static_cast<std::size_t>(bins_) * dynamics_.size());
+  s_hi_.resize(s_lo_.size());
+  for (std::size_t k = 0; k < dynamics_.size(); ++k) {
+    const auto& ob = field.obstacles_[dynamics_[k]];
+    // add_dynamic's own filter, and a micrometre for the rounding of the track's interpolation.
+    const double reach = field.sources_[dynamics_[k]].reach_s + 1e-6;
+    for (int b = 0; b < bins_; ++b) {
+      // The bin and a nanosecond either side (t / kBin rounds), within [0, t_max].
+      const double from = std::max(0.0, b * kBin - 1e-9);
+      const double to = std::min(std::max(t_max, 0.0), (b + 1) * kBin + 1e-9);
+      double lo = 0.0, hi = 0.0;
+      ob.s_range_between(from, to, lo, hi);
+      const std::size_t at = static_cast<std::size_t>(b) * dynamics_.size() + k;
+      s_lo_[at] = lo - reach;
+      s_hi_[at] = hi + reach;
+    }
+  }
+}
+
+double PotentialField::FieldWindow::u_obstacles(double s, double l, double t) const {
+  if (!(t >= 0.0 && t <= t_max_)) return field_.u_obstacles(s, l, t);
+  // As u_rep and u_dyn_of add them, in field order, without the moving obstacles whose field
+  // cannot reach s at about t (add_dynamic would skip them).
+  double rep = 0.0;
+  for (const std::size_t i : statics_) {
+    const auto& ob = field_.obstacles_[i];
+    if (std::abs(s - ob.s) > field_.sources_[i].reach_s) continue;
+    const double d = grown_distance(field_.sources_[i], ob.s, ob.l, s, l);
+    rep += field_.distance_term(field_.k_mi(field_.sources_[i], ob.s, ob.l, s, l), d);
+  }
+  const int b = std::clamp(static_cast<int>(t / kBin), 0, bins_ - 1);
+  const std::size_t row = static_cast<std::size_t>(b) * dynamics_.size();
+  double dyn = 0.0;
+  for (std::size_t k = 0; k < dynamics_.size(); ++k) {
+    if (s < s_lo_[row + k] || s > s_hi_[row + k]) continue;
+    const auto& ob = field_.obstacles_[dynamics_[k]];
+    field_.add_dynamic(dynamics_[k], ob.s_at(t), ob.l_at(t), s, l, dyn);
+  }
+  return rep + dyn;
+}
+
 }  // namespace apfplan

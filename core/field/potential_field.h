@@ -128,6 +128,23 @@ class PotentialField {
     int bins_ = 0;
     std::vector<Reach> reach_;  ///< [bin * index_.size() + k]
   };
+  /// u_obstacles for points whose time is within [0, t_max]: as ObstacleWindow does for
+  /// in_obstacle, each moving obstacle's extent along s over each half second is found once,
+  /// so that a point evaluates only the moving obstacles whose field can reach its s at about
+  /// its time. The same number as u_obstacles, bit for bit (for a guide line's stations).
+  class FieldWindow {
+   public:
+    FieldWindow(const PotentialField& field, double t_max);
+    double u_obstacles(double s, double l, double t) const;
+
+   private:
+    static constexpr double kBin = 0.5;  ///< [s]
+    const PotentialField& field_;
+    double t_max_;
+    std::vector<std::size_t> statics_, dynamics_;
+    int bins_ = 0;
+    std::vector<double> s_lo_, s_hi_;  ///< [bin * dynamics_.size() + k]
+  };
   /// True when the ego centre at l keeps its footprint inside the band: U_b < inf.
   bool in_band(double l) const { return l > l_lb_ + half_width_ && l < l_ub_ - half_width_; }
   /// How far l lies outside the band (0 inside it) [m].

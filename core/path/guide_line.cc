@@ -212,6 +212,7 @@ class ApfGuide final : public GuideLine {
     potential.band = safe_band(in.ego_speed, params.safety.gap_max, params.safety.band_min_width);
     potential.ego_half_width = in.field.ego_half_width();
     const bool have_passes = c.passed_right.size() == c.s.size() && c.passed_left.size() == c.s.size();
+    const PotentialField::FieldWindow window(in.field, in.time.t_max);  // a station's t is in it
     for (std::size_t i = 0; i < c.s.size(); ++i) {
       const double t = in.time.at(c.s[i]);
       double l_att = attracting_centre(in, c.s[i]);
@@ -237,7 +238,7 @@ class ApfGuide final : public GuideLine {
       } else {
         g.ref[i] = std::clamp(l_att, c.l_min[i], std::max(c.l_min[i], c.l_max[i]));
       }
-      const double u = in.field.u_obstacles(c.s[i], g.ref[i], t);
+      const double u = window.u_obstacles(c.s[i], g.ref[i], t);
       g.weight[i] = std::min(q.w10_max, q.w10_base * (1.0 + q.w10_gain * u / q.u_ref));
     }
     return g;

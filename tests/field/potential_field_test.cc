@@ -334,5 +334,47 @@ TEST(PotentialField, AnObstacleWindowAnswersAsInObstacleBitForBit) {
   }
 }
 
+TEST(PotentialField, AFieldWindowSumsWhatUObstaclesSumsBitForBit) {
+  // Random moving and standing cars, a third of the moving ones along known tracks (beyond a
+  // track's end on at its last velocity): at random points of times in the window, and outside
+  // it, the window's u_obstacles is the field's.
+  const auto line = ReferenceLine::build({}, {RoadSegmentSpec{400.0, 0.0, 0.0}});
+  ASSERT_TRUE(line.ok());
+  std::mt19937 rng(20261227);
+  std::uniform_real_distribution<double> along(0.0, 80.0), across(-1.5, 5.0), speed(-3.0, 15.0);
+  std::vector<PredictedObstacle> cars;
+  for (int i = 0; i < 30; ++i) {
+    cars.push_back(car(along(rng), across(rng), i % 5 == 0 ? 0.0 : speed(rng), 0.0));
+    cars.back().dynamic = i % 5 != 0;
+    if (i % 3 == 1 && cars.back().dynamic) {
+      std::vector<TrajectoryState> states;
+      const double x0 = cars.back().s, y0 = cars.back().l, v0 = std::abs(speed(rng));
+      for (int k = 0; k <= 40; ++k) {
+        const double t = 0.1 * k;
+        states.push_back({t, x0 + v0 * t, y0 + 0.8 * std::sin(t), 0.0, v0});
+      }
+      cars.back().track = std::make_shared<const FrenetTrack>(states, line.value());
+      cars.back().track_time = 0.1 * (i % 4);
+    }
+  }
+  const auto f = field_with(cars);
+  constexpr double kTMax = 6.0;
+  const PotentialField::FieldWindow window(f, kTMax);
+  std::uniform_real_distribution<double> when(0.0, kTMax);
+  int nonzero = 0;
+  for (int k = 0; k < 20000; ++k) {
+    const double s = along(rng) + 10.0 * when(rng), l = across(rng);
+    const double t = k % 10 == 0 ? kTMax + when(rng) : when(rng);
+    const double want = f.u_obstacles(s, l, t), got = window.u_obstacles(s, l, t);
+    if (std::isnan(want)) {
+      EXPECT_TRUE(std::isnan(got));
+    } else {
+      EXPECT_EQ(got, want) << s << " " << l << " " << t;
+    }
+    nonzero += want > 0.0;
+  }
+  EXPECT_GT(nonzero, 2000);  // the points do meet the fields
+}
+
 }  // namespace
 }  // namespace apfplan
