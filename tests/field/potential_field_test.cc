@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <memory>
@@ -285,20 +286,18 @@ TEST(PotentialField, AStationSliceAnswersAsTheFieldDoesBitForBit) {
   EXPECT_GT(inside_margin, 50);
 }
 
-TEST(PotentialField, AnObstacleWindowAnswersAsInObstacleBitForBit) {
-  // Random moving, standing and crossing cars, a third of them along known tracks that weave
-  // and brake (beyond the track's end on at its last velocity): at random points of times in
-  // the window, with and without an extra, the window's answer is in_obstacle's.
-  const auto line = ReferenceLine::build({}, {RoadSegmentSpec{400.0, 0.0, 0.0}});
-  ASSERT_TRUE(line.ok());
-  std::mt19937 rng(20261226);
+// 30 random cars on a straight road: every fifth standing, the others moving, every seventh
+// (from the fourth) crossing when `crossing`; a third of the moving ones along known tracks that
+// weave and brake (beyond the track's end on at its last velocity), their clocks offset.
+std::vector<PredictedObstacle> random_tracked_cars(const ReferenceLine& line, std::mt19937& rng,
+                                                   bool crossing) {
   std::uniform_real_distribution<double> along(0.0, 80.0), across(-1.5, 5.0), speed(-3.0, 15.0);
   std::vector<PredictedObstacle> cars;
   for (int i = 0; i < 30; ++i) {
     cars.push_back(car(along(rng), across(rng), i % 5 == 0 ? 0.0 : speed(rng), 0.0));
     cars.back().dynamic = i % 5 != 0;
-    cars.back().l_dot = i % 7 == 3 ? 1.5 : 0.0;
-    cars.back().crossing = i % 7 == 3;
+    cars.back().crossing = crossing && i % 7 == 3;
+    cars.back().l_dot = cars.back().crossing ? 1.5 : 0.0;
     if (i % 3 == 1 && cars.back().dynamic) {
       std::vector<TrajectoryState> states;
       const double x0 = cars.back().s, y0 = cars.back().l, v0 = std::abs(speed(rng));
@@ -307,10 +306,22 @@ TEST(PotentialField, AnObstacleWindowAnswersAsInObstacleBitForBit) {
         states.push_back({t, x0 + v0 * t - std::min(t, v0 / 2.0) * (v0 - v) / 2.0,
                           y0 + 0.8 * std::sin(t), 0.0, v});
       }
-      cars.back().track = std::make_shared<const FrenetTrack>(states, line.value());
+      cars.back().track = std::make_shared<const FrenetTrack>(states, line);
       cars.back().track_time = 0.1 * (i % 4);
     }
   }
+  return cars;
+}
+
+TEST(PotentialField, AnObstacleWindowAnswersAsInObstacleBitForBit) {
+  // Random moving, standing and crossing cars, some along known tracks (random_tracked_cars):
+  // at random points of times in the window, with and without an extra, the window's answer is
+  // in_obstacle's.
+  const auto line = ReferenceLine::build({}, {RoadSegmentSpec{400.0, 0.0, 0.0}});
+  ASSERT_TRUE(line.ok());
+  std::mt19937 rng(20261226);
+  std::uniform_real_distribution<double> along(0.0, 80.0), across(-1.5, 5.0);
+  const std::vector<PredictedObstacle> cars = random_tracked_cars(line.value(), rng, true);
   const auto f = field_with(cars);
   constexpr double kTMax = 6.0, kExtra = 0.4;
   const PotentialField::ObstacleWindow window(f, kTMax, kExtra);
@@ -335,28 +346,13 @@ TEST(PotentialField, AnObstacleWindowAnswersAsInObstacleBitForBit) {
 }
 
 TEST(PotentialField, AFieldWindowSumsWhatUObstaclesSumsBitForBit) {
-  // Random moving and standing cars, a third of the moving ones along known tracks (beyond a
-  // track's end on at its last velocity): at random points of times in the window, and outside
-  // it, the window's u_obstacles is the field's.
+  // Random moving and standing cars, some along known tracks (random_tracked_cars): at random
+  // points of times in the window, and outside it, the window's u_obstacles is the field's.
   const auto line = ReferenceLine::build({}, {RoadSegmentSpec{400.0, 0.0, 0.0}});
   ASSERT_TRUE(line.ok());
   std::mt19937 rng(20261227);
-  std::uniform_real_distribution<double> along(0.0, 80.0), across(-1.5, 5.0), speed(-3.0, 15.0);
-  std::vector<PredictedObstacle> cars;
-  for (int i = 0; i < 30; ++i) {
-    cars.push_back(car(along(rng), across(rng), i % 5 == 0 ? 0.0 : speed(rng), 0.0));
-    cars.back().dynamic = i % 5 != 0;
-    if (i % 3 == 1 && cars.back().dynamic) {
-      std::vector<TrajectoryState> states;
-      const double x0 = cars.back().s, y0 = cars.back().l, v0 = std::abs(speed(rng));
-      for (int k = 0; k <= 40; ++k) {
-        const double t = 0.1 * k;
-        states.push_back({t, x0 + v0 * t, y0 + 0.8 * std::sin(t), 0.0, v0});
-      }
-      cars.back().track = std::make_shared<const FrenetTrack>(states, line.value());
-      cars.back().track_time = 0.1 * (i % 4);
-    }
-  }
+  std::uniform_real_distribution<double> along(0.0, 80.0), across(-1.5, 5.0);
+  const std::vector<PredictedObstacle> cars = random_tracked_cars(line.value(), rng, false);
   const auto f = field_with(cars);
   constexpr double kTMax = 6.0;
   const PotentialField::FieldWindow window(f, kTMax);
