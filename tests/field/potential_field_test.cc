@@ -243,19 +243,43 @@ TEST(PotentialField, ADynamicSliceSumsWhatUDynSumsBitForBit) {
   EXPECT_GT(nonzero, 1000);  // the points do meet the fields
 }
 
-TEST(PotentialField, AStationSliceAnswersAsTheFieldDoesBitForBit) {
-  // Random moving, standing and crossing cars, at random stations, times and laterals: the
-  // slice of one station and time gives u_apf's and u_obstacles' numbers and in_obstacle's
-  // answer (with and without a margin) exactly (the SL sampling grid relies on it).
-  std::mt19937 rng(20261225);
+// 30 random cars on a straight road: every fifth standing, the others moving, every seventh
+// (from the fourth) crossing when `crossing`; a third of the moving ones along known tracks that
+// weave and brake (beyond the track's end on at its last velocity), their clocks offset.
+std::vector<PredictedObstacle> random_tracked_cars(const ReferenceLine& line, std::mt19937& rng,
+                                                   bool crossing) {
   std::uniform_real_distribution<double> along(0.0, 80.0), across(-1.5, 5.0), speed(-3.0, 15.0);
   std::vector<PredictedObstacle> cars;
   for (int i = 0; i < 30; ++i) {
-    cars.push_back(car(along(rng), across(rng), i % 5 == 0 ? 0.0 : speed(rng), 0.1 * (i % 3 - 1)));
+    cars.push_back(car(along(rng), across(rng), i % 5 == 0 ? 0.0 : speed(rng), 0.0));
     cars.back().dynamic = i % 5 != 0;
-    cars.back().l_dot = i % 7 == 3 ? 1.5 : 0.0;
-    cars.back().crossing = i % 7 == 3;
+    cars.back().crossing = crossing && i % 7 == 3;
+    cars.back().l_dot = cars.back().crossing ? 1.5 : 0.0;
+    if (i % 3 == 1 && cars.back().dynamic) {
+      std::vector<TrajectoryState> states;
+      const double x0 = cars.back().s, y0 = cars.back().l, v0 = std::abs(speed(rng));
+      for (int k = 0; k <= 40; ++k) {
+        const double t = 0.1 * k, v = std::max(0.0, v0 - 2.0 * t);
+        states.push_back({t, x0 + v0 * t - std::min(t, v0 / 2.0) * (v0 - v) / 2.0,
+                          y0 + 0.8 * std::sin(t), 0.0, v});
+      }
+      cars.back().track = std::make_shared<const FrenetTrack>(states, line);
+      cars.back().track_time = 0.1 * (i % 4);
+    }
   }
+  return cars;
+}
+
+TEST(PotentialField, AStationSliceAnswersAsTheFieldDoesBitForBit) {
+  // Random moving, standing and crossing cars, some along known tracks (random_tracked_cars), at
+  // random stations, times and laterals: the
+  // slice of one station and time gives u_apf's and u_obstacles' numbers and in_obstacle's
+  // answer (with and without a margin) exactly (the SL sampling grid relies on it).
+  const auto line = ReferenceLine::build({}, {RoadSegmentSpec{400.0, 0.0, 0.0}});
+  ASSERT_TRUE(line.ok());
+  std::mt19937 rng(20261225);
+  std::uniform_real_distribution<double> along(0.0, 80.0), across(-1.5, 5.0);
+  const std::vector<PredictedObstacle> cars = random_tracked_cars(line.value(), rng, true);
   const auto f = field_with(cars);
   PotentialField::StationSlice slice;
   int nonzero = 0, inside = 0, inside_margin = 0;
@@ -284,33 +308,6 @@ TEST(PotentialField, AStationSliceAnswersAsTheFieldDoesBitForBit) {
   EXPECT_GT(nonzero, 1000);
   EXPECT_GT(inside, 50);
   EXPECT_GT(inside_margin, 50);
-}
-
-// 30 random cars on a straight road: every fifth standing, the others moving, every seventh
-// (from the fourth) crossing when `crossing`; a third of the moving ones along known tracks that
-// weave and brake (beyond the track's end on at its last velocity), their clocks offset.
-std::vector<PredictedObstacle> random_tracked_cars(const ReferenceLine& line, std::mt19937& rng,
-                                                   bool crossing) {
-  std::uniform_real_distribution<double> along(0.0, 80.0), across(-1.5, 5.0), speed(-3.0, 15.0);
-  std::vector<PredictedObstacle> cars;
-  for (int i = 0; i < 30; ++i) {
-    cars.push_back(car(along(rng), across(rng), i % 5 == 0 ? 0.0 : speed(rng), 0.0));
-    cars.back().dynamic = i % 5 != 0;
-    cars.back().crossing = crossing && i % 7 == 3;
-    cars.back().l_dot = cars.back().crossing ? 1.5 : 0.0;
-    if (i % 3 == 1 && cars.back().dynamic) {
-      std::vector<TrajectoryState> states;
-      const double x0 = cars.back().s, y0 = cars.back().l, v0 = std::abs(speed(rng));
-      for (int k = 0; k <= 40; ++k) {
-        const double t = 0.1 * k, v = std::max(0.0, v0 - 2.0 * t);
-        states.push_back({t, x0 + v0 * t - std::min(t, v0 / 2.0) * (v0 - v) / 2.0,
-                          y0 + 0.8 * std::sin(t), 0.0, v});
-      }
-      cars.back().track = std::make_shared<const FrenetTrack>(states, line);
-      cars.back().track_time = 0.1 * (i % 4);
-    }
-  }
-  return cars;
 }
 
 TEST(PotentialField, AnObstacleWindowAnswersAsInObstacleBitForBit) {
