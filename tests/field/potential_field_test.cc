@@ -245,9 +245,11 @@ TEST(PotentialField, ADynamicSliceSumsWhatUDynSumsBitForBit) {
 
 // 30 random cars on a straight road: every fifth standing, the others moving, every seventh
 // (from the fourth) crossing when `crossing`; a third of the moving ones along known tracks that
-// weave and brake (beyond the track's end on at its last velocity), their clocks offset.
-std::vector<PredictedObstacle> random_tracked_cars(const ReferenceLine& line, std::mt19937& rng,
-                                                   bool crossing) {
+// weave and brake (beyond the track's end on at its last velocity), their clocks offset (the
+// tracks keep the states projected, not the line).
+std::vector<PredictedObstacle> random_tracked_cars(std::mt19937& rng, bool crossing) {
+  const auto line = ReferenceLine::build({}, {RoadSegmentSpec{400.0, 0.0, 0.0}});
+  EXPECT_TRUE(line.ok());
   std::uniform_real_distribution<double> along(0.0, 80.0), across(-1.5, 5.0), speed(-3.0, 15.0);
   std::vector<PredictedObstacle> cars;
   for (int i = 0; i < 30; ++i) {
@@ -263,7 +265,7 @@ std::vector<PredictedObstacle> random_tracked_cars(const ReferenceLine& line, st
         states.push_back({t, x0 + v0 * t - std::min(t, v0 / 2.0) * (v0 - v) / 2.0,
                           y0 + 0.8 * std::sin(t), 0.0, v});
       }
-      cars.back().track = std::make_shared<const FrenetTrack>(states, line);
+      cars.back().track = std::make_shared<const FrenetTrack>(states, line.value());
       cars.back().track_time = 0.1 * (i % 4);
     }
   }
@@ -272,14 +274,12 @@ std::vector<PredictedObstacle> random_tracked_cars(const ReferenceLine& line, st
 
 TEST(PotentialField, AStationSliceAnswersAsTheFieldDoesBitForBit) {
   // Random moving, standing and crossing cars, some along known tracks (random_tracked_cars), at
-  // random stations, times and laterals: the
-  // slice of one station and time gives u_apf's and u_obstacles' numbers and in_obstacle's
-  // answer (with and without a margin) exactly (the SL sampling grid relies on it).
-  const auto line = ReferenceLine::build({}, {RoadSegmentSpec{400.0, 0.0, 0.0}});
-  ASSERT_TRUE(line.ok());
+  // random stations, times and laterals: the slice of one station and time gives u_apf's and
+  // u_obstacles' numbers and in_obstacle's answer (with and without a margin) exactly (the SL
+  // sampling grid relies on it).
   std::mt19937 rng(20261225);
   std::uniform_real_distribution<double> along(0.0, 80.0), across(-1.5, 5.0);
-  const std::vector<PredictedObstacle> cars = random_tracked_cars(line.value(), rng, true);
+  const std::vector<PredictedObstacle> cars = random_tracked_cars(rng, true);
   const auto f = field_with(cars);
   PotentialField::StationSlice slice;
   int nonzero = 0, inside = 0, inside_margin = 0;
@@ -314,11 +314,9 @@ TEST(PotentialField, AnObstacleWindowAnswersAsInObstacleBitForBit) {
   // Random moving, standing and crossing cars, some along known tracks (random_tracked_cars):
   // at random points of times in the window, with and without an extra, the window's answer is
   // in_obstacle's.
-  const auto line = ReferenceLine::build({}, {RoadSegmentSpec{400.0, 0.0, 0.0}});
-  ASSERT_TRUE(line.ok());
   std::mt19937 rng(20261226);
   std::uniform_real_distribution<double> along(0.0, 80.0), across(-1.5, 5.0);
-  const std::vector<PredictedObstacle> cars = random_tracked_cars(line.value(), rng, true);
+  const std::vector<PredictedObstacle> cars = random_tracked_cars(rng, true);
   const auto f = field_with(cars);
   constexpr double kTMax = 6.0, kExtra = 0.4;
   const PotentialField::ObstacleWindow window(f, kTMax, kExtra);
@@ -345,11 +343,9 @@ TEST(PotentialField, AnObstacleWindowAnswersAsInObstacleBitForBit) {
 TEST(PotentialField, AFieldWindowSumsWhatUObstaclesSumsBitForBit) {
   // Random moving and standing cars, some along known tracks (random_tracked_cars): at random
   // points of times in the window, and outside it, the window's u_obstacles is the field's.
-  const auto line = ReferenceLine::build({}, {RoadSegmentSpec{400.0, 0.0, 0.0}});
-  ASSERT_TRUE(line.ok());
   std::mt19937 rng(20261227);
   std::uniform_real_distribution<double> along(0.0, 80.0), across(-1.5, 5.0);
-  const std::vector<PredictedObstacle> cars = random_tracked_cars(line.value(), rng, false);
+  const std::vector<PredictedObstacle> cars = random_tracked_cars(rng, false);
   const auto f = field_with(cars);
   constexpr double kTMax = 6.0;
   const PotentialField::FieldWindow window(f, kTMax);
