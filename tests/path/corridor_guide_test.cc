@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <random>
+#include <vector>
 
 #include "core/path/corridor.h"
 #include "core/path/guide_line.h"
@@ -61,6 +63,66 @@ TEST(Corridor, SpansTheNextLaneWhereTheDpPathBorrowsIt) {
     EXPECT_LE(p.corridor.l_max[i], 5.25 - 0.95 + 1e-12);
   }
   EXPECT_NEAR(p.corridor.l_max.front(), 1.75 - 0.95, 1e-9);  // still in its lane at the start
+}
+
+TEST(Corridor, TheLaneWindowOpensEveryLaneTouchedWithinItAgainstADirectScan) {
+  // Random DP paths weaving over three lanes from the middle one on an empty road, random lane
+  // windows: at each
+  // station the corridor spans the ego's lane and every lane the DP footprint touches at any
+  // station within the window, as a direct scan of the window finds them (build_corridor keeps
+  // them in monotone queues), shrunk by half the ego width.
+  World w;
+  w.l_ub = 8.75;
+  const auto f = w.field();
+  const std::vector<double> edges{-1.75, 1.75, 5.25, 8.75};
+  std::mt19937 rng(20261228);
+  std::uniform_real_distribution<double> lateral(-0.8, 7.8), window(0.0, 30.0);
+  int widened = 0;
+  for (int trial = 0; trial < 40; ++trial) {
+    DpPath dp;
+    dp.knot_s = {0.0};
+    dp.knot_l = {3.5};
+    for (int k = 1; k <= 20; ++k) {  // a knot every 4 m: the lanes touched change often
+      const double l = k % 4 == 0 ? 3.5 : lateral(rng);
+      dp.edges.emplace_back(dp.knot_l.back(), 0.0, 0.0, l, 0.0, 0.0, 4.0);
+      dp.knot_s.push_back(4.0 * k);
+      dp.knot_l.push_back(l);
+    }
+    CorridorSpec spec = corridor_spec(w);
+    spec.lane_edges = edges;
+    spec.lane_window = window(rng);
+    spec.home_l = 3.5;  // the middle lane: the window widens to either side
+    const Corridor c = build_corridor(f, dp, spec);
+    ASSERT_EQ(c.size(), static_cast<int>(spec.stations.size()));
+    const std::size_t n = spec.stations.size();
+    std::vector<double> lo(n), hi(n);
+    for (std::size_t j = 0; j < n; ++j) {
+      const double l = dp.eval(spec.stations[j]);
+      lo[j] = edges[1];  // the ego's lane, [1.75, 5.25]
+      hi[j] = edges[2];
+      for (std::size_t k = 0; k + 1 < edges.size(); ++k) {
+        if (l + 0.95 > edges[k] && l - 0.95 < edges[k + 1]) {
+          lo[j] = std::min(lo[j], edges[k]);
+          hi[j] = std::max(hi[j], edges[k + 1]);
+        }
+      }
+    }
+    const double reach = std::max(spec.lane_window, spec.ego_length);
+    for (std::size_t i = 0; i < n; ++i) {
+      double want_lo = lo[i], want_hi = hi[i];
+      for (std::size_t j = 0; j < n; ++j) {
+        if (spec.stations[j] >= spec.stations[i] - reach &&
+            spec.stations[j] <= spec.stations[i] + reach) {
+          want_lo = std::min(want_lo, lo[j]);
+          want_hi = std::max(want_hi, hi[j]);
+        }
+      }
+      EXPECT_EQ(c.l_min[i], want_lo + 0.95) << trial << " " << spec.stations[i];
+      EXPECT_EQ(c.l_max[i], want_hi - 0.95) << trial << " " << spec.stations[i];
+      widened += want_hi > hi[i] || want_lo < lo[i];
+    }
+  }
+  EXPECT_GT(widened, 500);  // the window does widen the lanes touched at many stations
 }
 
 TEST(Corridor, ObstacleCutsTheBandWhereTheEgoFootprintOverlapsIt) {
