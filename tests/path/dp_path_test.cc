@@ -129,6 +129,28 @@ TEST(DpPathSearch, AStartOutsideTheBandIsLeftBackIntoIt) {
   }
 }
 
+TEST(DpPathSearch, OnATieThePathTakesTheFirstPointInTheColumnsOrder) {
+  // A road symmetric about l = 0 and a car parked on it at l = 0, the start on the line, a
+  // horizon long enough for the path to come back to l = 0: passing on either side costs
+  // exactly the same (every term mirrors bit for bit), so the first point back on the line is
+  // reached from -0.25 and from +0.25 at the same cost. The search keeps the first of them in
+  // the column's order, whatever order it takes the previous column's points in (cheapest
+  // first): the path passes on the right. (Seen to pass on the left when the later one wins.)
+  World w;
+  w.l_lb = -5.25;
+  w.l_ub = 5.25;
+  w.params.sampling.horizon = 200.0;
+  w.obstacles = {parked_car(20.0, 0.0)};
+  const auto f = w.field();
+  const auto result = DpPathSearch(w.params.dp_path, 4.8).search(f, w.grid(f), PathStart{});
+  ASSERT_EQ(result.status, DpPathStatus::kOk);
+  EXPECT_LT(result.path.eval(20.0), -1.0);  // passed on its right
+  // The mirrored start, a hair to the left: now the left side is cheaper.
+  const auto left = DpPathSearch(w.params.dp_path, 4.8).search(f, w.grid(f), PathStart{0.0, 1e-6});
+  ASSERT_EQ(left.status, DpPathStatus::kOk);
+  EXPECT_GT(left.path.eval(20.0), 1.0);
+}
+
 TEST(DpPathSearch, ReportedCostIsEqs14To17AlongTheReturnedPath) {
   // Recompute J_dp of the returned path from its quintic edges, point by point, with the
   // obstacle distance from point_box_distance: independent of the search's shared basis.
