@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 #include <numbers>
+#include <utility>
 
 namespace apfplan {
 
@@ -115,12 +116,16 @@ double PotentialField::grown_distance(const Source& src, double so, double lo, d
 double PotentialField::u_rep(double s, double l) const {
   double u = 0.0;
   for (std::size_t i = 0; i < obstacles_.size(); ++i) {
-    const auto& ob = obstacles_[i];
-    if (ob.dynamic || std::abs(s - ob.s) > sources_[i].reach_s) continue;
-    const double d = grown_distance(sources_[i], ob.s, ob.l, s, l);
-    u += distance_term(k_mi(sources_[i], ob.s, ob.l, s, l), d);
+    if (!obstacles_[i].dynamic) add_static(i, s, l, u);
   }
   return u;
+}
+
+void PotentialField::add_static(std::size_t i, double s, double l, double& u) const {
+  const auto& ob = obstacles_[i];
+  if (std::abs(s - ob.s) > sources_[i].reach_s) return;
+  const double d = grown_distance(sources_[i], ob.s, ob.l, s, l);
+  u += distance_term(k_mi(sources_[i], ob.s, ob.l, s, l), d);
 }
 
 void PotentialField::boundary_pair(double l, double& lo, double& hi) const {
@@ -258,7 +263,7 @@ bool PotentialField::in_obstacle(double s, double l, double t, double extra) con
     if (ob.crossing) continue;
     const double tt = ob.dynamic ? t : 0.0;
     const double so = ob.s_at(tt);
-    if (std::abs(s - so) > 0.5 * (ob.length + ob.width) + half_width_ + extra) continue;
+    if (!may_hold(i, so, s, extra)) continue;
     if (grown_distance(sources_[i], so, ob.l_at(tt), s, l) <= extra) return true;
   }
   return false;
@@ -279,23 +284,16 @@ void PotentialField::station_slice(double s, double t, double extra_max, Station
     const double so = ob.s_at(tt), lo = ob.l_at(tt);
     if (ob.dynamic && !(std::abs(s - so) > sources_[i].reach_s))
       out.dynamics.push_back({i, so, lo});
-    if (!ob.crossing &&
-        !(std::abs(s - so) > 0.5 * (ob.length + ob.width) + half_width_ + extra_max)) {
-      out.solid.push_back({i, so, lo});
-    }
+    if (!ob.crossing && may_hold(i, so, s, extra_max)) out.solid.push_back({i, so, lo});
   }
 }
 
 double PotentialField::u_obstacles(double l, const StationSlice& slice) const {
   // As u_rep and u_dyn_of add them, in field order, without the obstacles they skip at s.
-  const double s = slice.s;
   double rep = 0.0;
-  for (const auto& n : slice.statics) {
-    const double d = grown_distance(sources_[n.index], n.so, n.lo, s, l);
-    rep += distance_term(k_mi(sources_[n.index], n.so, n.lo, s, l), d);
-  }
+  for (const auto& n : slice.statics) add_static(n.index, slice.s, l, rep);
   double dyn = 0.0;
-  for (const auto& n : slice.dynamics) add_dynamic(n.index, n.so, n.lo, s, l, dyn);
+  for (const auto& n : slice.dynamics) add_dynamic(n.index, n.so, n.lo, slice.s, l, dyn);
   return rep + dyn;
 }
 
@@ -307,104 +305,99 @@ double PotentialField::u_apf(double l, const StationSlice& slice) const {
 
 bool PotentialField::in_obstacle(double l, const StationSlice& slice, double extra) const {
   for (const auto& n : slice.solid) {
-    const auto& ob = obstacles_[n.index];
-    if (std::abs(slice.s - n.so) > 0.5 * (ob.length + ob.width) + half_width_ + extra) continue;
+    if (!may_hold(n.index, n.so, slice.s, extra)) continue;
     if (grown_distance(sources_[n.index], n.so, n.lo, slice.s, l) <= extra) return true;
   }
   return false;
 }
 
-PotentialField::ObstacleWindow::ObstacleWindow(const PotentialField& field, double t_max,
-                                               double extra_max)
-    : field_(field),
+PotentialField::ReachBins::ReachBins(const PotentialField& field, std::vector<std::size_t> index,
+                                     const std::vector<double>& reach, double t_max)
+    : index_(std::move(index)),
       t_max_(t_max),
-      extra_max_(extra_max),
       bins_(std::max(1, static_cast<int>(std::ceil(std::max(t_max, 0.0) / kBin)))) {
-  for (std::size_t i = 0; i < field.obstacles_.size(); ++i) {
-    if (!field.obstacles_[i].crossing) index_.push_back(i);
-  }
-  reach_.resize(static_cast<std::size_t>(bins_) * index_.size());
+  s_lo_.resize(static_cast<std::size_t>(bins_) * index_.size());
+  s_hi_.resize(s_lo_.size());
   for (std::size_t k = 0; k < index_.size(); ++k) {
     const auto& ob = field.obstacles_[index_[k]];
-    // in_obstacle's own filter, at the widest extra, and a micrometre for the rounding of the
-    // track's interpolation.
-    const double reach = 0.5 * (ob.length + ob.width) + field.half_width_ + extra_max + 1e-6;
+    const double r = reach[k] + 1e-6;
     for (int b = 0; b < bins_; ++b) {
       double lo = 0.0, hi = 0.0;
       if (ob.dynamic) {
         // The bin and a nanosecond either side (t / kBin rounds), within [0, t_max].
         const double from = std::max(0.0, b * kBin - 1e-9);
         const double to = std::min(std::max(t_max, 0.0), (b + 1) * kBin + 1e-9);
-        ob.s_range_between(from, to, lo, hi);
+        ob.s_range(from, to, lo, hi);
       } else {
-        lo = hi = ob.s_at(0.0);
+        lo = hi = ob.s_at(0.0);  // where the field puts a static obstacle at every time
       }
-      reach_[static_cast<std::size_t>(b) * index_.size() + k] = {lo - reach, hi + reach};
+      const std::size_t at = static_cast<std::size_t>(b) * index_.size() + k;
+      s_lo_[at] = lo - r;
+      s_hi_[at] = hi + r;
     }
   }
 }
 
+PotentialField::ReachBins PotentialField::obstacle_bins(double t_max, double extra_max) const {
+  // in_obstacle's own filter along s (may_hold), at the widest extra.
+  std::vector<std::size_t> index;
+  std::vector<double> reach;
+  for (std::size_t i = 0; i < obstacles_.size(); ++i) {
+    const auto& ob = obstacles_[i];
+    if (ob.crossing) continue;
+    index.push_back(i);
+    reach.push_back(0.5 * (ob.length + ob.width) + half_width_ + extra_max);
+  }
+  return ReachBins(*this, std::move(index), reach, t_max);
+}
+
+PotentialField::ReachBins PotentialField::field_bins(double t_max) const {
+  // add_dynamic's own filter along s.
+  std::vector<std::size_t> index;
+  std::vector<double> reach;
+  for (std::size_t i = 0; i < obstacles_.size(); ++i) {
+    if (!obstacles_[i].dynamic) continue;
+    index.push_back(i);
+    reach.push_back(sources_[i].reach_s);
+  }
+  return ReachBins(*this, std::move(index), reach, t_max);
+}
+
+PotentialField::ObstacleWindow::ObstacleWindow(const PotentialField& field, double t_max,
+                                               double extra_max)
+    : field_(field), extra_max_(extra_max), bins_(field.obstacle_bins(t_max, extra_max)) {}
+
 bool PotentialField::ObstacleWindow::in_obstacle(double s, double l, double t, double extra) const {
   // As PotentialField::in_obstacle, without the obstacles that cannot reach s at about t.
-  if (!(t >= 0.0 && t <= t_max_ && extra <= extra_max_)) return field_.in_obstacle(s, l, t, extra);
-  const int b = std::clamp(static_cast<int>(t / kBin), 0, bins_ - 1);
-  const Reach* row = reach_.data() + static_cast<std::size_t>(b) * index_.size();
-  for (std::size_t k = 0; k < index_.size(); ++k) {
-    if (s < row[k].s_lo || s > row[k].s_hi) continue;
-    const std::size_t i = index_[k];
+  if (!(bins_.covers(t) && extra <= extra_max_)) return field_.in_obstacle(s, l, t, extra);
+  const int b = bins_.bin(t);
+  for (std::size_t k = 0; k < bins_.index().size(); ++k) {
+    if (!bins_.near(b, k, s)) continue;
+    const std::size_t i = bins_.index()[k];
     const auto& ob = field_.obstacles_[i];
     const double tt = ob.dynamic ? t : 0.0;
     const double so = ob.s_at(tt);
-    if (std::abs(s - so) > 0.5 * (ob.length + ob.width) + field_.half_width_ + extra) continue;
+    if (!field_.may_hold(i, so, s, extra)) continue;
     if (grown_distance(field_.sources_[i], so, ob.l_at(tt), s, l) <= extra) return true;
   }
   return false;
 }
 
 PotentialField::FieldWindow::FieldWindow(const PotentialField& field, double t_max)
-    : field_(field),
-      t_max_(t_max),
-      bins_(std::max(1, static_cast<int>(std::ceil(std::max(t_max, 0.0) / kBin)))) {
-  for (std::size_t i = 0; i < field.obstacles_.size(); ++i) {
-    (field.obstacles_[i].dynamic ? dynamics_ : statics_).push_back(i);
-  }
-  s_lo_.resize(static_cast<std::size_t>(bins_) * dynamics_.size());
-  s_hi_.resize(s_lo_.size());
-  for (std::size_t k = 0; k < dynamics_.size(); ++k) {
-    const auto& ob = field.obstacles_[dynamics_[k]];
-    // add_dynamic's own filter, and a micrometre for the rounding of the track's interpolation.
-    const double reach = field.sources_[dynamics_[k]].reach_s + 1e-6;
-    for (int b = 0; b < bins_; ++b) {
-      // The bin and a nanosecond either side (t / kBin rounds), within [0, t_max].
-      const double from = std::max(0.0, b * kBin - 1e-9);
-      const double to = std::min(std::max(t_max, 0.0), (b + 1) * kBin + 1e-9);
-      double lo = 0.0, hi = 0.0;
-      ob.s_range_between(from, to, lo, hi);
-      const std::size_t at = static_cast<std::size_t>(b) * dynamics_.size() + k;
-      s_lo_[at] = lo - reach;
-      s_hi_[at] = hi + reach;
-    }
-  }
-}
+    : field_(field), bins_(field.field_bins(t_max)) {}
 
 double PotentialField::FieldWindow::u_obstacles(double s, double l, double t) const {
-  if (!(t >= 0.0 && t <= t_max_)) return field_.u_obstacles(s, l, t);
+  if (!bins_.covers(t)) return field_.u_obstacles(s, l, t);
   // As u_rep and u_dyn_of add them, in field order, without the moving obstacles whose field
   // cannot reach s at about t (add_dynamic would skip them).
-  double rep = 0.0;
-  for (const std::size_t i : statics_) {
-    const auto& ob = field_.obstacles_[i];
-    if (std::abs(s - ob.s) > field_.sources_[i].reach_s) continue;
-    const double d = grown_distance(field_.sources_[i], ob.s, ob.l, s, l);
-    rep += field_.distance_term(field_.k_mi(field_.sources_[i], ob.s, ob.l, s, l), d);
-  }
-  const int b = std::clamp(static_cast<int>(t / kBin), 0, bins_ - 1);
-  const std::size_t row = static_cast<std::size_t>(b) * dynamics_.size();
+  const double rep = field_.u_rep(s, l);
+  const int b = bins_.bin(t);
   double dyn = 0.0;
-  for (std::size_t k = 0; k < dynamics_.size(); ++k) {
-    if (s < s_lo_[row + k] || s > s_hi_[row + k]) continue;
-    const auto& ob = field_.obstacles_[dynamics_[k]];
-    field_.add_dynamic(dynamics_[k], ob.s_at(t), ob.l_at(t), s, l, dyn);
+  for (std::size_t k = 0; k < bins_.index().size(); ++k) {
+    if (!bins_.near(b, k, s)) continue;
+    const std::size_t i = bins_.index()[k];
+    const auto& ob = field_.obstacles_[i];
+    field_.add_dynamic(i, ob.s_at(t), ob.l_at(t), s, l, dyn);
   }
   return rep + dyn;
 }

@@ -106,44 +106,56 @@ class PotentialField {
   /// `extra`), obstacles at time t; crossing obstacles are not path obstacles (see
   /// PredictedObstacle::crossing).
   bool in_obstacle(double s, double l, double t, double extra = 0.0) const;
-  /// in_obstacle for points whose time is within [0, t_max], with extra at most extra_max:
-  /// each obstacle's extent along s over each half second of those times
-  /// (PredictedObstacle::s_range) is found once, so that a point tests exactly only the
-  /// obstacles that can reach its s at about its time. The same answers as in_obstacle, bit
-  /// for bit (for the RRT's many validity checks); a point outside the window is tested as
-  /// in_obstacle tests it.
+  /// Each listed obstacle's extent along s over each half second of [0, t_max]
+  /// (PredictedObstacle::s_range; a static one where it stands), widened by that obstacle's
+  /// reach and a micrometre for the rounding of a track's interpolation: a point farther than
+  /// that along s at a time of the bin is out of the obstacle's reach (the windows below).
+  class ReachBins {
+   public:
+    ReachBins(const PotentialField& field, std::vector<std::size_t> index,
+              const std::vector<double>& reach, double t_max);
+    bool covers(double t) const { return t >= 0.0 && t <= t_max_; }
+    /// The bin of a time it covers.
+    int bin(double t) const { return std::clamp(static_cast<int>(t / kBin), 0, bins_ - 1); }
+    /// Whether obstacle index()[k] can reach station s at a time of bin b.
+    bool near(int b, std::size_t k, double s) const {
+      const std::size_t at = static_cast<std::size_t>(b) * index_.size() + k;
+      return !(s < s_lo_[at] || s > s_hi_[at]);
+    }
+    const std::vector<std::size_t>& index() const { return index_; }
+
+   private:
+    static constexpr double kBin = 0.5;  ///< [s]
+    std::vector<std::size_t> index_;
+    double t_max_;
+    int bins_;
+    std::vector<double> s_lo_, s_hi_;  ///< [bin * index_.size() + k] [m]
+  };
+  /// in_obstacle for points whose time is within [0, t_max], with extra at most extra_max: a
+  /// point tests only the obstacles that can reach its s at about its time (ReachBins). The
+  /// same answers as in_obstacle, bit for bit (for the RRT's many validity checks); a point
+  /// outside the window is tested as in_obstacle tests it.
   class ObstacleWindow {
    public:
     ObstacleWindow(const PotentialField& field, double t_max, double extra_max);
     bool in_obstacle(double s, double l, double t, double extra = 0.0) const;
 
    private:
-    static constexpr double kBin = 0.5;  ///< [s]
-    struct Reach {
-      double s_lo, s_hi;  ///< s beyond these: too far at any time of the bin [m]
-    };
     const PotentialField& field_;
-    double t_max_, extra_max_;
-    std::vector<std::size_t> index_;  ///< the obstacles tested (not crossing ones)
-    int bins_ = 0;
-    std::vector<Reach> reach_;  ///< [bin * index_.size() + k]
+    double extra_max_;
+    ReachBins bins_;  ///< of the obstacles that are not crossing
   };
-  /// u_obstacles for points whose time is within [0, t_max]: as ObstacleWindow does for
-  /// in_obstacle, each moving obstacle's extent along s over each half second is found once,
-  /// so that a point evaluates only the moving obstacles whose field can reach its s at about
-  /// its time. The same number as u_obstacles, bit for bit (for a guide line's stations).
+  /// u_obstacles for points whose time is within [0, t_max]: a point evaluates only the moving
+  /// obstacles whose field can reach its s at about its time (ReachBins). The same number as
+  /// u_obstacles, bit for bit (for a guide line's stations).
   class FieldWindow {
    public:
     FieldWindow(const PotentialField& field, double t_max);
     double u_obstacles(double s, double l, double t) const;
 
    private:
-    static constexpr double kBin = 0.5;  ///< [s]
     const PotentialField& field_;
-    double t_max_;
-    std::vector<std::size_t> statics_, dynamics_;
-    int bins_ = 0;
-    std::vector<double> s_lo_, s_hi_;  ///< [bin * dynamics_.size() + k]
+    ReachBins bins_;  ///< of the moving obstacles
   };
   /// True when the ego centre at l keeps its footprint inside the band: U_b < inf.
   bool in_band(double l) const { return l > l_lb_ + half_width_ && l < l_ub_ - half_width_; }
@@ -181,6 +193,18 @@ class PotentialField {
   double u_dyn_of(double s, double l, double t, const char* only) const;
   /// Adds moving obstacle i's U_dyn at (s, l) to u, the obstacle centred at (so, lo).
   void add_dynamic(std::size_t i, double so, double lo, double s, double l, double& u) const;
+  /// The bins of the obstacles in_obstacle tests, with its reach at extra_max, and of the
+  /// moving ones with U_dyn's reach.
+  ReachBins obstacle_bins(double t_max, double extra_max) const;
+  ReachBins field_bins(double t_max) const;
+  /// Adds static obstacle i's U_rep at (s, l) to u (Eq. 7).
+  void add_static(std::size_t i, double s, double l, double& u) const;
+  /// in_obstacle's filter along s: obstacle i centred at station so can hold a point at s
+  /// with that extra.
+  bool may_hold(std::size_t i, double so, double s, double extra) const {
+    const auto& ob = obstacles_[i];
+    return !(std::abs(s - so) > 0.5 * (ob.length + ob.width) + half_width_ + extra);
+  }
 
   ApfParams params_;
   /// The boundaries U_b is measured to for a point at l.

@@ -7,7 +7,7 @@ namespace apfplan {
 
 double PredictedObstacle::speed() const { return std::hypot(s_dot, l_dot); }
 
-void PredictedObstacle::s_range_between(double t_from, double t_to, double& lo, double& hi) const {
+void PredictedObstacle::s_range(double t_from, double t_to, double& lo, double& hi) const {
   if (track) {
     track->s_range(track_time + t_from, track_time + t_to, lo, hi);
     lo += track_ds;

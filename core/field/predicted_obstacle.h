@@ -50,10 +50,8 @@ struct PredictedObstacle {
   }
   double s_dot_at(double t) const { return track ? track->at(track_time + t).s_dot : s_dot; }
   double speed() const;
-  /// The least and the largest s_at(t) over t in [0, t_max] [m].
-  void s_range(double t_max, double& lo, double& hi) const { s_range_between(0.0, t_max, lo, hi); }
-  /// ... over t in [t_from, t_to] (t_from <= t_to) [m].
-  void s_range_between(double t_from, double t_to, double& lo, double& hi) const;
+  /// The least and the largest s_at(t) over t in [t_from, t_to] (t_from <= t_to) [m].
+  void s_range(double t_from, double t_to, double& lo, double& hi) const;
 
   /// The footprint in the SL plane at time t (heading_at(t)), grown by `inflate` on every side.
   OrientedBox sl_box(double t, double inflate) const;
