@@ -19,6 +19,8 @@ namespace {
 constexpr double kThinSpacing = 0.5;  // [m]
 // Lane edges are sampled along the smoothed line this often.
 constexpr double kEdgeSpacing = 1.0;  // [m]
+// The bounds are projected at points at most this far apart (below the edges' spacing) [m].
+constexpr double kBoundStep = 0.25;
 // Lanes on the inside of a turn reach at most kFoldMargin / |kappa| from the line.
 constexpr double kFoldMargin = 0.75;
 
@@ -67,6 +69,23 @@ std::vector<SideBound> side_bounds(const Lanelet& spine, const std::vector<SideL
   return out;
 }
 
+// The polyline with points inserted so that none of its pieces is longer than `step`: between
+// two vertices far apart a straight piece is not linear in s and l of a line that bends (on
+// USA_US101-5_1 that put the recorded start's footprint 6 mm beyond an edge it is 5 mm inside).
+Polyline densified(const Polyline& in, double step) {
+  Polyline out;
+  for (std::size_t j = 0; j + 1 < in.size(); ++j) {
+    const double dx = in[j + 1][0] - in[j][0], dy = in[j + 1][1] - in[j][1];
+    const int pieces = std::max(1, static_cast<int>(std::ceil(std::hypot(dx, dy) / step)));
+    for (int k = 0; k < pieces; ++k) {
+      const double f = static_cast<double>(k) / static_cast<double>(pieces);
+      out.push_back({in[j][0] + f * dx, in[j][1] + f * dy});
+    }
+  }
+  if (!in.empty()) out.push_back(in.back());
+  return out;
+}
+
 // Each edge's bound polylines (one per spine lanelet, the part beside it), projected onto the
 // line; the edges right to left: the right lanes' far bounds (outermost first), the spine's two
 // bounds, the left lanes' far bounds.
@@ -89,7 +108,7 @@ std::vector<EdgeSamples> project_edges(const Route& route, const ReferenceLine& 
     xy_to_frenet(line, spine.centre.front()[0], spine.centre.front()[1], s_from, l_unused);
     xy_to_frenet(line, spine.centre.back()[0], spine.centre.back()[1], s_to, l_unused);
     for (std::size_t e = 0; e < edge_count; ++e) {
-      for (const auto& p : *bounds[e].bound) {
+      for (const auto& p : densified(*bounds[e].bound, kBoundStep)) {
         double s = 0.0, l = 0.0;
         xy_to_frenet(line, p[0], p[1], s, l);
         if (!bounds[e].own && (s < s_from || s > s_to)) continue;

@@ -82,6 +82,29 @@ void footprint_l_range(const ReferenceLine& line, const OrientedBox& box, double
   }
 }
 
+// How far the footprint reaches beyond the road's edges [m], 0 inside: points of its outline
+// (its corners, and along each side at most kOutlineStep apart) each against the edges at its
+// own station, so that a road that narrows or widens under the ego's length is judged where it
+// does (CommonRoad's drivable area holds the whole footprint polygon).
+double road_excursion(const RoadSpec& road, const ReferenceLine& line, const OrientedBox& box) {
+  constexpr double kOutlineStep = 0.25;  // [m]
+  const auto c = box.corners();          // front-left, rear-left, rear-right, front-right
+  double beyond = 0.0;
+  for (std::size_t side = 0; side < 4; ++side) {
+    const Vec2 a = c[side], b = c[(side + 1) % 4];
+    const int pieces =
+        std::max(1, static_cast<int>(std::ceil(std::hypot(b.x - a.x, b.y - a.y) / kOutlineStep)));
+    for (int i = 0; i < pieces; ++i) {  // each side's first point up to the next corner
+      const double f = static_cast<double>(i) / static_cast<double>(pieces);
+      double s = 0.0, l = 0.0;
+      xy_to_frenet(line, a.x + f * (b.x - a.x), a.y + f * (b.y - a.y), s, l);
+      const std::vector<double> edges = road.edges_at(s);
+      beyond = std::max({beyond, l - edges.back(), edges.front() - l});
+    }
+  }
+  return beyond;
+}
+
 // Angle between the ego's heading and the line from its rear axle to p [rad], 0..pi.
 double bearing(const OrientedBox& ego, double rear_offset, Vec2 p) {
   const double c = std::cos(ego.heading), s = std::sin(ego.heading);
@@ -200,6 +223,7 @@ namespace {
 struct EgoSteps {
   std::vector<OrientedBox> boxes;
   std::vector<double> s, l_lo, l_hi;
+  std::vector<double> road_excursion;  ///< road_excursion of each step's footprint [m]
   std::vector<bool> in_lane, stopped;
 };
 
@@ -211,6 +235,7 @@ EgoSteps ego_steps(const Scenario& scenario, const EvalParams& ev,
   out.s.resize(n);
   out.l_lo.resize(n);
   out.l_hi.resize(n);
+  out.road_excursion.resize(n);
   out.in_lane.resize(n);
   out.stopped.resize(n);
   for (std::size_t k = 0; k < n; ++k) {
@@ -221,6 +246,7 @@ EgoSteps ego_steps(const Scenario& scenario, const EvalParams& ev,
     out.l_lo[k] = lo;
     out.l_hi[k] = hi;
     out.s[k] = e.s;
+    out.road_excursion[k] = road_excursion(scenario.road, scenario.reference_line, out.boxes[k]);
     out.in_lane[k] = scenario.road.inside_one_lane(e.s, lo, hi);
     out.stopped[k] =
         e.speed <= ev.stopped_speed && (k == 0 || ego[k - 1].speed <= ev.stopped_speed);
@@ -234,15 +260,13 @@ struct Compliance {
   double beyond_max = 0.0;
 };
 
-// The footprint inside the road's band [l_lb, l_ub]; the largest excursion [m].
-Compliance drivable_area_compliance(const RoadSpec& road, const EgoSteps& steps) {
+// The footprint inside the road's edges (EgoSteps::road_excursion); the largest excursion [m].
+Compliance drivable_area_compliance(const EgoSteps& steps) {
   const std::size_t n = steps.boxes.size();
   Compliance out;
   int on_road = 0;
   for (std::size_t k = 0; k < n; ++k) {
-    // The road's edges where the ego is (a road of one width: l_lb and l_ub).
-    const std::vector<double> edges = road.edges_at(steps.s[k]);
-    const double excursion = std::max({steps.l_hi[k] - edges.back(), edges.front() - steps.l_lo[k], 0.0});
+    const double excursion = steps.road_excursion[k];
     out.beyond_max = std::max(out.beyond_max, excursion);
     on_road += excursion <= kRoundOff;
   }
@@ -412,7 +436,7 @@ SafetyMetrics compute_safety_metrics(const Scenario& scenario, const Params& par
   const EvalParams& ev = params.eval;
 
   const EgoSteps steps = ego_steps(scenario, ev, result.ego);
-  const Compliance drivable = drivable_area_compliance(scenario.road, steps);
+  const Compliance drivable = drivable_area_compliance(steps);
   out.drivable_excursion_max = drivable.beyond_max;
   out.drivable_area_share = drivable.share;
   const Compliance speed = speed_limit_compliance(result.ego, scenario.road, params.speed_qp.v_max);

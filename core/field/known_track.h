@@ -33,6 +33,8 @@ class FrenetTrack {
   /// at(t).s and at(t).l alone (the same arithmetic: the hot loops of the field and the ST
   /// graph ask for one of them at a time).
   double s_at(double t) const;
+  /// The last recorded state's time [s].
+  double t_end() const { return t_.back(); }
   double l_at(double t) const;
   /// The least and the largest s_at(t) over t in [t_from, t_to] (t_from <= t_to): s_at is
   /// linear between the states and beyond the last, so they are among its values at the two

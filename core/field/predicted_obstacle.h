@@ -30,6 +30,10 @@ struct PredictedObstacle {
   /// crossing pedestrian sideways would steer into where it is going, at a time that assumes
   /// the ego keeps its speed.
   bool crossing = false;
+  /// Followed, never passed (planner.goal_follow): a car ahead in the kept lane that a goal area
+  /// there lies behind. The path stages do not see it (nor its field); the speed planner
+  /// follows it.
+  bool followed = false;
 
   /// The obstacle's known future (planner.known_tracks, a recorded obstacle), or none: then it
   /// moves at constant Frenet velocity from (s, l) and keeps its heading. Along a track the

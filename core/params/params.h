@@ -68,6 +68,7 @@ struct PathQpParams {        // piecewise-jerk path QP, Eqs. 18-21
   double dl_max{};           // |l'| bound
   double kappa_max{};        // vehicle curvature limit [1/m]
   double dddl_max{};         // |l'''| bound [1/m^2]
+  bool start_funnel{};       // a start beside the corridor widens it back to the start
 };
 
 struct RrtParams {           // RRT guide line in the SL free space
@@ -84,6 +85,7 @@ struct StParams {            // ST graph
   double path_step{};        // spacing of the path points tested against the obstacles [m]
   double follow_time_gap{};  // time gap kept behind a car ahead on the path [s]
   double follow_decel{};     // the most braking a car nearer than that gap asks for [m/s^2]
+  bool follower_beyond_track{};  // a recorded car behind keeps its region past its recording
 };
 
 struct StSamplingParams {    // ST sampling grid (uniform | adaptive), paper Fig. 5 e/f
@@ -97,6 +99,7 @@ struct DpSpeedParams {       // DP speed cost, Eqs. 22-25
   double w12{};              // acceleration
   double w13{};              // jerk
   double w14{};              // obstacle cost
+  double rest_decel{};  // V_ref below a rest behind a standing obstacle: a stop at this [m/s^2]
 };
 
 struct SpeedQpParams {       // speed QP, Eqs. 26-27
@@ -125,6 +128,7 @@ struct PlannerParams {
   bool use_oncoming{};           // the path stages may use the oncoming lanes
   bool known_tracks{};           // a recorded obstacle is predicted along its recorded track
   bool goal_lane_change{};       // change lanes towards the goal's lane
+  bool goal_follow{};  // a car ahead that a goal area in the kept lane lies behind is followed
   bool stop_in_lane{};           // a stop across a lane line plans once more inside one lane
   double lane_change_time_gap{}; // time gap a lane change leaves to the cars in the new lane [s]
   double lane_change_gap_min{};  // standstill gap it leaves to them [m]

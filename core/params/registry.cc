@@ -102,6 +102,7 @@ std::vector<ParamSpec> path_qp_params() {
     APFPLAN_REAL(path_qp.dl_max, "1", 0.5, 0.01, 2.0, "bound on |l'| (heading relative to the road)"),
     APFPLAN_REAL(path_qp.kappa_max, "1/m", 0.2, 0.001, 1.0, "vehicle curvature limit; bounds l'' with the reference curvature"),
     APFPLAN_REAL(path_qp.dddl_max, "1/m^2", 0.1, 1e-4, 100.0, "bound on |l'''|"),
+    APFPLAN_CHOICE(path_qp.start_funnel, 1, "a start beside the corridor's first interval (a recorded initial state beside the band, a start after a fallback) widens the bounds from the start back to the corridor along a rest-to-rest move of bang-bang jerk 10 % longer than path_qp.kappa_max and dddl_max allow (yes, default; reading 58: without it such a QP is infeasible and the cycle falls back to the DP path) or not (no)", "no", "yes"),
   };
 }
 
@@ -123,6 +124,7 @@ std::vector<ParamSpec> st_params() {
     APFPLAN_REAL(st.path_step, "m", 0.1, 0.01, 5.0, "the ST graph tests the path against the obstacles every this (each first and last hit then refined by bisection)"),
     APFPLAN_REAL(st.follow_time_gap, "s", 0.3, 0.0, 10.0, "behind a car ahead on the path the speed planner keeps this time gap: the car's speed along the road times it, beyond the ST region's margin (Apollo's follow distance), or the middle of the space to the car behind when that is less; 0: none. Calibrated on ../shared/commonroad/real (results/commonroad/follow_gap, 0 to 1.5 s: 0.3 s has the most ok cycles of the gaps without an at-fault run for three of the four guide lines and solves as many files as any but 0.6 s with st.follow_decel 0.5, which solves one more with the RRT and has 0.8-3.2 points fewer ok cycles with the others)"),
     APFPLAN_REAL(st.follow_decel, "m/s^2", 0.25, 0.05, 10.0, "a car ahead nearer than st.follow_time_gap (a cut-in) asks for no more braking than this (after a ramp at speed_qp.jerk_max) to open the gap again; calibrated on ../shared/commonroad/real (up to 3e8bab9 0.25 did better than 0.5 and 1 at every time gap tried; since 7fb7775 not at 0.6 s, where 0.5 solves one more file with the RRT)"),
+    APFPLAN_CHOICE(st.follower_beyond_track, 0, "whether the ST region of a recorded car behind the ego in its path goes on past the end of its recording, along its track's constant-velocity continuation (yes) or ends with it (no, default; reading 57: a car slowing behind a queue when its recording ends would otherwise run on into the ego standing in the queue)", "no", "yes"),
     APFPLAN_REAL(st.buffer, "m", 0.1, 0.0, 10.0, "extra clearance of ST regions beyond half the ego width (keep it below corridor.buffer, or a path the corridor allows counts as a collision)"),
   };
 }
@@ -143,6 +145,7 @@ std::vector<ParamSpec> dp_speed_params() {
     APFPLAN_REAL(dp_speed.w12, "s^4/m^2", 1.0, 0.0, 1e9, "DP speed weight w12 on a^2"),
     APFPLAN_REAL(dp_speed.w13, "s^6/m^2", 0.1, 0.0, 1e9, "DP speed weight w13 on jerk^2"),
     APFPLAN_REAL(dp_speed.w14, "1", 100.0, 0.0, 1e9, "DP speed weight w14 on the obstacle cost (Eq. 25)"),
+    APFPLAN_REAL(dp_speed.rest_decel, "m/s^2", 2.0, 0.0, 10.0, "behind an obstacle that stands in the path at the horizon's end, V_ref (Eq. 22) at a station is at most the speed from which a stop at this deceleration ends at the obstacle's follow bound (reading 56: otherwise the cheapest profile to a forced stop crawls, paying (v - V_ref)^2 at every step it stands); 0: off. Default: half of |speed_qp.a_min|, the comfortable braking of reading 41"),
   };
 }
 
@@ -180,6 +183,7 @@ std::vector<ParamSpec> planner_params() {
     APFPLAN_CHOICE(planner.use_oncoming, 0, "whether the path stages may use the road's oncoming lanes (road.oncoming_left / oncoming_right, from CommonRoad's opposite-direction lanelets) to overtake: no (default; reading: they stay the road's edge for planning, their traffic stays real) or yes", "no", "yes"),
     APFPLAN_CHOICE(planner.known_tracks, 1, "how the planner predicts an obstacle whose motion is a recorded track (a CommonRoad file's dynamic obstacle; its format calls such a trajectory known behaviour, a TrajectoryPrediction): along that track (yes, default; reading 52: its position and heading at every time of the horizon, at constant Frenet velocity after its last state) or at constant Frenet velocity from its current state, as every other obstacle (no). Obstacles that do not exist yet stay unknown either way", "no", "yes"),
     APFPLAN_CHOICE(planner.goal_lane_change, 1, "whether the planner changes lanes towards a goal whose areas lie in another lane (yes, default: the lane J_ref pulls towards and the corridor keeps moves one lane at a time when the gap there is accepted; no: it keeps the reference line's lane)", "no", "yes"),
+    APFPLAN_CHOICE(planner.goal_follow, 1, "whether a car ahead that a goal area in the kept lane lies behind is followed instead of passed (yes, default; reading 55: a vehicle or truck ahead of the ego in that lane, moving or standing, whose rear will be at or beyond the area's start when the goal's interval opens, along its prediction, is left to the speed planner, which follows it, until the interval has passed) or passed like any other (no)", "no", "yes"),
     APFPLAN_CHOICE(planner.stop_in_lane, 1, "whether a cycle whose speed profile comes to rest with the ego across a lane line plans its path once more with the corridor held inside the lane of the ego's centre at the stop, and takes that plan when it rests inside one lane (yes, default; core/planner/stop_settle.h) or keeps the first plan (no)", "no", "yes"),
     APFPLAN_REAL(planner.lane_change_time_gap, "s", 0.5, 0.0, 10.0, "a lane change starts only when every car in the new lane leaves the ego this time gap, plus lane_change_gap_min and the difference of two comfortable stops at speed_qp.a_min (ahead: the ego follows it; behind: it follows the ego); it is aborted while the ego is still in its lane when half of that is no longer left"),
     APFPLAN_REAL(planner.lane_change_gap_min, "m", 2.0, 0.0, 50.0, "the standstill gap of a lane change's gap check (IDM's s0)"),

@@ -42,6 +42,40 @@ double LateralPath::eval_near(double station, std::size_t& segment) const {
   return interpolate(s, l, segment, station);
 }
 
+namespace {
+
+// The rest-to-rest move of bang-bang jerk (+J, -J, +J over a quarter, a half and a quarter of
+// its length) as the share of the move made at u, the share of its length.
+double move_share(double u) {
+  if (u <= 0.0) return 0.0;
+  if (u >= 1.0) return 1.0;
+  if (u > 0.5) return 1.0 - move_share(1.0 - u);
+  if (u <= 0.25) return 16.0 * u * u * u / 3.0;
+  return 8.0 * u * u - 16.0 * u * u * u / 3.0 - 2.0 * u + 1.0 / 6.0;
+}
+
+}  // namespace
+
+void widen_to_start(PiecewiseJerkSpec& spec, const Corridor& corridor, double start_l,
+                    double ddl_max, double dddl_max) {
+  const std::size_t n = spec.x_upper.size();
+  if (n == 0) return;
+  const double upper0 = spec.x_upper[0], lower0 = spec.x_lower[0];
+  const double above = start_l - upper0, below = lower0 - start_l;
+  const double excess = std::max(above, below);
+  if (!(excess > 0.0)) return;
+  // Slower than the fastest move within the bounds (stretched by 10 %), so the QP can follow.
+  const double length = 1.1 * lateral_move_distance(excess, ddl_max, dddl_max);
+  for (std::size_t i = 0; i < n; ++i) {
+    const double left = excess * (1.0 - move_share((corridor.s[i] - corridor.s[0]) / length));
+    if (!(left > 0.0)) break;
+    if (above > 0.0)
+      spec.x_upper[i] = std::max(spec.x_upper[i], upper0 + left);
+    else
+      spec.x_lower[i] = std::min(spec.x_lower[i], lower0 - left);
+  }
+}
+
 PiecewiseJerkSpec PathQp::make_spec(const Corridor& corridor, const GuideReference& guide,
                                     const PathStart& start,
                                     const std::vector<double>& kappa_ref) const {
@@ -52,6 +86,10 @@ PiecewiseJerkSpec PathQp::make_spec(const Corridor& corridor, const GuideReferen
   spec.init = {start.l, start.dl, start.ddl};
   spec.x_lower = corridor.l_min;
   spec.x_upper = corridor.l_max;
+  if (params_.start_funnel) {
+    widen_to_start(spec, corridor, start.l, std::min(params_.kappa_max, ddl_comfort_),
+                   params_.dddl_max);
+  }
   spec.dx_lower.assign(n, -params_.dl_max);
   spec.dx_upper.assign(n, params_.dl_max);
   spec.ddx_lower.resize(n);

@@ -70,4 +70,17 @@ GoalObjective goal_objective(const std::vector<GoalAreaSl>& areas,
   return out;
 }
 
+void mark_followed(std::vector<PredictedObstacle>& obstacles, const LateralRef& l_ref,
+                   const std::vector<double>& lane_edges, double ego_front, double wait) {
+  if (!std::isfinite(l_ref.s_goal_end)) return;
+  const int kept = lane_of(lane_edges, l_ref.l);
+  if (kept < 0) return;
+  for (PredictedObstacle& ob : obstacles) {
+    const bool vehicle = ob.kind == ObstacleKind::kVehicle || ob.kind == ObstacleKind::kTruck;
+    if (ob.crossing || !vehicle || lane_of(lane_edges, ob.l) != kept) continue;
+    const double half = 0.5 * ob.length;
+    if (ob.s - half > ego_front && ob.s_at(wait) - half >= l_ref.s_goal) ob.followed = true;
+  }
+}
+
 }  // namespace apfplan

@@ -8,6 +8,7 @@
 #include <optional>
 #include <vector>
 
+#include "core/field/predicted_obstacle.h"
 #include "core/geometry/reference_line.h"
 #include "core/path/corridor.h"
 #include "core/path/dp_path.h"
@@ -62,5 +63,15 @@ struct GoalObjective {
 /// lane_edges: this cycle's road edges and lane lines, increasing [m].
 GoalObjective goal_objective(const std::vector<GoalAreaSl>& areas,
                              const std::vector<double>& lane_edges, const GoalObjectiveInput& in);
+
+/// Reading 55 (planner.goal_follow): with a goal area in the kept lane (l_ref has one: its
+/// s_goal_end is finite), marks as followed every vehicle or truck, moving or standing, ahead of
+/// the ego (its rear beyond `ego_front`) in the lane of l_ref.l whose rear will be at or beyond
+/// the area's start (l_ref.s_goal) `wait` seconds from now, when the goal's interval opens. The
+/// ego cannot pass such a car and still be in the area then; the path stages leave it to the
+/// speed planner, which follows it. lane_edges: this cycle's road edges and lane lines,
+/// increasing [m].
+void mark_followed(std::vector<PredictedObstacle>& obstacles, const LateralRef& l_ref,
+                   const std::vector<double>& lane_edges, double ego_front, double wait);
 
 }  // namespace apfplan

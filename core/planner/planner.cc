@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iterator>
 #include <limits>
 
 #include "core/common/stage_timer.h"
@@ -90,6 +91,10 @@ PlanningResult Planner::plan(const PlanningInput& input) {
       start.lane =
           lane_chooser_.choose({start.state, start.v0, v_path, start.lane_edges, &predicted});
     }
+    if (params_.planner.goal_follow && goal_ && input.time <= goal_->t_to) {
+      mark_followed(predicted, start.lane.l_ref, start.lane_edges,
+                    start.state.s + 0.5 * ego_.length, std::max(0.0, goal_->t_from - input.time));
+    }
     out.lane = start.lane.lane;
     // A stop held inside one lane keeps its gate while the ego comes to rest there.
     const bool held = settle_ && params_.planner.stop_in_lane && !gated(start.lane.goal_gate);
@@ -118,8 +123,16 @@ PlanningResult Planner::plan(const PlanningInput& input) {
 Planner::PathPlan Planner::plan_path(const CycleStart& start,
                                      const std::vector<PredictedObstacle>& predicted,
                                      const PreviousCycle& previous, PlanningResult& out) {
+  // Reading 55: the path stages do not see a followed car (mark_followed).
+  const auto followed = [](const PredictedObstacle& o) { return o.followed; };
+  std::vector<PredictedObstacle> unfollowed;
+  if (std::any_of(predicted.begin(), predicted.end(), followed)) {
+    std::remove_copy_if(predicted.begin(), predicted.end(), std::back_inserter(unfollowed),
+                        followed);
+  }
+  const std::vector<PredictedObstacle>& seen = unfollowed.empty() ? predicted : unfollowed;
   PathPlan made = path_stage_.plan(
-      path_stage_input(start, predicted, previous.path, previous.path_drivable, cycle_));
+      path_stage_input(start, seen, previous.path, previous.path_drivable, cycle_));
   note_path_stage(made, out);
   return made;
 }

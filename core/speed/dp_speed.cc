@@ -218,6 +218,12 @@ double SpeedLimits::limit_at(double s) const {
   return std::max(cap, 0.0);
 }
 
+double SpeedLimits::reference_at(double s) const {
+  if (!(s < stop_s)) return std::min(v_ref, 0.0);
+  if (!std::isfinite(stop_s)) return v_ref;
+  return std::min(v_ref, std::sqrt(2.0 * stop_decel * (stop_s - s)));
+}
+
 SpeedLimits make_speed_limits(const SpeedQpParams& params, double v_ref,
                               const std::vector<double>& stations,
                               const std::vector<double>& kappa) {
@@ -296,6 +302,11 @@ DpSpeedResult DpSpeedSearch::search(const StSamplingGrid& grid, const StGraph& g
   row_limit_.resize(static_cast<std::size_t>(num_rows));
   for (int r = 0; r < num_rows; ++r) {
     row_limit_[static_cast<std::size_t>(r)] = limits.limit_at(rows[static_cast<std::size_t>(r)]);
+  }
+  row_reference_.resize(static_cast<std::size_t>(num_rows));
+  for (int r = 0; r < num_rows; ++r) {
+    row_reference_[static_cast<std::size_t>(r)] =
+        limits.reference_at(rows[static_cast<std::size_t>(r)]);
   }
   fill_node_obstacles(f);
 
@@ -395,7 +406,7 @@ int DpSpeedSearch::expand(const Frame& f, int c, int prev_row, double t_p, doubl
       if (!was_above || v > v_brake + kSpeedTolerance) continue;
     }
     const double jerk = (a - a_p) / dt;
-    const double dv = v - limits.v_ref;
+    const double dv = v - row_reference_[static_cast<std::size_t>(r)];
     const double cost = cost_p + w11 * dv * dv + w12 * a * a + w13 * jerk * jerk +
                         (obstacle > 0.0 ? w14 * obstacle : 0.0);
     Node& node = nodes_[f.at(c, r)];

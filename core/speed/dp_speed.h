@@ -40,6 +40,13 @@ struct SpeedLimits {
   /// v_max_at[k]: speed limit from the path curvature sqrt(a_lat / |kappa|) at station
   /// stations[k] (increasing); empty = no curvature limit.
   std::vector<double> stations, v_max_at;
+  /// Where the ego comes to rest behind an obstacle that stands in its path at the horizon's
+  /// end (its follow bound there) [m]; +inf: nowhere. Below it V_ref is at most the speed of a
+  /// stop there at stop_decel (reference_at).
+  double stop_s = std::numeric_limits<double>::infinity();
+  double stop_decel = 2.0;  ///< [m/s^2]
+  /// V_ref at station s: min(v_ref, sqrt(2 stop_decel (stop_s - s))), 0 at or beyond stop_s.
+  double reference_at(double s) const;
   /// min(v_max, the curvature limit interpolated linearly at s, held beyond the ends).
   double limit_at(double s) const;
 };
@@ -132,6 +139,7 @@ class DpSpeedSearch {
   DpSpeedParams params_;
   std::vector<Node> nodes_;              // column-major: [column * rows + row]
   std::vector<double> node_obstacle_;    // Eq. 25 per node, +inf for an unusable one
+  std::vector<double> row_reference_;    // V_ref at every row (SpeedLimits::reference_at)
   std::vector<double> row_limit_;        // the speed limit at every row
 };
 

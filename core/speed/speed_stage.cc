@@ -153,6 +153,39 @@ const PredictedObstacle* SpeedStage::follower(const SpeedStageInput& in) const {
   return follower;
 }
 
+void SpeedStage::end_followers_with_tracks(const SpeedStageInput& in, StGraph& graph) const {
+  // Reading 57: behind the ego, a recorded car's region ends with its recording. Beyond it the
+  // track goes on at its last velocity, which runs a car that was slowing behind a queue into
+  // the ego standing in it; the car behind has to brake for the ego, not the ego flee it.
+  for (StBoundary& b : graph.boundaries) {
+    if (b.obstacle < 0 || b.yield_only) continue;
+    const PredictedObstacle& o = (*in.obstacles)[static_cast<std::size_t>(b.obstacle)];
+    if (!o.track || !in_path(o, in.l) || !(o.s < in.start.s)) continue;
+    const double t_end = o.track->t_end() - o.track_time;
+    for (std::size_t k = 0; k < b.t.size(); ++k) {
+      if (!(b.t[k] > t_end + 1e-9)) continue;
+      b.occupied[k] = false;
+      b.s_lo[k] = b.s_hi[k] = 0.0;
+      if (!b.s_follow.empty()) b.s_follow[k] = 0.0;
+    }
+  }
+}
+
+double SpeedStage::rest_station(const SpeedStageInput& in, const StGraph& graph) const {
+  // Reading 56: the follow bound at the horizon's end of a region that the path meets from the
+  // start to the horizon's end, of an obstacle ahead that stands then.
+  double rest = HUGE_VAL;
+  for (const StBoundary& b : graph.boundaries) {
+    if (b.obstacle < 0 || b.yield_only || b.occupied.empty()) continue;
+    if (!b.occupied.front() || !b.occupied.back()) continue;
+    const PredictedObstacle& o = (*in.obstacles)[static_cast<std::size_t>(b.obstacle)];
+    if (!(o.s > in.start.s)) continue;
+    if (o.s_dot_at(b.t.back()) > 0.1) continue;
+    rest = std::min(rest, b.s_follow.empty() ? b.s_lo.back() : b.s_follow.back());
+  }
+  return rest;
+}
+
 void SpeedStage::drop_followers(const SpeedStageInput& in, const SpeedLimits& limits,
                                 SpeedStageOutput& out) {
   // Reading 50: a car behind the ego in its path (its centre behind the ego's at the cycle's
@@ -209,6 +242,7 @@ SpeedStageOutput SpeedStage::plan(const SpeedStageInput& in) {
                                          : *in.path;
   if (in.have_path) {
     build_graph(in, out);
+    if (!spec_.st.follower_beyond_track) end_followers_with_tracks(in, out.graph);
     // The nearest car behind in the ego's path, within follower_reach: with a goal, holding
     // back for the goal's interval must not go below its speed along the road; and the time
     // gap to a car ahead asks for no more than the middle of the space between the two
@@ -224,7 +258,11 @@ SpeedStageOutput SpeedStage::plan(const SpeedStageInput& in) {
       follow.rear_v = std::max(0.0, behind->s_dot);
     }
     add_follow_bounds(out.graph, *in.obstacles, in.start, follow);
-    const SpeedLimits limits = speed_limits(out.path, in.clock, v_follower);
+    SpeedLimits limits = speed_limits(out.path, in.clock, v_follower);
+    if (spec_.dp_speed.rest_decel > 0.0) {
+      limits.stop_s = rest_station(in, out.graph);
+      limits.stop_decel = spec_.dp_speed.rest_decel;
+    }
     {
       const StageTimer timer(out.dp_speed_ms);
       out.dp = dp_search_.search(*out.st_grid, out.graph, in.start, limits);

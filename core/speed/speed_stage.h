@@ -108,6 +108,13 @@ class SpeedStage {
   /// stations during the goal's time interval (holding back no lower than v_follower), and
   /// slows into the goal's speed interval (no change without a goal with areas, or once past it).
   double goal_v_ref(double t, double s, double v_ref, double v_max, double v_follower) const;
+  /// Reading 57 (st.follower_beyond_track no): the ST regions of the recorded cars behind the
+  /// ego in its path end where their recordings end.
+  void end_followers_with_tracks(const SpeedStageInput& in, StGraph& graph) const;
+  /// Reading 56: where the ego comes to rest behind an obstacle ahead that stands in its path at
+  /// the horizon's end (its region occupied from the start to the end; its follow bound, else
+  /// its lower edge, at the end), +inf where none does.
+  double rest_station(const SpeedStageInput& in, const StGraph& graph) const;
   /// The highest speed the road allows anywhere: its speed limits where it gives them, else
   /// speed_qp.v_max.
   double v_top() const { return spec_.road.speed_limit_max(spec_.speed_qp.v_max); }

@@ -367,6 +367,35 @@ TEST(DrivableArea, OnACurveTheLongSideLeavesBeforeItsCorners) {
   EXPECT_NEAR(m.drivable_excursion_max, 0.02, 1e-6);
 }
 
+TEST(DrivableArea, EachPointOfTheOutlineIsJudgedWhereItIs) {
+  // The left edge narrows from 5.625 to 5.125 between s = 100 and s = 110 (0.05 per metre). An
+  // ego (4.8 m long) centred at s = 100 with its left side at 5.4 is inside: its rear half lies
+  // where the road is wider, and its front-left corner at s = 102.4 has the edge at 5.505. Judged
+  // against the edges at its centre (5.625) a side at 5.7 would pass; its front-left corner at
+  // s = 102.4 is 0.195 m beyond the edge there, 5.505.
+  Scenario s = make_scenario({});
+  s.road.lane_edges = {{0.0, {0.0, 3.75, 5.625}},
+                       {100.0, {0.0, 3.75, 5.625}},
+                       {110.0, {0.0, 3.75, 5.125}},
+                       {400.0, {0.0, 3.75, 5.125}}};
+  const auto inside = make_records(s, 1,
+                                   [](double) {
+                                     return Pose{100.0, 5.4 - 0.95, 0.0, 1.0};
+                                   },
+                                   {});
+  const SafetyMetrics m = compute_safety_metrics(s, s.params, inside);
+  EXPECT_EQ(m.drivable_area_share, 1.0);
+  EXPECT_EQ(m.drivable_excursion_max, 0.0);
+  const auto beyond = make_records(s, 1,
+                                   [](double) {
+                                     return Pose{100.0, 5.7 - 0.95, 0.0, 1.0};
+                                   },
+                                   {});
+  const SafetyMetrics m2 = compute_safety_metrics(s, s.params, beyond);
+  EXPECT_EQ(m2.drivable_area_share, 0.0);
+  EXPECT_NEAR(m2.drivable_excursion_max, 5.7 - (5.625 - 0.05 * 2.4), 1e-9);
+}
+
 TEST(SpeedLimit, KnownProfile) {
   Scenario s = make_scenario({});
   ASSERT_TRUE(set_param(s.params, "speed_qp.v_max", 16.75).ok());

@@ -296,7 +296,9 @@ TEST(PotentialField, AStationSliceAnswersAsTheFieldDoesBitForBit) {
         EXPECT_EQ(f.u_apf(l, slice), want) << "t " << t << " s " << s << " l " << l;
       }
       const double want_ob = f.u_obstacles(s, l, t);
-      if (!std::isnan(want_ob)) EXPECT_EQ(f.u_obstacles(l, slice), want_ob);
+      if (!std::isnan(want_ob)) {
+        EXPECT_EQ(f.u_obstacles(l, slice), want_ob);
+      }
       EXPECT_EQ(f.in_obstacle(l, slice), f.in_obstacle(s, l, t));
       EXPECT_EQ(f.in_obstacle(l, slice, kMargin), f.in_obstacle(s, l, t, kMargin));
       nonzero += want_ob > 0.0;

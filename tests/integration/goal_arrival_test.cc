@@ -3,6 +3,8 @@
 // 20 m/s speed limit sign, the goal a short lanelet (x 200-230) further on, nothing else.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <string>
 
 #include "core/commonroad/importer.h"
@@ -74,6 +76,30 @@ TEST(GoalArrival, HoldingBackStopsAtTheSpeedOfTheCarBehind) {
   for (const Guide g : {Guide::kTraditional, Guide::kDp, Guide::kApf}) {
     EXPECT_EQ(run(*sc, g).collision_steps, 0) << static_cast<int>(g);
   }
+}
+
+// USA_US101-5_1 (NGSIM): the goal (9-10 s, at most 3.14 m/s) is 3.5 m behind a queue that
+// stops in the ego's lane (527, 523, 507). The ego follows the queue instead of passing it in
+// the next lane (reading 55), drives up and stands instead of crawling (56), is not chased off
+// by the car behind's continuation past its recording (57), and leaves its start beside the
+// band by the QP (58): the improved APF and DP reach the goal, without a collision and inside
+// the drivable area. With the four readings off, the improved APF passes the queue and misses it.
+TEST(GoalArrival, AGoalBehindAQueueThatStopsIsReachedByFollowingTheQueue) {
+  APFPLAN_SKIP_WITHOUT_SHARED();
+  auto sc = load_commonroad(testing::shared_real() / "USA_US101-5_1_T-1.xml");
+  ASSERT_TRUE(sc.ok()) << sc.error().message;
+  for (const Guide g : {Guide::kDp, Guide::kApf}) {
+    const RunMetrics m = run(*sc, g);
+    EXPECT_EQ(m.goal_reached, 1) << static_cast<int>(g);
+    EXPECT_EQ(m.collision_steps, 0) << static_cast<int>(g);
+    EXPECT_EQ(m.safety.drivable_area_share, 1.0) << static_cast<int>(g);
+  }
+  Scenario before = *sc;
+  before.params.planner.goal_follow = false;
+  before.params.dp_speed.rest_decel = 0.0;
+  before.params.st.follower_beyond_track = true;
+  before.params.path_qp.start_funnel = false;
+  EXPECT_EQ(run(before, Guide::kApf).goal_reached, 0);
 }
 
 // A goal speed of 0-5 m/s: the ego slows into it before the goal lanelet and is inside it there.

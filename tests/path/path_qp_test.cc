@@ -110,6 +110,53 @@ TEST(PathQp, TheComfortBoundKeepsTheLateralCurvatureNearTheRoadsAndNeverForcesAB
   EXPECT_DOUBLE_EQ(comfort.ddx_upper[3], 0.03);
 }
 
+// Reading 58: a start beside the corridor's first interval (0.15 m above [-1, 1], l' = 0) makes
+// the QP infeasible; with the start funnel the bounds hold the start, ease back to the corridor
+// over the rest-to-rest move's length, never below it and never above the start, and the QP
+// solves, back inside the corridor from there on. Both for a start above and below it.
+TEST(PathQp, AStartBesideTheCorridorWidensItBackToTheStart) {
+  Params p = default_params();
+  const auto solver = make_qp_solver(QpBackend::kIpm, p.solver);
+  const Corridor c = straight_corridor(150, 0.4, -1.0, 1.0);
+  const double length = 1.1 * lateral_move_distance(0.15, p.path_qp.kappa_max, p.path_qp.dddl_max);
+  for (const double start_l : {1.15, -1.15}) {
+    PathStart start;
+    start.l = start_l;
+    p.path_qp.start_funnel = false;
+    EXPECT_EQ(PathQp(p.path_qp).solve(*solver, c, zero_guide(c), start, {}, nullptr).status,
+              QpStatus::kInfeasible);
+    p.path_qp.start_funnel = true;
+    const PathQp qp(p.path_qp);
+    const PiecewiseJerkSpec spec = qp.make_spec(c, zero_guide(c), start, {});
+    for (std::size_t i = 0; i < c.s.size(); ++i) {
+      EXPECT_LE(spec.x_lower[i], c.l_min[i]);
+      EXPECT_GE(spec.x_upper[i], c.l_max[i]);
+      EXPECT_LE(spec.x_upper[i] - spec.x_lower[i], 2.15 + 1e-12);
+      if (i > 0) {  // monotone back to the corridor
+        EXPECT_LE(spec.x_upper[i], spec.x_upper[i - 1]);
+        EXPECT_GE(spec.x_lower[i], spec.x_lower[i - 1]);
+      }
+      if (c.s[i] >= length) {
+        EXPECT_EQ(spec.x_upper[i], c.l_max[i]);
+        EXPECT_EQ(spec.x_lower[i], c.l_min[i]);
+      }
+    }
+    EXPECT_DOUBLE_EQ(start_l > 0 ? spec.x_upper[0] : spec.x_lower[0], start_l);
+    const PathQpResult r = qp.solve(*solver, c, zero_guide(c), start, {}, nullptr);
+    ASSERT_EQ(r.status, QpStatus::kOptimal) << start_l;
+    for (std::size_t i = 0; i < c.s.size(); ++i) {
+      EXPECT_LE(r.path.l[i], spec.x_upper[i] + 1e-6);
+      EXPECT_GE(r.path.l[i], spec.x_lower[i] - 1e-6);
+    }
+  }
+  // A start inside the corridor leaves it as it is.
+  PathStart inside;
+  inside.l = 0.5;
+  const PiecewiseJerkSpec same = PathQp(p.path_qp).make_spec(c, zero_guide(c), inside, {});
+  EXPECT_EQ(same.x_upper, c.l_max);
+  EXPECT_EQ(same.x_lower, c.l_min);
+}
+
 TEST(LateralPath, EvalNearIsEvalBitForBit) {
   // Stations in random order and in bisection runs, inside, on and beyond the knots.
   std::mt19937_64 rng(11);

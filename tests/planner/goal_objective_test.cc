@@ -4,7 +4,10 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <string>
+#include <vector>
 
 namespace apfplan {
 namespace {
@@ -127,6 +130,54 @@ TEST(GoalObjective, AnAreaAroundTheEgoWeighsFromARampAheadOn) {
   EXPECT_DOUBLE_EQ(g.l_ref.weight(80.0), 100.0);
   EXPECT_DOUBLE_EQ(g.l_ref.at(80.0), 0.0);  // the lane's 0 is inside [-1.55, 1.55]
   EXPECT_DOUBLE_EQ(g.gate.s_lo, 70.0);
+}
+
+// Reading 55: with a goal area in the kept lane at s 100-110 (l_ref's), the cars ahead in that
+// lane whose rear will be at or beyond s = 100 when the interval opens (`wait` s from now) are
+// followed; a car that will still be before the area, a car in the next lane, a car behind the
+// ego's front and a pedestrian are not; without a goal area in the kept lane none is.
+TEST(GoalFollow, TheCarsAGoalAreaInTheKeptLaneLiesBehindAreFollowed) {
+  auto car = [](const char* id, double s, double l, double s_dot) {
+    PredictedObstacle ob;
+    ob.id = id;
+    ob.length = 4.0;
+    ob.width = 1.8;
+    ob.s = s;
+    ob.l = l;
+    ob.s_dot = s_dot;
+    ob.dynamic = s_dot != 0.0;
+    return ob;
+  };
+  std::vector<PredictedObstacle> obstacles = {
+      car("beyond", 60.0, 0.3, 5.0),     // rear at 58 + 5 * 10 = 108 after 10 s
+      car("short", 60.0, -0.2, 3.0),     // rear at 88: still before the area
+      car("standing", 102.5, 0.0, 0.0),  // rear at 100.5, inside the area
+      car("next lane", 60.0, 3.5, 5.0),
+      car("behind", 20.0, 0.0, 10.0),  // rear 18, behind the ego's front at 32.25
+  };
+  PredictedObstacle walker = car("walker", 120.0, 0.0, 1.0);
+  walker.kind = ObstacleKind::kPedestrian;
+  obstacles.push_back(walker);
+  LateralRef l_ref;
+  l_ref.s_goal = 100.0;
+  l_ref.s_goal_end = 110.0;
+  std::vector<PredictedObstacle> marked = obstacles;
+  mark_followed(marked, l_ref, kTwoLanes, 32.25, 10.0);
+  std::vector<std::string> followed;
+  for (const PredictedObstacle& ob : marked) {
+    if (ob.followed) followed.push_back(ob.id);
+  }
+  EXPECT_EQ(followed, (std::vector<std::string>{"beyond", "standing"}));
+  // At 8 s the first car's rear is at 98: not yet.
+  marked = obstacles;
+  mark_followed(marked, l_ref, kTwoLanes, 32.25, 8.0);
+  EXPECT_FALSE(marked[0].followed);
+  EXPECT_TRUE(marked[2].followed);
+  // No goal area in the kept lane: nothing is followed.
+  marked = obstacles;
+  mark_followed(marked, LateralRef{}, kTwoLanes, 32.25, 10.0);
+  EXPECT_TRUE(std::none_of(marked.begin(), marked.end(),
+                           [](const PredictedObstacle& ob) { return ob.followed; }));
 }
 
 }  // namespace

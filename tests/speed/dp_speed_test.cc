@@ -67,6 +67,51 @@ TEST(DpSpeed, StopsBehindAStoppedCar) {
   for (double a : accelerations(c.dp.profile)) EXPECT_GE(a, c.limits.a_min - 1e-6);
 }
 
+TEST(SpeedLimits, TheReferenceBelowARestIsTheSpeedOfAStopThere) {
+  SpeedLimits limits;
+  limits.v_ref = 10.0;
+  EXPECT_EQ(limits.reference_at(-1e6), 10.0);  // no rest: V_ref everywhere
+  limits.stop_s = 50.0;
+  limits.stop_decel = 2.0;
+  EXPECT_EQ(limits.reference_at(0.0), 10.0);          // sqrt(2 * 2 * 50) = 14.1 > 10
+  EXPECT_DOUBLE_EQ(limits.reference_at(41.0), 6.0);   // sqrt(2 * 2 * 9)
+  EXPECT_DOUBLE_EQ(limits.reference_at(49.75), 1.0);  // sqrt(2 * 2 * 0.25)
+  EXPECT_EQ(limits.reference_at(50.0), 0.0);
+  EXPECT_EQ(limits.reference_at(55.0), 0.0);
+}
+
+// Reading 56: with a car standing 22 m ahead of an ego at 3 m/s the profile that tracks a
+// V_ref of 9.72 m/s and must stop anyway is cheapest when it crawls (it pays (v - V_ref)^2 at
+// every step it stands, so it stands as late as it can: 1.5-2 m/s, 14.25 m at 8 s). With V_ref
+// below the rest at the speed of a stop at 2 m/s^2 it drives up at up to 4.5 m/s and stands
+// there from 5.5 s.
+TEST(DpSpeed, BehindAStandingCarARestReferenceDrivesUpInsteadOfCrawling) {
+  const double s_lo = 22.0 - 6.05;  // the region's lower edge (the ego's centre stations)
+  auto first_time_near_rest = [](const SpeedProfile& p) {
+    for (std::size_t i = 0; i < p.s.size(); ++i) {
+      if (p.s[i] >= p.s.back() - 0.5) return p.t[i];
+    }
+    return HUGE_VAL;
+  };
+  SpeedCase crawl;
+  crawl.obstacles = {car("stopped", 22.0, 0.0, 0.0)};
+  crawl.start = {0.0, 3.0, 0.0};
+  crawl.run();
+  SpeedCase rest = crawl;
+  rest.limits.stop_s = s_lo - 0.5;
+  rest.limits.stop_decel = 2.0;
+  rest.run();
+  ASSERT_TRUE(crawl.dp.ok);
+  ASSERT_TRUE(rest.dp.ok);
+  for (const SpeedCase* c : {&crawl, &rest}) {
+    expect_on_decided_side(c->dp.profile, c->graph, c->dp.decisions, 0.5);
+    EXPECT_LE(c->dp.profile.s.back(), s_lo - 0.5 + 1e-9);
+  }
+  EXPECT_DOUBLE_EQ(rest.dp.profile.v.back(), 0.0);
+  EXPECT_LT(first_time_near_rest(rest.dp.profile) + 2.0, first_time_near_rest(crawl.dp.profile))
+      << first_time_near_rest(rest.dp.profile) << " " << first_time_near_rest(crawl.dp.profile);
+}
+
 TEST(DpSpeed, StopsAndStandsRightBehindAStoppedCar) {
   // 2 m/s with the region 2.95 m ahead: the ego stands where Eq. 25's cost has gone (d_min
   // >= 1.5 m, within a row of 0.25 m).
