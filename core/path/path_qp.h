@@ -62,9 +62,10 @@ class PathQp {
 /// point solve runs to its cap: tens of ms on a corridor that weaves between dense traffic).
 bool corridor_traversable(const Corridor& corridor, double start_l, double dl_max);
 
-/// Reading: a start outside the corridor (beside its first station's interval) widens the
-/// bounds from the start back to the corridor along a rest-to-rest move of bang-bang jerk,
-/// 10 % longer than lateral_move_distance allows, so that the QP can leave where the ego is.
+/// Reading 58 (path_qp.start_funnel): a start outside the corridor (beside its first station's
+/// interval) widens the bounds from the start back to the corridor along a rest-to-rest move of
+/// bang-bang jerk, 10 % longer than lateral_move_distance allows, so that the QP can leave where
+/// the ego is.
 void widen_to_start(PiecewiseJerkSpec& spec, const Corridor& corridor, double start_l,
                     double ddl_max, double dddl_max);
 

@@ -40,9 +40,9 @@ struct SpeedLimits {
   /// v_max_at[k]: speed limit from the path curvature sqrt(a_lat / |kappa|) at station
   /// stations[k] (increasing); empty = no curvature limit.
   std::vector<double> stations, v_max_at;
-  /// Where the ego comes to rest behind an obstacle that stands in its path at the horizon's
-  /// end (its follow bound there) [m]; +inf: nowhere. Below it V_ref is at most the speed of a
-  /// stop there at stop_decel (reference_at).
+  /// Reading 56 (dp_speed.rest_decel): where the ego comes to rest behind an obstacle that stands
+  /// in its path at the horizon's end (its follow bound there) [m]; +inf: nowhere. Below it V_ref
+  /// is at most the speed of a stop there at stop_decel (reference_at).
   double stop_s = std::numeric_limits<double>::infinity();
   double stop_decel = 2.0;  ///< [m/s^2]
   /// V_ref at station s: min(v_ref, sqrt(2 stop_decel (stop_s - s))), 0 at or beyond stop_s.
