@@ -31,7 +31,9 @@ TEST(SideContact, ACutInMetAcrossALaneLineIsBrakedFor) {
     for (const CollisionEvent& e : m.collisions) {
       EXPECT_TRUE(e.ego_in_lane) << to_string(g) << " " << e.obstacle << " " << e.t_start;
     }
-    if (g == Guide::kTraditional) EXPECT_EQ(r.collisions, 0);
+    if (g == Guide::kTraditional) {
+      EXPECT_EQ(r.collisions, 0);
+    }
   }
   // Without side contacts (the horizon 0) the same runs collide.
   Scenario without = *sc;
