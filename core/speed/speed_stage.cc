@@ -130,6 +130,8 @@ void SpeedStage::build_graph(const SpeedStageInput& in, SpeedStageOutput& out) {
   // and the bound).
   out.graph = build_st_graph(*in.obstacles, *in.path, gspec);
   out.graph.s_end = std::max(out.graph.s_end, out.path.s.back());
+  // Before the grid: a region that ends with its recording leaves its samples after the end.
+  if (!spec_.st.follower_beyond_track) end_followers_with_tracks(in, out.graph);
   out.st_grid = StSamplingGrid::build(out.graph, *in.field, out.path, st_sampling(), spec_.sampling,
                                       std::move(st_grid_spare_));
   out.st_samples_total = out.st_grid->total_count();
@@ -242,7 +244,6 @@ SpeedStageOutput SpeedStage::plan(const SpeedStageInput& in) {
                                          : *in.path;
   if (in.have_path) {
     build_graph(in, out);
-    if (!spec_.st.follower_beyond_track) end_followers_with_tracks(in, out.graph);
     // The nearest car behind in the ego's path, within follower_reach: with a goal, holding
     // back for the goal's interval must not go below its speed along the road; and the time
     // gap to a car ahead asks for no more than the middle of the space between the two
