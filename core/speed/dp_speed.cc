@@ -219,8 +219,8 @@ double SpeedLimits::limit_at(double s) const {
 }
 
 double SpeedLimits::reference_at(double s) const {
-  if (!(s < stop_s)) return std::min(v_ref, 0.0);
   if (!std::isfinite(stop_s)) return v_ref;
+  if (!(s < stop_s)) return 0.0;
   return std::min(v_ref, std::sqrt(2.0 * stop_decel * (stop_s - s)));
 }
 
@@ -298,15 +298,14 @@ DpSpeedResult DpSpeedSearch::search(const StSamplingGrid& grid, const StGraph& g
                 .a0 = start.a,
                 .start_limit = limits.limit_at(start.s)};
 
-  // The speed limit at every row, looked up once (transitions test it millions of times).
+  // The speed limit and V_ref at every row, looked up once (transitions test them millions of
+  // times).
   row_limit_.resize(static_cast<std::size_t>(num_rows));
-  for (int r = 0; r < num_rows; ++r) {
-    row_limit_[static_cast<std::size_t>(r)] = limits.limit_at(rows[static_cast<std::size_t>(r)]);
-  }
   row_reference_.resize(static_cast<std::size_t>(num_rows));
   for (int r = 0; r < num_rows; ++r) {
-    row_reference_[static_cast<std::size_t>(r)] =
-        limits.reference_at(rows[static_cast<std::size_t>(r)]);
+    const double s = rows[static_cast<std::size_t>(r)];
+    row_limit_[static_cast<std::size_t>(r)] = limits.limit_at(s);
+    row_reference_[static_cast<std::size_t>(r)] = limits.reference_at(s);
   }
   fill_node_obstacles(f);
 

@@ -155,15 +155,21 @@ const PredictedObstacle* SpeedStage::follower(const SpeedStageInput& in) const {
   return follower;
 }
 
+const PredictedObstacle* SpeedStage::behind_in_path(const SpeedStageInput& in,
+                                                    const StBoundary& b) const {
+  if (b.obstacle < 0 || b.yield_only) return nullptr;
+  const PredictedObstacle& o = (*in.obstacles)[static_cast<std::size_t>(b.obstacle)];
+  return in_path(o, in.l) && o.s < in.start.s ? &o : nullptr;
+}
+
 void SpeedStage::end_followers_with_tracks(const SpeedStageInput& in, StGraph& graph) const {
   // Reading 57: behind the ego, a recorded car's region ends with its recording. Beyond it the
   // track goes on at its last velocity, which runs a car that was slowing behind a queue into
   // the ego standing in it; the car behind has to brake for the ego, not the ego flee it.
   for (StBoundary& b : graph.boundaries) {
-    if (b.obstacle < 0 || b.yield_only) continue;
-    const PredictedObstacle& o = (*in.obstacles)[static_cast<std::size_t>(b.obstacle)];
-    if (!o.track || !in_path(o, in.l) || !(o.s < in.start.s)) continue;
-    const double t_end = o.track->t_end() - o.track_time;
+    const PredictedObstacle* o = behind_in_path(in, b);
+    if (!o || !o->track) continue;
+    const double t_end = o->track->t_end() - o->track_time;
     for (std::size_t k = 0; k < b.t.size(); ++k) {
       if (!(b.t[k] > t_end + 1e-9)) continue;
       b.occupied[k] = false;
@@ -195,11 +201,7 @@ void SpeedStage::drop_followers(const SpeedStageInput& in, const SpeedLimits& li
   // for, leaves no profile; the comfortable stop that would follow is the worst answer to
   // it. The ego plans for what is ahead as if the car were not there: that car's to avoid
   // (nuPlan does not count a rear contact against the ego).
-  const auto behind = [&](const StBoundary& b) {
-    if (b.obstacle < 0 || b.yield_only) return false;
-    const PredictedObstacle& o = (*in.obstacles)[static_cast<std::size_t>(b.obstacle)];
-    return in_path(o, in.l) && o.s < in.start.s;
-  };
+  const auto behind = [&](const StBoundary& b) { return behind_in_path(in, b) != nullptr; };
   const auto& all = out.graph.boundaries;
   if (std::none_of(all.begin(), all.end(), behind)) return;
   StGraph graph = out.graph;

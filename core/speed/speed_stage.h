@@ -130,6 +130,9 @@ class SpeedStage {
   bool in_path(const PredictedObstacle& o, double l) const;
   /// The nearest car behind in the ego's path, within follower_reach (nullptr: none).
   const PredictedObstacle* follower(const SpeedStageInput& in) const;
+  /// The obstacle of region b when it is a car behind the ego in its path (its centre behind the
+  /// ego's at the cycle's start, laterally overlapping it; not a yield-only region), else null.
+  const PredictedObstacle* behind_in_path(const SpeedStageInput& in, const StBoundary& b) const;
   /// When the DP found no profile: the regions of the cars behind the ego in its path taken
   /// out of out.graph and the search run again (reading 50); out unchanged when there are
   /// none or the search fails without them as well.
