@@ -89,6 +89,9 @@ bool GoalArea::contains(double x, double y) const {
     const auto& a = polygon[i];
     const auto& b = polygon[j];
     const double ex = b[0] - a[0], ey = b[1] - a[1];
+    // A repeated point (CommonRoad closes a polygon by repeating its first point) is no edge:
+    // as one, every point would lie "on" it.
+    if (ex == 0.0 && ey == 0.0) continue;
     const double cross = ex * (y - a[1]) - ey * (x - a[0]);
     const double dot = (x - a[0]) * ex + (y - a[1]) * ey;
     if (std::abs(cross) <= 1e-9 * std::hypot(ex, ey) && dot >= 0.0 && dot <= ex * ex + ey * ey) {
