@@ -35,7 +35,9 @@ const char* const kRunHelp =
     "`apfplan import` does; its summary.json says whether the planning problem's goal was\n"
     "reached (goal_reached, goal_reached_time_s) and whether the ego's states are feasible\n"
     "for CommonRoad's KS model of vehicle 2 (feasibility; a run that reaches the goal but is\n"
-    "not feasible has not solved the problem).\n"
+    "not feasible has not solved the problem). Its \"solution\" block judges the states up to\n"
+    "the first step in the goal, the ones solution.xml holds (the whole run when the goal is\n"
+    "not reached).\n"
     "Every file is written to a temporary name and renamed, so an interrupted run leaves no\n"
     "half-written file. Results do not depend on --jobs.\n\n"
     "  --guides LIST     comma-separated: traditional,dp,rrt,apf (default: all four;\n"
@@ -134,7 +136,7 @@ void print_run_line(const RunOutcome& o) {
             << (m.goal_reached < 0 ? ""
                 : m.goal_reached   ? ", goal reached"
                                    : ", goal not reached");
-  if (o.job.scenario->commonroad) std::cout << ", " << ks2_verdict(m.feasibility);
+  if (o.job.scenario->commonroad) std::cout << ", " << ks2_verdict(m.solution.feasibility);
   std::cout << "\n";
 }
 

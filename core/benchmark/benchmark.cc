@@ -126,7 +126,7 @@ BenchmarkRow run_row(const RunOutcome& o, const Scenario& scenario) {
   BenchmarkRow row;
   row.evidence = solved_evidence(m, scenario.goal);
   row.solved = solved(row.evidence);
-  row.feasibility = m.feasibility;
+  row.feasibility = m.solution.feasibility;
   row.collision_events = m.safety.collision_events;
   row.at_fault_collisions = m.safety.at_fault_collisions;
   row.rear_contacts = static_cast<int>(

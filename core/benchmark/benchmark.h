@@ -47,7 +47,7 @@ struct BenchmarkRow {
   int import_warnings = 0;
   SolvedEvidence evidence;
   bool solved = false;  ///< solved(evidence); false for a refused file
-  FeasibilityMetrics feasibility;
+  FeasibilityMetrics feasibility;  ///< the solution's (RunMetrics::solution)
   int collision_events = 0, at_fault_collisions = 0;
   int rear_contacts = 0;  ///< events of class rear (never at fault: the other closed from behind)
   double ttc_min_s = kNaN;

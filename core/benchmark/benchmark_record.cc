@@ -19,7 +19,7 @@ using scenario_json::JsonReader;
 
 namespace {
 
-constexpr const char* kFormat = "apfplan.benchmark/2";
+constexpr const char* kFormat = "apfplan.benchmark/3";
 constexpr const char* kRecordFile = "benchmark.json";
 constexpr std::size_t kMaxRecordBytes = std::size_t{1} << 30;
 
@@ -36,6 +36,7 @@ void visit_row_fields(Row& r, Visit&& visit) {
   visit("goal_reached_time_s", r.evidence.goal_reached_time);
   visit("goal_t_from_s", r.evidence.goal_t_from);
   visit("goal_t_to_s", r.evidence.goal_t_to);
+  visit("solution_t_end_s", r.evidence.solution_t_end);
   visit("collision_steps", r.evidence.collision_steps);
   visit("drivable_area_share", r.evidence.drivable_area_share);
   visit("feasible", r.evidence.feasible);
@@ -135,7 +136,8 @@ BenchmarkRow read_row(const JsonReader& r) {
 BenchmarkRecord read_record(const JsonReader& root) {
   root.expect_object();
   if (const std::string format = root.required_string("format"); format != kFormat) {
-    // apfplan.benchmark/1 said "variant(s)" where /2 says "guide(s)" (issue 28).
+    // apfplan.benchmark/1 said "variant(s)" where /2 says "guide(s)" (issue 28); /3 judges a
+    // solution up to the goal (reading 59) and adds solution_t_end_s.
     root.required("format").fail(std::string("expected \"") + kFormat + "\" (got \"" + format +
                                  "\"; a shard of another apfplan version: run it again)");
   }

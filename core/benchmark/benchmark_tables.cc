@@ -48,6 +48,7 @@ std::vector<std::string> run_cells(const BenchmarkRow& r) {
           yes_no(e.goal_reached),
           e.goal_reached ? fixed(e.goal_reached_time, 2) : "-",
           fixed(e.goal_t_from, 2) + "-" + fixed(e.goal_t_to, 2),
+          fixed(e.solution_t_end, 2),
           std::to_string(e.collision_steps),
           std::to_string(r.collision_events),
           std::to_string(r.at_fault_collisions),
@@ -75,6 +76,7 @@ const std::vector<std::string>& files_columns() {
                                                    "goal reached",
                                                    "goal reached at [s]",
                                                    "goal interval [s]",
+                                                   "solution ends at [s]",
                                                    "collision steps",
                                                    "collision events",
                                                    "at-fault collisions",
@@ -107,18 +109,23 @@ bool is_timing_column(const std::string& column) {
 }
 
 Table files_table(const std::vector<BenchmarkRow>& rows) {
-  Table t{.title = "Per file and guide",
-          .note =
-              "Solved (CommonRoad's meaning): the goal reached inside its time interval, no "
-              "collision step, the ego inside the drivable area at every step, and feasible "
-              "for the KS model of vehicle 2 (KS2). A file the importer refuses is one row "
-              "per guide with the refusal. Not-at-fault collisions: rear contacts (a "
-              "recorded car that does not react to the ego closed on it from behind), a "
-              "moving obstacle meeting the side of an ego keeping its lane, or any contact "
-              "while the ego stands. TTC min: least time to collision (- : never within "
-              "eval.ttc_horizon). Plan times are over the run's cycles.",
-          .columns = files_columns(),
-          .rows = {}};
+  Table t{
+      .title = "Per file and guide",
+      .note =
+          "Solved (CommonRoad's meaning): the goal reached inside its time interval, no "
+          "collision step, the ego inside the drivable area at every step, and feasible "
+          "for the KS model of vehicle 2 (KS2), all judged on the solution: the states "
+          "up to the first step in the goal, as solution.xml holds them (the whole run "
+          "when the goal is not reached; reading 59). Collision steps, drivable area and "
+          "feasible are the solution's; collision events, contacts, TTC and cycles are "
+          "the whole run's, to the goal's last time step. A file the importer refuses is one row "
+          "per guide with the refusal. Not-at-fault collisions: rear contacts (a "
+          "recorded car that does not react to the ego closed on it from behind), a "
+          "moving obstacle meeting the side of an ego keeping its lane, or any contact "
+          "while the ego stands. TTC min: least time to collision (- : never within "
+          "eval.ttc_horizon). Plan times are over the run's cycles.",
+      .columns = files_columns(),
+      .rows = {}};
   for (const BenchmarkRow& r : rows) {
     std::vector<std::string> cells = {r.file, r.guide, r.imported() ? "yes" : r.refusal,
                                       std::to_string(r.import_warnings)};

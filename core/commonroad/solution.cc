@@ -1,11 +1,12 @@
 #include "core/commonroad/solution.h"
 
-#include <cmath>
 #include <charconv>
+#include <cmath>
 
 #include "core/common/csv.h"
 #include "core/common/file_io.h"
 #include "core/common/nan.h"
+#include "core/eval/goal_reached.h"
 
 namespace apfplan {
 
@@ -16,6 +17,23 @@ std::string number17(double v) {
   char buf[40];
   const auto result = std::to_chars(buf, buf + sizeof buf, v);
   return std::string(buf, result.ptr);
+}
+
+// The states a solution holds (reading 59): up to the first row of ego.csv in the goal, found
+// as the metrics find it (evaluate_goal) on the rows as written; every row when none is.
+std::size_t solution_steps(const GoalSpec& goal, const CsvData& csv) {
+  const std::vector<double> t = csv.numbers("t"), x = csv.numbers("x"), y = csv.numbers("y"),
+                            heading = csv.numbers("heading"), speed = csv.numbers("speed");
+  std::vector<EgoRecord> ego(t.size());
+  for (std::size_t k = 0; k < t.size(); ++k) {
+    ego[k].t = t[k];
+    ego[k].x = x[k];
+    ego[k].y = y[k];
+    ego[k].heading = heading[k];
+    ego[k].speed = speed[k];
+  }
+  const GoalOutcome outcome = evaluate_goal(goal, ego);
+  return outcome.reached ? outcome.step + 1 : ego.size();
 }
 
 }  // namespace
@@ -65,13 +83,16 @@ Status write_solution(const std::filesystem::path& run_folder, const Scenario& s
   for (const char* column : {"t", "x", "y", "heading", "speed"}) {
     if (csv.column(column) < 0) return Error{(run_folder / "ego.csv").string() + ": no column " + column};
   }
-  const auto states = ks_states(csv.numbers("t"), csv.numbers("x"), csv.numbers("y"),
-                                csv.numbers("heading"), csv.numbers("speed"),
-                                csv.numbers("curvature"),
-                                records_steer(scenario.params.simulation.tracking)
-                                    ? csv.numbers("steer")
-                                    : std::vector<double>{},
-                                scenario.params.simulation.dt, scenario.commonroad->initial_time_step);
+  auto states =
+      ks_states(csv.numbers("t"), csv.numbers("x"), csv.numbers("y"), csv.numbers("heading"),
+                csv.numbers("speed"), csv.numbers("curvature"),
+                records_steer(scenario.params.simulation.tracking) ? csv.numbers("steer")
+                                                                   : std::vector<double>{},
+                scenario.params.simulation.dt, scenario.commonroad->initial_time_step);
+  if (scenario.goal) {
+    const std::size_t steps = solution_steps(*scenario.goal, csv);
+    if (steps < states.size()) states.resize(steps);
+  }
   for (const KsState& s : states) {
     for (const double v : {s.x, s.y, s.steering_angle, s.velocity, s.orientation}) {
       if (!std::isfinite(v)) return Error{(run_folder / "ego.csv").string() + ": a non-finite ego state"};

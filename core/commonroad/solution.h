@@ -30,7 +30,8 @@ std::vector<KsState> ks_states(const std::vector<double>& t, const std::vector<d
 std::string solution_xml(const CommonRoadSource& source, const std::vector<KsState>& states);
 
 /// Reads RUN_DIR/<scenario>/<guide folder>/ego.csv and writes solution.xml beside it (to a
-/// temporary name, then renamed).
+/// temporary name, then renamed). With a goal the run reaches, the solution ends at the first
+/// step in the goal (RunMetrics::solution, reading 59); otherwise it holds every step.
 Status write_solution(const std::filesystem::path& run_folder, const Scenario& scenario);
 
 }  // namespace apfplan

@@ -21,14 +21,15 @@ bool heading_in(double heading, const std::array<double, 2>& interval) {
 }  // namespace
 
 GoalOutcome evaluate_goal(const GoalSpec& goal, const std::vector<EgoRecord>& ego) {
-  for (const EgoRecord& r : ego) {
+  for (std::size_t k = 0; k < ego.size(); ++k) {
+    const EgoRecord& r = ego[k];
     if (r.t < goal.t_from - kGoalTimeTolerance || r.t > goal.t_to + kGoalTimeTolerance) continue;
     if (goal.speed && !(r.speed >= (*goal.speed)[0] && r.speed <= (*goal.speed)[1])) continue;
     if (goal.heading && !heading_in(r.heading, *goal.heading)) continue;
     bool inside = goal.areas.empty();
     for (const GoalArea& a : goal.areas) inside = inside || a.contains(r.x, r.y);
     if (!inside) continue;
-    return {true, r.t};
+    return {true, r.t, k};
   }
   return {};
 }

@@ -14,7 +14,8 @@ inline constexpr double kGoalTimeTolerance = 1e-6;
 
 struct GoalOutcome {
   bool reached = false;
-  double time = 0.0;  ///< first step that reaches it [s] (meaningful when reached)
+  double time = 0.0;     ///< first step that reaches it [s] (meaningful when reached)
+  std::size_t step = 0;  ///< that step's index in the records (meaningful when reached)
 };
 
 GoalOutcome evaluate_goal(const GoalSpec& goal, const std::vector<EgoRecord>& ego);

@@ -304,6 +304,34 @@ TimingMetrics timing_metrics(const std::vector<EgoRecord>& ego) {
   return tm;
 }
 
+// The solution's states (SolutionMetrics): the run up to `steps` states, judged as the whole
+// run is, by the same functions.
+SolutionMetrics solution_metrics(const Scenario& scenario, const Params& params,
+                                 const SimulationResult& result, std::size_t steps) {
+  SolutionMetrics out;
+  out.steps = static_cast<int>(steps);
+  out.t_end = result.ego[steps - 1].t;
+  const std::size_t m = scenario.obstacles.size();
+  SimulationResult part;
+  part.ego.assign(result.ego.begin(), result.ego.begin() + static_cast<std::ptrdiff_t>(steps));
+  if (result.obstacles.size() == result.ego.size() * m) {
+    part.obstacles.assign(result.obstacles.begin(),
+                          result.obstacles.begin() + static_cast<std::ptrdiff_t>(steps * m));
+  }
+  for (std::size_t k = 0; k < steps && !part.obstacles.empty(); ++k) {
+    bool touching = false;
+    for (std::size_t j = 0; j < m; ++j) {
+      const ObstacleRecord& o = part.obstacles[k * m + j];
+      touching = touching || (o.present && o.distance <= 0.0);  // as the simulator counts them
+    }
+    out.collision_steps += touching;
+  }
+  out.drivable_area_share = compute_safety_metrics(scenario, params, part).drivable_area_share;
+  out.feasibility =
+      check_ks2_feasibility(part.ego, params.simulation.dt, params.simulation.tracking);
+  return out;
+}
+
 }  // namespace
 
 RunMetrics compute_metrics(const Scenario& scenario, const Params& params,
@@ -318,10 +346,14 @@ RunMetrics compute_metrics(const Scenario& scenario, const Params& params,
   m.obstacles = clearance_metrics(scenario, params, result);
   m.collision_steps = result.collisions;
   m.band_eq4 = band_eq4_passes(scenario, params, result, m.obstacles);
+  std::size_t solution_steps = result.ego.size();
   if (scenario.goal) {
     const GoalOutcome goal = evaluate_goal(*scenario.goal, result.ego);
     m.goal_reached = goal.reached ? 1 : 0;
-    if (goal.reached) m.goal_reached_time = goal.time;
+    if (goal.reached) {
+      m.goal_reached_time = goal.time;
+      solution_steps = goal.step + 1;  // reading 59: the solution ends there
+    }
   }
 
   const MotionSignals motion = motion_signals(scenario, params.simulation.dt, result.ego);
@@ -343,6 +375,10 @@ RunMetrics compute_metrics(const Scenario& scenario, const Params& params,
   m.safety = compute_safety_metrics(scenario, params, result);
   m.feasibility =
       check_ks2_feasibility(result.ego, params.simulation.dt, params.simulation.tracking);
+  m.solution = solution_steps == result.ego.size()
+                   ? SolutionMetrics{m.steps, result.ego.back().t, m.collision_steps,
+                                     m.safety.drivable_area_share, m.feasibility}
+                   : solution_metrics(scenario, params, result, solution_steps);
   return m;
 }
 

@@ -78,6 +78,21 @@ struct TimingMetrics {
   double st_samples_total_mean = 0.0, st_samples_kept_mean = 0.0;
 };
 
+/// The part of a run that a CommonRoad solution holds, and what CommonRoad's solution checker
+/// judges on it. With a goal that the run reaches, the solution ends at the first step in the
+/// goal (reading 59): CommonRoad's reference planner (commonroad-reactive-planner,
+/// run_planner.py) plans `while not goal.is_reached(x_0)` and submits the states recorded up to
+/// there, and the checker (commonroad_dc/feasibility/solution_checker.py, valid_solution) finds
+/// collisions, boundary crossings and infeasibility on the submitted states only. Otherwise it
+/// is the whole run.
+struct SolutionMetrics {
+  int steps = 0;                      ///< states in the solution, from the first
+  double t_end = kNaN;                ///< the last one's time [s]
+  int collision_steps = 0;            ///< of those, steps with the ego touching an obstacle
+  double drivable_area_share = kNaN;  ///< of those, the share with the footprint on the road
+  FeasibilityMetrics feasibility;     ///< those states against KS2
+};
+
 struct RunMetrics {
   std::string scenario, guide, sampling;
   std::vector<ClearanceMetrics> obstacles;  ///< in scenario order
@@ -106,6 +121,8 @@ struct RunMetrics {
   double goal_reached_time = kNaN;
   /// The ego trajectory against CommonRoad's KS model of vehicle 2 (feasibility.h).
   FeasibilityMetrics feasibility;
+  /// The states a solution.xml holds and their evidence; the whole run without a goal.
+  SolutionMetrics solution;
 };
 
 /// Steps whose comfort measures involve the motion of an emergency cycle: step k's

@@ -252,6 +252,12 @@ nlohmann::json metrics_to_json(const RunMetrics& m) {
     out["goal"] = {{"reached", m.goal_reached == 1},
                    {"reached_time_s",
                     m.goal_reached == 1 ? nlohmann::json(m.goal_reached_time) : nlohmann::json()}};
+    const SolutionMetrics& sol = m.solution;
+    out["solution"] = {{"steps", sol.steps},
+                       {"t_end_s", json_number(sol.t_end)},
+                       {"collision_steps", sol.collision_steps},
+                       {"drivable_area_share", json_number(sol.drivable_area_share)},
+                       {"feasibility", feasibility_to_json(sol.feasibility)}};
   }
   return out;
 }
@@ -294,6 +300,17 @@ RunMetrics metrics_from_json(const nlohmann::json& j) {
   if (const auto goal = j.find("goal"); goal != j.end() && goal->is_object()) {
     m.goal_reached = goal->value("reached", false) ? 1 : 0;
     m.goal_reached_time = json_number_or_nan(*goal, "reached_time_s");
+  }
+  // Without a "solution" block (no goal, or a summary.json from before it) the solution is the
+  // whole run.
+  m.solution = {m.steps, kNaN, m.collision_steps, m.safety.drivable_area_share, m.feasibility};
+  if (const auto sol = j.find("solution"); sol != j.end() && sol->is_object()) {
+    m.solution.steps = sol->value("steps", m.steps);
+    m.solution.t_end = json_number_or_nan(*sol, "t_end_s");
+    m.solution.collision_steps = sol->value("collision_steps", 0);
+    m.solution.drivable_area_share = json_number_or_nan(*sol, "drivable_area_share");
+    m.solution.feasibility =
+        feasibility_from_json(sol->value("feasibility", nlohmann::json::object()));
   }
   return m;
 }

@@ -12,9 +12,11 @@ SolvedEvidence solved_evidence(const RunMetrics& metrics, const std::optional<Go
     e.goal_t_from = goal->t_from;
     e.goal_t_to = goal->t_to;
   }
-  e.collision_steps = metrics.collision_steps;
-  e.drivable_area_share = metrics.safety.drivable_area_share;
-  e.feasible = metrics.feasibility.checked && metrics.feasibility.feasible;
+  const SolutionMetrics& sol = metrics.solution;
+  e.solution_t_end = sol.t_end;
+  e.collision_steps = sol.collision_steps;
+  e.drivable_area_share = sol.drivable_area_share;
+  e.feasible = sol.feasibility.checked && sol.feasibility.feasible;
   return e;
 }
 

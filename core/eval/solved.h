@@ -20,12 +20,15 @@ struct SolvedEvidence {
   bool goal_reached = false;
   double goal_reached_time = kNaN;              ///< the first such step [s]
   double goal_t_from = kNaN, goal_t_to = kNaN;  ///< the goal's time interval [s] (NaN: no goal)
-  int collision_steps = 0;                      ///< steps with the ego touching any obstacle
-  double drivable_area_share = kNaN;            ///< share of steps inside the road (1: every step)
-  bool feasible = false;                        ///< checked against KS2 and no limit broken
+  /// The rest is the solution's (RunMetrics::solution: the states up to the first step in the
+  /// goal, reading 59; the whole run when it is not reached).
+  double solution_t_end = kNaN;       ///< the solution's last state [s]
+  int collision_steps = 0;            ///< steps with the ego touching any obstacle
+  double drivable_area_share = kNaN;  ///< share of steps inside the road (1: every step)
+  bool feasible = false;              ///< checked against KS2 and no limit broken
 };
 
-/// The evidence of a run; without a goal, goal_reached is false and the interval NaN.
+/// The evidence of a run's solution; without a goal, goal_reached is false and the interval NaN.
 SolvedEvidence solved_evidence(const RunMetrics& metrics, const std::optional<GoalSpec>& goal);
 
 /// Every condition at once: the goal reached at a time inside [goal_t_from, goal_t_to] (up to

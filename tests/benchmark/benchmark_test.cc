@@ -68,7 +68,7 @@ BenchmarkRow run_row(const std::string& file, const std::string& guide, bool sol
   BenchmarkRow r;
   r.file = file;
   r.guide = guide;
-  r.evidence = {solved_run, 4.0, 3.0, 5.0, 0, 1.0, solved_run};
+  r.evidence = {solved_run, 4.0, 3.0, 5.0, 4.0, 0, 1.0, solved_run};
   r.solved = solved(r.evidence);
   r.feasibility.checked = true;
   r.feasibility.feasible = solved_run;
@@ -175,7 +175,7 @@ TEST(BenchmarkRecordFile, ReadsBackToTheSameTables) {
   auto refused = record_from_json(older, "x/benchmark.json");
   ASSERT_FALSE(refused);
   EXPECT_NE(refused.error().message.find("x/benchmark.json: /format: expected "
-                                         "\"apfplan.benchmark/2\" (got \"apfplan.benchmark/1\""),
+                                         "\"apfplan.benchmark/3\" (got \"apfplan.benchmark/1\""),
             std::string::npos)
       << refused.error().message;
 }

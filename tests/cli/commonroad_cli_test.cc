@@ -122,13 +122,17 @@ TEST(CommonRoadCli, ShippedScenariosRunWithFourGuidesAndValidSolutions) {
       const std::string xml = slurp(dir / "solution.xml");
       EXPECT_NE(xml.find("benchmark_id=\"KS2:SM1:" + scenario + ":"), std::string::npos);
       EXPECT_EQ(xml.find("nan"), std::string::npos);
-      // One KS state per simulation step.
+      // One KS state per simulation step, up to the first step in the goal (reading 59): as
+      // many as summary.json's solution judges, found again from ego.csv's rows as written.
       std::size_t states = 0;
       for (std::size_t at = xml.find("<ksState>"); at != std::string::npos; at = xml.find("<ksState>", at + 1)) ++states;
-      EXPECT_EQ(states, rows.size() - 1) << dir;
-      // summary.json's KS2 verdict is the one the written solution gets: same feasibility,
-      // same first violation.
-      const auto& feasibility = summary.at("feasibility");
+      const auto& solution = summary.at("solution");
+      EXPECT_EQ(states, solution.at("steps").get<std::size_t>()) << dir;
+      EXPECT_LE(states, rows.size() - 1) << dir;
+      if (!summary["goal"]["reached"].get<bool>()) EXPECT_EQ(states, rows.size() - 1) << dir;
+      // summary.json's KS2 verdict of the solution is the one the written solution gets: same
+      // feasibility, same first violation.
+      const auto& feasibility = solution.at("feasibility");
       const double dt =
           nlohmann::json::parse(slurp(tmp.path() / scenario / "scenario.json"))["simulation"]["dt"];
       const apfplan::FeasibilityMetrics from_xml =

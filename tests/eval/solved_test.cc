@@ -68,6 +68,7 @@ RunMetrics solved_metrics() {
   m.safety.drivable_area_share = 1.0;
   m.feasibility.checked = true;
   m.feasibility.feasible = true;
+  m.solution = {80, 8.0, 0, 1.0, m.feasibility};
   return m;
 }
 
@@ -84,18 +85,24 @@ TEST(SolvedEvidenceOfARun, TakesEachConditionFromTheMetrics) {
   m.goal_reached = 0;
   EXPECT_FALSE(solved(solved_evidence(m, goal_3_to_5())));
   m = solved_metrics();
-  m.collision_steps = 2;
+  m.solution.collision_steps = 2;
   EXPECT_FALSE(solved(solved_evidence(m, goal_3_to_5())));
   m = solved_metrics();
-  m.safety.drivable_area_share = 0.5;
+  m.solution.drivable_area_share = 0.5;
   EXPECT_FALSE(solved(solved_evidence(m, goal_3_to_5())));
   m = solved_metrics();
-  m.feasibility.feasible = false;
+  m.solution.feasibility.feasible = false;
   EXPECT_FALSE(solved(solved_evidence(m, goal_3_to_5())));
   // Feasibility that was never checked (fewer than two steps) is no evidence of it.
   m = solved_metrics();
-  m.feasibility.checked = false;
+  m.solution.feasibility.checked = false;
   EXPECT_FALSE(solved(solved_evidence(m, goal_3_to_5())));
+  // The whole run's record after the solution's last state is not judged (reading 59).
+  m = solved_metrics();
+  m.collision_steps = 2;
+  m.safety.drivable_area_share = 0.5;
+  m.feasibility.feasible = false;
+  EXPECT_TRUE(solved(solved_evidence(m, goal_3_to_5())));
   // A scenario without a goal has nothing to solve.
   EXPECT_FALSE(solved(solved_evidence(solved_metrics(), std::nullopt)));
 }

@@ -9,6 +9,7 @@
 
 #include "core/commonroad/importer.h"
 #include "core/eval/metrics.h"
+#include "core/eval/solved.h"
 #include "core/sim/simulator.h"
 #include "tests/common/commonroad_scenario.h"
 #include "tests/common/commonroad_xml.h"
@@ -108,6 +109,83 @@ TEST(GoalArrival, TheGoalsSpeedIsReachedBeforeItsArea) {
   ASSERT_TRUE(sc.goal && sc.goal->speed);
   const RunMetrics m = run(sc, Guide::kApf);
   EXPECT_EQ(m.goal_reached, 1);
+}
+
+// Reading 59: a solution ends at the first step in the goal, as CommonRoad's reference planner
+// submits it, and "solved" is judged on those states. The same run, with a parked car put where
+// the ego is two steps after (or before) that step, touches it there and only there.
+SimulationResult with_car_at(const Scenario& sc, const SimulationResult& run, std::size_t step,
+                             Scenario& with_car) {
+  with_car = sc;
+  const EgoRecord& at = run.ego.at(step);
+  ObstacleSpec car;
+  car.id = "parked";
+  car.length = 4.0;
+  car.width = 1.8;
+  car.s = at.s;
+  car.l = at.l;
+  with_car.obstacles = {car};
+  SimulationResult out = run;
+  out.obstacles.clear();
+  out.collisions = 0;
+  for (const EgoRecord& e : run.ego) {
+    ObstacleRecord o;
+    o.t = e.t;
+    o.id = car.id;
+    o.x = at.x;
+    o.y = at.y;
+    o.heading = at.heading;
+    o.length = car.length;
+    o.width = car.width;
+    o.s = at.s;
+    o.l = at.l;
+    measure_clearance(sc.ego, e.s, e.l, e.x, e.y, e.heading, o);
+    out.collisions += o.distance <= 0.0;
+    out.obstacles.push_back(o);
+  }
+  return out;
+}
+
+TEST(GoalArrival, TheSolutionEndsAtTheFirstStepInTheGoal) {
+  const Scenario sc = goal_road(15.0, 180, 200);
+  PlannerConfig config;
+  config.guide = Guide::kApf;
+  const SimulationResult run = Simulator(sc, sc.params, config).run();
+  const RunMetrics clean = compute_metrics(sc, sc.params, run, "apf", "adaptive");
+  ASSERT_EQ(clean.goal_reached, 1);
+  const auto goal_step = static_cast<std::size_t>(std::llround(clean.goal_reached_time / 0.1));
+  ASSERT_LT(goal_step + 6, run.ego.size());  // the run goes on past the goal
+  EXPECT_EQ(clean.solution.steps, static_cast<int>(goal_step) + 1);
+  EXPECT_DOUBLE_EQ(clean.solution.t_end, clean.goal_reached_time);
+  EXPECT_TRUE(clean.solution.feasibility.checked);
+  EXPECT_TRUE(solved(solved_evidence(clean, sc.goal)));
+
+  Scenario after_goal, before_goal;
+  const SimulationResult hit_after = with_car_at(sc, run, goal_step + 5, after_goal);
+  const RunMetrics after =
+      compute_metrics(after_goal, after_goal.params, hit_after, "apf", "adaptive");
+  EXPECT_GT(after.collision_steps, 0);           // the whole run touches the car...
+  EXPECT_EQ(after.solution.collision_steps, 0);  // ...after the solution's last state
+  EXPECT_TRUE(solved(solved_evidence(after, sc.goal)));
+
+  const SimulationResult hit_before = with_car_at(sc, run, goal_step - 20, before_goal);
+  const RunMetrics before =
+      compute_metrics(before_goal, before_goal.params, hit_before, "apf", "adaptive");
+  EXPECT_GT(before.solution.collision_steps, 0);
+  EXPECT_FALSE(solved(solved_evidence(before, sc.goal)));
+}
+
+// A run that never reaches the goal is judged whole: its solution is every step.
+TEST(GoalArrival, ARunThatMissesTheGoalIsItsOwnSolution) {
+  const Scenario sc = goal_road(15.0, 20, 30);  // the goal lanelet 180 m away within 2-3 s
+  PlannerConfig config;
+  config.guide = Guide::kApf;
+  const SimulationResult run = Simulator(sc, sc.params, config).run();
+  const RunMetrics m = compute_metrics(sc, sc.params, run, "apf", "adaptive");
+  ASSERT_EQ(m.goal_reached, 0);
+  EXPECT_EQ(m.solution.steps, m.steps);
+  EXPECT_DOUBLE_EQ(m.solution.t_end, run.ego.back().t);
+  EXPECT_EQ(m.solution.feasibility.feasible, m.feasibility.feasible);
 }
 
 }  // namespace
