@@ -130,6 +130,22 @@ std::optional<std::string> find_non_finite(const SimulationResult& result) {
   return std::nullopt;
 }
 
+namespace {
+
+// A feasibility object (summary.json's, or its solution's) at `prefix`: the first violation's
+// numbers are null when no step breaks a limit (its name "").
+std::optional<std::string> feasibility_non_finite(const nlohmann::json& item,
+                                                  const std::string& prefix) {
+  const bool none = item.value("first_violation_what", std::string("?")).empty();
+  for (const auto& [field, value] : item.items()) {
+    if (value.is_null() && none && field.starts_with("first_violation_")) continue;
+    if (auto bad = walk(value, prefix + field)) return bad;
+  }
+  return std::nullopt;
+}
+
+}  // namespace
+
 std::optional<std::string> find_non_finite(const nlohmann::json& summary) {
   const int steps = summary.value("steps", 0);
   for (const auto& [key, item] : summary.items()) {
@@ -152,11 +168,16 @@ std::optional<std::string> find_non_finite(const nlohmann::json& summary) {
       continue;
     }
     if (key == "feasibility" && item.is_object()) {
-      // The first violation's numbers are null when no step breaks a limit (its name "").
-      const bool none = item.value("first_violation_what", std::string("?")).empty();
+      if (auto bad = feasibility_non_finite(item, "/feasibility/")) return bad;
+      continue;
+    }
+    if (key == "solution" && item.is_object()) {
+      // The states a solution holds (reading 59): its feasibility as the run's.
       for (const auto& [field, value] : item.items()) {
-        if (value.is_null() && none && field.starts_with("first_violation_")) continue;
-        if (auto bad = walk(value, "/feasibility/" + field)) return bad;
+        auto bad = field == "feasibility" && value.is_object()
+                       ? feasibility_non_finite(value, "/solution/feasibility/")
+                       : walk(value, "/solution/" + field);
+        if (bad) return bad;
       }
       continue;
     }

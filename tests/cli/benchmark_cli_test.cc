@@ -99,6 +99,11 @@ TEST(BenchmarkCli, JobsAndShardsChangeNothingButTheTimingColumns) {
   EXPECT_EQ(rows.rows[refused][rows.column("imported")].rfind(inputs()[refused_index()] + ": /commonRoad/planningProblem", 0),
             0u);
   EXPECT_EQ(rows.rows[refused][rows.column("solved")], "-");
+  // Every imported run's records and summary are finite (its solution's block included).
+  for (std::size_t i = 0; i < rows.rows.size(); ++i) {
+    if (i / 2 == refused_index()) continue;
+    EXPECT_EQ(rows.rows[i][rows.column("finite")], "yes") << rows.rows[i][0];
+  }
   const apfplan::CsvData summary = apfplan::parse_csv(slurp(one / "benchmark_summary.csv"));
   ASSERT_EQ(summary.rows.size(), 2u);
   EXPECT_EQ(summary.rows[0][summary.column("files imported")], "2");

@@ -138,6 +138,27 @@ TEST(StressFiniteCheck, TheFirstFeasibilityViolationIsUndefinedOnlyWhereThereIsN
   EXPECT_TRUE(find_non_finite(summary));
 }
 
+// A CommonRoad run's solution (reading 59) holds a feasibility object of its own: the same rule.
+TEST(StressFiniteCheck, TheSolutionsFeasibilityIsCheckedAsTheRunsIs) {
+  RunMetrics m;
+  m.goal_reached = 1;
+  m.goal_reached_time = 0.1;
+  m.solution = {2, 0.1, 0, 1.0, m.feasibility};  // no step checked, so no violation
+  const nlohmann::json solution = metrics_to_json(m).at("solution");
+  nlohmann::json summary = summary_of_a_run();
+  summary["solution"] = solution;
+  ASSERT_TRUE(summary["solution"]["feasibility"]["first_violation_value"].is_null());
+  EXPECT_FALSE(find_non_finite(summary)) << find_non_finite(summary).value_or("");
+  summary["solution"]["feasibility"]["first_violation_what"] = "position";
+  EXPECT_EQ(
+      find_non_finite(summary).value_or(""),
+      "summary.json /solution/feasibility/first_violation_limit = null (an undefined metric)");
+  summary["solution"] = solution;
+  summary["solution"]["drivable_area_share"] = nullptr;
+  EXPECT_EQ(find_non_finite(summary).value_or(""),
+            "summary.json /solution/drivable_area_share = null (an undefined metric)");
+}
+
 TEST(StressFiniteCheck, FindsANonFiniteOrMissingMetric) {
   nlohmann::json summary = summary_of_a_run();
   summary["smoothness"]["yaw_rate_rms_radps"] = kNaN;  // as metrics_to_json would hold it
