@@ -59,3 +59,14 @@ add_test(NAME Structure.FileAndFunctionLengthsAndLayersHold
          COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tools/structure_check.py ${PROJECT_SOURCE_DIR}
          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 set_tests_properties(Structure.FileAndFunctionLengthsAndLayersHold PROPERTIES SKIP_RETURN_CODE 77)
+# CommonRoad solutions judged apart from the tool (tools/solution_check.py, with Shapely): Debian's
+# own python3, where python3-shapely installs, before any other on the PATH.
+find_program(APFPLAN_DEBIAN_PYTHON3 python3 PATHS /usr/bin NO_DEFAULT_PATH)
+if(NOT APFPLAN_DEBIAN_PYTHON3)
+  set(APFPLAN_DEBIAN_PYTHON3 ${Python3_EXECUTABLE})
+endif()
+add_test(NAME SolutionCheck.TheSolutionsJudgedApartFromTheToolAgreeAndACheckThatCanFail
+         COMMAND ${PROJECT_SOURCE_DIR}/tests/tools/solution_check_test.sh $<TARGET_FILE:apfplan>
+                 ${APFPLAN_DEBIAN_PYTHON3})
+set_tests_properties(SolutionCheck.TheSolutionsJudgedApartFromTheToolAgreeAndACheckThatCanFail
+                     PROPERTIES SKIP_RETURN_CODE 77)

@@ -4,7 +4,8 @@
 # tracking instead of the ks2 ego (real_ideal_tracking/: what the plans alone would give,
 # docs/readings.md row 40), and of the three small files (three/), tables only (their runs/ folders are git-ignored), the README's lane-change
 # figure (real/figures/lane_change_USA_US101-15_1.png: the improved APF's cycle at 1.5 s, mid-way
-# into the goal's lane), the calibration of the time gap behind a car ahead (follow_gap/:
+# into the goal's lane), real/ and three/'s solution_check.md (tools/solution_check.py: their
+# solutions judged again apart from the tool), the calibration of the time gap behind a car ahead (follow_gap/:
 # tools/follow_gap_sweep.sh), then copies the tables into the docs (tools/readme_results.py).
 # About 90 s with 2 jobs.
 #   tools/commonroad_results.sh [BIN] [--no-docs]   BIN: the apfplan binary (default
@@ -22,6 +23,14 @@ shared=../shared/commonroad
 "$bin" benchmark "$shared/real" --out results/commonroad/real_ideal_tracking --jobs 2 \
   --set simulation.tracking=ideal >/dev/null
 "$bin" benchmark "$shared"/*_T-1.xml --out results/commonroad/three --jobs 2 >/dev/null
+# Each benchmark's solutions judged again apart from the tool (Debian's python3, with Shapely).
+# A disagreement (exit 1) is written into the report and regeneration goes on; bad input stops it.
+for d in real three; do
+  status=0
+  /usr/bin/python3 tools/solution_check.py results/commonroad/$d \
+    --out results/commonroad/$d/solution_check.md 2>/dev/null || status=$?
+  ((status <= 1)) || { echo "commonroad_results.sh: tools/solution_check.py failed on $d (exit $status)" >&2; exit 2; }
+done
 # The lane-change figure: the run, and its cycle at 1.5 s replayed in the closed loop (apfplan plan
 # --at), drawn with the run's scenario (for the goal's area); only the PNG is kept.
 tmp=$(mktemp -d)

@@ -16,6 +16,7 @@ packages=(
   libsqlite3-dev libssl-dev
   libpugixml-dev libxml2-utils   # CommonRoad XML import; xmllint checks solution files in tests
   parallel time python3
+  python3-shapely   # tools/solution_check.py: CommonRoad solutions judged apart from the tool
   universal-ctags   # tools/structure_check.py: function lengths
   clang libclang-rt-14-dev   # tools/fuzz.sh: libFuzzer (clang only recommends its runtime)
 )

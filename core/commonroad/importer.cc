@@ -178,7 +178,8 @@ nlohmann::json Importer::run(const pugi::xml_node root, const std::string& wante
                  {"reference_tolerance", kMapReferenceTolerance},
                  {"lane_edges", edges},
                  {"lanes_left", lanes_left},
-                 {"lanes_right", lanes_right}};
+                 {"lanes_right", lanes_right},
+                 {"ends", true}};  // the map's last lanelet ends the road (RoadSpec::ends)
   if (route.oncoming_left > 0) doc["road"]["oncoming_left"] = route.oncoming_left;
   if (route.oncoming_right > 0) doc["road"]["oncoming_right"] = route.oncoming_right;
   if (!limits.samples.empty()) doc["road"]["speed_limits"] = limits.samples;

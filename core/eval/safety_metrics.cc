@@ -100,6 +100,8 @@ double road_excursion(const RoadSpec& road, const ReferenceLine& line, const Ori
       xy_to_frenet(line, a.x + f * (b.x - a.x), a.y + f * (b.y - a.y), s, l);
       const std::vector<double> edges = road.edges_at(s);
       beyond = std::max({beyond, l - edges.back(), edges.front() - l});
+      // Reading 60: past a map's last lanelet nothing is drivable (CommonRoad's boundary).
+      if (road.ends) beyond = std::max(beyond, s - line.length());
     }
   }
   return beyond;

@@ -221,7 +221,7 @@ std::array<double, 2> read_xy(const JsonReader& w) {
 RoadSpec read_road(const JsonReader& r, ReferenceLine& line) {
   r.check_keys({"origin", "segments", "reference_points", "reference_tolerance", "lane_width",
                 "lane_edges", "lanes_left", "lanes_right", "oncoming_left", "oncoming_right",
-                "speed_limits"});
+                "speed_limits", "ends"});
   RoadSpec road;
   const bool by_points = r.has("reference_points");
   if (by_points && r.has("segments")) {
@@ -241,6 +241,12 @@ RoadSpec read_road(const JsonReader& r, ReferenceLine& line) {
   road.oncoming_left = r.optional_integer("oncoming_left", 0, road.lanes_left, 0);
   road.oncoming_right = r.optional_integer("oncoming_right", 0, road.lanes_right, 0);
   if (r.has("speed_limits")) road.speed_limits = read_speed_limits(r.required("speed_limits"));
+  if (const auto ends = r.optional("ends")) {
+    if (!ends->json().is_boolean()) {
+      ends->fail("must be true or false (got " + scenario_json::describe(ends->json()) + ")");
+    }
+    road.ends = ends->json().get<bool>();
+  }
   if (by_points) {
     const JsonReader points = r.required("reference_points");
     road.reference_points = read_reference_points(points);

@@ -52,6 +52,10 @@ struct RoadSpec {
   /// The road's speed limit from each sample's station on (the first one's before it); empty:
   /// none given (the planner's speed_qp.v_max stands for it).
   std::vector<SpeedLimitSample> speed_limits;
+  /// The road ends where its reference line does (`ends`; an imported CommonRoad map, whose
+  /// line runs to its last lanelet): nothing beyond is drivable. False: the line's straight
+  /// extensions carry its last edges on (a written road).
+  bool ends = false;
 
   bool varying_width() const { return !lane_edges.empty(); }
   /// Drivable band in l: [-lane_width (0.5 + lanes_right), lane_width (0.5 + lanes_left)];

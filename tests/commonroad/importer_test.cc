@@ -215,6 +215,7 @@ TEST(CommonRoadImport, KeepsTheGoalAndTheSource) {
   EXPECT_EQ(sc.obstacles.size(), 12u);
   EXPECT_EQ(sc.road.lanes_left, 0);
   EXPECT_EQ(sc.road.lanes_right, 5);  // the most any lanelet of the road has beside it
+  EXPECT_TRUE(sc.road.ends);          // a map's road ends with its last lanelet (reading 60)
   EXPECT_NEAR(sc.params.simulation.duration, 3.1, 1e-12);
   // The ego starts on the reference line's lanelet, at the file's position.
   double x = 0, y = 0;

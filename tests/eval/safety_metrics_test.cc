@@ -396,6 +396,21 @@ TEST(DrivableArea, EachPointOfTheOutlineIsJudgedWhereItIs) {
   EXPECT_NEAR(m2.drivable_excursion_max, 5.7 - (5.625 - 0.05 * 2.4), 1e-9);
 }
 
+// Reading 60: where a map's road ends (RoadSpec::ends) nothing is drivable beyond the reference
+// line's end; a written road's straight extension carries its edges on. The 400 m road, the ego
+// centred at s = 398 with its front 2.4 m ahead: 0.4 m past the end.
+TEST(DrivableArea, PastTheEndOfAMapsRoadIsOutside) {
+  Scenario s = make_scenario({});
+  const auto past = make_records(s, 1, [](double) { return Pose{398.0, 0.0, 0.0, 1.0}; }, {});
+  EXPECT_EQ(compute_safety_metrics(s, s.params, past).drivable_area_share, 1.0);
+  s.road.ends = true;
+  const SafetyMetrics m = compute_safety_metrics(s, s.params, past);
+  EXPECT_EQ(m.drivable_area_share, 0.0);
+  EXPECT_NEAR(m.drivable_excursion_max, 0.4, 1e-9);
+  const auto before = make_records(s, 1, [](double) { return Pose{397.5, 0.0, 0.0, 1.0}; }, {});
+  EXPECT_EQ(compute_safety_metrics(s, s.params, before).drivable_area_share, 1.0);
+}
+
 TEST(SpeedLimit, KnownProfile) {
   Scenario s = make_scenario({});
   ASSERT_TRUE(set_param(s.params, "speed_qp.v_max", 16.75).ok());

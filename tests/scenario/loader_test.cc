@@ -163,6 +163,7 @@ TEST(ScenarioLoader, OmittedBlocksGiveDefaults) {
   EXPECT_EQ(result->description, "");
   EXPECT_DOUBLE_EQ(result->ego.heading, 0.0);
   EXPECT_DOUBLE_EQ(result->ego.accel, 0.0);
+  EXPECT_FALSE(result->road.ends);  // a written road's line runs on past its end
   EXPECT_TRUE(params_equal(result->params, default_params()));
 
   doc.erase("obstacles");
@@ -227,6 +228,8 @@ TEST(ScenarioLoader, EachClassOfErrorNamesThePointerAndTheExpectation) {
       {"wrong schema", with(base, "/schema", "apfplan.scenario/2"),
        "t.json: /schema: must be \"apfplan.scenario/1\" (got string \"apfplan.scenario/2\")"},
       {"missing schema", without(base, "/schema"), "t.json: /: missing required key 'schema'"},
+      {"road end not a boolean", with(base, "/road/ends", 1),
+       "t.json: /road/ends: must be true or false (got 1)"},
       {"non-integer lanes", with(base, "/road/lanes_left", 1.5),
        "t.json: /road/lanes_left: must be an integer (got 1.5)"},
       {"too many lanes", with(base, "/road/lanes_right", 11),
