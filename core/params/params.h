@@ -129,6 +129,7 @@ struct PlannerParams {
   bool known_tracks{};           // a recorded obstacle is predicted along its recorded track
   bool goal_lane_change{};       // change lanes towards the goal's lane
   bool goal_follow{};  // a car ahead that a goal area in the kept lane lies behind is followed
+  bool map_end{};      // barriers at a map's end when the goal has no area (reading 61)
   bool stop_in_lane{};           // a stop across a lane line plans once more inside one lane
   double lane_change_time_gap{}; // time gap a lane change leaves to the cars in the new lane [s]
   double lane_change_gap_min{};  // standstill gap it leaves to them [m]

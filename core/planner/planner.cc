@@ -7,6 +7,7 @@
 
 #include "core/common/stage_timer.h"
 #include "core/path/path_fallbacks.h"
+#include "core/planner/map_end.h"
 #include "core/planner/stop_settle.h"
 #include "core/speed/follow_gap.h"
 
@@ -35,6 +36,7 @@ Planner::Planner(const Scenario& scenario, const Params& params, const PlannerCo
                                     scenario.reference_line, goal_timing(goal_))),
       lane_chooser_(lane_choice_spec(params, scenario.ego, goal_)),
       stitch_spec_(stitch_spec(params, ego_, line_, road_)) {
+  if (params.planner.map_end) map_end_ = map_end_barriers(road_, line_, scenario.goal);
   if (!params.planner.known_tracks) return;
   for (const ObstacleSpec& o : scenario.obstacles) {
     if (o.motion == MotionKind::kTrajectory && !o.trajectory.empty()) {
@@ -55,7 +57,11 @@ std::vector<PredictedObstacle> Planner::predict(const std::vector<ObstacleState>
   spec.crossing_speed = params_.planner.crossing_speed;
   spec.tracks = tracks_.empty() ? nullptr : &tracks_;
   spec.time = time;
-  return predict_obstacles(obstacles, line_, ego_s, spec);
+  std::vector<PredictedObstacle> out = predict_obstacles(obstacles, line_, ego_s, spec);
+  for (const PredictedObstacle& b : map_end_) {
+    if (b.s - 0.5 * b.length <= ego_s + spec.ahead) out.push_back(b);  // reading 61
+  }
+  return out;
 }
 
 // The speed stage's products, and whether the contact check replaced its profile.

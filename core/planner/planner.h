@@ -290,6 +290,7 @@ class Planner {
   StitchSpec stitch_spec_;    ///< points at road_ and line_
   std::uint64_t cycle_ = 0;
   std::optional<CorridorSpec::GoalGate> settle_;  ///< the lane a stop is held inside
+  std::vector<PredictedObstacle> map_end_;        ///< map_end_barriers (planner.map_end), or none
   KnownTracks tracks_;  ///< the recorded obstacles' tracks (planner.known_tracks), by id
 };
 

@@ -188,5 +188,29 @@ TEST(GoalArrival, ARunThatMissesTheGoalIsItsOwnSolution) {
   EXPECT_EQ(m.solution.feasibility.feasible, m.feasibility.feasible);
 }
 
+// Reading 61: a goal of time only (the road's map, three lanelets along x, ends at x = 230 m):
+// at 15 m/s the ego would be past the map's end by 14 s. It stops before the end and is still
+// on the map at the goal's time, 18-20 s; without the map's end (planner.map_end = no) it
+// drives off it.
+TEST(GoalArrival, AGoalOfTimeOnlyIsMetOnTheMap) {
+  std::string body = cr::lanelet(1, 0, 200, 0.0, 3.5, cr::ref("successor", 2)) +
+                     cr::lanelet(2, 200, 230, 0.0, 3.5, cr::ref("predecessor", 1)) +
+                     cr::problem(20.0, 1.75, 15.0, "", 180, 200);
+  Scenario sc = testing::imported_scenario(body, "time_only.xml");
+  ASSERT_TRUE(sc.goal && sc.goal->areas.empty());
+  ASSERT_TRUE(sc.road.ends);
+  for (const Guide g : {Guide::kTraditional, Guide::kDp, Guide::kRrt, Guide::kApf}) {
+    const RunMetrics m = run(sc, g);
+    EXPECT_EQ(m.goal_reached, 1) << static_cast<int>(g);
+    EXPECT_EQ(m.solution.drivable_area_share, 1.0) << static_cast<int>(g);
+    EXPECT_EQ(m.collision_steps, 0) << static_cast<int>(g);
+    EXPECT_TRUE(solved(solved_evidence(m, sc.goal))) << static_cast<int>(g);
+  }
+  sc.params.planner.map_end = false;
+  const RunMetrics off = run(sc, Guide::kApf);
+  EXPECT_LT(off.solution.drivable_area_share, 1.0);
+  EXPECT_FALSE(solved(solved_evidence(off, sc.goal)));
+}
+
 }  // namespace
 }  // namespace apfplan
