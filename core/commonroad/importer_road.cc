@@ -17,8 +17,11 @@ namespace {
 // Centre-line points closer than this to the last one kept are dropped: map polylines come
 // with near-duplicate vertices (NGSIM US-101: 1.4 cm apart) that carry no shape.
 constexpr double kThinSpacing = 0.5;  // [m]
-// Lane edges are sampled along the smoothed line this often.
-constexpr double kEdgeSpacing = 1.0;  // [m]
+// Lane edges are sampled along the smoothed line this often, as often as the bounds are
+// projected: linear between stations 1 m apart, an edge cut a bound that bends between them by
+// its chord (up to 4.6 mm beyond the lanelet on USA_US101-5_1, found apart from the tool by
+// tools/solution_check.py).
+constexpr double kEdgeSpacing = 0.25;  // [m]
 // The bounds are projected at points at most this far apart (below the edges' spacing) [m].
 constexpr double kBoundStep = 0.25;
 // Lanes on the inside of a turn reach at most kFoldMargin / |kappa| from the line.
