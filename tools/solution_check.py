@@ -120,6 +120,7 @@ class Scenario:
         except (OSError, ET.ParseError) as e:
             fail(f"{path}: {e}")
         self.path = path
+        self.dt = float(root.get("timeStepSize"))
         self.lanelets = {}
         for l in root.findall("lanelet"):
             left, right = points(l.find("leftBound")), points(l.find("rightBound"))
@@ -273,8 +274,7 @@ def main():
         if path not in scenarios:
             scenarios[path] = Scenario(path)
         sc = scenarios[path]
-        dt = float(ET.parse(path).getroot().get("timeStepSize"))
-        got = judge(sc, solution_states(solution), dt, args.drivable_tolerance)
+        got = judge(sc, solution_states(solution), sc.dt, args.drivable_tolerance)
         tool_time = {c: (None if r[c] in ("-", "") else float(r[c])) for c in TIME_COLUMNS}
         bad = (r["goal reached"] == "yes") != got["goal reached"]
         for c in TIME_COLUMNS:

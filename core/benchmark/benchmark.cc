@@ -153,7 +153,8 @@ BenchmarkRow run_guide(const Scenario& scenario, Guide guide, const fs::path& ru
   written = o.written;
   if (written && !runs_dir.empty()) {
     const std::string name(to_string(guide));
-    written = write_solution(runs_dir / scenario.name / guide_folder(name, "adaptive"), scenario);
+    written = write_solution(runs_dir / scenario.name / guide_folder(name, "adaptive"), scenario,
+                             static_cast<std::size_t>(o.metrics.solution.steps));
   }
   BenchmarkRow row = run_row(o, scenario);
   auto bad = stress::find_non_finite(records);

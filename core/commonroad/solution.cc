@@ -6,7 +6,6 @@
 #include "core/common/csv.h"
 #include "core/common/file_io.h"
 #include "core/common/nan.h"
-#include "core/eval/goal_reached.h"
 
 namespace apfplan {
 
@@ -17,23 +16,6 @@ std::string number17(double v) {
   char buf[40];
   const auto result = std::to_chars(buf, buf + sizeof buf, v);
   return std::string(buf, result.ptr);
-}
-
-// The states a solution holds (reading 59): up to the first row of ego.csv in the goal, found
-// as the metrics find it (evaluate_goal) on the rows as written; every row when none is.
-std::size_t solution_steps(const GoalSpec& goal, const CsvData& csv) {
-  const std::vector<double> t = csv.numbers("t"), x = csv.numbers("x"), y = csv.numbers("y"),
-                            heading = csv.numbers("heading"), speed = csv.numbers("speed");
-  std::vector<EgoRecord> ego(t.size());
-  for (std::size_t k = 0; k < t.size(); ++k) {
-    ego[k].t = t[k];
-    ego[k].x = x[k];
-    ego[k].y = y[k];
-    ego[k].heading = heading[k];
-    ego[k].speed = speed[k];
-  }
-  const GoalOutcome outcome = evaluate_goal(goal, ego);
-  return outcome.reached ? outcome.step + 1 : ego.size();
 }
 
 }  // namespace
@@ -73,7 +55,8 @@ std::string solution_xml(const CommonRoadSource& source, const std::vector<KsSta
   return xml;
 }
 
-Status write_solution(const std::filesystem::path& run_folder, const Scenario& scenario) {
+Status write_solution(const std::filesystem::path& run_folder, const Scenario& scenario,
+                      std::size_t steps) {
   if (!scenario.commonroad) {
     return Error{scenario.source_path + ": not from CommonRoad input (no /commonroad block)"};
   }
@@ -89,10 +72,7 @@ Status write_solution(const std::filesystem::path& run_folder, const Scenario& s
                 records_steer(scenario.params.simulation.tracking) ? csv.numbers("steer")
                                                                    : std::vector<double>{},
                 scenario.params.simulation.dt, scenario.commonroad->initial_time_step);
-  if (scenario.goal) {
-    const std::size_t steps = solution_steps(*scenario.goal, csv);
-    if (steps < states.size()) states.resize(steps);
-  }
+  if (steps < states.size()) states.resize(steps);
   for (const KsState& s : states) {
     for (const double v : {s.x, s.y, s.steering_angle, s.velocity, s.orientation}) {
       if (!std::isfinite(v)) return Error{(run_folder / "ego.csv").string() + ": a non-finite ego state"};

@@ -29,9 +29,10 @@ std::vector<KsState> ks_states(const std::vector<double>& t, const std::vector<d
 /// shortest text that reads back exactly; no date or computation time (the file is a function of the run).
 std::string solution_xml(const CommonRoadSource& source, const std::vector<KsState>& states);
 
-/// Reads RUN_DIR/<scenario>/<guide folder>/ego.csv and writes solution.xml beside it (to a
-/// temporary name, then renamed). With a goal the run reaches, the solution ends at the first
-/// step in the goal (RunMetrics::solution, reading 59); otherwise it holds every step.
-Status write_solution(const std::filesystem::path& run_folder, const Scenario& scenario);
+/// Reads RUN_DIR/<scenario>/<guide folder>/ego.csv and writes its first `steps` rows as
+/// solution.xml beside it (to a temporary name, then renamed): RunMetrics::solution.steps, the
+/// states up to the first step in the goal (reading 59), or every step.
+Status write_solution(const std::filesystem::path& run_folder, const Scenario& scenario,
+                      std::size_t steps);
 
 }  // namespace apfplan

@@ -312,23 +312,16 @@ SolutionMetrics solution_metrics(const Scenario& scenario, const Params& params,
   out.steps = static_cast<int>(steps);
   out.t_end = result.ego[steps - 1].t;
   const std::size_t m = scenario.obstacles.size();
-  SimulationResult part;
-  part.ego.assign(result.ego.begin(), result.ego.begin() + static_cast<std::ptrdiff_t>(steps));
-  if (result.obstacles.size() == result.ego.size() * m) {
-    part.obstacles.assign(result.obstacles.begin(),
-                          result.obstacles.begin() + static_cast<std::ptrdiff_t>(steps * m));
-  }
-  for (std::size_t k = 0; k < steps && !part.obstacles.empty(); ++k) {
-    bool touching = false;
-    for (std::size_t j = 0; j < m; ++j) {
-      const ObstacleRecord& o = part.obstacles[k * m + j];
-      touching = touching || (o.present && o.distance <= 0.0);  // as the simulator counts them
+  if (m > 0 && result.obstacles.size() == result.ego.size() * m) {
+    for (std::size_t k = 0; k < steps; ++k) {
+      const auto first = result.obstacles.begin() + static_cast<std::ptrdiff_t>(k * m);
+      out.collision_steps += std::any_of(first, first + static_cast<std::ptrdiff_t>(m), touching);
     }
-    out.collision_steps += touching;
   }
-  out.drivable_area_share = compute_safety_metrics(scenario, params, part).drivable_area_share;
-  out.feasibility =
-      check_ks2_feasibility(part.ego, params.simulation.dt, params.simulation.tracking);
+  const std::vector<EgoRecord> ego(result.ego.begin(),
+                                   result.ego.begin() + static_cast<std::ptrdiff_t>(steps));
+  out.drivable_area_share = drivable_area_share(scenario, params.eval, ego);
+  out.feasibility = check_ks2_feasibility(ego, params.simulation.dt, params.simulation.tracking);
   return out;
 }
 

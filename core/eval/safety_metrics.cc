@@ -429,6 +429,12 @@ LeastTtc least_time_to_collision(const Scenario& scenario, const Params& params,
 
 }  // namespace
 
+double drivable_area_share(const Scenario& scenario, const EvalParams& ev,
+                           const std::vector<EgoRecord>& ego) {
+  if (ego.empty()) return SafetyMetrics::kUndefined;
+  return drivable_area_compliance(ego_steps(scenario, ev, ego)).share;
+}
+
 SafetyMetrics compute_safety_metrics(const Scenario& scenario, const Params& params,
                                      const SimulationResult& result) {
   SafetyMetrics out;

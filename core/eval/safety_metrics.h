@@ -95,6 +95,11 @@ struct SafetyMetrics {
 SafetyMetrics compute_safety_metrics(const Scenario& scenario, const Params& params,
                                      const SimulationResult& result);
 
+/// SafetyMetrics::drivable_area_share of these ego steps alone (a run's first steps: its
+/// solution, RunMetrics::solution).
+double drivable_area_share(const Scenario& scenario, const EvalParams& ev,
+                           const std::vector<EgoRecord>& ego);
+
 /// The ego's side of `ego` through which the contact at `point` (plane coordinates) was
 /// entered, given the obstacle's displacement relative to the ego over the last step in the
 /// ego's frame (along its heading, to its left) [m]; the nearest edge when it is zero or does

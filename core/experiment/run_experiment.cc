@@ -30,7 +30,8 @@ void check_runs(const RunExperimentSpec& spec, ExperimentResult& result) {
     if (spec.solutions && o.written) {
       const auto dir = spec.out / o.job.scenario->name /
                        guide_folder(to_string(o.job.guide), to_string(o.job.sampling));
-      if (Status st = write_solution(dir, *o.job.scenario); !st) {
+      const auto steps = static_cast<std::size_t>(o.metrics.solution.steps);
+      if (Status st = write_solution(dir, *o.job.scenario, steps); !st) {
         result.errors.push_back(st.error().message);
       }
     }

@@ -253,7 +253,7 @@ SimulationResult Simulator::run(std::vector<PlanningInput>* inputs_seen) {
     bool collided = false;
     for (const ObstacleSpec& spec : scenario_.obstacles) {
       ObstacleRecord ob = obstacle_record(spec, rec, ego_spec, line);
-      collided = collided || (ob.present && ob.distance <= 0.0);
+      collided = collided || touching(ob);
       result.obstacles.push_back(std::move(ob));
     }
     if (collided) ++result.collisions;

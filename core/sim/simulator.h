@@ -40,6 +40,9 @@ struct ObstacleRecord {
   bool present = true;
 };
 
+/// The obstacle touches the ego at this step (a collision step counts any such obstacle).
+inline bool touching(const ObstacleRecord& o) { return o.present && o.distance <= 0.0; }
+
 struct SimulationResult {
   std::vector<EgoRecord> ego;            ///< one per step, t = 0, dt, ..., duration
   std::vector<ObstacleRecord> obstacles; ///< one per step and obstacle

@@ -123,7 +123,7 @@ TEST(CommonRoadCli, ShippedScenariosRunWithFourGuidesAndValidSolutions) {
       EXPECT_NE(xml.find("benchmark_id=\"KS2:SM1:" + scenario + ":"), std::string::npos);
       EXPECT_EQ(xml.find("nan"), std::string::npos);
       // One KS state per simulation step, up to the first step in the goal (reading 59): as
-      // many as summary.json's solution judges, found again from ego.csv's rows as written.
+      // many as summary.json's solution judges (SolutionCheck finds that step again from the file).
       std::size_t states = 0;
       for (std::size_t at = xml.find("<ksState>"); at != std::string::npos; at = xml.find("<ksState>", at + 1)) ++states;
       const auto& solution = summary.at("solution");
